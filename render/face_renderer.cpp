@@ -13,65 +13,42 @@ namespace mien::render {
 namespace {
 
 // kEye draws a procedural iris; kPaintedEye is an eye that brings its own vertex colours.
-enum Material : int { kSkin = 0, kEye = 1, kTeeth = 2, kTongue = 3, kCavity = 4, kOther = 5, kPaintedEye = 6 };
+// kSkinPerPixel is skin with every light per pixel (Look::per_pixel_skin).
+enum Material : int {
+  kSkin = 0,
+  kEye = 1,
+  kTeeth = 2,
+  kTongue = 3,
+  kCavity = 4,
+  kOther = 5,
+  kPaintedEye = 6,
+  kSkinPerPixel = 7
+};
 
 int materialOf(face::PartRole role) {
   switch (role) {
-    case face::PartRole::kSkin: return kSkin;
+    case face::PartRole::kSkin:
+      return kSkin;
     case face::PartRole::kLeftEye:
-    case face::PartRole::kRightEye: return kEye;
+    case face::PartRole::kRightEye:
+      return kEye;
     case face::PartRole::kUpperTeeth:
-    case face::PartRole::kLowerTeeth: return kTeeth;
-    case face::PartRole::kTongue: return kTongue;
-    case face::PartRole::kOther: return kOther;
+    case face::PartRole::kLowerTeeth:
+      return kTeeth;
+    case face::PartRole::kTongue:
+      return kTongue;
+    case face::PartRole::kOther:
+      return kOther;
   }
   return kOther;
 }
 
-// Varyings cost llvmpipe per triangle and per pixel: only the procedural eye gets the eye frame.
-constexpr const char* kVertexShader = R"(
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec3 a_eye_local;
-layout(location = 3) in vec3 a_colour;
-uniform mat4 u_view_projection;
-out vec3 v_position;
-out vec3 v_normal;
-out vec3 v_colour;
-#if MATERIAL == 1
-out vec3 v_eye_local;
-#endif
-void main() {
-  v_position = a_position;
-  v_colour = a_colour;
-  v_normal = a_normal;
-#if MATERIAL == 1
-  v_eye_local = a_eye_local;
-#endif
-  gl_Position = u_view_projection * vec4(a_position, 1.0);
-}
-)";
-
+// The studio light, shared by the vertex and fragment stages (prepended to both).
 // Three-point studio light in linear RGB, gamma-encoded at the end (2.0, see encode()).
 // Skin gets wrapped diffuse (a cheap stand-in for subsurface scattering: light bleeds past the
 // terminator, reddest there); eyes and teeth get a tight wet highlight.
-// One program per material (MATERIAL is defined in front of this text): llvmpipe runs both sides
-// of a branch under a mask, so a single shader with a material switch costs every pixel the eye's
-// iris maths.
-constexpr const char* kFragmentShader = R"(
-in vec3 v_position;
-in vec3 v_normal;
-in vec3 v_colour;
-#if MATERIAL == 1
-in vec3 v_eye_local;
-#endif
+constexpr const char* kLighting = R"(
 uniform vec3 u_camera;
-uniform vec3 u_iris;
-uniform vec3 u_cavity;
-uniform float u_lip_z;
-uniform float u_mouth_depth;
-out vec4 o_colour;
-
 const vec3 kKeyDir = normalize(vec3(-0.45, 0.55, 0.75));
 const vec3 kKeyColour = vec3(1.00, 0.97, 0.92) * 1.05;
 const vec3 kFillDir = normalize(vec3(0.65, 0.10, 0.70));
@@ -89,45 +66,126 @@ vec3 diffuse(vec3 dir, vec3 colour, vec3 albedo, vec3 n, float wrap) {
   return colour * albedo * lit * tint;
 }
 
-// Only the key light makes a highlight: the fill and rim are broad sources (and a pow per light
-// per pixel is what llvmpipe pays most for).
-vec3 shade(vec3 albedo, vec3 n, vec3 v, float wrap, float specular, float shininess) {
-  float spec = pow(max(dot(n, normalize(kKeyDir + v)), 0.0), shininess) * specular * step(0.0, dot(n, kKeyDir));
+// Ambient (sky/ground hemisphere) and the three diffuse lights.
+vec3 diffuseLight(vec3 albedo, vec3 n, float wrap) {
   return mix(kGround, kSky, 0.5 + 0.5 * n.y) * albedo + diffuse(kKeyDir, kKeyColour, albedo, n, wrap) +
-         diffuse(kFillDir, kFillColour, albedo, n, wrap) + diffuse(kRimDir, kRimColour, albedo, n, wrap) +
-         kKeyColour * spec;
+         diffuse(kFillDir, kFillColour, albedo, n, wrap) + diffuse(kRimDir, kRimColour, albedo, n, wrap);
 }
+
+// Only the key light makes a highlight: the fill and rim are broad sources (and a pow per light
+// per pixel is what llvmpipe pays most for). `h` is the key light's half vector.
+vec3 keyHighlight(vec3 n, vec3 h, float specular, float shininess) {
+  return kKeyColour * (pow(max(dot(n, h), 0.0), shininess) * specular * step(0.0, dot(n, kKeyDir)));
+}
+
+vec3 shade(vec3 albedo, vec3 n, vec3 v, float wrap, float specular, float shininess) {
+  return diffuseLight(albedo, n, wrap) + keyHighlight(n, normalize(kKeyDir + v), specular, shininess);
+}
+)";
+
+// Skin (MATERIAL 0) is lit per vertex, Gouraud style: the default head has 23k vertices for ~90k
+// skin pixels at 512x512 and its lighting varies far more slowly than the vertex spacing, so the
+// fragment shader only interpolates and gamma-encodes. This cuts llvmpipe's CPU per 512x512 frame
+// of the default head from 11.4 to 7.0 ms (render_bench BM_HeadlessFrame, which also reports the
+// mean difference from per-pixel lighting, MATERIAL 7 = Look::per_pixel_skin, as its quality figure).
+// Varyings cost llvmpipe per triangle and per pixel: only the procedural eye gets the eye frame.
+constexpr const char* kVertexShader = R"(
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec3 a_eye_local;
+layout(location = 3) in vec3 a_colour;
+uniform mat4 u_view_projection;
+#if MATERIAL != 0
+out vec3 v_normal;
+#endif
+#if MATERIAL == 0
+out vec3 v_lit;
+#else
+out vec3 v_position;
+out vec3 v_colour;
+#endif
+#if MATERIAL == 1 || MATERIAL == 6
+out vec3 v_eye_local;
+#endif
+void main() {
+#if MATERIAL == 0
+  vec3 n = normalize(a_normal);
+  v_lit = diffuseLight(a_colour, n, 0.45) + keyHighlight(n, normalize(kKeyDir + normalize(u_camera - a_position)), 0.12, 18.0);
+#else
+  v_normal = a_normal;
+  v_position = a_position;
+  v_colour = a_colour;
+#endif
+#if MATERIAL == 1 || MATERIAL == 6
+  v_eye_local = a_eye_local;
+#endif
+  gl_Position = u_view_projection * vec4(a_position, 1.0);
+}
+)";
+
+// One program per material (MATERIAL is defined in front of this text): llvmpipe runs both sides
+// of a branch under a mask, so a single shader with a material switch costs every pixel the eye's
+// iris maths.
+//
+// Pupils (MATERIAL 1 and 6) follow FAPs 29/30 (dilate_l/r_pupil, IRISD): u_pupil is the pupil's
+// radius now and u_pupil_rest its neutral radius, both in the eye frame's units (sine of the
+// angle from the eye's axis). A procedural eye draws its pupil at u_pupil; a painted eye keeps
+// its paint and only the ring between the two radii changes: dark when the pupil dilates, the
+// iris colour u_iris when it constricts (nothing changes at u_pupil == u_pupil_rest).
+constexpr const char* kFragmentShader = R"(
+#if MATERIAL == 0
+in vec3 v_lit;
+#else
+in vec3 v_normal;
+in vec3 v_position;
+in vec3 v_colour;
+#endif
+#if MATERIAL == 1 || MATERIAL == 6
+in vec3 v_eye_local;
+#endif
+uniform vec3 u_iris;
+uniform vec3 u_cavity;
+uniform float u_lip_z;
+uniform float u_mouth_depth;
+uniform float u_pupil;
+uniform float u_pupil_rest;
+out vec4 o_colour;
 
 // Gamma 2.0 (sqrt) rather than sRGB's ~2.2: pow() is what llvmpipe pays most for per pixel (12.0 ->
 // 9.3 ms CPU per 512x512 frame of the default head), and the colours are chosen under this curve.
 vec4 encode(vec3 colour) { return vec4(sqrt(max(colour, vec3(0.0))), 1.0); }
 
-// Inner mouth: nearly black, with a faint red sheen so it reads as flesh in shadow.
-vec4 cavity(vec3 n, vec3 v) { return encode(u_cavity * (0.5 + 0.5 * abs(dot(n, v)))); }
+const vec3 kPupilColour = vec3(0.012);
 
 void main() {
+#if MATERIAL == 0
+  o_colour = encode(v_lit);
+#else
   vec3 n = normalize(v_normal);
   vec3 v = normalize(u_camera - v_position);
   vec3 albedo = v_colour;
 #if MATERIAL == 4
-  o_colour = cavity(n, v);
-#elif MATERIAL == 0
-  o_colour = encode(shade(albedo, n, v, 0.45, 0.12, 18.0));
-#elif MATERIAL == 1
-  // Iris and pupil around the eye's axis (v_eye_local.z); fibres vary with the angle about it.
+  // Inner mouth: nearly black, with a faint red sheen so it reads as flesh in shadow.
+  o_colour = encode(u_cavity * (0.5 + 0.5 * abs(dot(n, v))));
+#elif MATERIAL == 1 || MATERIAL == 6
   float r = length(v_eye_local.xy);
   float front = step(0.0, v_eye_local.z);
   float aa = fwidth(r) * 1.5 + 1e-4;
+  float pupil = front * (1.0 - smoothstep(u_pupil - aa, u_pupil + aa, r));
+#if MATERIAL == 1
+  // Iris and pupil around the eye's axis (v_eye_local.z); fibres vary with the angle about it.
   float iris = front * (1.0 - smoothstep(0.48 - aa, 0.48 + aa, r));
-  float pupil = front * (1.0 - smoothstep(0.20 - aa, 0.20 + aa, r));
   float angle = atan(v_eye_local.y, v_eye_local.x);
   float fibres = 0.75 + 0.25 * sin(angle * 37.0) * sin(angle * 11.0 + r * 40.0);
   float limbus = smoothstep(0.30, 0.48, r);
   vec3 iris_colour = u_iris * fibres * mix(1.25, 0.45, limbus);
   albedo = mix(albedo, iris_colour, iris);
-  albedo = mix(albedo, vec3(0.012), pupil);
-  o_colour = encode(shade(albedo, gl_FrontFacing ? n : -n, v, 0.1, 0.9, 90.0));
-#elif MATERIAL == 6
+  albedo = mix(albedo, kPupilColour, pupil);
+#else
+  float rest = front * (1.0 - smoothstep(u_pupil_rest - aa, u_pupil_rest + aa, r));
+  albedo = mix(albedo, kPupilColour, max(pupil - rest, 0.0));
+  albedo = mix(albedo, u_iris, max(rest - pupil, 0.0));
+#endif
   o_colour = encode(shade(albedo, gl_FrontFacing ? n : -n, v, 0.1, 0.9, 90.0));
 #elif MATERIAL == 2 || MATERIAL == 3
   // Teeth and tongue sit in the shadow of the lips: darker the deeper behind them.
@@ -135,34 +193,38 @@ void main() {
   float occlusion = mix(0.85, 0.22, depth);
   o_colour = encode(shade(albedo, gl_FrontFacing ? n : -n, v, 0.2, MATERIAL == 2 ? 0.35 : 0.25,
                           MATERIAL == 2 ? 40.0 : 20.0) * occlusion);
+#elif MATERIAL == 7
+  o_colour = encode(shade(albedo, n, v, 0.45, 0.12, 18.0));
 #else
   o_colour = encode(shade(albedo, gl_FrontFacing ? n : -n, v, 0.15, 0.06, 12.0));
+#endif
 #endif
 }
 )";
 
-constexpr int kMaterialCount = 7;
-constexpr const char* kMaterialNames[kMaterialCount] = {"skin",   "eye",   "teeth",      "tongue",
-                                                        "cavity", "other", "painted eye"};
+constexpr int kMaterialCount = 8;
+constexpr const char* kMaterialNames[kMaterialCount] = {"skin",   "eye",   "teeth",       "tongue",
+                                                        "cavity", "other", "painted eye", "per-pixel skin"};
 
 void validateMesh(const face::FaceModel& model, std::size_t index) {
   const face::SubMesh& mesh = model.meshes[index];
   const std::string what = "sub-mesh " + quote(mesh.name) + " of model " + quote(model.name);
   if (mesh.normals.size() != mesh.positions.size())
-    throw InputError(errorText("render::FaceRenderer", "normals of " + what, std::to_string(mesh.positions.size()),
-                               std::to_string(mesh.normals.size())));
+    throw InputError(errorText("render::FaceRenderer", "normals of " + what,
+                               std::to_string(mesh.positions.size()), std::to_string(mesh.normals.size())));
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const glm::uvec3 tri = mesh.triangles[t];
     const std::uint32_t largest = std::max({tri.x, tri.y, tri.z});
     if (largest >= mesh.positions.size())
-      throw InputError(errorText("render::FaceRenderer", "vertex index in triangle " + std::to_string(t) + " of " + what,
-                                 "less than " + std::to_string(mesh.positions.size()), std::to_string(largest)));
+      throw InputError(
+          errorText("render::FaceRenderer", "vertex index in triangle " + std::to_string(t) + " of " + what,
+                    "less than " + std::to_string(mesh.positions.size()), std::to_string(largest)));
   }
 }
 
 // Each eye vertex as a unit direction in the eye's frame, whose +z is the axis from the eyeball's
 // centre through the pupil.
-std::vector<glm::vec3> eyeFrame(const face::FaceModel& model, std::size_t index) {
+std::vector<glm::vec3> eyeFrame(const face::FaceModel& model, std::size_t index, float& radius) {
   const face::SubMesh& mesh = model.meshes[index];
   glm::vec3 low(1e30f), high(-1e30f);
   for (const glm::vec3& p : mesh.positions) {
@@ -170,6 +232,7 @@ std::vector<glm::vec3> eyeFrame(const face::FaceModel& model, std::size_t index)
     high = glm::max(high, p);
   }
   const glm::vec3 centre = 0.5f * (low + high);
+  radius = 0.5f * std::max({high.x - low.x, high.y - low.y, high.z - low.z});
   glm::vec3 axis(0.0f, 0.0f, 1.0f);
   const face::FdpId pupil_id = mesh.role == face::PartRole::kLeftEye ? face::FdpId{3, 5} : face::FdpId{3, 6};
   if (const auto pupil = model.fdpPosition(pupil_id)) {
@@ -192,15 +255,16 @@ std::vector<glm::vec3> eyeFrame(const face::FaceModel& model, std::size_t index)
 }
 
 // An open-fronted half-ellipsoid (the back half), seen from inside, centred at `centre`.
-void makeBowl(glm::vec3 centre, glm::vec3 radii, std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals,
-              std::vector<glm::uvec3>& triangles) {
+void makeBowl(glm::vec3 centre, glm::vec3 radii, std::vector<glm::vec3>& positions,
+              std::vector<glm::vec3>& normals, std::vector<glm::uvec3>& triangles) {
   constexpr int kRings = 12, kSegments = 24;
   const float pi = std::numbers::pi_v<float>;
   for (int ring = 0; ring <= kRings; ++ring) {
     const float polar = 0.5f * pi * static_cast<float>(ring) / kRings;  // 0 at the rim, pi/2 at the back
     for (int segment = 0; segment <= kSegments; ++segment) {
       const float azimuth = 2.0f * pi * static_cast<float>(segment) / kSegments;
-      const glm::vec3 unit(std::cos(polar) * std::cos(azimuth), std::cos(polar) * std::sin(azimuth), -std::sin(polar));
+      const glm::vec3 unit(std::cos(polar) * std::cos(azimuth), std::cos(polar) * std::sin(azimuth),
+                           -std::sin(polar));
       positions.push_back(centre + unit * radii);
       normals.push_back(-glm::normalize(unit / radii));  // facing inwards
     }
@@ -236,24 +300,51 @@ std::vector<float> lipWeights(const face::FaceModel& model, const face::SubMesh&
   return weights;
 }
 
+// The procedural eye in the eye frame's units: iris radius 0.48, neutral pupil 0.2 (see the header).
+constexpr float kProceduralIris = 0.48f;
+constexpr float kProceduralPupil = 0.20f;
+// A pupil never shrinks below or grows past these fractions of the iris radius.
+constexpr float kPupilMin = 0.1f, kPupilMax = 0.95f;
+
+// The mean paint of the iris ring (between the pupil and the iris radius, front half): the colour
+// a constricting pupil leaves behind. `fallback` when no vertex lies in the ring.
+glm::vec3 paintedIris(std::span<const glm::vec3> local, std::span<const glm::vec3> colours, float pupil,
+                      float iris, glm::vec3 fallback) {
+  glm::vec3 sum(0.0f);
+  int count = 0;
+  for (std::size_t v = 0; v < local.size(); ++v) {
+    const float r = glm::length(glm::vec2(local[v]));
+    if (local[v].z > 0.0f && r > pupil * 1.05f && r < iris * 0.95f) {
+      sum += colours[v];
+      ++count;
+    }
+  }
+  return count > 0 ? sum / static_cast<float>(count) : fallback;
+}
+
 }  // namespace
 
-FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look)
-    : look_(look) {
+FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : look_(look) {
   for (std::size_t i = 0; i < model.meshes.size(); ++i) validateMesh(model, i);
   for (int material = 0; material < kMaterialCount; ++material) {
     const std::string prelude = "#version 330 core\n#define MATERIAL " + std::to_string(material) + "\n";
-    Program program(std::string("face ") + kMaterialNames[material], prelude + kVertexShader,
-                    prelude + kFragmentShader);
+    Program program(std::string("face ") + kMaterialNames[material], prelude + kLighting + kVertexShader,
+                    prelude + kLighting + kFragmentShader);
     // Each variant keeps only the uniforms it uses; GL ignores location -1.
     const GLuint id = program.id();
     const Uniforms uniforms{program.uniform("u_view_projection"), program.uniform("u_camera"),
-                            glGetUniformLocation(id, "u_iris"),
-                            glGetUniformLocation(id, "u_cavity"), glGetUniformLocation(id, "u_lip_z"),
-                            glGetUniformLocation(id, "u_mouth_depth")};
+                            glGetUniformLocation(id, "u_iris"),   glGetUniformLocation(id, "u_cavity"),
+                            glGetUniformLocation(id, "u_lip_z"),  glGetUniformLocation(id, "u_mouth_depth"),
+                            glGetUniformLocation(id, "u_pupil"),  glGetUniformLocation(id, "u_pupil_rest")};
     programs_.push_back({std::move(program), uniforms});
   }
   default_camera_ = frameFace(model, 1.0f);
+  face::Fapu eye_fapu;
+  try {
+    eye_fapu = face::modelFapu(model);
+  } catch (const InputError&) {
+    // A model without the eye FDPs: painted pupils keep their size.
+  }
 
   meshes_.reserve(model.meshes.size());
   for (std::size_t i = 0; i < model.meshes.size(); ++i) {
@@ -263,12 +354,26 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look)
     // iris and the lip tint.
     const bool painted = mesh.colors.size() == mesh.positions.size();
     std::vector<glm::vec3> local, colours;
+    float eye_radius = 0.0f;
+    if (material == kEye) local = eyeFrame(model, i, eye_radius);
+    float pupil_rest = kProceduralPupil, pupil_scale = kProceduralIris / 1024.0f;
+    glm::vec3 iris = look_.iris;
     if (painted) {
       colours = mesh.colors;
-      if (material == kEye) material = kPaintedEye;
+      if (material == kEye) {
+        material = kPaintedEye;
+        // The paint's own pupil is the neutral one: a third of the iris diameter IRISD0
+        // (mpeg4-fba.md §1); without FAPU the pupils cannot dilate (scale 0).
+        const float irisd0 = eye_fapu.irisd * 1024.0f;
+        pupil_scale = 0.0f;
+        if (irisd0 > 0.0f && eye_radius > 0.0f) {
+          pupil_rest = irisd0 / 6.0f / eye_radius;
+          pupil_scale = eye_fapu.irisd / 2.0f / eye_radius;
+          iris = paintedIris(local, colours, pupil_rest, irisd0 / 2.0f / eye_radius, look_.iris);
+        }
+      }
     } else {
       colours.assign(mesh.positions.size(), mesh.base_color);
-      if (material == kEye) local = eyeFrame(model, i);
       if (material == kSkin) {
         const std::vector<float> lips = lipWeights(model, mesh);
         for (std::size_t v = 0; v < lips.size(); ++v)
@@ -277,9 +382,17 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look)
     }
     meshes_.push_back(makeMesh(mesh.positions, mesh.normals, mesh.triangles, local, colours, material,
                                mesh.base_color, true));
+    if (material == kEye || material == kPaintedEye) {
+      GpuMesh& gpu = meshes_.back();
+      gpu.pupil = gpu.pupil_rest = pupil_rest;
+      gpu.pupil_scale = pupil_scale;
+      gpu.iris = iris;
+      gpu.left_eye = mesh.role == face::PartRole::kLeftEye;
+    }
     // Skin and eyeballs are closed or face the camera, and hold most of the triangles: culling
     // their back faces halves llvmpipe's work. Small inner parts are drawn two-sided, so that a
     // model with inconsistent winding there still shows them.
+    if (material == kSkin && look_.per_pixel_skin) meshes_.back().material = kSkinPerPixel;
     meshes_.back().cull = material == kSkin || material == kEye || material == kPaintedEye;
   }
 
@@ -306,11 +419,12 @@ FaceRenderer::~FaceRenderer() = default;
 FaceRenderer::FaceRenderer(FaceRenderer&&) noexcept = default;
 FaceRenderer& FaceRenderer::operator=(FaceRenderer&&) noexcept = default;
 
-FaceRenderer::GpuMesh FaceRenderer::makeMesh(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
+FaceRenderer::GpuMesh FaceRenderer::makeMesh(std::span<const glm::vec3> positions,
+                                             std::span<const glm::vec3> normals,
                                              std::span<const glm::uvec3> triangles,
                                              std::span<const glm::vec3> eye_local,
-                                             std::span<const glm::vec3> colours, int material, glm::vec3 colour,
-                                             bool dynamic) {
+                                             std::span<const glm::vec3> colours, int material,
+                                             glm::vec3 colour, bool dynamic) {
   GpuMesh mesh;
   mesh.vertices = positions.size();
   mesh.index_count = static_cast<GLsizei>(triangles.size() * 3);
@@ -366,6 +480,20 @@ void FaceRenderer::uploadNeutral(const face::FaceModel& model) {
     upload(i, model.meshes[i].positions, model.meshes[i].normals);
 }
 
+void FaceRenderer::setPupilDilation(float left, float right) {
+  for (GpuMesh& mesh : meshes_) {
+    if (mesh.material != kEye && mesh.material != kPaintedEye) continue;
+    const float value = mesh.left_eye ? left : right;
+    const float iris = mesh.material == kEye ? kProceduralIris : mesh.pupil_rest * 3.0f;
+    const float pupil = mesh.pupil_rest + (std::isfinite(value) ? value : 0.0f) * mesh.pupil_scale;
+    mesh.pupil = std::clamp(pupil, kPupilMin * iris, kPupilMax * iris);
+  }
+}
+
+float FaceRenderer::pupilRadius(std::size_t mesh) const {
+  return mesh < meshes_.size() ? meshes_[mesh].pupil : 0.0f;
+}
+
 void FaceRenderer::draw(const Camera& camera, glm::ivec2 viewport) const {
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
@@ -375,7 +503,8 @@ void FaceRenderer::draw(const Camera& camera, glm::ivec2 viewport) const {
   glClearColor(background.r, background.g, background.b, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
-  const float aspect = viewport.y > 0 ? static_cast<float>(viewport.x) / static_cast<float>(viewport.y) : 1.0f;
+  const float aspect =
+      viewport.y > 0 ? static_cast<float>(viewport.x) / static_cast<float>(viewport.y) : 1.0f;
   const glm::mat4 view_projection = camera.projection(aspect) * camera.view();
   int bound = -1;
   const auto drawMesh = [&](const GpuMesh& mesh) {
@@ -390,6 +519,12 @@ void FaceRenderer::draw(const Camera& camera, glm::ivec2 viewport) const {
       glUniform3fv(u.cavity, 1, glm::value_ptr(look_.cavity));
       glUniform1f(u.lip_z, lip_z_);
       glUniform1f(u.mouth_depth, mouth_depth_);
+    }
+    if (mesh.material == kEye || mesh.material == kPaintedEye) {
+      const Uniforms& u = material.uniforms;
+      glUniform1f(u.pupil, mesh.pupil);
+      glUniform1f(u.pupil_rest, mesh.pupil_rest);
+      glUniform3fv(u.iris, 1, glm::value_ptr(mesh.iris));
     }
     if (mesh.cull) {
       glEnable(GL_CULL_FACE);

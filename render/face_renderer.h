@@ -8,13 +8,13 @@
 //
 // Materials follow PartRole (face/face_model.h); SubMesh::colors (per vertex) or else
 // SubMesh::base_color gives the albedo (linear RGB).
-// Eyes without vertex colours: the iris and pupil are drawn procedurally on the eyeball, around the axis from the eyeball's
-// centre through its pupil feature point (3.5 / 3.6; +z without one), so any sphere-like eye mesh
-// works. Radii are fractions of the eyeball radius: iris 0.48, pupil 0.2 (a 24 mm eyeball with a
-// 12 mm iris and a 5 mm pupil; Bekerman et al. 2014, "Variations in eyeball diameters").
-// Inner mouth: a dark bowl (an open-fronted half-ellipsoid sized from MW, two-sided) is placed
-// behind the lips so that an open mouth never shows the background, the far side of the head or of
-// a mask-like mesh. Back faces of the skin and eyes are culled (counter-clockwise is the front).
+// Eyes without vertex colours: the iris and pupil are drawn procedurally on the eyeball, around the axis from
+// the eyeball's centre through its pupil feature point (3.5 / 3.6; +z without one), so any sphere-like eye
+// mesh works. Radii are fractions of the eyeball radius: iris 0.48, pupil 0.2 (a 24 mm eyeball with a 12 mm
+// iris and a 5 mm pupil; Bekerman et al. 2014, "Variations in eyeball diameters"). Inner mouth: a dark bowl
+// (an open-fronted half-ellipsoid sized from MW, two-sided) is placed behind the lips so that an open mouth
+// never shows the background, the far side of the head or of a mask-like mesh. Back faces of the skin and
+// eyes are culled (counter-clockwise is the front).
 #pragma once
 
 #include <cstdint>
@@ -33,6 +33,9 @@ struct Look {
   glm::vec3 background{0.30f, 0.32f, 0.35f};  // linear RGB of the backdrop
   glm::vec3 iris{0.16f, 0.30f, 0.45f};        // linear RGB of the iris
   glm::vec3 cavity{0.045f, 0.008f, 0.010f};   // linear RGB of the inner mouth
+  // Skin is lit per vertex (Gouraud; ~40 % less CPU per frame on llvmpipe). true lights it per
+  // pixel: the reference the fast path is measured against (render_bench), or for coarse meshes.
+  bool per_pixel_skin = false;
 };
 
 class FaceRenderer {
@@ -46,7 +49,9 @@ class FaceRenderer {
   FaceRenderer& operator=(FaceRenderer&&) noexcept;
 
   std::size_t meshCount() const { return meshes_.size(); }
-  std::size_t vertexCount(std::size_t mesh) const { return mesh < meshes_.size() ? meshes_[mesh].vertices : 0; }
+  std::size_t vertexCount(std::size_t mesh) const {
+    return mesh < meshes_.size() ? meshes_[mesh].vertices : 0;
+  }
   std::size_t triangleCount() const;
   const Camera& defaultCamera() const { return default_camera_; }
 
@@ -55,6 +60,15 @@ class FaceRenderer {
   bool upload(std::size_t mesh, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals);
   // Puts every sub-mesh back in the model's neutral pose.
   void uploadNeutral(const face::FaceModel& model);
+  // Pupil size from FAPs 29 (left) and 30 (right), dilate_l/r_pupil, in IRISD: the pupil diameter
+  // grows by value * IRISD (MPEG-4; the deformer leaves these FAPs to the renderer). The neutral
+  // pupil is the paint's on a painted eye (a third of IRISD0, mpeg4-fba.md §1; a model without
+  // FAPU cannot dilate), 0.2 eyeball radii on a procedural one whose IRISD is its 0.96-radius
+  // iris diameter / 1024. Clamped to 10..95 % of the iris radius. Non-finite values count as 0.
+  void setPupilDilation(float left, float right);
+  // The pupil radius of eye sub-mesh `mesh` in its eye frame (sine of the angle from the eye's
+  // axis); 0 for other sub-meshes. For tests.
+  float pupilRadius(std::size_t mesh) const;
 
   // Clears and draws the face into the bound framebuffer over `viewport` (pixels).
   void draw(const Camera& camera, glm::ivec2 viewport) const;
@@ -68,21 +82,25 @@ class FaceRenderer {
     int material = 0;
     bool cull = false;  // draw front faces only
     glm::vec3 colour{0.8f};
+    // Eyes: pupil radius now and at rest (eye-frame units), its change per IRISD, the iris colour.
+    float pupil = 0.0f, pupil_rest = 0.0f, pupil_scale = 0.0f;
+    glm::vec3 iris{0.0f};
+    bool left_eye = false;
   };
   GpuMesh makeMesh(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
                    std::span<const glm::uvec3> triangles, std::span<const glm::vec3> eye_local,
                    std::span<const glm::vec3> colours, int material, glm::vec3 colour, bool dynamic);
 
   struct Uniforms {
-    GLint view_projection, camera, iris, cavity, lip_z, mouth_depth;
+    GLint view_projection, camera, iris, cavity, lip_z, mouth_depth, pupil, pupil_rest;
   };
   struct MaterialProgram {
     Program program;
     Uniforms uniforms;
   };
   std::vector<MaterialProgram> programs_;  // indexed by material: skin, eye, teeth, tongue, cavity, other
-  std::vector<GpuMesh> meshes_;       // one per model sub-mesh, same order
-  std::vector<GpuMesh> extra_meshes_;  // the mouth cavity
+  std::vector<GpuMesh> meshes_;            // one per model sub-mesh, same order
+  std::vector<GpuMesh> extra_meshes_;      // the mouth cavity
   Camera default_camera_;
   Look look_;
   float lip_z_ = 0.0f, mouth_depth_ = 1.0f;  // model units: where the inner-mouth shadow starts, its depth

@@ -7,12 +7,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "config/error.h"
@@ -23,9 +27,12 @@ namespace mien::render {
 namespace {
 
 std::uint32_t le32(const unsigned char* p) {
-  return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 | std::uint32_t(p[3]) << 24;
+  return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
+         std::uint32_t(p[3]) << 24;
 }
-std::uint16_t le16(const unsigned char* p) { return static_cast<std::uint16_t>(p[0] | p[1] << 8); }
+std::uint16_t le16(const unsigned char* p) {
+  return static_cast<std::uint16_t>(p[0] | p[1] << 8);
+}
 
 // Single quotes for /bin/sh: ' becomes '\''.
 std::string shellQuote(const std::string& text) {
@@ -52,7 +59,8 @@ std::string readAll(const std::filesystem::path& file) {
 }  // namespace
 
 WavInfo readWavInfo(const std::filesystem::path& file) {
-  const auto fail = [&](const std::string& what, const std::string& expected, const std::string& got) -> WavInfo {
+  const auto fail = [&](const std::string& what, const std::string& expected,
+                        const std::string& got) -> WavInfo {
     throw InputError(errorText("render::readWavInfo", what + " of " + file.string(), expected, got));
   };
   std::ifstream stream(file, std::ios::binary);
@@ -85,8 +93,8 @@ WavInfo readWavInfo(const std::filesystem::path& file) {
       info.bits_per_sample = le16(format.data() + 14);
       if (info.channels < 1 || info.sample_rate < 1 || info.bits_per_sample < 8 || info.bits_per_sample % 8)
         return fail("format", "channels >= 1, rate >= 1 Hz, whole bytes per sample",
-                    std::to_string(info.channels) + " channels, " + std::to_string(info.sample_rate) + " Hz, " +
-                        std::to_string(info.bits_per_sample) + " bits");
+                    std::to_string(info.channels) + " channels, " + std::to_string(info.sample_rate) +
+                        " Hz, " + std::to_string(info.bits_per_sample) + " bits");
       have_format = true;
       if (size % 2) stream.ignore(1);
     } else if (id == "data") {
@@ -94,7 +102,8 @@ WavInfo readWavInfo(const std::filesystem::path& file) {
       const auto offset = static_cast<std::uint64_t>(stream.tellg());
       // Streaming writers leave 0xFFFFFFFF (or 0); the data then runs to the end of the file.
       if (size == 0xFFFFFFFFu || size == 0 || offset + size > file_size) size = file_size - offset;
-      const std::uint64_t frame_bytes = static_cast<std::uint64_t>(info.channels) * (info.bits_per_sample / 8);
+      const std::uint64_t frame_bytes =
+          static_cast<std::uint64_t>(info.channels) * (info.bits_per_sample / 8);
       info.frames = size / frame_bytes;
       return info;
     } else {
@@ -106,34 +115,38 @@ WavInfo readWavInfo(const std::filesystem::path& file) {
 VideoEncoder::VideoEncoder(const std::filesystem::path& output, int width, int height, double fps,
                            double duration, const std::filesystem::path& wav, const EncoderOptions& options) {
   if (width <= 0 || height <= 0 || width % 2 || height % 2)
-    throw InputError(errorText("render::VideoEncoder", "frame size", "positive even width and height (yuv420p)",
+    throw InputError(errorText("render::VideoEncoder", "frame size",
+                               "positive even width and height (yuv420p)",
                                std::to_string(width) + "x" + std::to_string(height)));
   if (!(fps >= 1.0 && fps <= 240.0))
     throw InputError(errorText("render::VideoEncoder", "frame rate", "1..240 fps", std::to_string(fps)));
   frame_bytes_ = static_cast<std::size_t>(width) * height * 4;
   char name[] = "/tmp/mien-ffmpeg-XXXXXX";
   const int fd = mkstemp(name);
-  if (fd < 0) throw RuntimeError(errorText("render::VideoEncoder", "cannot create a temporary log file in /tmp"));
+  if (fd < 0)
+    throw RuntimeError(errorText("render::VideoEncoder", "cannot create a temporary log file in /tmp"));
   close(fd);
   log_ = name;
 
   char rate[32], length[32];
   std::snprintf(rate, sizeof rate, "%.6g", fps);
   std::snprintf(length, sizeof length, "%.6f", duration);
-  std::string command = shellQuote(options.ffmpeg) + " -nostdin -y -hide_banner -loglevel error -f rawvideo -pix_fmt rgba -s " +
-                        std::to_string(width) + "x" + std::to_string(height) + " -framerate " + rate + " -i -";
+  std::string command =
+      shellQuote(options.ffmpeg) + " -nostdin -y -hide_banner -loglevel error -f rawvideo -pix_fmt rgba -s " +
+      std::to_string(width) + "x" + std::to_string(height) + " -framerate " + rate + " -i -";
   if (!wav.empty()) command += " -i " + shellQuote(wav.string());
   command += " -map 0:v";
   if (!wav.empty()) command += " -map 1:a -af apad -c:a aac -b:a " + std::to_string(options.audio_kbps) + "k";
-  command += " -vf vflip -c:v libx264 -preset " + shellQuote(options.preset) + " -crf " + std::to_string(options.crf) +
-             " -pix_fmt yuv420p -t " + length + " -movflags +faststart -f mp4 " + shellQuote(output.string()) +
-             " 2>" + shellQuote(log_.string());
+  command += " -vf vflip -c:v libx264 -preset " + shellQuote(options.preset) + " -crf " +
+             std::to_string(options.crf) + " -pix_fmt yuv420p -t " + length +
+             " -movflags +faststart -f mp4 " + shellQuote(output.string()) + " 2>" +
+             shellQuote(log_.string());
   // A dead ffmpeg must turn into a false from write(), not a SIGPIPE that kills us.
   std::signal(SIGPIPE, SIG_IGN);
   pipe_ = popen(command.c_str(), "w");
   if (!pipe_)
-    throw RuntimeError(errorText("render::VideoEncoder", "cannot start " + options.ffmpeg, "a shell and ffmpeg",
-                                 std::strerror(errno)));
+    throw RuntimeError(errorText("render::VideoEncoder", "cannot start " + options.ffmpeg,
+                                 "a shell and ffmpeg", std::strerror(errno)));
   // A pipe that holds a whole frame lets the renderer run ahead while ffmpeg encodes (the default
   // 64 KB would make each write wait for ffmpeg). Best effort: the kernel may cap the size.
   fcntl(fileno(pipe_), F_SETPIPE_SZ, static_cast<int>(std::min<std::size_t>(frame_bytes_ * 2, 1 << 22)));
@@ -175,48 +188,114 @@ VideoStats renderVideo(const face::FaceModel& model, const VideoJob& job, const 
   if (!(job.fps >= 1.0 && job.fps <= 240.0))
     throw InputError(errorText("render::renderVideo", "frame rate", "1..240 fps", std::to_string(job.fps)));
   if (job.output.empty() && options.png_dir.empty())
-    throw InputError(errorText("render::renderVideo", "destination", "an output file or a PNG folder", "neither"));
+    throw InputError(
+        errorText("render::renderVideo", "destination", "an output file or a PNG folder", "neither"));
   VideoStats stats;
   if (!job.wav.empty()) stats.audio_duration = readWavInfo(job.wav).duration();
   // Enough frames to cover the sound; the small epsilon keeps an exact fit from adding a frame.
   const auto audio_frames = static_cast<std::size_t>(std::ceil(stats.audio_duration * job.fps - 1e-6));
   stats.frames = std::max(job.frame_count, audio_frames);
   if (stats.frames == 0)
-    throw InputError(errorText("render::renderVideo", "length of the video", "at least one frame or some sound",
-                               "0 frames and no sound"));
+    throw InputError(errorText("render::renderVideo", "length of the video",
+                               "at least one frame or some sound", "0 frames and no sound"));
   stats.duration = static_cast<double>(stats.frames) / job.fps;
 
   HeadlessContext context;
   FaceRenderer renderer(model, options.look);
   OffscreenTarget target(options.width, options.height, options.samples);
-  const Camera camera = frameFace(model, static_cast<float>(options.width) / static_cast<float>(options.height));
+  const Camera camera =
+      frameFace(model, static_cast<float>(options.width) / static_cast<float>(options.height));
   std::optional<VideoEncoder> encoder;
   if (!job.output.empty())
-    encoder.emplace(job.output, options.width, options.height, job.fps, stats.duration, job.wav, options.encoder);
+    encoder.emplace(job.output, options.width, options.height, job.fps, stats.duration, job.wav,
+                    options.encoder);
   if (!options.png_dir.empty()) std::filesystem::create_directories(options.png_dir);
 
-  std::vector<std::uint8_t> pixels(target.byteSize());
+  // The render loop and the encoder overlap: frames go through a ring of kSlots buffers
+  // (allocated here, once) to a writer thread that feeds ffmpeg's pipe and writes the PNGs, so
+  // llvmpipe draws frame k + 1 while frame k is being piped and encoded.
+  constexpr std::size_t kSlots = 3;
+  std::vector<std::vector<std::uint8_t>> slots(kSlots, std::vector<std::uint8_t>(target.byteSize()));
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::size_t produced = 0, consumed = 0;    // frames handed over / written, guarded by `mutex`
+  bool writer_failed = false, stop = false;  // guarded by `mutex`
+  std::exception_ptr writer_error;
+  std::thread writer([&] {
+    RgbaImage image{options.width, options.height,
+                    std::vector<std::uint8_t>(options.png_dir.empty() ? 0 : target.byteSize())};
+    try {
+      for (std::size_t frame = 0; frame < stats.frames; ++frame) {
+        {
+          std::unique_lock lock(mutex);
+          changed.wait(lock, [&] { return produced > frame || stop; });
+          if (produced <= frame) return;
+        }
+        const std::vector<std::uint8_t>& pixels = slots[frame % kSlots];
+        bool ok = !encoder || encoder->write(pixels);  // false: finish() reports ffmpeg's reason
+        if (ok && !options.png_dir.empty()) {
+          const std::size_t row = static_cast<std::size_t>(options.width) * 4;
+          for (int y = 0; y < options.height; ++y)
+            std::memcpy(image.pixels.data() + static_cast<std::size_t>(y) * row,
+                        pixels.data() + static_cast<std::size_t>(options.height - 1 - y) * row, row);
+          char name[32];
+          std::snprintf(name, sizeof name, "frame_%05zu.png", frame);
+          writePng(options.png_dir / name, image);
+        }
+        std::lock_guard lock(mutex);
+        consumed = frame + 1;
+        if (!ok) writer_failed = true;
+        changed.notify_all();
+        if (!ok) return;
+      }
+    } catch (...) {
+      std::lock_guard lock(mutex);
+      writer_error = std::current_exception();
+      writer_failed = true;
+      changed.notify_all();
+    }
+  });
+
+  // Stops and joins the writer on every way out of the loop, a throwing pose function included.
+  struct JoinWriter {
+    std::thread& thread;
+    std::mutex& mutex;
+    std::condition_variable& changed;
+    bool& stop;
+    void join() {
+      {
+        std::lock_guard lock(mutex);
+        stop = true;
+      }
+      changed.notify_all();
+      if (thread.joinable()) thread.join();
+    }
+    ~JoinWriter() { join(); }
+  };
+  JoinWriter join_writer{writer, mutex, changed, stop};
+
   double render_seconds = 0;
   for (std::size_t frame = 0; frame < stats.frames; ++frame) {
+    {
+      std::unique_lock lock(mutex);
+      changed.wait(lock, [&] { return writer_failed || consumed + kSlots > frame; });
+      if (writer_failed) break;
+    }
     const auto frame_start = Clock::now();
     if (job.pose && frame < job.frame_count) job.pose(frame, renderer);
     target.bind();
     renderer.draw(camera, {options.width, options.height});
-    target.readRgba(pixels);
+    target.readRgba(slots[frame % kSlots]);
     render_seconds += std::chrono::duration<double>(Clock::now() - frame_start).count();
-    if (encoder && !encoder->write(pixels)) break;  // finish() reports ffmpeg's reason
-    if (!options.png_dir.empty()) {
-      RgbaImage image{options.width, options.height, std::vector<std::uint8_t>(pixels.size())};
-      const std::size_t row = static_cast<std::size_t>(options.width) * 4;
-      for (int y = 0; y < options.height; ++y)
-        std::memcpy(image.pixels.data() + static_cast<std::size_t>(y) * row,
-                    pixels.data() + static_cast<std::size_t>(options.height - 1 - y) * row, row);
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%05zu.png", frame);
-      writePng(options.png_dir / name, image);
+    {
+      std::lock_guard lock(mutex);
+      produced = frame + 1;
     }
+    changed.notify_all();
     if (options.progress) options.progress(frame + 1, stats.frames);
   }
+  join_writer.join();  // waits for the last frames to reach ffmpeg
+  if (writer_error) std::rethrow_exception(writer_error);
   if (encoder) encoder->finish();
   stats.render_seconds = render_seconds;
   stats.total_seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -231,6 +310,11 @@ bool uploadPose(FaceRenderer& renderer, const face::FaceDeformer& deformer) {
   return ok;
 }
 
+bool uploadPose(FaceRenderer& renderer, const face::FaceDeformer& deformer, const face::FapValues& faps) {
+  renderer.setPupilDilation(faps[29 - 1], faps[30 - 1]);
+  return uploadPose(renderer, deformer);
+}
+
 VideoStats renderVideo(const face::FaceModel& model, const face::InfluenceTable& table,
                        const face::FapSequence& sequence, const std::filesystem::path& wav,
                        const std::filesystem::path& output, const VideoOptions& options,
@@ -241,8 +325,9 @@ VideoStats renderVideo(const face::FaceModel& model, const face::InfluenceTable&
                      .wav = wav,
                      .output = output,
                      .pose = [&](std::size_t frame, FaceRenderer& renderer) {
-                       deformer.apply(face::expandHighLevel(sequence.frames[frame], high_level));
-                       uploadPose(renderer, deformer);
+                       const face::FapValues faps = face::expandHighLevel(sequence.frames[frame], high_level);
+                       deformer.apply(faps);
+                       uploadPose(renderer, deformer, faps);
                      }};
   return renderVideo(model, job, options);
 }

@@ -1,5 +1,6 @@
 // Headless video: frames rendered offscreen (EGL, no X server) and piped as raw RGBA into ffmpeg,
-// which encodes H.264 and muxes the WAV as AAC into an MP4 (platform-notes.md §4).
+// which encodes H.264 and muxes the WAV as AAC into an MP4 (platform-notes.md §4). Rendering and
+// encoding overlap: a writer thread feeds ffmpeg from a small ring of frame buffers.
 //
 // Audio alignment. Frame k is shown over [k / fps, (k + 1) / fps) seconds and the WAV starts at 0.
 // The video gets ceil(audio seconds * fps) frames at least (the last pose is held past the end of
@@ -26,10 +27,10 @@ namespace mien::render {
 
 // The header of a PCM WAV file.
 struct WavInfo {
-  int sample_rate = 0;          // Hz
+  int sample_rate = 0;  // Hz
   int channels = 0;
   int bits_per_sample = 0;
-  std::uint64_t frames = 0;     // samples per channel
+  std::uint64_t frames = 0;  // samples per channel
   double duration() const { return sample_rate > 0 ? static_cast<double>(frames) / sample_rate : 0.0; }
 };
 
@@ -92,11 +93,11 @@ struct VideoJob {
 };
 
 struct VideoStats {
-  std::size_t frames = 0;        // frames rendered and encoded
-  double duration = 0;           // seconds of video (frames / fps)
-  double audio_duration = 0;     // seconds of the WAV, 0 without one
-  double render_seconds = 0;     // wall time spent rendering and reading back
-  double total_seconds = 0;      // wall time from start to the finished file
+  std::size_t frames = 0;     // frames rendered and encoded
+  double duration = 0;        // seconds of video (frames / fps)
+  double audio_duration = 0;  // seconds of the WAV, 0 without one
+  double render_seconds = 0;  // wall time spent rendering and reading back
+  double total_seconds = 0;   // wall time from start to the finished file
 };
 
 // Renders `job` headlessly: makes an EGL context, a FaceRenderer framed by frameFace() and an
@@ -107,6 +108,8 @@ VideoStats renderVideo(const face::FaceModel& model, const VideoJob& job, const 
 // Uploads every sub-mesh of the deformer's current pose. Returns false when the deformer was built
 // for another model than the renderer's (mesh count or a vertex count differs). Allocates nothing.
 bool uploadPose(FaceRenderer& renderer, const face::FaceDeformer& deformer);
+// The same, and the pupils from FAPs 29/30 of `faps` (the frame the deformer was applied with).
+bool uploadPose(FaceRenderer& renderer, const face::FaceDeformer& deformer, const face::FapValues& faps);
 
 // The usual job: `sequence` played on `model` through the influence deformer (face/deformer.h),
 // frame k posed from sequence.frames[k] with its high-level FAPs 1 and 2 expanded through

@@ -1,12 +1,22 @@
 // Benchmarks of the headless renderer and the video path.
 //
-//   BM_HeadlessFrame/<samples>: one 512x512 frame of the head (upload of every sub-mesh's positions
-//     and normals, draw, MSAA resolve, glReadPixels), the first frame's shader JIT excluded.
-//     Goal: >= 150 fps on llvmpipe. Baseline in the same run: glClear + readback of the same target.
-//     Quality figure: the share of the image the face covers (it must be drawn, not just cleared).
+//   BM_HeadlessFrame/<samples>/<per_pixel_skin>: one 512x512 frame of the head (deformer apply,
+//     upload of every sub-mesh's positions and normals, draw, MSAA resolve, glReadPixels), the first
+//     frame's shader JIT excluded. Goal: >= 150 fps on llvmpipe. Baseline in the same run: glClear +
+//     readback of the same target. Quality figures: the share of the image the face covers (it must
+//     be drawn, not just cleared) and diff_per_pixel, the mean |fast - reference| in 8-bit levels
+//     of the last frame against the same pose with per-pixel skin lighting (Look::per_pixel_skin).
+//     fps is wall time and suffers when other jobs share the 2 cores; cpu_ms (all threads) and
+//     main_ms (the serial part) do not.
 //   BM_UtteranceToMp4/<fps>: 10 s of sound and a moving jaw to an H.264 + AAC MP4, wall time.
 //     Goal: <= 4 s. Baseline in the same run: ffmpeg encoding the same number of blank frames with the
 //     same WAV. Quality figure: mean |decoded - rendered| of one frame, in 8-bit levels.
+//
+//   BM_SayToMp4: the main job end to end, `mien say` of a ~10 s English utterance (espeak-ng,
+//     emotion, timeline, influence build, deformer, render, ffmpeg), wall time of the process.
+//     Goal: <= 4 s per 10 s of speech (wall_per_10s). Baseline in the same run: `mien speech say`
+//     of the same text (TTS and lip-sync only). Checks: the MP4 holds ceil(audio * 25) frames and
+//     all of the audio. Quality figure: seconds of speech.
 //
 // The head is the built-in default head (face/build/default_head.h), posed by the influence deformer
 // with a talking jaw (open_jaw at 4 Hz, about a syllable rate) and lip corners.
@@ -15,6 +25,7 @@
 #include <time.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -40,9 +51,13 @@ double cpuSeconds(clockid_t clock) {
   clock_gettime(clock, &now);
   return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
-double processCpuSeconds() { return cpuSeconds(CLOCK_PROCESS_CPUTIME_ID); }
+double processCpuSeconds() {
+  return cpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
+}
 // The calling thread only: the serial part (vertex processing and binning run here in llvmpipe).
-double threadCpuSeconds() { return cpuSeconds(CLOCK_THREAD_CPUTIME_ID); }
+double threadCpuSeconds() {
+  return cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
+}
 
 std::filesystem::path outputDir() {
   const auto dir = std::filesystem::path(MIEN_BINARY_DIR) / "tests/render/out";
@@ -64,9 +79,9 @@ mien::face::FapValues talkingFrame(std::size_t k, double fps) {
   mien::face::FapValues values{};
   const double t = static_cast<double>(k) / fps;
   const auto open = static_cast<float>(0.5 - 0.5 * std::cos(2.0 * 3.14159265358979 * 4.0 * t));
-  values[3 - 1] = 700.0f * open;                    // open_jaw, MNS
-  values[6 - 1] = values[7 - 1] = 60.0f * open;     // stretch_l/r_cornerlip, MW
-  values[12 - 1] = values[13 - 1] = 40.0f * open;   // raise_l/r_cornerlip, MNS
+  values[3 - 1] = 700.0f * open;                   // open_jaw, MNS
+  values[6 - 1] = values[7 - 1] = 60.0f * open;    // stretch_l/r_cornerlip, MW
+  values[12 - 1] = values[13 - 1] = 40.0f * open;  // raise_l/r_cornerlip, MNS
   return values;
 }
 
@@ -82,7 +97,8 @@ void BM_HeadlessFrame(benchmark::State& state) {
   const mien::face::FaceModel& model = head().model;
   mien::face::FaceDeformer deformer(model, head().table);
   HeadlessContext context;
-  FaceRenderer renderer(model);
+  FaceRenderer renderer(model, Look{.per_pixel_skin = state.range(1) != 0});
+  FaceRenderer reference(model, Look{.per_pixel_skin = true});
   OffscreenTarget target(512, 512, samples);
   std::vector<std::uint8_t> pixels(target.byteSize());
   const Camera camera = renderer.defaultCamera();
@@ -104,7 +120,8 @@ void BM_HeadlessFrame(benchmark::State& state) {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     target.readRgba(pixels);
   }
-  const double baseline = std::chrono::duration<double>(Clock::now() - baseline_start).count() / kBaselineFrames;
+  const double baseline =
+      std::chrono::duration<double>(Clock::now() - baseline_start).count() / kBaselineFrames;
 
   const auto start = Clock::now();
   const double cpu_start = processCpuSeconds();
@@ -119,6 +136,14 @@ void BM_HeadlessFrame(benchmark::State& state) {
   const std::uint8_t background[3] = {pixels[0], pixels[1], pixels[2]};  // corner pixel: the backdrop
   const double face_share = coverage(pixels, background);
   if (face_share < 0.2 || face_share > 0.8) state.SkipWithError("the face is not in the picture");
+  // The same (last) pose with per-pixel lighting.
+  const RgbaImage fast = target.readImage();
+  uploadPose(reference, deformer);
+  target.bind();
+  reference.draw(camera, {512, 512});
+  const ImageDiff diff = compareImages(fast, target.readImage(), 32);
+  if (diff.mean_abs > 1.5) state.SkipWithError("the fast shading strays from per-pixel lighting");
+  state.counters["diff_per_pixel"] = diff.mean_abs;
   state.counters["fps"] = 1.0 / per_frame;
   state.counters["cpu_ms"] = 1e3 * cpu_per_frame;
   state.counters["main_ms"] = 1e3 * serial_per_frame;
@@ -127,7 +152,13 @@ void BM_HeadlessFrame(benchmark::State& state) {
   state.counters["x_clear_readback"] = per_frame / baseline;
   state.counters["meets_150fps"] = per_frame <= 1.0 / 150.0 ? 1 : 0;
 }
-BENCHMARK(BM_HeadlessFrame)->Arg(0)->Arg(4)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_HeadlessFrame)
+    ->ArgNames({"msaa", "per_pixel_skin"})
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({4, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
 
 void BM_UtteranceToMp4(benchmark::State& state) {
   const double fps = static_cast<double>(state.range(0));
@@ -148,7 +179,8 @@ void BM_UtteranceToMp4(benchmark::State& state) {
   const auto baseline_start = Clock::now();
   {
     std::vector<std::uint8_t> blank(512 * 512 * 4, 80);
-    VideoEncoder encoder(outputDir() / "bench_blank.mp4", 512, 512, fps, static_cast<double>(frames) / fps, wav);
+    VideoEncoder encoder(outputDir() / "bench_blank.mp4", 512, 512, fps, static_cast<double>(frames) / fps,
+                         wav);
     for (std::size_t i = 0; i < frames; ++i) encoder.write(blank);
     encoder.finish();
   }
@@ -159,7 +191,8 @@ void BM_UtteranceToMp4(benchmark::State& state) {
   const std::string counted = mien::test::probe(mp4, "v", "nb_read_frames");
   const double audio = std::atof(mien::test::probe(mp4, "a", "duration").c_str());
   if (counted != std::to_string(frames) || std::abs(audio - 10.0) > 0.05)
-    state.SkipWithError(("wrong video: " + counted + " frames, audio " + std::to_string(audio) + " s").c_str());
+    state.SkipWithError(
+        ("wrong video: " + counted + " frames, audio " + std::to_string(audio) + " s").c_str());
 
   // Quality: frame 3 decoded against the renderer's own picture of that pose.
   const auto png = outputDir() / "bench_frame3.png";
@@ -188,6 +221,48 @@ void BM_UtteranceToMp4(benchmark::State& state) {
   state.counters["meets_4s"] = stats.total_seconds <= 4.0 ? 1 : 0;
 }
 BENCHMARK(BM_UtteranceToMp4)->Arg(25)->Arg(30)->Unit(benchmark::kSecond)->Iterations(1);
+
+double runSeconds(const std::string& command, int& status) {
+  const auto start = Clock::now();
+  status = std::system((command + " >/dev/null 2>&1").c_str());
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void BM_SayToMp4(benchmark::State& state) {
+  const std::string text =
+      "The quick brown fox jumps over the lazy dog. I am mien, a face for your agent, and I can talk and "
+      "feel "
+      "at the same time. Let us see how fast it all runs.";
+  const std::string mien = std::string(MIEN_BINARY_DIR) + "/mien";
+  const auto dir = outputDir();
+  int status = 0;
+  const double baseline =
+      runSeconds("'" + mien + "' speech say '" + text + "' --fap '" + (dir / "say_tts.fap").string() +
+                     "' --wav '" + (dir / "say_tts.wav").string() + "'",
+                 status);
+  if (status != 0) state.SkipWithError("mien speech say failed");
+  const auto mp4 = dir / "say_10s.mp4";
+  double wall = 0;
+  for (auto _ : state) {
+    wall =
+        runSeconds("'" + mien + "' say '" + text + "' --emotion joy=0.6 -o '" + mp4.string() + "'", status);
+    if (status != 0) state.SkipWithError("mien say failed");
+  }
+  const double audio = readWavInfo(dir / "say_10s.wav").duration();
+  const std::string counted = mien::test::probe(mp4, "v", "nb_read_frames");
+  const double muxed_audio = std::atof(mien::test::probe(mp4, "a", "duration").c_str());
+  const auto expected_frames = static_cast<long>(std::ceil(audio * 25.0 - 1e-6));
+  if (std::atol(counted.c_str()) != expected_frames || std::abs(muxed_audio - audio) > 0.05 || audio < 8.0)
+    state.SkipWithError(("wrong video: " + counted + " frames, audio " + std::to_string(muxed_audio) +
+                         " of " + std::to_string(audio) + " s")
+                            .c_str());
+  state.counters["wall_s"] = wall;
+  state.counters["speech_s"] = audio;
+  state.counters["wall_per_10s"] = wall * 10.0 / audio;
+  state.counters["x_tts_only"] = wall / baseline;
+  state.counters["meets_4s_per_10s"] = wall * 10.0 / audio <= 4.0 ? 1 : 0;
+}
+BENCHMARK(BM_SayToMp4)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

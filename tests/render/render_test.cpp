@@ -6,6 +6,7 @@
 //   MIEN_UPDATE_GOLDEN=1 build/release/tests/render/render_test --gtest_filter='Golden*'
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -13,13 +14,13 @@
 #include <type_traits>
 
 #include "config/error.h"
+#include "face/build/default_head.h"
+#include "face/build/influence_builder.h"
+#include "face/deformer.h"
 #include "render/camera.h"
 #include "render/face_renderer.h"
 #include "render/gl_context.h"
 #include "render/image.h"
-#include "face/build/default_head.h"
-#include "face/build/influence_builder.h"
-#include "face/deformer.h"
 #include "render/offscreen.h"
 #include "render/video.h"
 #include "tests/render/allocation_counter.h"
@@ -53,7 +54,8 @@ RgbaImage renderPose(const face::FaceModel& model, const mien::test::TestPose& p
   FaceRenderer renderer(model);
   std::vector<std::vector<glm::vec3>> positions, normals;
   mien::test::poseTestHead(model, pose, positions, normals);
-  for (std::size_t m = 0; m < model.meshes.size(); ++m) EXPECT_TRUE(renderer.upload(m, positions[m], normals[m]));
+  for (std::size_t m = 0; m < model.meshes.size(); ++m)
+    EXPECT_TRUE(renderer.upload(m, positions[m], normals[m]));
   OffscreenTarget target(size, size, samples);
   target.bind();
   renderer.draw(renderer.defaultCamera(), {size, size});
@@ -113,11 +115,15 @@ TEST_F(RenderTest, ShaderErrorsNameTheProgramAndCarryTheDriverLog) {
     FAIL() << "a broken shader compiled";
   } catch (const mien::RuntimeError& error) {
     const std::string text = error.what();
-    EXPECT_EQ(text.rfind("render::Program(): fragment shader of broken does not compile, expected valid GLSL 3.30 but got ", 0), 0u)
+    EXPECT_EQ(text.rfind("render::Program(): fragment shader of broken does not compile, expected valid GLSL "
+                         "3.30 but got ",
+                         0),
+              0u)
         << text;
     EXPECT_NE(text.find("undefined_thing"), std::string::npos) << text;
   }
-  Program good("good", "#version 330 core\nuniform float u_used;\nvoid main() { gl_Position = vec4(u_used); }\n",
+  Program good("good",
+               "#version 330 core\nuniform float u_used;\nvoid main() { gl_Position = vec4(u_used); }\n",
                "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1); }\n");
   EXPECT_GE(good.uniform("u_used"), 0);
   try {
@@ -125,7 +131,8 @@ TEST_F(RenderTest, ShaderErrorsNameTheProgramAndCarryTheDriverLog) {
     FAIL();
   } catch (const mien::RuntimeError& error) {
     EXPECT_STREQ(error.what(),
-                 "render::Program::uniform(): no active uniform \"u_typo\", expected a uniform the shader uses but got none");
+                 "render::Program::uniform(): no active uniform \"u_typo\", expected a uniform the shader "
+                 "uses but got none");
   }
 }
 
@@ -199,7 +206,8 @@ TEST(Image, PngRoundTripAndErrors) {
     readPng(outputDir() / "no-such.png");
     FAIL();
   } catch (const mien::InputError& error) {
-    EXPECT_EQ(std::string(error.what()).rfind("render::readPng(): cannot read image ", 0), 0u) << error.what();
+    EXPECT_EQ(std::string(error.what()).rfind("render::readPng(): cannot read image ", 0), 0u)
+        << error.what();
   }
   EXPECT_THROW(writePng(outputDir() / "bad.png", RgbaImage{4, 4, {}}), mien::RuntimeError);
 }
@@ -224,8 +232,8 @@ TEST(Camera, FramesTheFaceFromItsFeaturePoints) {
   const Camera turned = camera.orbited(0.5f, 0.2f);
   EXPECT_NEAR(glm::distance(turned.eye, turned.target), glm::distance(camera.eye, camera.target), 1e-4);
   EXPECT_GT(turned.eye.x, camera.eye.x);
-  EXPECT_NEAR(glm::distance(camera.zoomed(0.5f).eye, camera.target), 0.5f * glm::distance(camera.eye, camera.target),
-              1e-4);
+  EXPECT_NEAR(glm::distance(camera.zoomed(0.5f).eye, camera.target),
+              0.5f * glm::distance(camera.eye, camera.target), 1e-4);
   // A model without feature points is framed by its bounding box.
   face::FaceModel bare = model;
   bare.feature_points.clear();
@@ -286,7 +294,8 @@ TEST_F(RenderTest, MaterialsShowInThePixels) {
     EXPECT_LT(dark.r + dark.g + dark.b, 0.7f * (iris.r + iris.g + iris.b)) << pupil.text();
     EXPECT_GT(iris.b, iris.r + 20) << pupil.text();
   }
-  const glm::vec3 forehead = pixelAt(neutral, project(camera, *model.fdpPosition({11, 1}), size) + glm::ivec2(0, 10));
+  const glm::vec3 forehead =
+      pixelAt(neutral, project(camera, *model.fdpPosition({11, 1}), size) + glm::ivec2(0, 10));
   EXPECT_GT(forehead.r, forehead.g);
   EXPECT_GT(forehead.g, forehead.b);
   // An open jaw shows the dark inner mouth between the lips, where the closed mouth shows skin or teeth.
@@ -296,6 +305,91 @@ TEST_F(RenderTest, MaterialsShowInThePixels) {
   EXPECT_LT(dark.r + dark.g + dark.b, 120) << dark.r << " " << dark.g << " " << dark.b;
   const glm::vec3 closed = pixelAt(neutral, inside);
   EXPECT_GT(closed.r + closed.g + closed.b, 300);
+}
+
+// Dark pixels (channel sum under 120) in the square of half-size `half` around `centre`.
+int darkPixels(const RgbaImage& image, glm::ivec2 centre, int half) {
+  int count = 0;
+  for (int y = centre.y - half; y <= centre.y + half; ++y)
+    for (int x = centre.x - half; x <= centre.x + half; ++x) {
+      const glm::vec3 c = pixelAt(image, {x, y});
+      if (c.r + c.g + c.b < 120) ++count;
+    }
+  return count;
+}
+
+std::size_t meshWithRole(const face::FaceModel& model, face::PartRole role) {
+  for (std::size_t m = 0; m < model.meshes.size(); ++m)
+    if (model.meshes[m].role == role) return m;
+  ADD_FAILURE() << "no sub-mesh with that role";
+  return 0;
+}
+
+RgbaImage drawWithPupils(const face::FaceModel& model, FaceRenderer& renderer, float left, float right,
+                         int size) {
+  renderer.setPupilDilation(left, right);
+  OffscreenTarget target(size, size, 0);
+  target.bind();
+  renderer.draw(frameFace(model, 1.0f), {size, size});
+  return target.readImage();
+}
+
+// FAPs 29/30 (dilate_l/r_pupil, IRISD): the pupil diameter grows by value * IRISD.
+TEST_F(RenderTest, PupilsFollowFaps29And30OnAProceduralEye) {
+  const face::FaceModel model = mien::test::makeTestHead();
+  FaceRenderer renderer(model);
+  const std::size_t left = meshWithRole(model, face::PartRole::kLeftEye);
+  const std::size_t right = meshWithRole(model, face::PartRole::kRightEye);
+  // By hand: a procedural iris is 0.96 eyeball radii across, so IRISD = 0.96 / 1024 and the radius
+  // grows by value * 0.48 / 1024 from 0.2.
+  EXPECT_FLOAT_EQ(renderer.pupilRadius(left), 0.2f);
+  renderer.setPupilDilation(400.0f, -200.0f);
+  EXPECT_FLOAT_EQ(renderer.pupilRadius(left), 0.2f + 400.0f * 0.48f / 1024.0f);
+  EXPECT_FLOAT_EQ(renderer.pupilRadius(right), 0.2f - 200.0f * 0.48f / 1024.0f);
+  // Out of range: clamped to 10..95 % of the iris radius; not a number: neutral.
+  renderer.setPupilDilation(1e6f, -1e6f);
+  EXPECT_FLOAT_EQ(renderer.pupilRadius(left), 0.95f * 0.48f);
+  EXPECT_FLOAT_EQ(renderer.pupilRadius(right), 0.1f * 0.48f);
+  renderer.setPupilDilation(std::nanf(""), INFINITY);
+  EXPECT_FLOAT_EQ(renderer.pupilRadius(left), 0.2f);
+  EXPECT_FLOAT_EQ(renderer.pupilRadius(right), 0.2f);
+  EXPECT_EQ(renderer.pupilRadius(0), 0.0f);  // the skin has no pupil
+
+  const int size = 256;
+  const Camera camera = frameFace(model, 1.0f);
+  const glm::ivec2 left_at = project(camera, *model.fdpPosition({3, 5}), size);
+  const glm::ivec2 right_at = project(camera, *model.fdpPosition({3, 6}), size);
+  const RgbaImage neutral = drawWithPupils(model, renderer, 0, 0, size);
+  const RgbaImage changed = drawWithPupils(model, renderer, 400, -200, size);
+  const int left_rest = darkPixels(neutral, left_at, 8), right_rest = darkPixels(neutral, right_at, 8);
+  ASSERT_GT(left_rest, 4);
+  EXPECT_GT(darkPixels(changed, left_at, 8), 2 * left_rest);        // (0.39 / 0.2)^2 = 3.8 times the area
+  EXPECT_LT(darkPixels(changed, right_at, 8), right_rest * 2 / 3);  // (0.11 / 0.2)^2 = 0.3 times
+  EXPECT_EQ(compareImages(drawWithPupils(model, renderer, 0, 0, size), neutral, 0).max_abs, 0);
+}
+
+// The default head paints its pupils; dilation darkens (constriction re-paints in the iris colour)
+// the ring between the painted and the new pupil, and a third of IRISD0 is the neutral diameter.
+TEST_F(RenderTest, PaintedPupilsOfTheDefaultHeadDilate) {
+  const face::FaceModel model = face::makeDefaultHead();
+  FaceRenderer renderer(model);
+  const std::size_t left = meshWithRole(model, face::PartRole::kLeftEye);
+  const float rest = renderer.pupilRadius(left);
+  ASSERT_GT(rest, 0.0f);
+  // 1024 / 3 IRISD widens the pupil by a third of the iris: twice the neutral diameter.
+  renderer.setPupilDilation(1024.0f / 3.0f, 0.0f);
+  EXPECT_NEAR(renderer.pupilRadius(left), 2.0f * rest, 1e-5f);
+
+  const int size = 512;
+  const Camera camera = frameFace(model, 1.0f);
+  const glm::ivec2 left_at = project(camera, *model.fdpPosition({3, 5}), size);
+  const glm::ivec2 right_at = project(camera, *model.fdpPosition({3, 6}), size);
+  const RgbaImage neutral = drawWithPupils(model, renderer, 0, 0, size);
+  const RgbaImage dilated = drawWithPupils(model, renderer, 300, -150, size);
+  const int left_rest = darkPixels(neutral, left_at, 12), right_rest = darkPixels(neutral, right_at, 12);
+  ASSERT_GT(left_rest, 4);
+  EXPECT_GT(darkPixels(dilated, left_at, 12), left_rest * 3 / 2);
+  EXPECT_LT(darkPixels(dilated, right_at, 12), right_rest * 3 / 4);
 }
 
 TEST_F(RenderTest, FrameLoopAllocatesNothing) {
@@ -347,14 +441,16 @@ TEST_P(Golden, MatchesWithinTolerance) {
   const RgbaImage expected = readPng(golden);
   const ImageDiff diff = compareImages(image, expected, kGoldenPixelThreshold);
   if (diff.mean_abs >= kGoldenMeanTolerance || diff.fraction_over >= kGoldenPixelFraction)
-    writePng(outputDir() / (std::string("diff_") + GetParam().name + ".png"), differenceImage(image, expected));
+    writePng(outputDir() / (std::string("diff_") + GetParam().name + ".png"),
+             differenceImage(image, expected));
   EXPECT_LT(diff.mean_abs, kGoldenMeanTolerance) << GetParam().name;
   EXPECT_LT(diff.fraction_over, kGoldenPixelFraction) << GetParam().name;
 }
 
 INSTANTIATE_TEST_SUITE_P(TestHead, Golden,
                          ::testing::Values(GoldenCase{"neutral", {}}, GoldenCase{"jaw_open", {.jaw = 1}},
-                                           GoldenCase{"joy", {.smile = 1}}, GoldenCase{"blink", {.blink = 1}}),
+                                           GoldenCase{"joy", {.smile = 1}},
+                                           GoldenCase{"blink", {.blink = 1}}),
                          [](const auto& test_info) { return std::string(test_info.param.name); });
 
 // The goldens differ from each other by far more than the tolerance, so a pose that stops
@@ -423,15 +519,25 @@ TEST_P(DefaultHeadGolden, MatchesWithinTolerance) {
 // Values in FAPU: open_jaw 3 moves the chin down by MNS units (1024 MNS = the mouth-nose distance);
 // joy after EMFACS AU6+12 (expressions_fap.csv gives signs only: magnitudes chosen to read clearly);
 // close_t_*_eyelid 19, 20 lower the upper lids by IRISD units (1024 = the lid opening at the pupil).
-INSTANTIATE_TEST_SUITE_P(
-    DefaultHead, DefaultHeadGolden,
-    ::testing::Values(DefaultHeadCase{"neutral", {}}, DefaultHeadCase{"jaw_open", {{3, 900.0f}}},
-                      DefaultHeadCase{"joy",
-                                      {{6, 150.0f}, {7, 150.0f}, {53, 150.0f}, {54, 150.0f}, {12, 250.0f},
-                                       {13, 250.0f}, {59, 250.0f}, {60, 250.0f}, {41, 300.0f}, {42, 300.0f},
-                                       {21, 200.0f}, {22, 200.0f}, {3, 150.0f}}},
-                      DefaultHeadCase{"blink", {{19, 1024.0f}, {20, 1024.0f}}}),
-    [](const auto& test_info) { return std::string(test_info.param.name); });
+INSTANTIATE_TEST_SUITE_P(DefaultHead, DefaultHeadGolden,
+                         ::testing::Values(DefaultHeadCase{"neutral", {}},
+                                           DefaultHeadCase{"jaw_open", {{3, 900.0f}}},
+                                           DefaultHeadCase{"joy",
+                                                           {{6, 150.0f},
+                                                            {7, 150.0f},
+                                                            {53, 150.0f},
+                                                            {54, 150.0f},
+                                                            {12, 250.0f},
+                                                            {13, 250.0f},
+                                                            {59, 250.0f},
+                                                            {60, 250.0f},
+                                                            {41, 300.0f},
+                                                            {42, 300.0f},
+                                                            {21, 200.0f},
+                                                            {22, 200.0f},
+                                                            {3, 150.0f}}},
+                                           DefaultHeadCase{"blink", {{19, 1024.0f}, {20, 1024.0f}}}),
+                         [](const auto& test_info) { return std::string(test_info.param.name); });
 
 TEST(GoldenSet, DefaultHeadPosesAreDistinguishable) {
   const auto load = [](const char* name) {
