@@ -20,7 +20,9 @@ target_link_libraries(mien_agent PUBLIC mien::emotion)
 # Behaviour, layer mixing, the timeline, the compact FAP stream, dialogue scripts.
 target_sources(mien_agent PRIVATE layers.cpp behaviour.cpp timeline.cpp fap_stream.cpp script.cpp cli_agent.cpp)
 # The main job, `mien say`, which needs every module.
-target_sources(mien_agent PRIVATE cli_say.cpp)
+target_sources(mien_agent PRIVATE cli_say.cpp engine_emotion.cpp)
+# `mien view`: the agent live in a window with sound (window and audio output in render/).
+target_sources(mien_agent PRIVATE cli_view.cpp)
 # `mien serve`: WebSocket server (websocketpp over standalone asio, Debian libwebsocketpp-dev + libasio-dev).
 find_package(websocketpp CONFIG REQUIRED)
 find_package(Threads REQUIRED)

@@ -18,6 +18,7 @@ void buildCli(CLI::App& app, ConfigKinds& kinds) {
     throw CLI::Success();
   });
   addSayCommand(app);
+  addViewCommand(app);
   addConfigCommands(app, kinds);
   addFapCommands(app);
   addAgentCommands(app, kinds);

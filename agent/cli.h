@@ -35,6 +35,9 @@ void addSpeechConfigKinds(ConfigKinds& kinds);
 // `mien say TEXT -o OUT.mp4`: the main job, every module together (agent/cli_say.cpp).
 void addSayCommand(CLI::App& app);
 
+// `mien view [MODEL]`: the agent live in a GLFW window with sound (agent/cli_view.cpp).
+void addViewCommand(CLI::App& app);
+
 // Builds the whole CLI. `kinds` must outlive `app`.
 void buildCli(CLI::App& app, ConfigKinds& kinds);
 

@@ -4,7 +4,6 @@
 // beside it.
 #include <unistd.h>
 
-#include <charconv>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -12,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "agent/cli.h"
+#include "agent/engine_emotion.h"
 #include "agent/timeline.h"
 #include "config/error.h"
 #include "emotion/engine.h"
@@ -27,73 +27,6 @@ namespace mien::agent {
 namespace {
 
 constexpr std::string_view kWhere = "agent::say";
-
-// The emotion engine as the timeline's emotion port. Valence and arousal come from the mood axes
-// named pleasure/arousal (PAD) or good_bad, when the model has them.
-class EngineEmotion final : public EmotionPort {
- public:
-  explicit EngineEmotion(emotion::Engine& engine)
-      : engine_(engine),
-        valence_(firstOf(engine.model(), {"pleasure", "good_bad"})),
-        arousal_(firstOf(engine.model(), {"arousal"})) {}
-
-  void advance(double dt) override { engine_.advance(dt); }
-  void expression(LayerFrame& out) const override {
-    engine_.expressionFaps(faps_);
-    for (int k = 3; k <= face::kFapCount; ++k) {
-      const float value = faps_[static_cast<std::size_t>(k - 1)];
-      if (value != 0.0f) out.set(k, value);
-    }
-  }
-  float valence() const override { return axis(valence_); }
-  float arousal() const override { return axis(arousal_); }
-
- private:
-  static int firstOf(const emotion::Model& model, std::initializer_list<std::string_view> names) {
-    for (std::string_view name : names) {
-      if (const int index = model.moodIndex(name); index >= 0) return index;
-    }
-    return -1;
-  }
-  float axis(int index) const { return index < 0 ? 0.0f : static_cast<float>(engine_.mood()[static_cast<std::size_t>(index)]); }
-
-  emotion::Engine& engine_;
-  int valence_, arousal_;
-  mutable emotion::FapVector faps_{};
-};
-
-// "joy=0.7,surprise=0.3" (or "joy", intensity 1) -> an impulse per emotion of `model`.
-std::vector<float> parseImpulses(const std::vector<std::string>& arguments, const emotion::Model& model) {
-  std::vector<float> impulses(model.emotionCount(), 0.0f);
-  for (const std::string& argument : arguments) {
-    std::string_view rest = argument;
-    while (!rest.empty()) {
-      const std::size_t comma = rest.find(',');
-      const std::string_view item = rest.substr(0, comma);
-      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
-      const std::size_t equals = item.find('=');
-      const std::string_view name = item.substr(0, equals);
-      const int index = model.emotionIndex(name);
-      if (index < 0) {
-        std::string names;
-        for (const std::string& known : model.emotion_names) names += (names.empty() ? "" : ", ") + known;
-        throw InputError(errorText(kWhere, "--emotion " + std::string(item), "an emotion of model " + model.name +
-                                                                                  " (" + names + ")",
-                                   quote(name)));
-      }
-      double intensity = 1.0;
-      if (equals != std::string_view::npos) {
-        const std::string_view text = item.substr(equals + 1);
-        const auto result = std::from_chars(text.data(), text.data() + text.size(), intensity);
-        if (result.ec != std::errc() || result.ptr != text.data() + text.size() || !(intensity >= 0 && intensity <= 1)) {
-          throw InputError(errorText(kWhere, "--emotion " + std::string(item), "an intensity in [0, 1]", quote(text)));
-        }
-      }
-      impulses[static_cast<std::size_t>(index)] += static_cast<float>(intensity);
-    }
-  }
-  return impulses;
-}
 
 std::filesystem::path beside(const std::filesystem::path& video, std::string_view extension) {
   std::filesystem::path path = video;
@@ -127,7 +60,7 @@ void addSayCommand(CLI::App& app) {
     const emotion::Model model = emotion::findModel(options->emotion_model);
     const std::vector<double> personality = emotion::findPersonality(options->personality, model);
     emotion::Engine engine(model, personality);
-    const std::vector<float> impulses = parseImpulses(options->emotions, model);
+    const std::vector<float> impulses = parseImpulses(options->emotions, model, kWhere);
     emotion::AppraisalEvent impulse;
     impulse.impulses = impulses;
     engine.appraise(impulse);

@@ -9,8 +9,10 @@ set(OpenGL_GL_PREFERENCE GLVND)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# Sound for the live view (`mien view`): ALSA, Debian's libasound2-dev.
+pkg_check_modules(ALSA REQUIRED IMPORTED_TARGET alsa)
 
 mien_module(render
-  SOURCES gl.cpp egl_context.cpp glfw_window.cpp image.cpp camera.cpp face_renderer.cpp offscreen.cpp video.cpp
+  SOURCES gl.cpp egl_context.cpp glfw_window.cpp image.cpp camera.cpp face_renderer.cpp offscreen.cpp video.cpp audio_output.cpp
   LIBS mien::face mien::errors glm::glm)
-target_link_libraries(mien_render PRIVATE OpenGL::OpenGL OpenGL::EGL glfw PkgConfig::STB)
+target_link_libraries(mien_render PRIVATE OpenGL::OpenGL OpenGL::EGL glfw PkgConfig::STB PkgConfig::ALSA)

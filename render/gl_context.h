@@ -10,6 +10,7 @@
 // same thread. Creating one makes it current.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -18,6 +19,8 @@
 struct GLFWwindow;
 
 namespace mien::render {
+
+struct GlfwCallbacks;
 
 class GlContext {
  public:
@@ -56,9 +59,22 @@ struct WindowOptions {
   bool vsync = true;
 };
 
+// The keys a window reports by name; typed text comes through WindowEvents::text instead.
+enum class Key { kEscape, kEnter, kBackspace, kLeft, kRight, kUp, kDown };
+
+// What the window's user reacts to. Each handler may be empty; they run inside pollEvents().
+struct WindowEvents {
+  std::function<void(Key)> key;                    // pressed, or held down (repeats)
+  std::function<void(char32_t)> text;              // a typed Unicode code point (GLFW's char callback)
+  std::function<void(double dx, double dy)> drag;  // pointer motion with the left button held, pixels
+  std::function<void(double steps)> scroll;        // mouse wheel, positive away from the user
+};
+
 // A GLFW window with a 3.3 core context. Throws RuntimeError with GLFW's own message when there is
 // no display ("X11: The DISPLAY environment variable is missing") or no context.
 class GlfwWindow final : public GlContext {
+  friend struct GlfwCallbacks;
+
  public:
   explicit GlfwWindow(const WindowOptions& options);
   ~GlfwWindow() override;
@@ -69,13 +85,22 @@ class GlfwWindow final : public GlContext {
 
   bool shouldClose() const;
   void requestClose();
+  // Binds the window's own framebuffer for drawing, with the viewport over all of it.
+  void bindFramebuffer();
   void swapBuffers();
   // Processes window events (keys, resize); GLFW callbacks run inside.
   void pollEvents();
+  void setEvents(WindowEvents events) { events_ = std::move(events); }
+  // The events handlers, for scripted input (tests, --script-keys): the same paths as real input.
+  const WindowEvents& events() const { return events_; }
+  void setTitle(const std::string& title);
   GLFWwindow* handle() const { return window_; }
 
  private:
   GLFWwindow* window_ = nullptr;
+  WindowEvents events_;
+  bool dragging_ = false;
+  double pointer_x_ = 0, pointer_y_ = 0;
 };
 
 }  // namespace mien::render

@@ -18,11 +18,71 @@ void recordGlfwError(int code, const char* description) {
 }
 
 [[noreturn]] void failGlfw(const char* what) {
-  throw RuntimeError(errorText("render::GlfwWindow", what, "a display and an OpenGL 3.3 core context",
-                               last_glfw_error.empty() ? std::string("no GLFW error text") : last_glfw_error));
+  throw RuntimeError(
+      errorText("render::GlfwWindow", what, "a display and an OpenGL 3.3 core context",
+                last_glfw_error.empty() ? std::string("no GLFW error text") : last_glfw_error));
 }
 
 }  // namespace
+
+// GLFW's C callbacks find the window through its user pointer.
+struct GlfwCallbacks {
+  static GlfwWindow& of(GLFWwindow* window) {
+    return *static_cast<GlfwWindow*>(glfwGetWindowUserPointer(window));
+  }
+  static void key(GLFWwindow* handle, int key, int, int action, int) {
+    if (action == GLFW_RELEASE) return;
+    const WindowEvents& events = of(handle).events_;
+    if (!events.key) return;
+    switch (key) {
+      case GLFW_KEY_ESCAPE:
+        events.key(Key::kEscape);
+        break;
+      case GLFW_KEY_ENTER:
+      case GLFW_KEY_KP_ENTER:
+        events.key(Key::kEnter);
+        break;
+      case GLFW_KEY_BACKSPACE:
+        events.key(Key::kBackspace);
+        break;
+      case GLFW_KEY_LEFT:
+        events.key(Key::kLeft);
+        break;
+      case GLFW_KEY_RIGHT:
+        events.key(Key::kRight);
+        break;
+      case GLFW_KEY_UP:
+        events.key(Key::kUp);
+        break;
+      case GLFW_KEY_DOWN:
+        events.key(Key::kDown);
+        break;
+      default:
+        break;
+    }
+  }
+  static void character(GLFWwindow* handle, unsigned int codepoint) {
+    const WindowEvents& events = of(handle).events_;
+    if (events.text) events.text(static_cast<char32_t>(codepoint));
+  }
+  static void button(GLFWwindow* handle, int button, int action, int) {
+    GlfwWindow& window = of(handle);
+    if (button != GLFW_MOUSE_BUTTON_LEFT) return;
+    window.dragging_ = action == GLFW_PRESS;
+    glfwGetCursorPos(handle, &window.pointer_x_, &window.pointer_y_);
+  }
+  static void cursor(GLFWwindow* handle, double x, double y) {
+    GlfwWindow& window = of(handle);
+    if (window.dragging_ && window.events_.drag)
+      window.events_.drag(x - window.pointer_x_, y - window.pointer_y_);
+    window.pointer_x_ = x;
+    window.pointer_y_ = y;
+  }
+  static void scroll(GLFWwindow* handle, double, double steps) {
+    const WindowEvents& events = of(handle).events_;
+    if (events.scroll) events.scroll(steps);
+  }
+};
 
 GlfwWindow::GlfwWindow(const WindowOptions& options) {
   tuneAllocatorForSoftwareGl();
@@ -41,6 +101,11 @@ GlfwWindow::GlfwWindow(const WindowOptions& options) {
     failGlfw("glfwCreateWindow failed");
   }
   glfwSetWindowUserPointer(window_, this);
+  glfwSetKeyCallback(window_, GlfwCallbacks::key);
+  glfwSetCharCallback(window_, GlfwCallbacks::character);
+  glfwSetMouseButtonCallback(window_, GlfwCallbacks::button);
+  glfwSetCursorPosCallback(window_, GlfwCallbacks::cursor);
+  glfwSetScrollCallback(window_, GlfwCallbacks::scroll);
   makeCurrent();
   glfwSwapInterval(options.vsync ? 1 : 0);
 }
@@ -50,7 +115,9 @@ GlfwWindow::~GlfwWindow() {
   glfwTerminate();
 }
 
-void GlfwWindow::makeCurrent() { glfwMakeContextCurrent(window_); }
+void GlfwWindow::makeCurrent() {
+  glfwMakeContextCurrent(window_);
+}
 
 glm::ivec2 GlfwWindow::framebufferSize() const {
   glm::ivec2 size{0, 0};
@@ -64,9 +131,25 @@ glm::ivec2 GlfwWindow::position() const {
   return at;
 }
 
-bool GlfwWindow::shouldClose() const { return glfwWindowShouldClose(window_) != 0; }
-void GlfwWindow::requestClose() { glfwSetWindowShouldClose(window_, GLFW_TRUE); }
-void GlfwWindow::swapBuffers() { glfwSwapBuffers(window_); }
-void GlfwWindow::pollEvents() { glfwPollEvents(); }
+bool GlfwWindow::shouldClose() const {
+  return glfwWindowShouldClose(window_) != 0;
+}
+void GlfwWindow::requestClose() {
+  glfwSetWindowShouldClose(window_, GLFW_TRUE);
+}
+void GlfwWindow::bindFramebuffer() {
+  const glm::ivec2 size = framebufferSize();
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, size.x, size.y);
+}
+void GlfwWindow::swapBuffers() {
+  glfwSwapBuffers(window_);
+}
+void GlfwWindow::pollEvents() {
+  glfwPollEvents();
+}
+void GlfwWindow::setTitle(const std::string& title) {
+  glfwSetWindowTitle(window_, title.c_str());
+}
 
 }  // namespace mien::render

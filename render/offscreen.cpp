@@ -86,4 +86,19 @@ RgbaImage OffscreenTarget::readImage() const {
   return image;
 }
 
+RgbaImage readWindowImage(glm::ivec2 size) {
+  const int width = std::max(size.x, 0), height = std::max(size.y, 0);
+  const std::size_t row = static_cast<std::size_t>(width) * 4;
+  std::vector<std::uint8_t> bottom_up(row * static_cast<std::size_t>(height));
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glReadBuffer(GL_BACK);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
+  RgbaImage image{width, height, std::vector<std::uint8_t>(bottom_up.size())};
+  for (int y = 0; y < height; ++y)
+    std::memcpy(image.pixels.data() + static_cast<std::size_t>(y) * row,
+                bottom_up.data() + static_cast<std::size_t>(height - 1 - y) * row, row);
+  return image;
+}
+
 }  // namespace mien::render

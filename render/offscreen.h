@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <span>
 
+#include <glm/vec2.hpp>
+
 #include "render/gl.h"
 #include "render/image.h"
 
@@ -34,5 +36,9 @@ class OffscreenTarget {
   Framebuffer draw_fbo_, resolve_fbo_;
   Renderbuffer colour_, depth_, resolved_colour_;
 };
+
+// Reads the bound window's back buffer (framebuffer 0) over `size` pixels, top row first: what
+// the next swapBuffers() will show. Needs a current window context.
+RgbaImage readWindowImage(glm::ivec2 size);
 
 }  // namespace mien::render

@@ -36,3 +36,17 @@ if(MIEN_BUILD_TESTS)
   set_tests_properties(render_window_test PROPERTIES LABELS render
                        ENVIRONMENT "${mien_test_environment};ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0")
 endif()
+# `mien view` under Xvfb: the real executable, its window, scripted keys and the audio fallback.
+if(MIEN_BUILD_TESTS)
+  add_executable(render_view_test cli_view_test.cpp)
+  target_link_libraries(render_view_test PRIVATE mien_test_support mien::render nlohmann_json::nlohmann_json)
+  add_dependencies(render_view_test mien)
+  if(MIEN_XVFB_RUN)
+    add_test(NAME render_view_test COMMAND ${MIEN_XVFB_RUN} -a -s "-screen 0 640x480x24"
+             $<TARGET_FILE:render_view_test> --gtest_brief=1)
+  else()
+    add_test(NAME render_view_test COMMAND render_view_test --gtest_brief=1)
+  endif()
+  set_tests_properties(render_view_test PROPERTIES LABELS render
+                       ENVIRONMENT "${mien_test_environment};ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0")
+endif()

@@ -2,11 +2,15 @@
 // ffprobe (duration, frame count, audio stream), its audio alignment and its pictures.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <thread>
+#include <vector>
 
 #include "config/error.h"
+#include "render/audio_output.h"
 #include "render/gl_context.h"
 #include "render/image.h"
 #include "render/offscreen.h"
@@ -54,8 +58,10 @@ TEST(Wav, BadFilesAreRejectedWithTheReason) {
   EXPECT_EQ(message("RIFX"), "render::readWavInfo(): header of " + file.string() +
                                  ", expected 12 bytes but got a shorter file");
   EXPECT_EQ(message(std::string("RIFF\x04\0\0\0AVI ", 12)),
-            "render::readWavInfo(): header of " + file.string() + ", expected RIFF....WAVE but got \"RIFF....AVI \"");
-  EXPECT_EQ(message(std::string("RIFF\x04\0\0\0WAVEfmt \x10\0\0\0\x02\0\x01\0\x22\x56\0\0\x44\xac\0\0\x02\0\x10\0", 36)),
+            "render::readWavInfo(): header of " + file.string() +
+                ", expected RIFF....WAVE but got \"RIFF....AVI \"");
+  EXPECT_EQ(message(std::string(
+                "RIFF\x04\0\0\0WAVEfmt \x10\0\0\0\x02\0\x01\0\x22\x56\0\0\x44\xac\0\0\x02\0\x10\0", 36)),
             "render::readWavInfo(): audio format of " + file.string() +
                 ", expected PCM (1), float (3) or extensible (65534) but got 2");
   EXPECT_EQ(message(std::string("RIFF\x04\0\0\0WAVE", 12)),
@@ -65,7 +71,8 @@ TEST(Wav, BadFilesAreRejectedWithTheReason) {
     readWavInfo(outputDir() / "missing.wav");
     FAIL();
   } catch (const mien::InputError& error) {
-    EXPECT_EQ(std::string(error.what()), "render::readWavInfo(): cannot open " + (outputDir() / "missing.wav").string());
+    EXPECT_EQ(std::string(error.what()),
+              "render::readWavInfo(): cannot open " + (outputDir() / "missing.wav").string());
   }
 }
 
@@ -76,9 +83,10 @@ TEST(Video, JobErrors) {
     renderVideo(model, job);
     FAIL();
   } catch (const mien::InputError& error) {
-    EXPECT_STREQ(error.what(),
-                 "render::renderVideo(): length of the video, expected at least one frame or some sound but got 0 "
-                 "frames and no sound");
+    EXPECT_STREQ(
+        error.what(),
+        "render::renderVideo(): length of the video, expected at least one frame or some sound but got 0 "
+        "frames and no sound");
   }
   job.frame_count = 3;
   job.fps = 0.5;
@@ -98,7 +106,9 @@ TEST(Video, MissingFfmpegIsARuntimeErrorWithItsMessage) {
     FAIL();
   } catch (const mien::RuntimeError& error) {
     const std::string text = error.what();
-    EXPECT_EQ(text.rfind("render::VideoEncoder(): ffmpeg failed, expected exit status 0 but got status 127: ", 0), 0u)
+    EXPECT_EQ(
+        text.rfind("render::VideoEncoder(): ffmpeg failed, expected exit status 0 but got status 127: ", 0),
+        0u)
         << text;
     EXPECT_NE(text.find("/nonexistent/ffmpeg"), std::string::npos) << text;
   }
@@ -110,7 +120,8 @@ TEST(Video, EncoderRejectsOddSizes) {
     FAIL();
   } catch (const mien::InputError& error) {
     EXPECT_STREQ(error.what(),
-                 "render::VideoEncoder(): frame size, expected positive even width and height (yuv420p) but got 63x64");
+                 "render::VideoEncoder(): frame size, expected positive even width and height (yuv420p) but "
+                 "got 63x64");
   }
 }
 
@@ -124,7 +135,10 @@ TEST(Video, Mp4HasTheFramesTheSoundAndThePictures) {
   std::filesystem::remove(mp4);
   std::vector<std::vector<glm::vec3>> positions, normals;
   std::vector<std::size_t> posed;
-  const VideoJob job{.frame_count = 10, .fps = 25, .wav = wav, .output = mp4,
+  const VideoJob job{.frame_count = 10,
+                     .fps = 25,
+                     .wav = wav,
+                     .output = mp4,
                      .pose = [&](std::size_t frame, FaceRenderer& renderer) {
                        posed.push_back(frame);
                        mien::test::poseTestHead(model, {.jaw = frame >= 5 ? 1.0f : 0.0f}, positions, normals);
@@ -179,18 +193,21 @@ TEST(Video, Mp4HasTheFramesTheSoundAndThePictures) {
     const RgbaImage expected = target.readImage();
     const auto png = outputDir() / ("video_frame_" + std::to_string(frame) + ".png");
     std::filesystem::remove(png);
-    mien::test::capture("ffmpeg -v error -i '" + mp4.string() + "' -vf \"select=eq(n\\," + std::to_string(frame) +
-                        ")\" -frames:v 1 -y '" + png.string() + "'");
+    mien::test::capture("ffmpeg -v error -i '" + mp4.string() + "' -vf \"select=eq(n\\," +
+                        std::to_string(frame) + ")\" -frames:v 1 -y '" + png.string() + "'");
     const RgbaImage decoded = readPng(png);
     const ImageDiff diff = compareImages(decoded, expected, 40);
     EXPECT_LT(diff.mean_abs, 3.0) << "frame " << frame;
     EXPECT_LT(diff.fraction_over, 0.01) << "frame " << frame;
-    const ImageDiff flipped = compareImages(decoded, [&] {
-      RgbaImage upside_down = expected;
-      for (int y = 0; y < 128; ++y)
-        std::copy_n(expected.pixel(0, 127 - y), 128 * 4, upside_down.pixel(0, y));
-      return upside_down;
-    }(), 40);
+    const ImageDiff flipped = compareImages(
+        decoded,
+        [&] {
+          RgbaImage upside_down = expected;
+          for (int y = 0; y < 128; ++y)
+            std::copy_n(expected.pixel(0, 127 - y), 128 * 4, upside_down.pixel(0, y));
+          return upside_down;
+        }(),
+        40);
     EXPECT_GT(flipped.mean_abs, 3 * diff.mean_abs + 3.0) << "frame " << frame;
   }
 }
@@ -208,6 +225,60 @@ TEST(Video, PngFramesWithoutVideo) {
     EXPECT_EQ(image.height, 48);
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "frame_00003.png"));
+}
+
+// The live view's sound and clock (render/audio_output.h).
+TEST(Audio, BadSampleRatesAreRejected) {
+  try {
+    AudioPlayer player(4000, "none");
+    FAIL() << "a 4 kHz player was made";
+  } catch (const mien::InputError& error) {
+    EXPECT_STREQ(error.what(), "render::AudioPlayer(): sample rate, expected 8000..192000 Hz but got 4000");
+  }
+}
+
+// No such device (no machine has card 99): silent, on the system clock, and says why.
+TEST(Audio, WithoutADeviceThePlayerIsSilentOnTheSystemClock) {
+  AudioPlayer player(22050, "hw:99");
+  EXPECT_FALSE(player.hasDevice());
+  EXPECT_EQ(player.error().rfind("ALSA hw:99: ", 0), 0u) << player.error();
+  const double t0 = player.now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const double t1 = player.now();
+  EXPECT_GE(t1 - t0, 0.095);
+  EXPECT_LT(t1 - t0, 1.0);
+  // Sounds queue one after the other: 11025 samples are 0.5 s.
+  const std::vector<std::int16_t> half_second(11025, 0);
+  const double first = player.play(half_second);
+  const double second = player.play(half_second);
+  EXPECT_GE(first, t1);
+  EXPECT_NEAR(second - first, 0.5, 1e-9);
+  player.stop();
+  EXPECT_GE(player.play(half_second), player.now() - 1e-3);
+  EXPECT_EQ(AudioPlayer(22050, "none").error(), "audio output disabled (--audio-device none)");
+}
+
+// ALSA's null device: a real ALSA PCM without a card; its clock is paced to real time.
+TEST(Audio, TheNullDeviceClockKeepsRealTime) {
+  AudioPlayer player(22050, "null");
+  ASSERT_TRUE(player.hasDevice()) << player.error();
+  EXPECT_EQ(player.error(), "");
+  const std::vector<std::int16_t> half_second(11025, 1000);
+  const double first = player.play(half_second);
+  const double second = player.play(half_second);
+  EXPECT_NEAR(second - first, 0.5, 1e-9);
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double t0 = player.now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const double t1 = player.now();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  EXPECT_NEAR(t1 - t0, wall, 0.1);
+  double previous = player.now();
+  for (int i = 0; i < 1000; ++i) {  // monotonic
+    const double t = player.now();
+    EXPECT_GE(t, previous);
+    previous = t;
+  }
 }
 
 }  // namespace
