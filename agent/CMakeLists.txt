@@ -19,8 +19,8 @@ target_sources(mien_agent PRIVATE cli_emotion.cpp)
 target_link_libraries(mien_agent PUBLIC mien::emotion)
 # Behaviour, layer mixing, the timeline, the compact FAP stream, dialogue scripts.
 target_sources(mien_agent PRIVATE layers.cpp behaviour.cpp timeline.cpp fap_stream.cpp script.cpp cli_agent.cpp)
-# The main job, `mien say`, which needs every module.
-target_sources(mien_agent PRIVATE cli_say.cpp)
+# The live agent (emotion + speech + timeline) and the main job, `mien say`, which need every module.
+target_sources(mien_agent PRIVATE live_agent.cpp cli_say.cpp cli_script.cpp)
 # `mien serve`: WebSocket server (websocketpp over standalone asio, Debian libwebsocketpp-dev + libasio-dev).
 find_package(websocketpp CONFIG REQUIRED)
 find_package(Threads REQUIRED)

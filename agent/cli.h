@@ -23,6 +23,8 @@ void addRenderCommands(CLI::App& app);
 // `mien fap encode|decode`, `mien behave`, `mien script check|run`; registers the behaviour and
 // dialogue-script config kinds (agent/cli_agent.cpp). Needs addFapCommands() first.
 void addAgentCommands(CLI::App& app, ConfigKinds& kinds);
+// `mien script check|run`: dialogue scripts on a live agent (agent/cli_script.cpp).
+void addScriptCommands(CLI::App& app);
 // `mien emotion ...`: list models, simulate event logs; and the emotion config kinds.
 void addEmotionCommands(CLI::App& app);
 void addEmotionConfigKinds(ConfigKinds& kinds);

@@ -4,7 +4,6 @@
 // beside it.
 #include <unistd.h>
 
-#include <charconv>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -12,14 +11,13 @@
 #include <nlohmann/json.hpp>
 
 #include "agent/cli.h"
-#include "agent/timeline.h"
+#include "agent/cli_video.h"
+#include "agent/live_agent.h"
 #include "config/error.h"
 #include "emotion/engine.h"
-#include "emotion/personality.h"
 #include "face/build/face_loader.h"
 #include "face/build/influence_builder.h"
 #include "render/video.h"
-#include "speech/espeak_engine.h"
 #include "speech/speak.h"
 #include "speech/wav.h"
 
@@ -28,79 +26,31 @@ namespace {
 
 constexpr std::string_view kWhere = "agent::say";
 
-// The emotion engine as the timeline's emotion port. Valence and arousal come from the mood axes
-// named pleasure/arousal (PAD) or good_bad, when the model has them.
-class EngineEmotion final : public EmotionPort {
- public:
-  explicit EngineEmotion(emotion::Engine& engine)
-      : engine_(engine),
-        valence_(firstOf(engine.model(), {"pleasure", "good_bad"})),
-        arousal_(firstOf(engine.model(), {"arousal"})) {}
+}  // namespace
 
-  void advance(double dt) override { engine_.advance(dt); }
-  void expression(LayerFrame& out) const override {
-    engine_.expressionFaps(faps_);
-    for (int k = 3; k <= face::kFapCount; ++k) {
-      const float value = faps_[static_cast<std::size_t>(k - 1)];
-      if (value != 0.0f) out.set(k, value);
-    }
-  }
-  float valence() const override { return axis(valence_); }
-  float arousal() const override { return axis(arousal_); }
-
- private:
-  static int firstOf(const emotion::Model& model, std::initializer_list<std::string_view> names) {
-    for (std::string_view name : names) {
-      if (const int index = model.moodIndex(name); index >= 0) return index;
-    }
-    return -1;
-  }
-  float axis(int index) const { return index < 0 ? 0.0f : static_cast<float>(engine_.mood()[static_cast<std::size_t>(index)]); }
-
-  emotion::Engine& engine_;
-  int valence_, arousal_;
-  mutable emotion::FapVector faps_{};
-};
-
-// "joy=0.7,surprise=0.3" (or "joy", intensity 1) -> an impulse per emotion of `model`.
-std::vector<float> parseImpulses(const std::vector<std::string>& arguments, const emotion::Model& model) {
-  std::vector<float> impulses(model.emotionCount(), 0.0f);
-  for (const std::string& argument : arguments) {
-    std::string_view rest = argument;
-    while (!rest.empty()) {
-      const std::size_t comma = rest.find(',');
-      const std::string_view item = rest.substr(0, comma);
-      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
-      const std::size_t equals = item.find('=');
-      const std::string_view name = item.substr(0, equals);
-      const int index = model.emotionIndex(name);
-      if (index < 0) {
-        std::string names;
-        for (const std::string& known : model.emotion_names) names += (names.empty() ? "" : ", ") + known;
-        throw InputError(errorText(kWhere, "--emotion " + std::string(item), "an emotion of model " + model.name +
-                                                                                  " (" + names + ")",
-                                   quote(name)));
-      }
-      double intensity = 1.0;
-      if (equals != std::string_view::npos) {
-        const std::string_view text = item.substr(equals + 1);
-        const auto result = std::from_chars(text.data(), text.data() + text.size(), intensity);
-        if (result.ec != std::errc() || result.ptr != text.data() + text.size() || !(intensity >= 0 && intensity <= 1)) {
-          throw InputError(errorText(kWhere, "--emotion " + std::string(item), "an intensity in [0, 1]", quote(text)));
-        }
-      }
-      impulses[static_cast<std::size_t>(index)] += static_cast<float>(intensity);
-    }
-  }
-  return impulses;
-}
-
-std::filesystem::path beside(const std::filesystem::path& video, std::string_view extension) {
+std::filesystem::path besideVideo(const std::filesystem::path& video, std::string_view extension) {
   std::filesystem::path path = video;
   return path.replace_extension(extension);
 }
 
-}  // namespace
+render::VideoStats renderFaceVideo(const FaceVideoRequest& request, const face::FapSequence& sequence,
+                                   const std::filesystem::path& wav, const std::filesystem::path& video) {
+  // The face: influence regions from its feature points, then one deformation per frame.
+  std::vector<std::string> warnings;
+  const face::FaceModel face_model = face::loadFaceModel(request.model, &warnings);
+  for (const std::string& warning : warnings) std::cerr << "warning: " << warning << "\n";
+  const face::InfluenceTable table = face::build::buildInfluence(face_model);
+
+  render::VideoOptions options;
+  options.width = options.height = request.size;
+  if (request.progress || isatty(STDERR_FILENO)) {
+    options.progress = [label = std::string(request.label)](std::size_t done, std::size_t total) {
+      std::fprintf(stderr, "\r%s: %zu/%zu frames", label.c_str(), done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+    };
+  }
+  return render::renderVideo(face_model, table, sequence, wav, video, options);
+}
 
 void addSayCommand(CLI::App& app) {
   struct Options {
@@ -124,60 +74,34 @@ void addSayCommand(CLI::App& app) {
   say->footer("Prints a JSON summary on stdout.");
   say->callback([options] {
     // Emotion: the impulse at t = 0, then the engine decays it frame by frame on the timeline.
-    const emotion::Model model = emotion::findModel(options->emotion_model);
-    const std::vector<double> personality = emotion::findPersonality(options->personality, model);
-    emotion::Engine engine(model, personality);
-    const std::vector<float> impulses = parseImpulses(options->emotions, model);
+    LiveAgent agent({.fps = options->fps,
+                     .emotion_model = options->emotion_model,
+                     .personality = options->personality,
+                     .voice = options->voice});
+    const std::vector<float> impulses = parseImpulses(options->emotions, agent.model(), kWhere);
     emotion::AppraisalEvent impulse;
     impulse.impulses = impulses;
-    engine.appraise(impulse);
+    agent.emotion().appraise(impulse);
 
-    // Speech, shaped by the expression it starts under (legibility constraints inside speech/).
-    const speech::SpeechAssets assets = speech::loadShippedSpeechAssets();
-    speech::EspeakEngine espeak;
-    face::FapValues expression{};
-    const emotion::FapVector start = engine.expressionFaps();
-    std::copy(start.begin(), start.end(), expression.begin());
-    const speech::Speech spoken =
-        speech::speak(espeak, {.text = options->text, .voice = options->voice}, assets,
-                      speech::expressionFromFaps(expression), options->fps);
-    std::vector<float> audio(spoken.utterance.pcm.size());
-    for (std::size_t i = 0; i < audio.size(); ++i) audio[i] = static_cast<float>(spoken.utterance.pcm[i]) / 32768.0f;
-
-    // One timeline mixes it all.
-    TimelineConfig timeline_config;
-    timeline_config.fps = options->fps;
-    Timeline timeline(timeline_config);
-    EngineEmotion emotion_port(engine);
-    FapSequenceSpeech speech_port(spoken.faps, audio, spoken.utterance.sample_rate);
-    timeline.attachEmotion(&emotion_port);
-    timeline.attachSpeech(&speech_port);
-    const auto frames = static_cast<std::int64_t>(std::ceil(spoken.utterance.duration() * options->fps));
-    face::FapSequence sequence = timeline.run(std::max<std::int64_t>(frames, 1));
+    // Speech, shaped by the expression it starts under; inline marks ([nod], [joy 0.8]) work too.
+    const SpokenUtterance& spoken = agent.say(parseMarks(options->text, "TEXT"));
+    const speech::Utterance& utterance = spoken.speech.utterance;
+    const auto frames = std::max<std::int64_t>(static_cast<std::int64_t>(std::ceil(utterance.duration() * options->fps)), 1);
+    face::FapSequence sequence;
     sequence.name = "mien-say";
+    sequence.fps = options->fps;
+    sequence.frames.reserve(static_cast<std::size_t>(frames));
+    for (std::int64_t i = 0; i < frames; ++i) sequence.frames.push_back(agent.step());
 
     const std::filesystem::path video = options->output;
     if (video.has_parent_path()) std::filesystem::create_directories(video.parent_path());
-    const std::filesystem::path fap_file = beside(video, ".fap"), wav_file = beside(video, ".wav");
+    const std::filesystem::path fap_file = besideVideo(video, ".fap"), wav_file = besideVideo(video, ".wav");
     face::writeFapFile(fap_file, sequence);
-    speech::writeWav(wav_file, {spoken.utterance.sample_rate, spoken.utterance.pcm});
+    speech::writeWav(wav_file, {utterance.sample_rate, utterance.pcm});
 
-    // The face: influence regions from its feature points, then one deformation per frame.
-    std::vector<std::string> warnings;
-    const face::FaceModel face_model = face::loadFaceModel(options->model, &warnings);
-    for (const std::string& warning : warnings) std::cerr << "warning: " << warning << "\n";
-    const face::InfluenceTable table = face::build::buildInfluence(face_model);
-
-    render::VideoOptions video_options;
-    video_options.width = video_options.height = options->size;
-    if (options->progress || isatty(STDERR_FILENO)) {
-      video_options.progress = [](std::size_t done, std::size_t total) {
-        std::fprintf(stderr, "\rmien say: %zu/%zu frames", done, total);
-        if (done == total) std::fprintf(stderr, "\n");
-      };
-    }
-    const render::VideoStats stats =
-        render::renderVideo(face_model, table, sequence, wav_file, video, video_options);
+    const render::VideoStats stats = renderFaceVideo(
+        {.model = options->model, .size = options->size, .progress = options->progress, .label = "mien say"},
+        sequence, wav_file, video);
 
     nlohmann::ordered_json out;
     out["video"] = video.string();

@@ -3,11 +3,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
 #include "config/paths.h"
 #include "face/fap_file.h"
+#include "speech/wav.h"
 #include "tests/support/run_mien.h"
 #include "tests/support/shared_data.h"
 
@@ -110,8 +112,22 @@ TEST(CliAgent, ScriptCheckAndRun) {
       << run.out;
   EXPECT_NE(run.out.find("\"text\":\"You scored 1 out of 2.\""), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("\"type\":\"end\",\"scene\":\"result\""), std::string::npos) << run.out;
-  EXPECT_GT(mien::face::readFapFile(out).frames.size(), 100u);
+  const auto sequence = mien::face::readFapFile(out);
+  EXPECT_GT(sequence.frames.size(), 100u);
+  // Real speech: the WAV beside the track covers it exactly, and holds sound.
+  const auto wav = std::filesystem::path(out).replace_extension(".wav");
+  const mien::speech::Audio audio = mien::speech::readWav(wav);
+  EXPECT_NEAR(static_cast<double>(audio.pcm.size()) / audio.sample_rate, sequence.duration(), 1e-3);
+  EXPECT_GT(*std::max_element(audio.pcm.begin(), audio.pcm.end()), 1000);
   std::filesystem::remove(out);
+  std::filesystem::remove(wav);
+}
+
+TEST(CliAgent, ScriptRunRejectsAnOutputThatIsNeitherFapNorMp4) {
+  const std::string quiz = (mien::config::shippedConfigDir() / "scripts/quiz.yaml").string();
+  const CommandResult run = mien("script run " + quiz + " -o /tmp/quiz.avi");
+  EXPECT_EQ(run.code, 2);
+  EXPECT_EQ(run.out, "mien: agent::runScript(): -o /tmp/quiz.avi, expected a .fap or .mp4 file but got \".avi\"\n");
 }
 
 TEST(CliAgent, ScriptCheckReportsFileLineColumn) {

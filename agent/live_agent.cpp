@@ -1,0 +1,282 @@
+#include "agent/live_agent.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+#include "config/error.h"
+#include "emotion/personality.h"
+#include "speech/espeak_engine.h"
+
+namespace mien::agent {
+namespace {
+
+int firstMoodAxis(const emotion::Model& model, std::initializer_list<std::string_view> names) {
+  for (std::string_view name : names) {
+    if (const int index = model.moodIndex(name); index >= 0) return index;
+  }
+  return -1;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& name : names) out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
+
+// The index of the word of `text` that starts at or after byte `offset` (words split at spaces).
+std::size_t wordAt(std::string_view text, std::size_t offset) {
+  std::size_t words = 0;
+  bool in_word = false;
+  for (std::size_t i = 0; i < text.size() && i < offset; ++i) {
+    const bool space = text[i] == ' ';
+    if (!space && !in_word) ++words;
+    in_word = !space;
+  }
+  // A mark inside a word belongs to that word, one at a word boundary to the next one.
+  return in_word && offset < text.size() && text[offset] != ' ' ? words - 1 : words;
+}
+
+// `utterance` as SSML with a <break> at each pause mark, or nullopt when it has none.
+std::optional<std::string> ssmlWithBreaks(const Utterance& utterance) {
+  if (std::none_of(utterance.marks.begin(), utterance.marks.end(),
+                   [](const Mark& mark) { return mark.kind == Mark::Kind::kPause; })) {
+    return std::nullopt;
+  }
+  std::string out = "<speak>";
+  std::size_t next = 0;
+  const auto escaped = [&out](std::string_view text) {
+    for (char c : text) {
+      if (c == '&') out += "&amp;";
+      else if (c == '<') out += "&lt;";
+      else if (c == '>') out += "&gt;";
+      else out += c;
+    }
+  };
+  for (const Mark& mark : utterance.marks) {
+    if (mark.kind != Mark::Kind::kPause) continue;
+    const std::size_t offset = std::min(mark.offset, utterance.text.size());
+    escaped(std::string_view(utterance.text).substr(next, offset - next));
+    out += "<break time=\"" + std::to_string(std::lround(mark.value * 1000)) + "ms\"/>";
+    next = offset;
+  }
+  escaped(std::string_view(utterance.text).substr(next));
+  return out + "</speak>";
+}
+
+}  // namespace
+
+// ---- EngineEmotion ----------------------------------------------------------------------------
+
+EngineEmotion::EngineEmotion(emotion::Engine& engine)
+    : engine_(engine),
+      valence_(firstMoodAxis(engine.model(), {"pleasure", "good_bad"})),
+      arousal_(firstMoodAxis(engine.model(), {"arousal"})) {}
+
+void EngineEmotion::advance(double dt) {
+  engine_.advance(dt);
+  if (held_seconds_) {
+    *held_seconds_ -= dt;
+    if (*held_seconds_ <= 0.0) held_seconds_.reset();
+  }
+}
+
+void EngineEmotion::expression(LayerFrame& out) const {
+  engine_.expressionFaps(faps_);
+  for (int k = 3; k <= face::kFapCount; ++k) {
+    const auto i = static_cast<std::size_t>(k - 1);
+    const float value = faps_[i] + (held_seconds_ ? held_[i] : 0.0f);
+    if (value != 0.0f) out.set(k, value);
+  }
+}
+
+void EngineEmotion::hold(const emotion::FapVector& faps, double seconds) {
+  held_ = faps;
+  held_seconds_ = seconds > 0.0 ? seconds : std::numeric_limits<double>::infinity();
+}
+
+float EngineEmotion::axis(int index) const {
+  return index < 0 ? 0.0f : static_cast<float>(engine_.mood()[static_cast<std::size_t>(index)]);
+}
+
+// ---- impulses ---------------------------------------------------------------------------------
+
+std::vector<float> parseImpulses(const std::vector<std::string>& arguments, const emotion::Model& model,
+                                 std::string_view where) {
+  std::vector<float> impulses(model.emotionCount(), 0.0f);
+  for (const std::string& argument : arguments) {
+    std::string_view rest = argument;
+    while (!rest.empty()) {
+      const std::size_t comma = rest.find(',');
+      const std::string_view item = rest.substr(0, comma);
+      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+      const std::size_t equals = item.find('=');
+      const std::string_view name = item.substr(0, equals);
+      const int index = model.emotionIndex(name);
+      if (index < 0) {
+        throw InputError(errorText(where, "--emotion " + std::string(item),
+                                   "an emotion of model " + model.name + " (" + joined(model.emotion_names) + ")",
+                                   quote(name)));
+      }
+      double intensity = 1.0;
+      if (equals != std::string_view::npos) {
+        const std::string_view text = item.substr(equals + 1);
+        const auto result = std::from_chars(text.data(), text.data() + text.size(), intensity);
+        if (result.ec != std::errc() || result.ptr != text.data() + text.size() || !(intensity >= 0 && intensity <= 1)) {
+          throw InputError(errorText(where, "--emotion " + std::string(item), "an intensity in [0, 1]", quote(text)));
+        }
+      }
+      impulses[static_cast<std::size_t>(index)] += static_cast<float>(intensity);
+    }
+  }
+  return impulses;
+}
+
+// ---- LiveAgent --------------------------------------------------------------------------------
+
+LiveAgent::LiveAgent(const LiveAgentConfig& config)
+    : config_(config),
+      model_(emotion::findModel(config.emotion_model)),
+      engine_(model_, emotion::findPersonality(config.personality, model_)),
+      assets_(speech::loadShippedSpeechAssets()),
+      tts_(std::make_unique<speech::EspeakEngine>()),
+      timeline_(TimelineConfig{.fps = config.fps, .behaviour = config.behaviour}),
+      emotion_port_(engine_),
+      impulses_(model_.emotionCount(), 0.0f) {
+  timeline_.attachEmotion(&emotion_port_);
+}
+
+LiveAgent::~LiveAgent() = default;
+
+const SpokenUtterance& LiveAgent::say(const Utterance& utterance) {
+  face::FapValues expression{};
+  const emotion::FapVector now = engine_.expressionFaps();
+  std::copy(now.begin(), now.end(), expression.begin());
+  speech::TtsRequest request{.text = utterance.text, .voice = config_.voice};
+  if (std::optional<std::string> ssml = ssmlWithBreaks(utterance)) {
+    request.text = std::move(*ssml);
+    request.ssml = true;
+  }
+  speech::Speech spoken =
+      speech::speak(*tts_, request, assets_, speech::expressionFromFaps(expression), config_.fps);
+
+  // Marks first, so that a bad one leaves the agent as it was.
+  const std::int64_t start = timeline_.frameIndex();
+  const speech::Utterance& audio = spoken.utterance;
+  std::vector<PendingMark> due;
+  for (const Mark& mark : utterance.marks) {
+    if (mark.kind != Mark::Kind::kEmotion) continue;
+    const int emotion = model_.emotionIndex(mark.name);
+    if (emotion < 0) {
+      throw InputError(errorText("agent::LiveAgent::say", "mark [" + mark.name + "]",
+                                 "an emotion of model " + model_.name + " (" + joined(model_.emotion_names) + ")",
+                                 quote(mark.name)));
+    }
+    // The word the mark stands before, when espeak-ng's words line up with the text's; else
+    // the same fraction of the audio as of the text.
+    const std::size_t word = wordAt(utterance.text, mark.offset);
+    double seconds = 0.0;
+    if (word < audio.words.size()) {
+      seconds = audio.seconds(audio.words[word].start);
+    } else if (!utterance.text.empty()) {
+      seconds = audio.duration() * static_cast<double>(mark.offset) / static_cast<double>(utterance.text.size());
+    }
+    due.push_back({start + static_cast<std::int64_t>(std::floor(seconds * config_.fps)),
+                   static_cast<std::size_t>(emotion), static_cast<float>(mark.value)});
+  }
+  std::stable_sort(due.begin(), due.end(), [](const PendingMark& a, const PendingMark& b) { return a.frame < b.frame; });
+
+  interrupt();
+  marks_ = std::move(due);
+  for (const Mark& mark : utterance.marks) {
+    if (mark.kind == Mark::Kind::kGesture) gesture(mark.gesture);
+  }
+  audio_.resize(audio.pcm.size());
+  for (std::size_t i = 0; i < audio_.size(); ++i) audio_[i] = static_cast<float>(audio.pcm[i]) / 32768.0f;
+  speech_port_ = std::make_unique<FapSequenceSpeech>(spoken.faps, audio_, audio.sample_rate);
+  timeline_.attachSpeech(speech_port_.get());
+  spoken_ = SpokenUtterance{start, std::move(spoken)};
+  return *spoken_;
+}
+
+void LiveAgent::impulse(std::string_view emotion, double intensity) {
+  const int index = model_.emotionIndex(emotion);
+  if (index < 0) {
+    throw InputError(errorText("agent::LiveAgent::impulse", "emotion",
+                               "an emotion of model " + model_.name + " (" + joined(model_.emotion_names) + ")",
+                               quote(emotion)));
+  }
+  if (!(intensity >= 0.0 && intensity <= 1.0)) {
+    throw InputError(errorText("agent::LiveAgent::impulse", "intensity of " + std::string(emotion),
+                               "a number in [0, 1]", std::to_string(intensity)));
+  }
+  std::fill(impulses_.begin(), impulses_.end(), 0.0f);
+  impulses_[static_cast<std::size_t>(index)] = static_cast<float>(intensity);
+  emotion::AppraisalEvent event;
+  event.impulses = impulses_;
+  engine_.appraise(event);
+}
+
+void LiveAgent::appraise(const AppraisalEvent& event) {
+  constexpr std::string_view kWhere = "agent::LiveAgent::appraise";
+  emotion::AppraisalEvent appraisal;
+  std::fill(impulses_.begin(), impulses_.end(), 0.0f);
+  bool any_impulse = false;
+  for (const auto& [key, value] : event.values) {
+    const auto variable = std::find(emotion::kVariableNames.begin(), emotion::kVariableNames.end(), key);
+    if (variable != emotion::kVariableNames.end()) {
+      const bool unit = *variable == "likelihood" || *variable == "importance";
+      if (!(value >= (unit ? 0.0 : -1.0) && value <= 1.0)) {
+        throw InputError(errorText(kWhere, "event " + quote(event.name) + " values." + key,
+                                   unit ? "a number in [0, 1]" : "a number in [-1, 1]", std::to_string(value)));
+      }
+      appraisal.set(static_cast<emotion::Variable>(variable - emotion::kVariableNames.begin()),
+                    static_cast<float>(value));
+    } else if (const int emotion = model_.emotionIndex(key); emotion >= 0) {
+      if (!(value >= 0.0 && value <= 1.0)) {
+        throw InputError(errorText(kWhere, "event " + quote(event.name) + " values." + key, "a number in [0, 1]",
+                                   std::to_string(value)));
+      }
+      impulses_[static_cast<std::size_t>(emotion)] = static_cast<float>(value);
+      any_impulse = true;
+    } else {
+      std::string variables;
+      for (std::string_view name : emotion::kVariableNames) variables += (variables.empty() ? "" : ", ") + std::string(name);
+      throw InputError(errorText(kWhere, "event " + quote(event.name) + " values." + key,
+                                 "an appraisal variable (" + variables + ") or an emotion of model " + model_.name,
+                                 quote(key)));
+    }
+  }
+  if (any_impulse) appraisal.impulses = impulses_;
+  engine_.appraise(appraisal);
+}
+
+void LiveAgent::express(const ExpressionSpec& expression) {
+  const auto found = std::find(model_.expression_names.begin(), model_.expression_names.end(), expression.name);
+  if (found == model_.expression_names.end()) {
+    throw InputError(errorText("agent::LiveAgent::express", "expression",
+                               "an expression of model " + model_.name + " (" + joined(model_.expression_names) + ")",
+                               quote(expression.name)));
+  }
+  emotion::FapVector faps = model_.expression_faps[static_cast<std::size_t>(found - model_.expression_names.begin())];
+  for (float& value : faps) value *= static_cast<float>(std::clamp(expression.intensity, 0.0, 1.0));
+  emotion_port_.hold(faps, expression.duration);
+}
+
+void LiveAgent::interrupt() {
+  timeline_.attachSpeech(nullptr);
+  marks_.clear();
+}
+
+const face::FapFrame& LiveAgent::step() {
+  std::size_t fired = 0;
+  while (fired < marks_.size() && marks_[fired].frame <= timeline_.frameIndex()) {
+    impulse(model_.emotion_names[marks_[fired].emotion], std::clamp(marks_[fired].intensity, 0.0f, 1.0f));
+    ++fired;
+  }
+  if (fired > 0) marks_.erase(marks_.begin(), marks_.begin() + static_cast<std::ptrdiff_t>(fired));
+  return timeline_.step();
+}
+
+}  // namespace mien::agent
