@@ -4,6 +4,7 @@
 
 #include "config/error.h"
 #include "config/schema.h"
+#include "speech/json_input.h"
 #include "speech/speech_config.h"
 
 namespace mien::speech {
@@ -70,16 +71,11 @@ std::string MouthPca::toJson(const std::vector<std::string>& sources) const {
 }
 
 MouthPca MouthPca::fromJson(std::string_view text, std::string_view source) {
-  constexpr std::string_view where = "speech::MouthPca::load";
+  const JsonInput input{source, "speech::MouthPca::load"};
   const auto fail = [&](const std::string& path, std::string_view expected, std::string_view got) {
-    return InputError(std::string(source) + ": " + errorText(where, path, expected, got));
+    return input.error(path, expected, got);
   };
-  nlohmann::json json;
-  try {
-    json = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& error) {
-    throw fail("the document", "JSON", std::string("a syntax error at byte ") + std::to_string(error.byte));
-  }
+  const nlohmann::json json = input.parse(text);
   const auto kind = [](const nlohmann::json& j) -> std::string { return j.type_name(); };
   if (!json.is_object()) throw fail("the document", "an object", kind(json));
   if (!json.contains("format") || json["format"] != "mien-mouth-pca") {

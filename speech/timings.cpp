@@ -6,6 +6,7 @@
 
 #include "config/error.h"
 #include "config/schema.h"
+#include "speech/json_input.h"
 #include "speech/espeak_engine.h"
 #include "speech/wav.h"
 
@@ -46,18 +47,11 @@ std::string formatTimings(const Utterance& utterance, const SpeechPlan& plan) {
 
 Utterance utteranceFromTimings(std::string_view text, std::string_view source, std::vector<std::int16_t> pcm,
                                int sample_rate, const std::string& voice, EspeakEngine* phonemizer) {
-  constexpr std::string_view where = "speech::readTimings";
+  const JsonInput input{source, "speech::readTimings"};
   const auto fail = [&](const std::string& path, std::string_view expected, std::string_view got) {
-    return InputError(std::string(source) + ": " + errorText(where, path, expected, got));
+    return input.error(path, expected, got);
   };
-  nlohmann::json json;
-  try {
-    json = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& error) {
-    const bool utf8 = std::string_view(error.what()).find("UTF-8") != std::string_view::npos;
-    throw fail("the document", utf8 ? "JSON in UTF-8" : "JSON",
-               (utf8 ? "ill-formed UTF-8 at byte " : "a syntax error at byte ") + std::to_string(error.byte));
-  }
+  const nlohmann::json json = input.parse(text);
   if (!json.is_object()) throw fail("the document", "an object", json.type_name());
   for (const auto& [key, value] : json.items()) {
     if (key != "duration" && key != "phonemes" && key != "words") {
@@ -90,7 +84,7 @@ Utterance utteranceFromTimings(std::string_view text, std::string_view source, s
       throw fail(path + "." + label, "a string", item.contains(label) ? item[label].dump() : "nothing");
     }
     name = item[label].get<std::string>();
-    requireUtf8(name, where);
+    requireUtf8(name, input.where);
     for (const char* key : {"start", "end"}) {
       if (!item.contains(key) || !item[key].is_number()) {
         throw fail(path + "." + key, "a number of seconds",
