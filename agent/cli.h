@@ -31,7 +31,7 @@ void addEmotionConfigKinds(ConfigKinds& kinds);
 
 // `mien speech ...`: speak text into WAV + FAP track + timings, animate external timings, train the PCA.
 void addSpeechCommands(CLI::App& app);
-// Registers speech-phonemes, speech-visemes and speech-emotions.
+// Registers speech-phonemes, speech-visemes and speech-articulation.
 void addSpeechConfigKinds(ConfigKinds& kinds);
 
 // `mien say TEXT -o OUT.mp4`: the main job, every module together (agent/cli_say.cpp).

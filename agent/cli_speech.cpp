@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "agent/cli.h"
+#include "agent/live_agent.h"
 #include "config/error.h"
 #include "face/fap_file.h"
 #include "speech/espeak_engine.h"
@@ -27,6 +28,7 @@ struct SpeechOutputs {
   std::string wav;
   std::string timings;
   std::string emotion;
+  std::string emotion_model = "ekman";
   double fps = 25;
 };
 
@@ -35,7 +37,9 @@ void addOutputOptions(CLI::App* command, SpeechOutputs& out, bool wav) {
   if (wav) command->add_option("--wav", out.wav, "Output WAV file (mono 16-bit)")->required();
   command->add_option("--timings", out.timings, "Output timings JSON (phonemes, visemes, words; seconds)");
   command->add_option("--emotion", out.emotion,
-                      "Expression while speaking, NAME=INTENSITY[,...] (config/speech/emotions.yaml)");
+                      "Expression while speaking: expressions of the emotion model, NAME=INTENSITY[,...]");
+  command->add_option("--emotion-model", out.emotion_model, "Emotion model whose expressions --emotion names")
+      ->capture_default_str();
   command->add_option("--fps", out.fps, "Frames per second of the FAP track")->check(CLI::Range(1.0, 1000.0));
 }
 
@@ -70,12 +74,13 @@ void addSpeechConfigKinds(ConfigKinds& kinds) {
                                    "Viseme targets (shipped)");
              },
              [](const std::filesystem::path& file) { speech::loadVisemeConfig(file); }});
-  kinds.add({"speech-emotions", "expressions for `mien speech say --emotion` (config/speech/emotions.yaml)",
+  kinds.add({"speech-articulation",
+             "how the emotion model's expressions shape articulation (config/speech/articulation.yaml)",
              [shipped] {
-               return config::dump(speech::loadEmotionConfig(shipped("emotions.yaml")),
-                                   "Emotions for speech (shipped)");
+               return config::dump(speech::loadArticulationConfig(shipped("articulation.yaml")),
+                                   "Articulation styles of expressions (shipped)");
              },
-             [](const std::filesystem::path& file) { speech::loadEmotionConfig(file); }});
+             [](const std::filesystem::path& file) { speech::loadArticulationConfig(file); }});
 }
 
 void addSpeechCommands(CLI::App& app) {
@@ -101,7 +106,8 @@ void addSpeechCommands(CLI::App& app) {
     const speech::SpeechAssets assets = speech::loadShippedSpeechAssets();
     const speech::ExpressionInput expression =
         say->out.emotion.empty() ? speech::ExpressionInput{}
-                                 : speech::parseEmotionArgument(assets.emotions, say->out.emotion);
+                                 : expressionOfModel(emotion::findModel(say->out.emotion_model), say->out.emotion,
+                                                     assets.articulation, "agent::speechSay");
     speech::TtsRequest request = say->request;
     request.text = say->text;
     speech::EspeakEngine espeak;
@@ -125,13 +131,18 @@ void addSpeechCommands(CLI::App& app) {
                               "Language of the speech (phoneme table; phonemises words)");
   animate_command->add_option("--fap", animate->out.fap, "Output MPEG-4 FAP 2.1 file")->required();
   animate_command->add_option("--emotion", animate->out.emotion,
-                              "Expression while speaking, NAME=INTENSITY[,...]");
+                              "Expression while speaking: expressions of the emotion model, NAME=INTENSITY[,...]");
+  animate_command->add_option("--emotion-model", animate->out.emotion_model,
+                              "Emotion model whose expressions --emotion names")
+      ->capture_default_str();
   animate_command->add_option("--fps", animate->out.fps, "Frames per second")->check(CLI::Range(1.0, 1000.0));
   animate_command->callback([animate] {
     const speech::SpeechAssets assets = speech::loadShippedSpeechAssets();
     const speech::ExpressionInput expression =
-        animate->out.emotion.empty() ? speech::ExpressionInput{}
-                                     : speech::parseEmotionArgument(assets.emotions, animate->out.emotion);
+        animate->out.emotion.empty()
+            ? speech::ExpressionInput{}
+            : expressionOfModel(emotion::findModel(animate->out.emotion_model), animate->out.emotion,
+                                assets.articulation, "agent::speechAnimate");
     speech::EspeakEngine espeak;
     speech::Utterance utterance =
         speech::readExternalUtterance(animate->wav, animate->timings, animate->voice, &espeak);

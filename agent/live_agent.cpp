@@ -133,6 +133,52 @@ std::vector<float> parseImpulses(const std::vector<std::string>& arguments, cons
   return impulses;
 }
 
+// ---- expressions for speech -------------------------------------------------------------------
+
+speech::ExpressionInput expressionOfModel(const emotion::Model& model, std::string_view argument,
+                                          const speech::ArticulationConfig& styles, std::string_view where) {
+  face::FapValues faps{};
+  std::vector<speech::ExpressionWeight> weights;
+  std::string_view rest = argument;
+  while (!rest.empty()) {
+    const std::size_t comma = rest.find(',');
+    const std::string_view item = rest.substr(0, comma);
+    rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+    const std::size_t equals = item.find('=');
+    const std::string_view name = item.substr(0, equals);
+    const auto found = std::find(model.expression_names.begin(), model.expression_names.end(), name);
+    if (found == model.expression_names.end()) {
+      throw InputError(errorText(where, "--emotion " + std::string(item),
+                                 "an expression of model " + model.name + " (" + joined(model.expression_names) + ")",
+                                 quote(name)));
+    }
+    double intensity = 1.0;
+    if (equals != std::string_view::npos) {
+      const std::string_view text = item.substr(equals + 1);
+      const auto result = std::from_chars(text.data(), text.data() + text.size(), intensity);
+      if (result.ec != std::errc() || result.ptr != text.data() + text.size() || !(intensity >= 0 && intensity <= 1)) {
+        throw InputError(errorText(where, "--emotion " + std::string(item), "an intensity in [0, 1]", quote(text)));
+      }
+    }
+    const auto index = static_cast<std::size_t>(found - model.expression_names.begin());
+    for (std::size_t k = 0; k < faps.size(); ++k) faps[k] += static_cast<float>(intensity) * model.expression_faps[index][k];
+    weights.push_back({*found, intensity});
+  }
+  return speech::speakingExpression(faps, styles, weights);
+}
+
+speech::ExpressionInput speakingExpressionOf(const emotion::Engine& engine, const speech::ArticulationConfig& styles) {
+  const emotion::Model& model = engine.model();
+  std::vector<float> weights(model.expressionCount());
+  engine.expressionWeights(weights);
+  std::vector<speech::ExpressionWeight> named;
+  for (std::size_t x = 0; x < weights.size(); ++x) named.push_back({model.expression_names[x], weights[x]});
+  face::FapValues faps{};
+  const emotion::FapVector now = engine.expressionFaps();
+  std::copy(now.begin(), now.end(), faps.begin());
+  return speech::speakingExpression(faps, styles, named);
+}
+
 // ---- LiveAgent --------------------------------------------------------------------------------
 
 LiveAgent::LiveAgent(const LiveAgentConfig& config)
@@ -150,16 +196,13 @@ LiveAgent::LiveAgent(const LiveAgentConfig& config)
 LiveAgent::~LiveAgent() = default;
 
 const SpokenUtterance& LiveAgent::say(const Utterance& utterance) {
-  face::FapValues expression{};
-  const emotion::FapVector now = engine_.expressionFaps();
-  std::copy(now.begin(), now.end(), expression.begin());
   speech::TtsRequest request{.text = utterance.text, .voice = config_.voice};
   if (std::optional<std::string> ssml = ssmlWithBreaks(utterance)) {
     request.text = std::move(*ssml);
     request.ssml = true;
   }
   speech::Speech spoken =
-      speech::speak(*tts_, request, assets_, speech::expressionFromFaps(expression), config_.fps);
+      speech::speak(*tts_, request, assets_, speakingExpressionOf(engine_, assets_.articulation), config_.fps);
 
   // Marks first, so that a bad one leaves the agent as it was.
   const std::int64_t start = timeline_.frameIndex();

@@ -58,6 +58,14 @@ class EngineEmotion final : public EmotionPort {
 std::vector<float> parseImpulses(const std::vector<std::string>& arguments, const emotion::Model& model,
                                  std::string_view where);
 
+// The expression `model` shows for "joy=0.7,surprise=0.3" (expression names of the model, or
+// "joy" for intensity 1; intensities in [0, 1]): Σ intensity · profile in FAPU, with the
+// articulation `styles` of those expressions. Throws InputError naming the item, after `where`.
+speech::ExpressionInput expressionOfModel(const emotion::Model& model, std::string_view argument,
+                                          const speech::ArticulationConfig& styles, std::string_view where);
+// The expression `engine` shows now (its FAPs and expression weights), shaped for speech.
+speech::ExpressionInput speakingExpressionOf(const emotion::Engine& engine, const speech::ArticulationConfig& styles);
+
 struct LiveAgentConfig {
   int fps = 25;                         // 25, 30 or 60
   std::string emotion_model = "ekman";  // shipped name or YAML file (emotion::findModel)

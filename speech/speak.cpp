@@ -1,7 +1,6 @@
 #include "speech/speak.h"
 
 #include <algorithm>
-#include <charconv>
 #include <sstream>
 
 #include "config/error.h"
@@ -34,7 +33,7 @@ SpeechAssets loadSpeechAssets(const std::filesystem::path& dir) {
                                "phonemes-LANG.yaml files in " + dir.string(), "none"));
   }
   return SpeechAssets{
-      std::move(tables), loadEmotionConfig(dir / "emotions.yaml"),
+      std::move(tables), loadArticulationConfig(dir / "articulation.yaml"),
       LipSync(loadVisemeConfig(dir / "visemes.yaml"), MouthPca::load(dir / "mouth_pca.json"))};
 }
 
@@ -48,54 +47,19 @@ ExpressionInput expressionFromFaps(const face::FapValues& faps) {
   return input;
 }
 
-ExpressionInput emotionExpression(const EmotionConfig& emotions, std::string_view name, double intensity) {
-  constexpr std::string_view where = "speech::emotionExpression";
-  if (!(intensity >= 0 && intensity <= 1)) {
-    throw InputError(errorText(where, "intensity of " + std::string(name), "a number in [0, 1]",
-                               std::to_string(intensity)));
-  }
-  std::string known;
-  for (const auto& [key, emotion] : emotions.emotions) {
-    if (key != name) {
-      known += (known.empty() ? "" : ", ") + key;
-      continue;
+ExpressionInput speakingExpression(const face::FapValues& faps, const ArticulationConfig& styles,
+                                   std::span<const ExpressionWeight> weights) {
+  ExpressionInput input;
+  input.faps = faps;
+  for (const ExpressionWeight& weight : weights) {
+    for (const auto& [name, style] : styles.expressions) {
+      if (name != weight.name) continue;
+      input.jaw_scale += style.jaw_scale * weight.weight;
+      input.lip_tension += style.lip_tension * weight.weight;
     }
-    ExpressionInput input;
-    for (const auto& [fap, value] : emotion.faps) {
-      const int number = fapNumberOfName(fap, where, "faps");
-      input.faps[static_cast<std::size_t>(number - 1)] = static_cast<float>(value * intensity);
-    }
-    input.jaw_scale = emotion.jaw_scale * intensity;
-    input.lip_tension = emotion.lip_tension * intensity;
-    return input;
   }
-  throw InputError(errorText(where, "emotion", "one of: " + known, quote(name)));
-}
-
-ExpressionInput parseEmotionArgument(const EmotionConfig& emotions, std::string_view argument) {
-  ExpressionInput sum;
-  std::size_t begin = 0;
-  while (begin <= argument.size()) {
-    const std::size_t comma = std::min(argument.find(',', begin), argument.size());
-    const std::string_view item = argument.substr(begin, comma - begin);
-    const std::size_t equals = item.find('=');
-    const std::string_view name = item.substr(0, equals);
-    double intensity = 1;
-    if (equals != std::string_view::npos) {
-      const std::string_view number = item.substr(equals + 1);
-      const auto [end, error] = std::from_chars(number.data(), number.data() + number.size(), intensity);
-      if (error != std::errc() || end != number.data() + number.size()) {
-        throw InputError(errorText("speech::parseEmotionArgument", "--emotion",
-                                   "NAME=INTENSITY such as joy=0.7", quote(item)));
-      }
-    }
-    const ExpressionInput one = emotionExpression(emotions, name, intensity);
-    for (std::size_t k = 0; k < sum.faps.size(); ++k) sum.faps[k] += one.faps[k];
-    sum.jaw_scale += one.jaw_scale;
-    sum.lip_tension = std::min(1.0, sum.lip_tension + one.lip_tension);
-    begin = comma + 1;
-  }
-  return sum;
+  input.lip_tension = std::min(1.0, input.lip_tension);
+  return input;
 }
 
 Speech animateUtterance(Utterance utterance, const SpeechAssets& assets, const ExpressionInput& expression,

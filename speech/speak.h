@@ -3,13 +3,14 @@
 //
 //   speech::SpeechAssets assets = speech::loadShippedSpeechAssets();
 //   speech::EspeakEngine espeak;
-//   speech::ExpressionInput face = speech::expressionFromFaps(emotion_faps);  // or emotionExpression()
+//   speech::ExpressionInput face = speech::speakingExpression(emotion_faps, assets.articulation, weights);
 //   speech::Speech out = speech::speak(espeak, {.text = "Hello", .voice = "en"}, assets, face, 25.0);
 //   // out.utterance.pcm (22050 Hz), out.faps (FapSequence), formatTimings(out.utterance, out.plan)
 #pragma once
 
 #include <filesystem>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,27 +21,32 @@
 
 namespace mien::speech {
 
-// Everything speech reads from config: phoneme tables, visemes, the PCA model, emotions.
+// Everything speech reads from config: phoneme tables, visemes, the PCA model, articulation.
 struct SpeechAssets {
   std::vector<PhonemeTable> tables;  // one per language
-  EmotionConfig emotions;
+  ArticulationConfig articulation;
   LipSync lipsync;
   // The table of `language`; throws InputError listing the languages there are.
   const PhonemeTable& table(std::string_view language) const;
 };
 
-// Loads config/speech/{phonemes-*.yaml, visemes.yaml, emotions.yaml, mouth_pca.json}
+// Loads config/speech/{phonemes-*.yaml, visemes.yaml, articulation.yaml, mouth_pca.json}
 // (or the same names in `dir`). Throws InputError naming the bad file.
 SpeechAssets loadSpeechAssets(const std::filesystem::path& dir);
 SpeechAssets loadShippedSpeechAssets();
 
 // An expression vector as emotion/ hands it over (68 FAPs, FAPU) with no articulation shaping.
 ExpressionInput expressionFromFaps(const face::FapValues& faps);
-// The expression of emotion `name` at `intensity` in [0, 1] from the emotions config (the
-// `--emotion joy=0.7` of the CLI). Throws InputError for an unknown name or intensity.
-ExpressionInput emotionExpression(const EmotionConfig& emotions, std::string_view name, double intensity);
-// Parses "joy=0.7" (or "joy", intensity 1); several joined by commas add up.
-ExpressionInput parseEmotionArgument(const EmotionConfig& emotions, std::string_view argument);
+// One expression of the emotion model and its weight in [0, 1] (emotion::Engine::expressionWeights).
+struct ExpressionWeight {
+  std::string_view name;
+  double weight = 0;
+};
+// The expression the face wears (FAPs from emotion/, FAPU) and how its expressions shape
+// articulation: jaw_scale = Σ w·jaw_scale and lip_tension = min(1, Σ w·lip_tension) over the
+// `weights` that have a style in `styles`; the others shape nothing.
+ExpressionInput speakingExpression(const face::FapValues& faps, const ArticulationConfig& styles,
+                                   std::span<const ExpressionWeight> weights);
 
 struct Speech {
   Utterance utterance;     // audio and events

@@ -147,17 +147,16 @@ std::array<face::FapValues, kVisemeCount> VisemeConfig::targets() const {
   return out;
 }
 
-void EmotionExpression::describe(config::Schema& s) {
-  s.field("faps", faps, "Expression at full intensity: FAP name -> value in FAPU (AU for rotations)");
-  s.field("jaw_scale", jaw_scale, "Articulation: speech open_jaw *= 1 + jaw_scale * intensity (arousal)",
-          {.min = -1, .max = 2});
-  s.field("lip_tension", lip_tension,
-          "Articulation: lip opening and protrusion *= 1 - lip_tension * intensity", {.min = 0, .max = 1});
-  checkFapNames(s, faps, false);
+void ArticulationStyle::describe(config::Schema& s) {
+  s.field("jaw_scale", jaw_scale, "Speech open_jaw *= 1 + jaw_scale * weight (arousal)", {.min = -1, .max = 2});
+  s.field("lip_tension", lip_tension, "Lip opening and protrusion of speech *= 1 - lip_tension * weight",
+          {.min = 0, .max = 1});
 }
 
-void EmotionConfig::describe(config::Schema& s) {
-  s.field("emotions", emotions, "Emotion name -> its expression and how it shapes articulation",
+void ArticulationConfig::describe(config::Schema& s) {
+  s.field("expressions", expressions,
+          "Expression name (as the emotion model names it) -> how it shapes articulation; expressions not "
+          "listed leave articulation alone",
           {.required = true});
 }
 
@@ -167,8 +166,8 @@ PhonemeTable loadPhonemeTable(const std::filesystem::path& file) {
 VisemeConfig loadVisemeConfig(const std::filesystem::path& file) {
   return config::load<VisemeConfig>(file);
 }
-EmotionConfig loadEmotionConfig(const std::filesystem::path& file) {
-  return config::load<EmotionConfig>(file);
+ArticulationConfig loadArticulationConfig(const std::filesystem::path& file) {
+  return config::load<ArticulationConfig>(file);
 }
 
 std::filesystem::path shippedSpeechDir() {

@@ -80,17 +80,17 @@ struct VisemeConfig {
   std::array<face::FapValues, kVisemeCount> targets() const;
 };
 
-// One expression the CLI's --emotion NAME=I can ask for before emotion/ lands.
-struct EmotionExpression {
-  config::OrderedMap<double> faps;  // FAP name -> value at full intensity (FAPU)
-  double jaw_scale = 0;             // articulation: open_jaw of speech *= 1 + jaw_scale * intensity (arousal)
-  double lip_tension = 0;  // articulation: lip opening and protrusion *= 1 - lip_tension * intensity (anger)
+// How one expression of the emotion model shapes articulation at full weight. The expression's
+// FAPs themselves come from emotion/ (its model config); speech/ only adds how it speaks.
+struct ArticulationStyle {
+  double jaw_scale = 0;    // open_jaw of speech *= 1 + jaw_scale * weight (arousal widens the jaw range)
+  double lip_tension = 0;  // lip opening and protrusion of speech *= 1 - lip_tension * weight (anger)
   void describe(config::Schema& s);
 };
 
-// kind "speech-emotions": config/speech/emotions.yaml
-struct EmotionConfig {
-  config::OrderedMap<EmotionExpression> emotions;
+// kind "speech-articulation": config/speech/articulation.yaml
+struct ArticulationConfig {
+  config::OrderedMap<ArticulationStyle> expressions;  // expression name -> style
   void describe(config::Schema& s);
 };
 
@@ -104,9 +104,9 @@ int fapNumberOfName(std::string_view name, std::string_view where, std::string_v
 // Loaders with a check across the whole record (15 visemes, FAP names ...). Throw InputError.
 PhonemeTable loadPhonemeTable(const std::filesystem::path& file);
 VisemeConfig loadVisemeConfig(const std::filesystem::path& file);
-EmotionConfig loadEmotionConfig(const std::filesystem::path& file);
+ArticulationConfig loadArticulationConfig(const std::filesystem::path& file);
 
-// The shipped files: <config dir>/speech/phonemes-LANG.yaml, visemes.yaml, emotions.yaml,
+// The shipped files: <config dir>/speech/phonemes-LANG.yaml, visemes.yaml, articulation.yaml,
 // mouth_pca.json. The phoneme table of a language that has none throws InputError.
 std::filesystem::path shippedSpeechDir();
 PhonemeTable loadShippedPhonemeTable(std::string_view language);

@@ -35,9 +35,9 @@ appraisal:
 
 # The Ekman profiles (in-code defaults) weighted from the PAD point (Mehrabian's octants).
 expressions:
-  - {name: joy, mpeg4_code: 1, faps: {6: 120, 7: 120, 12: 200, 13: 200, 21: 150, 22: 150, 41: 200, 42: 200, 53: 120, 54: 120, 59: 200, 60: 200}, from_emotions: {pleasure: 1}}
-  - {name: sadness, mpeg4_code: 2, faps: {12: -150, 13: -150, 31: 150, 32: 150, 33: -60, 34: -60, 37: 80, 38: 80, 59: -150, 60: -150}, from_emotions: {pleasure: -0.7, arousal: -0.5}}
-  - {name: anger, mpeg4_code: 3, faps: {6: -80, 7: -80, 19: -150, 20: -150, 21: 150, 22: 150, 31: -200, 32: -200, 33: -150, 34: -150, 37: 150, 38: 150, 53: -80, 54: -80}, from_emotions: {pleasure: -0.6, arousal: 0.4, dominance: 0.5}}
+  - {name: joy, mpeg4_code: 1, faps: {4: -80, 5: -40, 6: 120, 7: 120, 8: -100, 9: -100, 12: 330, 13: 330, 21: 150, 22: 150, 41: 200, 42: 200, 51: -80, 52: -40, 53: 120, 54: 120, 55: -100, 56: -100, 59: 330, 60: 330}, from_emotions: {pleasure: 1}}
+  - {name: sadness, mpeg4_code: 2, faps: {5: 60, 12: -200, 13: -200, 19: 120, 20: 120, 31: 200, 32: 200, 33: -80, 34: -80, 35: -60, 36: -60, 37: 80, 38: 80, 52: 60, 59: -200, 60: -200}, from_emotions: {pleasure: -0.7, arousal: -0.5}}
+  - {name: anger, mpeg4_code: 3, faps: {6: -80, 7: -80, 12: -80, 13: -80, 19: -150, 20: -150, 21: 150, 22: 150, 31: -200, 32: -200, 33: -150, 34: -150, 35: -60, 36: -60, 37: 200, 38: 200, 53: -80, 54: -80, 59: -80, 60: -80}, from_emotions: {pleasure: -0.6, arousal: 0.4, dominance: 0.5}}
   - {name: fear, mpeg4_code: 4, faps: {3: 200, 6: 100, 7: 100, 19: -200, 20: -200, 31: 200, 32: 200, 33: 80, 34: 80, 35: 150, 36: 150, 37: 100, 38: 100, 53: 100, 54: 100}, from_emotions: {pleasure: -0.6, arousal: 0.5, dominance: -0.6}}
-  - {name: disgust, mpeg4_code: 5, faps: {5: -150, 10: -150, 11: -150, 12: -100, 13: -100, 52: -150, 59: -100, 60: -100, 61: 100, 62: 100, 63: 150}, from_emotions: {pleasure: -0.5, arousal: -0.2, dominance: 0.3}}
-  - {name: surprise, mpeg4_code: 6, faps: {3: 300, 19: -250, 20: -250, 31: 250, 32: 250, 33: 250, 34: 250, 35: 250, 36: 250}, from_emotions: {arousal: 0.7, pleasure: 0.1}}
+  - {name: disgust, mpeg4_code: 5, faps: {4: -80, 5: -150, 8: -120, 9: -120, 10: -150, 11: -150, 12: -100, 13: -100, 21: 120, 22: 120, 33: -80, 34: -80, 51: -80, 52: -150, 55: -120, 56: -120, 59: -100, 60: -100, 61: 100, 62: 100, 63: 150}, from_emotions: {pleasure: -0.5, arousal: -0.2, dominance: 0.3}}
+  - {name: surprise, mpeg4_code: 6, faps: {3: 300, 4: -80, 5: -150, 19: -250, 20: -250, 31: 250, 32: 250, 33: 250, 34: 250, 35: 250, 36: 250, 51: -80, 52: -150}, from_emotions: {arousal: 0.7, pleasure: 0.1}}

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "emotion/model.h"
 #include "face/fap_file.h"
 #include "speech/wav.h"
 #include "tests/support/run_mien.h"
@@ -41,9 +42,12 @@ TEST(SpeechCli, SayWritesAlignedFapWavAndTimings) {
   }
   EXPECT_EQ(json["words"][0]["word"], "Bob");
   EXPECT_EQ(json["words"].size(), 6u);
-  // Joy at 0.7 is in the frames: the cheeks are lifted (FAP 41) throughout.
+  // Joy at 0.7 is in the frames: the cheeks are lifted (FAP 41) by 0.7 of the Ekman profile.
+  const mien::emotion::Model ekman = mien::emotion::findModel("ekman");
+  const float lift = ekman.expression_faps[static_cast<std::size_t>(ekman.emotionIndex("joy"))][40];
+  ASSERT_GT(lift, 0.0f);
   EXPECT_TRUE(sequence.frames[10].mask[40]);
-  EXPECT_NEAR(sequence.frames[10].values[40], 84.0f, 1.0f);
+  EXPECT_NEAR(sequence.frames[10].values[40], 0.7f * lift, 0.5f);
 
   // The same WAV and timings through `speech animate` (the external-engine path) give a track too.
   const auto again = scratch("bob-again.fap");
@@ -82,9 +86,8 @@ TEST(SpeechCli, BadInputExitsWithTwoAndOneWording) {
   run = runMien("speech say hello --emotion glee=1 --fap " + fap + " --wav " + wav);
   EXPECT_EQ(run.code, 2);
   EXPECT_EQ(run.out,
-            "mien: speech::emotionExpression(): emotion, expected one of: joy, surprise, anger, sadness, "
-            "fear, disgust "
-            "but got \"glee\"\n");
+            "mien: agent::speechSay(): --emotion glee=1, expected an expression of model ekman (joy, sadness, "
+            "anger, fear, disgust, surprise) but got \"glee\"\n");
   run = runMien("speech say \"$(printf 'caf\\351')\" --fap " + fap + " --wav " + wav);
   EXPECT_EQ(run.code, 2);
   EXPECT_EQ(
@@ -118,7 +121,7 @@ TEST(SpeechCli, ShippedModelIsReproducedByTheDocumentedCommand) {
 }
 
 TEST(SpeechCli, ConfigKindsDumpAndCheck) {
-  for (const char* kind : {"speech-phonemes", "speech-visemes", "speech-emotions"}) {
+  for (const char* kind : {"speech-phonemes", "speech-visemes", "speech-articulation"}) {
     const auto dump = runMien(std::string("config dump ") + kind);
     ASSERT_EQ(dump.code, 0) << kind << dump.out;
     const auto file = scratch(std::string(kind) + ".yaml");

@@ -2,6 +2,10 @@
 // rejected with their place and the one wording.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
 #include "config/error.h"
 #include "tests/speech/speech_fixtures.h"
 
@@ -34,8 +38,12 @@ TEST(SpeechConfig, ShippedFilesLoad) {
     for (float f : targets[static_cast<std::size_t>(v)]) energy += std::abs(f);
     EXPECT_GT(energy, 50.0f) << v;
   }
-  for (const char* emotion : {"joy", "surprise", "anger", "sadness", "fear", "disgust"}) {
-    EXPECT_NO_THROW(speech::emotionExpression(assets.emotions, emotion, 0.5)) << emotion;
+  // A style for each of the six expressions of the shipped emotion models.
+  ASSERT_EQ(assets.articulation.expressions.size(), 6u);
+  for (const char* expression : {"joy", "surprise", "anger", "sadness", "fear", "disgust"}) {
+    EXPECT_TRUE(std::any_of(assets.articulation.expressions.begin(), assets.articulation.expressions.end(),
+                            [&](const auto& entry) { return entry.first == expression; }))
+        << expression;
   }
 }
 
@@ -112,25 +120,25 @@ TEST(SpeechConfig, VisemeConfigErrorsNameThePlace) {
             "such file");
 }
 
-TEST(SpeechConfig, EmotionErrors) {
-  const auto& emotions = test::speechAssets().emotions;
-  EXPECT_EQ(loadError([&] { speech::emotionExpression(emotions, "glee", 1); }),
-            "speech::emotionExpression(): emotion, expected one of: joy, surprise, anger, sadness, fear, "
-            "disgust but got "
-            "\"glee\"");
-  EXPECT_EQ(loadError([&] { speech::parseEmotionArgument(emotions, "joy=lots"); }),
-            "speech::parseEmotionArgument(): --emotion, expected NAME=INTENSITY such as joy=0.7 but got "
-            "\"joy=lots\"");
-  EXPECT_EQ(loadError([&] { speech::parseEmotionArgument(emotions, "joy=1.5"); }),
-            "speech::emotionExpression(): intensity of joy, expected a number in [0, 1] but got 1.500000");
-  // Intensity scales the vector; two emotions add up.
-  const auto half = speech::emotionExpression(emotions, "joy", 0.5);
-  const auto full = speech::emotionExpression(emotions, "joy", 1.0);
-  EXPECT_FLOAT_EQ(half.faps[5] * 2, full.faps[5]);
-  const auto both = speech::parseEmotionArgument(emotions, "joy=1,surprise=1");
-  const auto surprise = speech::emotionExpression(emotions, "surprise", 1.0);
-  EXPECT_FLOAT_EQ(both.faps[2], full.faps[2] + surprise.faps[2]);
-  EXPECT_DOUBLE_EQ(both.jaw_scale, full.jaw_scale + surprise.jaw_scale);
+TEST(SpeechConfig, ArticulationStylesAddUpByWeight) {
+  speech::ArticulationConfig styles;
+  styles.expressions = {{"joy", {.jaw_scale = 0.2, .lip_tension = 0.0}}, {"anger", {.jaw_scale = 0.1, .lip_tension = 0.8}}};
+  face::FapValues faps{};
+  faps[11] = 120.0f;
+  const speech::ExpressionWeight weights[] = {{"joy", 0.5}, {"anger", 1.0}, {"anger", 0.5}, {"custom", 1.0}};
+  const speech::ExpressionInput input = speech::speakingExpression(faps, styles, weights);
+  EXPECT_EQ(input.faps[11], 120.0f);                     // the FAPs pass through
+  EXPECT_DOUBLE_EQ(input.jaw_scale, 0.5 * 0.2 + 1.5 * 0.1);  // "custom" has no style: nothing
+  EXPECT_DOUBLE_EQ(input.lip_tension, 1.0);              // 1.5 * 0.8, capped at 1
+}
+
+TEST(SpeechConfig, ArticulationErrorsNameTheKey) {
+  const auto file = std::filesystem::temp_directory_path() / "mien_articulation_bad.yaml";
+  std::ofstream(file) << "expressions:\n  joy: {jaw_scale: 0.2, faps: {open_jaw: 10}}\n";
+  EXPECT_EQ(loadError([&] { speech::loadArticulationConfig(file); }),
+            file.string() + ":2:25: config::load(): unknown key expressions.joy.faps, expected one of: jaw_scale, "
+            "lip_tension but got \"faps\"");
+  std::filesystem::remove(file);
 }
 
 TEST(SpeechConfig, UnknownLanguage) {

@@ -55,8 +55,8 @@ TEST(SpeechOnDefaultHead, BilabialsCloseUnderJoyAndSurprise) {
   const auto& assets = test::speechAssets();
   const std::vector<std::pair<std::string, speech::ExpressionInput>> cases = {
       {"neutral", {}},
-      {"joy=1", speech::emotionExpression(assets.emotions, "joy", 1.0)},
-      {"surprise=1", speech::emotionExpression(assets.emotions, "surprise", 1.0)}};
+      {"joy=1", test::ekmanExpression("joy")},
+      {"surprise=1", test::ekmanExpression("surprise")}};
   for (const auto& [name, expression] : cases) {
     double worst = 0;
     int count = 0;

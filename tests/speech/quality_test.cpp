@@ -58,12 +58,11 @@ std::pair<double, double> worstClosure(const speech::ExpressionInput& expression
 }
 
 TEST(SpeechQuality, BilabialsCloseUnderAnyExpression) {
-  const auto& emotions = speechAssets().emotions;
   const std::vector<std::pair<std::string, speech::ExpressionInput>> cases = {
       {"neutral", {}},
-      {"joy=1", speech::emotionExpression(emotions, "joy", 1.0)},
-      {"surprise=1", speech::emotionExpression(emotions, "surprise", 1.0)},
-      {"joy=1,surprise=1", speech::parseEmotionArgument(emotions, "joy=1,surprise=1")}};
+      {"joy=1", test::ekmanExpression("joy")},
+      {"surprise=1", test::ekmanExpression("surprise")},
+      {"joy=1,surprise=1", test::combined(test::ekmanExpression("joy"), test::ekmanExpression("surprise"))}};
   for (const auto& [name, expression] : cases) {
     int count = 0;
     const auto [plain, coupled] = worstClosure(expression, &count);
@@ -78,7 +77,7 @@ TEST(SpeechQuality, BilabialsCloseUnderAnyExpression) {
 TEST(SpeechQuality, SurpriseOpensTheMouthOutsideBilabials) {
   // The constraint must bite only where it should: surprise keeps its open mouth on vowels.
   const auto& lipsync = speechAssets().lipsync;
-  const auto surprise = speech::emotionExpression(speechAssets().emotions, "surprise", 1.0);
+  const auto surprise = test::ekmanExpression("surprise");
   const auto& [u, plan] = english().front();
   for (const auto& p : u.phonemes) {
     if (p.phoneme != "a") continue;
@@ -94,7 +93,7 @@ TEST(SpeechQuality, SurpriseOpensTheMouthOutsideBilabials) {
 TEST(SpeechQuality, LabiodentalsAndRoundingHoldUnderJoy) {
   const auto& lipsync = speechAssets().lipsync;
   const auto& rules = lipsync.visemes().legibility;
-  const auto joy = speech::emotionExpression(speechAssets().emotions, "joy", 1.0);
+  const auto joy = test::ekmanExpression("joy");
   int labiodentals = 0, rounded = 0;
   for (const auto& [u, plan] : english()) {
     for (std::size_t i = 0; i < u.phonemes.size(); ++i) {

@@ -14,6 +14,7 @@
 
 #include "speech/espeak_engine.h"
 #include "speech/speak.h"
+#include "tests/speech/speech_fixtures.h"
 
 namespace {
 
@@ -60,7 +61,7 @@ void BM_TextToFapTrack(benchmark::State& state) {
     utterances.push_back(espeak().synthesize({.text = sentence, .voice = "en-us"}));
     audio_seconds += utterances.back().duration();
   }
-  const auto joy = speech::emotionExpression(assets().emotions, "joy", 1.0);
+  const auto joy = test::ekmanExpression("joy");
   double best = 1e9;
   std::vector<speech::Speech> tracks(utterances.size());
   for (auto _ : state) {

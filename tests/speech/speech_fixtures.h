@@ -1,12 +1,14 @@
 // Shared by the speech tests: the shipped assets, one espeak-ng engine, the fixed sentence lists.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "emotion/model.h"
 #include "speech/espeak_engine.h"
 #include "speech/speak.h"
 #include "tests/support/shared_data.h"
@@ -16,6 +18,28 @@ namespace mien::test {
 inline const speech::SpeechAssets& speechAssets() {
   static const speech::SpeechAssets assets = speech::loadShippedSpeechAssets();
   return assets;
+}
+
+// Expression `name` of the shipped Ekman model at `intensity`, shaped by the shipped
+// articulation styles: what agent/ hands speech/ for `--emotion NAME=INTENSITY`.
+inline speech::ExpressionInput ekmanExpression(std::string_view name, double intensity = 1.0) {
+  static const emotion::Model model = emotion::findModel("ekman");
+  face::FapValues faps{};
+  for (std::size_t x = 0; x < model.expressionCount(); ++x) {
+    if (model.expression_names[x] != name) continue;
+    for (std::size_t k = 0; k < faps.size(); ++k) faps[k] = static_cast<float>(intensity) * model.expression_faps[x][k];
+  }
+  const speech::ExpressionWeight weight{name, intensity};
+  return speech::speakingExpression(faps, speechAssets().articulation, {&weight, 1});
+}
+
+// Two expressions at once: FAPs add, articulation styles add (tension capped at 1).
+inline speech::ExpressionInput combined(const speech::ExpressionInput& a, const speech::ExpressionInput& b) {
+  speech::ExpressionInput sum = a;
+  for (std::size_t k = 0; k < sum.faps.size(); ++k) sum.faps[k] += b.faps[k];
+  sum.jaw_scale += b.jaw_scale;
+  sum.lip_tension = std::min(1.0, sum.lip_tension + b.lip_tension);
+  return sum;
 }
 
 inline speech::EspeakEngine& espeak() {
