@@ -68,6 +68,20 @@ TEST(Models, ShippedOccFileIsTheInCodeDefault) {
   EXPECT_EQ(config::dump(shipped, ""), config::dump(ModelConfig{}, ""));
 }
 
+TEST(Models, EveryShippedModelShowsTheSameEkmanFaces) {
+  // The six profiles are tuned once (ekmanExpressions()); every shipped model must carry them
+  // unchanged, whatever it maps onto them.
+  const auto reference = ekmanExpressions();
+  for (const ModelEntry& entry : shippedModels()) {
+    const ModelConfig config = config::load<ModelConfig>(entry.file);
+    ASSERT_EQ(config.expressions.size(), reference.size()) << entry.name;
+    for (std::size_t x = 0; x < reference.size(); ++x) {
+      EXPECT_EQ(config.expressions[x].name, reference[x].name) << entry.name;
+      EXPECT_EQ(config.expressions[x].faps, reference[x].faps) << entry.name << " " << reference[x].name;
+    }
+  }
+}
+
 TEST(Models, EkmanProfilesFollowTheFacsDirections) {
   // Signs from expressions_fap.csv: joy raises the lip corners (FAP 12), sadness lowers them,
   // surprise and fear open the jaw (FAP 3), disgust raises the nose (FAP 63).
