@@ -16,6 +16,7 @@ set(mien_face_build_sources
   vrml.cpp
   xface_loader.cpp)
 # Geodesics, the influence builder and its overrides (face-influence).
-list(APPEND mien_face_build_sources geodesic.cpp influence_builder.cpp influence_overrides.cpp procedural_face.cpp)
+list(APPEND mien_face_build_sources geodesic.cpp influence_builder.cpp influence_overrides.cpp procedural_face.cpp
+     skin_attachment.cpp)
 mien_module(face_build SOURCES ${mien_face_build_sources}
             LIBS mien::face mien::config TinyGLTF::TinyGLTF tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)

@@ -8,6 +8,7 @@
 
 #include "config/error.h"
 #include "face/build/geodesic.h"
+#include "face/build/skin_attachment.h"
 #include "face/build/table_writer.h"
 
 namespace mien::face::build {
@@ -423,6 +424,7 @@ InfluenceTable buildInfluence(const FaceModel& model, const InfluenceOptions& op
     builder.applyEdits(overrides);
     builder.emit(rows);
   }
+  attachToSkin(model, options.attach_es * es0, rows);
   std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
     return std::tie(std::get<0>(a), std::get<1>(a), std::get<2>(a)) < std::tie(std::get<0>(b), std::get<1>(b), std::get<2>(b));
   });

@@ -39,7 +39,8 @@
 //     exceeds 1 (FDP vertices excepted): the motion is then a convex combination of the FDPs'.
 //   * Skin: sub-meshes with role kSkin get the regions of the FDPs placed on them, except the
 //     tongue's group 6; the tongue mesh gets the regions of group 6 only. Regions never cross
-//     sub-meshes (paths run along one mesh's edges). Every other part is rigid.
+//     sub-meshes (paths run along one mesh's edges). Every other part is rigid, except where it
+//     lies on the skin (attach_es): eyelashes and the like then follow the skin under them.
 //   * Radius limit: FDPs farther than `radius_es` eye separations (ES0) along the mesh do not
 //     count as candidates; it bounds cost and keeps ears from reaching round the back of the head.
 //     It is measured in FAPU, so it scales with the face, not with the mesh density.
@@ -70,6 +71,9 @@ struct InfluenceOptions {
   // flipped (triangle, frame) pairs of the shared .fap files from 185,055 to 63,686 on the default
   // head and from 35,428 to 26,329 on Song. 0 = the paper's weights.
   int smoothing_passes = 4;
+  // Parts on the skin (face/build/skin_attachment.h): a connected piece of an `other` mesh lying
+  // wholly within this many ES0 of the skin follows the skin under it. 0 = every `other` part rigid.
+  float attach_es = 0.2f;
   InfluenceOverrides overrides;     // designer edits, applied after the automatic build
 };
 

@@ -14,3 +14,5 @@ endif()
 mien_test(face_build_test face SOURCES face_loader_test.cpp default_head_test.cpp face_cli_test.cpp
           LIBS mien::face_build)
 mien_benchmark(face_loader_bench face SOURCES face_loader_bench.cpp LIBS mien::face_build)
+# Parts that ride on the skin (eyelashes ...).
+mien_test(face_attachment_test face SOURCES skin_attachment_test.cpp LIBS mien::face_build)
