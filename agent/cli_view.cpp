@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <iostream>
 #include <memory>
 #include <thread>
@@ -19,8 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "agent/cli.h"
-#include "agent/engine_emotion.h"
-#include "agent/timeline.h"
+#include "agent/live_agent.h"
 #include "config/error.h"
 #include "emotion/personality.h"
 #include "face/build/face_loader.h"
@@ -33,7 +31,6 @@
 #include "render/image.h"
 #include "render/offscreen.h"
 #include "render/video.h"
-#include "speech/espeak_engine.h"
 #include "speech/speak.h"
 
 namespace mien::agent {
@@ -142,13 +139,6 @@ void popUtf8(std::string& text) {
   }
 }
 
-// An utterance on its way: its speech track and when its sound starts on the playback clock.
-struct Utterance {
-  std::unique_ptr<FapSequenceSpeech> track;
-  double start = 0;  // seconds on the playback clock
-  std::string text;
-};
-
 struct ViewOptions {
   std::string model = "default", emotion_model = "ekman", personality = "average", voice = "en";
   std::string script, screenshot, audio_device = "default";
@@ -157,22 +147,23 @@ struct ViewOptions {
   double max_seconds = 0;
 };
 
+// espeak-ng's one sample rate (speech/espeak_engine.h), which the player is opened with.
+constexpr int kSpeechRate = 22050;
+
 void runView(const ViewOptions& options) {
   const std::vector<ScriptStep> script = parseScript(options.script);
 
-  // Emotion, speech and the timeline, as in `mien say`.
-  const emotion::Model model = emotion::findModel(options.emotion_model);
-  const std::vector<double> personality = emotion::findPersonality(options.personality, model);
-  emotion::Engine engine(model, personality);
-  const emotion::State neutral_state = engine.state();
-  engine.appraise({.impulses = parseImpulses(options.emotions, model, kWhere)});
-  EngineEmotion emotion_port(engine);
-  const speech::SpeechAssets assets = speech::loadShippedSpeechAssets();
-  speech::EspeakEngine espeak;
-  TimelineConfig timeline_config;
-  timeline_config.fps = options.fps;
-  Timeline timeline(timeline_config);
-  timeline.attachEmotion(&emotion_port);
+  // Emotion, speech and the timeline: the live agent of `mien say` and `mien serve`.
+  LiveAgent agent({.fps = options.fps,
+                   .emotion_model = options.emotion_model,
+                   .personality = options.personality,
+                   .voice = options.voice});
+  const emotion::Model& model = agent.model();
+  const emotion::State neutral_state = agent.emotion().state();
+  const std::vector<float> start_impulses = parseImpulses(options.emotions, model, kWhere);
+  emotion::AppraisalEvent start_event;
+  start_event.impulses = start_impulses;
+  agent.emotion().appraise(start_event);
 
   std::vector<std::string> warnings;
   const face::FaceModel face_model = face::loadFaceModel(options.model, &warnings);
@@ -185,7 +176,7 @@ void runView(const ViewOptions& options) {
   render::FaceRenderer renderer(face_model);
   const render::Camera home = renderer.defaultCamera();
   // The clock starts with the face on screen, so that --say lines are seen from their start.
-  render::AudioPlayer player(espeak.sampleRate(), options.audio_device);
+  render::AudioPlayer player(kSpeechRate, options.audio_device);
   if (!player.hasDevice())
     std::cerr << "mien view: no audio output (" << player.error()
               << "); speech is silent and the animation follows the system clock\n";
@@ -193,31 +184,32 @@ void runView(const ViewOptions& options) {
   bool camera_moved = false;
 
   // What happened, for the summary on stdout (and the test that reads it).
-  nlohmann::ordered_json triggered = nlohmann::json::array(), spoken = nlohmann::json::array();
+  nlohmann::ordered_json triggered = nlohmann::json::array(), spoken_lines = nlohmann::json::array();
   std::vector<double> peak_emotion(model.emotionCount(), 0.0);
   float max_open_jaw = 0;
 
   std::string line;  // being typed
   bool title_dirty = true;
-  std::deque<Utterance> queued;
-  Utterance current;
+  // The animation's time is the playback clock minus this offset, seconds. Each utterance sets it
+  // so that its first frame falls on its first sound: synthesis takes some tens of milliseconds
+  // while the clock runs on, and the utterance starts at the timeline's next frame.
+  double clock_offset = 0;
 
+  // A new line interrupts the one playing, in the agent and on the device alike.
   const auto speak = [&](const std::string& text) {
-    face::FapValues expression{};
-    const emotion::FapVector now = engine.expressionFaps();
-    std::copy(now.begin(), now.end(), expression.begin());
-    speech::Speech result = speech::speak(espeak, {.text = text, .voice = options.voice}, assets,
-                                          speech::expressionFromFaps(expression), options.fps);
-    std::vector<float> audio(result.utterance.pcm.size());
-    for (std::size_t i = 0; i < audio.size(); ++i)
-      audio[i] = static_cast<float>(result.utterance.pcm[i]) / 32768.0f;
-    Utterance utterance;
-    utterance.track =
-        std::make_unique<FapSequenceSpeech>(std::move(result.faps), audio, result.utterance.sample_rate);
-    utterance.start = player.play(result.utterance.pcm);
-    utterance.text = text;
-    queued.push_back(std::move(utterance));
-    spoken.push_back(text);
+    try {
+      const SpokenUtterance& spoken = agent.say(parseMarks(text, "typed line"));
+      const speech::Utterance& utterance = spoken.speech.utterance;
+      if (utterance.sample_rate != player.sampleRate())
+        throw RuntimeError(errorText(kWhere, "speech sample rate",
+                                     std::to_string(player.sampleRate()) + " Hz",
+                                     std::to_string(utterance.sample_rate) + " Hz"));
+      const double sound = player.play(utterance.pcm, /*interrupt=*/true);
+      clock_offset = sound - static_cast<double>(spoken.start_frame) / options.fps;
+      spoken_lines.push_back(text);
+    } catch (const InputError& error) {
+      std::cerr << "mien view: " << error.what() << "\n";  // a bad mark in a typed line: say so, go on
+    }
   };
 
   window.setEvents({
@@ -256,12 +248,10 @@ void runView(const ViewOptions& options) {
             if (line.empty() && code >= U'0' && code <= U'9') {
               const std::size_t index = code - U'0';
               if (index == 0) {
-                engine.restore(neutral_state);
+                agent.emotion().restore(neutral_state);
                 triggered.push_back("neutral");
               } else if (index <= model.emotionCount()) {
-                std::vector<float> impulses(model.emotionCount(), 0.0f);
-                impulses[index - 1] = 0.8f;
-                engine.appraise({.impulses = impulses});
+                agent.impulse(model.emotion_names[index - 1], 0.8);
                 triggered.push_back(model.emotion_names[index - 1]);
               }
               title_dirty = true;
@@ -290,7 +280,7 @@ void runView(const ViewOptions& options) {
   double last_title = -1;
   const auto dominant = [&] {
     std::size_t best = 0;
-    const auto values = engine.emotions();
+    const auto values = agent.emotion().emotions();
     for (std::size_t e = 1; e < values.size(); ++e)
       if (values[e] > values[best]) best = e;
     return best;
@@ -317,19 +307,14 @@ void runView(const ViewOptions& options) {
     if (options.max_seconds > 0 && now >= options.max_seconds) window.requestClose();
 
     // Step the timeline to the frame being heard; attach each utterance at its first sound.
-    const auto target = static_cast<std::int64_t>(std::floor(now * options.fps));
+    const auto target = static_cast<std::int64_t>(std::floor((now - clock_offset) * options.fps));
     bool stepped = false;
-    while (timeline.frameIndex() <= target) {
-      if (!queued.empty() && timeline.frameIndex() >= std::llround(queued.front().start * options.fps)) {
-        current = std::move(queued.front());
-        queued.pop_front();
-        timeline.attachSpeech(current.track.get());
-      }
-      shown = timeline.step();
-      if (timeline.speaking()) max_open_jaw = std::max(max_open_jaw, shown.values[3 - 1]);
+    while (agent.timeline().frameIndex() <= target) {
+      shown = agent.step();
+      if (agent.speaking()) max_open_jaw = std::max(max_open_jaw, shown.values[3 - 1]);
       stepped = true;
     }
-    const auto emotions = engine.emotions();
+    const auto emotions = agent.emotion().emotions();
     for (std::size_t e = 0; e < emotions.size(); ++e)
       peak_emotion[e] = std::max(peak_emotion[e], emotions[e]);
 
@@ -340,7 +325,7 @@ void runView(const ViewOptions& options) {
       window.setTitle(
           "mien - " +
           (emotions.empty() ? std::string("no emotion") : model.emotion_names[top] + " " + intensity) +
-          (timeline.speaking() ? " - speaking" : "") + " - > " + line + "_");
+          (agent.speaking() ? " - speaking" : "") + " - > " + line + "_");
       title_dirty = false;
       last_title = now;
     }
@@ -362,12 +347,13 @@ void runView(const ViewOptions& options) {
   }
   nlohmann::ordered_json out;
   out["frames_drawn"] = frames_drawn;
-  out["animation_frames"] = timeline.frameIndex();
+  out["animation_frames"] = agent.timeline().frameIndex();
   out["seconds"] = seconds;
   out["clock"] = player.hasDevice() ? "audio" : "system";
   out["audio_error"] = player.error();
   out["emotions_triggered"] = triggered;
-  out["spoken"] = spoken;
+  out["spoken"] = spoken_lines;
+  out["animation_lag"] = clock_offset;
   nlohmann::ordered_json peaks;
   for (std::size_t e = 0; e < peak_emotion.size(); ++e) peaks[model.emotion_names[e]] = peak_emotion[e];
   out["peak_emotions"] = peaks;

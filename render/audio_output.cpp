@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -38,6 +39,7 @@ struct AudioPlayer::Device {
   std::deque<std::int16_t> queue;  // guarded by mutex
   std::int64_t written = 0;        // samples handed to ALSA, guarded by mutex
   bool quit = false;               // guarded by mutex
+  bool restart = false;            // drop the device's buffer before the next write, guarded by mutex
 
   // The clock: samples played at `stamp` (written - delay), published by the feeder.
   std::atomic<std::int64_t> played{0};
@@ -52,6 +54,17 @@ struct AudioPlayer::Device {
       {
         std::lock_guard lock(mutex);
         if (quit) return;
+        if (restart) {
+          // What the device holds but has not played is dropped: the written count falls back to
+          // the played one, so the clock runs on without a jump.
+          snd_pcm_drop(pcm);
+          snd_pcm_prepare(pcm);
+          written = std::min(written, static_cast<std::int64_t>(std::llround(now() * rate)));
+          written_atomic.store(written);
+          played.store(written);
+          stamp_ns.store(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count());
+          restart = false;
+        }
         take = std::min<std::size_t>(queue.size(), chunk);
         std::copy_n(queue.begin(), take, buffer.begin());
         queue.erase(queue.begin(), queue.begin() + static_cast<std::ptrdiff_t>(take));
@@ -144,13 +157,19 @@ bool AudioPlayer::hasDevice() const {
   return device_ != nullptr;
 }
 
-double AudioPlayer::play(std::span<const std::int16_t> pcm) {
+double AudioPlayer::play(std::span<const std::int16_t> pcm, bool interrupt) {
   if (!device_) {
-    const double start = std::max(now(), silent_queue_end_);
+    const double start = interrupt ? now() : std::max(now(), silent_queue_end_);
     silent_queue_end_ = start + static_cast<double>(pcm.size()) / sample_rate_;
     return start;
   }
   std::lock_guard lock(device_->mutex);
+  if (interrupt) {
+    device_->queue.clear();
+    device_->restart = true;
+    device_->queue.insert(device_->queue.end(), pcm.begin(), pcm.end());
+    return device_->now();  // the feeder restarts the device from here
+  }
   const std::int64_t first = device_->written + static_cast<std::int64_t>(device_->queue.size());
   device_->queue.insert(device_->queue.end(), pcm.begin(), pcm.end());
   return static_cast<double>(first) / sample_rate_;
@@ -163,6 +182,7 @@ void AudioPlayer::stop() {
   }
   std::lock_guard lock(device_->mutex);
   device_->queue.clear();
+  device_->restart = true;
 }
 
 double AudioPlayer::now() const {

@@ -38,10 +38,12 @@ class AudioPlayer {
   const std::string& error() const { return error_; }
   int sampleRate() const { return sample_rate_; }
 
-  // Plays `pcm` (mono, sampleRate() Hz) after whatever is still queued, copying it. Returns the
-  // time on now()'s clock, seconds, at which its first sample will be heard.
-  double play(std::span<const std::int16_t> pcm);
-  // Drops whatever is queued and not yet written to the device (an interrupted utterance).
+  // Plays `pcm` (mono, sampleRate() Hz), copying it: after whatever is still queued, or with
+  // `interrupt` at once, dropping the queue and the device's buffer (a new line cuts the old one
+  // off, and its sound starts within a write of now() instead of after the buffer's latency).
+  // Returns the time on now()'s clock, seconds, at which its first sample will be heard.
+  double play(std::span<const std::int16_t> pcm, bool interrupt = false);
+  // Drops whatever is queued and not yet heard (an interrupted utterance).
   void stop();
   // Seconds on the playback clock (see above). Monotonic.
   double now() const;

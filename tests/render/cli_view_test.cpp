@@ -140,7 +140,13 @@ TEST(CliView, OpensDrawsReactsToKeysAndATypedLineThenQuitsOnEscape) {
   EXPECT_GE(summary["seconds"].get<double>(), 2.0);
   EXPECT_GE(summary["frames_drawn"].get<int>(), 10);
   // The system clock drives the animation: one timeline frame per 1/30 s.
-  EXPECT_NEAR(summary["animation_frames"].get<double>(), summary["seconds"].get<double>() * 30.0, 3.0);
+  // The animation lags the clock by the synthesis time of the line (its first frame meets its sound).
+  // (It may be up to a frame early: a line starts at the next frame.)
+  const double lag = summary["animation_lag"].get<double>();
+  EXPECT_GE(lag, -1.0 / 30.0 - 1e-6);
+  EXPECT_LT(lag, 1.0);
+  EXPECT_NEAR(summary["animation_frames"].get<double>(), (summary["seconds"].get<double>() - lag) * 30.0,
+              3.0);
   expectFace(mien::render::readPng(shot));
 }
 
@@ -158,7 +164,10 @@ TEST(CliView, TheAudioDeviceClockDrivesTheAnimation) {
   const double seconds = summary["seconds"].get<double>();
   EXPECT_GE(seconds, 1.5);
   EXPECT_LT(seconds, 3.0);
-  EXPECT_NEAR(summary["animation_frames"].get<double>(), seconds * 25.0, 3.0);
+  const double lag = summary["animation_lag"].get<double>();
+  EXPECT_GE(lag, -1.0 / 25.0 - 1e-6);
+  EXPECT_LT(lag, 1.0);
+  EXPECT_NEAR(summary["animation_frames"].get<double>(), (seconds - lag) * 25.0, 3.0);
 }
 
 }  // namespace

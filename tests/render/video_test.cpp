@@ -253,6 +253,10 @@ TEST(Audio, WithoutADeviceThePlayerIsSilentOnTheSystemClock) {
   const double second = player.play(half_second);
   EXPECT_GE(first, t1);
   EXPECT_NEAR(second - first, 0.5, 1e-9);
+  // Interrupting starts at once instead of after the queue.
+  const double cut_in = player.play(half_second, /*interrupt=*/true);
+  EXPECT_LT(cut_in, first + 0.1);
+  EXPECT_NEAR(player.play(half_second), cut_in + 0.5, 1e-9);
   player.stop();
   EXPECT_GE(player.play(half_second), player.now() - 1e-3);
   EXPECT_EQ(AudioPlayer(22050, "none").error(), "audio output disabled (--audio-device none)");
@@ -273,6 +277,11 @@ TEST(Audio, TheNullDeviceClockKeepsRealTime) {
   const double t1 = player.now();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   EXPECT_NEAR(t1 - t0, wall, 0.1);
+  // An interruption drops the queue (second ends 1 s after first) and starts within a write.
+  const double cut_in = player.play(half_second, /*interrupt=*/true);
+  EXPECT_NEAR(cut_in, player.now(), 0.05);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_NEAR(player.play(half_second), cut_in + 0.5, 0.05);
   double previous = player.now();
   for (int i = 0; i < 1000; ++i) {  // monotonic
     const double t = player.now();
