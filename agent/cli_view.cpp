@@ -188,7 +188,8 @@ void runView(const ViewOptions& options) {
   std::vector<double> peak_emotion(model.emotionCount(), 0.0);
   float max_open_jaw = 0;
 
-  std::string line;  // being typed
+  std::string line;   // being typed
+  std::string title;  // the window's: the strongest emotion, speaking or not, and the line typed
   bool title_dirty = true;
   // The animation's time is the playback clock minus this offset, seconds. Each utterance sets it
   // so that its first frame falls on its first sound: synthesis takes some tens of milliseconds
@@ -322,10 +323,10 @@ void runView(const ViewOptions& options) {
       const std::size_t top = dominant();
       char intensity[16];
       std::snprintf(intensity, sizeof intensity, "%.2f", emotions.empty() ? 0.0 : emotions[top]);
-      window.setTitle(
-          "mien - " +
-          (emotions.empty() ? std::string("no emotion") : model.emotion_names[top] + " " + intensity) +
-          (agent.speaking() ? " - speaking" : "") + " - > " + line + "_");
+      title = "mien - " +
+              (emotions.empty() ? std::string("no emotion") : model.emotion_names[top] + " " + intensity) +
+              (agent.speaking() ? " - speaking" : "") + " - > " + line + "_";
+      window.setTitle(title);
       title_dirty = false;
       last_title = now;
     }
@@ -359,6 +360,7 @@ void runView(const ViewOptions& options) {
   out["peak_emotions"] = peaks;
   out["max_open_jaw"] = max_open_jaw;
   out["typed"] = line;
+  out["title"] = title;
   std::cout << out.dump() << "\n";
 }
 

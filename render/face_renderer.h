@@ -1,6 +1,7 @@
 // Draws a face::FaceModel with OpenGL 3.3 core: smooth-shaded skin, eyes with iris and pupil,
 // teeth and tongue darkened inside the mouth, and a dark mouth cavity behind the lips, under a
-// neutral three-point studio light.
+// neutral three-point studio light. Skin is lit per vertex (Look::per_pixel_skin for per pixel),
+// the other parts per pixel; the pupils follow FAPs 29/30 (setPupilDilation()).
 //
 // The GPU buffers are allocated once, at construction, with each sub-mesh's vertex count. Each
 // frame the caller uploads deformed positions and normals (e.g. face::FaceDeformer's spans) with

@@ -134,6 +134,10 @@ TEST(CliView, OpensDrawsReactsToKeysAndATypedLineThenQuitsOnEscape) {
   EXPECT_EQ(summary["emotions_triggered"], json::array({"joy"}));
   EXPECT_EQ(summary["spoken"], json::array({"Hi there"}));
   EXPECT_EQ(summary["typed"], "h");  // x, Backspace, h, é, Backspace: UTF-8 edited by code point
+  // The title shows the line being typed (and the strongest emotion).
+  const std::string title = summary["title"];
+  EXPECT_EQ(title.rfind("mien - joy 0.", 0), 0u) << title;
+  EXPECT_EQ(title.substr(title.size() - 5), " > h_") << title;
   EXPECT_GT(summary["peak_emotions"]["joy"].get<double>(), 0.5);
   EXPECT_EQ(summary["peak_emotions"]["anger"].get<double>(), 0.0);
   EXPECT_GT(summary["max_open_jaw"].get<double>(), 50.0);  // the lips moved while it spoke
