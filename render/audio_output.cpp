@@ -81,7 +81,10 @@ struct AudioPlayer::Device {
       while (done < chunk) {
         snd_pcm_sframes_t n = snd_pcm_writei(pcm, buffer.data() + done, chunk - done);
         if (n < 0) n = snd_pcm_recover(pcm, static_cast<int>(n), 1);  // an underrun: prepare and go on
-        if (n < 0) return;                                            // the device is gone: the clock stops
+        if (n < 0) {  // the device is gone (unplugged): the clock runs on, on the system clock
+          failed.store(true);
+          return;
+        }
         done += static_cast<snd_pcm_uframes_t>(n);
       }
       snd_pcm_sframes_t delay = 0;
@@ -101,7 +104,8 @@ struct AudioPlayer::Device {
     const double at = static_cast<double>(stamp_ns.load()) * 1e-9;
     const double played_seconds = static_cast<double>(played.load()) / rate;
     const double written_seconds = static_cast<double>(written_atomic.load()) / rate;
-    const double t = std::min(played_seconds + std::max(0.0, secondsSince(start) - at), written_seconds);
+    const double extrapolated = played_seconds + std::max(0.0, secondsSince(start) - at);
+    const double t = failed.load() ? extrapolated : std::min(extrapolated, written_seconds);
     // A report that comes in slower than the extrapolation must not turn the clock back.
     double previous = last.load();
     while (t > previous && !last.compare_exchange_weak(previous, t)) {
@@ -109,6 +113,7 @@ struct AudioPlayer::Device {
     return std::max(t, previous);
   }
   mutable std::atomic<double> last{0.0};
+  std::atomic<bool> failed{false};  // the feeder stopped on an ALSA error
   std::atomic<std::int64_t> written_atomic{0};
 };
 

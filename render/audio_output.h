@@ -11,7 +11,8 @@
 //
 // Without a usable device (a machine with no sound card, as in CI, or `device` "none"), the player
 // is silent: play() only schedules, and now() is std::chrono::steady_clock since construction.
-// error() then says why the device could not be opened; the caller reports it once.
+// error() then says why the device could not be opened; the caller reports it once. A device
+// that fails later (unplugged) goes silent and its clock carries on from the system clock.
 #pragma once
 
 #include <chrono>
