@@ -1,4 +1,4 @@
-mien_test(emotion_test emotion SOURCES appraisal_test.cpp engine_test.cpp model_test.cpp alloc_counter.cpp LIBS mien::emotion)
+mien_test(emotion_test emotion SOURCES appraisal_test.cpp engine_test.cpp model_test.cpp ../support/allocation_counter.cpp LIBS mien::emotion)
 mien_test(emotion_cli_test emotion SOURCES cli_test.cpp)
 if(TARGET emotion_cli_test)
   add_dependencies(emotion_cli_test mien)

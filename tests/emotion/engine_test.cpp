@@ -15,7 +15,7 @@
 #include "helpers.h"
 #include "tests/support/shared_data.h"
 
-#include "alloc_counter.h"
+#include "tests/support/allocation_counter.h"
 
 namespace mien::emotion {
 namespace {
@@ -206,7 +206,7 @@ TEST(EngineAllocation, PerFrameCallsDoNotAllocate) {
   FapVector faps{};
   std::vector<float> weights(engine.model().expressionCount());
   engine.advance(0.01);
-  const long before = mien::test::allocationCount();
+  const std::size_t before = mien::test::allocationCount();
   std::span<const TimedEvent> pending = log.events;
   for (int frame = 1; frame <= 3000; ++frame) {
     pending = pending.subspan(engine.advanceTo(frame * 0.01, pending));
@@ -215,7 +215,7 @@ TEST(EngineAllocation, PerFrameCallsDoNotAllocate) {
     engine.expressionWeights(weights);
     engine.expressionFaps(faps);
   }
-  EXPECT_EQ(mien::test::allocationCount() - before, 0);
+  EXPECT_EQ(mien::test::allocationCount() - before, 0u);
   EXPECT_TRUE(pending.empty());
 }
 

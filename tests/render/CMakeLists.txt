@@ -3,7 +3,7 @@
 # is off for them; ASan's other checks stay on. render_test replaces operator new to count
 # allocations, and Mesa's LLVM JIT then frees with free() what ASan saw it allocate with new: the
 # alloc/dealloc pairing check is off for that reason, not for mien's code.
-mien_test(render_test render SOURCES render_test.cpp allocation_counter.cpp LIBS mien::render mien::face_build)
+mien_test(render_test render SOURCES render_test.cpp ../support/allocation_counter.cpp LIBS mien::render mien::face_build)
 if(TARGET render_test)
   set_tests_properties(render_test PROPERTIES ENVIRONMENT "${mien_test_environment};ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0")
 endif()

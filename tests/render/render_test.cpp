@@ -22,7 +22,7 @@
 #include "face/deformer.h"
 #include "render/offscreen.h"
 #include "render/video.h"
-#include "tests/render/allocation_counter.h"
+#include "tests/support/allocation_counter.h"
 #include "tests/render/test_head.h"
 #include "tests/support/shared_data.h"
 
