@@ -23,7 +23,7 @@
 #include "render/image.h"
 #include "render/offscreen.h"
 #include "render/video.h"
-#include "tests/render/allocation_counter.h"
+#include "tests/support/allocation_counter.h"
 #include "tests/render/test_head.h"
 #include "tests/support/shared_data.h"
 
