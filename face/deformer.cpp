@@ -41,7 +41,7 @@ bool DisplaceJob::run() const {
 FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     : model_(&model), entries_(table.entries().begin(), table.entries().end()), rigid_(table.rigid()) {
   checkTableMatches(table, model, "face::FaceDeformer");
-  fapu_ = computeFapu(model);
+  fapu_ = modelFapu(model);
 
   // Flat buffers, one slice per sub-mesh.
   std::size_t total = 0;
@@ -128,13 +128,45 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
       if (affected[v]) normal_vertices_.push_back(v);
     }
     mesh.normal_vertex_end = static_cast<std::uint32_t>(normal_vertices_.size());
+    const auto& rest = model.meshes[m].positions;
     for (const glm::uvec3& t : triangles) {
       const std::uint8_t write = static_cast<std::uint8_t>((affected[t.x] ? 1 : 0) | (affected[t.y] ? 2 : 0) |
                                                            (affected[t.z] ? 4 : 0));
-      if (write) normal_tris_.push_back({t.x, t.y, t.z, write});
+      const bool moves = touched[t.x] || touched[t.y] || touched[t.z];
+      if (write) {
+        normal_tris_.push_back(
+            {t.x, t.y, t.z, write, moves, glm::cross(rest[t.y] - rest[t.x], rest[t.z] - rest[t.x])});
+      }
     }
     mesh.normal_tri_end = static_cast<std::uint32_t>(normal_tris_.size());
   }
+  // The fold guard's tables: per vertex, the regions it is in (CSR over the flat vertex index).
+  vertex_region_offsets_.assign(total + 1, 0);
+  for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    for (std::uint32_t r = meshes_[m].region_begin; r < meshes_[m].region_end; ++r) {
+      for (std::uint32_t e = regions_[r].begin; e < regions_[r].end; ++e) {
+        ++vertex_region_offsets_[meshes_[m].offset + entries_[e].vertex + 1];
+      }
+    }
+  }
+  for (std::size_t v = 0; v < total; ++v) vertex_region_offsets_[v + 1] += vertex_region_offsets_[v];
+  vertex_regions_.resize(vertex_region_offsets_.back());
+  {
+    std::vector<std::uint32_t> fill(vertex_region_offsets_.begin(), vertex_region_offsets_.end() - 1);
+    for (std::size_t m = 0; m < meshes_.size(); ++m) {
+      for (std::uint32_t r = meshes_[m].region_begin; r < meshes_[m].region_end; ++r) {
+        for (std::uint32_t e = regions_[r].begin; e < regions_[r].end; ++e) {
+          vertex_regions_[fill[meshes_[m].offset + entries_[e].vertex]++] = {r, entries_[e].weight};
+        }
+      }
+    }
+  }
+  region_scale_.assign(regions_.size(), 1.0f);
+  next_scale_.assign(regions_.size(), 1.0f);
+  fault_.assign(regions_.size(), 0.0f);
+  fault_listed_.assign(regions_.size(), 0);
+  fault_regions_.reserve(regions_.size());
+  folded_.reserve(normal_tris_.size());
   if (rigid_.has_jaw) {
     if (const auto chin = model.fdpPosition({2, 1})) {
       const glm::vec2 arm(chin->y - rigid_.jaw_pivot.y, chin->z - rigid_.jaw_pivot.z);
@@ -156,13 +188,16 @@ void FaceDeformer::poseRigid(const Mesh& mesh, const glm::mat3& rotation, const 
   }
 }
 
-void FaceDeformer::recomputeNormals(const Mesh& mesh) {
+std::uint32_t FaceDeformer::recomputeNormals(const Mesh& mesh) {
   glm::vec3* p = local_positions_.data() + mesh.offset;
   glm::vec3* n = local_normals_.data() + mesh.offset;
+  folded_.clear();
   for (std::uint32_t i = mesh.normal_vertex_begin; i < mesh.normal_vertex_end; ++i) n[normal_vertices_[i]] = glm::vec3(0);
   for (std::uint32_t i = mesh.normal_tri_begin; i < mesh.normal_tri_end; ++i) {
     const NormalTri& t = normal_tris_[i];
     const glm::vec3 face = glm::cross(p[t.b] - p[t.a], p[t.c] - p[t.a]);
+    const float rest_area2 = glm::dot(t.rest_normal, t.rest_normal);
+    if (t.moves && rest_area2 > 0 && glm::dot(face, t.rest_normal) < kFoldLimit * rest_area2) folded_.push_back(i);
     if (t.write & 1) n[t.a] += face;
     if (t.write & 2) n[t.b] += face;
     if (t.write & 4) n[t.c] += face;
@@ -172,12 +207,82 @@ void FaceDeformer::recomputeNormals(const Mesh& mesh) {
     const float length = glm::length(normal);
     normal = length > 0 ? normal / length : glm::vec3(0, 0, 1);
   }
+  return static_cast<std::uint32_t>(folded_.size());
+}
+
+void FaceDeformer::displace(const Mesh& mesh, bool from_rest_copy) {
+  const std::span<glm::vec3> local(local_positions_.data() + mesh.offset, mesh.size);
+  if (from_rest_copy) {
+    std::memcpy(local.data(), rest_positions_.data() + mesh.offset, mesh.size * sizeof(glm::vec3));
+  } else {
+    for (std::uint32_t i = mesh.touched_begin; i < mesh.touched_end; ++i) {
+      const std::uint32_t v = touched_[i];
+      local[v] = rest_positions_[mesh.offset + v];
+    }
+  }
+  for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
+    const RegionRef& ref = regions_[r];
+    const float amount = amounts_[ref.slot] * region_scale_[r];
+    if (amount == 0.0f) continue;
+    DisplaceJob{.entries = std::span(entries_).subspan(ref.begin, ref.end - ref.begin),
+                .axis = ref.axis,
+                .amount = amount,
+                .positions = local}
+        .run();
+  }
+}
+
+// For a folded triangle with current dot q = n·n0 (normalized by |n0|^2), region r's share of the
+// motion changes q at the rate g_r = d q / d s_r (s_r its scale): moving corner k by e_axis changes
+// n = (b - a) x (c - a) by e x (c - a) at b, (b - a) x e at c and minus their sum at a. Scaling the
+// regions with g_r < 0 by alpha gives q + (alpha - 1) * sum(s_r g_r) = kFoldTarget.
+void FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
+  const glm::vec3* p = local_positions_.data() + mesh.offset;
+  for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) next_scale_[r] = region_scale_[r];
+  for (std::uint32_t i : folded_) {
+    const NormalTri& t = normal_tris_[i];
+    const glm::vec3 e1 = p[t.b] - p[t.a], e2 = p[t.c] - p[t.a];
+    const float rest_area2 = glm::dot(t.rest_normal, t.rest_normal);
+    const float q = glm::dot(glm::cross(e1, e2), t.rest_normal) / rest_area2;
+    fault_regions_.clear();
+    const std::uint32_t corners[3] = {t.a, t.b, t.c};
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t v = mesh.offset + corners[k];
+      for (std::uint32_t j = vertex_region_offsets_[v]; j < vertex_region_offsets_[v + 1]; ++j) {
+        const VertexRegion& vr = vertex_regions_[j];
+        glm::vec3 axis(0.0f);
+        axis[regions_[vr.region].axis] = 1.0f;
+        // d(n)/d(corner k moving along axis), dotted with n0, per unit displacement.
+        const glm::vec3 at_b = glm::cross(axis, e2), at_c = glm::cross(e1, axis);
+        const glm::vec3 rate = k == 0 ? -(at_b + at_c) : k == 1 ? at_b : at_c;
+        const float g = glm::dot(rate, t.rest_normal) / rest_area2 * vr.weight * amounts_[regions_[vr.region].slot] *
+                        region_scale_[vr.region];
+        if (!fault_listed_[vr.region]) {
+          fault_listed_[vr.region] = 1;
+          fault_regions_.push_back(vr.region);
+        }
+        fault_[vr.region] += g;
+      }
+    }
+    float pushing = 0;  // sum of s_r g_r over the regions that lower q (negative)
+    for (std::uint32_t r : fault_regions_) pushing += std::min(fault_[r], 0.0f);
+    // Cross-axis terms can fold a triangle that no single region pushes: halve all its regions then.
+    const bool linear = pushing < 0 && !last_round;
+    const float alpha = linear ? std::clamp(1.0f - (kFoldTarget - q) / -pushing, 0.0f, 0.9f) : last_round ? 0.0f : 0.5f;
+    for (std::uint32_t r : fault_regions_) {
+      if (!linear || fault_[r] < 0) next_scale_[r] = std::min(next_scale_[r], region_scale_[r] * alpha);
+      fault_[r] = 0.0f;
+      fault_listed_[r] = 0;
+    }
+  }
+  for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) region_scale_[r] = next_scale_[r];
 }
 
 void FaceDeformer::apply(const FapValues& faps) {
   const auto fap = [&](int number) { return finite(faps[static_cast<std::size_t>(number - 1)]); };
   std::fill(amounts_.begin(), amounts_.end(), 0.0f);
   for (const Term& term : terms_) amounts_[term.slot] += finite(faps[term.fap_index]) * term.scale;
+  guard_ = {};
 
   // Jaw: FAP 3 opens (a turn about x through the pivot), 14 thrusts (+z), 15 shifts (x, sign -1).
   glm::mat3 jaw_rotation(1.0f);
@@ -192,32 +297,37 @@ void FaceDeformer::apply(const FapValues& faps) {
 
   for (std::size_t m = 0; m < meshes_.size(); ++m) {
     Mesh& mesh = meshes_[m];
-    const std::span<glm::vec3> local(local_positions_.data() + mesh.offset, mesh.size);
     const bool tongue = static_cast<std::int32_t>(m) == rigid_.tongue_mesh;
     if (mesh.deformable) {
       if (tongue) {
-        std::memcpy(local.data(), rest_positions_.data() + mesh.offset, mesh.size * sizeof(glm::vec3));
         std::memcpy(local_normals_.data() + mesh.offset, rest_normals_.data() + mesh.offset,
                     mesh.size * sizeof(glm::vec3));
-      } else {
-        for (std::uint32_t i = mesh.touched_begin; i < mesh.touched_end; ++i) {
-          const std::uint32_t v = touched_[i];
-          local[v] = rest_positions_[mesh.offset + v];
-        }
       }
       bool moved = false;
       for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
-        const RegionRef& ref = regions_[r];
-        const float amount = amounts_[ref.slot];
-        if (amount == 0.0f) continue;
-        moved = true;
-        DisplaceJob{.entries = std::span(entries_).subspan(ref.begin, ref.end - ref.begin),
-                    .axis = ref.axis,
-                    .amount = amount,
-                    .positions = local}
-            .run();
+        region_scale_[r] = 1.0f;
+        moved = moved || amounts_[regions_[r].slot] != 0.0f;
       }
-      if (moved || mesh.moved_last_frame || tongue) recomputeNormals(mesh);
+      displace(mesh, tongue);
+      if (moved || mesh.moved_last_frame || tongue) {
+        for (int round = 0; moved && recomputeNormals(mesh) > 0 && round <= kFoldRounds; ++round) {
+#ifdef MIEN_NO_FOLD_GUARD
+          break;
+#endif
+          limitFolds(mesh, round == kFoldRounds);
+          displace(mesh, tongue);
+          guard_.rounds = round + 1;
+        }
+        if (!moved) recomputeNormals(mesh);
+        if (guard_.rounds > 0) {
+          for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
+            if (region_scale_[r] < 1.0f) {
+              ++guard_.limited_regions;
+              guard_.smallest_scale = std::min(guard_.smallest_scale, region_scale_[r]);
+            }
+          }
+        }
+      }
       mesh.moved_last_frame = moved;
       if (tongue && rigid_.has_jaw && (jaw_rotation != glm::mat3(1.0f) || jaw_shift != glm::vec3(0.0f))) {
         for (std::size_t i = mesh.offset; i < mesh.offset + mesh.size; ++i) {

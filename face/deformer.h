@@ -18,6 +18,26 @@
 //   * the head turns about the neck pivot last: R = Ry(yaw 49) * Rx(pitch 48) * Rz(roll 50),
 //     low-level motion being in the head's own frame (mpeg4-fba.md §3);
 //   * upper teeth and "other" parts move with the head only.
+// The jaw carries the lower lip: the builder gives 2.1's regions (moved by FAPs 3, 14, 15) weight
+// 1 on the lower lip and chin (face/build/influence_builder.h), so the lips part as the jaw opens.
+//
+// FAPU: the model's declared FAPU when its source states them (modelFapu: an Xface .fdp's <fapu>),
+// else the FDP measurement (computeFapu). FAP streams made for a face package were authored against
+// its stated units: Song's MNS0 is 13.9 there, 8.9 by the standard's formula, and its mouth FAPs
+// move 1.57 times as far with the stated one, as its authors saw them move.
+//
+// Fold guard (not in the paper): FAP values are unbounded and regions add up, so a frame can ask
+// for more than the skin can give, e.g. both inner brows squeezed by 0.4 ES0 toward each other
+// when they are 0.42 ES0 apart (Crystal TTVS interpolation_emot.fap). Such a frame would turn
+// triangles over (inside out). After displacing, each moved triangle is checked against its rest
+// normal n0: when dot(n, n0) < kFoldLimit * |n0|^2 (n, n0 unnormalized: the posed triangle's area
+// projected on its rest plane fell under kFoldLimit of its rest area), the regions that push it
+// there (those whose displacement lowers the dot, a derivative exact per axis) are scaled down
+// for this frame, just enough by the linearization to reach kFoldTarget, and the mesh is displaced
+// again; at most kFoldRounds rounds, then the regions still at fault are stopped. Frames that fold
+// nothing (all ordinary expressions and speech) cost one dot product per moved triangle more.
+// lastFoldGuard() reports what it did.
+//
 // Pupil dilation (29, 30) changes no geometry (it belongs to the eye texture): it does nothing.
 // A part the model lacks makes its FAPs do nothing; the builder warned about it once.
 //
@@ -53,8 +73,19 @@ struct DisplaceJob {
   bool run() const;
 };
 
+// What the fold guard did in the last apply() (see above).
+struct FoldGuardReport {
+  int rounds = 0;                    // re-displacements; 0 = the frame folded nothing
+  std::uint32_t limited_regions = 0; // (FDP, axis) regions scaled down
+  float smallest_scale = 1;          // the most a region's displacement was scaled, in [0, 1]
+};
+
 class FaceDeformer {
  public:
+  static constexpr float kFoldLimit = 0.05f;   // of the rest area, projected; below it: folding
+  static constexpr float kFoldTarget = 0.15f;  // what a guard round aims for
+  static constexpr int kFoldRounds = 6;
+
   // Allocates everything once. `model` must outlive the deformer (its triangles are read per
   // frame). Throws InputError when `table` was not built from `model` (checkTableMatches).
   FaceDeformer(const FaceModel& model, const InfluenceTable& table);
@@ -71,6 +102,9 @@ class FaceDeformer {
   std::span<const glm::vec3> normals(std::size_t mesh) const;
   // The posed position of FDP `id`. Precondition: the model has it.
   glm::vec3 featurePoint(FdpId id) const;
+  // The FAPU this deformer animates with (modelFapu of the model).
+  const Fapu& fapu() const { return fapu_; }
+  const FoldGuardReport& lastFoldGuard() const { return guard_; }
 
  private:
   struct Mesh {
@@ -95,10 +129,20 @@ class FaceDeformer {
   struct NormalTri {
     std::uint32_t a, b, c;  // mesh-local vertex indices
     std::uint8_t write;     // bit i set: corner i belongs to the recomputed set
+    bool moves;             // some corner is in a region: the fold guard checks it
+    glm::vec3 rest_normal;  // cross(b - a, c - a) at rest, unnormalized
+  };
+  struct VertexRegion {     // vertex v is in region `region` with `weight`
+    std::uint32_t region;
+    float weight;
   };
 
   void poseRigid(const Mesh& mesh, const glm::mat3& rotation, const glm::vec3& centre, const glm::vec3& shift);
-  void recomputeNormals(const Mesh& mesh);
+  void displace(const Mesh& mesh, bool from_rest_copy);
+  // Normals of the moved vertices; returns how many moved triangles fold (recorded in folded_).
+  std::uint32_t recomputeNormals(const Mesh& mesh);
+  // One guard round over folded_: lowers region_scale_ of the regions at fault.
+  void limitFolds(const Mesh& mesh, bool last_round);
 
   const FaceModel* model_;
   std::vector<InfluenceEntry> entries_;
@@ -106,6 +150,15 @@ class FaceDeformer {
   std::vector<Mesh> meshes_;
   std::vector<Term> terms_;
   std::vector<float> amounts_;
+  std::vector<float> region_scale_;                       // per region, this frame's guard scale
+  std::vector<std::uint32_t> vertex_region_offsets_;      // per flat vertex + 1: into vertex_regions_
+  std::vector<VertexRegion> vertex_regions_;
+  std::vector<std::uint32_t> folded_;                      // normal_tris_ indices, this round
+  std::vector<float> fault_;                               // per region: d(dot)/d(scale), scratch
+  std::vector<std::uint8_t> fault_listed_;                 // per region: in fault_regions_, scratch
+  std::vector<std::uint32_t> fault_regions_;               // regions with fault_ set, scratch
+  std::vector<float> next_scale_;                          // per region, scratch
+  FoldGuardReport guard_;
   std::vector<RegionRef> regions_;
   std::vector<std::uint32_t> touched_;
   std::vector<std::uint32_t> normal_vertices_;

@@ -15,6 +15,10 @@ namespace {
 
 constexpr std::string_view kBuild = "face::build::buildInfluence";
 constexpr float kHalfPi = std::numbers::pi_v<float> / 2;
+constexpr float kOutwardReach = 1.0f;  // of the search radius
+// The jaw regions fade as 1.5 x the y-pass weights' sum beyond the hull: 2 x folded the skin under
+// the chin (74 triangles at open_jaw 700 on the default head), 1 to 1.5 fold 2.
+constexpr float kJawFade = 1.5f;
 
 struct ResolvedOverride {
   FdpId fdp;
@@ -36,6 +40,12 @@ std::array<std::uint8_t, 256> axisMasks() {
     }
   }
   return masks;
+}
+
+// The FDPs that the jaw carries (2.1's regions, see influence_builder.h).
+bool jawCarries(FdpId id) {
+  static constexpr FdpId kJaw[] = {{2, 1}, {2, 3}, {2, 8}, {2, 9}, {2, 10}, {8, 2}, {8, 7}, {8, 8}};
+  return std::find(std::begin(kJaw), std::end(kJaw), id) != std::end(kJaw);
 }
 
 std::uint8_t axisMask(FdpId id) {
@@ -166,6 +176,7 @@ class MeshBuilder {
   MeshBuilder(const SubMesh& mesh, std::uint32_t mesh_index, std::vector<FeaturePoint> fdps, float radius,
               std::span<const ResolvedOverride> overrides)
       : mesh_(mesh), mesh_index_(mesh_index), fdps_(std::move(fdps)), solver_(mesh.positions, mesh.triangles) {
+    outward_reach_ = radius * kOutwardReach;
     const std::size_t n = mesh.positions.size();
     const std::size_t f_count = fdps_.size();
     scale_.assign(f_count * 3, 1.0f);
@@ -284,8 +295,11 @@ class MeshBuilder {
           num += between * cos;
           den += cos;
         }
-        // No fellow on P's side (a single candidate, or P beyond the hull): F_k's reach.
-        const float balanced = den > 0 ? num / den : reach_[c.fdp * 3 + axis];
+        // Fellows that lie only partly on P's side (sum of cosines under 1: P towards the edge of
+        // the FDPs' hull) hand the rest of the balance to the outward reach, so d moves smoothly
+        // from the paper's balance to the outward reach as the last fellow turns sideways.
+        const float outward = std::max(reach_[c.fdp * 3 + axis], outward_reach_);
+        const float balanced = den >= 1 ? num / den : num + outward * (1 - den);
         const float scale = scale_[c.fdp * 3 + axis];
         weight[k] = std::clamp(std::sin(kHalfPi * (1.0f - c.distance / (scale * balanced))), 0.0f, 1.0f);
         sum += weight[k];
@@ -295,6 +309,35 @@ class MeshBuilder {
         const float w = weight[k] * norm;
         if (w >= InfluenceOptions::kMinWeight) rows_[cands[chosen[k]].fdp * 3 + axis].push_back({v, w});
       }
+    }
+  }
+
+  // The jaw's regions (2.1 along x, y and z, moved by FAPs 15, 3 and 14 only): the jaw carries the
+  // chin and the lower lip, so its weight at P is the jaw FDPs' share of P's y-pass weights,
+  // faded where those weights fade (beyond the FDPs' hull): w = (S_jaw / S_all) * min(1, kJawFade S_all).
+  // It is 1 on the lower lip and chin, 0 on the upper lip and at the lip corners.
+  void jawRegions() {
+    std::int32_t chin = -1;
+    for (std::size_t f = 0; f < fdps_.size(); ++f) {
+      if (fdps_[f].id == FdpId{2, 1}) chin = static_cast<std::int32_t>(f);
+    }
+    if (chin < 0) return;
+    const std::size_t n = mesh_.positions.size();
+    std::vector<float> all(n, 0.0f), jaw(n, 0.0f);
+    for (std::size_t f = 0; f < fdps_.size(); ++f) {
+      for (const InfluenceEntry& e : rows_[f * 3 + 1]) {
+        all[e.vertex] += e.weight;
+        if (jawCarries(fdps_[f].id)) jaw[e.vertex] += e.weight;
+      }
+    }
+    std::vector<InfluenceEntry> field;
+    for (std::uint32_t v = 0; v < n; ++v) {
+      if (!(all[v] > 0)) continue;
+      const float w = std::min(1.0f, jaw[v] / all[v] * std::min(1.0f, kJawFade * all[v]));
+      if (w >= InfluenceOptions::kMinWeight) field.push_back({v, w});
+    }
+    for (int a = 0; a < 3; ++a) {
+      if (axisMask(FdpId{2, 1}) & (1 << a)) rows_[static_cast<std::size_t>(chin) * 3 + a] = field;
     }
   }
 
@@ -319,8 +362,9 @@ class MeshBuilder {
           in_support[e.vertex] = 1;
           support.push_back(e.vertex);
         }
+        const bool jaw = fdps_[f].id == FdpId{2, 1};  // its carried FDPs stay at 1 on every axis
         for (std::size_t g = 0; g < fdps_.size(); ++g) {
-          if (axisMask(fdps_[g].id) & (1 << a)) pinned[fdps_[g].vertex] = 1;
+          if ((axisMask(fdps_[g].id) & (1 << a)) || (jaw && jawCarries(fdps_[g].id))) pinned[fdps_[g].vertex] = 1;
         }
         for (int pass = 0; pass < passes; ++pass) {
           for (std::uint32_t v : support) {
@@ -392,11 +436,26 @@ class MeshBuilder {
   GeodesicSolver solver_;
   std::vector<float> scale_;  // per (fdp, axis): override reach
   std::vector<float> reach_;  // per (fdp, axis): distance to the nearest other FDP of the pass
+  float outward_reach_ = 0;   // how far a region reaches beyond the FDPs' hull
   std::vector<float> between_;  // per (fdp, fdp): path length, infinity beyond the radius
   std::vector<std::uint32_t> offsets_;
   std::vector<Candidate> candidates_;
   std::vector<std::vector<InfluenceEntry>> rows_;  // per (fdp, axis)
 };
+
+// (L / mean edge)^2 umbrella passes diffuse about L (see InfluenceOptions::smoothing_es).
+int smoothingPasses(const SubMesh& mesh, float length) {
+  if (!(length > 0) || mesh.triangles.empty()) return 0;
+  double total = 0;
+  for (const glm::uvec3& t : mesh.triangles) {
+    const auto& p = mesh.positions;
+    total += glm::distance(p[t.x], p[t.y]) + glm::distance(p[t.y], p[t.z]) + glm::distance(p[t.z], p[t.x]);
+  }
+  const double edge = total / (3.0 * static_cast<double>(mesh.triangles.size()));
+  if (!(edge > 0)) return 0;
+  const double passes = std::round(std::pow(length / edge, 2.0));
+  return static_cast<int>(std::min<double>(passes, InfluenceOptions::kMaxSmoothingPasses));
+}
 
 }  // namespace
 
@@ -419,7 +478,8 @@ InfluenceTable buildInfluence(const FaceModel& model, const InfluenceOptions& op
     if (fdps.empty()) continue;
     MeshBuilder builder(mesh, m, std::move(fdps), options.radius_es * es0, overrides);
     for (int axis = 0; axis < 3; ++axis) builder.pass(axis);
-    builder.smooth(options.smoothing_passes);
+    builder.jawRegions();
+    builder.smooth(smoothingPasses(mesh, options.smoothing_es * es0));
     builder.applyEdits(overrides);
     builder.emit(rows);
   }

@@ -30,9 +30,22 @@
 //   * A vertex on an FDP's own vertex belongs to that FDP alone: weight 1 there, 0 for the others.
 //     So a FAP moves its FDP exactly.
 //   * A single candidate, or no fellow on P's side (P beyond the feature points' hull, under the
-//     chin say): the balance has nothing to weigh, so d is F_k's reach, the path length to the
-//     nearest other FDP of the pass. The region fades out beyond the hull instead of stopping
-//     (a hull FDP moving alone would crease the skin).
+//     chin say): the balance has nothing to weigh, so d is the outward reach R_out, the search
+//     radius (or the path to the nearest other FDP of the pass when that is longer). The region
+//     fades out beyond the hull instead of stopping, and slowly: with the nearest FDP's distance
+//     (our first choice) a brow raised by 600 ENS or a jaw opened by 700 MNS folded the skin above
+//     the brow and under the chin. Fellows only partly on P's side (Σ cos θ_ki < 1, P near the
+//     edge of the hull) hand the rest of the balance to R_out: d = Σ d_ki cos θ_ki + R_out (1 - Σ
+//     cos θ_ki), so d does not jump where the last fellow turns sideways.
+//   * The jaw (not in the paper: MPEG-4 leaves opening the lips to the lip FAPs, but a lower lip
+//     that stays while the chin drops stretches the skin between them until it folds, and the lips
+//     would not part): 2.1's regions (moved by open_jaw 3, thrust_jaw 14, shift_jaw 15 only) are
+//     replaced by the jaw's field, the share of the jaw FDPs (2.1, 2.3, 2.8, 2.9, 2.10, 8.2, 8.7,
+//     8.8) in P's y-pass weights, faded beyond the hull: w = S_jaw / S_all * min(1, 1.5 S_all).
+//     It is 1 on the lower lip and the chin, 0 on the upper lip and at the lip corners, so the
+//     lips part when the jaw opens and the lip FAPs move the lower lip relative to the jaw. (Adding
+//     the jaw's motion to each lower-lip FDP instead folded the skin at each one: the paper's
+//     weights of FDPs moving together sum to less than 1 between them, 0.76 under 8.2.)
 //   * Overlapping regions add their displacements at run time (each FAP moves its FDP
 //     independently, as MPEG-4 defines). So that regions of FDPs moving together never push a
 //     vertex past them, the weights of a vertex in one pass are divided by their sum when it
@@ -64,12 +77,16 @@ namespace mien::face::build {
 struct InfluenceOptions {
   static constexpr float kMinWeight = 1e-3f;
   float radius_es = 1.0f;           // candidate search radius, in ES0 (= 1024 ES) along edges
-  // Umbrella passes over each region after the build: not in the paper. Its set selection is
+  // Umbrella smoothing of each region after the build: not in the paper. Its set selection is
   // discrete, so weights jump between some neighbouring vertices (Influence.MostlyContinuous...)
-  // and large FAPs fold the skin there. 4 passes (inside each region, which never grows) cut the
-  // flipped (triangle, frame) pairs of the shared .fap files from 185,055 to 63,686 on the default
-  // head and from 35,428 to 26,329 on Song. 0 = the paper's weights.
-  int smoothing_passes = 4;
+  // and large FAPs fold the skin there. The umbrella operator diffuses over about
+  // edge * sqrt(passes), so the number of passes follows the mesh: passes = round((L / e)^2) with
+  // L = smoothing_es * ES0 and e the mesh's mean edge length, at most kMaxSmoothingPasses (a fixed
+  // count made a mesh twice as dense smooth half as far: p95 of the density test 12.5 % against
+  // 7.7 %). The default L gives 4 passes on the procedural face at 41 columns, 13 on the default
+  // head, 3 on Song. 0 = the paper's weights.
+  static constexpr int kMaxSmoothingPasses = 48;
+  float smoothing_es = 0.19f;
   InfluenceOverrides overrides;     // designer edits, applied after the automatic build
 };
 

@@ -15,6 +15,7 @@
 #include "face/build/procedural_face.h"
 #include "face/fap_file.h"
 #include "face/high_level.h"
+#include "tests/face/face_fixtures.h"
 #include "tests/support/shared_data.h"
 
 // malloc/free back the counting operator new below, on purpose.
@@ -99,8 +100,9 @@ TEST(Deformer, AcrossTheMouthTheOtherLipStaysStill) {
 TEST(Deformer, DensityIndependence) {
   // The same surface at 41 and 81 columns (the fine grid holds every coarse vertex): a mixed
   // expression displaces matching vertices alike. Tolerance, relative to the largest displacement:
-  // mean difference under 3 %, 95th percentile under 10 %. (The worst single vertex differs more,
-  // where a region's set of FDPs changes between neighbouring vertices; see MostlyContinuous.)
+  // mean difference under 2 %, 95th percentile under 9 % (measured: 1.34 % and 7.69 %). The worst
+  // single vertex differs more (42 %, between the inner brows), where a region's set of FDPs
+  // changes between neighbouring vertices; see MostlyContinuous.
   const FapValues expression = faps({{3, 300}, {5, -150}, {12, 200}, {13, 200}, {31, 150}, {32, 150}, {19, 300},
                                      {39, 100}, {53, 80}, {54, 80}});
   const FaceModel coarse = proceduralFace({.columns = 41, .eyes = false, .teeth = false, .tongue = false});
@@ -132,8 +134,8 @@ TEST(Deformer, DensityIndependence) {
   std::printf("density independence (41 vs 81 columns): largest displacement %.4f; difference mean %.2f %%, "
               "95th percentile %.2f %%, worst %.1f %%\n",
               largest, 100 * mean / largest, 100 * p95 / largest, 100 * differences.back() / largest);
-  EXPECT_LT(mean, 0.03 * largest);
-  EXPECT_LT(p95, 0.10f * largest);
+  EXPECT_LT(mean, 0.02 * largest);
+  EXPECT_LT(p95, 0.09f * largest);
 }
 
 TEST(Deformer, RigidParts) {
@@ -234,7 +236,8 @@ TEST(DisplaceJob, ValidatesBeforeWriting) {
   EXPECT_EQ(short_positions[0], glm::vec3(0));
 }
 
-// Plays every .fap file of the shared data on the procedural face; returns the flipped triangles.
+// Plays every .fap file of the shared data on the procedural face; returns the flipped triangles
+// (test::flippedTriangles).
 int playSharedFapFiles(const std::filesystem::path& root, bool* all_finite) {
   const FaceModel face = proceduralFace({.columns = 61});
   FaceDeformer deformer(face, buildInfluence(face));
@@ -246,19 +249,13 @@ int playSharedFapFiles(const std::filesystem::path& root, bool* all_finite) {
     const FapSequence sequence = readFapFile(entry.path());
     ++files;
     for (const FapFrame& frame : sequence.frames) {
-      deformer.apply(expandHighLevel(frame, tables));
+      const FapValues values = expandHighLevel(frame, tables);
+      deformer.apply(values);
       ++frames;
       for (std::size_t m = 0; m < deformer.meshCount(); ++m) {
-        const auto posed = deformer.positions(m);
-        for (const glm::vec3& p : posed) *all_finite = *all_finite && std::isfinite(p.x + p.y + p.z);
-        if (face.meshes[m].role != PartRole::kSkin) continue;
-        for (const glm::uvec3& t : face.meshes[m].triangles) {
-          const auto& rest = face.meshes[m].positions;
-          const glm::vec3 n0 = glm::cross(rest[t.y] - rest[t.x], rest[t.z] - rest[t.x]);
-          const glm::vec3 n1 = glm::cross(posed[t.y] - posed[t.x], posed[t.z] - posed[t.x]);
-          flipped += glm::dot(n0, n1) <= 0.0f;
-        }
+        for (const glm::vec3& p : deformer.positions(m)) *all_finite = *all_finite && std::isfinite(p.x + p.y + p.z);
       }
+      flipped += test::flippedTriangles(face, deformer, values);
     }
   }
   std::printf("played %d .fap files, %d frames on the procedural face: %d flipped (triangle, frame) pairs\n", files,
@@ -274,14 +271,64 @@ TEST(Deformer, SharedFapFilesPlayWithoutNaN) {
   EXPECT_TRUE(finite);
 }
 
-// Known to fail (issue 3 asks for none): the paper's discrete FDP selection leaves weight jumps
-// between neighbouring vertices (Influence.MostlyContinuousAcrossTheSkin), and large FAPs fold
-// the skin there. Kept, disabled, so that the gap stays visible; run with
-// --gtest_also_run_disabled_tests.
-TEST(Deformer, DISABLED_SharedFapFilesPlayWithoutFlippedTriangles) {
+TEST(Deformer, SharedFapFilesPlayWithoutFlippedTriangles) {
   MIEN_REQUIRE_SHARED_DATA(root, "");
   bool finite = false;
   EXPECT_EQ(playSharedFapFiles(root, &finite), 0);
+}
+
+// The fold guard: a brow squeezed far past its fellow would turn the skin over; the guard scales
+// that region down just enough, and leaves a frame that folds nothing exact.
+TEST(Deformer, FoldGuardStopsFoldsAndLeavesOrdinaryFramesExact) {
+  const FaceModel face = proceduralFace({.columns = 31});
+  FaceDeformer deformer(face, buildInfluence(face));
+  const FapValues squeezed = faps({{37, 4000}});
+  deformer.apply(squeezed);
+  EXPECT_EQ(test::flippedTriangles(face, deformer, squeezed), 0);
+  EXPECT_GT(deformer.lastFoldGuard().rounds, 0);
+  EXPECT_GE(deformer.lastFoldGuard().limited_regions, 1u);
+  EXPECT_LT(deformer.lastFoldGuard().smallest_scale, 1.0f);
+  EXPECT_GE(deformer.lastFoldGuard().smallest_scale, 0.0f);
+  const glm::vec3 brow = *face.fdpPosition({4, 1});
+  EXPECT_LT(deformer.featurePoint({4, 1}).x, brow.x);  // still squeezed towards the midline (-x), less far
+  EXPECT_GT(deformer.featurePoint({4, 1}).x, brow.x - 4000 * deformer.fapu().es);
+
+  deformer.apply(faps({{37, 40}}));
+  EXPECT_EQ(deformer.lastFoldGuard().rounds, 0);
+  EXPECT_EQ(deformer.lastFoldGuard().limited_regions, 0u);
+  EXPECT_EQ(deformer.lastFoldGuard().smallest_scale, 1.0f);
+  EXPECT_NEAR(deformer.featurePoint({4, 1}).x, brow.x - 40 * deformer.fapu().es, 1e-6f);
+}
+
+// The deformer animates with the FAPU the model declares, else with the measured ones.
+TEST(Deformer, UsesTheDeclaredFapuWhenTheModelStatesThem) {
+  FaceModel face = proceduralFace({.columns = 21});
+  const Fapu measured = computeFapu(face);
+  EXPECT_EQ(FaceDeformer(face, buildInfluence(face)).fapu().mns, measured.mns);
+  Fapu declared = measured;
+  declared.mns *= 1.5f;
+  face.declared_fapu = declared;
+  FaceDeformer deformer(face, buildInfluence(face));
+  EXPECT_EQ(deformer.fapu().mns, declared.mns);
+  deformer.apply(faps({{5, 100}}));
+  EXPECT_NEAR(deformer.featurePoint({2, 3}).y - face.fdpPosition({2, 3})->y, 100 * declared.mns, 1e-6f);
+}
+
+// open_jaw carries the lower lip down with the chin; the upper lip and the corners stay.
+TEST(Deformer, TheJawCarriesTheLowerLip) {
+  const FaceModel face = proceduralFace({.columns = 41});
+  FaceDeformer deformer(face, buildInfluence(face));
+  const float mns = deformer.fapu().mns;
+  deformer.apply(faps({{3, 200}}));
+  EXPECT_NEAR(deformer.featurePoint({2, 1}).y - face.fdpPosition({2, 1})->y, -200 * mns, 1e-6f);
+  EXPECT_NEAR(deformer.featurePoint({2, 3}).y - face.fdpPosition({2, 3})->y, -200 * mns, 1e-6f);
+  EXPECT_NEAR(deformer.featurePoint({8, 2}).y - face.fdpPosition({8, 2})->y, -200 * mns, 1e-6f);
+  EXPECT_EQ(deformer.featurePoint({2, 2}), *face.fdpPosition({2, 2}));
+  EXPECT_EQ(deformer.featurePoint({8, 1}), *face.fdpPosition({8, 1}));
+  EXPECT_EQ(deformer.featurePoint({2, 4}), *face.fdpPosition({2, 4}));
+  // The lip FAPs then move the lower lip relative to the jaw.
+  deformer.apply(faps({{3, 200}, {5, 50}}));
+  EXPECT_NEAR(deformer.featurePoint({2, 3}).y - face.fdpPosition({2, 3})->y, -150 * mns, 1e-5f);
 }
 
 }  // namespace

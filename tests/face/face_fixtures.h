@@ -4,6 +4,9 @@
 #include <string>
 #include <vector>
 
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "face/deformer.h"
 #include "face/face_model.h"
 
 namespace mien::face::test {
@@ -43,6 +46,34 @@ inline SubMesh strip(int count, float x0, float height) {
   }
   mesh.normals = computeNormals(mesh.positions, mesh.triangles);
   return mesh;
+}
+
+// Flipped triangles of the posed skin (issue 3's "no flipped triangle"). A skin triangle of non-zero
+// rest area is flipped when its posed normal points against its rest normal turned by the frame's
+// head rotation: dot(n_posed, R n_rest) <= 0, R = Ry(FAP 49) Rx(FAP 48) Rz(FAP 50) as the deformer
+// turns the head. (The turn is rigid and flips nothing; against the unturned rest normal, a triangle
+// that the expression stood on edge would count as flipped once the head tilts.)
+inline int flippedTriangles(const FaceModel& model, const FaceDeformer& deformer, const FapValues& faps) {
+  const auto angle = [&](int fap) {
+    const float v = faps[static_cast<std::size_t>(fap - 1)];
+    return std::isfinite(v) ? v * Fapu::kAngle : 0.0f;
+  };
+  const glm::mat3 turn(glm::rotate(glm::mat4(1), angle(49), glm::vec3(0, 1, 0)) *
+                       glm::rotate(glm::mat4(1), angle(48), glm::vec3(1, 0, 0)) *
+                       glm::rotate(glm::mat4(1), angle(50), glm::vec3(0, 0, 1)));
+  int flipped = 0;
+  for (std::size_t m = 0; m < model.meshes.size(); ++m) {
+    if (model.meshes[m].role != PartRole::kSkin) continue;
+    const auto& rest = model.meshes[m].positions;
+    const auto posed = deformer.positions(m);
+    for (const glm::uvec3& t : model.meshes[m].triangles) {
+      const glm::vec3 n0 = glm::cross(rest[t.y] - rest[t.x], rest[t.z] - rest[t.x]);
+      if (!(glm::dot(n0, n0) > 0)) continue;
+      const glm::vec3 n1 = glm::cross(posed[t.y] - posed[t.x], posed[t.z] - posed[t.x]);
+      flipped += glm::dot(n1, turn * n0) <= 0;
+    }
+  }
+  return flipped;
 }
 
 }  // namespace mien::face::test

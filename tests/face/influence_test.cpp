@@ -38,7 +38,7 @@ FaceModel lineModel() {
 
 TEST(Influence, LineByHand) {
   const FaceModel model = lineModel();
-  const InfluenceTable table = buildInfluence(model, {.radius_es = 10, .smoothing_passes = 0});
+  const InfluenceTable table = buildInfluence(model, {.radius_es = 10, .smoothing_es = 0});
   const float pi = std::numbers::pi_v<float>;
   // x pass (FAP 6 moves 2.4 along x, FAP 7 2.5). Vertex x = 1: both FDPs influence it; 2.4's
   // fellow 2.5 lies 4 away in P's direction: d = 4, W = sin(pi/2 * 3/4); 2.5's: W = sin(pi/2 * 1/4).
@@ -53,12 +53,14 @@ TEST(Influence, LineByHand) {
   EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 1), 1);
   EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 5), 0);
   EXPECT_FLOAT_EQ(weightOf(table, {2, 5}, 0, 0, 5), 1);
-  // x = -1, outside: 2.5 is beyond 2.4's plane, a single candidate; d is 2.4's reach (4).
-  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 0), w1);
+  // x = -1, outside: 2.5 is beyond 2.4's plane, a single candidate; d is the outward reach, the
+  // search radius (10 ES0 = 20), as it exceeds 2.4's distance to 2.5 (4).
+  const float outside = std::sin(pi / 2 * (1 - 1.0f / 20));
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 0), outside);
   EXPECT_FLOAT_EQ(weightOf(table, {2, 5}, 0, 0, 0), 0);
   // x = 3 mirrors x = 1; x = 5 mirrors x = -1.
   EXPECT_FLOAT_EQ(weightOf(table, {2, 5}, 0, 0, 4), w1 / (w1 + w2));
-  EXPECT_FLOAT_EQ(weightOf(table, {2, 5}, 0, 0, 6), w1);
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 5}, 0, 0, 6), outside);
   // The same in the y pass (FAPs 12 and 13 move 2.4 and 2.5 along y); no z pass for them.
   EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 1, 0, 2), w1 / (w1 + w2));
   EXPECT_EQ(table.find({2, 4}, 2, 0), nullptr);
@@ -76,7 +78,7 @@ TEST(Influence, BalancedDistanceWithThreeFdps) {
   model.meshes.push_back(mesh);
   model.feature_points = {{{2, 4}, 0, 1}, {{2, 5}, 0, 2}, {{2, 2}, 0, 3}};
   test::addFapuPoints(model);
-  const InfluenceTable table = buildInfluence(model, {.radius_es = 10, .smoothing_passes = 0});
+  const InfluenceTable table = buildInfluence(model, {.radius_es = 10, .smoothing_es = 0});
   // y pass: all three. Closest 2.4 (sqrt 2); neither other is beyond its plane ((0,3).(-1,-1) < 0,
   // (4,0).(-1,-1) < 0); then 2.2 keeps 2.5 ((4,-3).(-1,2) < 0). Balanced distances, by hand:
   //   2.4: fellows 2.2 (3 away) and 2.5 (4), both at cos 1/sqrt 2 from P's direction: d = 3.5
@@ -119,10 +121,29 @@ TEST(Influence, OwnVertexIsOneAndWeightsInRange) {
   }
 }
 
+// The jaw's regions carry the lower lip and chin whole, leave the upper lip and the lip corners.
+TEST(Influence, TheJawRegionsCarryTheLowerLip) {
+  const FaceModel face = proceduralFace({.columns = 41});
+  const InfluenceTable table = buildInfluence(face);
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto at = [&](FdpId id) { return weightOf(table, {2, 1}, axis, 0, face.find(id)->vertex); };
+    EXPECT_FLOAT_EQ(at({2, 1}), 1) << axis;
+    EXPECT_FLOAT_EQ(at({2, 3}), 1) << axis;
+    EXPECT_FLOAT_EQ(at({8, 2}), 1) << axis;
+    EXPECT_FLOAT_EQ(at({2, 10}), 1) << axis;
+    EXPECT_EQ(at({2, 2}), 0) << axis;
+    EXPECT_EQ(at({8, 1}), 0) << axis;
+    EXPECT_EQ(at({2, 4}), 0) << axis;
+    EXPECT_EQ(at({8, 3}), 0) << axis;
+  }
+}
+
+// Except the jaw's regions (2.1), which carry the lower lip and chin FDPs (influence_builder.h).
 TEST(Influence, OtherFdpsOfThePassGetZero) {
   const FaceModel face = proceduralFace({.columns = 41});
   const InfluenceTable table = buildInfluence(face);
   for (const InfluenceRegion& region : table.regions()) {
+    if (region.fdp == FdpId{2, 1}) continue;
     for (const InfluenceRegion& other : table.regions()) {
       if (other.axis != region.axis || other.mesh != region.mesh || other.fdp == region.fdp) continue;
       const std::uint32_t v = face.find(other.fdp)->vertex;
@@ -185,11 +206,12 @@ TEST(Influence, MostlyContinuousAcrossTheSkin) {
 
 TEST(Influence, OverlapNeverPushesPastTheFdps) {
   // Move every FDP of the y pass by the same amount: no vertex moves farther (convex combination).
+  // The jaw's region (2.1) is a motion of its own that the lower lip's regions ride on: left out.
   const FaceModel face = proceduralFace({.columns = 41, .eyes = false, .teeth = false, .tongue = false});
   const InfluenceTable table = buildInfluence(face);
   std::vector<float> total(face.meshes[0].positions.size(), 0.0f);
   for (const InfluenceRegion& region : table.regions()) {
-    if (region.axis != 1) continue;
+    if (region.axis != 1 || region.fdp == FdpId{2, 1}) continue;
     for (const InfluenceEntry& e : table.entries(region)) total[e.vertex] += e.weight;
   }
   for (std::size_t v = 0; v < total.size(); ++v) {

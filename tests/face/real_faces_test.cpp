@@ -13,6 +13,7 @@
 #include "face/deformer.h"
 #include "face/fap_file.h"
 #include "face/high_level.h"
+#include "tests/face/face_fixtures.h"
 #include "tests/support/shared_data.h"
 
 namespace mien::face {
@@ -72,37 +73,50 @@ void checkMouth(const FaceModel& model) {
   EXPECT_LE(lower_still, 0.01f * upper_moves) << model.name;
 }
 
-// Plays every .fap file of the shared data; counts (triangle, frame) pairs whose skin triangle
-// turned over (a non-degenerate rest triangle whose posed normal points against its rest normal).
+// Plays every .fap file of the shared data; counts flipped (triangle, frame) pairs of the skin
+// (test::flippedTriangles: posed normal against the rest normal turned with the head) and the
+// frames in which the deformer's fold guard had to act.
 int playAll(const FaceModel& model, const std::filesystem::path& root, bool* finite) {
   FaceDeformer deformer(model, build::buildInfluence(model));
-  int flipped = 0, frames = 0;
+  int flipped = 0, frames = 0, guarded = 0;
+  float smallest = 1;
   *finite = true;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
     if (entry.path().extension() != ".fap") continue;
     for (const FapFrame& frame : readFapFile(entry.path()).frames) {
-      deformer.apply(expandHighLevel(frame, HighLevelTables{}));
+      const FapValues values = expandHighLevel(frame, HighLevelTables{});
+      deformer.apply(values);
       ++frames;
+      guarded += deformer.lastFoldGuard().rounds > 0;
+      smallest = std::min(smallest, deformer.lastFoldGuard().smallest_scale);
       for (std::size_t m = 0; m < model.meshes.size(); ++m) {
-        const auto posed = deformer.positions(m);
-        for (const glm::vec3& p : posed) *finite = *finite && std::isfinite(p.x + p.y + p.z);
-        if (model.meshes[m].role != PartRole::kSkin) continue;
-        const auto& rest = model.meshes[m].positions;
-        for (const glm::uvec3& t : model.meshes[m].triangles) {
-          const glm::vec3 n0 = glm::cross(rest[t.y] - rest[t.x], rest[t.z] - rest[t.x]);
-          if (!(glm::length(n0) > 0)) continue;
-          const glm::vec3 n1 = glm::cross(posed[t.y] - posed[t.x], posed[t.z] - posed[t.x]);
-          flipped += glm::dot(n0, n1) <= 0;
-        }
+        for (const glm::vec3& p : deformer.positions(m)) *finite = *finite && std::isfinite(p.x + p.y + p.z);
       }
+      flipped += test::flippedTriangles(model, deformer, values);
     }
   }
-  std::printf("%s: %d frames of the shared .fap files, %d flipped (triangle, frame) pairs\n", model.name.c_str(),
-              frames, flipped);
+  std::printf("%s: %d frames of the shared .fap files, %d flipped (triangle, frame) pairs; the fold guard acted "
+              "in %d frames (smallest region scale %.3f)\n",
+              model.name.c_str(), frames, flipped, guarded, smallest);
   return flipped;
 }
 
 TEST(RealFaces, DefaultHeadMouth) { checkMouth(loadFaceModel("default")); }
+
+// open_jaw parts the lips of the default head: the lower lip goes down with the chin, the upper lip
+// stays, and an ordinary opening needs no fold guard.
+TEST(RealFaces, DefaultHeadLipsPartWhenTheJawOpens) {
+  const FaceModel model = loadFaceModel("default");
+  FaceDeformer deformer(model, build::buildInfluence(model));
+  for (const float open : {150.0f, 400.0f, 550.0f}) {
+    deformer.apply(faps({{3, open}}));
+    const float drop = open * deformer.fapu().mns;
+    EXPECT_NEAR(deformer.featurePoint({2, 1}).y, model.fdpPosition({2, 1})->y - drop, 1e-3f) << open;
+    EXPECT_NEAR(deformer.featurePoint({2, 3}).y, model.fdpPosition({2, 3})->y - drop, 1e-3f) << open;
+    EXPECT_EQ(deformer.featurePoint({2, 2}), *model.fdpPosition({2, 2})) << open;
+    EXPECT_EQ(deformer.lastFoldGuard().rounds, 0) << open;
+  }
+}
 
 TEST(RealFaces, SongMouth) {
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
@@ -119,8 +133,8 @@ TEST(RealFaces, FapFilesPlayWithoutNaN) {
   EXPECT_TRUE(finite);
 }
 
-// Issue 3 asks for no flipped triangle. Disabled while it fails; see the report for the counts.
-TEST(RealFaces, DISABLED_FapFilesPlayWithoutFlippedTriangles) {
+// Issue 3: no flipped triangle, on either head, over every frame of every shared .fap file.
+TEST(RealFaces, FapFilesPlayWithoutFlippedTriangles) {
   MIEN_REQUIRE_SHARED_DATA(root, "");
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
   bool finite = false;
