@@ -99,7 +99,7 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
   // Regions grouped by mesh; per deformable mesh, the vertices they touch and the normals to redo.
   std::vector<std::vector<RegionRef>> by_mesh(meshes_.size());
   for (const InfluenceRegion& region : table.regions()) {
-    by_mesh[region.mesh].push_back({slots.at({region.fdp, region.axis}), region.axis, region.begin, region.end});
+    by_mesh[region.mesh].push_back({slots.at({region.fdp, region.axis}), region.axis, region.begin, region.end, region.fdp});
   }
   for (std::size_t m = 0; m < meshes_.size(); ++m) {
     Mesh& mesh = meshes_[m];
@@ -157,6 +157,32 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
       for (std::uint32_t r = meshes_[m].region_begin; r < meshes_[m].region_end; ++r) {
         for (std::uint32_t e = regions_[r].begin; e < regions_[r].end; ++e) {
           vertex_regions_[fill[meshes_[m].offset + entries_[e].vertex]++] = {r, entries_[e].weight};
+        }
+      }
+    }
+  }
+  // The lids and the eyeballs they slide on.
+  for (int eye = 0; eye < 2; ++eye) {
+    const bool has = eye == 0 ? rigid_.has_left_eye : rigid_.has_right_eye;
+    const PartRole role = eye == 0 ? PartRole::kLeftEye : PartRole::kRightEye;
+    const glm::vec3 centre = eye == 0 ? rigid_.left_eye_centre : rigid_.right_eye_centre;
+    const SubMesh* ball = model.part(role);
+    if (!has || !ball) continue;
+    float radius = 0;
+    for (const glm::vec3& p : ball->positions) radius = std::max(radius, glm::distance(p, centre));
+    std::vector<char> seen(total, 0);
+    for (std::size_t m = 0; m < meshes_.size(); ++m) {
+      if (meshes_[m].role != PartRole::kSkin) continue;
+      for (std::uint32_t r = meshes_[m].region_begin; r < meshes_[m].region_end; ++r) {
+        const FdpId fdp = regions_[r].fdp;
+        if (!(fdp.group == 3 && fdp.index >= 1 && fdp.index <= 4 && (fdp.index % 2 == 1) == (eye == 0))) continue;
+        for (std::uint32_t e = regions_[r].begin; e < regions_[r].end; ++e) {
+          const std::size_t flat = meshes_[m].offset + entries_[e].vertex;
+          if (seen[flat]) continue;
+          seen[flat] = 1;
+          const float rest = glm::distance(rest_positions_[flat], centre);
+          lid_vertices_.push_back({static_cast<std::uint32_t>(flat), static_cast<std::uint8_t>(eye),
+                                   std::min(rest, 1.05f * radius)});
         }
       }
     }
@@ -229,6 +255,13 @@ void FaceDeformer::displace(const Mesh& mesh, bool from_rest_copy) {
                 .amount = amount,
                 .positions = local}
         .run();
+  }
+  for (const LidVertex& lid : lid_vertices_) {
+    if (lid.vertex < mesh.offset || lid.vertex >= mesh.offset + mesh.size) continue;
+    const glm::vec3 centre = lid.eye == 0 ? rigid_.left_eye_centre : rigid_.right_eye_centre;
+    glm::vec3& p = local_positions_[lid.vertex];
+    const float distance = glm::distance(p, centre);
+    if (distance < lid.min_distance && distance > 0) p = centre + (p - centre) * (lid.min_distance / distance);
   }
 }
 

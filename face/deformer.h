@@ -21,6 +21,11 @@
 // The jaw carries the lower lip: the builder gives 2.1's regions (moved by FAPs 3, 14, 15) weight
 // 1 on the lower lip and chin (face/build/influence_builder.h), so the lips part as the jaw opens.
 //
+// The lids slide on the eyeballs (not in the paper): FAPs 19-22 move the lids straight down or up,
+// which takes them through the front of a round eyeball, out of sight. A skin vertex in a lid
+// region (3.1-3.4, any axis) is kept at least min(rest distance, 1.05 r) from its eye's centre
+// (r: the eyeball's radius), pushed out along the radius when a frame takes it closer.
+//
 // FAPU: the model's declared FAPU when its source states them (modelFapu: an Xface .fdp's <fapu>),
 // else the FDP measurement (computeFapu). FAP streams made for a face package were authored against
 // its stated units: Song's MNS0 is 13.9 there, 8.9 by the standard's formula, and its mouth FAPs
@@ -125,12 +130,18 @@ class FaceDeformer {
     std::uint32_t slot;
     std::uint8_t axis;
     std::uint32_t begin, end;  // into table entries
+    FdpId fdp;
   };
   struct NormalTri {
     std::uint32_t a, b, c;  // mesh-local vertex indices
     std::uint8_t write;     // bit i set: corner i belongs to the recomputed set
     bool moves;             // some corner is in a region: the fold guard checks it
     glm::vec3 rest_normal;  // cross(b - a, c - a) at rest, unnormalized
+  };
+  struct LidVertex {         // a skin vertex that the eyelid FAPs move, kept outside its eyeball
+    std::uint32_t vertex;    // flat index
+    std::uint8_t eye;        // 0 left, 1 right
+    float min_distance;      // from the eye's centre, model units
   };
   struct VertexRegion {     // vertex v is in region `region` with `weight`
     std::uint32_t region;
@@ -150,6 +161,7 @@ class FaceDeformer {
   std::vector<Mesh> meshes_;
   std::vector<Term> terms_;
   std::vector<float> amounts_;
+  std::vector<LidVertex> lid_vertices_;
   std::vector<float> region_scale_;                       // per region, this frame's guard scale
   std::vector<std::uint32_t> vertex_region_offsets_;      // per flat vertex + 1: into vertex_regions_
   std::vector<VertexRegion> vertex_regions_;

@@ -73,8 +73,8 @@ struct HeadShape {
     d = smin(d, sdEllipsoid(p, {0, -49.5f, 78}, {23, 7, 8}), 8);
     d = ssub(d, sdEllipsoid(p, {0, kMouthY, 89}, {26, 1.2f, 6}), 1.5f);
     // Ears.
-    const float ear = sdEllipsoid(m, {71, -6, -12}, {8, 30, 16});
-    d = smin(d, ear, 5);
+    const float ear = sdEllipsoid(m, {70, -6, -12}, {7, 28, 15});
+    d = smin(d, ear, 9);
     return d;
   }
 };
@@ -180,7 +180,8 @@ vec3 skinColor(vec3 p) {
     const float bow = 1.2f * std::exp(-ax * ax / 6.0f);
     const float top = kMouthY + (9.0f - bow) * std::pow(std::max(0.0f, 1 - (ax / 25.5f) * (ax / 25.5f)), 0.6f);
     const float bottom = kMouthY - 10.5f * std::pow(std::max(0.0f, 1 - (ax / 24.0f) * (ax / 24.0f)), 0.7f);
-    const float lip = smoothstep(0.9f, -0.9f, p.y - top) * smoothstep(-0.9f, 0.9f, p.y - bottom) *
+    // Borders over 2 grid rows (1.6 mm each): a narrower ramp aliases into jagged triangles.
+    const float lip = smoothstep(1.8f, -1.8f, p.y - top) * smoothstep(-1.8f, 1.8f, p.y - bottom) *
                       smoothstep(27.5f, 24.5f, ax);
     color = glm::mix(color, kLip, lip);
     // Eyebrows: an arched band, thinning outward.
@@ -188,7 +189,7 @@ vec3 skinColor(vec3 p) {
       const float t = (ax - 11) / 42.0f;
       const float centre = 36.5f + 5.5f * std::sin(kPi * std::clamp(t * 0.9f, 0.0f, 1.0f));
       const float half = 3.4f * (1 - 0.55f * std::clamp(t, 0.0f, 1.0f));
-      const float brow = smoothstep(half + 0.8f, half - 0.8f, std::abs(p.y - centre)) *
+      const float brow = smoothstep(half + 1.6f, half - 1.2f, std::abs(p.y - centre)) *
                          smoothstep(9.0f, 13.0f, ax) * smoothstep(56.0f, 50.0f, ax);
       color = glm::mix(color, kBrow, 0.92f * brow);
     }

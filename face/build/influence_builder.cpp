@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
 #include <tuple>
@@ -19,6 +20,7 @@ constexpr float kOutwardReach = 1.0f;  // of the search radius
 // The jaw regions fade as 1.5 x the y-pass weights' sum beyond the hull: 2 x folded the skin under
 // the chin (74 triangles at open_jaw 700 on the default head), 1 to 1.5 fold 2.
 constexpr float kJawFade = 1.5f;
+constexpr int kJawSmoothing = 4;
 
 struct ResolvedOverride {
   FdpId fdp;
@@ -52,6 +54,17 @@ std::uint8_t axisMask(FdpId id) {
   static const std::array<std::uint8_t, 256> kMasks = axisMasks();
   return id.group < 16 && id.index < 16 ? kMasks[static_cast<std::size_t>(id.group) * 16 + id.index] : 0;
 }
+
+// Anchors: FDPs that no FAP moves along an axis but that still bound the regions of that axis's
+// pass, as fellows that stay still (see influence_builder.h): in the y pass the eye corners and
+// the hairline.
+std::uint8_t anchorMask(FdpId id) {
+  const bool eye_corner = id.group == 3 && (id.index == 7 || id.index == 8 || id.index == 11 || id.index == 12);
+  const bool hairline = id.group == 11 && id.index >= 1 && id.index <= 3;
+  return eye_corner || hairline ? 2 : 0;
+}
+// The FDPs that take part in a pass: moved along its axis, or anchoring it.
+std::uint8_t passMask(FdpId id) { return static_cast<std::uint8_t>(axisMask(id) | anchorMask(id)); }
 
 std::vector<ResolvedOverride> resolveOverrides(const FaceModel& model, const InfluenceOverrides& overrides) {
   std::vector<ResolvedOverride> resolved;
@@ -204,7 +217,7 @@ class MeshBuilder {
     for (std::size_t f = 0; f < f_count; ++f) {
       const float scale = std::max({scale_[f * 3], scale_[f * 3 + 1], scale_[f * 3 + 2], 1.0f});
       solver_.distancesWithin(fdps_[f].vertex, radius * scale, reached);
-      const std::uint8_t mask = axisMask(fdps_[f].id);
+      const std::uint8_t mask = passMask(fdps_[f].id);
       std::uint8_t found = 0;
       for (const Reached& r : reached) {
         hit_vertex.push_back(r.vertex);
@@ -212,7 +225,7 @@ class MeshBuilder {
         if (r.vertex == fdps_[f].vertex) continue;
         for (std::int32_t g = first_at[r.vertex]; g >= 0; g = next[g]) {
           between_[f * f_count + static_cast<std::size_t>(g)] = r.distance;
-          const std::uint8_t shared = mask & axisMask(fdps_[g].id) & ~found;
+          const std::uint8_t shared = mask & passMask(fdps_[g].id) & ~found;
           for (int a = 0; a < 3; ++a) {
             if (shared & (1 << a)) reach_[f * 3 + a] = r.distance;
           }
@@ -240,16 +253,17 @@ class MeshBuilder {
     for (std::uint32_t v = 0; v < n; ++v) {
       cands.clear();
       for (std::uint32_t i = offsets_[v]; i < offsets_[v + 1]; ++i) {
-        if (axisMask(fdps_[candidates_[i].fdp].id) & bit) cands.push_back(candidates_[i]);
+        if (passMask(fdps_[candidates_[i].fdp].id) & bit) cands.push_back(candidates_[i]);
       }
       if (cands.empty()) continue;
       std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) {
         return std::tie(a.distance, a.fdp) < std::tie(b.distance, b.fdp);
       });
       if (cands.front().distance == 0.0f) {
-        // The FDP's own vertex: weight 1, the FDP alone (FDPs sharing a vertex all get 1).
+        // The FDP's own vertex: weight 1, the FDP alone (FDPs sharing a vertex all get 1); an
+        // anchor's vertex stays still.
         for (const Candidate& c : cands) {
-          if (c.distance == 0.0f) rows_[c.fdp * 3 + axis].push_back({v, 1.0f});
+          if (c.distance == 0.0f && (axisMask(fdps_[c.fdp].id) & bit)) rows_[c.fdp * 3 + axis].push_back({v, 1.0f});
         }
         continue;
       }
@@ -307,6 +321,7 @@ class MeshBuilder {
       const float norm = sum > 1.0f ? 1.0f / sum : 1.0f;
       for (std::size_t k = 0; k < chosen.size(); ++k) {
         const float w = weight[k] * norm;
+        if (!(axisMask(fdps_[cands[chosen[k]].fdp].id) & bit)) continue;  // an anchor: its share stays still
         if (w >= InfluenceOptions::kMinWeight) rows_[cands[chosen[k]].fdp * 3 + axis].push_back({v, w});
       }
     }
@@ -362,11 +377,20 @@ class MeshBuilder {
           in_support[e.vertex] = 1;
           support.push_back(e.vertex);
         }
-        const bool jaw = fdps_[f].id == FdpId{2, 1};  // its carried FDPs stay at 1 on every axis
+        // The jaw's carried FDPs stay at 1 on every axis, and so does all the skin the jaw carries
+        // whole (field 1): smoothing only its edges keeps the chin rigid (pinning 2.1 alone left
+        // it a cusp, the skin round it lagging).
+        const bool jaw = fdps_[f].id == FdpId{2, 1};
         for (std::size_t g = 0; g < fdps_.size(); ++g) {
-          if ((axisMask(fdps_[g].id) & (1 << a)) || (jaw && jawCarries(fdps_[g].id))) pinned[fdps_[g].vertex] = 1;
+          if ((passMask(fdps_[g].id) & (1 << a)) || (jaw && jawCarries(fdps_[g].id))) pinned[fdps_[g].vertex] = 1;
         }
-        for (int pass = 0; pass < passes; ++pass) {
+        if (jaw) {
+          for (std::uint32_t v : support) pinned[v] = pinned[v] || w[v] >= 1.0f;
+        }
+        // The jaw's field spans the lower face and its share jumps where the paper's selection drops
+        // a lower-lip FDP: smoothed twice as far (4 x the passes).
+        const int region_passes = jaw ? kJawSmoothing * passes : passes;
+        for (int pass = 0; pass < region_passes; ++pass) {
           for (std::uint32_t v : support) {
             if (pinned[v]) {
               next[v] = w[v];
@@ -387,6 +411,7 @@ class MeshBuilder {
           in_support[v] = 0;
         }
         for (std::size_t g = 0; g < fdps_.size(); ++g) pinned[fdps_[g].vertex] = 0;
+        for (std::uint32_t v : support) pinned[v] = 0;
       }
     }
   }
@@ -473,7 +498,7 @@ InfluenceTable buildInfluence(const FaceModel& model, const InfluenceOptions& op
     if (mesh.role != PartRole::kSkin && !tongue) continue;
     std::vector<FeaturePoint> fdps;
     for (const FeaturePoint& point : model.feature_points) {
-      if (point.mesh == m && (point.id.group == 6) == tongue && axisMask(point.id) != 0) fdps.push_back(point);
+      if (point.mesh == m && (point.id.group == 6) == tongue && passMask(point.id) != 0) fdps.push_back(point);
     }
     if (fdps.empty()) continue;
     MeshBuilder builder(mesh, m, std::move(fdps), options.radius_es * es0, overrides);

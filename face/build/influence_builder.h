@@ -4,7 +4,12 @@
 //   * Metric: the shortest path along mesh edges (geodesic.h), limited to a radius.
 //   * Three passes, one per displacement axis; a pass uses only the FDPs that some FAP moves
 //     along its axis (the paper's Figure 3), e.g. 2.4 is in the x pass (FAP 6) and the y pass
-//     (FAP 12) but not the z pass.
+//     (FAP 12) but not the z pass. Added (not in the paper): anchors, FDPs that no FAP moves
+//     along the axis but that bound its regions as fellows that stay still (their share of a
+//     vertex's weight moves nothing, their own vertex stays put): in the y pass the eye corners
+//     3.7, 3.8, 3.11, 3.12 and the hairline 11.1-11.3. Without them a closing lid dragged the
+//     eye's corners down (folding the lower lid there) and raised brows dragged the whole forehead
+//     up to the scalp in ripples.
 //   * Influencing FDPs of a vertex P: from the candidates, take the closest F; drop every
 //     candidate G beyond the plane through F perpendicular to P->F, i.e. (G - F)·(F - P) > 0;
 //     take the next closest of those left; repeat until none remain.
