@@ -256,13 +256,7 @@ void FaceDeformer::displace(const Mesh& mesh, bool from_rest_copy) {
                 .positions = local}
         .run();
   }
-  for (const LidVertex& lid : lid_vertices_) {
-    if (lid.vertex < mesh.offset || lid.vertex >= mesh.offset + mesh.size) continue;
-    const glm::vec3 centre = lid.eye == 0 ? rigid_.left_eye_centre : rigid_.right_eye_centre;
-    glm::vec3& p = local_positions_[lid.vertex];
-    const float distance = glm::distance(p, centre);
-    if (distance < lid.min_distance && distance > 0) p = centre + (p - centre) * (lid.min_distance / distance);
-  }
+  pushLidsOut(mesh);
 }
 
 // For a folded triangle with current dot q = n·n0 (normalized by |n0|^2), region r's share of the
@@ -308,7 +302,40 @@ void FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
       fault_listed_[r] = 0;
     }
   }
-  for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) region_scale_[r] = next_scale_[r];
+  // Only the regions whose scale changed move again, by the difference (displacement is linear).
+  const std::span<glm::vec3> local(local_positions_.data() + mesh.offset, mesh.size);
+  for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
+    if (next_scale_[r] == region_scale_[r]) continue;
+    const RegionRef& ref = regions_[r];
+    DisplaceJob{.entries = std::span(entries_).subspan(ref.begin, ref.end - ref.begin),
+                .axis = ref.axis,
+                .amount = amounts_[ref.slot] * (next_scale_[r] - region_scale_[r]),
+                .positions = local}
+        .run();
+    region_scale_[r] = next_scale_[r];
+  }
+  // The lid vertices were pushed out of the eyeballs (not linear): recomputed from rest.
+  for (const LidVertex& lid : lid_vertices_) {
+    if (lid.vertex < mesh.offset || lid.vertex >= mesh.offset + mesh.size) continue;
+    glm::vec3 p = rest_positions_[lid.vertex];
+    for (std::uint32_t j = vertex_region_offsets_[lid.vertex]; j < vertex_region_offsets_[lid.vertex + 1]; ++j) {
+      const VertexRegion& vr = vertex_regions_[j];
+      const RegionRef& ref = regions_[vr.region];
+      p[ref.axis] += vr.weight * amounts_[ref.slot] * region_scale_[vr.region];
+    }
+    local_positions_[lid.vertex] = p;
+  }
+  pushLidsOut(mesh);
+}
+
+void FaceDeformer::pushLidsOut(const Mesh& mesh) {
+  for (const LidVertex& lid : lid_vertices_) {
+    if (lid.vertex < mesh.offset || lid.vertex >= mesh.offset + mesh.size) continue;
+    const glm::vec3 centre = lid.eye == 0 ? rigid_.left_eye_centre : rigid_.right_eye_centre;
+    glm::vec3& p = local_positions_[lid.vertex];
+    const float distance = glm::distance(p, centre);
+    if (distance < lid.min_distance && distance > 0) p = centre + (p - centre) * (lid.min_distance / distance);
+  }
 }
 
 void FaceDeformer::apply(const FapValues& faps) {
@@ -344,11 +371,7 @@ void FaceDeformer::apply(const FapValues& faps) {
       displace(mesh, tongue);
       if (moved || mesh.moved_last_frame || tongue) {
         for (int round = 0; moved && recomputeNormals(mesh) > 0 && round <= kFoldRounds; ++round) {
-#ifdef MIEN_NO_FOLD_GUARD
-          break;
-#endif
           limitFolds(mesh, round == kFoldRounds);
-          displace(mesh, tongue);
           guard_.rounds = round + 1;
         }
         if (!moved) recomputeNormals(mesh);

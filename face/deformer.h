@@ -152,8 +152,10 @@ class FaceDeformer {
   void displace(const Mesh& mesh, bool from_rest_copy);
   // Normals of the moved vertices; returns how many moved triangles fold (recorded in folded_).
   std::uint32_t recomputeNormals(const Mesh& mesh);
-  // One guard round over folded_: lowers region_scale_ of the regions at fault.
+  // One guard round over folded_: lowers region_scale_ of the regions at fault and moves them back
+  // by the difference.
   void limitFolds(const Mesh& mesh, bool last_round);
+  void pushLidsOut(const Mesh& mesh);
 
   const FaceModel* model_;
   std::vector<InfluenceEntry> entries_;

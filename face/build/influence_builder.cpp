@@ -389,7 +389,7 @@ class MeshBuilder {
         }
         // The jaw's field spans the lower face and its share jumps where the paper's selection drops
         // a lower-lip FDP: smoothed twice as far (4 x the passes).
-        const int region_passes = jaw ? kJawSmoothing * passes : passes;
+        const int region_passes = jaw ? std::min(kJawSmoothing * passes, 2 * InfluenceOptions::kMaxSmoothingPasses) : passes;
         for (int pass = 0; pass < region_passes; ++pass) {
           for (std::uint32_t v : support) {
             if (pinned[v]) {

@@ -90,7 +90,7 @@ struct InfluenceOptions {
   // count made a mesh twice as dense smooth half as far: p95 of the density test 12.5 % against
   // 7.7 %). The default L gives 4 passes on the procedural face at 41 columns, 13 on the default
   // head, 3 on Song. 0 = the paper's weights.
-  static constexpr int kMaxSmoothingPasses = 48;
+  static constexpr int kMaxSmoothingPasses = 24;  // bounds the build's cost on dense meshes
   float smoothing_es = 0.19f;
   InfluenceOverrides overrides;     // designer edits, applied after the automatic build
 };

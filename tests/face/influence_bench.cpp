@@ -8,8 +8,10 @@
 //   BM_Deform/...: one frame with every low-level FAP set (head turned too: the worst case) on
 //     Song's head, the default head and the 100k procedural face. Counters: ms per frame,
 //     x_memcpy (our time / a plain memcpy of the posed positions' bytes, timed in the same run),
-//     moved_share (quality: share of vertices the frame moves). Goals: <= 0.3 ms for Song,
-//     <= 2 ms for 100k.
+//     moved_share (quality: share of vertices the frame moves), guard_rounds (the fold guard's
+//     re-displacements: at 150 FAPU on every FAP each head folds somewhere). Goals: <= 0.3 ms for
+//     Song, <= 2 ms for 100k. BM_DeformProcedural100kNoFold: the same at 15 FAPU, a frame the
+//     guard leaves alone.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -85,17 +87,19 @@ void BM_BuildInfluence(benchmark::State& state) {
 }
 BENCHMARK(BM_BuildInfluence)->Arg(431)->Arg(2020)->Arg(5781)->Arg(100000)->Unit(benchmark::kMillisecond);
 
-FapValues everyFap() {
+// Every low-level FAP set, at `amplitude` FAPU: 150 folds the skin somewhere on every head (the
+// fold guard acts: its rounds are a counter); 15 is an ordinary frame that folds nothing.
+FapValues everyFap(float amplitude = 150.0f) {
   FapValues values{};
-  for (int k = 3; k <= kFapCount; ++k) values[static_cast<std::size_t>(k - 1)] = 150.0f * std::sin(0.7f * static_cast<float>(k));
+  for (int k = 3; k <= kFapCount; ++k) values[static_cast<std::size_t>(k - 1)] = amplitude * std::sin(0.7f * static_cast<float>(k));
   for (int k : {23, 24, 25, 26, 48, 49, 50}) values[static_cast<std::size_t>(k - 1)] = 8000.0f;  // angles, AU
   return values;
 }
 
-void deformBenchmark(benchmark::State& state, const FaceModel& face) {
+void deformBenchmark(benchmark::State& state, const FaceModel& face, float amplitude = 150.0f) {
   const InfluenceTable table = build::buildInfluence(face);
   FaceDeformer deformer(face, table);
-  const FapValues values = everyFap();
+  const FapValues values = everyFap(amplitude);
   // Baseline: memcpy of every posed position's bytes, best of 50.
   std::size_t vertices = face.vertexCount();
   std::vector<glm::vec3> source(vertices, glm::vec3(1)), target(vertices);
@@ -135,6 +139,8 @@ void deformBenchmark(benchmark::State& state, const FaceModel& face) {
   state.counters["x_memcpy"] = best / copy;
   state.counters["memcpy_us"] = copy * 1e6;
   state.counters["moved_share"] = static_cast<double>(moved) / static_cast<double>(vertices);
+  // The fold guard's re-displacements in this frame (0: the frame folds nothing; see deformer.h).
+  state.counters["guard_rounds"] = deformer.lastFoldGuard().rounds;
 }
 
 void BM_DeformSong(benchmark::State& state) {
@@ -155,6 +161,11 @@ void BM_DeformProcedural100k(benchmark::State& state) {
   deformBenchmark(state, build::proceduralFace({.columns = columnsFor(100000)}));
 }
 BENCHMARK(BM_DeformProcedural100k)->Unit(benchmark::kMicrosecond);
+
+void BM_DeformProcedural100kNoFold(benchmark::State& state) {
+  deformBenchmark(state, build::proceduralFace({.columns = columnsFor(100000)}), 15.0f);
+}
+BENCHMARK(BM_DeformProcedural100kNoFold)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
