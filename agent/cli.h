@@ -23,13 +23,15 @@ void addRenderCommands(CLI::App& app);
 // `mien fap encode|decode`, `mien behave`, `mien script check|run`; registers the behaviour and
 // dialogue-script config kinds (agent/cli_agent.cpp). Needs addFapCommands() first.
 void addAgentCommands(CLI::App& app, ConfigKinds& kinds);
+// `mien script check|run`: dialogue scripts on a live agent (agent/cli_script.cpp).
+void addScriptCommands(CLI::App& app);
 // `mien emotion ...`: list models, simulate event logs; and the emotion config kinds.
 void addEmotionCommands(CLI::App& app);
 void addEmotionConfigKinds(ConfigKinds& kinds);
 
 // `mien speech ...`: speak text into WAV + FAP track + timings, animate external timings, train the PCA.
 void addSpeechCommands(CLI::App& app);
-// Registers speech-phonemes, speech-visemes and speech-emotions.
+// Registers speech-phonemes, speech-visemes and speech-articulation.
 void addSpeechConfigKinds(ConfigKinds& kinds);
 
 // `mien say TEXT -o OUT.mp4`: the main job, every module together (agent/cli_say.cpp).

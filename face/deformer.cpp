@@ -172,7 +172,8 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     for (const glm::vec3& p : ball->positions) radius = std::max(radius, glm::distance(p, centre));
     std::vector<char> seen(total, 0);
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
-      if (meshes_[m].role != PartRole::kSkin) continue;
+      // The skin, and the parts riding on it (eyelashes: skin_attachment.h), but not the tongue.
+      if (!meshes_[m].deformable || static_cast<std::int32_t>(m) == rigid_.tongue_mesh) continue;
       for (std::uint32_t r = meshes_[m].region_begin; r < meshes_[m].region_end; ++r) {
         const FdpId fdp = regions_[r].fdp;
         if (!(fdp.group == 3 && fdp.index >= 1 && fdp.index <= 4 && (fdp.index % 2 == 1) == (eye == 0))) continue;
@@ -370,7 +371,9 @@ void FaceDeformer::apply(const FapValues& faps) {
       }
       displace(mesh, tongue);
       if (moved || mesh.moved_last_frame || tongue) {
-        for (int round = 0; moved && recomputeNormals(mesh) > 0 && round <= kFoldRounds; ++round) {
+        // Parts riding on the skin copy its weights: guarding them apart would tear them off it.
+        const bool guarded = mesh.role == PartRole::kSkin || tongue;
+        for (int round = 0; moved && recomputeNormals(mesh) > 0 && guarded && round <= kFoldRounds; ++round) {
           limitFolds(mesh, round == kFoldRounds);
           guard_.rounds = round + 1;
         }

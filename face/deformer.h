@@ -24,7 +24,8 @@
 // The lids slide on the eyeballs (not in the paper): FAPs 19-22 move the lids straight down or up,
 // which takes them through the front of a round eyeball, out of sight. A skin vertex in a lid
 // region (3.1-3.4, any axis) is kept at least min(rest distance, 1.05 r) from its eye's centre
-// (r: the eyeball's radius), pushed out along the radius when a frame takes it closer.
+// (r: the eyeball's radius), pushed out along the radius when a frame takes it closer; so is a
+// vertex of a part riding on the lids (eyelashes, face/build/skin_attachment.h).
 //
 // FAPU: the model's declared FAPU when its source states them (modelFapu: an Xface .fdp's <fapu>),
 // else the FDP measurement (computeFapu). FAP streams made for a face package were authored against
@@ -39,9 +40,10 @@
 // projected on its rest plane fell under kFoldLimit of its rest area), the regions that push it
 // there (those whose displacement lowers the dot, a derivative exact per axis) are scaled down
 // for this frame, just enough by the linearization to reach kFoldTarget, and the mesh is displaced
-// again; at most kFoldRounds rounds, then the regions still at fault are stopped. Frames that fold
-// nothing (all ordinary expressions and speech) cost one dot product per moved triangle more.
-// lastFoldGuard() reports what it did.
+// again (by the difference); at most kFoldRounds rounds, then the regions still at fault are
+// stopped. It guards the skin and the tongue; parts riding on the skin follow their own copies of
+// its regions unguarded. A frame that folds nothing costs one dot product per moved triangle
+// more; each round costs about one more normal pass. lastFoldGuard() reports what it did.
 //
 // Pupil dilation (29, 30) changes no geometry (it belongs to the eye texture): it does nothing.
 // A part the model lacks makes its FAPs do nothing; the builder warned about it once.
