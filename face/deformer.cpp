@@ -264,7 +264,7 @@ void FaceDeformer::displace(const Mesh& mesh, bool from_rest_copy) {
 // motion changes q at the rate g_r = d q / d s_r (s_r its scale): moving corner k by e_axis changes
 // n = (b - a) x (c - a) by e x (c - a) at b, (b - a) x e at c and minus their sum at a. Scaling the
 // regions with g_r < 0 by alpha gives q + (alpha - 1) * sum(s_r g_r) = kFoldTarget.
-void FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
+bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
   const glm::vec3* p = local_positions_.data() + mesh.offset;
   for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) next_scale_[r] = region_scale_[r];
   for (std::uint32_t i : folded_) {
@@ -294,7 +294,12 @@ void FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
     }
     float pushing = 0;  // sum of s_r g_r over the regions that lower q (negative)
     for (std::uint32_t r : fault_regions_) pushing += std::min(fault_[r], 0.0f);
-    // Cross-axis terms can fold a triangle that no single region pushes: halve all its regions then.
+    // Cross-axis terms and the lids' push off the eyeballs can fold a triangle that no single
+    // region pushes: halve all its regions then, but only once it has turned over (q <= 0).
+    if (!(pushing < 0) && q > 0) {
+      for (std::uint32_t r : fault_regions_) fault_[r] = 0.0f, fault_listed_[r] = 0;
+      continue;
+    }
     const bool linear = pushing < 0 && !last_round;
     const float alpha = linear ? std::clamp(1.0f - (kFoldTarget - q) / -pushing, 0.0f, 0.9f) : last_round ? 0.0f : 0.5f;
     for (std::uint32_t r : fault_regions_) {
@@ -305,8 +310,10 @@ void FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
   }
   // Only the regions whose scale changed move again, by the difference (displacement is linear).
   const std::span<glm::vec3> local(local_positions_.data() + mesh.offset, mesh.size);
+  bool changed = false;
   for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
     if (next_scale_[r] == region_scale_[r]) continue;
+    changed = true;
     const RegionRef& ref = regions_[r];
     DisplaceJob{.entries = std::span(entries_).subspan(ref.begin, ref.end - ref.begin),
                 .axis = ref.axis,
@@ -327,6 +334,7 @@ void FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
     local_positions_[lid.vertex] = p;
   }
   pushLidsOut(mesh);
+  return changed;
 }
 
 void FaceDeformer::pushLidsOut(const Mesh& mesh) {
@@ -374,7 +382,7 @@ void FaceDeformer::apply(const FapValues& faps) {
         // Parts riding on the skin copy its weights: guarding them apart would tear them off it.
         const bool guarded = mesh.role == PartRole::kSkin || tongue;
         for (int round = 0; moved && recomputeNormals(mesh) > 0 && guarded && round <= kFoldRounds; ++round) {
-          limitFolds(mesh, round == kFoldRounds);
+          if (!limitFolds(mesh, round == kFoldRounds)) break;  // only near-folds that have not turned
           guard_.rounds = round + 1;
         }
         if (!moved) recomputeNormals(mesh);

@@ -38,7 +38,9 @@
 // triangles over (inside out). After displacing, each moved triangle is checked against its rest
 // normal n0: when dot(n, n0) < kFoldLimit * |n0|^2 (n, n0 unnormalized: the posed triangle's area
 // projected on its rest plane fell under kFoldLimit of its rest area), the regions that push it
-// there (those whose displacement lowers the dot, a derivative exact per axis) are scaled down
+// there (those whose displacement lowers the dot, a derivative exact per axis; when none does, as
+// where the lids are pushed off the eyeballs, all of the triangle's regions, halved, and only
+// once it has turned over) are scaled down
 // for this frame, just enough by the linearization to reach kFoldTarget, and the mesh is displaced
 // again (by the difference); at most kFoldRounds rounds, then the regions still at fault are
 // stopped. It guards the skin and the tongue; parts riding on the skin follow their own copies of
@@ -90,7 +92,7 @@ struct FoldGuardReport {
 class FaceDeformer {
  public:
   static constexpr float kFoldLimit = 0.05f;   // of the rest area, projected; below it: folding
-  static constexpr float kFoldTarget = 0.15f;  // what a guard round aims for
+  static constexpr float kFoldTarget = 0.08f;  // what a guard round aims for
   static constexpr int kFoldRounds = 6;
 
   // Allocates everything once. `model` must outlive the deformer (its triangles are read per
@@ -155,8 +157,8 @@ class FaceDeformer {
   // Normals of the moved vertices; returns how many moved triangles fold (recorded in folded_).
   std::uint32_t recomputeNormals(const Mesh& mesh);
   // One guard round over folded_: lowers region_scale_ of the regions at fault and moves them back
-  // by the difference.
-  void limitFolds(const Mesh& mesh, bool last_round);
+  // by the difference. False when it changed nothing.
+  bool limitFolds(const Mesh& mesh, bool last_round);
   void pushLidsOut(const Mesh& mesh);
 
   const FaceModel* model_;
