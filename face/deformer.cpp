@@ -325,13 +325,13 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
   // The lid vertices were pushed out of the eyeballs (not linear): recomputed from rest.
   for (const LidVertex& lid : lid_vertices_) {
     if (lid.vertex < mesh.offset || lid.vertex >= mesh.offset + mesh.size) continue;
-    glm::vec3 p = rest_positions_[lid.vertex];
+    glm::vec3 lid_position = rest_positions_[lid.vertex];
     for (std::uint32_t j = vertex_region_offsets_[lid.vertex]; j < vertex_region_offsets_[lid.vertex + 1]; ++j) {
       const VertexRegion& vr = vertex_regions_[j];
       const RegionRef& ref = regions_[vr.region];
-      p[ref.axis] += vr.weight * amounts_[ref.slot] * region_scale_[vr.region];
+      lid_position[ref.axis] += vr.weight * amounts_[ref.slot] * region_scale_[vr.region];
     }
-    local_positions_[lid.vertex] = p;
+    local_positions_[lid.vertex] = lid_position;
   }
   pushLidsOut(mesh);
   return changed;
