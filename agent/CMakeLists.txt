@@ -20,11 +20,11 @@ target_link_libraries(mien_agent PUBLIC mien::emotion)
 # Behaviour, layer mixing, the timeline, the compact FAP stream, dialogue scripts.
 target_sources(mien_agent PRIVATE layers.cpp behaviour.cpp timeline.cpp fap_stream.cpp script.cpp cli_agent.cpp)
 # The main job, `mien say`, which needs every module.
-target_sources(mien_agent PRIVATE cli_say.cpp)
+target_sources(mien_agent PRIVATE cli_say.cpp emotion_port.cpp)
 # `mien serve`: WebSocket server (websocketpp over standalone asio, Debian libwebsocketpp-dev + libasio-dev).
 find_package(websocketpp CONFIG REQUIRED)
 find_package(Threads REQUIRED)
-target_sources(mien_agent PRIVATE session.cpp server.cpp ws_transport.cpp)
+target_sources(mien_agent PRIVATE session.cpp server.cpp ws_transport.cpp agent_services.cpp)
 # websocketpp 0.8.2 does not compile as C++20: its one user is a C++17 file behind a plain header.
 set_source_files_properties(ws_transport.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 target_link_libraries(mien_agent PRIVATE websocketpp::websocketpp)

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "agent/agent_services.h"
 #include "agent/cli.h"
 #include "agent/fap_stream.h"
 #include "agent/script.h"
@@ -250,7 +251,7 @@ void addScriptCommands(CLI::App& app) {
 // ---- serve ----
 void addServeCommand(CLI::App& app) {
   struct Options {
-    std::string config, host, token;
+    std::string config, host, token, state_dir, emotion_model, voice;
     std::optional<int> port, fps;
     bool stdio = false;
     std::int64_t frames = 0;
@@ -265,6 +266,10 @@ void addServeCommand(CLI::App& app) {
                     "Token clients must send (Authorization: Bearer TOKEN or ?token=)");
   serve->add_option("--fps", options->fps, "Frame rate: 25, 30 or 60");
   serve->add_flag("--stdio", options->stdio, "JSON lines on stdin/stdout instead of WebSocket");
+  serve->add_option("--state-dir", options->state_dir,
+                    "Snapshot sessions here; a client reconnecting with ?session=ID resumes its session");
+  serve->add_option("--emotion-model", options->emotion_model, "Emotion model of the sessions (none: arousal/valence)");
+  serve->add_option("--voice", options->voice, "espeak-ng voice of `say`");
   serve->add_option("--frames", options->frames,
                     "Stop after this many frames (stdio mode; 0 = until end of input)");
   serve->footer("Prints {\"listening\": \"HOST:PORT\"} once bound. Stop with SIGINT or SIGTERM.");
@@ -275,12 +280,17 @@ void addServeCommand(CLI::App& app) {
     if (!options->token.empty()) config.token = options->token;
     if (options->port) config.port = *options->port;
     if (options->fps) config.fps = *options->fps;
+    if (!options->state_dir.empty()) config.state_dir = options->state_dir;
+    if (!options->emotion_model.empty()) config.emotion_model = options->emotion_model;
+    if (!options->voice.empty()) config.voice = options->voice;
     if (options->stdio) {
       Timeline check({.fps = config.fps});  // rejects a bad frame rate with the usual message
-      serveJsonLines(config, std::cin, std::cout, options->frames);
+      AgentServices services(config, true);
+      serveJsonLines(config, std::cin, std::cout, options->frames, &services);
       return;
     }
-    Server server(config);
+    AgentServices services(config, false);  // speech (espeak-ng) and emotion for every session
+    Server server(config, &services);
     const std::uint16_t port = server.listen();
     std::cout << nlohmann::json{{"listening", config.host + ":" + std::to_string(port)}}.dump() << std::endl;
     static Server* running = nullptr;

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "agent/cli.h"
+#include "agent/emotion_port.h"
 #include "agent/timeline.h"
 #include "config/error.h"
 #include "emotion/engine.h"
@@ -27,40 +28,6 @@ namespace mien::agent {
 namespace {
 
 constexpr std::string_view kWhere = "agent::say";
-
-// The emotion engine as the timeline's emotion port. Valence and arousal come from the mood axes
-// named pleasure/arousal (PAD) or good_bad, when the model has them.
-class EngineEmotion final : public EmotionPort {
- public:
-  explicit EngineEmotion(emotion::Engine& engine)
-      : engine_(engine),
-        valence_(firstOf(engine.model(), {"pleasure", "good_bad"})),
-        arousal_(firstOf(engine.model(), {"arousal"})) {}
-
-  void advance(double dt) override { engine_.advance(dt); }
-  void expression(LayerFrame& out) const override {
-    engine_.expressionFaps(faps_);
-    for (int k = 3; k <= face::kFapCount; ++k) {
-      const float value = faps_[static_cast<std::size_t>(k - 1)];
-      if (value != 0.0f) out.set(k, value);
-    }
-  }
-  float valence() const override { return axis(valence_); }
-  float arousal() const override { return axis(arousal_); }
-
- private:
-  static int firstOf(const emotion::Model& model, std::initializer_list<std::string_view> names) {
-    for (std::string_view name : names) {
-      if (const int index = model.moodIndex(name); index >= 0) return index;
-    }
-    return -1;
-  }
-  float axis(int index) const { return index < 0 ? 0.0f : static_cast<float>(engine_.mood()[static_cast<std::size_t>(index)]); }
-
-  emotion::Engine& engine_;
-  int valence_, arousal_;
-  mutable emotion::FapVector faps_{};
-};
 
 // "joy=0.7,surprise=0.3" (or "joy", intensity 1) -> an impulse per emotion of `model`.
 std::vector<float> parseImpulses(const std::vector<std::string>& arguments, const emotion::Model& model) {

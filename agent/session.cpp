@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
 #include "config/error.h"
+#include "emotion/state_json.h"
 
 namespace mien::agent {
 namespace {
@@ -65,7 +68,44 @@ void onlyKeys(const nlohmann::json& message, std::initializer_list<std::string_v
   }
 }
 
+// Seconds on the session clock, rounded to 0.1 ms for the wire.
+double wireTime(double seconds) {
+  return std::round(seconds * 10000.0) / 10000.0;
+}
+
+std::string base64(const std::uint8_t* data, std::size_t size) {
+  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((size + 2) / 3 * 4);
+  for (std::size_t i = 0; i < size; i += 3) {
+    const std::uint32_t a = data[i];
+    const std::uint32_t b = i + 1 < size ? data[i + 1] : 0u;
+    const std::uint32_t c = i + 2 < size ? data[i + 2] : 0u;
+    const std::uint32_t triple = (a << 16) | (b << 8) | c;
+    out += kAlphabet[(triple >> 18) & 63];
+    out += kAlphabet[(triple >> 12) & 63];
+    out += i + 1 < size ? kAlphabet[(triple >> 6) & 63] : '=';
+    out += i + 2 < size ? kAlphabet[triple & 63] : '=';
+  }
+  return out;
+}
+
+void putLe32(std::string& out, std::size_t at, std::uint32_t value) {
+  for (int b = 0; b < 4; ++b) out[at + static_cast<std::size_t>(b)] = static_cast<char>((value >> (8 * b)) & 0xFF);
+}
+
 }  // namespace
+
+// What the session plays: one synthesised utterance and how far its audio and events have gone.
+struct Session::Playback {
+  std::uint32_t utterance = 0;
+  std::shared_ptr<const speech::Speech> speech;
+  std::unique_ptr<FapSequenceSpeech> port;
+  std::int64_t start_frame = 0;  // session frame of the utterance's sample 0
+  double start_time = 0.0;       // seconds, session clock
+  std::int64_t sent_samples = 0;
+  std::size_t next_phoneme = 0, next_word = 0;
+};
 
 void ServeConfig::describe(config::Schema& s) {
   s.field("host", host, "Bind address. Anything but loopback requires a token.");
@@ -79,6 +119,16 @@ void ServeConfig::describe(config::Schema& s) {
   s.field("max_buffered_bytes", max_buffered_bytes, "Unsent bytes per client before its frames are dropped.",
           {.min = 1024.0, .max = 1073741824.0});
   s.field("max_sessions", max_sessions, "Concurrent clients.", {.min = 1.0, .max = 50000.0});
+  s.field("voice", voice, "espeak-ng voice of `say` when the message names none.");
+  s.field("emotion_model", emotion_model,
+          "Emotion model of every session (shipped name or YAML file); none: plain arousal and valence.");
+  s.field("personality", personality, "Personality of every session (shipped name or YAML file).");
+  s.field("audio_lead", audio_lead, "Seconds of audio sent ahead of the frames.", {.min = 0.0, .max = 10.0});
+  s.field("state_period", state_period, "Seconds between pushed state messages; 0: none.",
+          {.min = 0.0, .max = 3600.0});
+  s.field("state_dir", state_dir, "Directory where sessions snapshot their state; empty: no persistence.");
+  s.field("snapshot_period", snapshot_period, "Seconds between snapshots of a session (and after each change).",
+          {.min = 0.1, .max = 3600.0});
   s.field("behaviour", behaviour, "Non-verbal behaviour of every session (seed + session id).");
 }
 
@@ -92,7 +142,20 @@ Session::Session(const ServeConfig& config, std::uint64_t id, SessionHooks* hook
         return timeline;
       }()),
       encoder_({.fps = static_cast<double>(config.fps)}) {
-  timeline_.attachEmotion(&affect_);
+  const emotion::Model* model = hooks ? hooks->emotionModel() : nullptr;
+  if (model) {
+    engine_ = std::make_unique<emotion::Engine>(*model, hooks->personality());
+    engine_port_ = std::make_unique<EngineEmotion>(*engine_);
+    timeline_.attachEmotion(engine_port_.get());
+  } else {
+    timeline_.attachEmotion(&affect_);
+  }
+  state_every_ = config.state_period > 0 ? std::max<std::int64_t>(1, std::llround(config.state_period * config.fps)) : 0;
+  speech_done_ = [this](SpeechResult result) { startSpeech(std::move(result)); };
+}
+
+Session::~Session() {
+  timeline_.attachSpeech(nullptr);
 }
 
 std::string Session::welcome() const {
@@ -117,26 +180,307 @@ std::string Session::jsonFrame(const face::FapFrame& frame) const {
       .dump();
 }
 
+namespace {
+
+const char* audioName(int format) {
+  return format == 0 ? "binary" : format == 1 ? "base64" : "off";
+}
+
+Json namedValues(const std::vector<std::string>& names, std::span<const double> values) {
+  Json out = Json::object();
+  for (std::size_t i = 0; i < names.size() && i < values.size(); ++i) {
+    out[names[i]] = std::round(values[i] * 10000.0) / 10000.0;
+  }
+  return out;
+}
+
+Json livelinessJson(const LivelinessConfig& live) {
+  const auto optional = [](const std::optional<double>& value) { return value ? Json(*value) : Json(nullptr); };
+  return Json{{"overall", live.overall},
+              {"gaze", optional(live.gaze)},
+              {"head", optional(live.head)},
+              {"idle", optional(live.idle)},
+              {"blink", live.blink}};
+}
+
+}  // namespace
+
 std::string Session::state() const {
-  const Behaviour& behaviour = const_cast<Timeline&>(timeline_).behaviour();
+  Behaviour& behaviour = const_cast<Timeline&>(timeline_).behaviour();
   const LivelinessConfig& live = behaviour.config().liveliness;
   Json liveliness{{"overall", live.overall},
                   {"gaze", behaviour.gazeLiveliness()},
                   {"head", behaviour.headLiveliness()},
                   {"idle", behaviour.idleLiveliness()},
                   {"blink", live.blink}};
-  return Json{{"type", "state"},
-              {"session", id_},
-              {"frame", timeline_.frameIndex()},
-              {"time", std::round(timeline_.time() * 1000) / 1000},
-              {"speaking", timeline_.speaking()},
-              {"arousal", affect_.arousal()},
-              {"valence", affect_.valence()},
-              {"liveliness", liveliness},
-              {"blinks", behaviour.blinkCount()},
-              {"format", compact_ ? "compact" : "json"}}
-      .dump();
+  const EmotionPort& port = engine_port_ ? static_cast<const EmotionPort&>(*engine_port_) : affect_;
+  Json out{{"type", "state"},
+           {"session", id_},
+           {"frame", timeline_.frameIndex()},
+           {"time", std::round(timeline_.time() * 1000) / 1000},
+           {"speaking", timeline_.speaking()},
+           {"utterance", playback_ ? Json(playback_->utterance) : Json(nullptr)},
+           {"arousal", std::round(port.arousal() * 10000.0) / 10000.0},
+           {"valence", std::round(port.valence() * 10000.0) / 10000.0}};
+  if (engine_) {
+    out["model"] = engine_->model().name;
+    out["emotion"] = namedValues(engine_->model().emotion_names, engine_->emotions());
+    out["mood"] = namedValues(engine_->model().mood_names, engine_->mood());
+  }
+  out["liveliness"] = liveliness;
+  out["blinks"] = behaviour.blinkCount();
+  out["format"] = compact_ ? "compact" : "json";
+  out["audio"] = audioName(static_cast<int>(audio_));
+  return out.dump();
 }
+
+// ---- speech playback ----------------------------------------------------------------------------
+
+bool Session::startSpeech(SpeechResult result) {
+  if (result.utterance == 0 || result.utterance != pending_utterance_) return false;  // interrupted or replaced
+  pending_utterance_ = 0;
+  if (!result.speech) {
+    queueText(Json{{"type", "speech_error"}, {"utterance", result.utterance}, {"error", result.error}}.dump());
+    return false;
+  }
+  if (playback_) stopSpeech("replaced");
+  auto playback = std::make_unique<Playback>();
+  playback->utterance = result.utterance;
+  playback->speech = std::move(result.speech);
+  const speech::Utterance& utterance = playback->speech->utterance;
+  std::vector<float> audio(utterance.pcm.size());
+  for (std::size_t i = 0; i < audio.size(); ++i) audio[i] = static_cast<float>(utterance.pcm[i]) / 32768.0f;
+  playback->port = std::make_unique<FapSequenceSpeech>(playback->speech->faps, audio, utterance.sample_rate);
+  playback->start_frame = timeline_.frameIndex();
+  playback->start_time = timeline_.time();
+  timeline_.attachSpeech(playback->port.get());
+  playback_ = std::move(playback);
+  queueText(Json{{"type", "speech_start"},
+                 {"utterance", playback_->utterance},
+                 {"text", pending_text_},
+                 {"time", wireTime(playback_->start_time)},
+                 {"frame", playback_->start_frame},
+                 {"duration", wireTime(utterance.duration())},
+                 {"sample_rate", utterance.sample_rate},
+                 {"samples", utterance.pcm.size()},
+                 {"words", utterance.words.size()},
+                 {"synthesis_ms", std::round(result.synthesis_seconds * 10000.0) / 10.0}}
+                .dump());
+  return true;
+}
+
+void Session::queueAudio(std::int64_t end_sample) {
+  Playback& playback = *playback_;
+  const speech::Utterance& utterance = playback.speech->utterance;
+  end_sample = std::min<std::int64_t>(end_sample, static_cast<std::int64_t>(utterance.pcm.size()));
+  if (end_sample <= playback.sent_samples) return;
+  const std::int64_t first = playback.sent_samples;
+  const auto count = static_cast<std::size_t>(end_sample - first);
+  playback.sent_samples = end_sample;
+  if (audio_ == AudioFormat::kOff) return;
+  std::string bytes(kAudioHeaderBytes + 2 * count, '\0');
+  bytes[0] = static_cast<char>(0xFF);
+  bytes[1] = 'M';
+  bytes[2] = 'A';
+  bytes[3] = 'U';
+  putLe32(bytes, 4, playback.utterance);
+  putLe32(bytes, 8, static_cast<std::uint32_t>(first));
+  putLe32(bytes, 12, static_cast<std::uint32_t>(utterance.sample_rate));
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto sample = static_cast<std::uint16_t>(utterance.pcm[static_cast<std::size_t>(first) + i]);
+    bytes[kAudioHeaderBytes + 2 * i] = static_cast<char>(sample & 0xFF);
+    bytes[kAudioHeaderBytes + 2 * i + 1] = static_cast<char>(sample >> 8);
+  }
+  if (audio_ == AudioFormat::kBinary) {
+    outbox_.push_back({true, std::move(bytes)});
+    return;
+  }
+  queueText(Json{{"type", "audio"},
+                 {"utterance", playback.utterance},
+                 {"sample", first},
+                 {"samples", count},
+                 {"sample_rate", utterance.sample_rate},
+                 {"time", wireTime(playback.start_time + utterance.seconds(first))},
+                 {"pcm", base64(reinterpret_cast<const std::uint8_t*>(bytes.data()) + kAudioHeaderBytes, 2 * count)}}
+                .dump());
+}
+
+void Session::endPending(std::string_view reason) {
+  if (pending_utterance_ != 0) {
+    queueText(Json{{"type", "speech_end"},
+                   {"utterance", pending_utterance_},
+                   {"time", wireTime(timeline_.time())},
+                   {"reason", reason}}
+                  .dump());
+    pending_utterance_ = 0;
+  }
+}
+
+void Session::stopSpeech(std::string_view reason) {
+  endPending(reason);
+  if (!playback_) return;
+  const double end = reason == "done" ? playback_->start_time + playback_->port->duration() : timeline_.time();
+  queueText(Json{{"type", "speech_end"}, {"utterance", playback_->utterance}, {"time", wireTime(end)}, {"reason", reason}}
+                .dump());
+  timeline_.attachSpeech(nullptr);
+  playback_.reset();
+}
+
+const face::FapFrame& Session::tick() {
+  const std::int64_t index = timeline_.frameIndex();
+  const face::FapFrame& frame = timeline_.step();
+  if (compact_) {
+    const auto packet = encoder_.encode(frame);
+    outbox_.push_back({true, std::string(packet.begin(), packet.end()), true});
+  } else {
+    outbox_.push_back({false, jsonFrame(frame), true});
+  }
+  if (playback_) {
+    const speech::Utterance& utterance = playback_->speech->utterance;
+    const double rate = utterance.sample_rate;
+    const bool finished = !timeline_.speaking();
+    // Everything whose sample lies before the end of this frame is due (all of it once finished).
+    const double frame_end = static_cast<double>(index + 1 - playback_->start_frame) / timeline_.fps();
+    const auto due = finished ? std::numeric_limits<std::int64_t>::max()
+                              : static_cast<std::int64_t>(std::ceil(frame_end * rate - 1e-6));
+    queueAudio(finished ? due : static_cast<std::int64_t>(std::ceil((frame_end + config_.audio_lead) * rate - 1e-6)));
+    const auto& visemes = playback_->speech->plan.phoneme_visemes;
+    while (playback_->next_phoneme < utterance.phonemes.size() &&
+           utterance.phonemes[playback_->next_phoneme].start < due) {
+      const std::size_t p = playback_->next_phoneme++;
+      const speech::PhonemeEvent& phoneme = utterance.phonemes[p];
+      queueText(Json{{"type", "viseme"},
+                     {"utterance", playback_->utterance},
+                     {"time", wireTime(playback_->start_time + utterance.seconds(phoneme.start))},
+                     {"duration", wireTime(utterance.seconds(phoneme.duration))},
+                     {"viseme", p < visemes.size() ? visemes[p] : 0},
+                     {"phoneme", phoneme.phoneme}}
+                    .dump());
+    }
+    while (playback_->next_word < utterance.words.size() && utterance.words[playback_->next_word].start < due) {
+      const std::size_t w = playback_->next_word++;
+      const speech::TextSpan& word = utterance.words[w];
+      queueText(Json{{"type", "word"},
+                     {"utterance", playback_->utterance},
+                     {"index", w},
+                     {"text", word.text},
+                     {"time", wireTime(playback_->start_time + utterance.seconds(word.start))},
+                     {"end", wireTime(playback_->start_time + utterance.seconds(word.end))}}
+                    .dump());
+    }
+    if (finished) stopSpeech("done");
+  }
+  if (state_every_ > 0 && (index + 1) % state_every_ == 0) queueText(state());
+  return frame;
+}
+
+void Session::applyEmotionMarks(const Utterance& utterance) {
+  if (!engine_) return;
+  std::vector<float> impulses(engine_->model().emotionCount(), 0.0f);
+  bool any = false;
+  for (const Mark& mark : utterance.marks) {
+    if (mark.kind != Mark::Kind::kEmotion) continue;
+    const int index = engine_->model().emotionIndex(mark.name);
+    if (index < 0) {
+      std::string known;
+      for (const std::string& name : engine_->model().emotion_names) known += (known.empty() ? "" : ", ") + name;
+      bad("text", "emotion marks of model " + engine_->model().name + " (" + known + ")", quote(mark.name));
+    }
+    impulses[static_cast<std::size_t>(index)] += static_cast<float>(mark.value);
+    any = true;
+  }
+  if (!any) return;
+  emotion::AppraisalEvent event;
+  event.impulses = impulses;
+  engine_->appraise(event);
+}
+
+// ---- persistence --------------------------------------------------------------------------------
+
+std::string Session::snapshot() const {
+  const LivelinessConfig& live = const_cast<Timeline&>(timeline_).behaviour().config().liveliness;
+  Json out{{"mien_session", 1},
+           {"session", id_},
+           {"fps", config_.fps},
+           {"frame", timeline_.frameIndex()},
+           {"format", compact_ ? "compact" : "json"},
+           {"audio", audioName(static_cast<int>(audio_))},
+           {"utterances", last_utterance_},
+           {"affect", {{"arousal", affect_.arousal()}, {"valence", affect_.valence()}}},
+           {"liveliness", livelinessJson(live)},
+           {"goals", goals_}};
+  if (engine_) out["emotion"] = Json::parse(emotion::saveState(*engine_));
+  return out.dump();
+}
+
+void Session::restore(std::string_view text, std::string_view source) {
+  const std::string where = "agent::Session::restore";
+  const auto fail = [&](std::string_view field, std::string_view expected, std::string_view got) {
+    throw InputError(errorText(where, std::string(source) + ": " + std::string(field), expected, got));
+  };
+  const nlohmann::json in = nlohmann::json::parse(text, nullptr, false);
+  if (in.is_discarded() || !in.is_object()) fail("snapshot", "a JSON object", "something else");
+  const auto need = [&](const char* key) -> const nlohmann::json& {
+    if (!in.contains(key)) fail(key, "a value", "nothing");
+    return in.at(key);
+  };
+  if (need("mien_session") != 1) fail("mien_session", "1", need("mien_session").dump());
+  if (!need("session").is_number_unsigned() || need("session").get<std::uint64_t>() != id_)
+    fail("session", std::to_string(id_), need("session").dump());
+  if (!need("fps").is_number_integer() || need("fps").get<int>() != config_.fps)
+    fail("fps", std::to_string(config_.fps) + " (the server's rate)", need("fps").dump());
+  if (!need("frame").is_number_integer() || need("frame").get<std::int64_t>() < 0)
+    fail("frame", "a frame count >= 0", need("frame").dump());
+  const std::string format = need("format").is_string() ? need("format").get<std::string>() : "";
+  if (format != "compact" && format != "json") fail("format", "compact or json", need("format").dump());
+  const std::string audio = need("audio").is_string() ? need("audio").get<std::string>() : "";
+  if (audio != "binary" && audio != "base64" && audio != "off")
+    fail("audio", "binary, base64 or off", need("audio").dump());
+  if (!need("utterances").is_number_unsigned()) fail("utterances", "a count", need("utterances").dump());
+  const auto& affect = need("affect");
+  if (!affect.is_object() || !affect.value("arousal", nlohmann::json()).is_number() ||
+      !affect.value("valence", nlohmann::json()).is_number())
+    fail("affect", "{\"arousal\": number, \"valence\": number}", affect.dump());
+  LivelinessConfig live;
+  const auto& liveliness = need("liveliness");
+  try {
+    live.overall = liveliness.at("overall").get<double>();
+    live.blink = liveliness.at("blink").get<double>();
+    for (const char* channel : {"gaze", "head", "idle"}) {
+      std::optional<double>& slot = channel[0] == 'g' ? live.gaze : channel[0] == 'h' ? live.head : live.idle;
+      const auto& value = liveliness.at(channel);
+      if (!value.is_null()) slot = value.get<double>();
+    }
+  } catch (const nlohmann::json::exception&) {
+    fail("liveliness", "overall, gaze, head, idle and blink numbers (gaze, head, idle may be null)",
+         liveliness.dump());
+  }
+  const auto& goals = need("goals");
+  if (!goals.is_array()) fail("goals", "an array of names", goals.dump());
+  std::vector<std::string> goal_names;
+  for (const auto& goal : goals) {
+    if (!goal.is_string()) fail("goals", "an array of names", goals.dump());
+    goal_names.push_back(goal.get<std::string>());
+  }
+  if (engine_) {
+    if (!in.contains("emotion")) fail("emotion", "the emotion state of model " + engine_->model().name, "nothing");
+    emotion::loadState(*engine_, in.at("emotion").dump(), std::string(source) + ": emotion");
+  }
+  // All checked: apply.
+  stopSpeech("interrupted");
+  timeline_.resumeAt(in.at("frame").get<std::int64_t>());
+  compact_ = format == "compact";
+  audio_ = audio == "binary" ? AudioFormat::kBinary : audio == "base64" ? AudioFormat::kBase64 : AudioFormat::kOff;
+  last_utterance_ = in.at("utterances").get<std::uint32_t>();
+  affect_.set(affect.at("arousal").get<float>(), affect.at("valence").get<float>());
+  timeline_.behaviour().setLiveliness(live);
+  goals_ = std::move(goal_names);
+  encoder_.forceIntra();
+  outbox_.clear();
+  dirty_ = false;
+}
+
+// ---- messages -----------------------------------------------------------------------------------
 
 std::string Session::handle(std::string_view message) {
   nlohmann::json id;
@@ -148,25 +492,47 @@ std::string Session::handle(std::string_view message) {
     const std::string type = text(parsed, "type");
     Json reply{{"type", "ok"}, {"to", type}};
     if (type == "say") {
-      onlyKeys(parsed, {"text"});
+      onlyKeys(parsed, {"text", "voice"});
       Utterance utterance;
       try {
         utterance = parseMarks(text(parsed, "text"), "text");
       } catch (const InputError& error) {
         throw BadMessage{error.what()};
       }
+      const std::string voice = parsed.contains("voice") ? text(parsed, "voice") : config_.voice;
+      applyEmotionMarks(utterance);
       for (const Mark& mark : utterance.marks) {
         if (mark.kind == Mark::Kind::kGesture) timeline_.behaviour().trigger(mark.gesture);
       }
-      const bool spoken = hooks_ && hooks_->say(*this, utterance);
+      bool spoken = false;
+      std::uint32_t number = 0;
+      if (hooks_ && utterance.text.find_first_not_of(" \t\r\n") != std::string::npos) {
+        endPending("replaced");  // playback goes on until the new utterance starts
+        SpeechRequest request;
+        request.session = id_;
+        request.utterance = number = ++last_utterance_;
+        request.tts.text = utterance.text;
+        request.tts.voice = voice;
+        request.fps = config_.fps;
+        if (engine_) {
+          const emotion::FapVector faps = engine_->expressionFaps();
+          std::copy(faps.begin(), faps.end(), request.expression.begin());
+        }
+        pending_utterance_ = number;
+        pending_text_ = utterance.text;
+        spoken = hooks_->say(request, speech_done_);
+        if (!spoken && pending_utterance_ == number) pending_utterance_ = 0;
+      }
       Json marks = Json::array();
       for (const Mark& mark : utterance.marks)
         marks.push_back({{"offset", mark.offset}, {"name", mark.name}});
       reply["text"] = utterance.text;
       reply["marks"] = marks;
-      reply["speech"] = spoken;  // false until speech/ is connected: gestures only
+      reply["speech"] = spoken;  // false without speech hooks or text: marks only
+      if (spoken) reply["utterance"] = number;
+      dirty_ = true;
     } else if (type == "event") {
-      onlyKeys(parsed, {"name", "values"});
+      onlyKeys(parsed, {"name", "values", "prospect", "agent", "goal"});
       AppraisalEvent event{text(parsed, "name"), {}};
       if (parsed.contains("values")) {
         const auto& values = parsed.at("values");
@@ -176,15 +542,65 @@ std::string Session::handle(std::string_view message) {
           event.values.emplace_back(key, value.get<double>());
         }
       }
-      if (hooks_) hooks_->event(*this, event);
-      reply["emotion"] = hooks_ != nullptr;
+      const std::string prospect = parsed.contains("prospect") ? text(parsed, "prospect") : "none";
+      const std::string agent = parsed.contains("agent") ? text(parsed, "agent") : "none";
+      const std::string goal = parsed.contains("goal") ? text(parsed, "goal") : "";
+      if (engine_) {
+        CompiledAppraisal compiled;
+        try {
+          compileAppraisal(event, prospect, agent, goal, engine_->model(), goals_, kWhere, compiled);
+        } catch (const InputError& error) {
+          throw BadMessage{error.what()};
+        }
+        engine_->appraise(compiled.event);
+        dirty_ = true;
+      }
+      reply["emotion"] = engine_ != nullptr;
     } else if (type == "set_emotion") {
-      onlyKeys(parsed, {"arousal", "valence"});
-      const double arousal =
-          parsed.contains("arousal") ? number(parsed, "arousal", -1, 1) : affect_.arousal();
-      const double valence =
-          parsed.contains("valence") ? number(parsed, "valence", -1, 1) : affect_.valence();
-      affect_.set(static_cast<float>(arousal), static_cast<float>(valence));
+      onlyKeys(parsed, {"arousal", "valence", "emotions", "mood"});
+      if (!engine_) {
+        if (parsed.contains("emotions") || parsed.contains("mood"))
+          bad(parsed.contains("emotions") ? "emotions" : "mood", "arousal and valence only (no emotion model)",
+              "an emotion model setting");
+        const double arousal = parsed.contains("arousal") ? number(parsed, "arousal", -1, 1) : affect_.arousal();
+        const double valence = parsed.contains("valence") ? number(parsed, "valence", -1, 1) : affect_.valence();
+        affect_.set(static_cast<float>(arousal), static_cast<float>(valence));
+      } else {
+        const emotion::Model& model = engine_->model();
+        emotion::State state = engine_->state();
+        const auto setNamed = [&](const char* key, const std::vector<std::string>& names,
+                                  const std::vector<double>& low, const std::vector<double>& high,
+                                  std::vector<double>& values) {
+          if (!parsed.contains(key)) return;
+          const auto& object = parsed.at(key);
+          if (!object.is_object()) bad(key, "an object of numbers", describe(object));
+          for (const auto& [name, value] : object.items()) {
+            std::size_t i = 0;
+            while (i < names.size() && names[i] != name) ++i;
+            if (i == names.size()) {
+              std::string known;
+              for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+              bad(std::string(key) + "." + name, "one of " + known, quote(name));
+            }
+            const std::string expected = "a number in [" + numberText(low[i]) + ", " + numberText(high[i]) + "]";
+            if (!value.is_number()) bad(std::string(key) + "." + name, expected, describe(value));
+            const double x = value.get<double>();
+            if (!(x >= low[i] && x <= high[i])) bad(std::string(key) + "." + name, expected, value.dump());
+            values[i] = x;
+          }
+        };
+        setNamed("emotions", model.emotion_names, model.emotion_low, model.emotion_high, state.emotion);
+        setNamed("mood", model.mood_names, model.mood_low, model.mood_high, state.mood);
+        for (const auto& [key, axis] : {std::pair{"arousal", engine_port_->arousalAxis()},
+                                        std::pair{"valence", engine_port_->valenceAxis()}}) {
+          if (!parsed.contains(key)) continue;
+          if (axis < 0) bad(key, "a mood axis for it in model " + model.name, "none");
+          const auto a = static_cast<std::size_t>(axis);
+          state.mood[a] = std::clamp(number(parsed, key, -1, 1), model.mood_low[a], model.mood_high[a]);
+        }
+        engine_->restore(state);
+      }
+      dirty_ = true;
     } else if (type == "set_liveliness") {
       onlyKeys(parsed, {"overall", "gaze", "head", "idle", "blink"});
       LivelinessConfig live = timeline_.behaviour().config().liveliness;
@@ -202,6 +618,7 @@ std::string Session::handle(std::string_view message) {
       }
       if (parsed.contains("blink")) live.blink = number(parsed, "blink", 0, 3);
       timeline_.behaviour().setLiveliness(live);
+      dirty_ = true;
     } else if (type == "gesture") {
       onlyKeys(parsed, {"name"});
       const std::string name = text(parsed, "name");
@@ -210,13 +627,24 @@ std::string Session::handle(std::string_view message) {
       timeline_.behaviour().trigger(*gesture);
     } else if (type == "interrupt") {
       onlyKeys(parsed, {});
-      timeline_.attachSpeech(nullptr);
+      const std::uint32_t current = playback_ ? playback_->utterance : pending_utterance_;
+      reply["utterance"] = current != 0 ? Json(current) : Json(nullptr);
+      stopSpeech("interrupted");
     } else if (type == "set_format") {
-      onlyKeys(parsed, {"format"});
-      const std::string format = text(parsed, "format");
-      if (format != "compact" && format != "json") bad("format", "compact or json", quote(format));
-      compact_ = format == "compact";
-      encoder_.forceIntra();
+      onlyKeys(parsed, {"format", "audio"});
+      if (parsed.contains("format")) {
+        const std::string format = text(parsed, "format");
+        if (format != "compact" && format != "json") bad("format", "compact or json", quote(format));
+        compact_ = format == "compact";
+        encoder_.forceIntra();
+      }
+      if (parsed.contains("audio")) {
+        const std::string audio = text(parsed, "audio");
+        if (audio != "binary" && audio != "base64" && audio != "off")
+          bad("audio", "binary, base64 or off", quote(audio));
+        audio_ = audio == "binary" ? AudioFormat::kBinary : audio == "base64" ? AudioFormat::kBase64 : AudioFormat::kOff;
+      }
+      dirty_ = true;
     } else if (type == "get_state") {
       onlyKeys(parsed, {});
       Json state = Json::parse(this->state());

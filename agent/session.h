@@ -1,20 +1,31 @@
 // One chatbot front-end's session of the `mien serve` protocol, independent of the transport:
 // the WebSocket server (server.h) and the stdin/stdout JSON-lines mode both drive it.
-// Messages and examples: agent/docs/protocol.md.
+// Messages, stream and examples: agent/docs/protocol.md.
 //
-// A session owns a Timeline (behaviour, layers, clock) and a FapStreamEncoder; affect set by
-// `set_emotion` reaches behaviour through a FixedAffect emotion port until the lead connects
-// mien::emotion. Speech plugs in through SessionHooks::say.
+// A session owns a Timeline (behaviour, layers, clock), a FapStreamEncoder and, when its hooks
+// provide an emotion model, an emotion::Engine (emotion/engine.h) that `event`, `set_emotion` and
+// the emotion marks of `say` drive and whose expression and mood feed the timeline. Without an
+// emotion model, `set_emotion` sets plain arousal and valence (FixedAffect). Speech comes from
+// SessionHooks::say (agent/agent_services.h connects speech/ and espeak-ng); the session plays
+// the result: mouth FAPs through the timeline, audio chunks, viseme and word events.
+//
+// Everything a session sends besides replies goes through its outbox (outbox()), filled by
+// tick(), startSpeech() and handle(); the owner drains it after each call, in order.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "agent/emotion_port.h"
 #include "agent/fap_stream.h"
 #include "agent/script.h"
 #include "agent/timeline.h"
+#include "emotion/engine.h"
+#include "speech/speak.h"
 
 namespace mien::agent {
 
@@ -27,11 +38,18 @@ struct ServeConfig {
   double max_messages_per_second = 20.0;        // per client, burst of twice that
   std::size_t max_buffered_bytes = 256 * 1024;  // per client; frames are dropped beyond it
   std::size_t max_sessions = 1000;
+  std::string voice = "en";                     // espeak-ng voice of `say` unless the message names one
+  std::string emotion_model = "occ";            // shipped name or YAML file; "none": plain arousal/valence
+  std::string personality = "average";          // shipped name or YAML file
+  double audio_lead = 0.2;                      // seconds of audio sent ahead of the frames
+  double state_period = 1.0;                    // seconds between pushed `state` messages; 0: none
+  std::string state_dir;                        // where sessions snapshot their state; empty: nowhere
+  double snapshot_period = 5.0;                 // seconds between snapshots of a session (also on change)
   BehaviourConfig behaviour;
   void describe(config::Schema& s);
 };
 
-// Plain arousal and valence (-1..1) as an emotion port: what `set_emotion` sets.
+// Plain arousal and valence (-1..1) as an emotion port: what `set_emotion` sets without a model.
 class FixedAffect final : public EmotionPort {
  public:
   void advance(double) override {}
@@ -47,26 +65,65 @@ class FixedAffect final : public EmotionPort {
   float arousal_ = 0.0f, valence_ = 0.0f;
 };
 
-class Session;
+// One utterance to synthesise.
+struct SpeechRequest {
+  std::uint64_t session = 0;
+  std::uint32_t utterance = 0;  // per session, from 1
+  speech::TtsRequest tts;
+  face::FapValues expression{};  // the expression it starts under (FAPU): shapes articulation
+  int fps = 25;
+};
 
-// What a session cannot do alone; the lead connects speech/ and emotion/ here.
+// What synthesis gave: the speech (audio, timings, mouth FAPs at the session's rate), or why not.
+struct SpeechResult {
+  std::uint64_t session = 0;
+  std::uint32_t utterance = 0;
+  std::shared_ptr<const speech::Speech> speech;  // null when synthesis failed
+  std::string error;                             // the error text when it failed
+  double synthesis_seconds = 0.0;                // wall time of speech::speak
+};
+using SpeechDone = std::function<void(SpeechResult)>;
+
+// What a session cannot do alone: synthesis, and the emotion model its engine runs.
 class SessionHooks {
  public:
   virtual ~SessionHooks() = default;
-  // Starts speaking `utterance` (marks parsed, gestures already triggered). Returns false when
-  // speech is not available; the client is then told so.
-  virtual bool say(Session& session, const Utterance& utterance) = 0;
-  virtual void event(Session& session, const AppraisalEvent& event) = 0;
+  // Starts synthesising `request`. `done` gets the result, later and possibly on another thread
+  // (the server posts it to its loop), or before say() returns. Returns false when speech is not
+  // available; the client is then told so.
+  virtual bool say(const SpeechRequest& request, SpeechDone done) = 0;
+  // The model (outliving every session) and personality of each session's emotion engine, or
+  // nullptr for no engine.
+  virtual const emotion::Model* emotionModel() const { return nullptr; }
+  virtual std::span<const double> personality() const { return {}; }
+};
+
+// A message for the client: a text (JSON) or a binary (compact frame, audio chunk) message.
+struct Outgoing {
+  bool binary = false;
+  std::string data;
+  bool frame = false;  // a FAP frame: the one kind a slow client may miss
 };
 
 class Session {
  public:
   Session(const ServeConfig& config, std::uint64_t id, SessionHooks* hooks = nullptr);
+  ~Session();
 
   // Handles one client message (JSON text) and returns the one JSON reply. Never throws.
   std::string handle(std::string_view message);
-  // Advances one frame.
-  const face::FapFrame& tick() { return timeline_.step(); }
+  // Advances one frame; queues the frame (compact or JSON), due audio, viseme, word, speech_end
+  // and state messages in the outbox, in that order. Returns the frame.
+  const face::FapFrame& tick();
+  // Plays a synthesis result from the next frame, if it is the utterance the session waits for
+  // (an interrupted or replaced one is dropped). Queues speech_start (or speech_error). Returns
+  // true when speech started. Call on the session's thread.
+  bool startSpeech(SpeechResult result);
+  // Where SessionHooks::say results go; by default straight to startSpeech() (same thread).
+  void setSpeechDone(SpeechDone done) { speech_done_ = std::move(done); }
+
+  std::vector<Outgoing>& outbox() { return outbox_; }
+
   // The frame as the client asked for it: a compact packet, or a JSON text.
   bool compact() const { return compact_; }
   std::span<const std::uint8_t> compactFrame(const face::FapFrame& frame) { return encoder_.encode(frame); }
@@ -77,17 +134,48 @@ class Session {
 
   std::uint64_t id() const { return id_; }
   Timeline& timeline() { return timeline_; }
+  emotion::Engine* engine() { return engine_.get(); }
+  std::string state() const;  // the `state` message
+
+  // Persistence (protocol.md "Persistence"): the session's state as JSON: clock, emotion engine
+  // state (emotion/state_json.h), affect, liveliness, formats. restore() takes it back; throws
+  // InputError naming `source` and the field.
+  std::string snapshot() const;
+  void restore(std::string_view json, std::string_view source);
+  // True when a message changed the state since the last snapshot (clearDirty() after saving).
+  bool dirty() const { return dirty_; }
+  void clearDirty() { dirty_ = false; }
 
  private:
-  std::string state() const;
+  struct Playback;
+  void stopSpeech(std::string_view reason);  // ends the pending and the playing utterance
+  void endPending(std::string_view reason);  // ends the one being synthesised
+  void queueText(std::string text) { outbox_.push_back({false, std::move(text)}); }
+  void queueAudio(std::int64_t end_sample);
+  void applyEmotionMarks(const Utterance& utterance);
 
   ServeConfig config_;
   std::uint64_t id_;
   SessionHooks* hooks_;
   Timeline timeline_;
   FixedAffect affect_;
+  std::unique_ptr<emotion::Engine> engine_;
+  std::unique_ptr<EngineEmotion> engine_port_;
+  std::vector<std::string> goals_;  // goal names of `event` messages -> prospect ids
   FapStreamEncoder encoder_;
   bool compact_ = true;
+  enum class AudioFormat : std::uint8_t { kBinary, kBase64, kOff } audio_ = AudioFormat::kBinary;
+  std::uint32_t last_utterance_ = 0;     // the last one asked for
+  std::uint32_t pending_utterance_ = 0;  // being synthesised; 0 for none
+  std::string pending_text_;
+  std::unique_ptr<Playback> playback_;
+  SpeechDone speech_done_;
+  std::vector<Outgoing> outbox_;
+  std::int64_t state_every_ = 0;  // frames between pushed states; 0: none
+  bool dirty_ = false;
 };
+
+// The binary audio chunk header (protocol.md "Audio chunks"): 16 bytes, then mono 16-bit PCM.
+inline constexpr std::size_t kAudioHeaderBytes = 16;
 
 }  // namespace mien::agent

@@ -97,6 +97,11 @@ class Timeline {
   int fps() const { return fps_; }
   std::int64_t frameIndex() const { return frame_; }
   double time() const { return static_cast<double>(frame_) / fps_; }
+  // Continues the clock at frame `frame` (a resumed session); stops speech.
+  void resumeAt(std::int64_t frame) {
+    frame_ = frame < 0 ? 0 : frame;
+    speech_ = nullptr;
+  }
 
  private:
   int fps_;

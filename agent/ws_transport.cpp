@@ -78,7 +78,7 @@ WsTransport::WsTransport(Handlers handlers, std::size_t max_message_bytes, std::
     const Id id = impl->next_id++;
     impl->ids[handle] = id;
     impl->handles[id] = handle;
-    if (impl->handlers.open) impl->handlers.open(id);
+    if (impl->handlers.open) impl->handlers.open(id, impl->server.get_con_from_hdl(handle)->get_resource());
   });
   server.set_close_handler([impl](Handle handle) { impl->forget(handle); });
   server.set_fail_handler([impl](Handle handle) { impl->forget(handle); });
@@ -148,6 +148,17 @@ bool WsTransport::sendBinary(Id id, const std::uint8_t* data, std::size_t size) 
 std::size_t WsTransport::buffered(Id id) const {
   auto con = impl_->connection(id);
   return con ? con->get_buffered_amount() : 0;
+}
+
+void WsTransport::close(Id id, std::uint16_t code, const std::string& reason) {
+  const auto found = impl_->handles.find(id);
+  if (found == impl_->handles.end()) return;
+  std::error_code ec;
+  impl_->server.close(found->second, code, reason, ec);
+}
+
+void WsTransport::post(std::function<void()> job) {
+  asio::post(impl_->server.get_io_service(), std::move(job));
 }
 
 }  // namespace mien::agent

@@ -19,7 +19,7 @@ class WsTransport {
     // Accept a new connection? `authorization` is the Authorization header, `resource` the
     // request path with its query. Return 0 to accept, else an HTTP status (401, 503 ...).
     std::function<int(const std::string& authorization, const std::string& resource)> validate;
-    std::function<void(Id)> open;
+    std::function<void(Id, const std::string& resource)> open;
     std::function<void(Id, const std::string& payload, bool binary)> message;
     std::function<void(Id)> close;
     std::function<void()> tick;  // every `period`
@@ -38,6 +38,10 @@ class WsTransport {
   bool sendText(Id id, const std::string& text);
   bool sendBinary(Id id, const std::uint8_t* data, std::size_t size);
   std::size_t buffered(Id id) const;  // bytes queued but not yet written
+  // Closes one connection with a WebSocket close code (1008 policy, 1011 server error ...).
+  void close(Id id, std::uint16_t code, const std::string& reason);
+  // Thread-safe: runs `job` on the transport's thread, soon.
+  void post(std::function<void()> job);
 
  private:
   struct Impl;

@@ -12,6 +12,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -26,14 +28,15 @@ using nlohmann::json;
 struct ServeProcess {
   pid_t pid = -1;
   int port = 0;
-  explicit ServeProcess(const std::string& args) {
+  explicit ServeProcess(const std::string& args, int fixed_port = 0) {
     int out[2];
     if (pipe(out) != 0) return;
     pid = fork();
     if (pid == 0) {
       dup2(out[1], 1);
       close(out[0]);
-      const std::string command = std::string(MIEN_BINARY_DIR) + "/mien serve --port 0 " + args;
+      const std::string command =
+          std::string(MIEN_BINARY_DIR) + "/mien serve --port " + std::to_string(fixed_port) + " " + args;
       execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
@@ -48,12 +51,15 @@ struct ServeProcess {
       port = std::stoi(address.substr(address.rfind(':') + 1));
     }
   }
-  ~ServeProcess() {
-    if (pid > 0) {
-      kill(pid, SIGTERM);
-      int status = 0;
-      waitpid(pid, &status, 0);
-    }
+  ~ServeProcess() { stop(); }
+  // SIGTERM and wait; returns the exit status.
+  int stop() {
+    if (pid <= 0) return -1;
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    pid = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
 };
 
@@ -62,9 +68,10 @@ struct Recorder {
   WsClient client;
   websocketpp::connection_hdl handle;
   std::thread thread;
-  std::mutex mutex;
+  std::recursive_mutex mutex;
   std::vector<std::string> texts;
   std::vector<std::string> binaries;
+  std::vector<std::pair<bool, std::string>> all;  // (binary, payload) in arrival order
   bool opened = false, failed = false, closed = false;
   int http_status = 0;
 
@@ -73,21 +80,23 @@ struct Recorder {
     client.clear_error_channels(websocketpp::log::elevel::all);
     client.init_asio();
     client.set_open_handler([this](websocketpp::connection_hdl) {
-      std::lock_guard<std::mutex> lock(mutex);
+      std::lock_guard<std::recursive_mutex> lock(mutex);
       opened = true;
     });
     client.set_fail_handler([this](websocketpp::connection_hdl h) {
-      std::lock_guard<std::mutex> lock(mutex);
+      std::lock_guard<std::recursive_mutex> lock(mutex);
       failed = true;
       http_status = client.get_con_from_hdl(h)->get_response().get_status_code();
     });
     client.set_close_handler([this](websocketpp::connection_hdl) {
-      std::lock_guard<std::mutex> lock(mutex);
+      std::lock_guard<std::recursive_mutex> lock(mutex);
       closed = true;
     });
     client.set_message_handler([this](websocketpp::connection_hdl, WsClient::message_ptr message) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (message->get_opcode() == websocketpp::frame::opcode::binary) {
+      std::lock_guard<std::recursive_mutex> lock(mutex);
+      const bool binary = message->get_opcode() == websocketpp::frame::opcode::binary;
+      all.emplace_back(binary, message->get_payload());
+      if (binary) {
         binaries.push_back(message->get_payload());
       } else {
         texts.push_back(message->get_payload());
@@ -115,7 +124,7 @@ struct Recorder {
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     while (std::chrono::steady_clock::now() < end) {
       {
-        std::lock_guard<std::mutex> lock(mutex);
+        std::lock_guard<std::recursive_mutex> lock(mutex);
         if (predicate()) return true;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -123,10 +132,34 @@ struct Recorder {
     return false;
   }
   std::size_t binaryCount() {
-    std::lock_guard<std::mutex> lock(mutex);
+    std::lock_guard<std::recursive_mutex> lock(mutex);
     return binaries.size();
   }
+  std::vector<json> textsOfType(const std::string& type) {
+    std::lock_guard<std::recursive_mutex> lock(mutex);
+    std::vector<json> out;
+    for (const std::string& text : texts) {
+      const json parsed = json::parse(text);
+      if (parsed.value("type", "") == type) out.push_back(parsed);
+    }
+    return out;
+  }
+  bool hasText(const std::string& needle) {
+    for (const std::string& text : texts)
+      if (text.find(needle) != std::string::npos) return true;
+    return false;
+  }
 };
+
+std::uint32_t le32(const std::string& bytes, std::size_t at) {
+  std::uint32_t value = 0;
+  for (int b = 3; b >= 0; --b) value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
+  return value;
+}
+
+bool isAudio(const std::string& binary) {
+  return binary.size() >= 16 && binary.compare(0, 4, "\xFFMAU") == 0;
+}
 
 TEST(Serve, StreamsFramesAndSurvivesMalformedMessages) {
   ServeProcess server("");
@@ -225,6 +258,194 @@ TEST(Serve, ASlowClientDoesNotStallTheOthers) {
   std::this_thread::sleep_for(std::chrono::seconds(2));
   EXPECT_GE(fast.binaryCount(), before + 40);  // 25 fps for 2 s, with some slack
   close(slow);
+}
+
+const char* const kTwentyWords =
+    "The quick brown fox jumps over the lazy dog while a curious cat watches quietly from an old wooden "
+    "fence.";
+
+TEST(Serve, SayStreamsAudioVisemesAndWordsWithRealSpeech) {
+  ServeProcess server("");
+  ASSERT_GT(server.port, 0);
+  Recorder client(server.port);
+  ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
+  client.send(std::string(R"({"type":"say","id":"s1","text":")") + kTwentyWords + "\"}");
+  ASSERT_TRUE(client.waitFor([&] { return client.hasText("\"speech_end\""); }, 20.0));
+  const json ok = client.textsOfType("ok").at(0);
+  EXPECT_EQ(ok["to"], "say");
+  EXPECT_EQ(ok["speech"], true);
+  EXPECT_EQ(ok["utterance"], 1);
+  EXPECT_EQ(ok["id"], "s1");
+  const json start = client.textsOfType("speech_start").at(0);
+  EXPECT_EQ(start["words"], 20);
+  const std::size_t samples = start["samples"];
+  const double begin = start["time"], duration = start["duration"];
+  EXPECT_GT(duration, 4.0);  // 20 words at 175 words per minute
+  EXPECT_LT(duration, 9.0);
+
+  std::lock_guard<std::recursive_mutex> lock(client.mutex);
+  // After speech_start: a FAP frame first (sent at once), then audio; audio chunks are contiguous
+  // and add up to exactly the utterance.
+  std::size_t at = 0;
+  while (at < client.all.size() && client.all[at].second.find("\"speech_start\"") == std::string::npos) ++at;
+  ASSERT_LT(at + 2, client.all.size());
+  EXPECT_TRUE(client.all[at + 1].first);
+  EXPECT_FALSE(isAudio(client.all[at + 1].second)) << "the first message after speech_start is a FAP frame";
+  std::size_t total = 0, chunks = 0;
+  double last_viseme = 0.0, last_word_end = 0.0;
+  int words = 0, visemes = 0;
+  bool ended = false;
+  for (std::size_t i = at; i < client.all.size(); ++i) {
+    const auto& message = client.all[i];
+    if (message.first) {
+      if (!isAudio(message.second)) continue;
+      EXPECT_FALSE(ended) << "audio after speech_end";
+      EXPECT_EQ(le32(message.second, 4), 1u);
+      EXPECT_EQ(le32(message.second, 8), total);
+      EXPECT_EQ(le32(message.second, 12), 22050u);
+      total += (message.second.size() - 16) / 2;
+      ++chunks;
+      continue;
+    }
+    const json text = json::parse(message.second);
+    const std::string type = text["type"];
+    if (type == "viseme") {
+      EXPECT_FALSE(ended);
+      const double t = text["time"];
+      EXPECT_GE(t, last_viseme);
+      EXPECT_GE(t, begin);
+      EXPECT_LE(t, begin + duration);
+      last_viseme = t;
+      ++visemes;
+    } else if (type == "word") {
+      EXPECT_EQ(text["index"], words);
+      EXPECT_GE(text["time"].get<double>(), last_word_end - 1e-9);
+      last_word_end = text["end"];
+      ++words;
+    } else if (type == "speech_end") {
+      EXPECT_EQ(text["reason"], "done");
+      EXPECT_NEAR(text["time"].get<double>(), begin + duration, 0.041);
+      ended = true;
+    }
+  }
+  EXPECT_EQ(total, samples);
+  EXPECT_NEAR(static_cast<double>(total) / 22050.0, duration, 1e-4);
+  EXPECT_GE(chunks, static_cast<std::size_t>(duration * 25 * 0.8));  // about one per frame
+  EXPECT_EQ(words, 20);
+  EXPECT_GE(visemes, 60);
+}
+
+TEST(Serve, InterruptStopsSpeechAndTheConnectionSurvivesBadMessages) {
+  ServeProcess server("");
+  ASSERT_GT(server.port, 0);
+  Recorder client(server.port);
+  ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
+  client.send(std::string(R"({"type":"say","text":")") + kTwentyWords + "\"}");
+  ASSERT_TRUE(client.waitFor([&] { return client.hasText("\"speech_start\""); }, 20.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  client.send(R"({"type":"interrupt","id":7})");
+  ASSERT_TRUE(client.waitFor([&] { return client.hasText("\"speech_end\""); }));
+  const json interrupted = client.textsOfType("ok").back();
+  EXPECT_EQ(interrupted["to"], "interrupt");
+  EXPECT_EQ(interrupted["utterance"], 1);
+  const json end = client.textsOfType("speech_end").at(0);
+  EXPECT_EQ(end["reason"], "interrupted");
+  const double start = client.textsOfType("speech_start").at(0)["time"];
+  EXPECT_GT(end["time"].get<double>(), start + 0.3);
+  EXPECT_LT(end["time"].get<double>(), start + 2.0);
+  // Nothing of the utterance after its end, frames go on.
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  {
+    std::lock_guard<std::recursive_mutex> lock(client.mutex);
+    bool after_end = false;
+    int frames_after = 0;
+    for (const auto& message : client.all) {
+      if (!message.first && message.second.find("\"speech_end\"") != std::string::npos) after_end = true;
+      if (!after_end) continue;
+      if (message.first) {
+        EXPECT_FALSE(isAudio(message.second)) << "audio after the interrupt";
+        ++frames_after;
+      } else {
+        const std::string type = json::parse(message.second)["type"];
+        EXPECT_NE(type, "viseme");
+        EXPECT_NE(type, "word");
+      }
+    }
+    EXPECT_GE(frames_after, 5);
+  }
+  const std::size_t replies = client.texts.size();
+  client.send(R"({"type":"say","text":42})");
+  ASSERT_TRUE(client.waitFor([&] { return client.hasText("\"error\""); }));
+  EXPECT_EQ(client.textsOfType("error").at(0).dump(),
+            R"({"error":"agent::Session::handle(): text, expected a string but got 42","type":"error"})");
+  client.send(R"({"type":"get_state"})");
+  ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= replies + 2; }));
+  const json state = client.textsOfType("state").back();
+  EXPECT_EQ(state["speaking"], false);
+  EXPECT_EQ(state["model"], "occ");
+  EXPECT_FALSE(client.closed);
+}
+
+std::string freshDir(const std::string& name) {
+  const std::string dir = "/tmp/mien-serve-test-" + name + "-" + std::to_string(getpid());
+  std::system(("rm -rf " + dir).c_str());
+  return dir;
+}
+
+TEST(Serve, ARestartedServerResumesSessions) {
+  const std::string dir = freshDir("resume");
+  std::uint64_t id = 0;
+  double joy = 0.0, frame = 0.0;
+  {
+    ServeProcess first("--state-dir " + dir);
+    ASSERT_GT(first.port, 0);
+    Recorder client(first.port);
+    ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
+    id = json::parse(client.texts[0])["session"];
+    client.send(R"({"type":"event","name":"gift","values":{"desirability":0.9}})");
+    client.send(R"({"type":"set_liveliness","overall":0.25})");
+    client.send(R"({"type":"set_format","format":"json"})");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    client.send(R"({"type":"get_state"})");
+    ASSERT_TRUE(client.waitFor([&] { return !client.textsOfType("state").empty(); }));
+    const json state = client.textsOfType("state").back();
+    joy = state["emotion"]["joy"];
+    frame = state["frame"];
+    EXPECT_GT(joy, 0.3);
+    EXPECT_EQ(first.stop(), 0);
+  }
+  std::ifstream file(dir + "/session-" + std::to_string(id) + ".json");
+  ASSERT_TRUE(file.good());
+  ServeProcess second("--state-dir " + dir);
+  ASSERT_GT(second.port, 0);
+  {
+    Recorder missing(second.port, "?session=999");
+    ASSERT_TRUE(missing.waitFor([&] { return missing.failed || missing.opened; }));
+    EXPECT_EQ(missing.http_status, 404);
+  }
+  Recorder resumed(second.port, "?session=" + std::to_string(id));
+  ASSERT_TRUE(resumed.waitFor([&] { return resumed.texts.size() >= 1; }));
+  const json welcome = json::parse(resumed.texts[0]);
+  EXPECT_EQ(welcome["session"], id);
+  EXPECT_EQ(welcome["resumed"], true);
+  EXPECT_EQ(welcome["format"], "json");
+  {
+    Recorder twice(second.port, "?session=" + std::to_string(id));
+    ASSERT_TRUE(twice.waitFor([&] { return twice.failed || twice.opened; }));
+    EXPECT_EQ(twice.http_status, 409);
+  }
+  resumed.send(R"({"type":"get_state"})");
+  ASSERT_TRUE(resumed.waitFor([&] { return !resumed.textsOfType("state").empty(); }));
+  const json state = resumed.textsOfType("state").back();
+  EXPECT_GE(state["frame"].get<double>(), frame);       // the clock goes on from where it was
+  EXPECT_LT(state["frame"].get<double>(), frame + 50);  // ... not from the wall clock
+  EXPECT_NEAR(state["emotion"]["joy"].get<double>(), joy, 0.1 * joy);
+  EXPECT_GT(state["mood"]["pleasure"].get<double>(), 0.0);
+  EXPECT_EQ(state["liveliness"]["overall"], 0.25);
+  Recorder fresh(second.port);
+  ASSERT_TRUE(fresh.waitFor([&] { return fresh.texts.size() >= 1; }));
+  EXPECT_GT(json::parse(fresh.texts[0])["session"].get<std::uint64_t>(), id);  // numbers are not reused
+  std::system(("rm -rf " + dir).c_str());
 }
 
 }  // namespace

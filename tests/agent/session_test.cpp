@@ -4,7 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "agent/agent_services.h"
 #include "agent/session.h"
+#include "emotion/state_json.h"
 
 namespace {
 
@@ -75,11 +77,20 @@ TEST(Session, FramesInBothFormats) {
   mien::face::FapFrame decoded;
   ASSERT_TRUE(decoder.decode(session.encoder().header(), decoded));
   const auto& frame = session.tick();
-  ASSERT_TRUE(decoder.decode(session.compactFrame(frame), decoded)) << decoder.error();
+  ASSERT_EQ(session.outbox().size(), 1u);
+  const std::string& packet = session.outbox()[0].data;
+  EXPECT_TRUE(session.outbox()[0].frame);
+  EXPECT_TRUE(session.outbox()[0].binary);
+  ASSERT_TRUE(decoder.decode({reinterpret_cast<const std::uint8_t*>(packet.data()), packet.size()}, decoded))
+      << decoder.error();
   EXPECT_EQ(decoded.mask, frame.mask);
+  session.outbox().clear();
   EXPECT_EQ(reply(session, R"({"type":"set_format","format":"json"})").at("type"), "ok");
   EXPECT_FALSE(session.compact());
-  const json text = json::parse(session.jsonFrame(session.tick()));
+  session.tick();
+  ASSERT_EQ(session.outbox().size(), 1u);
+  EXPECT_FALSE(session.outbox()[0].binary);
+  const json text = json::parse(session.outbox()[0].data);
   EXPECT_EQ(text.at("type"), "fap");
   EXPECT_EQ(text.at("frame"), 1);
   EXPECT_EQ(text.at("faps").size(), text.at("values").size());
@@ -103,8 +114,8 @@ TEST(Session, BadMessagesGetExactErrorsAndTheSessionGoesOn) {
       error(session, R"({"type":"say","text":"hi [wave]"})"),
       "agent::parseMarks(): text: mark [wave], expected a gesture (nod, shake, blink, look_away, look_at), "
       "[pause SECONDS] or [EMOTION INTENSITY] but got \"wave\"");
-  EXPECT_EQ(error(session, R"({"type":"say","text":"hi","voice":"x"})"),
-            prefix + "unknown key voice, expected one of: type, id, text but got \"voice\"");
+  EXPECT_EQ(error(session, R"({"type":"say","text":"hi","speed":2})"),
+            prefix + "unknown key speed, expected one of: type, id, text, voice but got \"speed\"");
   EXPECT_EQ(error(session, R"({"type":"set_emotion","arousal":2})"),
             prefix + "arousal, expected a number in [-1, 1] but got 2");
   EXPECT_EQ(error(session, R"({"type":"set_emotion","arousal":"high"})"),
@@ -123,6 +134,238 @@ TEST(Session, BadMessagesGetExactErrorsAndTheSessionGoesOn) {
   EXPECT_EQ(session.handle(R"({"type":"event","name":"praise","values":{"desirability":0.5}})"),
             R"({"type":"ok","to":"event","emotion":false})");
   session.tick();
+}
+
+// ---- with real speech (espeak-ng) and a real emotion engine ----
+
+using mien::agent::AgentServices;
+
+AgentServices& services() {
+  static AgentServices instance({}, true);  // synchronous: results arrive inside handle()
+  return instance;
+}
+
+struct Drained {
+  std::vector<json> texts;
+  std::vector<std::string> audio;  // binary audio chunks
+  std::size_t frames = 0;
+};
+
+void drain(Session& session, Drained& out) {
+  for (const auto& message : session.outbox()) {
+    if (message.frame) {
+      ++out.frames;
+    } else if (message.binary) {
+      out.audio.push_back(message.data);
+    } else {
+      out.texts.push_back(json::parse(message.data));
+    }
+  }
+  session.outbox().clear();
+}
+
+std::vector<json> ofType(const Drained& drained, std::string_view type) {
+  std::vector<json> out;
+  for (const json& text : drained.texts)
+    if (text.at("type") == type) out.push_back(text);
+  return out;
+}
+
+std::uint32_t le32(const std::string& bytes, std::size_t at) {
+  std::uint32_t value = 0;
+  for (int b = 3; b >= 0; --b) value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
+  return value;
+}
+
+TEST(SessionSpeech, SayPlaysAudioVisemesAndWordsOnTheSessionClock) {
+  Session session({}, 3, &services());
+  for (int i = 0; i < 5; ++i) session.tick();
+  session.outbox().clear();
+  const json ok = reply(session, R"({"type":"say","text":"Hello there, my friend.","id":1})");
+  ASSERT_EQ(ok.at("speech"), true) << ok.dump();
+  EXPECT_EQ(ok.at("utterance"), 1);
+  Drained drained;
+  drain(session, drained);
+  ASSERT_EQ(drained.texts.size(), 1u);
+  const json start = drained.texts[0];
+  EXPECT_EQ(start.at("type"), "speech_start");
+  EXPECT_EQ(start.at("frame"), 5);
+  EXPECT_DOUBLE_EQ(start.at("time").get<double>(), 0.2);
+  EXPECT_EQ(start.at("sample_rate"), 22050);
+  EXPECT_EQ(start.at("words"), 4);
+  const auto samples = start.at("samples").get<std::size_t>();
+  EXPECT_NEAR(static_cast<double>(samples) / 22050.0, start.at("duration").get<double>(), 1e-4);
+  EXPECT_TRUE(json::parse(session.state()).at("speaking"));
+  int frames = 0;
+  while (ofType(drained, "speech_end").empty() && frames < 200) {
+    session.tick();
+    drain(session, drained);
+    ++frames;
+  }
+  ASSERT_LT(frames, 200);
+  // Audio: contiguous chunks with the header of protocol.md, together exactly the utterance.
+  std::size_t total = 0;
+  for (const std::string& chunk : drained.audio) {
+    ASSERT_GE(chunk.size(), mien::agent::kAudioHeaderBytes);
+    EXPECT_EQ(chunk.substr(0, 4), "\xFFMAU");
+    EXPECT_EQ(le32(chunk, 4), 1u);
+    EXPECT_EQ(le32(chunk, 8), total);
+    EXPECT_EQ(le32(chunk, 12), 22050u);
+    total += (chunk.size() - mien::agent::kAudioHeaderBytes) / 2;
+  }
+  EXPECT_EQ(total, samples);
+  // The first chunk carries the first frame plus the audio lead (0.2 s), the others one frame.
+  ASSERT_GE(drained.audio.size(), 3u);
+  EXPECT_EQ((drained.audio[0].size() - 16) / 2, 5292u);  // 0.24 s at 22050 Hz
+  EXPECT_EQ((drained.audio[1].size() - 16) / 2, 882u);
+  const double begin = 0.2, end = begin + start.at("duration").get<double>();
+  double last = 0.0;
+  const auto visemes = ofType(drained, "viseme");
+  ASSERT_GE(visemes.size(), 12u);
+  for (const json& viseme : visemes) {
+    const double t = viseme.at("time").get<double>();
+    EXPECT_GE(t, last);
+    EXPECT_GE(t, begin);
+    EXPECT_LE(t, end);
+    EXPECT_GE(viseme.at("viseme").get<int>(), 0);
+    EXPECT_LE(viseme.at("viseme").get<int>(), 14);
+    last = t;
+  }
+  const auto words = ofType(drained, "word");
+  ASSERT_EQ(words.size(), 4u);
+  EXPECT_EQ(words[0].at("text"), "Hello");
+  EXPECT_EQ(words[3].at("text"), "friend");
+  for (std::size_t w = 1; w < words.size(); ++w)
+    EXPECT_GE(words[w].at("time").get<double>(), words[w - 1].at("end").get<double>() - 1e-9);
+  const json done = ofType(drained, "speech_end").at(0);
+  EXPECT_EQ(done.at("reason"), "done");
+  EXPECT_NEAR(done.at("time").get<double>(), end, 0.04 + 1e-6);
+  EXPECT_FALSE(json::parse(session.state()).at("speaking"));
+}
+
+TEST(SessionSpeech, InterruptStopsSpeechAndAudio) {
+  Session session({}, 1, &services());
+  (void)reply(session, R"({"type":"say","text":"This sentence is long enough to be cut off in the middle."})");
+  Drained drained;
+  for (int i = 0; i < 10; ++i) session.tick();
+  drain(session, drained);
+  const json ok = reply(session, R"({"type":"interrupt"})");
+  EXPECT_EQ(ok.at("utterance"), 1);
+  drain(session, drained);
+  const auto ends = ofType(drained, "speech_end");
+  ASSERT_EQ(ends.size(), 1u);
+  EXPECT_EQ(ends[0].at("reason"), "interrupted");
+  EXPECT_DOUBLE_EQ(ends[0].at("time").get<double>(), 0.4);
+  const std::size_t audio = drained.audio.size(), texts = drained.texts.size();
+  EXPECT_FALSE(json::parse(session.state()).at("speaking"));
+  for (int i = 0; i < 10; ++i) session.tick();
+  drain(session, drained);
+  EXPECT_EQ(drained.audio.size(), audio);
+  EXPECT_EQ(drained.texts.size(), texts);
+  EXPECT_EQ(reply(session, R"({"type":"interrupt"})").at("utterance"), nullptr);
+}
+
+TEST(SessionSpeech, EventsAndSetEmotionDriveTheEngine) {
+  Session session({}, 1, &services());
+  ASSERT_NE(session.engine(), nullptr);
+  EXPECT_EQ(session.handle(R"({"type":"event","name":"gift","values":{"desirability":0.9}})"),
+            R"({"type":"ok","to":"event","emotion":true})");
+  const json state = reply(session, R"({"type":"get_state"})");
+  EXPECT_EQ(state.at("model"), "occ");
+  EXPECT_GT(state.at("emotion").at("joy").get<double>(), 0.3);
+  EXPECT_GT(state.at("mood").at("pleasure").get<double>(), 0.0);
+  // Joy shows on the face: the expression layer moves the lip corners (FAPs 12, 13).
+  const auto& frame = session.tick();
+  EXPECT_TRUE(frame.mask[11]);
+  EXPECT_GT(frame.values[11], 0.0f);
+  // It decays on the session clock (joy's half-life is a few seconds).
+  const double joy = json::parse(session.state()).at("emotion").at("joy");
+  for (int i = 0; i < 250; ++i) session.tick();
+  EXPECT_LT(json::parse(session.state()).at("emotion").at("joy").get<double>(), 0.5 * joy);
+
+  EXPECT_EQ(reply(session, R"({"type":"set_emotion","emotions":{"anger":0.7},"arousal":0.5})").at("type"), "ok");
+  const json set = reply(session, R"({"type":"get_state"})");
+  EXPECT_DOUBLE_EQ(set.at("emotion").at("anger").get<double>(), 0.7);
+  EXPECT_DOUBLE_EQ(set.at("mood").at("arousal").get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(set.at("arousal").get<double>(), 0.5);
+  // An emotion mark in a say is an impulse.
+  const double before = set.at("emotion").at("joy");
+  (void)reply(session, R"({"type":"say","text":"[joy 0.8] Great!"})");
+  EXPECT_GT(json::parse(session.state()).at("emotion").at("joy").get<double>(), before + 0.3);
+
+  const std::string prefix = "agent::Session::handle(): ";
+  EXPECT_EQ(error(session, R"({"type":"event","name":"x","values":{"happiness":1}})"),
+            prefix +
+                "values.happiness, expected an appraisal variable or an emotion of model occ (desirability, "
+                "desirability_for_other, likelihood, importance, praiseworthiness, appealingness, liking, joy, "
+                "distress, hope, fear, satisfaction, fears_confirmed, relief, disappointment, happy_for, pity, "
+                "gloating, resentment, pride, shame, admiration, reproach, gratification, remorse, gratitude, "
+                "anger, love, hate, liking, disliking) but got \"happiness\"");
+  EXPECT_EQ(error(session, R"({"type":"event","name":"x","values":{"likelihood":1.5}})"),
+            prefix + "values.likelihood, expected a number in [0, 1] but got 1.5");
+  EXPECT_EQ(error(session, R"({"type":"event","name":"x","prospect":"pending","values":{"desirability":1}})"),
+            prefix + "goal, expected a goal for prospect pending but got none");
+  EXPECT_EQ(error(session, R"({"type":"event","name":"x","prospect":"maybe"})"),
+            prefix + "prospect, expected none, pending, confirmed or disconfirmed but got \"maybe\"");
+  EXPECT_EQ(error(session, R"({"type":"set_emotion","emotions":{"glee":1}})"),
+            prefix + "emotions.glee, expected one of joy, distress, hope, fear, satisfaction, fears_confirmed, "
+                     "relief, disappointment, happy_for, pity, gloating, resentment, pride, shame, admiration, "
+                     "reproach, gratification, remorse, gratitude, anger, love, hate, liking, disliking but got "
+                     "\"glee\"");
+  EXPECT_EQ(error(session, R"({"type":"set_emotion","emotions":{"joy":2}})"),
+            prefix + "emotions.joy, expected a number in [0, 1] but got 2");
+  EXPECT_EQ(error(session, R"({"type":"say","text":"[glee 0.5] hi"})"),
+            prefix + "text, expected emotion marks of model occ (joy, distress, hope, fear, satisfaction, "
+                     "fears_confirmed, relief, disappointment, happy_for, pity, gloating, resentment, pride, shame, "
+                     "admiration, reproach, gratification, remorse, gratitude, anger, love, hate, liking, "
+                     "disliking) but got \"glee\"");
+}
+
+TEST(SessionSpeech, ABadVoiceIsASpeechError) {
+  Session session({}, 1, &services());
+  EXPECT_EQ(reply(session, R"({"type":"say","text":"hi","voice":"no such voice"})").at("speech"), true);
+  Drained drained;
+  drain(session, drained);
+  ASSERT_EQ(drained.texts.size(), 1u);
+  EXPECT_EQ(drained.texts[0].dump(),
+            R"({"error":"speech::SpeechAssets::table(): language, expected one with a phoneme table: de, en, es, fr but got \"no such voice\"","type":"speech_error","utterance":1})");
+}
+
+TEST(SessionPersistence, SnapshotRestoresEmotionClockAndSettings) {
+  Session session({}, 9, &services());
+  (void)reply(session, R"({"type":"event","name":"exam","goal":"exam","prospect":"pending","values":{"desirability":0.8,"likelihood":0.5}})");
+  (void)reply(session, R"({"type":"set_liveliness","overall":0.3,"gaze":0.9})");
+  (void)reply(session, R"({"type":"set_format","format":"json","audio":"off"})");
+  for (int i = 0; i < 30; ++i) session.tick();
+  EXPECT_TRUE(session.dirty());
+  const std::string snapshot = session.snapshot();
+
+  Session resumed({}, 9, &services());
+  resumed.restore(snapshot, "session-9.json");
+  EXPECT_EQ(resumed.engine()->state(), session.engine()->state());
+  EXPECT_EQ(resumed.timeline().frameIndex(), 30);
+  EXPECT_EQ(resumed.snapshot(), snapshot);
+  const json state = json::parse(resumed.state());
+  EXPECT_EQ(state.at("liveliness").at("gaze"), 0.9);
+  EXPECT_EQ(state.at("format"), "json");
+  EXPECT_EQ(state.at("audio"), "off");
+  // The prospect survives: confirming the goal gives way from hope to satisfaction.
+  (void)reply(resumed, R"({"type":"event","name":"exam","goal":"exam","prospect":"confirmed"})");
+  EXPECT_GT(json::parse(resumed.state()).at("emotion").at("satisfaction").get<double>(), 0.1);
+
+  Session other({}, 10, &services());
+  try {
+    other.restore(snapshot, "dir/session-9.json");
+    FAIL();
+  } catch (const mien::InputError& e) {
+    EXPECT_STREQ(e.what(), "agent::Session::restore(): dir/session-9.json: session, expected 10 but got 9");
+  }
+  try {
+    other.restore("{\"mien_session\":1", "s.json");
+    FAIL();
+  } catch (const mien::InputError& e) {
+    EXPECT_STREQ(e.what(), "agent::Session::restore(): s.json: snapshot, expected a JSON object but got something else");
+  }
 }
 
 TEST(Session, ConfigLoadsStrictly) {
