@@ -65,6 +65,7 @@ WsTransport::WsTransport(Handlers handlers, std::size_t max_message_bytes, std::
   server.init_asio();
   server.set_reuse_addr(true);
   server.set_max_message_size(max_message_bytes);
+
   Impl* impl = impl_.get();
   server.set_validate_handler([impl](Handle handle) {
     auto con = impl->server.get_con_from_hdl(handle);
@@ -75,6 +76,11 @@ WsTransport::WsTransport(Handlers handlers, std::size_t max_message_bytes, std::
     return false;
   });
   server.set_open_handler([impl](Handle handle) {
+    // Frames, audio and events are small writes in a row: without TCP_NODELAY, Nagle's algorithm
+    // holds each one back until the previous is acknowledged (up to the peer's 40 ms delayed ACK).
+    // (The socket-init handler is too early: the socket is not open before accept.)
+    std::error_code ec;
+    impl->server.get_con_from_hdl(handle)->get_raw_socket().set_option(asio::ip::tcp::no_delay(true), ec);
     const Id id = impl->next_id++;
     impl->ids[handle] = id;
     impl->handles[id] = handle;

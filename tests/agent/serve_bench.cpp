@@ -1,0 +1,387 @@
+// `mien serve` benchmarks over real loopback sockets against the real executable (real espeak-ng):
+//   * BM_SayToFirstFrameAndAudio: a 20-word `say` to the first FAP frame of the utterance and to
+//     its first audio chunk, p50 and p99 (issue #6: p50 <= 30 ms, p99 <= 60 ms); baseline: the
+//     round trip of a `get_state` on the same connection, measured in the same run.
+//   * BM_ConcurrentSessions: 500 sessions streaming at 25 fps from one server, held by one client
+//     thread; frames per second per session (min and mean), the server's CPU (cores) and its
+//     memory per session (RSS delta / sessions), the live stream's bytes per frame; baseline: the
+//     frame rate of one lone session in the same run.
+// Compiled as C++17 (websocketpp 0.8.2 is not C++20), like serve_test.cpp.
+#define ASIO_STANDALONE
+#define _WEBSOCKETPP_CPP11_STL_
+#include <websocketpp/client.hpp>
+#include <websocketpp/config/asio_no_tls_client.hpp>
+
+#include <benchmark/benchmark.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using WsClient = websocketpp::client<websocketpp::config::asio_client>;
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+const char* const kTwentyWords =
+    "The quick brown fox jumps over the lazy dog while a curious cat watches quietly from an old wooden "
+    "fence.";
+
+// `mien serve --port 0 --config FILE` with generous message limits (the benchmark sends fast).
+struct ServeProcess {
+  pid_t pid = -1;
+  int port = 0;
+  ServeProcess() {
+    const std::string config = "/tmp/mien-serve-bench-" + std::to_string(getpid()) + ".yaml";
+    std::ofstream(config) << "max_messages_per_second: 5000\nmax_sessions: 2000\nstate_period: 0\n";
+    int out[2];
+    if (pipe(out) != 0) return;
+    pid = fork();
+    if (pid == 0) {
+      dup2(out[1], 1);
+      close(out[0]);
+      const std::string command = std::string(MIEN_BINARY_DIR) + "/mien serve --port 0 --config " + config;
+      execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(out[1]);
+    std::string line;
+    char c = 0;
+    while (read(out[0], &c, 1) == 1 && c != '\n') line.push_back(c);
+    close(out[0]);
+    const json listening = json::parse(line, nullptr, false);
+    if (listening.is_object() && listening.contains("listening")) {
+      const std::string address = listening["listening"];
+      port = std::stoi(address.substr(address.rfind(':') + 1));
+    }
+  }
+  ~ServeProcess() {
+    if (pid <= 0) return;
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+  }
+  // Resident memory, kB (VmRSS of /proc/PID/status).
+  double rssKb() const {
+    std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+    std::string key;
+    while (in >> key) {
+      if (key == "VmRSS:") {
+        double kb = 0;
+        in >> kb;
+        return kb;
+      }
+      in.ignore(4096, '\n');
+    }
+    return 0;
+  }
+  // CPU seconds used so far (utime + stime of /proc/PID/stat).
+  double cpuSeconds() const {
+    std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::istringstream fields(text.substr(text.rfind(')') + 2));
+    std::string field;
+    double utime = 0, stime = 0;
+    for (int i = 3; fields >> field; ++i) {
+      if (i == 14) utime = std::stod(field);
+      if (i == 15) {
+        stime = std::stod(field);
+        break;
+      }
+    }
+    return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+  }
+};
+
+bool isAudio(const std::string& payload) {
+  return payload.size() >= 16 && payload.compare(0, 4, "\xFFMAU") == 0;
+}
+
+double percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const auto index = static_cast<std::size_t>(p * static_cast<double>(values.size() - 1) + 0.5);
+  return values[std::min(index, values.size() - 1)];
+}
+
+// One connection whose thread timestamps what arrives.
+struct Probe {
+  WsClient client;
+  websocketpp::connection_hdl handle;
+  std::thread thread;
+  std::mutex mutex;
+  std::condition_variable changed;
+  bool opened = false;
+  // Per utterance: when speech_start, its first frame and its first audio chunk arrived.
+  bool in_speech = false;
+  std::string audio_header;
+  double synthesis_ms = 0;  // as the server measured speech::speak
+  Clock::time_point start_at, frame_at, audio_at, reply_at, end_at;
+  bool got_start = false, got_frame = false, got_audio = false, got_reply = false, got_end = false;
+
+  explicit Probe(int port) {
+    client.clear_access_channels(websocketpp::log::alevel::all);
+    client.clear_error_channels(websocketpp::log::elevel::all);
+    client.init_asio();
+    client.set_open_handler([this](websocketpp::connection_hdl handle) {
+      // Small messages in a row: a client should disable Nagle's algorithm as the server does.
+      std::error_code ec;
+      client.get_con_from_hdl(handle)->get_raw_socket().set_option(asio::ip::tcp::no_delay(true), ec);
+      std::lock_guard<std::mutex> lock(mutex);
+      opened = true;
+      changed.notify_all();
+    });
+    client.set_message_handler([this](websocketpp::connection_hdl, WsClient::message_ptr message) {
+      const auto now = Clock::now();
+      std::lock_guard<std::mutex> lock(mutex);
+      const std::string& payload = message->get_payload();
+      if (message->get_opcode() == websocketpp::frame::opcode::binary) {
+        if (!in_speech) return;
+        if (isAudio(payload)) {
+          if (!got_audio) {
+            got_audio = true;
+            audio_at = now;
+            audio_header = payload.substr(0, 16);
+          }
+        } else if (!got_frame) {
+          got_frame = true;
+          frame_at = now;
+        }
+      } else if (payload.find("\"speech_start\"") != std::string::npos) {
+        in_speech = got_start = true;
+        start_at = now;
+        synthesis_ms = json::parse(payload).value("synthesis_ms", 0.0);
+      } else if (payload.find("\"speech_end\"") != std::string::npos) {
+        in_speech = false;
+        got_end = true;
+        end_at = now;
+      } else if (payload.find("\"type\":\"state\"") != std::string::npos ||
+                 payload.find("\"type\":\"ok\"") != std::string::npos) {
+        got_reply = true;
+        reply_at = now;
+      }
+      changed.notify_all();
+    });
+    std::error_code ec;
+    auto connection = client.get_connection("ws://127.0.0.1:" + std::to_string(port) + "/", ec);
+    handle = connection->get_handle();
+    client.connect(connection);
+    thread = std::thread([this] { client.run(); });
+  }
+  ~Probe() {
+    std::error_code ec;
+    client.close(handle, websocketpp::close::status::normal, "", ec);
+    client.stop();
+    thread.join();
+  }
+  void send(const std::string& text) {
+    std::error_code ec;
+    client.send(handle, text, websocketpp::frame::opcode::text, ec);
+  }
+  template <class Predicate>
+  bool wait(Predicate predicate, double seconds = 10.0) {
+    std::unique_lock<std::mutex> lock(mutex);
+    return changed.wait_for(lock, std::chrono::duration<double>(seconds), predicate);
+  }
+  void reset() {
+    std::lock_guard<std::mutex> lock(mutex);
+    got_start = got_frame = got_audio = got_reply = got_end = false;
+  }
+};
+
+double ms(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration<double, std::milli>(to - from).count();
+}
+
+void BM_SayToFirstFrameAndAudio(benchmark::State& state) {
+  ServeProcess server;
+  if (server.port == 0) return state.SkipWithError("mien serve did not start");
+  Probe probe(server.port);
+  if (!probe.wait([&] { return probe.opened; })) return state.SkipWithError("no connection");
+  const std::string say = std::string(R"({"type":"say","text":")") + kTwentyWords + "\"}";
+  std::vector<double> to_frame, to_audio, to_state, synthesis, to_start;
+  for (auto _ : state) {
+    // Baseline: a get_state round trip.
+    probe.reset();
+    auto sent = Clock::now();
+    probe.send(R"({"type":"get_state"})");
+    if (!probe.wait([&] { return probe.got_reply; })) return state.SkipWithError("no state reply");
+    to_state.push_back(ms(sent, probe.reply_at));
+
+    probe.reset();
+    sent = Clock::now();
+    probe.send(say);
+    if (!probe.wait([&] { return probe.got_frame && probe.got_audio; }))
+      return state.SkipWithError("no speech frame or audio");
+    to_frame.push_back(ms(sent, probe.frame_at));
+    to_audio.push_back(ms(sent, probe.audio_at));
+    synthesis.push_back(probe.synthesis_ms);
+    to_start.push_back(ms(sent, probe.start_at));
+    state.PauseTiming();
+    probe.send(R"({"type":"interrupt"})");
+    if (!probe.wait([&] { return probe.got_end; })) return state.SkipWithError("interrupt did not end speech");
+    state.ResumeTiming();
+  }
+  // The first chunk is audio of utterance N from sample 0 at 22050 Hz.
+  const std::string& header = probe.audio_header;
+  if (header.size() != 16 || header[8] != 0 || header[9] != 0 || header[10] != 0 || header[11] != 0 ||
+      static_cast<unsigned char>(header[12]) != (22050 & 0xFF))
+    return state.SkipWithError("the first audio chunk does not start the utterance");
+  const double frame_p50 = percentile(to_frame, 0.5), frame_p99 = percentile(to_frame, 0.99);
+  const double audio_p50 = percentile(to_audio, 0.5), audio_p99 = percentile(to_audio, 0.99);
+  const double state_p50 = percentile(to_state, 0.5);
+  state.counters["frame_p50_ms"] = frame_p50;
+  state.counters["frame_p99_ms"] = frame_p99;
+  state.counters["audio_p50_ms"] = audio_p50;
+  state.counters["audio_p99_ms"] = audio_p99;
+  state.counters["get_state_p50_ms"] = state_p50;
+  state.counters["synthesis_p50_ms"] = percentile(synthesis, 0.5);
+  state.counters["speech_start_p50_ms"] = percentile(to_start, 0.5);
+  state.counters["x_get_state"] = frame_p50 / std::max(state_p50, 1e-3);
+  state.counters["meets_30_60"] =
+      std::max(frame_p50, audio_p50) <= 30.0 && std::max(frame_p99, audio_p99) <= 60.0 ? 1 : 0;
+}
+BENCHMARK(BM_SayToFirstFrameAndAudio)->Iterations(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Many connections on one client thread, counting what each receives.
+struct Crowd {
+  WsClient client;
+  std::thread thread;
+  std::vector<websocketpp::connection_hdl> handles;
+  std::vector<std::uint64_t> frames, frame_bytes;  // FAP frame messages per connection
+  std::atomic<int> opened{0}, failed{0};
+  std::mutex mutex;
+
+  Crowd(int port, int count) : frames(static_cast<std::size_t>(count)), frame_bytes(static_cast<std::size_t>(count)) {
+    client.clear_access_channels(websocketpp::log::alevel::all);
+    client.clear_error_channels(websocketpp::log::elevel::all);
+    client.init_asio();
+    for (int i = 0; i < count; ++i) {
+      std::error_code ec;
+      auto connection = client.get_connection("ws://127.0.0.1:" + std::to_string(port) + "/", ec);
+      const auto slot = static_cast<std::size_t>(i);
+      connection->set_open_handler([this](websocketpp::connection_hdl) { ++opened; });
+      connection->set_fail_handler([this](websocketpp::connection_hdl) { ++failed; });
+      connection->set_message_handler([this, slot](websocketpp::connection_hdl, WsClient::message_ptr message) {
+        if (message->get_opcode() != websocketpp::frame::opcode::binary) return;
+        const std::string& payload = message->get_payload();
+        if (payload.empty() || static_cast<unsigned char>(payload[0]) == 0xFF) return;  // header, audio
+        std::lock_guard<std::mutex> lock(mutex);
+        ++frames[slot];
+        frame_bytes[slot] += payload.size();
+      });
+      handles.push_back(connection->get_handle());
+      client.connect(connection);
+    }
+    thread = std::thread([this] { client.run(); });
+  }
+  ~Crowd() {
+    for (auto& handle : handles) {
+      std::error_code ec;
+      client.close(handle, websocketpp::close::status::normal, "", ec);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    client.stop();
+    thread.join();
+  }
+  bool waitOpen(int count, double seconds) {
+    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+    while (Clock::now() < end && opened + failed < count) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return opened == count;
+  }
+  std::vector<std::uint64_t> snapshot() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return frames;
+  }
+  std::uint64_t bytes() {
+    std::lock_guard<std::mutex> lock(mutex);
+    std::uint64_t total = 0;
+    for (auto b : frame_bytes) total += b;
+    return total;
+  }
+};
+
+struct Rates {
+  double mean = 0, min = 0;
+};
+
+Rates measure(Crowd& crowd, double seconds) {
+  const auto before = crowd.snapshot();
+  const auto start = Clock::now();
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  const auto after = crowd.snapshot();
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  Rates rates;
+  rates.min = 1e9;
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    const double fps = static_cast<double>(after[i] - before[i]) / elapsed;
+    rates.mean += fps / static_cast<double>(after.size());
+    rates.min = std::min(rates.min, fps);
+  }
+  return rates;
+}
+
+void BM_ConcurrentSessions(benchmark::State& state) {
+  const int sessions = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    ServeProcess server;
+    if (server.port == 0) return state.SkipWithError("mien serve did not start");
+    // Baseline: one lone session.
+    Rates lone;
+    {
+      Crowd one(server.port, 1);
+      if (!one.waitOpen(1, 10)) return state.SkipWithError("the lone session did not connect");
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      lone = measure(one, 2.0);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    const double rss_before = server.rssKb();
+    Crowd crowd(server.port, sessions);
+    if (!crowd.waitOpen(sessions, 60)) {
+      return state.SkipWithError(("only " + std::to_string(crowd.opened.load()) + " of " +
+                                  std::to_string(sessions) + " sessions connected")
+                                     .c_str());
+    }
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    const double cpu_before = server.cpuSeconds();
+    const auto wall_before = Clock::now();
+    const std::uint64_t bytes_before = crowd.bytes();
+    const auto frames_before = crowd.snapshot();
+    const Rates rates = measure(crowd, 4.0);
+    const double wall = std::chrono::duration<double>(Clock::now() - wall_before).count();
+    const double cpu = server.cpuSeconds() - cpu_before;
+    const double rss_after = server.rssKb();
+    std::uint64_t frames = 0;
+    const auto frames_after = crowd.snapshot();
+    for (std::size_t i = 0; i < frames_after.size(); ++i) frames += frames_after[i] - frames_before[i];
+    const double bytes_per_frame =
+        frames > 0 ? static_cast<double>(crowd.bytes() - bytes_before) / static_cast<double>(frames) : 0;
+    if (rates.mean < 20.0) state.SkipWithError("sessions stream below 20 fps on average");
+    state.counters["sessions"] = sessions;
+    state.counters["fps_mean"] = rates.mean;
+    state.counters["fps_min"] = rates.min;
+    state.counters["lone_fps"] = lone.mean;
+    state.counters["x_lone_fps"] = rates.mean / std::max(lone.mean, 1e-9);
+    state.counters["server_cores"] = cpu / wall;
+    state.counters["kb_per_session"] = (rss_after - rss_before) / sessions;
+    state.counters["bytes_per_frame"] = bytes_per_frame;
+  }
+}
+BENCHMARK(BM_ConcurrentSessions)->Arg(500)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
