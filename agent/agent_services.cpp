@@ -34,8 +34,7 @@ SpeechResult AgentServices::synthesize(const SpeechRequest& request) {
   result.utterance = request.utterance;
   const auto start = std::chrono::steady_clock::now();
   try {
-    result.speech = std::make_shared<const speech::Speech>(speech::speak(
-        espeak_, request.tts, assets_, speech::expressionFromFaps(request.expression), request.fps));
+    result.speech = std::make_shared<const speech::Speech>(speech::speak(espeak_, request.tts, assets_, request.expression, request.fps));
   } catch (const std::exception& error) {
     result.error = error.what();
   }

@@ -32,6 +32,9 @@ class AgentServices final : public SessionHooks {
   bool say(const SpeechRequest& request, SpeechDone done) override;
   const emotion::Model* emotionModel() const override { return model_ ? &*model_ : nullptr; }
   std::span<const double> personality() const override { return personality_; }
+  speech::ExpressionInput speakingExpression(const emotion::Engine& engine) const override {
+    return speakingExpressionOf(engine, assets_.articulation);
+  }
 
   // Synthesises and animates `request` now (what the worker runs). Never throws: a failure is
   // the result's error text.

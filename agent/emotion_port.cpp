@@ -7,13 +7,6 @@
 namespace mien::agent {
 namespace {
 
-int firstOf(const emotion::Model& model, std::initializer_list<std::string_view> names) {
-  for (std::string_view name : names) {
-    if (const int index = model.moodIndex(name); index >= 0) return index;
-  }
-  return -1;
-}
-
 std::string numberText(double value) {
   char buffer[32];
   const int n = std::snprintf(buffer, sizeof buffer, "%g", value);
@@ -21,23 +14,6 @@ std::string numberText(double value) {
 }
 
 }  // namespace
-
-EngineEmotion::EngineEmotion(emotion::Engine& engine)
-    : engine_(engine),
-      valence_(firstOf(engine.model(), {"pleasure", "good_bad", "valence"})),
-      arousal_(firstOf(engine.model(), {"arousal"})) {}
-
-void EngineEmotion::expression(LayerFrame& out) const {
-  engine_.expressionFaps(faps_);
-  for (int k = 3; k <= face::kFapCount; ++k) {
-    const float value = faps_[static_cast<std::size_t>(k - 1)];
-    if (value != 0.0f) out.set(k, value);
-  }
-}
-
-float EngineEmotion::axis(int index) const {
-  return index < 0 ? 0.0f : static_cast<float>(engine_.mood()[static_cast<std::size_t>(index)]);
-}
 
 void compileAppraisal(const AppraisalEvent& named, std::string_view prospect, std::string_view agent,
                       std::string_view goal, const emotion::Model& model, std::vector<std::string>& goals,

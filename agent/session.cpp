@@ -147,6 +147,9 @@ Session::Session(const ServeConfig& config, std::uint64_t id, SessionHooks* hook
     engine_ = std::make_unique<emotion::Engine>(*model, hooks->personality());
     engine_port_ = std::make_unique<EngineEmotion>(*engine_);
     timeline_.attachEmotion(engine_port_.get());
+    // The axes EngineEmotion reads arousal and valence from (live_agent.h).
+    arousal_axis_ = model->moodIndex("arousal");
+    valence_axis_ = model->moodIndex("pleasure") >= 0 ? model->moodIndex("pleasure") : model->moodIndex("good_bad");
   } else {
     timeline_.attachEmotion(&affect_);
   }
@@ -514,10 +517,7 @@ std::string Session::handle(std::string_view message) {
         request.tts.text = utterance.text;
         request.tts.voice = voice;
         request.fps = config_.fps;
-        if (engine_) {
-          const emotion::FapVector faps = engine_->expressionFaps();
-          std::copy(faps.begin(), faps.end(), request.expression.begin());
-        }
+        if (engine_) request.expression = hooks_->speakingExpression(*engine_);
         pending_utterance_ = number;
         pending_text_ = utterance.text;
         spoken = hooks_->say(request, speech_done_);
@@ -591,8 +591,7 @@ std::string Session::handle(std::string_view message) {
         };
         setNamed("emotions", model.emotion_names, model.emotion_low, model.emotion_high, state.emotion);
         setNamed("mood", model.mood_names, model.mood_low, model.mood_high, state.mood);
-        for (const auto& [key, axis] : {std::pair{"arousal", engine_port_->arousalAxis()},
-                                        std::pair{"valence", engine_port_->valenceAxis()}}) {
+        for (const auto& [key, axis] : {std::pair{"arousal", arousal_axis_}, std::pair{"valence", valence_axis_}}) {
           if (!parsed.contains(key)) continue;
           if (axis < 0) bad(key, "a mood axis for it in model " + model.name, "none");
           const auto a = static_cast<std::size_t>(axis);

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "agent/emotion_port.h"
+#include "agent/live_agent.h"
 #include "agent/fap_stream.h"
 #include "agent/script.h"
 #include "agent/timeline.h"
@@ -70,7 +71,7 @@ struct SpeechRequest {
   std::uint64_t session = 0;
   std::uint32_t utterance = 0;  // per session, from 1
   speech::TtsRequest tts;
-  face::FapValues expression{};  // the expression it starts under (FAPU): shapes articulation
+  speech::ExpressionInput expression;  // the expression it starts under, shaped for articulation
   int fps = 25;
 };
 
@@ -96,6 +97,10 @@ class SessionHooks {
   // nullptr for no engine.
   virtual const emotion::Model* emotionModel() const { return nullptr; }
   virtual std::span<const double> personality() const { return {}; }
+  // The expression `engine` shows now, as speech takes it (articulation styles of speech/).
+  virtual speech::ExpressionInput speakingExpression(const emotion::Engine& engine) const {
+    return speech::expressionFromFaps(engine.expressionFaps());
+  }
 };
 
 // A message for the client: a text (JSON) or a binary (compact frame, audio chunk) message.
@@ -161,6 +166,7 @@ class Session {
   FixedAffect affect_;
   std::unique_ptr<emotion::Engine> engine_;
   std::unique_ptr<EngineEmotion> engine_port_;
+  int arousal_axis_ = -1, valence_axis_ = -1;  // mood axes of set_emotion's arousal and valence
   std::vector<std::string> goals_;  // goal names of `event` messages -> prospect ids
   FapStreamEncoder encoder_;
   bool compact_ = true;
