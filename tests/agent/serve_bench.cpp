@@ -136,10 +136,10 @@ struct Probe {
     client.clear_access_channels(websocketpp::log::alevel::all);
     client.clear_error_channels(websocketpp::log::elevel::all);
     client.init_asio();
-    client.set_open_handler([this](websocketpp::connection_hdl handle) {
+    client.set_open_handler([this](websocketpp::connection_hdl opened_handle) {
       // Small messages in a row: a client should disable Nagle's algorithm as the server does.
       std::error_code ec;
-      client.get_con_from_hdl(handle)->get_raw_socket().set_option(asio::ip::tcp::no_delay(true), ec);
+      client.get_con_from_hdl(opened_handle)->get_raw_socket().set_option(asio::ip::tcp::no_delay(true), ec);
       std::lock_guard<std::mutex> lock(mutex);
       opened = true;
       changed.notify_all();

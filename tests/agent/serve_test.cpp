@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -384,6 +385,48 @@ TEST(Serve, InterruptStopsSpeechAndTheConnectionSurvivesBadMessages) {
   EXPECT_EQ(state["speaking"], false);
   EXPECT_EQ(state["model"], "occ");
   EXPECT_FALSE(client.closed);
+}
+
+TEST(Serve, StdioModeStreamsBase64AudioAndEvents) {
+  const std::string command = "printf '%s\\n' '{\"type\":\"say\",\"text\":\"Hi [nod] there.\"}' '{\"type\":\"dance\"}' | " +
+                              std::string(MIEN_BINARY_DIR) + "/mien serve --stdio";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buffer[4096];
+  while (const std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
+  EXPECT_EQ(pclose(pipe), 0);
+  std::istringstream lines(out);
+  std::string line;
+  std::vector<json> messages;
+  while (std::getline(lines, line)) messages.push_back(json::parse(line));
+  ASSERT_GE(messages.size(), 10u);
+  EXPECT_EQ(messages[0]["type"], "welcome");
+  EXPECT_EQ(messages[1]["type"], "ok");
+  EXPECT_EQ(messages[1]["speech"], true);
+  std::size_t start = 0, error = 0;
+  for (std::size_t i = 0; i < messages.size(); ++i) {
+    if (messages[i]["type"] == "speech_start" && start == 0) start = i;
+    if (messages[i]["type"] == "error" && error == 0) error = i;
+  }
+  ASSERT_GT(start, 0u);
+  ASSERT_GT(error, 0u);
+  EXPECT_EQ(messages[error].dump(), R"({"error":"agent::Session::handle(): type, expected one of say, event, set_emotion, set_liveliness, gesture, interrupt, set_format, get_state but got \"dance\"","type":"error"})");
+  const std::size_t samples = messages[start]["samples"];
+  std::size_t total = 0, words = 0;
+  for (const json& message : messages) {
+    if (message["type"] == "audio") {
+      EXPECT_EQ(message["sample"], total);
+      const std::size_t count = message["samples"];
+      EXPECT_EQ(message["pcm"].get<std::string>().size(), (2 * count + 2) / 3 * 4);  // base64 of s16le
+      total += count;
+    }
+    words += message["type"] == "word";
+  }
+  EXPECT_EQ(total, samples);
+  EXPECT_EQ(words, 2u);
+  EXPECT_EQ(messages.back()["type"], "speech_end");  // ends once input is over and speech is done
+  EXPECT_EQ(messages.back()["reason"], "done");
 }
 
 std::string freshDir(const std::string& name) {
