@@ -25,7 +25,8 @@ std::string joined(const std::vector<std::string>& names) {
   return out;
 }
 
-// The index of the word of `text` that starts at or after byte `offset` (words split at spaces).
+}  // namespace
+
 std::size_t wordAt(std::string_view text, std::size_t offset) {
   std::size_t words = 0;
   bool in_word = false;
@@ -38,7 +39,6 @@ std::size_t wordAt(std::string_view text, std::size_t offset) {
   return in_word && offset < text.size() && text[offset] != ' ' ? words - 1 : words;
 }
 
-// `utterance` as SSML with a <break> at each pause mark, or nullopt when it has none.
 std::optional<std::string> ssmlWithBreaks(const Utterance& utterance) {
   if (std::none_of(utterance.marks.begin(), utterance.marks.end(),
                    [](const Mark& mark) { return mark.kind == Mark::Kind::kPause; })) {
@@ -64,8 +64,6 @@ std::optional<std::string> ssmlWithBreaks(const Utterance& utterance) {
   escaped(std::string_view(utterance.text).substr(next));
   return out + "</speak>";
 }
-
-}  // namespace
 
 // ---- EngineEmotion ----------------------------------------------------------------------------
 

@@ -66,6 +66,12 @@ speech::ExpressionInput expressionOfModel(const emotion::Model& model, std::stri
 // The expression `engine` shows now (its FAPs and expression weights), shaped for speech.
 speech::ExpressionInput speakingExpressionOf(const emotion::Engine& engine, const speech::ArticulationConfig& styles);
 
+// The index of the word of `text` that starts at or after byte `offset` (words split at spaces;
+// a mark inside a word belongs to that word): where an inline mark takes effect.
+std::size_t wordAt(std::string_view text, std::size_t offset);
+// `utterance` as SSML with a <break> at each pause mark, or nullopt when it has none.
+std::optional<std::string> ssmlWithBreaks(const Utterance& utterance);
+
 struct LiveAgentConfig {
   int fps = 25;                         // 25, 30 or 60
   std::string emotion_model = "ekman";  // shipped name or YAML file (emotion::findModel)

@@ -98,7 +98,14 @@ void putLe32(std::string& out, std::size_t at, std::uint32_t value) {
 
 // What the session plays: one synthesised utterance and how far its audio and events have gone.
 struct Session::Playback {
+  struct TimedMark {
+    std::int64_t sample;  // where the word it stands before starts
+    std::size_t emotion;
+    float intensity;
+  };
   std::uint32_t utterance = 0;
+  std::vector<TimedMark> marks;  // sorted by sample
+  std::size_t next_mark = 0;
   std::shared_ptr<const speech::Speech> speech;
   std::unique_ptr<FapSequenceSpeech> port;
   std::int64_t start_frame = 0;  // session frame of the utterance's sample 0
@@ -243,6 +250,7 @@ bool Session::startSpeech(SpeechResult result) {
   if (result.utterance == 0 || result.utterance != pending_utterance_) return false;  // interrupted or replaced
   pending_utterance_ = 0;
   if (!result.speech) {
+    pending_marks_.clear();
     queueText(Json{{"type", "speech_error"}, {"utterance", result.utterance}, {"error", result.error}}.dump());
     return false;
   }
@@ -254,6 +262,23 @@ bool Session::startSpeech(SpeechResult result) {
   std::vector<float> audio(utterance.pcm.size());
   for (std::size_t i = 0; i < audio.size(); ++i) audio[i] = static_cast<float>(utterance.pcm[i]) / 32768.0f;
   playback->port = std::make_unique<FapSequenceSpeech>(playback->speech->faps, audio, utterance.sample_rate);
+  // Emotion marks fire when the speech reaches the word they stand before (as LiveAgent's do);
+  // when espeak-ng's words do not line up with the text's, at the same fraction of the audio.
+  for (const Mark& mark : pending_marks_) {
+    const std::size_t word = wordAt(pending_text_, mark.offset);
+    std::int64_t sample = 0;
+    if (word < utterance.words.size()) {
+      sample = utterance.words[word].start;
+    } else if (!pending_text_.empty()) {
+      sample = static_cast<std::int64_t>(static_cast<double>(utterance.pcm.size()) * static_cast<double>(mark.offset) /
+                                         static_cast<double>(pending_text_.size()));
+    }
+    playback->marks.push_back({sample, static_cast<std::size_t>(engine_->model().emotionIndex(mark.name)),
+                               static_cast<float>(mark.value)});
+  }
+  std::stable_sort(playback->marks.begin(), playback->marks.end(),
+                   [](const Playback::TimedMark& a, const Playback::TimedMark& b) { return a.sample < b.sample; });
+  pending_marks_.clear();
   playback->start_frame = timeline_.frameIndex();
   playback->start_time = timeline_.time();
   timeline_.attachSpeech(playback->port.get());
@@ -310,6 +335,7 @@ void Session::queueAudio(std::int64_t end_sample) {
 
 void Session::endPending(std::string_view reason) {
   if (pending_utterance_ != 0) {
+    pending_marks_.clear();
     queueText(Json{{"type", "speech_end"},
                    {"utterance", pending_utterance_},
                    {"time", wireTime(timeline_.time())},
@@ -331,6 +357,16 @@ void Session::stopSpeech(std::string_view reason) {
 
 const face::FapFrame& Session::tick() {
   const std::int64_t index = timeline_.frameIndex();
+  if (playback_ && engine_) {
+    // Marks due within this frame fire before it is mixed.
+    const double rate = playback_->speech->utterance.sample_rate;
+    const double frame_end = static_cast<double>(index + 1 - playback_->start_frame) / timeline_.fps();
+    const auto due = static_cast<std::int64_t>(std::ceil(frame_end * rate - 1e-6));
+    while (playback_->next_mark < playback_->marks.size() && playback_->marks[playback_->next_mark].sample < due) {
+      const auto& mark = playback_->marks[playback_->next_mark++];
+      impulse(mark.emotion, mark.intensity);
+    }
+  }
   const face::FapFrame& frame = timeline_.step();
   if (compact_) {
     const auto packet = encoder_.encode(frame);
@@ -377,25 +413,28 @@ const face::FapFrame& Session::tick() {
   return frame;
 }
 
-void Session::applyEmotionMarks(const Utterance& utterance) {
-  if (!engine_) return;
+void Session::impulse(std::size_t emotion, float intensity) {
   std::vector<float> impulses(engine_->model().emotionCount(), 0.0f);
-  bool any = false;
+  impulses[emotion] = intensity;
+  emotion::AppraisalEvent event;
+  event.impulses = impulses;
+  engine_->appraise(event);
+  dirty_ = true;
+}
+
+std::vector<Mark> Session::emotionMarks(const Utterance& utterance) const {
+  std::vector<Mark> out;
+  if (!engine_) return out;
   for (const Mark& mark : utterance.marks) {
     if (mark.kind != Mark::Kind::kEmotion) continue;
-    const int index = engine_->model().emotionIndex(mark.name);
-    if (index < 0) {
+    if (engine_->model().emotionIndex(mark.name) < 0) {
       std::string known;
       for (const std::string& name : engine_->model().emotion_names) known += (known.empty() ? "" : ", ") + name;
       bad("text", "emotion marks of model " + engine_->model().name + " (" + known + ")", quote(mark.name));
     }
-    impulses[static_cast<std::size_t>(index)] += static_cast<float>(mark.value);
-    any = true;
+    out.push_back(mark);
   }
-  if (!any) return;
-  emotion::AppraisalEvent event;
-  event.impulses = impulses;
-  engine_->appraise(event);
+  return out;
 }
 
 // ---- persistence --------------------------------------------------------------------------------
@@ -503,25 +542,37 @@ std::string Session::handle(std::string_view message) {
         throw BadMessage{error.what()};
       }
       const std::string voice = parsed.contains("voice") ? text(parsed, "voice") : config_.voice;
-      applyEmotionMarks(utterance);
+      const bool speakable = hooks_ && utterance.text.find_first_not_of(" \t\r\n") != std::string::npos;
+      std::vector<Mark> emotion_marks = emotionMarks(utterance);  // validates before anything changes
       for (const Mark& mark : utterance.marks) {
         if (mark.kind == Mark::Kind::kGesture) timeline_.behaviour().trigger(mark.gesture);
       }
       bool spoken = false;
       std::uint32_t number = 0;
-      if (hooks_ && utterance.text.find_first_not_of(" \t\r\n") != std::string::npos) {
+      if (!speakable) {  // no speech to time them by: at once
+        for (const Mark& mark : emotion_marks)
+          impulse(static_cast<std::size_t>(engine_->model().emotionIndex(mark.name)), static_cast<float>(mark.value));
+      } else {
         endPending("replaced");  // playback goes on until the new utterance starts
+        pending_marks_ = std::move(emotion_marks);
         SpeechRequest request;
         request.session = id_;
         request.utterance = number = ++last_utterance_;
         request.tts.text = utterance.text;
+        if (std::optional<std::string> ssml = ssmlWithBreaks(utterance)) {  // pause marks: <break>
+          request.tts.text = std::move(*ssml);
+          request.tts.ssml = true;
+        }
         request.tts.voice = voice;
         request.fps = config_.fps;
         if (engine_) request.expression = hooks_->speakingExpression(*engine_);
         pending_utterance_ = number;
         pending_text_ = utterance.text;
         spoken = hooks_->say(request, speech_done_);
-        if (!spoken && pending_utterance_ == number) pending_utterance_ = 0;
+        if (!spoken && pending_utterance_ == number) {
+          pending_utterance_ = 0;
+          pending_marks_.clear();
+        }
       }
       Json marks = Json::array();
       for (const Mark& mark : utterance.marks)

@@ -157,7 +157,9 @@ class Session {
   void endPending(std::string_view reason);  // ends the one being synthesised
   void queueText(std::string text) { outbox_.push_back({false, std::move(text)}); }
   void queueAudio(std::int64_t end_sample);
-  void applyEmotionMarks(const Utterance& utterance);
+  // The emotion marks of `utterance`, checked against the model (none without an engine).
+  std::vector<Mark> emotionMarks(const Utterance& utterance) const;
+  void impulse(std::size_t emotion, float intensity);
 
   ServeConfig config_;
   std::uint64_t id_;
@@ -174,6 +176,7 @@ class Session {
   std::uint32_t last_utterance_ = 0;     // the last one asked for
   std::uint32_t pending_utterance_ = 0;  // being synthesised; 0 for none
   std::string pending_text_;
+  std::vector<Mark> pending_marks_;  // emotion marks of the pending utterance
   std::unique_ptr<Playback> playback_;
   SpeechDone speech_done_;
   std::vector<Outgoing> outbox_;

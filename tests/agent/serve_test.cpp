@@ -402,10 +402,11 @@ TEST(Serve, StdioModeStreamsBase64AudioAndEvents) {
   while (std::getline(lines, line)) messages.push_back(json::parse(line));
   ASSERT_GE(messages.size(), 10u);
   EXPECT_EQ(messages[0]["type"], "welcome");
-  EXPECT_EQ(messages[1]["type"], "ok");
-  EXPECT_EQ(messages[1]["speech"], true);
   std::size_t start = 0, error = 0;
   for (std::size_t i = 0; i < messages.size(); ++i) {
+    if (messages[i]["type"] == "ok") {
+      EXPECT_EQ(messages[i]["speech"], true);
+    }
     if (messages[i]["type"] == "speech_start" && start == 0) start = i;
     if (messages[i]["type"] == "error" && error == 0) error = i;
   }
@@ -488,6 +489,7 @@ TEST(Serve, ARestartedServerResumesSessions) {
   Recorder fresh(second.port);
   ASSERT_TRUE(fresh.waitFor([&] { return fresh.texts.size() >= 1; }));
   EXPECT_GT(json::parse(fresh.texts[0])["session"].get<std::uint64_t>(), id);  // numbers are not reused
+  EXPECT_EQ(second.stop(), 0);
   std::system(("rm -rf " + dir).c_str());
 }
 

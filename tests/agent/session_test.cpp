@@ -291,6 +291,7 @@ TEST(SessionSpeech, EventsAndSetEmotionDriveTheEngine) {
   // An emotion mark in a say is an impulse.
   const double before = set.at("emotion").at("joy");
   (void)reply(session, R"({"type":"say","text":"[joy 0.8] Great!"})");
+  session.tick();  // the mark stands before the first word: it fires with the first frame
   EXPECT_GT(json::parse(session.state()).at("emotion").at("joy").get<double>(), before + 0.3);
 
   const std::string prefix = "agent::Session::handle(): ";
@@ -319,6 +320,29 @@ TEST(SessionSpeech, EventsAndSetEmotionDriveTheEngine) {
                      "fears_confirmed, relief, disappointment, happy_for, pity, gloating, resentment, pride, shame, "
                      "admiration, reproach, gratification, remorse, gratitude, anger, love, hate, liking, "
                      "disliking) but got \"glee\"");
+}
+
+TEST(SessionSpeech, EmotionMarksFireWhenTheirWordIsSpoken) {
+  Session session({}, 1, &services());
+  (void)reply(session, R"({"type":"say","text":"Hello there, my dear old friend [joy 0.9] Alice."})");
+  Drained drained;
+  drain(session, drained);
+  double alice = -1.0;
+  double before = 0.0;
+  for (int i = 0; i < 200 && ofType(drained, "speech_end").empty(); ++i) {
+    const double joy = json::parse(session.state()).at("emotion").at("joy");
+    session.tick();
+    drain(session, drained);
+    const auto words = ofType(drained, "word");
+    if (alice < 0 && words.size() == 7) {  // "Alice" (word 6) has just started in this frame
+      alice = json::parse(session.state()).at("emotion").at("joy");
+      before = joy;
+    }
+    if (words.size() < 7) {
+      EXPECT_LT(json::parse(session.state()).at("emotion").at("joy").get<double>(), 0.1);
+    }
+  }
+  EXPECT_GT(alice - before, 0.5);
 }
 
 TEST(SessionSpeech, ABadVoiceIsASpeechError) {
