@@ -20,13 +20,13 @@ target_link_libraries(mien_agent PUBLIC mien::emotion)
 # Behaviour, layer mixing, the timeline, the compact FAP stream, dialogue scripts.
 target_sources(mien_agent PRIVATE layers.cpp behaviour.cpp timeline.cpp fap_stream.cpp script.cpp cli_agent.cpp)
 # The live agent (emotion + speech + timeline) and the main job, `mien say`, which need every module.
-target_sources(mien_agent PRIVATE live_agent.cpp cli_say.cpp cli_script.cpp)
+target_sources(mien_agent PRIVATE live_agent.cpp cli_say.cpp cli_script.cpp emotion_port.cpp)
 # `mien view`: the agent live in a window with sound (window and audio output in render/).
 target_sources(mien_agent PRIVATE cli_view.cpp)
 # `mien serve`: WebSocket server (websocketpp over standalone asio, Debian libwebsocketpp-dev + libasio-dev).
 find_package(websocketpp CONFIG REQUIRED)
 find_package(Threads REQUIRED)
-target_sources(mien_agent PRIVATE session.cpp server.cpp ws_transport.cpp)
+target_sources(mien_agent PRIVATE session.cpp server.cpp ws_transport.cpp agent_services.cpp)
 # websocketpp 0.8.2 does not compile as C++20: its one user is a C++17 file behind a plain header.
 set_source_files_properties(ws_transport.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 target_link_libraries(mien_agent PRIVATE websocketpp::websocketpp)
