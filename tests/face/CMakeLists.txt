@@ -3,7 +3,8 @@ mien_benchmark(fap_file_bench face SOURCES fap_file_bench.cpp LIBS mien::face)
 # face-influence: geodesics, the influence builder, tables, overrides, the deformer.
 mien_test(face_influence_test face SOURCES geodesic_test.cpp influence_test.cpp influence_table_test.cpp
           influence_overrides_test.cpp LIBS mien::face_build)
-mien_test(face_deformer_test face SOURCES deformer_test.cpp high_level_test.cpp LIBS mien::face_build)
+mien_test(face_deformer_test face SOURCES deformer_test.cpp high_level_test.cpp ../support/allocation_counter.cpp
+          LIBS mien::face_build)
 mien_test(face_real_rig_test face SOURCES real_faces_test.cpp LIBS mien::face_build)
 mien_benchmark(face_influence_bench face SOURCES influence_bench.cpp LIBS mien::face_build)
 mien_test(face_cli_test face SOURCES cli_face_test.cpp LIBS mien::face_build)

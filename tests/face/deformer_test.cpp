@@ -3,12 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <new>
 
 #include "config/error.h"
 #include "face/build/influence_builder.h"
@@ -16,25 +13,8 @@
 #include "face/fap_file.h"
 #include "face/high_level.h"
 #include "tests/face/face_fixtures.h"
+#include "tests/support/allocation_counter.h"
 #include "tests/support/shared_data.h"
-
-// malloc/free back the counting operator new below, on purpose.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-// A counting global operator new: the frame loop must not allocate.
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace mien::face {
 namespace {
@@ -202,12 +182,12 @@ TEST(Deformer, ApplyAllocatesNothing) {
   const FaceModel face = proceduralFace({.columns = 41});
   FaceDeformer deformer(face, buildInfluence(face));
   FapValues values{};
-  const long before = g_allocations.load();
+  const std::size_t before = mien::test::allocationCount();
   for (int frame = 0; frame < 100; ++frame) {
     for (int k = 3; k <= 68; ++k) values[static_cast<std::size_t>(k - 1)] = 200.0f * std::sin(0.1f * static_cast<float>(frame + k));
     deformer.apply(values);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(mien::test::allocationCount() - before, 0u);
 }
 
 TEST(Deformer, RejectsATableOfAnotherModel) {
