@@ -100,43 +100,14 @@ float EngineEmotion::axis(int index) const {
 
 // ---- impulses ---------------------------------------------------------------------------------
 
-std::vector<float> parseImpulses(const std::vector<std::string>& arguments, const emotion::Model& model,
-                                 std::string_view where) {
-  std::vector<float> impulses(model.emotionCount(), 0.0f);
-  for (const std::string& argument : arguments) {
-    std::string_view rest = argument;
-    while (!rest.empty()) {
-      const std::size_t comma = rest.find(',');
-      const std::string_view item = rest.substr(0, comma);
-      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
-      const std::size_t equals = item.find('=');
-      const std::string_view name = item.substr(0, equals);
-      const int index = model.emotionIndex(name);
-      if (index < 0) {
-        throw InputError(errorText(where, "--emotion " + std::string(item),
-                                   "an emotion of model " + model.name + " (" + joined(model.emotion_names) + ")",
-                                   quote(name)));
-      }
-      double intensity = 1.0;
-      if (equals != std::string_view::npos) {
-        const std::string_view text = item.substr(equals + 1);
-        const auto result = std::from_chars(text.data(), text.data() + text.size(), intensity);
-        if (result.ec != std::errc() || result.ptr != text.data() + text.size() || !(intensity >= 0 && intensity <= 1)) {
-          throw InputError(errorText(where, "--emotion " + std::string(item), "an intensity in [0, 1]", quote(text)));
-        }
-      }
-      impulses[static_cast<std::size_t>(index)] += static_cast<float>(intensity);
-    }
-  }
-  return impulses;
-}
+namespace {
 
-// ---- expressions for speech -------------------------------------------------------------------
-
-speech::ExpressionInput expressionOfModel(const emotion::Model& model, std::string_view argument,
-                                          const speech::ArticulationConfig& styles, std::string_view where) {
-  face::FapValues faps{};
-  std::vector<speech::ExpressionWeight> weights;
+// Reads "NAME=I,NAME=I" (or "NAME" for intensity 1) where each NAME is one of `names`, an
+// intensity in [0, 1]; calls each(index into names, intensity). `kind` says what the names are
+// ("an emotion", "an expression") in errors.
+template <class Each>
+void forEachIntensity(std::string_view argument, const std::vector<std::string>& names, std::string_view kind,
+                      const emotion::Model& model, std::string_view where, Each each) {
   std::string_view rest = argument;
   while (!rest.empty()) {
     const std::size_t comma = rest.find(',');
@@ -144,10 +115,10 @@ speech::ExpressionInput expressionOfModel(const emotion::Model& model, std::stri
     rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
     const std::size_t equals = item.find('=');
     const std::string_view name = item.substr(0, equals);
-    const auto found = std::find(model.expression_names.begin(), model.expression_names.end(), name);
-    if (found == model.expression_names.end()) {
+    const auto found = std::find(names.begin(), names.end(), name);
+    if (found == names.end()) {
       throw InputError(errorText(where, "--emotion " + std::string(item),
-                                 "an expression of model " + model.name + " (" + joined(model.expression_names) + ")",
+                                 std::string(kind) + " of model " + model.name + " (" + joined(names) + ")",
                                  quote(name)));
     }
     double intensity = 1.0;
@@ -158,10 +129,35 @@ speech::ExpressionInput expressionOfModel(const emotion::Model& model, std::stri
         throw InputError(errorText(where, "--emotion " + std::string(item), "an intensity in [0, 1]", quote(text)));
       }
     }
-    const auto index = static_cast<std::size_t>(found - model.expression_names.begin());
-    for (std::size_t k = 0; k < faps.size(); ++k) faps[k] += static_cast<float>(intensity) * model.expression_faps[index][k];
-    weights.push_back({*found, intensity});
+    each(static_cast<std::size_t>(found - names.begin()), intensity);
   }
+}
+
+}  // namespace
+
+std::vector<float> parseImpulses(const std::vector<std::string>& arguments, const emotion::Model& model,
+                                 std::string_view where) {
+  std::vector<float> impulses(model.emotionCount(), 0.0f);
+  for (const std::string& argument : arguments) {
+    forEachIntensity(argument, model.emotion_names, "an emotion", model, where,
+                     [&](std::size_t emotion, double intensity) { impulses[emotion] += static_cast<float>(intensity); });
+  }
+  return impulses;
+}
+
+// ---- expressions for speech -------------------------------------------------------------------
+
+speech::ExpressionInput expressionOfModel(const emotion::Model& model, std::string_view argument,
+                                          const speech::ArticulationConfig& styles, std::string_view where) {
+  face::FapValues faps{};
+  std::vector<speech::ExpressionWeight> weights;
+  forEachIntensity(argument, model.expression_names, "an expression", model, where,
+                   [&](std::size_t expression, double intensity) {
+                     for (std::size_t k = 0; k < faps.size(); ++k) {
+                       faps[k] += static_cast<float>(intensity) * model.expression_faps[expression][k];
+                     }
+                     weights.push_back({model.expression_names[expression], intensity});
+                   });
   return speech::speakingExpression(faps, styles, weights);
 }
 
