@@ -59,9 +59,13 @@ void expectSignature(const std::string& expression, const Posed& face, bool lip_
   const double jaw_drop = -face.moved({2, 1}, 1, mns);
   const double upper_lip_rise = face.moved({8, 1}, 1, mns);
   if (expression == "joy") {
-    if (lip_corners) EXPECT_GT(corner_rise, 0.1) << "the lip corners rise (AU12)";
+    if (lip_corners) {
+      EXPECT_GT(corner_rise, 0.1) << "the lip corners rise (AU12)";
+    }
   } else if (expression == "sadness") {
-    if (lip_corners) EXPECT_LT(corner_rise, -0.1) << "the lip corners fall (AU15)";
+    if (lip_corners) {
+      EXPECT_LT(corner_rise, -0.1) << "the lip corners fall (AU15)";
+    }
     EXPECT_GT(inner_brow_rise, 0.1) << "the inner brows rise (AU1)";
   } else if (expression == "anger") {
     EXPECT_LT(inner_brow_rise, -0.05) << "the inner brows come down (AU4)";
