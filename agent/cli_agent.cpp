@@ -123,7 +123,7 @@ void addBehaveCommand(CLI::App& app) {
 // ---- serve ----
 void addServeCommand(CLI::App& app) {
   struct Options {
-    std::string config, host, token, state_dir, emotion_model, voice;
+    std::string config, host, token, state_dir, emotion_model, voice, script;
     std::optional<int> port, fps;
     bool stdio = false;
     std::int64_t frames = 0;
@@ -142,6 +142,8 @@ void addServeCommand(CLI::App& app) {
                     "Snapshot sessions here; a client reconnecting with ?session=ID resumes its session");
   serve->add_option("--emotion-model", options->emotion_model, "Emotion model of the sessions (none: arousal/valence)");
   serve->add_option("--voice", options->voice, "espeak-ng voice of `say`");
+  serve->add_option("--script", options->script,
+                    "Dialogue script every session runs (reloaded when it changes; `input` messages feed it)");
   serve->add_option("--frames", options->frames,
                     "Stop after this many frames (stdio mode; 0 = until end of input)");
   serve->footer("Prints {\"listening\": \"HOST:PORT\"} once bound. Stop with SIGINT or SIGTERM.");
@@ -155,6 +157,7 @@ void addServeCommand(CLI::App& app) {
     if (!options->state_dir.empty()) config.state_dir = options->state_dir;
     if (!options->emotion_model.empty()) config.emotion_model = options->emotion_model;
     if (!options->voice.empty()) config.voice = options->voice;
+    if (!options->script.empty()) config.script = options->script;
     if (options->stdio) {
       Timeline check({.fps = config.fps});  // rejects a bad frame rate with the usual message
       AgentServices services(config, true);

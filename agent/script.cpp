@@ -592,6 +592,53 @@ void ScriptRunner::replace(std::shared_ptr<const Script> script) {
   }
 }
 
+void ScriptRunner::endWait() {
+  blocked_ = 0.0;
+  run();
+}
+
+ScriptRunner::State ScriptRunner::state() const {
+  State out{scene(), {}};
+  for (std::size_t v = 0; v < script_->variables.size(); ++v)
+    out.variables.emplace_back(script_->variables[v].name, values_[v]);
+  return out;
+}
+
+void ScriptRunner::restore(const State& state, std::string_view source) {
+  constexpr std::string_view kRestore = "agent::ScriptRunner::restore";
+  const auto fail = [&](const std::string& field, std::string_view expected, std::string_view got) {
+    throw InputError(errorText(kRestore, std::string(source) + ": " + field, expected, got));
+  };
+  const auto scene = script_->findScene(state.scene);
+  if (!scene) {
+    std::string names;
+    for (const Scene& known : script_->scenes) names += (names.empty() ? "" : ", ") + known.name;
+    fail("script.scene", "one of the scenes of " + script_->source + ": " + names, quote(state.scene));
+  }
+  std::vector<std::string> values = values_;
+  for (std::size_t v = 0; v < values.size(); ++v) values[v] = script_->variables[v].initial;
+  for (const auto& [name, value] : state.variables) {
+    const auto found = script_->findVariable(name);
+    if (!found) {
+      std::string names;
+      for (const Variable& known : script_->variables) names += (names.empty() ? "" : ", ") + known.name;
+      fail("script.variables." + name,
+           "a variable of " + script_->source + " (" + (names.empty() ? "none declared" : names) + ")",
+           quote(name));
+    }
+    if (script_->variables[*found].numeric && !parseNumber(value))
+      fail("script.variables." + name, "a number (a numeric variable)", quote(value));
+    values[*found] = value;
+  }
+  values_ = std::move(values);
+  scene_ = *scene;
+  queue_.clear();
+  next_ = 0;
+  blocked_ = 0.0;
+  idle_ = 0.0;
+  timer_fired_.assign(script_->scenes[scene_].triggers.size(), false);
+}
+
 // --- watcher ------------------------------------------------------------------------------------
 
 ScriptWatcher::ScriptWatcher(std::filesystem::path file) : file_(std::move(file)) {

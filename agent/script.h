@@ -26,6 +26,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <regex>
@@ -221,6 +222,25 @@ class ScriptRunner {
   // exists, the scene is kept if it still exists (else the start scene is entered); reactions
   // still queued from the old script are dropped.
   void replace(std::shared_ptr<const Script> script);
+  // Ends the current wait or utterance now and runs on. A host whose say() cannot know the
+  // utterance's length returns kUntilEnded and calls this when the utterance is over.
+  void endWait();
+  static constexpr double kUntilEnded = std::numeric_limits<double>::infinity();
+
+  // The script position, for persistence: the scene and every variable's value (as text).
+  // Queued reactions, waits and idle timers are not part of it.
+  struct State {
+    std::string scene;
+    config::OrderedMap<std::string> variables;
+    bool operator==(const State&) const = default;
+  };
+  State state() const;
+  // Puts the runner in `state`'s scene with its variables, without running on_enter; queued
+  // reactions are dropped and idle timers start again. A variable the state does not name keeps
+  // its initial value. Throws InputError `agent::ScriptRunner::restore(): SOURCE: script.scene,
+  // expected one of the scenes: ...` (or script.variables.NAME) and changes nothing when the
+  // state does not fit the script.
+  void restore(const State& state, std::string_view source);
 
   bool busy() const { return next_ < queue_.size() || blocked_ > 0.0; }
   const std::string& scene() const;

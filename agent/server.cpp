@@ -1,18 +1,18 @@
 #include "agent/server.h"
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <cerrno>
 #include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
-#include <optional>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -62,7 +62,8 @@ std::string queryValue(const std::string& resource, std::string_view key) {
 }
 
 std::optional<std::uint64_t> sessionNumber(const std::string& text) {
-  if (text.empty() || text.size() > 19 || text.find_first_not_of("0123456789") != std::string::npos) return {};
+  if (text.empty() || text.size() > 19 || text.find_first_not_of("0123456789") != std::string::npos)
+    return {};
   return std::stoull(text);
 }
 
@@ -105,6 +106,23 @@ struct Server::Impl {
   std::atomic<std::size_t> session_count{0};
   std::int64_t snapshot_frames = 0;
   bool snapshot_warned = false;
+  std::unique_ptr<ScriptWatcher> script;  // with config.script
+  std::int64_t ticks = 0;
+  std::string script_error;  // the last reload error reported
+
+  // Four times a second: a changed script goes to every session; a bad edit is reported once
+  // and the running script carries on.
+  void pollScript() {
+    if (!script || ++ticks % std::max(1, config.fps / 4) != 0) return;
+    if (auto reloaded = script->poll()) {
+      std::cerr << "mien serve: reloaded " << config.script << "\n";
+      script_error.clear();
+      for (auto& [id, client] : clients) client.session->replaceScript(reloaded);
+    } else if (!script->error().empty() && script->error() != script_error) {
+      script_error = script->error();
+      std::cerr << "mien serve: " << script_error << " (the previous script runs on)\n";
+    }
+  }
 
   int validate(const std::string& authorization, const std::string& resource) const {
     if (clients.size() >= config.max_sessions) return 503;
@@ -152,7 +170,8 @@ struct Server::Impl {
         return;
       }
       if (message.binary) {
-        transport->sendBinary(id, reinterpret_cast<const std::uint8_t*>(message.data.data()), message.data.size());
+        transport->sendBinary(id, reinterpret_cast<const std::uint8_t*>(message.data.data()),
+                              message.data.size());
       } else {
         transport->sendText(id, message.data);
       }
@@ -177,7 +196,7 @@ struct Server::Impl {
     Client client;
     const auto resume = sessionNumber(queryValue(resource, "session"));
     const std::uint64_t number = resume ? *resume : next_id++;
-    client.session = std::make_unique<Session>(config, number, hooks);
+    client.session = std::make_unique<Session>(config, number, hooks, script ? script->current() : nullptr);
     if (resume) {
       try {
         std::ifstream in(snapshotPath(config.state_dir, number), std::ios::binary);
@@ -260,9 +279,11 @@ struct Server::Impl {
   }
 
   void tick() {
+    pollScript();
     for (auto& [id, client] : clients) {
       ++client.ticks;
-      if (snapshot_frames > 0 && (client.ticks + static_cast<std::int64_t>(client.session->id())) % snapshot_frames == 0)
+      if (snapshot_frames > 0 &&
+          (client.ticks + static_cast<std::int64_t>(client.session->id())) % snapshot_frames == 0)
         save(*client.session);
       if (client.ahead > 0) {
         --client.ahead;
@@ -284,12 +305,13 @@ Server::Server(const ServeConfig& config, SessionHooks* hooks) : impl_(std::make
   }
   impl_->config = config;
   impl_->hooks = hooks;
+  if (!config.script.empty()) impl_->script = std::make_unique<ScriptWatcher>(config.script);  // InputError
   if (!config.state_dir.empty()) {
     std::error_code error;
     std::filesystem::create_directories(config.state_dir, error);
     if (!std::filesystem::is_directory(config.state_dir, error)) {
-      throw RuntimeError(errorText("agent::Server", "state_dir", "a directory it can create or use",
-                                   config.state_dir));
+      throw RuntimeError(
+          errorText("agent::Server", "state_dir", "a directory it can create or use", config.state_dir));
     }
     // New sessions never reuse the number of one that may still resume.
     for (const auto& entry : std::filesystem::directory_iterator(config.state_dir, error)) {
@@ -355,7 +377,9 @@ std::uint64_t Server::framesDropped() const {
 
 void serveJsonLines(const ServeConfig& config, std::istream& in, std::ostream& out, std::int64_t frames,
                     SessionHooks* hooks) {
-  Session session(config, 1, hooks);
+  std::unique_ptr<ScriptWatcher> script;
+  if (!config.script.empty()) script = std::make_unique<ScriptWatcher>(config.script);
+  Session session(config, 1, hooks, script ? script->current() : nullptr);
   (void)session.handle(R"({"type":"set_format","format":"json","audio":"base64"})");  // text lines only here
   session.outbox().clear();
   const auto drain = [&] {
@@ -394,7 +418,12 @@ void serveJsonLines(const ServeConfig& config, std::istream& in, std::ostream& o
       out << session.handle(line) << "\n";
       drain();
     }
-    if (done && frames <= 0 && !session.timeline().speaking()) break;  // input over, speech finished
+    if (done && frames <= 0 && !session.timeline().speaking() &&
+        !(session.script() && session.script()->busy()))
+      break;  // input over, speech and script reactions finished
+    if (script && frame % std::max(1, config.fps / 4) == 0) {
+      if (auto reloaded = script->poll()) session.replaceScript(reloaded);
+    }
     session.tick();
     drain();
     out.flush();

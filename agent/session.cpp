@@ -91,7 +91,14 @@ std::string base64(const std::uint8_t* data, std::size_t size) {
 }
 
 void putLe32(std::string& out, std::size_t at, std::uint32_t value) {
-  for (int b = 0; b < 4; ++b) out[at + static_cast<std::size_t>(b)] = static_cast<char>((value >> (8 * b)) & 0xFF);
+  for (int b = 0; b < 4; ++b)
+    out[at + static_cast<std::size_t>(b)] = static_cast<char>((value >> (8 * b)) & 0xFF);
+}
+
+Json scriptJson(const ScriptRunner::State& state) {
+  Json variables = Json::object();
+  for (const auto& [name, value] : state.variables) variables[name] = value;
+  return {{"scene", state.scene}, {"variables", variables}};
 }
 
 }  // namespace
@@ -114,6 +121,53 @@ struct Session::Playback {
   std::size_t next_phoneme = 0, next_word = 0;
 };
 
+// The session's hands for its script: the same speech and emotion paths as the client messages.
+class Session::ScriptBridge final : public ScriptHost {
+ public:
+  explicit ScriptBridge(Session& session) : session_(session) {}
+  double say(const Utterance& utterance) override {
+    try {
+      if (session_.speak(utterance, session_.config_.voice) == 0) return 0.0;
+    } catch (const BadMessage& error) {
+      session_.scriptError(error.text);
+      return 0.0;
+    }
+    session_.script_speaking_ = true;
+    return ScriptRunner::kUntilEnded;  // tick() ends the wait once the utterance is over
+  }
+  void event(const AppraisalEvent& event) override {
+    if (!session_.engine_) return;
+    CompiledAppraisal compiled;
+    try {
+      compileAppraisal(event, "none", "none", "", session_.engine_->model(), session_.goals_,
+                       "agent::Session::script", compiled);
+    } catch (const InputError& error) {
+      session_.scriptError(error.what());
+      return;
+    }
+    session_.engine_->appraise(compiled.event);
+  }
+  void expression(const ExpressionSpec& expression) override {
+    if (!session_.engine_) return;
+    const int emotion = session_.engine_->model().emotionIndex(expression.name);
+    if (emotion < 0) {
+      std::string known;
+      for (const std::string& name : session_.engine_->model().emotion_names)
+        known += (known.empty() ? "" : ", ") + name;
+      session_.scriptError(
+          errorText("agent::Session::script", "expression " + quote(expression.name),
+                    "an emotion of model " + session_.engine_->model().name + " (" + known + ")",
+                    quote(expression.name)));
+      return;
+    }
+    session_.impulse(static_cast<std::size_t>(emotion), static_cast<float>(expression.intensity));
+  }
+  void gesture(Gesture gesture) override { session_.timeline_.behaviour().trigger(gesture); }
+
+ private:
+  Session& session_;
+};
+
 void ServeConfig::describe(config::Schema& s) {
   s.field("host", host, "Bind address. Anything but loopback requires a token.");
   s.field("port", port, "TCP port; 0 picks a free one.", {.min = 0.0, .max = 65535.0});
@@ -134,12 +188,16 @@ void ServeConfig::describe(config::Schema& s) {
   s.field("state_period", state_period, "Seconds between pushed state messages; 0: none.",
           {.min = 0.0, .max = 3600.0});
   s.field("state_dir", state_dir, "Directory where sessions snapshot their state; empty: no persistence.");
-  s.field("snapshot_period", snapshot_period, "Seconds between snapshots of a session (and after each change).",
-          {.min = 0.1, .max = 3600.0});
+  s.field("snapshot_period", snapshot_period,
+          "Seconds between snapshots of a session (and after each change).", {.min = 0.1, .max = 3600.0});
+  s.field("script", script,
+          "Dialogue script every session runs (agent/docs/dialogue-scripts.md), reloaded when it changes; "
+          "empty: none.");
   s.field("behaviour", behaviour, "Non-verbal behaviour of every session (seed + session id).");
 }
 
-Session::Session(const ServeConfig& config, std::uint64_t id, SessionHooks* hooks)
+Session::Session(const ServeConfig& config, std::uint64_t id, SessionHooks* hooks,
+                 std::shared_ptr<const Script> script)
     : config_(config),
       id_(id),
       hooks_(hooks),
@@ -156,12 +214,33 @@ Session::Session(const ServeConfig& config, std::uint64_t id, SessionHooks* hook
     timeline_.attachEmotion(engine_port_.get());
     // The axes EngineEmotion reads arousal and valence from (live_agent.h).
     arousal_axis_ = model->moodIndex("arousal");
-    valence_axis_ = model->moodIndex("pleasure") >= 0 ? model->moodIndex("pleasure") : model->moodIndex("good_bad");
+    valence_axis_ =
+        model->moodIndex("pleasure") >= 0 ? model->moodIndex("pleasure") : model->moodIndex("good_bad");
   } else {
     timeline_.attachEmotion(&affect_);
   }
-  state_every_ = config.state_period > 0 ? std::max<std::int64_t>(1, std::llround(config.state_period * config.fps)) : 0;
+  state_every_ =
+      config.state_period > 0 ? std::max<std::int64_t>(1, std::llround(config.state_period * config.fps)) : 0;
   speech_done_ = [this](SpeechResult result) { startSpeech(std::move(result)); };
+  if (script) {
+    script_host_ = std::make_unique<ScriptBridge>(*this);
+    runner_ = std::make_unique<ScriptRunner>(std::move(script), *script_host_);
+  }
+}
+
+void Session::replaceScript(std::shared_ptr<const Script> script) {
+  if (!runner_ || !script) return;
+  script_speaking_ = false;  // replace() drops the old script's queue, and its wait with it
+  runner_->replace(std::move(script));
+  script_started_ = true;
+  dirty_ = true;
+}
+
+void Session::scriptError(std::string text) {
+  queueText(Json{{"type", "script_error"},
+                 {"scene", runner_ ? runner_->scene() : std::string()},
+                 {"error", std::move(text)}}
+                .dump());
 }
 
 Session::~Session() {
@@ -205,7 +284,9 @@ Json namedValues(const std::vector<std::string>& names, std::span<const double> 
 }
 
 Json livelinessJson(const LivelinessConfig& live) {
-  const auto optional = [](const std::optional<double>& value) { return value ? Json(*value) : Json(nullptr); };
+  const auto optional = [](const std::optional<double>& value) {
+    return value ? Json(*value) : Json(nullptr);
+  };
   return Json{{"overall", live.overall},
               {"gaze", optional(live.gaze)},
               {"head", optional(live.head)},
@@ -241,17 +322,20 @@ std::string Session::state() const {
   out["blinks"] = behaviour.blinkCount();
   out["format"] = compact_ ? "compact" : "json";
   out["audio"] = audioName(static_cast<int>(audio_));
+  if (runner_) out["script"] = scriptJson(runner_->state());
   return out.dump();
 }
 
 // ---- speech playback ----------------------------------------------------------------------------
 
 bool Session::startSpeech(SpeechResult result) {
-  if (result.utterance == 0 || result.utterance != pending_utterance_) return false;  // interrupted or replaced
+  if (result.utterance == 0 || result.utterance != pending_utterance_)
+    return false;  // interrupted or replaced
   pending_utterance_ = 0;
   if (!result.speech) {
     pending_marks_.clear();
-    queueText(Json{{"type", "speech_error"}, {"utterance", result.utterance}, {"error", result.error}}.dump());
+    queueText(
+        Json{{"type", "speech_error"}, {"utterance", result.utterance}, {"error", result.error}}.dump());
     return false;
   }
   if (playback_) stopSpeech("replaced");
@@ -270,14 +354,16 @@ bool Session::startSpeech(SpeechResult result) {
     if (word < utterance.words.size()) {
       sample = utterance.words[word].start;
     } else if (!pending_text_.empty()) {
-      sample = static_cast<std::int64_t>(static_cast<double>(utterance.pcm.size()) * static_cast<double>(mark.offset) /
+      sample = static_cast<std::int64_t>(static_cast<double>(utterance.pcm.size()) *
+                                         static_cast<double>(mark.offset) /
                                          static_cast<double>(pending_text_.size()));
     }
     playback->marks.push_back({sample, static_cast<std::size_t>(engine_->model().emotionIndex(mark.name)),
                                static_cast<float>(mark.value)});
   }
-  std::stable_sort(playback->marks.begin(), playback->marks.end(),
-                   [](const Playback::TimedMark& a, const Playback::TimedMark& b) { return a.sample < b.sample; });
+  std::stable_sort(
+      playback->marks.begin(), playback->marks.end(),
+      [](const Playback::TimedMark& a, const Playback::TimedMark& b) { return a.sample < b.sample; });
   pending_marks_.clear();
   playback->start_frame = timeline_.frameIndex();
   playback->start_time = timeline_.time();
@@ -323,24 +409,26 @@ void Session::queueAudio(std::int64_t end_sample) {
     outbox_.push_back({true, std::move(bytes)});
     return;
   }
-  queueText(Json{{"type", "audio"},
-                 {"utterance", playback.utterance},
-                 {"sample", first},
-                 {"samples", count},
-                 {"sample_rate", utterance.sample_rate},
-                 {"time", wireTime(playback.start_time + utterance.seconds(first))},
-                 {"pcm", base64(reinterpret_cast<const std::uint8_t*>(bytes.data()) + kAudioHeaderBytes, 2 * count)}}
+  queueText(Json{
+      {"type", "audio"},
+      {"utterance", playback.utterance},
+      {"sample", first},
+      {"samples", count},
+      {"sample_rate", utterance.sample_rate},
+      {"time", wireTime(playback.start_time + utterance.seconds(first))},
+      {"pcm", base64(reinterpret_cast<const std::uint8_t*>(bytes.data()) + kAudioHeaderBytes, 2 * count)}}
                 .dump());
 }
 
 void Session::endPending(std::string_view reason) {
   if (pending_utterance_ != 0) {
     pending_marks_.clear();
-    queueText(Json{{"type", "speech_end"},
-                   {"utterance", pending_utterance_},
-                   {"time", wireTime(timeline_.time())},
-                   {"reason", reason}}
-                  .dump());
+    queueText(Json{
+        {"type", "speech_end"},
+        {"utterance", pending_utterance_},
+        {"time", wireTime(timeline_.time())},
+        {"reason",
+         reason}}.dump());
     pending_utterance_ = 0;
   }
 }
@@ -348,21 +436,38 @@ void Session::endPending(std::string_view reason) {
 void Session::stopSpeech(std::string_view reason) {
   endPending(reason);
   if (!playback_) return;
-  const double end = reason == "done" ? playback_->start_time + playback_->port->duration() : timeline_.time();
-  queueText(Json{{"type", "speech_end"}, {"utterance", playback_->utterance}, {"time", wireTime(end)}, {"reason", reason}}
-                .dump());
+  const double end =
+      reason == "done" ? playback_->start_time + playback_->port->duration() : timeline_.time();
+  queueText(Json{
+      {"type", "speech_end"},
+      {"utterance", playback_->utterance},
+      {"time", wireTime(end)},
+      {"reason",
+       reason}}.dump());
   timeline_.attachSpeech(nullptr);
   playback_.reset();
 }
 
 const face::FapFrame& Session::tick() {
   const std::int64_t index = timeline_.frameIndex();
+  if (runner_) {
+    if (!script_started_) {
+      script_started_ = true;
+      runner_->start();
+      dirty_ = true;
+    } else if (script_speaking_ && pending_utterance_ == 0 && !playback_) {
+      script_speaking_ = false;  // its utterance is over (done, interrupted or failed): run on
+      runner_->endWait();
+    }
+    runner_->advance(1.0 / timeline_.fps());
+  }
   if (playback_ && engine_) {
     // Marks due within this frame fire before it is mixed.
     const double rate = playback_->speech->utterance.sample_rate;
     const double frame_end = static_cast<double>(index + 1 - playback_->start_frame) / timeline_.fps();
     const auto due = static_cast<std::int64_t>(std::ceil(frame_end * rate - 1e-6));
-    while (playback_->next_mark < playback_->marks.size() && playback_->marks[playback_->next_mark].sample < due) {
+    while (playback_->next_mark < playback_->marks.size() &&
+           playback_->marks[playback_->next_mark].sample < due) {
       const auto& mark = playback_->marks[playback_->next_mark++];
       impulse(mark.emotion, mark.intensity);
     }
@@ -382,7 +487,9 @@ const face::FapFrame& Session::tick() {
     const double frame_end = static_cast<double>(index + 1 - playback_->start_frame) / timeline_.fps();
     const auto due = finished ? std::numeric_limits<std::int64_t>::max()
                               : static_cast<std::int64_t>(std::ceil(frame_end * rate - 1e-6));
-    queueAudio(finished ? due : static_cast<std::int64_t>(std::ceil((frame_end + config_.audio_lead) * rate - 1e-6)));
+    queueAudio(finished
+                   ? due
+                   : static_cast<std::int64_t>(std::ceil((frame_end + config_.audio_lead) * rate - 1e-6)));
     const auto& visemes = playback_->speech->plan.phoneme_visemes;
     while (playback_->next_phoneme < utterance.phonemes.size() &&
            utterance.phonemes[playback_->next_phoneme].start < due) {
@@ -396,7 +503,8 @@ const face::FapFrame& Session::tick() {
                      {"phoneme", phoneme.phoneme}}
                     .dump());
     }
-    while (playback_->next_word < utterance.words.size() && utterance.words[playback_->next_word].start < due) {
+    while (playback_->next_word < utterance.words.size() &&
+           utterance.words[playback_->next_word].start < due) {
       const std::size_t w = playback_->next_word++;
       const speech::TextSpan& word = utterance.words[w];
       queueText(Json{{"type", "word"},
@@ -429,7 +537,8 @@ std::vector<Mark> Session::emotionMarks(const Utterance& utterance) const {
     if (mark.kind != Mark::Kind::kEmotion) continue;
     if (engine_->model().emotionIndex(mark.name) < 0) {
       std::string known;
-      for (const std::string& name : engine_->model().emotion_names) known += (known.empty() ? "" : ", ") + name;
+      for (const std::string& name : engine_->model().emotion_names)
+        known += (known.empty() ? "" : ", ") + name;
       bad("text", "emotion marks of model " + engine_->model().name + " (" + known + ")", quote(mark.name));
     }
     out.push_back(mark);
@@ -452,6 +561,7 @@ std::string Session::snapshot() const {
            {"liveliness", livelinessJson(live)},
            {"goals", goals_}};
   if (engine_) out["emotion"] = Json::parse(emotion::saveState(*engine_));
+  if (runner_ && script_started_) out["script"] = scriptJson(runner_->state());
   return out.dump();
 }
 
@@ -505,21 +615,81 @@ void Session::restore(std::string_view text, std::string_view source) {
     goal_names.push_back(goal.get<std::string>());
   }
   if (engine_) {
-    if (!in.contains("emotion")) fail("emotion", "the emotion state of model " + engine_->model().name, "nothing");
+    if (!in.contains("emotion"))
+      fail("emotion", "the emotion state of model " + engine_->model().name, "nothing");
     emotion::loadState(*engine_, in.at("emotion").dump(), std::string(source) + ": emotion");
+  }
+  // The script position: checked against the running script, and applied, last (restore() of
+  // the runner changes nothing when it throws). Without a script it is dropped.
+  std::optional<ScriptRunner::State> script_state;
+  if (runner_ && in.contains("script")) {
+    const auto& script = in.at("script");
+    const std::string expected = "{\"scene\": name, \"variables\": {name: text}}";
+    if (!script.is_object() || !script.value("scene", nlohmann::json()).is_string() ||
+        !script.value("variables", nlohmann::json()).is_object())
+      fail("script", expected, script.dump());
+    ScriptRunner::State state{script.at("scene").get<std::string>(), {}};
+    for (const auto& [name, value] : script.at("variables").items()) {
+      if (!value.is_string()) fail("script.variables." + name, "a text value", value.dump());
+      state.variables.emplace_back(name, value.get<std::string>());
+    }
+    script_state = std::move(state);
+  }
+  if (script_state) {
+    runner_->restore(*script_state, source);  // the last check: throws before anything changes
+    script_started_ = true;
   }
   // All checked: apply.
   stopSpeech("interrupted");
   timeline_.resumeAt(in.at("frame").get<std::int64_t>());
   compact_ = format == "compact";
-  audio_ = audio == "binary" ? AudioFormat::kBinary : audio == "base64" ? AudioFormat::kBase64 : AudioFormat::kOff;
+  audio_ = audio == "binary"   ? AudioFormat::kBinary
+           : audio == "base64" ? AudioFormat::kBase64
+                               : AudioFormat::kOff;
   last_utterance_ = in.at("utterances").get<std::uint32_t>();
   affect_.set(affect.at("arousal").get<float>(), affect.at("valence").get<float>());
   timeline_.behaviour().setLiveliness(live);
   goals_ = std::move(goal_names);
+  script_speaking_ = false;
   encoder_.forceIntra();
   outbox_.clear();
   dirty_ = false;
+}
+
+std::uint32_t Session::speak(const Utterance& utterance, const std::string& voice) {
+  const bool speakable = hooks_ && utterance.text.find_first_not_of(" \t\r\n") != std::string::npos;
+  std::vector<Mark> emotion_marks = emotionMarks(utterance);  // validates before anything changes
+  for (const Mark& mark : utterance.marks) {
+    if (mark.kind == Mark::Kind::kGesture) timeline_.behaviour().trigger(mark.gesture);
+  }
+  if (!speakable) {  // no speech to time them by: at once
+    for (const Mark& mark : emotion_marks)
+      impulse(static_cast<std::size_t>(engine_->model().emotionIndex(mark.name)),
+              static_cast<float>(mark.value));
+    return 0;
+  }
+  endPending("replaced");  // playback goes on until the new utterance starts
+  pending_marks_ = std::move(emotion_marks);
+  SpeechRequest request;
+  const std::uint32_t number = ++last_utterance_;
+  request.session = id_;
+  request.utterance = number;
+  request.tts.text = utterance.text;
+  if (std::optional<std::string> ssml = ssmlWithBreaks(utterance)) {  // pause marks: <break>
+    request.tts.text = std::move(*ssml);
+    request.tts.ssml = true;
+  }
+  request.tts.voice = voice;
+  request.fps = config_.fps;
+  if (engine_) request.expression = hooks_->speakingExpression(*engine_);
+  pending_utterance_ = number;
+  pending_text_ = utterance.text;
+  const bool spoken = hooks_->say(request, speech_done_);
+  if (!spoken && pending_utterance_ == number) {
+    pending_utterance_ = 0;
+    pending_marks_.clear();
+  }
+  return spoken ? number : 0;
 }
 
 // ---- messages -----------------------------------------------------------------------------------
@@ -542,38 +712,8 @@ std::string Session::handle(std::string_view message) {
         throw BadMessage{error.what()};
       }
       const std::string voice = parsed.contains("voice") ? text(parsed, "voice") : config_.voice;
-      const bool speakable = hooks_ && utterance.text.find_first_not_of(" \t\r\n") != std::string::npos;
-      std::vector<Mark> emotion_marks = emotionMarks(utterance);  // validates before anything changes
-      for (const Mark& mark : utterance.marks) {
-        if (mark.kind == Mark::Kind::kGesture) timeline_.behaviour().trigger(mark.gesture);
-      }
-      bool spoken = false;
-      std::uint32_t number = 0;
-      if (!speakable) {  // no speech to time them by: at once
-        for (const Mark& mark : emotion_marks)
-          impulse(static_cast<std::size_t>(engine_->model().emotionIndex(mark.name)), static_cast<float>(mark.value));
-      } else {
-        endPending("replaced");  // playback goes on until the new utterance starts
-        pending_marks_ = std::move(emotion_marks);
-        SpeechRequest request;
-        request.session = id_;
-        request.utterance = number = ++last_utterance_;
-        request.tts.text = utterance.text;
-        if (std::optional<std::string> ssml = ssmlWithBreaks(utterance)) {  // pause marks: <break>
-          request.tts.text = std::move(*ssml);
-          request.tts.ssml = true;
-        }
-        request.tts.voice = voice;
-        request.fps = config_.fps;
-        if (engine_) request.expression = hooks_->speakingExpression(*engine_);
-        pending_utterance_ = number;
-        pending_text_ = utterance.text;
-        spoken = hooks_->say(request, speech_done_);
-        if (!spoken && pending_utterance_ == number) {
-          pending_utterance_ = 0;
-          pending_marks_.clear();
-        }
-      }
+      const std::uint32_t number = speak(utterance, voice);
+      const bool spoken = number != 0;
       Json marks = Json::array();
       for (const Mark& mark : utterance.marks)
         marks.push_back({{"offset", mark.offset}, {"name", mark.name}});
@@ -607,14 +747,36 @@ std::string Session::handle(std::string_view message) {
         dirty_ = true;
       }
       reply["emotion"] = engine_ != nullptr;
+      if (runner_) {  // the script sees every event name, appraised or not
+        if (!script_started_) {
+          script_started_ = true;
+          runner_->start();
+        }
+        reply["triggered"] = runner_->raise(event.name);
+        reply["scene"] = runner_->scene();
+        dirty_ = true;
+      }
+    } else if (type == "input") {
+      onlyKeys(parsed, {"text"});
+      const std::string said = text(parsed, "text");
+      if (!runner_) bad("input", "a dialogue script (mien serve --script FILE)", "none loaded");
+      if (!script_started_) {
+        script_started_ = true;
+        runner_->start();
+      }
+      reply["matched"] = runner_->input(said);
+      reply["scene"] = runner_->scene();
+      dirty_ = true;
     } else if (type == "set_emotion") {
       onlyKeys(parsed, {"arousal", "valence", "emotions", "mood"});
       if (!engine_) {
         if (parsed.contains("emotions") || parsed.contains("mood"))
-          bad(parsed.contains("emotions") ? "emotions" : "mood", "arousal and valence only (no emotion model)",
-              "an emotion model setting");
-        const double arousal = parsed.contains("arousal") ? number(parsed, "arousal", -1, 1) : affect_.arousal();
-        const double valence = parsed.contains("valence") ? number(parsed, "valence", -1, 1) : affect_.valence();
+          bad(parsed.contains("emotions") ? "emotions" : "mood",
+              "arousal and valence only (no emotion model)", "an emotion model setting");
+        const double arousal =
+            parsed.contains("arousal") ? number(parsed, "arousal", -1, 1) : affect_.arousal();
+        const double valence =
+            parsed.contains("valence") ? number(parsed, "valence", -1, 1) : affect_.valence();
         affect_.set(static_cast<float>(arousal), static_cast<float>(valence));
       } else {
         const emotion::Model& model = engine_->model();
@@ -633,7 +795,8 @@ std::string Session::handle(std::string_view message) {
               for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
               bad(std::string(key) + "." + name, "one of " + known, quote(name));
             }
-            const std::string expected = "a number in [" + numberText(low[i]) + ", " + numberText(high[i]) + "]";
+            const std::string expected =
+                "a number in [" + numberText(low[i]) + ", " + numberText(high[i]) + "]";
             if (!value.is_number()) bad(std::string(key) + "." + name, expected, describe(value));
             const double x = value.get<double>();
             if (!(x >= low[i] && x <= high[i])) bad(std::string(key) + "." + name, expected, value.dump());
@@ -642,7 +805,8 @@ std::string Session::handle(std::string_view message) {
         };
         setNamed("emotions", model.emotion_names, model.emotion_low, model.emotion_high, state.emotion);
         setNamed("mood", model.mood_names, model.mood_low, model.mood_high, state.mood);
-        for (const auto& [key, axis] : {std::pair{"arousal", arousal_axis_}, std::pair{"valence", valence_axis_}}) {
+        for (const auto& [key, axis] :
+             {std::pair{"arousal", arousal_axis_}, std::pair{"valence", valence_axis_}}) {
           if (!parsed.contains(key)) continue;
           if (axis < 0) bad(key, "a mood axis for it in model " + model.name, "none");
           const auto a = static_cast<std::size_t>(axis);
@@ -692,7 +856,9 @@ std::string Session::handle(std::string_view message) {
         const std::string audio = text(parsed, "audio");
         if (audio != "binary" && audio != "base64" && audio != "off")
           bad("audio", "binary, base64 or off", quote(audio));
-        audio_ = audio == "binary" ? AudioFormat::kBinary : audio == "base64" ? AudioFormat::kBase64 : AudioFormat::kOff;
+        audio_ = audio == "binary"   ? AudioFormat::kBinary
+                 : audio == "base64" ? AudioFormat::kBase64
+                                     : AudioFormat::kOff;
       }
       dirty_ = true;
     } else if (type == "get_state") {
@@ -701,7 +867,8 @@ std::string Session::handle(std::string_view message) {
       if (!id.is_null()) state["id"] = id;
       return state.dump();
     } else {
-      bad("type", "one of say, event, set_emotion, set_liveliness, gesture, interrupt, set_format, get_state",
+      bad("type",
+          "one of say, event, input, set_emotion, set_liveliness, gesture, interrupt, set_format, get_state",
           quote(type));
     }
     if (!id.is_null()) reply["id"] = id;

@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "agent/emotion_port.h"
-#include "agent/live_agent.h"
 #include "agent/fap_stream.h"
+#include "agent/live_agent.h"
 #include "agent/script.h"
 #include "agent/timeline.h"
 #include "emotion/engine.h"
@@ -39,13 +39,14 @@ struct ServeConfig {
   double max_messages_per_second = 20.0;        // per client, burst of twice that
   std::size_t max_buffered_bytes = 256 * 1024;  // per client; frames are dropped beyond it
   std::size_t max_sessions = 1000;
-  std::string voice = "en";                     // espeak-ng voice of `say` unless the message names one
-  std::string emotion_model = "occ";            // shipped name or YAML file; "none": plain arousal/valence
-  std::string personality = "average";          // shipped name or YAML file
-  double audio_lead = 0.2;                      // seconds of audio sent ahead of the frames
-  double state_period = 1.0;                    // seconds between pushed `state` messages; 0: none
-  std::string state_dir;                        // where sessions snapshot their state; empty: nowhere
-  double snapshot_period = 5.0;                 // seconds between snapshots of a session (also on change)
+  std::string voice = "en";             // espeak-ng voice of `say` unless the message names one
+  std::string emotion_model = "occ";    // shipped name or YAML file; "none": plain arousal/valence
+  std::string personality = "average";  // shipped name or YAML file
+  double audio_lead = 0.2;              // seconds of audio sent ahead of the frames
+  double state_period = 1.0;            // seconds between pushed `state` messages; 0: none
+  std::string state_dir;                // where sessions snapshot their state; empty: nowhere
+  double snapshot_period = 5.0;         // seconds between snapshots of a session (also on change)
+  std::string script;                   // dialogue script every session runs; empty: none
   BehaviourConfig behaviour;
   void describe(config::Schema& s);
 };
@@ -112,7 +113,10 @@ struct Outgoing {
 
 class Session {
  public:
-  Session(const ServeConfig& config, std::uint64_t id, SessionHooks* hooks = nullptr);
+  // With a `script`, the session runs its own ScriptRunner on it (protocol.md "Dialogue scripts"),
+  // entering the start scene at its first tick unless restore() put it somewhere.
+  Session(const ServeConfig& config, std::uint64_t id, SessionHooks* hooks = nullptr,
+          std::shared_ptr<const Script> script = nullptr);
   ~Session();
 
   // Handles one client message (JSON text) and returns the one JSON reply. Never throws.
@@ -141,6 +145,10 @@ class Session {
   Timeline& timeline() { return timeline_; }
   emotion::Engine* engine() { return engine_.get(); }
   std::string state() const;  // the `state` message
+  // The session's script runner; nullptr without a script.
+  const ScriptRunner* script() const { return runner_.get(); }
+  // A reloaded script (ScriptWatcher): ScriptRunner::replace. Ignored without a script.
+  void replaceScript(std::shared_ptr<const Script> script);
 
   // Persistence (protocol.md "Persistence"): the session's state as JSON: clock, emotion engine
   // state (emotion/state_json.h), affect, liveliness, formats. restore() takes it back; throws
@@ -153,6 +161,11 @@ class Session {
 
  private:
   struct Playback;
+  class ScriptBridge;
+  // Starts `utterance` as the `say` message does; returns its number, 0 when nothing is spoken
+  // (no speech hooks or no text). Throws (a bad-message error) for an emotion mark the model lacks.
+  std::uint32_t speak(const Utterance& utterance, const std::string& voice);
+  void scriptError(std::string text);        // queues {"type":"script_error", ...}
   void stopSpeech(std::string_view reason);  // ends the pending and the playing utterance
   void endPending(std::string_view reason);  // ends the one being synthesised
   void queueText(std::string text) { outbox_.push_back({false, std::move(text)}); }
@@ -169,7 +182,7 @@ class Session {
   std::unique_ptr<emotion::Engine> engine_;
   std::unique_ptr<EngineEmotion> engine_port_;
   int arousal_axis_ = -1, valence_axis_ = -1;  // mood axes of set_emotion's arousal and valence
-  std::vector<std::string> goals_;  // goal names of `event` messages -> prospect ids
+  std::vector<std::string> goals_;             // goal names of `event` messages -> prospect ids
   FapStreamEncoder encoder_;
   bool compact_ = true;
   enum class AudioFormat : std::uint8_t { kBinary, kBase64, kOff } audio_ = AudioFormat::kBinary;
@@ -181,6 +194,10 @@ class Session {
   SpeechDone speech_done_;
   std::vector<Outgoing> outbox_;
   std::int64_t state_every_ = 0;  // frames between pushed states; 0: none
+  std::unique_ptr<ScriptBridge> script_host_;
+  std::unique_ptr<ScriptRunner> runner_;
+  bool script_started_ = false;
+  bool script_speaking_ = false;  // the runner waits for an utterance it started
   bool dirty_ = false;
 };
 

@@ -318,4 +318,86 @@ TEST(Script, WatcherReloadsAChangedFileAndKeepsTheOldOneOnABadEdit) {
   std::filesystem::remove(file);
 }
 
+constexpr std::string_view kTwoRooms =
+    "start: hall\n"
+    "variables: {visits: 0, name: friend}\n"
+    "scenes:\n"
+    "  hall:\n"
+    "    on_enter: [{say: hall}]\n"
+    "    triggers:\n"
+    "      - {input: go, do: [{add: {var: visits, by: 1}}, {set: {var: name, value: Ada}}, {goto: den}]}\n"
+    "  den:\n"
+    "    on_enter: [{say: den}]\n"
+    "    triggers:\n"
+    "      - {input: go, do: [{say: \"again {name} {visits}\"}]}\n"
+    "      - {event: bell, do: [{goto: hall}]}\n";
+
+TEST(ScriptState, RoundTripsSceneAndVariablesWithoutRerunningOnEnter) {
+  RecordingHost host;
+  host.say_seconds = 0.0;
+  auto script = scriptOf(kTwoRooms);
+  ScriptRunner runner(script, host);
+  runner.start();
+  ASSERT_TRUE(runner.input("go"));
+  const ScriptRunner::State state = runner.state();
+  EXPECT_EQ(state.scene, "den");
+  EXPECT_EQ(state.variables, (mien::config::OrderedMap<std::string>{{"visits", "1"}, {"name", "Ada"}}));
+
+  RecordingHost other;
+  other.say_seconds = 0.0;
+  ScriptRunner resumed(script, other);
+  resumed.restore(state, "session-1.json");
+  EXPECT_TRUE(other.log.empty());  // no on_enter on resume
+  EXPECT_EQ(resumed.state(), state);
+  EXPECT_TRUE(resumed.input("go"));  // the den's trigger, not the hall's
+  ASSERT_EQ(other.log.size(), 1u);
+  EXPECT_EQ(other.log[0], "say again Ada 1");
+  EXPECT_TRUE(resumed.raise("bell"));
+  EXPECT_EQ(resumed.scene(), "hall");
+
+  // A variable the snapshot lacks keeps its initial value.
+  ScriptRunner partial(script, other);
+  partial.restore({"den", {{"name", "Bo"}}}, "s.json");
+  EXPECT_EQ(partial.variable("visits"), "0");
+  EXPECT_EQ(partial.variable("name"), "Bo");
+}
+
+TEST(ScriptState, RestoreRejectsWhatTheScriptLacksWithExactErrors) {
+  RecordingHost host;
+  ScriptRunner runner(scriptOf(kTwoRooms), host);
+  runner.start();
+  const auto error = [&](const ScriptRunner::State& state) -> std::string {
+    try {
+      runner.restore(state, "dir/session-4.json");
+    } catch (const mien::InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(error({"attic", {}}),
+            "agent::ScriptRunner::restore(): dir/session-4.json: script.scene, expected one of the scenes of "
+            "s.yaml: hall, den but got \"attic\"");
+  EXPECT_EQ(error({"den", {{"mood", "x"}}}),
+            "agent::ScriptRunner::restore(): dir/session-4.json: script.variables.mood, expected a variable of "
+            "s.yaml (visits, name) but got \"mood\"");
+  EXPECT_EQ(error({"den", {{"visits", "many"}}}),
+            "agent::ScriptRunner::restore(): dir/session-4.json: script.variables.visits, expected a number (a "
+            "numeric variable) but got \"many\"");
+  // Nothing changed.
+  EXPECT_EQ(runner.scene(), "hall");
+  EXPECT_EQ(runner.variable("visits"), "0");
+}
+
+TEST(ScriptState, EndWaitRunsOnAfterAnUtteranceOfUnknownLength) {
+  RecordingHost host;
+  host.say_seconds = ScriptRunner::kUntilEnded;
+  ScriptRunner runner(scriptOf("start: a\nscenes:\n  a:\n    on_enter: [{say: one}, {say: two}]\n"), host);
+  runner.start();
+  runner.advance(100.0);
+  EXPECT_EQ(host.log, (std::vector<std::string>{"say one"}));
+  EXPECT_TRUE(runner.busy());
+  runner.endWait();
+  EXPECT_EQ(host.log, (std::vector<std::string>{"say one", "say two"}));
+}
+
 }  // namespace

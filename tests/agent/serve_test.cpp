@@ -412,7 +412,7 @@ TEST(Serve, StdioModeStreamsBase64AudioAndEvents) {
   }
   ASSERT_GT(start, 0u);
   ASSERT_GT(error, 0u);
-  EXPECT_EQ(messages[error].dump(), R"({"error":"agent::Session::handle(): type, expected one of say, event, set_emotion, set_liveliness, gesture, interrupt, set_format, get_state but got \"dance\"","type":"error"})");
+  EXPECT_EQ(messages[error].dump(), R"({"error":"agent::Session::handle(): type, expected one of say, event, input, set_emotion, set_liveliness, gesture, interrupt, set_format, get_state but got \"dance\"","type":"error"})");
   const std::size_t samples = messages[start]["samples"];
   std::size_t total = 0, words = 0;
   for (const json& message : messages) {
@@ -491,6 +491,125 @@ TEST(Serve, ARestartedServerResumesSessions) {
   EXPECT_GT(json::parse(fresh.texts[0])["session"].get<std::uint64_t>(), id);  // numbers are not reused
   EXPECT_EQ(second.stop(), 0);
   std::system(("rm -rf " + dir).c_str());
+}
+
+// The script position survives a restart: scene and variables come back, and the next input is
+// answered as in that scene. The script file is also edited while the server runs (hot reload).
+TEST(Serve, ARestartedServerResumesTheScriptWhereItWas) {
+  const std::string dir = freshDir("script");
+  std::system(("mkdir -p " + dir).c_str());
+  const std::string script = dir + "/desk.yaml";
+  const auto write = [&](const std::string& text) {
+    std::ofstream out(script, std::ios::trunc);
+    out << text;
+  };
+  write(
+      "start: desk\n"
+      "variables: {visits: 0, name: friend}\n"
+      "scenes:\n"
+      "  desk:\n"
+      "    triggers:\n"
+      "      - {input: hello, do: [{add: {var: visits, by: 1}}]}\n"
+      "      - {event: badge, do: [{set: {var: name, value: Ada}}, {goto: office}]}\n"
+      "  office:\n"
+      "    triggers:\n"
+      "      - {input: hello, do: [{add: {var: visits, by: 10}}]}\n"
+      "      - {input: bye, do: [{goto: desk}]}\n");
+  const std::string args = "--state-dir " + dir + "/state --script " + script;
+  std::uint64_t id = 0;
+  {
+    ServeProcess first(args);
+    ASSERT_GT(first.port, 0);
+    Recorder client(first.port);
+    ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
+    id = json::parse(client.texts[0])["session"];
+    client.send(R"({"type":"input","text":"hello","id":1})");
+    client.send(R"({"type":"input","text":"what?","id":2})");
+    client.send(R"({"type":"event","name":"badge","id":3})");
+    ASSERT_TRUE(client.waitFor([&] { return client.textsOfType("ok").size() >= 3; }));
+    const auto oks = client.textsOfType("ok");
+    EXPECT_EQ(oks[0]["matched"], true);
+    EXPECT_EQ(oks[1]["matched"], false);
+    EXPECT_EQ(oks[2]["triggered"], true);
+    EXPECT_EQ(oks[2]["scene"], "office");
+    EXPECT_EQ(oks[2]["emotion"], true);  // the appraisal side still runs
+    client.send(R"({"type":"get_state"})");
+    ASSERT_TRUE(client.waitFor([&] { return !client.textsOfType("state").empty(); }));
+    EXPECT_EQ(client.textsOfType("state").back()["script"],
+              json::parse(R"({"scene":"office","variables":{"visits":"1","name":"Ada"}})"));
+    EXPECT_EQ(first.stop(), 0);
+  }
+  ServeProcess second(args);
+  ASSERT_GT(second.port, 0);
+  Recorder resumed(second.port, "?session=" + std::to_string(id));
+  ASSERT_TRUE(resumed.waitFor([&] { return resumed.texts.size() >= 1; }));
+  EXPECT_EQ(json::parse(resumed.texts[0])["resumed"], true);
+  resumed.send(R"({"type":"get_state"})");
+  ASSERT_TRUE(resumed.waitFor([&] { return !resumed.textsOfType("state").empty(); }));
+  EXPECT_EQ(resumed.textsOfType("state").back()["script"],
+            json::parse(R"({"scene":"office","variables":{"visits":"1","name":"Ada"}})"));
+  resumed.send(R"({"type":"input","text":"hello"})");  // the office's trigger: +10
+  resumed.send(R"({"type":"get_state"})");
+  ASSERT_TRUE(resumed.waitFor([&] { return resumed.textsOfType("state").size() >= 2; }));
+  EXPECT_EQ(resumed.textsOfType("ok").at(0)["scene"], "office");
+  EXPECT_EQ(resumed.textsOfType("state").back()["script"]["variables"]["visits"], "11");
+
+  // Hot reload: the office gains a trigger; the session keeps its scene and variables.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  write(
+      "start: desk\n"
+      "variables: {visits: 0, name: friend}\n"
+      "scenes:\n"
+      "  desk:\n"
+      "    triggers:\n"
+      "      - {input: hello, do: [{add: {var: visits, by: 1}}]}\n"
+      "  office:\n"
+      "    triggers:\n"
+      "      - {input: coffee, do: [{set: {var: name, value: Bo}}]}\n");
+  bool reloaded = false;
+  for (int attempt = 0; attempt < 40 && !reloaded; ++attempt) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const std::size_t before = resumed.textsOfType("ok").size();
+    resumed.send(R"({"type":"input","text":"coffee"})");
+    ASSERT_TRUE(resumed.waitFor([&] { return resumed.textsOfType("ok").size() > before; }));
+    reloaded = resumed.textsOfType("ok").back()["matched"] == true;
+  }
+  EXPECT_TRUE(reloaded);
+  resumed.send(R"({"type":"get_state"})");
+  const std::size_t states = resumed.textsOfType("state").size();
+  ASSERT_TRUE(resumed.waitFor([&] { return resumed.textsOfType("state").size() > states; }));
+  EXPECT_EQ(resumed.textsOfType("state").back()["script"],
+            json::parse(R"({"scene":"office","variables":{"visits":"11","name":"Bo"}})"));
+  EXPECT_EQ(second.stop(), 0);
+
+  // A snapshot whose scene the script lacks: the client is told, naming the file.
+  write("start: desk\nscenes:\n  desk: {}\n");
+  ServeProcess third(args);
+  ASSERT_GT(third.port, 0);
+  Recorder refused(third.port, "?session=" + std::to_string(id));
+  ASSERT_TRUE(refused.waitFor([&] { return refused.closed; }));
+  ASSERT_FALSE(refused.textsOfType("error").empty());
+  EXPECT_EQ(refused.textsOfType("error")[0]["error"],
+            "agent::ScriptRunner::restore(): " + dir + "/state/session-" + std::to_string(id) +
+                ".json: script.scene, expected one of the scenes of " + script + ": desk but got \"office\"");
+  EXPECT_EQ(third.stop(), 0);
+  std::system(("rm -rf " + dir).c_str());
+}
+
+TEST(Serve, InputWithoutAScriptGetsAnErrorAndTheConnectionSurvives) {
+  ServeProcess server("");
+  ASSERT_GT(server.port, 0);
+  Recorder client(server.port);
+  ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
+  client.send(R"({"type":"input","text":"hello"})");
+  ASSERT_TRUE(client.waitFor([&] { return !client.textsOfType("error").empty(); }));
+  EXPECT_EQ(client.textsOfType("error")[0]["error"],
+            "agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none "
+            "loaded");
+  const std::size_t before = client.binaryCount();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_GE(client.binaryCount(), before + 4);
+  EXPECT_FALSE(client.closed);
 }
 
 }  // namespace

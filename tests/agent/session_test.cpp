@@ -107,7 +107,7 @@ TEST(Session, BadMessagesGetExactErrorsAndTheSessionGoesOn) {
   EXPECT_EQ(
       error(session, R"({"type":"dance"})"),
       prefix +
-          "type, expected one of say, event, set_emotion, set_liveliness, gesture, interrupt, set_format, "
+          "type, expected one of say, event, input, set_emotion, set_liveliness, gesture, interrupt, set_format, "
           "get_state but got \"dance\"");
   EXPECT_EQ(error(session, R"({"type":"say"})"), prefix + "text, expected a string but got nothing");
   EXPECT_EQ(
@@ -389,6 +389,115 @@ TEST(SessionPersistence, SnapshotRestoresEmotionClockAndSettings) {
     FAIL();
   } catch (const mien::InputError& e) {
     EXPECT_STREQ(e.what(), "agent::Session::restore(): s.json: snapshot, expected a JSON object but got something else");
+  }
+}
+
+constexpr std::string_view kDesk =
+    "start: desk\n"
+    "variables: {visits: 0, name: friend}\n"
+    "scenes:\n"
+    "  desk:\n"
+    "    on_enter: [{gesture: nod}]\n"
+    "    triggers:\n"
+    "      - {input: \"hello|hi\", do: [{add: {var: visits, by: 1}}, {say: \"Hi {name}!\"}]}\n"
+    "      - {input: \"I am (\\\\w+)\", do: [{set: {var: name, value: Ada}}, {goto: office}]}\n"
+    "  office:\n"
+    "    triggers:\n"
+    "      - {input: hello, do: [{say: \"Welcome back, {name}.\"}]}\n"
+    "      - {event: user_left, do: [{goto: desk}]}\n";
+
+std::shared_ptr<const mien::agent::Script> desk() {
+  return std::make_shared<const mien::agent::Script>(mien::agent::loadScriptText(kDesk, "desk.yaml"));
+}
+
+TEST(SessionScript, InputDrivesTheRunnerAndStateReportsIt) {
+  Session session({}, 3, nullptr, desk());
+  session.tick();  // enters the start scene
+  EXPECT_EQ(session.handle(R"({"type":"input","text":"Hello there","id":1})"),
+            R"({"type":"ok","to":"input","matched":true,"scene":"desk","id":1})");
+  EXPECT_EQ(session.handle(R"({"type":"input","text":"what?"})"),
+            R"({"type":"ok","to":"input","matched":false,"scene":"desk"})");
+  EXPECT_EQ(session.handle(R"({"type":"input","text":"I am Ada"})"),
+            R"({"type":"ok","to":"input","matched":true,"scene":"office"})");
+  EXPECT_EQ(json::parse(session.state()).at("script"),
+            json::parse(R"({"scene":"office","variables":{"visits":"1","name":"Ada"}})"));
+  // Named events reach the script as well as the appraisal (no emotion model here).
+  EXPECT_EQ(session.handle(R"({"type":"event","name":"user_left"})"),
+            R"({"type":"ok","to":"event","emotion":false,"triggered":true,"scene":"desk"})");
+  EXPECT_EQ(session.handle(R"({"type":"event","name":"user_left"})"),
+            R"({"type":"ok","to":"event","emotion":false,"triggered":false,"scene":"desk"})");
+  EXPECT_EQ(error(session, R"({"type":"input","text":7})"),
+            "agent::Session::handle(): text, expected a string but got 7");
+  EXPECT_EQ(error(session, R"({"type":"input","text":"hi","loud":true})"),
+            "agent::Session::handle(): unknown key loud, expected one of: type, id, text but got \"loud\"");
+}
+
+TEST(SessionScript, InputWithoutAScriptIsAnErrorAndTheSessionGoesOn) {
+  Session session({}, 1);
+  EXPECT_EQ(session.handle(R"({"type":"input","text":"hello","id":"x"})"),
+            R"({"type":"error","error":"agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none loaded","id":"x"})");
+  EXPECT_FALSE(json::parse(session.state()).contains("script"));
+  EXPECT_EQ(reply(session, R"({"type":"get_state"})").at("type"), "state");
+}
+
+TEST(SessionScript, ScriptSpeechUsesTheSayPathAndWaitsForIt) {
+  Session session({}, 5, &services(), desk());
+  session.tick();
+  (void)reply(session, R"({"type":"input","text":"hi"})");
+  bool started = false, ended = false;
+  std::string text;
+  for (int i = 0; i < 200 && !ended; ++i) {
+    for (const auto& message : session.outbox()) {
+      if (message.binary) continue;
+      const json parsed = json::parse(message.data);
+      if (parsed.at("type") == "speech_start") started = true, text = parsed.at("text");
+      if (parsed.at("type") == "speech_end") ended = true;
+    }
+    session.outbox().clear();
+    session.tick();
+  }
+  EXPECT_TRUE(started);
+  EXPECT_TRUE(ended);
+  EXPECT_EQ(text, "Hi friend!");
+  EXPECT_FALSE(session.script()->busy());  // the runner ran on once the utterance was over
+}
+
+TEST(SessionScript, SnapshotKeepsTheScriptPosition) {
+  Session session({}, 4, nullptr, desk());
+  session.tick();
+  (void)reply(session, R"({"type":"input","text":"hi"})");
+  (void)reply(session, R"({"type":"input","text":"I am Ada"})");
+  const std::string snapshot = session.snapshot();
+  EXPECT_EQ(json::parse(snapshot).at("script"),
+            json::parse(R"({"scene":"office","variables":{"visits":"1","name":"Ada"}})"));
+
+  Session resumed({}, 4, nullptr, desk());
+  resumed.restore(snapshot, "session-4.json");
+  resumed.tick();  // no restart of the script at the first tick
+  EXPECT_EQ(resumed.script()->scene(), "office");
+  EXPECT_EQ(json::parse(resumed.snapshot()).at("script"), json::parse(snapshot).at("script"));
+  EXPECT_EQ(resumed.handle(R"({"type":"input","text":"hello"})"),
+            R"({"type":"ok","to":"input","matched":true,"scene":"office"})");
+
+  json bad = json::parse(snapshot);
+  bad["script"]["scene"] = "attic";
+  Session other({}, 4, nullptr, desk());
+  try {
+    other.restore(bad.dump(), "state/session-4.json");
+    FAIL();
+  } catch (const mien::InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "agent::ScriptRunner::restore(): state/session-4.json: script.scene, expected one of the scenes of "
+                 "desk.yaml: desk, office but got \"attic\"");
+  }
+  bad["script"] = {{"scene", "desk"}, {"variables", {{"visits", 2}}}};
+  try {
+    other.restore(bad.dump(), "state/session-4.json");
+    FAIL();
+  } catch (const mien::InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "agent::Session::restore(): state/session-4.json: script.variables.visits, expected a text value "
+                 "but got 2");
   }
 }
 
