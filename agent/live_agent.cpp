@@ -1,5 +1,7 @@
 #include "agent/live_agent.h"
 
+#include "agent/emotion_port.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -260,37 +262,9 @@ void LiveAgent::impulse(std::string_view emotion, double intensity) {
 }
 
 void LiveAgent::appraise(const AppraisalEvent& event) {
-  constexpr std::string_view kWhere = "agent::LiveAgent::appraise";
-  emotion::AppraisalEvent appraisal;
-  std::fill(impulses_.begin(), impulses_.end(), 0.0f);
-  bool any_impulse = false;
-  for (const auto& [key, value] : event.values) {
-    const auto variable = std::find(emotion::kVariableNames.begin(), emotion::kVariableNames.end(), key);
-    if (variable != emotion::kVariableNames.end()) {
-      const bool unit = *variable == "likelihood" || *variable == "importance";
-      if (!(value >= (unit ? 0.0 : -1.0) && value <= 1.0)) {
-        throw InputError(errorText(kWhere, "event " + quote(event.name) + " values." + key,
-                                   unit ? "a number in [0, 1]" : "a number in [-1, 1]", std::to_string(value)));
-      }
-      appraisal.set(static_cast<emotion::Variable>(variable - emotion::kVariableNames.begin()),
-                    static_cast<float>(value));
-    } else if (const int emotion = model_.emotionIndex(key); emotion >= 0) {
-      if (!(value >= 0.0 && value <= 1.0)) {
-        throw InputError(errorText(kWhere, "event " + quote(event.name) + " values." + key, "a number in [0, 1]",
-                                   std::to_string(value)));
-      }
-      impulses_[static_cast<std::size_t>(emotion)] = static_cast<float>(value);
-      any_impulse = true;
-    } else {
-      std::string variables;
-      for (std::string_view name : emotion::kVariableNames) variables += (variables.empty() ? "" : ", ") + std::string(name);
-      throw InputError(errorText(kWhere, "event " + quote(event.name) + " values." + key,
-                                 "an appraisal variable (" + variables + ") or an emotion of model " + model_.name,
-                                 quote(key)));
-    }
-  }
-  if (any_impulse) appraisal.impulses = impulses_;
-  engine_.appraise(appraisal);
+  // The same translation, and the same errors, as the `event` message of `mien serve`.
+  compileAppraisal(event, "none", "none", "", model_, goals_, "agent::LiveAgent::appraise", appraisal_);
+  engine_.appraise(appraisal_.event);
 }
 
 void LiveAgent::express(const ExpressionSpec& expression) {

@@ -19,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "agent/emotion_port.h"
 #include "agent/script.h"
 #include "agent/timeline.h"
 #include "emotion/engine.h"
@@ -100,9 +101,9 @@ class LiveAgent {
   const SpokenUtterance& say(const Utterance& utterance);
   // The direct impulse of a designer: `emotion` of the model at `intensity` in [0, 1].
   void impulse(std::string_view emotion, double intensity);
-  // A script's or client's appraisal event. Its values name appraisal variables
-  // (desirability, likelihood, ... see emotion/model.h) or emotions of the model (direct
-  // impulses). Throws InputError naming `values.KEY` for any other name.
+  // A script's or client's appraisal event, compiled by compileAppraisal (agent/emotion_port.h):
+  // values name appraisal variables (desirability, likelihood, ... see emotion/model.h) or
+  // emotions of the model (direct impulses in [-1, 1]). Throws InputError naming `values.KEY`.
   void appraise(const AppraisalEvent& event);
   // Shows expression `name` of the model at `intensity` for `seconds` (0 = until changed).
   void express(const ExpressionSpec& expression);
@@ -141,6 +142,8 @@ class LiveAgent {
   std::unique_ptr<FapSequenceSpeech> speech_port_;
   std::vector<PendingMark> marks_;  // sorted by frame
   std::vector<float> impulses_;     // scratch, emotionCount()
+  std::vector<std::string> goals_;  // goal names of appraisals (none from scripts yet)
+  CompiledAppraisal appraisal_;     // scratch of appraise(), reused
 };
 
 }  // namespace mien::agent

@@ -86,22 +86,23 @@ TEST(LiveAgent, AHeldExpressionShowsForItsDurationOnly) {
 
 TEST(LiveAgent, BadNamesAreRejectedWithTheModelsNames) {
   LiveAgent agent({});
+  std::string emotions;
+  for (const std::string& name : agent.model().emotion_names) emotions += (emotions.empty() ? "" : ", ") + name;
   try {
     agent.appraise({"odd", {{"gladness", 0.5}}});
     FAIL() << "no error";
   } catch (const mien::InputError& error) {
-    EXPECT_STREQ(error.what(),
-                 "agent::LiveAgent::appraise(): event \"odd\" values.gladness, expected an appraisal variable "
-                 "(desirability, desirability_for_other, likelihood, importance, praiseworthiness, appealingness, "
-                 "liking) or an emotion of model ekman but got \"gladness\"");
+    EXPECT_EQ(std::string(error.what()),
+                 "agent::LiveAgent::appraise(): values.gladness, expected an appraisal variable or an emotion of "
+                 "model ekman (desirability, desirability_for_other, likelihood, importance, praiseworthiness, "
+                 "appealingness, liking, " + emotions + ") but got \"gladness\"");
   }
   try {
     agent.appraise({"odd", {{"likelihood", 1.5}}});
     FAIL() << "no error";
   } catch (const mien::InputError& error) {
     EXPECT_STREQ(error.what(),
-                 "agent::LiveAgent::appraise(): event \"odd\" values.likelihood, expected a number in [0, 1] but got "
-                 "1.500000");
+                 "agent::LiveAgent::appraise(): values.likelihood, expected a number in [0, 1] but got 1.5");
   }
   try {
     agent.express({.name = "smug"});
