@@ -107,6 +107,7 @@ struct Server::Impl {
   std::int64_t snapshot_frames = 0;
   bool snapshot_warned = false;
   std::unique_ptr<ScriptWatcher> script;  // with config.script
+  std::shared_ptr<const Script> running;  // the last script that also fits the emotion model
   std::int64_t ticks = 0;
   std::string script_error;  // the last reload error reported
 
@@ -115,8 +116,16 @@ struct Server::Impl {
   void pollScript() {
     if (!script || ++ticks % std::max(1, config.fps / 4) != 0) return;
     if (auto reloaded = script->poll()) {
+      try {
+        checkScriptForModel(*reloaded, hooks ? hooks->emotionModel() : nullptr);
+      } catch (const InputError& error) {
+        script_error = error.what();
+        std::cerr << "mien serve: " << script_error << " (the previous script runs on)\n";
+        return;
+      }
       std::cerr << "mien serve: reloaded " << config.script << "\n";
       script_error.clear();
+      running = reloaded;
       for (auto& [id, client] : clients) client.session->replaceScript(reloaded);
     } else if (!script->error().empty() && script->error() != script_error) {
       script_error = script->error();
@@ -196,7 +205,7 @@ struct Server::Impl {
     Client client;
     const auto resume = sessionNumber(queryValue(resource, "session"));
     const std::uint64_t number = resume ? *resume : next_id++;
-    client.session = std::make_unique<Session>(config, number, hooks, script ? script->current() : nullptr);
+    client.session = std::make_unique<Session>(config, number, hooks, running);
     if (resume) {
       try {
         std::ifstream in(snapshotPath(config.state_dir, number), std::ios::binary);
@@ -305,7 +314,11 @@ Server::Server(const ServeConfig& config, SessionHooks* hooks) : impl_(std::make
   }
   impl_->config = config;
   impl_->hooks = hooks;
-  if (!config.script.empty()) impl_->script = std::make_unique<ScriptWatcher>(config.script);  // InputError
+  if (!config.script.empty()) {  // InputError for a bad script
+    impl_->script = std::make_unique<ScriptWatcher>(config.script);
+    checkScriptForModel(*impl_->script->current(), hooks ? hooks->emotionModel() : nullptr);
+    impl_->running = impl_->script->current();
+  }
   if (!config.state_dir.empty()) {
     std::error_code error;
     std::filesystem::create_directories(config.state_dir, error);
@@ -378,7 +391,10 @@ std::uint64_t Server::framesDropped() const {
 void serveJsonLines(const ServeConfig& config, std::istream& in, std::ostream& out, std::int64_t frames,
                     SessionHooks* hooks) {
   std::unique_ptr<ScriptWatcher> script;
-  if (!config.script.empty()) script = std::make_unique<ScriptWatcher>(config.script);
+  if (!config.script.empty()) {
+    script = std::make_unique<ScriptWatcher>(config.script);
+    checkScriptForModel(*script->current(), hooks ? hooks->emotionModel() : nullptr);
+  }
   Session session(config, 1, hooks, script ? script->current() : nullptr);
   (void)session.handle(R"({"type":"set_format","format":"json","audio":"base64"})");  // text lines only here
   session.outbox().clear();
@@ -422,7 +438,14 @@ void serveJsonLines(const ServeConfig& config, std::istream& in, std::ostream& o
         !(session.script() && session.script()->busy()))
       break;  // input over, speech and script reactions finished
     if (script && frame % std::max(1, config.fps / 4) == 0) {
-      if (auto reloaded = script->poll()) session.replaceScript(reloaded);
+      if (auto reloaded = script->poll()) {
+        try {
+          checkScriptForModel(*reloaded, hooks ? hooks->emotionModel() : nullptr);
+          session.replaceScript(reloaded);
+        } catch (const InputError& error) {
+          std::cerr << "mien serve: " << error.what() << " (the previous script runs on)\n";
+        }
+      }
     }
     session.tick();
     drain();

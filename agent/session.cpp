@@ -168,6 +168,40 @@ class Session::ScriptBridge final : public ScriptHost {
   Session& session_;
 };
 
+void checkScriptForModel(const Script& script, const emotion::Model* model) {
+  if (!model) return;
+  constexpr std::string_view kCheck = "agent::checkScriptForModel";
+  std::string emotions;
+  for (const std::string& name : model->emotion_names) emotions += (emotions.empty() ? "" : ", ") + name;
+  std::vector<std::string> goals;
+  const auto check = [&](const Reaction& reaction) {
+    const auto fail = [&](const std::string& what, std::string_view got) {
+      throw InputError(reaction.place.text(
+          errorText(kCheck, what, "an emotion of model " + model->name + " (" + emotions + ")", got)));
+    };
+    if (reaction.kind == Reaction::Kind::kSay) {
+      for (const Mark& mark : reaction.say.marks)
+        if (mark.kind == Mark::Kind::kEmotion && model->emotionIndex(mark.name) < 0)
+          fail("say: mark [" + mark.name + "]", quote(mark.name));
+    } else if (reaction.kind == Reaction::Kind::kExpression &&
+               model->emotionIndex(reaction.expression.name) < 0) {
+      fail("expression", quote(reaction.expression.name));
+    } else if (reaction.kind == Reaction::Kind::kEvent) {
+      CompiledAppraisal compiled;
+      try {
+        compileAppraisal(reaction.event, "none", "none", "", *model, goals, kCheck, compiled);
+      } catch (const InputError& error) {
+        throw InputError(reaction.place.text(error.what()));
+      }
+    }
+  };
+  for (const Scene& scene : script.scenes) {
+    for (const Reaction& reaction : scene.on_enter) check(reaction);
+    for (const Trigger& trigger : scene.triggers)
+      for (const Reaction& reaction : trigger.actions) check(reaction);
+  }
+}
+
 void ServeConfig::describe(config::Schema& s) {
   s.field("host", host, "Bind address. Anything but loopback requires a token.");
   s.field("port", port, "TCP port; 0 picks a free one.", {.min = 0.0, .max = 65535.0});

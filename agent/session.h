@@ -201,6 +201,11 @@ class Session {
   bool dirty_ = false;
 };
 
+// Checks what a script asks of the emotion model of `mien serve` sessions: emotion marks of
+// `say`, `expression` names and `event` values. Throws InputError with the reaction's
+// file:line:column. Nothing to check without a model.
+void checkScriptForModel(const Script& script, const emotion::Model* model);
+
 // The binary audio chunk header (protocol.md "Audio chunks"): 16 bytes, then mono 16-bit PCM.
 inline constexpr std::size_t kAudioHeaderBytes = 16;
 

@@ -580,6 +580,13 @@ TEST(Serve, ARestartedServerResumesTheScriptWhereItWas) {
   ASSERT_TRUE(resumed.waitFor([&] { return resumed.textsOfType("state").size() > states; }));
   EXPECT_EQ(resumed.textsOfType("state").back()["script"],
             json::parse(R"({"scene":"office","variables":{"visits":"11","name":"Bo"}})"));
+  // An edit the emotion model cannot take (no emotion "glee") is refused: the old script runs on.
+  write("start: desk\nscenes:\n  desk: {}\n  office:\n    on_enter: [{say: \"[glee 1] Hi\"}]\n");
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  const std::size_t oks = resumed.textsOfType("ok").size();
+  resumed.send(R"({"type":"input","text":"coffee"})");
+  ASSERT_TRUE(resumed.waitFor([&] { return resumed.textsOfType("ok").size() > oks; }));
+  EXPECT_EQ(resumed.textsOfType("ok").back()["matched"], true);
   EXPECT_EQ(second.stop(), 0);
 
   // A snapshot whose scene the script lacks: the client is told, naming the file.

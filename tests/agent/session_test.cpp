@@ -501,6 +501,33 @@ TEST(SessionScript, SnapshotKeepsTheScriptPosition) {
   }
 }
 
+TEST(SessionScript, ScriptsAreCheckedAgainstTheEmotionModelAtLoad) {
+  const mien::emotion::Model* model = services().emotionModel();
+  ASSERT_NE(model, nullptr);
+  EXPECT_NO_THROW(mien::agent::checkScriptForModel(*desk(), model));
+  EXPECT_NO_THROW(mien::agent::checkScriptForModel(*desk(), nullptr));
+  const auto error = [&](std::string_view text) -> std::string {
+    try {
+      mien::agent::checkScriptForModel(mien::agent::loadScriptText(text, "m.yaml"), model);
+    } catch (const mien::InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string emotions =
+      "joy, distress, hope, fear, satisfaction, fears_confirmed, relief, disappointment, happy_for, pity, gloating, "
+      "resentment, pride, shame, admiration, reproach, gratification, remorse, gratitude, anger, love, hate, liking, "
+      "disliking";
+  EXPECT_EQ(error("start: a\nscenes:\n  a:\n    on_enter:\n      - say: \"Hi [glee 0.5]\"\n"),
+            "m.yaml:5:9: agent::checkScriptForModel(): say: mark [glee], expected an emotion of model occ (" +
+                emotions + ") but got \"glee\"");
+  EXPECT_EQ(error("start: a\nscenes:\n  a:\n    on_enter:\n      - expression: {name: smug}\n"),
+            "m.yaml:5:9: agent::checkScriptForModel(): expression, expected an emotion of model occ (" + emotions +
+                ") but got \"smug\"");
+  EXPECT_EQ(error("start: a\nscenes:\n  a:\n    on_enter:\n      - event: {name: x, values: {likelihood: 2}}\n"),
+            "m.yaml:5:9: agent::checkScriptForModel(): values.likelihood, expected a number in [0, 1] but got 2");
+}
+
 TEST(Session, ConfigLoadsStrictly) {
   try {
     mien::config::loadText<ServeConfig>("max_sessions: 0\n", "serve.yaml");
