@@ -15,6 +15,8 @@
 // With state_dir set, each session snapshots itself after each change, every snapshot_period
 // seconds and on close; a client connecting with ?session=ID resumes that session (HTTP 404
 // without a snapshot, 409 while it is connected).
+// With config.script, every session runs that dialogue script; the file is checked four times a
+// second and a changed one that loads and fits the emotion model replaces it in every session.
 #pragma once
 
 #include <cstdint>

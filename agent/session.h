@@ -9,6 +9,10 @@
 // SessionHooks::say (agent/agent_services.h connects speech/ and espeak-ng); the session plays
 // the result: mouth FAPs through the timeline, audio chunks, viseme and word events.
 //
+// With a dialogue script, the session runs a ScriptRunner whose say/event/expression/gesture take
+// the same paths as those messages; `input` and `event` messages feed it, and snapshots keep its
+// scene and variables.
+//
 // Everything a session sends besides replies goes through its outbox (outbox()), filled by
 // tick(), startSpeech() and handle(); the owner drains it after each call, in order.
 #pragma once
