@@ -84,7 +84,8 @@ void checkGl(std::string_view where);
 // vertex buffers of a few hundred KB on every draw call, and with glibc's defaults each becomes an
 // mmap/munmap pair or a heap trim whose page faults cost ~17 ms a frame on this machine's VM
 // (measured with perf: 19.6 -> 1.9 ms of main-thread CPU per 512x512 frame). Raising the mmap and
-// trim thresholds keeps that memory in the heap. Called by both contexts.
+// trim thresholds keeps that memory in the heap. Also sets LP_NUM_THREADS, unless the user has,
+// to twice the cores (see gl.cpp). Called by both contexts before Mesa starts.
 void tuneAllocatorForSoftwareGl();
 
 // "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6" for the current context.
