@@ -23,12 +23,7 @@ fs::path freshDir(const std::string& name) {
 std::string probe(const fs::path& video, const std::string& stream) {
   const std::string command = "ffprobe -v error -select_streams " + stream +
                               " -show_entries stream=codec_name,nb_frames,duration -of csv=p=0 " + video.string();
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  char buffer[256];
-  while (fgets(buffer, sizeof buffer, pipe)) out += buffer;
-  pclose(pipe);
-  return out;
+  return mien::test::runCommand(command).out;
 }
 
 TEST(Say, WritesVideoFapAndWavThatAgree) {

@@ -20,6 +20,8 @@
 #include <thread>
 #include <vector>
 
+#include "tests/support/run_mien.h"
+
 namespace {
 
 using WsClient = websocketpp::client<websocketpp::config::asio_client>;
@@ -390,12 +392,9 @@ TEST(Serve, InterruptStopsSpeechAndTheConnectionSurvivesBadMessages) {
 TEST(Serve, StdioModeStreamsBase64AudioAndEvents) {
   const std::string command = "printf '%s\\n' '{\"type\":\"say\",\"text\":\"Hi [nod] there.\"}' '{\"type\":\"dance\"}' | " +
                               std::string(MIEN_BINARY_DIR) + "/mien serve --stdio";
-  FILE* pipe = popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string out;
-  char buffer[4096];
-  while (const std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  EXPECT_EQ(pclose(pipe), 0);
+  const mien::test::CommandResult run = mien::test::runCommand(command);
+  EXPECT_EQ(run.code, 0);
+  const std::string& out = run.out;
   std::istringstream lines(out);
   std::string line;
   std::vector<json> messages;

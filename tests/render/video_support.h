@@ -1,9 +1,6 @@
 // Helpers for video tests and benchmarks: WAV files written by hand, ffprobe and ffmpeg decoding.
 #pragma once
 
-#include <sys/wait.h>
-
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -11,6 +8,8 @@
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include "tests/support/run_mien.h"
 
 namespace mien::test {
 
@@ -40,13 +39,7 @@ inline void writeToneWav(const std::filesystem::path& file, double seconds, doub
 
 // stdout of a shell command (stderr dropped).
 inline std::string capture(const std::string& command) {
-  std::string text;
-  FILE* pipe = popen((command + " 2>/dev/null").c_str(), "r");
-  if (!pipe) return text;
-  std::array<char, 4096> buffer;
-  while (const std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) text.append(buffer.data(), n);
-  pclose(pipe);
-  return text;
+  return runCommand(command + " 2>/dev/null").out;
 }
 
 // One value of `ffprobe -show_entries stream=ENTRY` for the first video (v) or audio (a) stream.

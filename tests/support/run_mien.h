@@ -1,4 +1,4 @@
-// Runs the real `mien` executable, for CLI tests.
+// Runs the real `mien` executable (and other commands: ffprobe ...), for CLI tests.
 #pragma once
 
 #include <sys/wait.h>
@@ -14,9 +14,9 @@ struct CommandResult {
   std::string out;  // stdout and stderr together
 };
 
-// Runs `mien ARGS` through the shell from the build tree.
-inline CommandResult runMien(const std::string& args) {
-  const std::string command = std::string(MIEN_BINARY_DIR) + "/mien " + args + " 2>&1";
+// Runs `command` through the shell: its stdout (redirect stderr in the command to keep it) and
+// its exit status.
+inline CommandResult runCommand(const std::string& command) {
   FILE* pipe = popen(command.c_str(), "r");
   CommandResult result;
   if (!pipe) return result;
@@ -25,6 +25,11 @@ inline CommandResult runMien(const std::string& args) {
   const int status = pclose(pipe);
   result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+// Runs `mien ARGS` through the shell from the build tree, stdout and stderr together.
+inline CommandResult runMien(const std::string& args) {
+  return runCommand(std::string(MIEN_BINARY_DIR) + "/mien " + args + " 2>&1");
 }
 
 }  // namespace mien::test
