@@ -380,7 +380,7 @@ void FaceDeformer::apply(const FapValues& faps) {
       displace(mesh, tongue);
       if (moved || mesh.moved_last_frame || tongue) {
         // Parts riding on the skin copy its weights: guarding them apart would tear them off it.
-        const bool guarded = mesh.role == PartRole::kSkin || tongue;
+        const bool guarded = fold_guard_ && (mesh.role == PartRole::kSkin || tongue);
         for (int round = 0; moved && recomputeNormals(mesh) > 0 && guarded && round <= kFoldRounds; ++round) {
           if (!limitFolds(mesh, round == kFoldRounds)) break;  // only near-folds that have not turned
           guard_.rounds = round + 1;

@@ -99,6 +99,11 @@ class FaceDeformer {
   // frame). Throws InputError when `table` was not built from `model` (checkTableMatches).
   FaceDeformer(const FaceModel& model, const InfluenceTable& table);
 
+  // The fold guard is on by default. Off, apply() poses the rig's regions as they are (for
+  // measuring the rig itself: tests, `mien face folds`); lastFoldGuard() then reports nothing.
+  void setFoldGuard(bool on) { fold_guard_ = on; }
+  bool foldGuard() const { return fold_guard_; }
+
   // Poses the face. `faps`: FAPU values (AU for angles), index k-1 = FAP k; slots 0 and 1 (the
   // high-level FAPs) are ignored here, expand them first (face/high_level.h). Non-finite values
   // are treated as 0. No heap allocation, no throw.
@@ -185,6 +190,7 @@ class FaceDeformer {
   std::vector<glm::vec3> local_positions_, local_normals_;  // in the head's frame
   std::vector<glm::vec3> posed_positions_, posed_normals_;  // after head rotation
   bool head_turned_ = false;
+  bool fold_guard_ = true;
   float jaw_radius_ = 0;  // |2.1 - jaw pivot| in the yz plane
   float tongue_half_width_ = 0;
   Fapu fapu_;

@@ -280,6 +280,19 @@ TEST(Deformer, FoldGuardStopsFoldsAndLeavesOrdinaryFramesExact) {
   EXPECT_NEAR(deformer.featurePoint({4, 1}).x, brow.x - 40 * deformer.fapu().es, 1e-6f);
 }
 
+// With the guard off the same squeeze turns the skin over and the brow goes all the way.
+TEST(Deformer, FoldGuardCanBeTurnedOffToMeasureTheRig) {
+  const FaceModel face = proceduralFace({.columns = 31});
+  FaceDeformer deformer(face, buildInfluence(face));
+  EXPECT_TRUE(deformer.foldGuard());
+  deformer.setFoldGuard(false);
+  const FapValues squeezed = faps({{37, 4000}});
+  deformer.apply(squeezed);
+  EXPECT_GT(test::flippedTriangles(face, deformer, squeezed), 0);
+  EXPECT_EQ(deformer.lastFoldGuard().rounds, 0);
+  EXPECT_NEAR(deformer.featurePoint({4, 1}).x, face.fdpPosition({4, 1})->x - 4000 * deformer.fapu().es, 1e-3f);
+}
+
 // The deformer animates with the FAPU the model declares, else with the measured ones.
 TEST(Deformer, UsesTheDeclaredFapuWhenTheModelStatesThem) {
   FaceModel face = proceduralFace({.columns = 21});
