@@ -80,7 +80,16 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
   }
   for (const FapInfo& fap : fapTable()) {
     const auto add = [&](FdpId fdp, float scale) {
-      const auto it = slots.find({fdp, fap.axis});
+      auto it = slots.find({fdp, fap.axis});
+      if (it == slots.end()) {
+        // An FDP sharing its vertex with another (Song's 8.3 on 2.4's) moves that one's region.
+        const FeaturePoint* point = model.find(fdp);
+        for (const FeaturePoint& site : model.feature_points) {
+          if (it != slots.end() || !point || site.id == fdp || site.mesh != point->mesh || site.vertex != point->vertex) continue;
+          it = slots.find({site.id, fap.axis});
+          if (it != slots.end()) shared_slots_.push_back(it->second);
+        }
+      }
       if (it != slots.end()) terms_.push_back({static_cast<std::uint32_t>(fap.number - 1), it->second, scale});
     };
     if (fap.motion == Motion::kTranslate && fap.fdp.valid()) {
@@ -95,6 +104,10 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
       }
     }
   }
+
+  std::sort(shared_slots_.begin(), shared_slots_.end());
+  shared_slots_.erase(std::unique(shared_slots_.begin(), shared_slots_.end()), shared_slots_.end());
+  movers_.assign(amounts_.size(), 0);
 
   // Regions grouped by mesh; per deformable mesh, the vertices they touch and the normals to redo.
   std::vector<std::vector<RegionRef>> by_mesh(meshes_.size());
@@ -351,6 +364,12 @@ void FaceDeformer::apply(const FapValues& faps) {
   const auto fap = [&](int number) { return finite(faps[static_cast<std::size_t>(number - 1)]); };
   std::fill(amounts_.begin(), amounts_.end(), 0.0f);
   for (const Term& term : terms_) amounts_[term.slot] += finite(faps[term.fap_index]) * term.scale;
+  // FDPs on one vertex are one point: it moves by the mean of the FAPs that move it (0 = not moving).
+  if (!shared_slots_.empty()) {
+    for (std::uint32_t slot : shared_slots_) movers_[slot] = 0;
+    for (const Term& term : terms_) movers_[term.slot] += finite(faps[term.fap_index]) != 0.0f;
+    for (std::uint32_t slot : shared_slots_) amounts_[slot] /= static_cast<float>(std::max<std::uint8_t>(movers_[slot], 1));
+  }
   guard_ = {};
 
   // Jaw: FAP 3 opens (a turn about x through the pivot), 14 thrusts (+z), 15 shifts (x, sign -1).

@@ -47,6 +47,11 @@
 // its regions unguarded. A frame that folds nothing costs one dot product per moved triangle
 // more; each round costs about one more normal pass. lastFoldGuard() reports what it did.
 //
+// FDPs on one vertex (Song's inner and outer lip corners 2.4 and 8.3): the builder gives the
+// point one set of regions, under the lowest id, and the FAPs of all of them move it by their mean
+// over those that are non-zero. FAPs 12 and 59 at 330 move it 330, as each alone does; their sum
+// would have moved it twice as far as either asks.
+//
 // Pupil dilation (29, 30) changes no geometry (it belongs to the eye texture): it does nothing.
 // A part the model lacks makes its FAPs do nothing; the builder warned about it once.
 //
@@ -172,6 +177,8 @@ class FaceDeformer {
   std::vector<Mesh> meshes_;
   std::vector<Term> terms_;
   std::vector<float> amounts_;
+  std::vector<std::uint32_t> shared_slots_;  // slots moved by several FDPs on one vertex
+  std::vector<std::uint8_t> movers_;         // per slot, this frame: its FAP terms that are non-zero
   std::vector<LidVertex> lid_vertices_;
   std::vector<float> region_scale_;                       // per region, this frame's guard scale
   std::vector<std::uint32_t> vertex_region_offsets_;      // per flat vertex + 1: into vertex_regions_

@@ -1,6 +1,7 @@
 #include "face/build/influence_builder.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -62,10 +63,26 @@ std::uint8_t axisMask(FdpId id) {
 std::uint8_t anchorMask(FdpId id) {
   const bool eye_corner = id.group == 3 && (id.index == 7 || id.index == 8 || id.index == 11 || id.index == 12);
   const bool hairline = id.group == 11 && id.index >= 1 && id.index <= 3;
-  return eye_corner || hairline ? 2 : 0;
+  const bool outer_brow = id.group == 4 && id.index >= 3 && id.index <= 6;
+  std::uint8_t mask = eye_corner || hairline ? 2 : 0;
+  if (eye_corner || outer_brow) mask |= 1;
+  return mask;
 }
 // The FDPs that take part in a pass: moved along its axis, or anchoring it.
 std::uint8_t passMask(FdpId id) { return static_cast<std::uint8_t>(axisMask(id) | anchorMask(id)); }
+
+// FDPs on one vertex that play the same part in every pass (Song's 2.4 and 8.3) are one point:
+// the lowest id is its site and gets the regions (see the header).
+const FeaturePoint& siteOf(const FaceModel& model, const FeaturePoint& point) {
+  for (const FeaturePoint& site : model.feature_points) {
+    if (site.id >= point.id) break;  // sorted by id
+    if (site.mesh == point.mesh && site.vertex == point.vertex && passMask(site.id) == passMask(point.id) &&
+        axisMask(site.id) == axisMask(point.id) && jawCarries(site.id) == jawCarries(point.id)) {
+      return site;
+    }
+  }
+  return point;
+}
 
 std::vector<ResolvedOverride> resolveOverrides(const FaceModel& model, const InfluenceOverrides& overrides) {
   std::vector<ResolvedOverride> resolved;
@@ -89,7 +106,7 @@ std::vector<ResolvedOverride> resolveOverrides(const FaceModel& model, const Inf
                       " that a FAP moves",
            quote(o.fdp));
     }
-    r.fdp = *id;
+    r.fdp = siteOf(model, *point).id;  // an edit of 8.3 on Song edits the region it shares with 2.4
     if (o.axis != "all") {
       r.axis = o.axis == "x" ? 0 : o.axis == "y" ? 1 : 2;
       if (!(axisMask(r.fdp) & (1 << r.axis))) {
@@ -188,8 +205,9 @@ struct Candidate {
 class MeshBuilder {
  public:
   MeshBuilder(const SubMesh& mesh, std::uint32_t mesh_index, std::vector<FeaturePoint> fdps, float radius,
-              std::span<const ResolvedOverride> overrides)
-      : mesh_(mesh), mesh_index_(mesh_index), fdps_(std::move(fdps)), solver_(mesh.positions, mesh.triangles) {
+              InfluenceOptions::Weights weights, std::span<const ResolvedOverride> overrides)
+      : mesh_(mesh), mesh_index_(mesh_index), fdps_(std::move(fdps)), solver_(mesh.positions, mesh.triangles),
+        paper_(weights == InfluenceOptions::Weights::kPaper) {
     outward_reach_ = radius * kOutwardReach;
     const std::size_t n = mesh.positions.size();
     const std::size_t f_count = fdps_.size();
@@ -297,6 +315,7 @@ class MeshBuilder {
         const Candidate& c = cands[chosen[k]];
         const glm::vec3 to_p = -seen[chosen[k]];  // from F_k to P
         float num = 0, den = 0;
+        float nearest = std::numeric_limits<float>::infinity();
         for (std::size_t i = 0; i < chosen.size(); ++i) {
           if (i == k) continue;
           const Candidate& fellow = cands[chosen[i]];
@@ -309,19 +328,27 @@ class MeshBuilder {
           if (!std::isfinite(between)) between = c.distance + fellow.distance;  // beyond the search radius
           num += between * cos;
           den += cos;
+          nearest = std::min(nearest, between / cos);
         }
         // Fellows that lie only partly on P's side (sum of cosines under 1: P towards the edge of
         // the FDPs' hull) hand the rest of the balance to the outward reach, so d moves smoothly
         // from the paper's balance to the outward reach as the last fellow turns sideways.
+        // kNearestFellow: the reach is where P's direction meets the nearest fellow's plane (through
+        // F_i, normal F_k -> F_i), so W_k is 0 at every fellow and the nearest one bounds it alone.
         const float outward = std::max(reach_[c.fdp * 3 + axis], outward_reach_);
-        const float balanced = den >= 1 ? num / den : num + outward * (1 - den);
+        const float reach = paper_ ? (den >= 1 ? num / den : num + outward * (1 - den)) : std::min(outward, nearest);
         const float scale = scale_[c.fdp * 3 + axis];
-        weight[k] = std::clamp(std::sin(kHalfPi * (1.0f - c.distance / (scale * balanced))), 0.0f, 1.0f);
+        weight[k] = std::clamp(std::sin(kHalfPi * (1.0f - c.distance / (scale * reach))), 0.0f, 1.0f);
         sum += weight[k];
       }
-      const float norm = sum > 1.0f ? 1.0f / sum : 1.0f;
+      // Shares. kPaper: divided by their sum when it passes 1. kNearestFellow: the same total,
+      // min(1, Σ W), split in proportion to W² so the nearest FDP keeps its plateau (see the header).
+      float squares = 0;
+      for (std::size_t k = 0; k < chosen.size(); ++k) squares += weight[k] * weight[k];
+      const float total = std::min(sum, 1.0f);
       for (std::size_t k = 0; k < chosen.size(); ++k) {
-        const float w = weight[k] * norm;
+        const float w = paper_ ? weight[k] * (sum > 1.0f ? 1.0f / sum : 1.0f)
+                               : (squares > 0 ? weight[k] * weight[k] / squares * total : 0.0f);
         if (!(axisMask(fdps_[cands[chosen[k]].fdp].id) & bit)) continue;  // an anchor: its share stays still
         if (w >= InfluenceOptions::kMinWeight) rows_[cands[chosen[k]].fdp * 3 + axis].push_back({v, w});
       }
@@ -362,12 +389,24 @@ class MeshBuilder {
   // region never reaches round the mouth corner onto the upper lip). The FDP's own vertex stays 1
   // and the other FDPs of the pass stay 0. A linear operator applied to all regions of a pass
   // alike keeps each vertex's sum at most 1.
-  void smooth(int passes) {
+  void smooth(int passes, float length) {
     if (passes <= 0) return;
     const std::size_t n = mesh_.positions.size();
     std::vector<float> w(n, 0.0f), next(n, 0.0f);
     std::vector<char> pinned(n, 0), in_support(n, 0);
     std::vector<std::uint32_t> support;
+    // Per axis, each vertex's path length to the nearest FDP of that pass (within the radius).
+    std::array<std::vector<float>, 3> nearest_fdp;
+    for (int a = 0; a < 3 && !paper_; ++a) {
+      nearest_fdp[a].assign(n, std::numeric_limits<float>::infinity());
+      for (std::uint32_t v = 0; v < n; ++v) {
+        for (std::uint32_t i = offsets_[v]; i < offsets_[v + 1]; ++i) {
+          if (passMask(fdps_[candidates_[i].fdp].id) & (1 << a)) {
+            nearest_fdp[a][v] = std::min(nearest_fdp[a][v], candidates_[i].distance);
+          }
+        }
+      }
+    }
     for (std::size_t f = 0; f < fdps_.size(); ++f) {
       for (int a = 0; a < 3; ++a) {
         auto& row = rows_[f * 3 + a];
@@ -405,6 +444,17 @@ class MeshBuilder {
           for (std::uint32_t v : support) w[v] = next[v];
         }
         std::sort(support.begin(), support.end());
+        if (!jaw && !paper_) {
+          // kNearestFellow: the smoothed weights fade back to the built ones near the pass's FDPs
+          // (smoothstep of the path to the nearest over `length`). Smoothing there pulled the
+          // region round its pinned FDP into a cusp, to 0.4 at 1.6 mm from the default head's mouth
+          // corner, whose FAPs move it 8 mm. The fade is the same for every region of the pass, so
+          // sums stay at most 1.
+          for (const InfluenceEntry& e : row) {
+            const float t = std::clamp(nearest_fdp[a][e.vertex] / length, 0.0f, 1.0f);
+            w[e.vertex] = e.weight + (w[e.vertex] - e.weight) * (t * t * (3 - 2 * t));
+          }
+        }
         row.clear();
         for (std::uint32_t v : support) {
           if (w[v] >= InfluenceOptions::kMinWeight) row.push_back({v, std::min(w[v], 1.0f)});
@@ -461,6 +511,7 @@ class MeshBuilder {
   std::vector<FeaturePoint> fdps_;
   GeodesicSolver solver_;
   std::vector<float> scale_;  // per (fdp, axis): override reach
+  bool paper_ = false;        // InfluenceOptions::Weights::kPaper
   std::vector<float> reach_;  // per (fdp, axis): distance to the nearest other FDP of the pass
   float outward_reach_ = 0;   // how far a region reaches beyond the FDPs' hull
   std::vector<float> between_;  // per (fdp, fdp): path length, infinity beyond the radius
@@ -499,13 +550,14 @@ InfluenceTable buildInfluence(const FaceModel& model, const InfluenceOptions& op
     if (mesh.role != PartRole::kSkin && !tongue) continue;
     std::vector<FeaturePoint> fdps;
     for (const FeaturePoint& point : model.feature_points) {
-      if (point.mesh == m && (point.id.group == 6) == tongue && passMask(point.id) != 0) fdps.push_back(point);
+      if (point.mesh != m || (point.id.group == 6) != tongue || passMask(point.id) == 0) continue;
+      if (siteOf(model, point).id == point.id) fdps.push_back(point);
     }
     if (fdps.empty()) continue;
-    MeshBuilder builder(mesh, m, std::move(fdps), options.radius_es * es0, overrides);
+    MeshBuilder builder(mesh, m, std::move(fdps), options.radius_es * es0, options.weights, overrides);
     for (int axis = 0; axis < 3; ++axis) builder.pass(axis);
     builder.jawRegions();
-    builder.smooth(smoothingPasses(mesh, options.smoothing_es * es0));
+    builder.smooth(smoothingPasses(mesh, options.smoothing_es * es0), options.smoothing_es * es0);
     builder.applyEdits(overrides);
     builder.emit(rows);
   }

@@ -7,14 +7,20 @@
 //     (FAP 12) but not the z pass. Added (not in the paper): anchors, FDPs that no FAP moves
 //     along the axis but that bound its regions as fellows that stay still (their share of a
 //     vertex's weight moves nothing, their own vertex stays put): in the y pass the eye corners
-//     3.7, 3.8, 3.11, 3.12 and the hairline 11.1-11.3. Without them a closing lid dragged the
-//     eye's corners down (folding the lower lid there) and raised brows dragged the whole forehead
-//     up to the scalp in ripples.
+//     3.7, 3.8, 3.11, 3.12 and the hairline 11.1-11.3, in the x pass the eye corners and the
+//     middle and outer brows 4.3-4.6. Without them a closing lid dragged the eye's corners down
+//     (folding the lower lid there), raised brows dragged the whole forehead up to the scalp in
+//     ripples, and squeezed brows (FAPs 37, 38 move 4.1, 4.2 along x, the only x FDPs up there)
+//     dragged the outer eye corners along.
 //   * Influencing FDPs of a vertex P: from the candidates, take the closest F; drop every
 //     candidate G beyond the plane through F perpendicular to P->F, i.e. (G - F)·(F - P) > 0;
 //     take the next closest of those left; repeat until none remain.
 //   * Balanced distance d = Σ dᵢ·cos θᵢ / Σ cos θᵢ; weight Wᵢ = sin(π/2 · (1 - dᵢ/d)), clamped to
-//     [0, 1].
+//     [0, 1]. This is InfluenceOptions::Weights::kPaper. The default, kNearestFellow, keeps the
+//     sine but bounds each reach by the nearest fellow instead of the cosine-weighted mean and
+//     shares a vertex by W² (below): with the mean, the weights of FDPs that move together do not
+//     sum to 1 near each of them, so a vertex next to one FDP followed it only partly and large
+//     FAPs folded the skin there.
 //
 // The choices the paper leaves open, and what each is meant to give (tests/face/influence_test.cpp
 // checks every one):
@@ -32,6 +38,23 @@
 //     two FDPs the two weights are sin and cos of the same angle). Measuring θ at P against the
 //     closest FDP instead (the other reading) makes the weight small right next to an FDP whose
 //     fellows lie sideways, and we measured fields that rise away from their FDP.
+//   * The reach d (kNearestFellow, the default): over the same fellows, d = min d_ki / cos θ_ki,
+//     where P's direction from F_k meets the plane through fellow F_i normal to F_k -> F_i. So W_k
+//     is exactly 0 at every fellow (the mean reached past them: next to the default head's mouth
+//     corner 2.4, the region of 2.6, 14.5 mm away, still had W = 0.83 and took half the vertex),
+//     falls with distance, and on the segment between two FDPs the shares are sin² and cos² of one
+//     angle, which sum to 1 (the paper's divided sin and cos do not: 0.5 each at the midpoint,
+//     but 0.71 / 0.29 at a quarter against sin² 0.85 / 0.15). With no fellow on P's side the
+//     outward reach below applies, and d changes continuously as a fellow turns sideways (d_ki /
+//     cos θ grows without bound).
+//   * Shares (kNearestFellow): a vertex's total share is min(1, Σ W_k), split in proportion to W_k²
+//     (kPaper: each W_k divided by Σ W_k when that passes 1). The nearest FDP, whose W is near 1,
+//     keeps its vertex; the total, and so the motion when all move together, is unchanged.
+//   * FDPs on one vertex that play the same part in every pass (Song's 2.4 and 8.3, 2.5 and 8.4)
+//     are one point: the lowest id gets the regions, and an override of another edits them too.
+//     The deformer moves that point by the mean of the non-zero FAPs on it (face/deformer.h). Two
+//     regions on one vertex would each have taken half of every vertex round it (a cusp) and moved
+//     it twice as far when both FAPs act, as an expression sets them.
 //   * A vertex on an FDP's own vertex belongs to that FDP alone: weight 1 there, 0 for the others.
 //     So a FAP moves its FDP exactly.
 //   * A single candidate, or no fellow on P's side (P beyond the feature points' hull, under the
@@ -62,7 +85,20 @@
 //   * Radius limit: FDPs farther than `radius_es` eye separations (ES0) along the mesh do not
 //     count as candidates; it bounds cost and keeps ears from reaching round the back of the head.
 //     It is measured in FAPU, so it scales with the face, not with the mesh density.
-// Then the umbrella smoothing (smoothing_es, see InfluenceOptions). Weights under kMinWeight are dropped.
+// Then the umbrella smoothing (smoothing_es, see InfluenceOptions); with kNearestFellow it fades
+// out towards the FDPs of the pass (smoothstep of the path to the nearest, over the smoothing
+// length), where the built weights are smooth already and the pinned FDP vertex turned smoothing
+// into a cusp. Weights under kMinWeight are dropped.
+//
+// Measured on the shared .fap files (1,145 frames) with the fold guard off, (triangle, frame)
+// pairs turned over, kPaper -> kNearestFellow, default head / Song: 45,301 -> 54,568 / 30,371 ->
+// 9,152, of which Crystal TTVS interpolation_emot.fap (values no face can follow) 40,823 -> 50,706
+// / 6,405 -> 4,969; frames that fold 576 -> 340 / 1,020 -> 628 (that file: 200 -> 189 / 215 ->
+// 204). The default head's count grows only in that file; elsewhere it falls 4,478 -> 3,862
+// and Song's 23,966 -> 4,183. The six Ekman
+// expressions at full weight: the guard's smallest scale rose from 0.18 / 0.45 / 0 / 0.54 / 0.85 /
+// 0.62 (joy ... surprise) to 0.67 / 1 / 0.59 / 1 / 1 / 1 on the default head, and on Song from
+// 0.28 / 0.06 / 0.08 / 0.41 / 0.06 / 0.57 to 1 / 1 / 0.14 / 1 / 1 / 0.31.
 //
 // Rigid parts (RigidParts in face/influence_table.h): eye centres are their meshes' bounding-box
 // centres; the jaw pivot is the midpoint of 10.9 and 10.10 (where the ears meet the face, near the
@@ -82,6 +118,12 @@ namespace mien::face::build {
 
 struct InfluenceOptions {
   static constexpr float kMinWeight = 1e-3f;
+  // How far a region reaches and how overlapping weights share a vertex (see the header).
+  //   kPaper: the paper's balanced distance, shares divided by their sum past 1, plain smoothing.
+  //   kNearestFellow (default): the nearest fellow's plane bounds the reach, shares split by W²,
+  //   smoothing faded near the FDPs. It folds far less (numbers in the header).
+  enum class Weights { kPaper, kNearestFellow };
+  Weights weights = Weights::kNearestFellow;
   float radius_es = 1.0f;           // candidate search radius, in ES0 (= 1024 ES) along edges
   // Umbrella smoothing of each region after the build: not in the paper. Its set selection is
   // discrete, so weights jump between some neighbouring vertices (Influence.MostlyContinuous...)

@@ -1,9 +1,9 @@
 // The shipped expression profiles on real faces, through the real influence builder and
 // deformer (fold guard included): each of the six Ekman expressions at full weight shows its FACS
 // signature on the default head, and none gives a NaN or turns skin inside out on the default
-// head or on Song (Crystal TTVS). On Song the fold guard cancels most of the lip-corner motion
-// (its inner and outer corners, 2.4 and 8.3, share vertex 159 amid sliver triangles), so there
-// only the brows, eyes and jaw are checked.
+// head or on Song (Crystal TTVS). On Song the brows of surprise rise less (over 0.05 ENS0 rather
+// than 0.15): the outer brows' regions reach a shelf of skin inside the eye socket, behind the
+// lower lids, which the fold guard keeps from turning over by holding the brows back.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -50,7 +50,7 @@ int flippedTriangles(const face::FaceModel& model, const face::FaceDeformer& def
 }
 
 // What each expression must show, as FDP motions in FAPU0 (+y up, +x the face's own left).
-void expectSignature(const std::string& expression, const Posed& face, bool lip_corners) {
+void expectSignature(const std::string& expression, const Posed& face, double brow_rise) {
   const float mns = face.fapu.mns * 1024, ens = face.fapu.ens * 1024, mw = face.fapu.mw * 1024;
   const double corner_rise = (face.moved({8, 3}, 1, mns) + face.moved({8, 4}, 1, mns)) / 2;
   const double inner_brow_rise = (face.moved({4, 1}, 1, ens) + face.moved({4, 2}, 1, ens)) / 2;
@@ -59,13 +59,9 @@ void expectSignature(const std::string& expression, const Posed& face, bool lip_
   const double jaw_drop = -face.moved({2, 1}, 1, mns);
   const double upper_lip_rise = face.moved({8, 1}, 1, mns);
   if (expression == "joy") {
-    if (lip_corners) {
-      EXPECT_GT(corner_rise, 0.1) << "the lip corners rise (AU12)";
-    }
+    EXPECT_GT(corner_rise, 0.1) << "the lip corners rise (AU12)";
   } else if (expression == "sadness") {
-    if (lip_corners) {
-      EXPECT_LT(corner_rise, -0.1) << "the lip corners fall (AU15)";
-    }
+    EXPECT_LT(corner_rise, -0.1) << "the lip corners fall (AU15)";
     EXPECT_GT(inner_brow_rise, 0.1) << "the inner brows rise (AU1)";
   } else if (expression == "anger") {
     EXPECT_LT(inner_brow_rise, -0.05) << "the inner brows come down (AU4)";
@@ -76,14 +72,14 @@ void expectSignature(const std::string& expression, const Posed& face, bool lip_
   } else if (expression == "disgust") {
     EXPECT_GT(upper_lip_rise, 0.05) << "the upper lip rises (AU10)";
   } else if (expression == "surprise") {
-    EXPECT_GT(outer_brow_rise, 0.15) << "the brows rise (AU1+2)";
+    EXPECT_GT(outer_brow_rise, brow_rise) << "the brows rise (AU1+2)";
     EXPECT_GT(jaw_drop, 0.2) << "the jaw drops (AU26)";
   } else {
     ADD_FAILURE() << "no signature for " << expression;
   }
 }
 
-void checkExpressions(const face::FaceModel& model, bool lip_corners) {
+void checkExpressions(const face::FaceModel& model, double brow_rise) {
   const emotion::Model ekman = emotion::findModel("ekman");
   const face::InfluenceTable table = face::build::buildInfluence(model);
   face::FaceDeformer deformer(model, table);
@@ -98,15 +94,15 @@ void checkExpressions(const face::FaceModel& model, bool lip_corners) {
       for (const glm::vec3& p : deformer.positions(m)) ASSERT_TRUE(std::isfinite(p.x + p.y + p.z));
     }
     EXPECT_EQ(flippedTriangles(model, deformer), 0);
-    expectSignature(ekman.expression_names[x], posed, lip_corners);
+    expectSignature(ekman.expression_names[x], posed, brow_rise);
   }
 }
 
-TEST(ExpressionPose, TheSixShowOnTheDefaultHead) { checkExpressions(face::loadFaceModel("default"), true); }
+TEST(ExpressionPose, TheSixShowOnTheDefaultHead) { checkExpressions(face::loadFaceModel("default"), 0.15); }
 
 TEST(ExpressionPose, TheSixShowOnSong) {
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
-  checkExpressions(face::loadFaceModel(song.string()), false);
+  checkExpressions(face::loadFaceModel(song.string()), 0.05);
 }
 
 }  // namespace

@@ -1,7 +1,10 @@
 // Tiny face models built in code for the influence and deformer tests.
 #pragma once
 
+#include <algorithm>
+#include <initializer_list>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -23,7 +26,9 @@ inline void addFapuPoints(FaceModel& model) {
       {{9, 15}, {0, 0.5f, 0}}, {{2, 2}, {0, 0.2f, 0}}, {{8, 3}, {0.5f, 0, 0}}, {{8, 4}, {-0.5f, 0, 0}}};
   const auto mesh_index = static_cast<std::uint32_t>(model.meshes.size());
   for (const auto& [id, position] : points) {
-    if (model.find(id)) continue;
+    const bool present = std::any_of(model.feature_points.begin(), model.feature_points.end(),
+                                     [&](const FeaturePoint& point) { return point.id == id; });  // unsorted now
+    if (present) continue;
     model.feature_points.push_back({id, mesh_index, static_cast<std::uint32_t>(holder.positions.size())});
     holder.positions.push_back(position);
   }
@@ -74,6 +79,13 @@ inline int flippedTriangles(const FaceModel& model, const FaceDeformer& deformer
     }
   }
   return flipped;
+}
+
+// A frame with the given FAPs (number, value in FAPU) set and every other FAP 0.
+inline FapValues faps(std::initializer_list<std::pair<int, float>> values) {
+  FapValues out{};
+  for (auto [k, v] : values) out[static_cast<std::size_t>(k - 1)] = v;
+  return out;
 }
 
 }  // namespace mien::face::test

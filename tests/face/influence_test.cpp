@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -36,9 +37,10 @@ FaceModel lineModel() {
   return model;
 }
 
-TEST(Influence, LineByHand) {
+TEST(Influence, PaperWeightsLineByHand) {
   const FaceModel model = lineModel();
-  const InfluenceTable table = buildInfluence(model, {.radius_es = 10, .smoothing_es = 0});
+  const InfluenceTable table =
+      buildInfluence(model, {.weights = InfluenceOptions::Weights::kPaper, .radius_es = 10, .smoothing_es = 0});
   const float pi = std::numbers::pi_v<float>;
   // x pass (FAP 6 moves 2.4 along x, FAP 7 2.5). Vertex x = 1: both FDPs influence it; 2.4's
   // fellow 2.5 lies 4 away in P's direction: d = 4, W = sin(pi/2 * 3/4); 2.5's: W = sin(pi/2 * 1/4).
@@ -66,7 +68,62 @@ TEST(Influence, LineByHand) {
   EXPECT_EQ(table.find({2, 4}, 2, 0), nullptr);
 }
 
-TEST(Influence, BalancedDistanceWithThreeFdps) {
+// The default weights on the same line: between two FDPs the reach is the other FDP, as in the
+// paper, and the shares are W² / ΣW², i.e. sin² and cos² of one angle, which sum to exactly 1.
+TEST(Influence, NearestFellowWeightsLineByHand) {
+  const FaceModel model = lineModel();
+  const InfluenceTable table = buildInfluence(model, {.radius_es = 10, .smoothing_es = 0});
+  const float pi = std::numbers::pi_v<float>;
+  const float w1 = std::sin(pi / 2 * 0.75f), w2 = std::sin(pi / 2 * 0.25f);
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 2), w1 * w1);
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 5}, 0, 0, 2), w2 * w2);
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 2) + weightOf(table, {2, 5}, 0, 0, 2), 1.0f);
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 3), 0.5f);
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 1), 1);
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 5), 0);
+  // Outside, a single candidate keeps its own weight (its share of a total of W).
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 0), std::sin(pi / 2 * (1 - 1.0f / 20)));
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 5}, 0, 0, 4), w1 * w1);
+}
+
+// Two FDPs on one vertex (as Song's 2.4 and 8.3) are one point: one set of regions, under the
+// lower id, and the point moves by the mean of the non-zero FAPs on it.
+TEST(Influence, FdpsSharingAVertexAreOnePoint) {
+  const auto lineWith = [](bool shared) {
+    FaceModel model;
+    model.name = "line";
+    model.meshes.push_back(test::strip(7, -1, 50));
+    model.feature_points.push_back({{2, 4}, 0, 1});
+    model.feature_points.push_back({{2, 5}, 0, 5});
+    model.feature_points.push_back({{8, 3}, 0, shared ? 1u : 3u});  // on 2.4's vertex, or apart
+    test::addFapuPoints(model);
+    return model;
+  };
+  const FaceModel model = lineWith(true);
+  const InfluenceTable table = buildInfluence(model, {.radius_es = 10, .smoothing_es = 0});
+  EXPECT_NE(table.find({2, 4}, 0, 0), nullptr);
+  EXPECT_EQ(table.find({8, 3}, 0, 0), nullptr);
+  EXPECT_EQ(table.find({8, 3}, 1, 0), nullptr);
+  // 2.4's region is the one it has on the line without 8.3: sharing its vertex, 8.3 takes nothing.
+  const InfluenceTable alone = buildInfluence(lineModel(), {.radius_es = 10, .smoothing_es = 0});
+  ASSERT_NE(alone.find({2, 4}, 0, 0), nullptr);
+  EXPECT_TRUE(std::ranges::equal(table.entries(*table.find({2, 4}, 0, 0)), alone.entries(*alone.find({2, 4}, 0, 0))));
+  // Apart, 8.3 has regions of its own.
+  EXPECT_NE(buildInfluence(lineWith(false), {.radius_es = 10, .smoothing_es = 0}).find({8, 3}, 0, 0), nullptr);
+
+  FaceDeformer deformer(model, table);
+  const float x = model.fdpPosition({2, 4})->x, mw = deformer.fapu().mw;
+  deformer.apply(test::faps({{6, 100}}));  // stretch_l_cornerlip alone
+  EXPECT_NEAR(deformer.featurePoint({2, 4}).x - x, 100 * mw, 1e-5f);
+  deformer.apply(test::faps({{53, 100}}));  // stretch_l_cornerlip_o alone moves the same point
+  EXPECT_NEAR(deformer.featurePoint({8, 3}).x - x, 100 * mw, 1e-5f);
+  deformer.apply(test::faps({{6, 100}, {53, 100}}));  // both: once, not twice
+  EXPECT_NEAR(deformer.featurePoint({2, 4}).x - x, 100 * mw, 1e-5f);
+  deformer.apply(test::faps({{6, 100}, {53, 50}}));  // their mean
+  EXPECT_NEAR(deformer.featurePoint({2, 4}).x - x, 75 * mw, 1e-5f);
+}
+
+TEST(Influence, PaperBalancedDistanceWithThreeFdps) {
   // P = (1, 1) joined by edges to 2.4 at (0, 0), 2.5 at (4, 0) and 2.2 at (0, 3), which are
   // joined to each other: path lengths are straight lines.
   FaceModel model;
@@ -78,7 +135,8 @@ TEST(Influence, BalancedDistanceWithThreeFdps) {
   model.meshes.push_back(mesh);
   model.feature_points = {{{2, 4}, 0, 1}, {{2, 5}, 0, 2}, {{2, 2}, 0, 3}};
   test::addFapuPoints(model);
-  const InfluenceTable table = buildInfluence(model, {.radius_es = 10, .smoothing_es = 0});
+  const InfluenceTable table =
+      buildInfluence(model, {.weights = InfluenceOptions::Weights::kPaper, .radius_es = 10, .smoothing_es = 0});
   // y pass: all three. Closest 2.4 (sqrt 2); neither other is beyond its plane ((0,3).(-1,-1) < 0,
   // (4,0).(-1,-1) < 0); then 2.2 keeps 2.5 ((4,-3).(-1,2) < 0). Balanced distances, by hand:
   //   2.4: fellows 2.2 (3 away) and 2.5 (4), both at cos 1/sqrt 2 from P's direction: d = 3.5
@@ -95,6 +153,31 @@ TEST(Influence, BalancedDistanceWithThreeFdps) {
   EXPECT_NEAR(weightOf(table, {2, 5}, 1, 0, 0), w25 / sum, 1e-6f);
   EXPECT_GT(w24, w22);  // the nearest weighs most
   EXPECT_GT(w22, w25);
+}
+
+// The same fan with the default weights. Each FDP's reach towards P is where P's direction meets
+// the nearest fellow's plane, d_ki / cos θ_ki, by hand:
+//   2.4: 2.2 at 3, cos 1/sqrt 2 -> 3 sqrt 2 (2.5 gives 4 sqrt 2): W = sin(pi/2 * 2/3) = sin(pi/3)
+//   2.2: 2.4 at 3, cos 2/sqrt 5 -> 3 sqrt 5 / 2 (2.5: 5 sqrt 5 / 2): W = sin(pi/2 * 1/3) = 1/2
+//   2.5: 2.4 at 4, cos 3/sqrt 10 -> 4 sqrt 10 / 3 (2.2: 5 sqrt 10 / 3): W = sin(pi/2 * 1/4)
+// They sum past 1: the total is 1, split as W² / ΣW².
+TEST(Influence, NearestFellowReachWithThreeFdps) {
+  FaceModel model;
+  model.name = "fan";
+  SubMesh mesh;
+  mesh.positions = {{1, 1, 0}, {0, 0, 0}, {4, 0, 0}, {0, 3, 0}};
+  mesh.triangles = {{1, 2, 0}, {2, 3, 0}, {3, 1, 0}};
+  mesh.normals = computeNormals(mesh.positions, mesh.triangles);
+  model.meshes.push_back(mesh);
+  model.feature_points = {{{2, 4}, 0, 1}, {{2, 5}, 0, 2}, {{2, 2}, 0, 3}};
+  test::addFapuPoints(model);
+  const InfluenceTable table = buildInfluence(model, {.radius_es = 10, .smoothing_es = 0});
+  const float pi = std::numbers::pi_v<float>;
+  const float w24 = std::sin(pi / 3), w22 = 0.5f, w25 = std::sin(pi / 8);
+  const float squares = w24 * w24 + w22 * w22 + w25 * w25;
+  EXPECT_NEAR(weightOf(table, {2, 4}, 1, 0, 0), w24 * w24 / squares, 1e-6f);
+  EXPECT_NEAR(weightOf(table, {2, 2}, 1, 0, 0), w22 * w22 / squares, 1e-6f);
+  EXPECT_NEAR(weightOf(table, {2, 5}, 1, 0, 0), w25 * w25 / squares, 1e-6f);
 }
 
 TEST(Influence, OwnVertexIsOneAndWeightsInRange) {

@@ -19,11 +19,7 @@
 namespace mien::face {
 namespace {
 
-FapValues faps(std::initializer_list<std::pair<int, float>> values) {
-  FapValues out{};
-  for (auto [k, v] : values) out[static_cast<std::size_t>(k - 1)] = v;
-  return out;
-}
+using test::faps;
 
 // Lower-lip FAPs leave the upper lip still, and the reverse. The lips: skin vertices between the
 // mouth corners (8.3, 8.4), within the lips' height (8.1 to 8.2) and depth; a vertex belongs to the
