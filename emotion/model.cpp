@@ -232,6 +232,8 @@ std::vector<ExpressionConfig> ekmanExpressions() {
   // Magnitudes (FAPU) were chosen by eye on the default head and on Song (Crystal TTVS), rendered
   // by the real deformer, and cross-checked against the profiles Xface's authors posed for Song
   // (crystal-ttvs/Expression/7_basic_emotion.fap), which reach 350 FAPU at the lip corners.
+  // Anger squeezes the brows by 120 ES each (7.5 mm on the default head, whose inner brows are
+  // 27 mm apart): at 200 the skin between them had to shrink by 93 % and turned over.
   return {
       {"joy",
        1,
@@ -295,8 +297,8 @@ std::vector<ExpressionConfig> ekmanExpressions() {
         {"34", -150},
         {"35", -60},
         {"36", -60},
-        {"37", 200},
-        {"38", 200},
+        {"37", 120},
+        {"38", 120},
         {"53", -80},
         {"54", -80},
         {"59", -80},
