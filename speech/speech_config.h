@@ -55,7 +55,7 @@ struct Viseme {
 struct LegibilityConfig {
   double neutral_lip_gap = 0;  // inner-lip gap 2.2-2.3 of the neutral face, MNS FAPU (MPEG-4: lips touch)
   double jaw_lip_coupling =
-      0;  // share of open_jaw (FAP 3) the lower lip follows on the deformer (0 on mien's)
+      1;  // share of open_jaw (FAP 3) the lower lip follows on the deformer (1 on mien's: its jaw carries it)
   double closure_jaw_max = 30;  // open_jaw allowed during a bilabial closure, MNS FAPU
   double closure_ramp = 0.03;   // seconds over which a constraint fades in and out around its phoneme
   double labiodental_lower_lip =

@@ -51,6 +51,8 @@ TEST(SpeechOnDefaultHead, BilabialsCloseUnderJoyAndSurprise) {
   const double coupling = (deformer.featurePoint(kLowerInner).y - lip_drop) / (200 * h.mns0 / 1024);
   std::cout << "[ figure ] default head: MNS0 " << h.mns0 << " model units, neutral inner-lip gap "
             << neutral_gap / h.mns0 * 100 << " % MNS0, lower lip follows open_jaw by " << coupling << "\n";
+  // The shipped legibility rules must describe this rig, or p/b/m close only up to the jaw's share.
+  EXPECT_NEAR(coupling, test::speechAssets().lipsync.visemes().legibility.jaw_lip_coupling, 0.05);
 
   const auto& assets = test::speechAssets();
   const std::vector<std::pair<std::string, speech::ExpressionInput>> cases = {

@@ -101,11 +101,13 @@ TEST(LipSync, BilabialClosesAgainstAnOpenExpression) {
   face::FapFrame frame;
   lipsync.frame(plan, 0.15, surprise, frame);
   EXPECT_LE(frame.values[2], 30.0f);  // closure_jaw_max
-  EXPECT_NEAR(speech::innerLipGap(frame.values, 0, 0), 0.0, 1e-3);
+  const double coupling = lipsync.visemes().legibility.jaw_lip_coupling;  // 1 by default: mien's jaw carries the lip
+  EXPECT_EQ(coupling, 1.0);
+  EXPECT_NEAR(speech::innerLipGap(frame.values, 0, coupling), 0.0, 1e-3);
   // Outside the p and its 30 ms ramp, surprise keeps its open mouth.
   lipsync.frame(plan, 0.3, surprise, frame);
   EXPECT_GT(frame.values[2], 250.0f);
-  EXPECT_GT(speech::innerLipGap(frame.values, 0, 0), 200.0);
+  EXPECT_GT(speech::innerLipGap(frame.values, 0, coupling), 200.0);
   const auto activity = lipsync.constraintActivity(plan, 0.215);  // halfway down the ramp
   EXPECT_NEAR(activity[static_cast<std::size_t>(speech::Constraint::kBilabial)], 0.5, 1e-9);
 }
