@@ -97,8 +97,15 @@ face::FaceModel loadModel(const std::string& spec, const std::string& sidecar) {
   return model;
 }
 
-face::InfluenceTable buildTable(const face::FaceModel& model, const std::string& overrides_file, double* milliseconds) {
+// --weights: the default rig, or the paper's balanced distance (face/build/influence_builder.h).
+constexpr const char* kWeightsHelp =
+    "Influence weights: nearest-fellow (default) or paper (the balanced distance of Garchery et al. 2005 §2.2)";
+
+face::InfluenceTable buildTable(const face::FaceModel& model, const std::string& overrides_file, double* milliseconds,
+                                const std::string& weights) {
   face::build::InfluenceOptions options;
+  options.weights = weights == "paper" ? face::build::InfluenceOptions::Weights::kPaper
+                                       : face::build::InfluenceOptions::Weights::kNearestFellow;
   if (!overrides_file.empty()) options.overrides = face::build::loadInfluenceOverrides(overrides_file);
   const auto start = std::chrono::steady_clock::now();
   face::InfluenceTable table = face::build::buildInfluence(model, options);
@@ -112,6 +119,7 @@ face::InfluenceTable buildTable(const face::FaceModel& model, const std::string&
 void addFaceInfluence(CLI::App& face) {
   struct Options {
     std::string model, sidecar, output, overrides;
+    std::string weights = "nearest-fellow";
   };
   auto options = std::make_shared<Options>();
   auto* influence = face.add_subcommand(
@@ -120,10 +128,12 @@ void addFaceInfluence(CLI::App& face) {
   influence->add_option("-o,--output", options->output, "Write the table (versioned text, face/influence_table.h)");
   influence->add_option("--overrides", options->overrides, "Designer edits (YAML, face/build/influence_overrides.h)");
   influence->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of a glTF/OBJ model");
+  influence->add_option("--weights", options->weights, kWeightsHelp)
+      ->check(CLI::IsMember({"nearest-fellow", "paper"}));
   influence->callback([options] {
     const face::FaceModel model = loadModel(options->model, options->sidecar);
     double milliseconds = 0;
-    const face::InfluenceTable table = buildTable(model, options->overrides, &milliseconds);
+    const face::InfluenceTable table = buildTable(model, options->overrides, &milliseconds, options->weights);
     if (!options->output.empty()) face::writeInfluenceTable(options->output, table);
     const face::build::InfluenceStats stats = face::build::influenceStats(table);
     nlohmann::ordered_json out;
@@ -168,6 +178,8 @@ void addFacePose(CLI::App& face) {
     std::string model, sidecar, table, overrides, fap_file, obj, fdp_json;
     std::vector<std::string> faps;
     int frame = 0;
+    std::string weights = "nearest-fellow";
+    bool no_fold_guard = false;
   };
   auto options = std::make_shared<Options>();
   auto* pose = face.add_subcommand("pose", "Pose a model with FAP values; write the posed mesh and feature points");
@@ -175,6 +187,10 @@ void addFacePose(CLI::App& face) {
   pose->add_option("--table", options->table, "Influence table written by `mien face influence -o` (else built now)");
   pose->add_option("--overrides", options->overrides, "Designer edits for the table built now (YAML)");
   pose->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of a glTF/OBJ model");
+  pose->add_option("--weights", options->weights, std::string(kWeightsHelp) + ", for the table built now")
+      ->check(CLI::IsMember({"nearest-fellow", "paper"}));
+  pose->add_flag("--no-fold-guard", options->no_fold_guard,
+                 "Pose the rig as built, without the deformer's fold guard (face/deformer.h)");
   auto* fap = pose->add_option("--fap", options->faps, "A low-level FAP value N=VALUE (FAPU; AU for angles), repeatable");
   auto* file = pose->add_option("--fap-file", options->fap_file, "Take the FAP values from a .fap file ...");
   pose->add_option("--frame", options->frame, "... at this frame (0-based; default 0)")->needs(file);
@@ -206,9 +222,11 @@ void addFacePose(CLI::App& face) {
     }
     const face::FaceModel model = loadModel(options->model, options->sidecar);
     const face::InfluenceTable table =
-        options->table.empty() ? buildTable(model, options->overrides, nullptr) : face::readInfluenceTable(options->table);
+        options->table.empty() ? buildTable(model, options->overrides, nullptr, options->weights)
+                               : face::readInfluenceTable(options->table);
     if (!options->table.empty()) face::checkTableMatches(table, model, options->table);
     face::FaceDeformer deformer(model, table);
+    deformer.setFoldGuard(!options->no_fold_guard);
     deformer.apply(values);
 
     face::FaceModel posed = model;
@@ -248,6 +266,11 @@ void addFacePose(CLI::App& face) {
     out["faps"] = used;
     out["moved_vertices"] = moved;
     out["max_displacement"] = largest;
+    const face::FoldGuardReport& guard = deformer.lastFoldGuard();
+    out["fold_guard"] = {{"on", deformer.foldGuard()},
+                         {"rounds", guard.rounds},
+                         {"limited_regions", guard.limited_regions},
+                         {"smallest_scale", guard.smallest_scale}};
     std::cout << out.dump() << "\n";
   });
 }

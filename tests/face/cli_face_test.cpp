@@ -69,6 +69,33 @@ TEST(CliFace, PoseFromAFapFile) {
                                     ", expected 0..107 but got 5000");
 }
 
+// --weights picks the rig the table is built with; --no-fold-guard poses it as built, and the
+// report says what the guard did. A lip-corner raise of 330 MNS folds the default head's corners
+// a little with the default weights and more with the paper's.
+TEST(CliFace, WeightsAndFoldGuard) {
+  const std::string smile = " --fap 12=330 --fap 13=330 --fap 59=330 --fap 60=330";
+  const auto ours = runMien("face pose default" + smile), paper = runMien("face pose default --weights paper" + smile);
+  const auto raw = runMien("face pose default --no-fold-guard" + smile);
+  ASSERT_EQ(ours.code, 0) << ours.out;
+  ASSERT_EQ(paper.code, 0) << paper.out;
+  ASSERT_EQ(raw.code, 0) << raw.out;
+  const auto guard = [](const test::CommandResult& run) { return nlohmann::json::parse(lastLine(run.out))["fold_guard"]; };
+  EXPECT_TRUE(guard(ours)["on"].get<bool>());
+  EXPECT_GT(guard(ours)["smallest_scale"].get<double>(), guard(paper)["smallest_scale"].get<double>());
+  EXPECT_FALSE(guard(raw)["on"].get<bool>());
+  EXPECT_EQ(guard(raw)["rounds"].get<int>(), 0);
+  EXPECT_EQ(guard(raw)["smallest_scale"].get<double>(), 1.0);
+  // Unguarded, the corners go all the way: the largest displacement is the corner's full rise.
+  EXPECT_GT(nlohmann::json::parse(lastLine(raw.out))["max_displacement"].get<double>(),
+            nlohmann::json::parse(lastLine(ours.out))["max_displacement"].get<double>());
+
+  const auto built = runMien("face influence default --weights paper");
+  ASSERT_EQ(built.code, 0) << built.out;
+  const auto bad = runMien("face influence default --weights mean");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("--weights: mean not in {nearest-fellow,paper}"), std::string::npos) << bad.out;
+}
+
 TEST(CliFace, ErrorTexts) {
   const auto bad = runMien("face pose default --fap 2=5");
   EXPECT_EQ(bad.code, 2);
