@@ -123,9 +123,9 @@ TEST(Influence, FdpsSharingAVertexAreOnePoint) {
   EXPECT_NEAR(deformer.featurePoint({2, 4}).x - x, 75 * mw, 1e-5f);
 }
 
-TEST(Influence, PaperBalancedDistanceWithThreeFdps) {
-  // P = (1, 1) joined by edges to 2.4 at (0, 0), 2.5 at (4, 0) and 2.2 at (0, 3), which are
-  // joined to each other: path lengths are straight lines.
+// P = (1, 1) joined by edges to 2.4 at (0, 0), 2.5 at (4, 0) and 2.2 at (0, 3), which are
+// joined to each other: path lengths are straight lines.
+FaceModel fanModel() {
   FaceModel model;
   model.name = "fan";
   SubMesh mesh;
@@ -135,6 +135,11 @@ TEST(Influence, PaperBalancedDistanceWithThreeFdps) {
   model.meshes.push_back(mesh);
   model.feature_points = {{{2, 4}, 0, 1}, {{2, 5}, 0, 2}, {{2, 2}, 0, 3}};
   test::addFapuPoints(model);
+  return model;
+}
+
+TEST(Influence, PaperBalancedDistanceWithThreeFdps) {
+  const FaceModel model = fanModel();
   const InfluenceTable table =
       buildInfluence(model, {.weights = InfluenceOptions::Weights::kPaper, .radius_es = 10, .smoothing_es = 0});
   // y pass: all three. Closest 2.4 (sqrt 2); neither other is beyond its plane ((0,3).(-1,-1) < 0,
@@ -162,15 +167,7 @@ TEST(Influence, PaperBalancedDistanceWithThreeFdps) {
 //   2.5: 2.4 at 4, cos 3/sqrt 10 -> 4 sqrt 10 / 3 (2.2: 5 sqrt 10 / 3): W = sin(pi/2 * 1/4)
 // They sum past 1: the total is 1, split as W² / ΣW².
 TEST(Influence, NearestFellowReachWithThreeFdps) {
-  FaceModel model;
-  model.name = "fan";
-  SubMesh mesh;
-  mesh.positions = {{1, 1, 0}, {0, 0, 0}, {4, 0, 0}, {0, 3, 0}};
-  mesh.triangles = {{1, 2, 0}, {2, 3, 0}, {3, 1, 0}};
-  mesh.normals = computeNormals(mesh.positions, mesh.triangles);
-  model.meshes.push_back(mesh);
-  model.feature_points = {{{2, 4}, 0, 1}, {{2, 5}, 0, 2}, {{2, 2}, 0, 3}};
-  test::addFapuPoints(model);
+  const FaceModel model = fanModel();
   const InfluenceTable table = buildInfluence(model, {.radius_es = 10, .smoothing_es = 0});
   const float pi = std::numbers::pi_v<float>;
   const float w24 = std::sin(pi / 3), w22 = 0.5f, w25 = std::sin(pi / 8);
