@@ -18,7 +18,7 @@ constexpr float kMouthY = -44.0f;     // lip line (2.2, 2.3); a grid row
 constexpr float kEyeRadius = 12.0f;   // eyeball
 constexpr float kIrisRadius = 5.9f;   // IRISD0 = 11.8 mm
 constexpr float kPupilRadius = kIrisRadius / 3.0f;  // neutral pupil: a third of the iris
-constexpr float kLidGap = 0.6f;       // skin sphere over the eyeball
+constexpr float kLidGap = 1.0f;       // skin sphere over the eyeball
 constexpr float kEyeZ = 66.0f;        // eyeball centre depth
 constexpr float kEyeHalfX = 32.0f;    // aimed-for pupil x (the grid column decides the exact value)
 constexpr float kOcclusalY = -46.5f;  // where upper and lower teeth meet
@@ -54,15 +54,20 @@ struct HeadShape {
   float operator()(vec3 p) const {
     const vec3 m{std::abs(p.x), p.y, p.z};  // mirror symmetric
     float d = sdEllipsoid(p, {0, 30, -10}, {74, 90, 96});                     // cranium
-    d = smin(d, sdEllipsoid(p, {0, -6, 16}, {64, 60, 70}), 16);               // mid-face
-    d = smin(d, sdEllipsoid(p, {0, -50, 12}, {58, 40, 68}), 12);              // jaw
-    d = smin(d, sdEllipsoid(p, {0, -75, 60}, {23, 15, 19}), 14);              // chin
-    d = smin(d, sdCapsule(p, {0, -260, -22}, {0, -45, -22}, 44), 24);         // neck
-    d = smin(d, sdEllipsoid(p, {0, 37, 74}, {56, 10, 16}), 10);               // brow ridge
-    d = smin(d, sdEllipsoid(m, {42, 0, 52}, {24, 20, 26}), 16);               // cheek
+    // Mid-face and jaw narrower in front than the cranium, so the face turns back toward the ears
+    // instead of facing forward flat to the cheeks.
+    d = smin(d, sdEllipsoid(p, {0, -6, 8}, {58, 60, 78}), 24);                // mid-face
+    d = smin(d, sdEllipsoid(p, {0, -47, 8}, {55, 39, 71}), 16);               // jaw
+    d = smin(d, sdEllipsoid(p, {0, -72, 60}, {23, 14, 19}), 14);              // chin
+    // Neck: an elliptic column (wider than deep), leaning forward as it rises; a small blend keeps
+    // the jaw line.
+    d = smin(d, sdCapsule(vec3(p.x * 0.9f, p.y, p.z), {0, -260, -38}, {0, -40, -22}, 50), 12);
+    d = smin(d, sdEllipsoid(p, {0, 34, 73}, {48, 9, 16}), 13);                // brow ridge
+    d = smin(d, sdEllipsoid(m, {46, 6, 42}, {17, 11, 22}), 16);               // cheekbone
+    d = smin(d, sdEllipsoid(m, {35, -16, 50}, {20, 19, 19}), 18);             // cheek
     // Eye socket, then the skin sphere the lids lie on.
-    d = ssub(d, sdEllipsoid(m, {eye_x, kEyeY + 1, 78}, {19, 13, 15}), 6);
-    d = smin(d, glm::length(m - vec3(eye_x, kEyeY, kEyeZ)) - (kEyeRadius + kLidGap), 2.5f);
+    d = ssub(d, sdEllipsoid(m, {eye_x, kEyeY + 1.5f, 77}, {19, 12.5f, 15}), 6);
+    d = smin(d, glm::length(m - vec3(eye_x, kEyeY, kEyeZ)) - (kEyeRadius + kLidGap), 4.0f);
     // Nose: bridge to tip, tip ball, wings.
     float nose = sdCapsule(p, {0, 14, 84}, {0, -8, 104}, 6.5f);
     nose = smin(nose, sdEllipsoid(p, {0, -11, 102}, {9, 8, 9}), 5);
@@ -151,6 +156,7 @@ float rowHeight(int i) {
 constexpr vec3 kSkin{0.60f, 0.34f, 0.24f};
 constexpr vec3 kLip{0.50f, 0.16f, 0.14f};
 constexpr vec3 kBrow{0.10f, 0.06f, 0.035f};
+constexpr vec3 kLash{0.03f, 0.02f, 0.015f};
 constexpr vec3 kHair{0.045f, 0.028f, 0.018f};
 constexpr vec3 kSclera{0.86f, 0.84f, 0.80f};
 constexpr vec3 kIris{0.16f, 0.09f, 0.04f};
@@ -187,9 +193,9 @@ vec3 skinColor(vec3 p) {
     // Eyebrows: an arched band, thinning outward.
     if (ax > 9 && ax < 56) {
       const float t = (ax - 11) / 42.0f;
-      const float centre = 36.5f + 5.5f * std::sin(kPi * std::clamp(t * 0.9f, 0.0f, 1.0f));
-      const float half = 3.4f * (1 - 0.55f * std::clamp(t, 0.0f, 1.0f));
-      const float brow = smoothstep(half + 1.6f, half - 1.2f, std::abs(p.y - centre)) *
+      const float centre = 34.0f + 5.0f * std::sin(kPi * std::clamp(t * 0.9f, 0.0f, 1.0f));
+      const float half = 3.8f * (1 - 0.55f * std::clamp(t, 0.0f, 1.0f));
+      const float brow = smoothstep(half + 2.0f, half - 1.4f, std::abs(p.y - centre)) *
                          smoothstep(9.0f, 13.0f, ax) * smoothstep(56.0f, 50.0f, ax);
       color = glm::mix(color, kBrow, 0.92f * brow);
     }
@@ -331,7 +337,7 @@ SubMesh makeTeeth(std::string name, PartRole role, float front_z, float edge_y, 
       const vec3 along = glm::normalize(vec3(side * tangent.x, 0, tangent.z));
       const vec3 out = glm::normalize(vec3(side * outward.x, 0, outward.z));
       addRoundedBox(teeth, centre, along, vec3(0, 1, 0), out,
-                    {kWidth[k] * 0.47f, height * 0.5f, kDepth[k] * 0.5f}, 0.35f);
+                    {kWidth[k] * 0.52f, height * 0.5f, kDepth[k] * 0.5f}, 0.35f);
     }
     (void)walked;
   }
@@ -408,6 +414,17 @@ FaceModel makeDefaultHead() {
   }
   for (int j = 0; j < kColumns; ++j) addTriangle(skin, grid(kRows - 1, j), grid(kRows - 1, j + 1), pole);
   for (const vec3& p : skin.positions) skin.colors.push_back(skinColor(p));
+  // Lash lines: the upper lid margin (the slit's upper copies) and the two rows above it dark, the lower
+  // margin faintly, so the eye opening has an edge instead of a bare white almond.
+  for (const Slit* eye : {&left_eye, &right_eye}) {
+    for (int j = eye->lo + 1; j < eye->hi; ++j) {
+      const float along = eye->profile(j, 0.3f);
+      skin.colors[above(eye->row, j)] = glm::mix(skin.colors[above(eye->row, j)], kLash, 0.9f * along);
+      skin.colors[grid(eye->row + 1, j)] = glm::mix(skin.colors[grid(eye->row + 1, j)], kLash, 0.85f * along);
+      skin.colors[grid(eye->row + 2, j)] = glm::mix(skin.colors[grid(eye->row + 2, j)], kLash, 0.4f * along);
+      skin.colors[grid(eye->row, j)] = glm::mix(skin.colors[grid(eye->row, j)], kLash, 0.3f * along);
+    }
+  }
 
   // ---- Rigid parts ----
   const vec3 left_centre = eyeCentre(+1, shape.eye_x), right_centre = eyeCentre(-1, shape.eye_x);
@@ -513,7 +530,7 @@ FaceModel makeDefaultHead() {
     return side > 0 ? above(slit.row, j) : grid(slit.row, j);
   };
   // 2: chin, inner lips, jaw.
-  add(2, 1, kSkinMesh, midline({0, -96, 58}));
+  add(2, 1, kSkinMesh, midline({0, -92, 58}));
   add(2, 2, kSkinMesh, slitVertex(mouth, centre_column, +1));
   add(2, 3, kSkinMesh, slitVertex(mouth, centre_column, -1));
   add(2, 4, kSkinMesh, grid(kMouthRow, mouth.hi));
@@ -522,9 +539,9 @@ FaceModel makeDefaultHead() {
   add(2, 7, kSkinMesh, slitVertex(mouth, centre_column - mouth_half / 2, +1));
   add(2, 8, kSkinMesh, slitVertex(mouth, centre_column + mouth_half / 2, -1));
   add(2, 9, kSkinMesh, slitVertex(mouth, centre_column - mouth_half / 2, -1));
-  add(2, 10, kSkinMesh, front(0, -78));
-  add(2, 11, kSkinMesh, front(17, -83));
-  add(2, 12, kSkinMesh, front(-17, -83));
+  add(2, 10, kSkinMesh, front(0, -75));
+  add(2, 11, kSkinMesh, front(17, -80));
+  add(2, 12, kSkinMesh, front(-17, -80));
   add(2, 13, kSkinMesh, nearest(s, {54, -64, -4}));
   add(2, 14, kSkinMesh, nearest(s, {-54, -64, -4}));
   // 3: eyes (left = +x).
@@ -536,24 +553,27 @@ FaceModel makeDefaultHead() {
   add(3, 6, kRightEyeMesh, 0);
   add(3, 7, kSkinMesh, grid(kEyeRow, left_eye.hi));
   add(3, 8, kSkinMesh, grid(kEyeRow, right_eye.hi));
-  add(3, 9, kSkinMesh, front(shape.eye_x, kEyeY - 10.5f));
-  add(3, 10, kSkinMesh, front(-shape.eye_x, kEyeY - 10.5f));
+  // The outer lid points lie midway between the eye corners (fdp.csv), like 3.1 and 3.3 nearly do.
+  const float lid_x = 0.5f * (s.positions[grid(kEyeRow, left_eye.lo)].x + s.positions[grid(kEyeRow, left_eye.hi)].x);
+  add(3, 9, kSkinMesh, front(lid_x, kEyeY - 10.5f));
+  add(3, 10, kSkinMesh, front(-lid_x, kEyeY - 10.5f));
   add(3, 11, kSkinMesh, grid(kEyeRow, left_eye.lo));
   add(3, 12, kSkinMesh, grid(kEyeRow, right_eye.lo));
-  add(3, 13, kSkinMesh, front(shape.eye_x, kEyeY + 10.5f));
-  add(3, 14, kSkinMesh, front(-shape.eye_x, kEyeY + 10.5f));
-  // 4: eyebrows.
-  add(4, 1, kSkinMesh, front(13, 37.5f));
-  add(4, 2, kSkinMesh, front(-13, 37.5f));
-  add(4, 3, kSkinMesh, front(31, 42));
-  add(4, 4, kSkinMesh, front(-31, 42));
-  add(4, 5, kSkinMesh, front(51, 37));
-  add(4, 6, kSkinMesh, front(-51, 37));
-  // 5: cheeks.
-  add(5, 1, kSkinMesh, front(40, -18));
-  add(5, 2, kSkinMesh, front(-40, -18));
-  add(5, 3, kSkinMesh, front(47, 3));
-  add(5, 4, kSkinMesh, front(-47, 3));
+  add(3, 13, kSkinMesh, front(lid_x, kEyeY + 10.5f));
+  add(3, 14, kSkinMesh, front(-lid_x, kEyeY + 10.5f));
+  // 4: eyebrows, on the painted brow's centre line (skinColor); 4.3 midway between 4.1 and 4.5.
+  add(4, 1, kSkinMesh, front(13, 34.7f));
+  add(4, 2, kSkinMesh, front(-13, 34.7f));
+  add(4, 3, kSkinMesh, front(32, 39));
+  add(4, 4, kSkinMesh, front(-32, 39));
+  add(4, 5, kSkinMesh, front(51, 36.2f));
+  add(4, 6, kSkinMesh, front(-51, 36.2f));
+  // 5: cheeks: 5.1 at the height of the lip corners, 5.3 between the pupil and the outer eye corner
+  // in x and between the nose base and the nose bone in y (fdp.csv).
+  add(5, 1, kSkinMesh, front(44, kMouthY));
+  add(5, 2, kSkinMesh, front(-44, kMouthY));
+  add(5, 3, kSkinMesh, front(42, 0.5f));
+  add(5, 4, kSkinMesh, front(-42, 0.5f));
   // 6: tongue (pole 0 is the tip; its ring vertices give the body and the borders).
   const SubMesh& tg = model.meshes[kTongueMesh];
   add(6, 1, kTongueMesh, 0);
@@ -588,8 +608,8 @@ FaceModel makeDefaultHead() {
   add(9, 10, kUpperTeethMesh, nearest(ut, {0, kOcclusalY - 2, 80}));
   add(9, 11, kLowerTeethMesh, nearest(lt, {0, kOcclusalY + 2, 78}));
   add(9, 12, kSkinMesh, front(0, 2));
-  add(9, 13, kSkinMesh, front(9, -3));
-  add(9, 14, kSkinMesh, front(-9, -3));
+  add(9, 13, kSkinMesh, front(9, 1.5f));  // y midway between 9.6 and 9.3
+  add(9, 14, kSkinMesh, front(-9, 1.5f));
   add(9, 15, kSkinMesh, midline({0, -23, 100}));
   // 10: ears.
   for (int side : {1, -1}) {
@@ -609,7 +629,8 @@ FaceModel makeDefaultHead() {
   add(11, 5, kSkinMesh, pole);
   std::uint32_t back = grid(0, 0);  // the back column (azimuth pi): x is 0 up to rounding
   for (int i = 0; i < kRows; ++i) {
-    if (glm::distance(s.positions[grid(i, 0)], vec3(0, 25, -120)) < glm::distance(s.positions[back], vec3(0, 25, -120))) back = grid(i, 0);
+    // At the height of the pupils (fdp.csv: 11.6.y = 3.5.y).
+    if (glm::distance(s.positions[grid(i, 0)], vec3(0, kEyeY, -120)) < glm::distance(s.positions[back], vec3(0, kEyeY, -120))) back = grid(i, 0);
   }
   add(11, 6, kSkinMesh, back);
 
