@@ -47,6 +47,30 @@ float smoothstep(float e0, float e1, float x) {
 
 vec3 eyeCentre(float side, float x) { return {side * x, kEyeY, kEyeZ}; }
 
+// The left ear (m.x > 0; the right one mirrors): a plate standing out from the side of the head,
+// with a rolled rim (helix) over its top and down its back, a ridge inside the rim (antihelix), a
+// hollow in front of the canal (concha), a tragus before it and a soft lobe below.
+constexpr vec3 kEar{71, 3, -13};  // the plate's centre
+float earShape(vec3 m) {
+  const vec3 c = kEar;
+  // Far from the ear its box's distance will do (it underestimates, as marching needs, and is
+  // beyond the blend with the head): the details cost half the head's build time otherwise.
+  const float bound = sdEllipsoid(m, c, {14, 36, 24});
+  if (bound > 8) return bound;
+  float d = sdEllipsoid(m, c, {6.5f, 29, 16});
+  // Helix: an elliptic tube round the plate's edge, absent at the front below the crus.
+  const vec2 q{(m.z - c.z) / 14.5f, (m.y - c.y) / 26.5f};
+  const float angle = std::atan2(q.y, q.x);  // 0 toward the face, pi/2 up, +-pi back
+  const float present = angle > 0 ? smoothstep(0.2f, 0.9f, angle) : smoothstep(-1.5f, -2.3f, angle);
+  const float rim = glm::length(vec2((glm::length(q) - 1) * 20.0f, m.x - (c.x + 4.0f)));
+  d = smin(d, rim - 2.6f * present + 3.0f * (1 - present), 1.5f);
+  d = ssub(d, sdEllipsoid(m, {c.x + 6.5f, c.y - 4, c.z + 3}, {5, 9.5f, 7.5f}), 1.5f);          // concha
+  d = smin(d, sdCapsule(m, {c.x + 4.5f, c.y + 17, c.z - 3}, {c.x + 4.5f, c.y - 7, c.z - 9}, 1.8f), 2);  // antihelix
+  d = smin(d, sdEllipsoid(m, {c.x + 2.5f, c.y - 5, c.z + 14}, {3, 4, 3}), 2);                  // tragus
+  d = smin(d, sdEllipsoid(m, {c.x + 0.5f, c.y - 23, c.z - 1}, {4.5f, 7.5f, 8}), 3);            // lobe
+  return d;
+}
+
 // The skin as an implicit surface: negative inside.
 struct HeadShape {
   float eye_x = kEyeHalfX;
@@ -77,21 +101,19 @@ struct HeadShape {
     d = smin(d, sdEllipsoid(p, {0, -39.5f, 79}, {25, 6.5f, 8}), 8);
     d = smin(d, sdEllipsoid(p, {0, -49.5f, 78}, {23, 7, 8}), 8);
     d = ssub(d, sdEllipsoid(p, {0, kMouthY, 89}, {26, 1.2f, 6}), 1.5f);
-    // Ears.
-    const float ear = sdEllipsoid(m, {70, -6, -12}, {7, 28, 15});
-    d = smin(d, ear, 9);
+    d = smin(d, earShape(m), 5);
     return d;
   }
 };
 
 // The outermost crossing of the surface along origin + t * dir, t in (0, 140]: march inward from
-// outside, by the distance bound (at most 2 mm, so thin parts such as the ears are not jumped),
-// then bisect.
+// outside, by the distance bound (at most 4 mm, under the ear helix's 5 mm tube, so thin parts are not
+// jumped; 2 mm gave the same mesh in 1.3x the time), then bisect.
 vec3 castToSurface(const HeadShape& shape, vec3 origin, vec3 dir) {
   float t = 140.0f, outside = t;
   for (float d = shape(origin + t * dir); d > 0 && t > 0; d = shape(origin + t * dir)) {
     outside = t;
-    t -= std::clamp(0.8f * d, 0.05f, 2.0f);
+    t -= std::clamp(0.8f * d, 0.05f, 4.0f);
   }
   float inside = std::max(t, 0.0f);
   for (int i = 0; i < 20; ++i) {
@@ -102,7 +124,7 @@ vec3 castToSurface(const HeadShape& shape, vec3 origin, vec3 dir) {
 }
 
 // ---- The skin grid ----
-constexpr int kColumns = 128;
+constexpr int kColumns = 136;
 constexpr int kNeckRows = 10;    // y = -150 .. -105, 5 mm apart
 constexpr int kFaceRows = 101;   // y = -100 .. 60, 1.6 mm apart
 constexpr int kCapRows = 35;     // elevation steps over the cranium, then the pole
@@ -111,10 +133,34 @@ constexpr int kRows = kNeckRows + kFaceRows + kCapRows;
 constexpr int kMouthRow = kNeckRows + 35;  // -100 + 35 * 1.6 = -44
 constexpr int kEyeRow = kNeckRows + 76;    // -100 + 76 * 1.6 = 21.6
 
-// Azimuth of column j: 0 looks along +z, +pi/2 toward +x. Columns crowd the front.
+// Azimuth of column j: 0 looks along +z, +pi/2 toward +x, j = 0 looks back (-pi). Columns crowd
+// the front, where the features are, and the ears (about 1.75 rad), whose rims would otherwise
+// fall between columns; the back of the head, smooth under the hair, gets the fewest.
+float columnDensity(float azimuth) {  // relative columns per radian
+  const float u = std::abs(azimuth);
+  return 0.22f + 0.78f * std::exp(-u * u) + 0.45f * std::exp(-(u - 1.75f) * (u - 1.75f) / (0.24f * 0.24f));
+}
 float columnAzimuth(int j) {
-  const float s = 2.0f * static_cast<float>(j) / kColumns - 1.0f;
-  return kPi * s * (0.5f + 0.5f * s * s);
+  static const std::array<float, kColumns / 2 + 1> kHalf = [] {
+    // Invert the cumulative density on [0, pi] (midpoint rule), one azimuth per column.
+    constexpr int kSteps = 4096;
+    std::array<float, kSteps + 1> cumulative{};
+    for (int k = 0; k < kSteps; ++k) {
+      cumulative[k + 1] = cumulative[k] + columnDensity(kPi * (k + 0.5f) / kSteps) * kPi / kSteps;
+    }
+    std::array<float, kColumns / 2 + 1> half{};
+    int k = 0;
+    for (int c = 0; c <= kColumns / 2; ++c) {
+      const float target = cumulative[kSteps] * static_cast<float>(c) / (kColumns / 2);
+      while (k < kSteps - 1 && cumulative[k + 1] < target) ++k;
+      const float t = std::clamp((target - cumulative[k]) / (cumulative[k + 1] - cumulative[k]), 0.0f, 1.0f);
+      half[c] = kPi * (k + t) / kSteps;
+    }
+    half[kColumns / 2] = kPi;
+    return half;
+  }();
+  const int c = j - kColumns / 2;
+  return c < 0 ? -kHalf[-c] : kHalf[c];
 }
 int nearestColumn(float azimuth) {
   int best = 0;
@@ -611,15 +657,19 @@ FaceModel makeDefaultHead() {
   add(9, 13, kSkinMesh, front(9, 1.5f));  // y midway between 9.6 and 9.3
   add(9, 14, kSkinMesh, front(-9, 1.5f));
   add(9, 15, kSkinMesh, midline({0, -23, 100}));
-  // 10: ears.
+  // 10: ears, relative to the ear plate's centre (earShape).
   for (int side : {1, -1}) {
     const auto sx = static_cast<float>(side);
     const std::uint8_t odd = side > 0 ? 0 : 1;
-    add(10, static_cast<std::uint8_t>(1 + odd), kSkinMesh, nearest(s, {sx * 80, 26, -10}));
-    add(10, static_cast<std::uint8_t>(3 + odd), kSkinMesh, nearest(s, {sx * 80, -6, -28}));
-    add(10, static_cast<std::uint8_t>(5 + odd), kSkinMesh, nearest(s, {sx * 78, -38, -8}));
-    add(10, static_cast<std::uint8_t>(7 + odd), kSkinMesh, nearest(s, {sx * 70, -31, 2}));
-    add(10, static_cast<std::uint8_t>(9 + odd), kSkinMesh, nearest(s, {sx * 70, 18, 2}));
+    const auto ear = [&](float x, float y, float z) { return nearest(s, {sx * (kEar.x + x), kEar.y + y, kEar.z + z}); };
+    const std::uint32_t top = ear(6, 26, -2), lobe = ear(1, -31, -1);
+    add(10, static_cast<std::uint8_t>(1 + odd), kSkinMesh, top);
+    add(10, static_cast<std::uint8_t>(5 + odd), kSkinMesh, lobe);
+    // The back of the ear midway between its top and the lobe's bottom (fdp.csv).
+    const float mid_y = 0.5f * (s.positions[top].y + s.positions[lobe].y) - kEar.y;
+    add(10, static_cast<std::uint8_t>(3 + odd), kSkinMesh, ear(5, mid_y, -16));
+    add(10, static_cast<std::uint8_t>(7 + odd), kSkinMesh, ear(-2, -22, 9));
+    add(10, static_cast<std::uint8_t>(9 + odd), kSkinMesh, ear(-2, 16, 14));
   }
   // 11: hairline and skull.
   add(11, 1, kSkinMesh, front(0, 74));

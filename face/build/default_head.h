@@ -3,8 +3,9 @@
 //
 // Geometry (model units are millimetres; MPEG-4 frame: +y up, +z out of the face, +x the face's own left):
 // - skin: one sheet over a (azimuth, height) grid. Its shape is an implicit surface (smooth unions of
-//   ellipsoids and capsules: cranium, mid-face, jaw, chin, neck, nose, brow ridge, cheeks, lips, ears,
-//   eye sockets) found by marching rays from the vertical axis (from a centre point for the cranium).
+//   ellipsoids and capsules: cranium, mid-face, jaw, chin, neck, nose, brow ridge, cheekbones, cheeks,
+//   lips, eye sockets; ears with a helix, antihelix, concha, tragus and lobe) found by marching rays
+//   from the vertical axis (from a centre point for the cranium). Columns crowd the face and the ears.
 //   The mouth and the two eyes are slits in the grid: the vertices along the slit are doubled, one
 //   copy for the rows above and one for the rows below. The lips therefore touch in the neutral pose
 //   (2.2 and 2.3 are two vertices at one place) and part when the lower lip moves; the eyelid copies
@@ -21,7 +22,7 @@
 //   viewer looking into the open mouth, so the inside of the head never shows. 7.1 (top of the spine,
 //   the head's rotation centre) is its rearmost vertex.
 // - eye_sockets (role other): a pink ellipsoid behind each eyeball that fills the eye corners.
-// Skin `colors` paint the lips, the eyebrows and the hair.
+// Skin `colors` paint the lips, the eyebrows, the lash lines along the lid margins and the hair.
 //
 // All 84 feature points are placed on vertices (11.5, the top of the hair, shares 11.4's vertex: the
 // hair is painted, it has no thickness). FAPU come out near an adult's: IRISD0 11.8, ES0 64, MW0 ~52.
@@ -31,7 +32,7 @@
 
 namespace mien::face {
 
-// Builds the head (23,389 vertices, 46,400 triangles; about 0.2 s of one core, see face_loader_bench).
+// Builds the head (24,561 vertices, 48,728 triangles; about 0.2 s of one core, see face_loader_bench).
 // Deterministic: the same on every call.
 FaceModel makeDefaultHead();
 
