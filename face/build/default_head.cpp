@@ -202,7 +202,7 @@ float rowHeight(int i) {
 constexpr vec3 kSkin{0.60f, 0.34f, 0.24f};
 constexpr vec3 kLip{0.50f, 0.16f, 0.14f};
 constexpr vec3 kBrow{0.10f, 0.06f, 0.035f};
-constexpr vec3 kLash{0.03f, 0.02f, 0.015f};
+constexpr vec3 kLash{0.015f, 0.01f, 0.008f};
 constexpr vec3 kHair{0.045f, 0.028f, 0.018f};
 constexpr vec3 kSclera{0.86f, 0.84f, 0.80f};
 constexpr vec3 kIris{0.16f, 0.09f, 0.04f};
@@ -224,10 +224,17 @@ float interpolate(std::span<const vec2> table, float x) {
   return table.back().y;
 }
 
-vec3 skinColor(vec3 p) {
+// `eye_x`: the eyeball centres' distance from the midline (mm).
+vec3 skinColor(vec3 p, float eye_x) {
   vec3 color = kSkin;
   const float ax = std::abs(p.x);
   if (p.z > 55) {
+    // Upper lid crease: a soft shadow where the lid, lying on the eyeball, meets the socket under
+    // the brow, so the lid reads as a fold of skin rather than a bare ball.
+    const float from_eye = glm::length(vec3(ax, p.y, p.z) - vec3(eye_x, kEyeY, kEyeZ));
+    const float crease = smoothstep(1.4f, 0.0f, std::abs(from_eye - (kEyeRadius + kLidGap + 1.2f))) *
+                         smoothstep(kEyeY + 3.0f, kEyeY + 8.0f, p.y) * smoothstep(eye_x + 17.0f, eye_x + 11.0f, ax);
+    color *= 1.0f - 0.3f * crease;
     // Lips: between the lip line and the vermilion borders (a Cupid's bow on top).
     const float bow = 1.2f * std::exp(-ax * ax / 6.0f);
     const float top = kMouthY + (9.0f - bow) * std::pow(std::max(0.0f, 1 - (ax / 25.5f) * (ax / 25.5f)), 0.6f);
@@ -239,11 +246,13 @@ vec3 skinColor(vec3 p) {
     // Eyebrows: an arched band, thinning outward.
     if (ax > 9 && ax < 56) {
       const float t = (ax - 11) / 42.0f;
-      const float centre = 34.0f + 5.0f * std::sin(kPi * std::clamp(t * 0.9f, 0.0f, 1.0f));
-      const float half = 3.8f * (1 - 0.55f * std::clamp(t, 0.0f, 1.0f));
-      const float brow = smoothstep(half + 2.0f, half - 1.4f, std::abs(p.y - centre)) *
-                         smoothstep(9.0f, 13.0f, ax) * smoothstep(56.0f, 50.0f, ax);
-      color = glm::mix(color, kBrow, 0.92f * brow);
+      const float centre = 35.5f + 4.0f * std::sin(kPi * std::clamp(t * 0.9f, 0.0f, 1.0f));
+      const float half = 3.8f * (1 - 0.4f * std::clamp(t, 0.0f, 1.0f));
+      // Soft edges over about two rows, and the tail fainter than the head: a hard-edged band of
+      // one density read as a painted stripe.
+      const float brow = smoothstep(half + 2.4f, half - 1.6f, std::abs(p.y - centre)) *
+                         smoothstep(9.0f, 13.0f, ax) * smoothstep(56.0f, 49.0f, ax);
+      color = glm::mix(color, kBrow, (0.92f - 0.3f * std::clamp(t, 0.0f, 1.0f)) * brow);
     }
   }
   // Hair: above a hairline that depends on the azimuth (front, temples, over the ears, nape).
@@ -406,7 +415,7 @@ FaceModel makeDefaultHead() {
                       kIrisRadius, kIrisRadius};
   const Slit right_eye{kEyeRow, kColumns - left_eye.hi, kColumns - left_eye.mid, kColumns - left_eye.lo,
                        kIrisRadius, kIrisRadius};
-  const int mouth_half = centre_column - nearestColumn(-std::atan2(25.0f, 80.0f));
+  const int mouth_half = centre_column - nearestColumn(-std::atan2(22.5f, 80.0f));
   const Slit mouth{kMouthRow, centre_column - mouth_half, centre_column, centre_column + mouth_half};
   const std::array<const Slit*, 3> slits{&mouth, &left_eye, &right_eye};
 
@@ -459,15 +468,16 @@ FaceModel makeDefaultHead() {
     }
   }
   for (int j = 0; j < kColumns; ++j) addTriangle(skin, grid(kRows - 1, j), grid(kRows - 1, j + 1), pole);
-  for (const vec3& p : skin.positions) skin.colors.push_back(skinColor(p));
-  // Lash lines: the upper lid margin (the slit's upper copies) and the two rows above it dark, the lower
+  for (const vec3& p : skin.positions) skin.colors.push_back(skinColor(p, shape.eye_x));
+  // Lash lines: the upper lid margin (the slit's upper copies) and the rows above it dark, the lower
   // margin faintly, so the eye opening has an edge instead of a bare white almond.
   for (const Slit* eye : {&left_eye, &right_eye}) {
     for (int j = eye->lo + 1; j < eye->hi; ++j) {
       const float along = eye->profile(j, 0.3f);
       skin.colors[above(eye->row, j)] = glm::mix(skin.colors[above(eye->row, j)], kLash, 0.9f * along);
-      skin.colors[grid(eye->row + 1, j)] = glm::mix(skin.colors[grid(eye->row + 1, j)], kLash, 0.85f * along);
-      skin.colors[grid(eye->row + 2, j)] = glm::mix(skin.colors[grid(eye->row + 2, j)], kLash, 0.4f * along);
+      skin.colors[grid(eye->row + 1, j)] = glm::mix(skin.colors[grid(eye->row + 1, j)], kLash, 0.9f * along);
+      skin.colors[grid(eye->row + 2, j)] = glm::mix(skin.colors[grid(eye->row + 2, j)], kLash, 0.6f * along);
+      skin.colors[grid(eye->row + 3, j)] = glm::mix(skin.colors[grid(eye->row + 3, j)], kLash, 0.2f * along);
       skin.colors[grid(eye->row, j)] = glm::mix(skin.colors[grid(eye->row, j)], kLash, 0.3f * along);
     }
   }
@@ -607,13 +617,14 @@ FaceModel makeDefaultHead() {
   add(3, 12, kSkinMesh, grid(kEyeRow, right_eye.lo));
   add(3, 13, kSkinMesh, front(lid_x, kEyeY + 10.5f));
   add(3, 14, kSkinMesh, front(-lid_x, kEyeY + 10.5f));
-  // 4: eyebrows, on the painted brow's centre line (skinColor); 4.3 midway between 4.1 and 4.5.
-  add(4, 1, kSkinMesh, front(13, 34.7f));
-  add(4, 2, kSkinMesh, front(-13, 34.7f));
-  add(4, 3, kSkinMesh, front(32, 39));
-  add(4, 4, kSkinMesh, front(-32, 39));
-  add(4, 5, kSkinMesh, front(51, 36.2f));
-  add(4, 6, kSkinMesh, front(-51, 36.2f));
+  // 4: eyebrows, on the painted brow's centre line (skinColor), 4.1 at the upper edge of its head (on
+  // its centre, on the brow ridge's crest, lowered brows folded the glabella); 4.3 midway in x.
+  add(4, 1, kSkinMesh, front(13, 37.5f));
+  add(4, 2, kSkinMesh, front(-13, 37.5f));
+  add(4, 3, kSkinMesh, front(32, 39.5f));
+  add(4, 4, kSkinMesh, front(-32, 39.5f));
+  add(4, 5, kSkinMesh, front(51, 37.2f));
+  add(4, 6, kSkinMesh, front(-51, 37.2f));
   // 5: cheeks: 5.1 at the height of the lip corners, 5.3 between the pupil and the outer eye corner
   // in x and between the nose base and the nose bone in y (fdp.csv).
   add(5, 1, kSkinMesh, front(44, kMouthY));
@@ -631,12 +642,15 @@ FaceModel makeDefaultHead() {
   // 8: outer lip contour.
   add(8, 1, kSkinMesh, front(0, kMouthY + 7.8f));
   add(8, 2, kSkinMesh, front(0, kMouthY - 10.5f));
-  add(8, 3, kSkinMesh, grid(kMouthRow, mouth.hi + 1));
-  add(8, 4, kSkinMesh, grid(kMouthRow, mouth.lo - 1));
-  add(8, 5, kSkinMesh, front(13, kMouthY + 7.5f));
-  add(8, 6, kSkinMesh, front(-13, kMouthY + 7.5f));
-  add(8, 7, kSkinMesh, front(12.5f, kMouthY - 9.0f));
-  add(8, 8, kSkinMesh, front(-12.5f, kMouthY - 9.0f));
+  // The outer corners two columns (about 3.5 mm) beyond the inner ones: with the two on neighbouring
+  // vertices the rig could not tell their regions apart, and a raised corner folded the skin.
+  const float outer_x = s.positions[grid(kMouthRow, mouth.hi + 2)].x;
+  add(8, 3, kSkinMesh, grid(kMouthRow, mouth.hi + 2));
+  add(8, 4, kSkinMesh, grid(kMouthRow, mouth.lo - 2));
+  add(8, 5, kSkinMesh, front(0.5f * outer_x, kMouthY + 7.5f));
+  add(8, 6, kSkinMesh, front(-0.5f * outer_x, kMouthY + 7.5f));
+  add(8, 7, kSkinMesh, front(0.5f * outer_x, kMouthY - 9.0f));
+  add(8, 8, kSkinMesh, front(-0.5f * outer_x, kMouthY - 9.0f));
   add(8, 9, kSkinMesh, front(-4.5f, kMouthY + 9.0f));
   add(8, 10, kSkinMesh, front(4.5f, kMouthY + 9.0f));
   // 9: nose and teeth.
