@@ -267,7 +267,12 @@ vec3 skinColor(vec3 p, float eye_x) {
                                                   {kPi, -42}}};
   const float azimuth = std::abs(std::atan2(p.x, p.z + 10.0f));
   const float line = interpolate(kHairline, azimuth);
-  color = glm::mix(color, kHair, smoothstep(line - 3.0f, line + 4.0f, p.y));
+  // The ramp runs across the hairline, not up the column: where the line falls steeply (the
+  // temples, behind the ears) a vertical ramp is narrower than a column and draws stairs.
+  const float slope = (interpolate(kHairline, azimuth + 0.01f) - interpolate(kHairline, std::max(azimuth - 0.01f, 0.0f))) /
+                      (0.02f * std::max(glm::length(vec2(p.x, p.z + 10.0f)), 1.0f));  // mm of height per mm of arc
+  const float across = (p.y - line) / std::sqrt(1 + slope * slope);
+  color = glm::mix(color, kHair, smoothstep(-3.0f, 4.0f, across));
   return color;
 }
 
@@ -382,7 +387,10 @@ SubMesh makeTeeth(std::string name, PartRole role, float front_z, float edge_y, 
       };
       advance(kWidth[k] * 0.5f);
       const vec3 centre_xz = arch(t);
-      const vec3 tangent = glm::normalize(arch(t + 0.01f) - arch(t - 0.01f));
+      // The central incisors turn less than the arch at their centres, so their front faces meet
+      // flush at the midline instead of in a dark V.
+      const float turn_at = k == 0 ? 0.3f * t : t;
+      const vec3 tangent = glm::normalize(arch(turn_at + 0.01f) - arch(turn_at - 0.01f));
       advance(kWidth[k] * 0.5f);
       walked += kWidth[k];
       const vec3 outward{tangent.z, 0, -tangent.x};  // away from the arch centre
@@ -391,8 +399,9 @@ SubMesh makeTeeth(std::string name, PartRole role, float front_z, float edge_y, 
       centre -= outward * vec3(side, 1, 1) * (kDepth[k] * 0.5f - 0.5f);
       const vec3 along = glm::normalize(vec3(side * tangent.x, 0, tangent.z));
       const vec3 out = glm::normalize(vec3(side * outward.x, 0, outward.z));
+      // The incisors squarer (their biting edges show): rounder corners left dark notches between them.
       addRoundedBox(teeth, centre, along, vec3(0, 1, 0), out,
-                    {kWidth[k] * 0.52f, height * 0.5f, kDepth[k] * 0.5f}, 0.35f);
+                    {kWidth[k] * 0.52f, height * 0.5f, kDepth[k] * 0.5f}, k < 2 ? 0.22f : 0.35f);
     }
     (void)walked;
   }
