@@ -478,6 +478,17 @@ FaceModel makeDefaultHead() {
   }
   for (int j = 0; j < kColumns; ++j) addTriangle(skin, grid(kRows - 1, j), grid(kRows - 1, j + 1), pole);
   for (const vec3& p : skin.positions) skin.colors.push_back(skinColor(p, shape.eye_x));
+  // Mouth corners: a small shadow in each commissure, where the lips fold in; it rides with the
+  // corners, so their rise in a smile shows.
+  for (const int j : {mouth.lo, mouth.hi}) {
+    const vec3 corner = skin.positions[grid(kMouthRow, j)];
+    for (std::size_t v = 0; v < skin.positions.size(); ++v) {
+      const vec3 q = skin.positions[v] - corner;
+      if (q.z < -12 || std::abs(q.x) > 6 || std::abs(q.y) > 6) continue;
+      const float shade = smoothstep(3.5f, 0.5f, glm::length(vec2(q.x * 0.7f, q.y)));
+      skin.colors[v] *= 1.0f - 0.55f * shade;
+    }
+  }
   // Lash lines: the upper lid margin (the slit's upper copies) and the rows above it dark, the lower
   // margin faintly, so the eye opening has an edge instead of a bare white almond.
   for (const Slit* eye : {&left_eye, &right_eye}) {
