@@ -442,6 +442,15 @@ FaceModel makeDefaultHead() {
       const int s = side != 0 ? side : (y >= row_y ? 1 : -1);
       y += slit->shift(j, y, row_y, s);
     }
+    // At the mouth corners the rows next to the lip line stand farther off (2.7 mm instead of 1.6,
+    // the rows beyond 1.3 mm apart): the corner FDPs move their own vertex fully and its ring less,
+    // and over a 1.6 mm gap a raised corner folded the skin.
+    const int to_corner = std::min(std::abs(j - mouth.lo), std::abs(j - mouth.hi));
+    const float from_lip = y - kMouthY;
+    if (to_corner < 4 && std::abs(from_lip) > 0.5f && std::abs(from_lip) < 8.0f) {  // the lip line stays
+      const float along = 0.5f * (1 + std::cos(kPi * to_corner / 4.0f));
+      y += along * 1.4f * (1 - std::abs(from_lip) / 8.0f) * (from_lip > 0 ? 1.0f : -1.0f);
+    }
     return castToSurface(shape, {0, y, 0}, {std::sin(u), 0, std::cos(u)});
   };
   // Grid vertices; on a slit row the grid vertex is the lower copy.

@@ -11,7 +11,9 @@
 //   (2.2 and 2.3 are two vertices at one place) and part when the lower lip moves; the eyelid copies
 //   are spread apart to an almond opening whose height at the pupil is the iris diameter (eyelids
 //   tangent to the iris, mpeg4-fba.md §1). Near the eye the skin lies on a sphere 1 mm outside the
-//   eyeball, so the lids wrap it. The neck ends in an open boundary.
+//   eyeball, so the lids wrap it. At the mouth corners the rows next to the lip line stand 2.7 mm
+//   off it (1.6 mm elsewhere), so that a raised corner does not fold its first ring of triangles.
+//   The neck ends in an open boundary.
 // - left_eye, right_eye: UV spheres whose pole looks along +z; `pivot` is the centre. Vertex colors
 //   paint the pupil (diameter one third of the iris), the iris and the sclera: rings of vertices lie
 //   exactly on the pupil and iris borders, so a renderer that interpolates `colors` draws clean edges.
