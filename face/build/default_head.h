@@ -34,7 +34,7 @@
 
 namespace mien::face {
 
-// Builds the head (24,561 vertices, 48,728 triangles; about 0.2 s of one core, see face_loader_bench).
+// Builds the head (24,559 vertices, 48,728 triangles; about 0.2 s of one core, see face_loader_bench).
 // Deterministic: the same on every call.
 FaceModel makeDefaultHead();
 
