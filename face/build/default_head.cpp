@@ -92,10 +92,12 @@ struct HeadShape {
     // Eye socket, then the skin sphere the lids lie on.
     d = ssub(d, sdEllipsoid(m, {eye_x, kEyeY + 1.5f, 77}, {19, 12.5f, 15}), 6);
     d = smin(d, glm::length(m - vec3(eye_x, kEyeY, kEyeZ)) - (kEyeRadius + kLidGap), 4.0f);
-    // Nose: bridge to tip, tip ball, wings.
-    float nose = sdCapsule(p, {0, 14, 84}, {0, -8, 104}, 6.5f);
+    // Nose: bridge to tip (wider than deep, widening toward the base), tip ball, wings that
+    // blend into the cheeks.
+    const float widen = 1.0f - 0.12f * smoothstep(14.0f, -8.0f, p.y);
+    float nose = sdCapsule(vec3(p.x * 0.85f * widen, p.y, p.z), {0, 14, 84}, {0, -8, 104}, 6.5f);
     nose = smin(nose, sdEllipsoid(p, {0, -11, 102}, {9, 8, 9}), 5);
-    nose = smin(nose, sdEllipsoid(m, {11, -15, 90}, {6.5f, 6, 7.5f}), 8);
+    nose = smin(nose, sdEllipsoid(m, {11, -15, 90}, {6.5f, 6, 7.5f}), 6);
     d = smin(d, nose, 7);
     // Lips and the groove where they meet.
     d = smin(d, sdEllipsoid(p, {0, -39.5f, 79}, {25, 6.5f, 8}), 8);
