@@ -318,7 +318,9 @@ vec3 eyeColor(float theta) {
   if (theta <= pupil + 1e-4f) return kPupil;
   if (theta <= iris - 0.035f) return glm::mix(kIris, kIrisRim, 0.0f);
   if (theta <= iris + 1e-4f) return kIrisRim;
-  return kSclera;
+  // The white dims toward the eye corners, where the lids and the socket shade it: a uniformly
+  // bright white made the eyes look as if they bulged.
+  return kSclera * (1.0f - 0.3f * smoothstep(0.55f, 1.15f, theta));
 }
 
 SubMesh makeEye(std::string name, PartRole role, vec3 centre) {
