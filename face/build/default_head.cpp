@@ -18,7 +18,7 @@ constexpr float kMouthY = -44.0f;     // lip line (2.2, 2.3); a grid row
 constexpr float kEyeRadius = 12.0f;   // eyeball
 constexpr float kIrisRadius = 5.9f;   // IRISD0 = 11.8 mm
 constexpr float kPupilRadius = kIrisRadius / 3.0f;  // neutral pupil: a third of the iris
-constexpr float kLidGap = 1.0f;       // skin sphere over the eyeball
+constexpr float kLidGap = 1.0f;                     // skin sphere over the eyeball
 constexpr float kEyeZ = 66.0f;        // eyeball centre depth
 constexpr float kEyeHalfX = 32.0f;    // aimed-for pupil x (the grid column decides the exact value)
 constexpr float kOcclusalY = -46.5f;  // where upper and lower teeth meet
@@ -64,10 +64,11 @@ float earShape(vec3 m) {
   const float present = angle > 0 ? smoothstep(0.2f, 0.9f, angle) : smoothstep(-1.5f, -2.3f, angle);
   const float rim = glm::length(vec2((glm::length(q) - 1) * 20.0f, m.x - (c.x + 4.0f)));
   d = smin(d, rim - 2.6f * present + 3.0f * (1 - present), 1.5f);
-  d = ssub(d, sdEllipsoid(m, {c.x + 6.5f, c.y - 4, c.z + 3}, {5, 9.5f, 7.5f}), 1.5f);          // concha
-  d = smin(d, sdCapsule(m, {c.x + 4.5f, c.y + 17, c.z - 3}, {c.x + 4.5f, c.y - 7, c.z - 9}, 1.8f), 2);  // antihelix
-  d = smin(d, sdEllipsoid(m, {c.x + 2.5f, c.y - 5, c.z + 14}, {3, 4, 3}), 2);                  // tragus
-  d = smin(d, sdEllipsoid(m, {c.x + 0.5f, c.y - 23, c.z - 1}, {4.5f, 7.5f, 8}), 3);            // lobe
+  d = ssub(d, sdEllipsoid(m, {c.x + 6.5f, c.y - 4, c.z + 3}, {5, 9.5f, 7.5f}), 1.5f);  // concha
+  d = smin(d, sdCapsule(m, {c.x + 4.5f, c.y + 17, c.z - 3}, {c.x + 4.5f, c.y - 7, c.z - 9}, 1.8f),
+           2);                                                                       // antihelix
+  d = smin(d, sdEllipsoid(m, {c.x + 2.5f, c.y - 5, c.z + 14}, {3, 4, 3}), 2);        // tragus
+  d = smin(d, sdEllipsoid(m, {c.x + 0.5f, c.y - 23, c.z - 1}, {4.5f, 7.5f, 8}), 3);  // lobe
   return d;
 }
 
@@ -80,15 +81,15 @@ struct HeadShape {
     float d = sdEllipsoid(p, {0, 30, -10}, {74, 90, 96});                     // cranium
     // Mid-face and jaw narrower in front than the cranium, so the face turns back toward the ears
     // instead of facing forward flat to the cheeks.
-    d = smin(d, sdEllipsoid(p, {0, -6, 8}, {58, 60, 78}), 24);                // mid-face
-    d = smin(d, sdEllipsoid(p, {0, -47, 8}, {55, 39, 71}), 16);               // jaw
-    d = smin(d, sdEllipsoid(p, {0, -72, 60}, {23, 14, 19}), 14);              // chin
+    d = smin(d, sdEllipsoid(p, {0, -6, 8}, {58, 60, 78}), 24);    // mid-face
+    d = smin(d, sdEllipsoid(p, {0, -47, 8}, {55, 39, 71}), 16);   // jaw
+    d = smin(d, sdEllipsoid(p, {0, -72, 60}, {23, 14, 19}), 14);  // chin
     // Neck: an elliptic column (wider than deep), leaning forward as it rises; a small blend keeps
     // the jaw line.
     d = smin(d, sdCapsule(vec3(p.x * 0.9f, p.y, p.z), {0, -260, -38}, {0, -40, -22}, 50), 12);
-    d = smin(d, sdEllipsoid(p, {0, 34, 73}, {48, 9, 16}), 13);                // brow ridge
-    d = smin(d, sdEllipsoid(m, {46, 6, 42}, {17, 11, 22}), 16);               // cheekbone
-    d = smin(d, sdEllipsoid(m, {35, -16, 50}, {20, 19, 19}), 18);             // cheek
+    d = smin(d, sdEllipsoid(p, {0, 34, 73}, {48, 9, 16}), 13);     // brow ridge
+    d = smin(d, sdEllipsoid(m, {46, 6, 42}, {17, 11, 22}), 16);    // cheekbone
+    d = smin(d, sdEllipsoid(m, {35, -16, 50}, {20, 19, 19}), 18);  // cheek
     // Eye socket, then the skin sphere the lids lie on.
     d = ssub(d, sdEllipsoid(m, {eye_x, kEyeY + 1.5f, 77}, {19, 12.5f, 15}), 6);
     d = smin(d, glm::length(m - vec3(eye_x, kEyeY, kEyeZ)) - (kEyeRadius + kLidGap), 4.0f);
@@ -235,7 +236,8 @@ vec3 skinColor(vec3 p, float eye_x) {
     // the brow, so the lid reads as a fold of skin rather than a bare ball.
     const float from_eye = glm::length(vec3(ax, p.y, p.z) - vec3(eye_x, kEyeY, kEyeZ));
     const float crease = smoothstep(1.4f, 0.0f, std::abs(from_eye - (kEyeRadius + kLidGap + 1.2f))) *
-                         smoothstep(kEyeY + 3.0f, kEyeY + 8.0f, p.y) * smoothstep(eye_x + 17.0f, eye_x + 11.0f, ax);
+                         smoothstep(kEyeY + 3.0f, kEyeY + 8.0f, p.y) *
+                         smoothstep(eye_x + 17.0f, eye_x + 11.0f, ax);
     color *= 1.0f - 0.3f * crease;
     // Lips: between the lip line and the vermilion borders (a Cupid's bow on top).
     const float bow = 1.2f * std::exp(-ax * ax / 6.0f);
@@ -271,8 +273,9 @@ vec3 skinColor(vec3 p, float eye_x) {
   const float line = interpolate(kHairline, azimuth);
   // The ramp runs across the hairline, not up the column: where the line falls steeply (the
   // temples, behind the ears) a vertical ramp is narrower than a column and draws stairs.
-  const float slope = (interpolate(kHairline, azimuth + 0.01f) - interpolate(kHairline, std::max(azimuth - 0.01f, 0.0f))) /
-                      (0.02f * std::max(glm::length(vec2(p.x, p.z + 10.0f)), 1.0f));  // mm of height per mm of arc
+  const float slope =
+      (interpolate(kHairline, azimuth + 0.01f) - interpolate(kHairline, std::max(azimuth - 0.01f, 0.0f))) /
+      (0.02f * std::max(glm::length(vec2(p.x, p.z + 10.0f)), 1.0f));  // mm of height per mm of arc
   const float across = (p.y - line) / std::sqrt(1 + slope * slope);
   color = glm::mix(color, kHair, smoothstep(-3.0f, 4.0f, across));
   return color;
@@ -643,7 +646,8 @@ FaceModel makeDefaultHead() {
   add(3, 7, kSkinMesh, grid(kEyeRow, left_eye.hi));
   add(3, 8, kSkinMesh, grid(kEyeRow, right_eye.hi));
   // The outer lid points lie midway between the eye corners (fdp.csv), like 3.1 and 3.3 nearly do.
-  const float lid_x = 0.5f * (s.positions[grid(kEyeRow, left_eye.lo)].x + s.positions[grid(kEyeRow, left_eye.hi)].x);
+  const float lid_x =
+      0.5f * (s.positions[grid(kEyeRow, left_eye.lo)].x + s.positions[grid(kEyeRow, left_eye.hi)].x);
   add(3, 9, kSkinMesh, front(lid_x, kEyeY - 10.5f));
   add(3, 10, kSkinMesh, front(-lid_x, kEyeY - 10.5f));
   add(3, 11, kSkinMesh, grid(kEyeRow, left_eye.lo));
@@ -708,7 +712,9 @@ FaceModel makeDefaultHead() {
   for (int side : {1, -1}) {
     const auto sx = static_cast<float>(side);
     const std::uint8_t odd = side > 0 ? 0 : 1;
-    const auto ear = [&](float x, float y, float z) { return nearest(s, {sx * (kEar.x + x), kEar.y + y, kEar.z + z}); };
+    const auto ear = [&](float x, float y, float z) {
+      return nearest(s, {sx * (kEar.x + x), kEar.y + y, kEar.z + z});
+    };
     const std::uint32_t top = ear(6, 26, -2), lobe = ear(1, -31, -1);
     add(10, static_cast<std::uint8_t>(1 + odd), kSkinMesh, top);
     add(10, static_cast<std::uint8_t>(5 + odd), kSkinMesh, lobe);
@@ -727,7 +733,9 @@ FaceModel makeDefaultHead() {
   std::uint32_t back = grid(0, 0);  // the back column (azimuth pi): x is 0 up to rounding
   for (int i = 0; i < kRows; ++i) {
     // At the height of the pupils (fdp.csv: 11.6.y = 3.5.y).
-    if (glm::distance(s.positions[grid(i, 0)], vec3(0, kEyeY, -120)) < glm::distance(s.positions[back], vec3(0, kEyeY, -120))) back = grid(i, 0);
+    if (glm::distance(s.positions[grid(i, 0)], vec3(0, kEyeY, -120)) <
+        glm::distance(s.positions[back], vec3(0, kEyeY, -120)))
+      back = grid(i, 0);
   }
   add(11, 6, kSkinMesh, back);
 
