@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 
@@ -112,6 +113,29 @@ TEST(RealFaces, DefaultHeadLipsPartWhenTheJawOpens) {
     EXPECT_EQ(deformer.featurePoint({2, 2}), *model.fdpPosition({2, 2})) << open;
     EXPECT_EQ(deformer.lastFoldGuard().rounds, 0) << open;
   }
+}
+
+// A full smile (FAPs 12, 13, 59, 60 at 330 MNS) needs little of the fold guard: the lip-corner
+// regions carry the skin round the corners along (influence_builder.h, kNearestFellow). With the
+// paper's balanced distance (--weights paper) the guard keeps 0.57 of it on the default head and
+// 0.24 on Song.
+TEST(RealFaces, ASmileKeepsMostOfItsMotion) {
+  const FapValues smile = faps({{12, 330}, {13, 330}, {59, 330}, {60, 330}});
+  const FaceModel head = loadFaceModel("default");
+  FaceDeformer deformer(head, build::buildInfluence(head));
+  deformer.apply(smile);
+  EXPECT_GE(deformer.lastFoldGuard().smallest_scale, 0.7f);
+  EXPECT_GT(deformer.featurePoint({2, 4}).y - head.fdpPosition({2, 4})->y, 0.7f * 330 * deformer.fapu().mns);
+  EXPECT_EQ(test::flippedTriangles(head, deformer, smile), 0);
+
+  const char* root = std::getenv("MIEN_SHARED_DATA");
+  const std::filesystem::path song = std::filesystem::path(root ? root : "") / "crystal-ttvs/Song/song.fdp";
+  if (!root || !std::filesystem::exists(song)) GTEST_SKIP() << "MIEN_SHARED_DATA lacks crystal-ttvs/Song/song.fdp";
+  const FaceModel song_model = loadFaceModel(song.string());
+  FaceDeformer on_song(song_model, build::buildInfluence(song_model));
+  on_song.apply(smile);
+  EXPECT_EQ(on_song.lastFoldGuard().rounds, 0);
+  EXPECT_NEAR(on_song.featurePoint({2, 4}).y - song_model.fdpPosition({2, 4})->y, 330 * on_song.fapu().mns, 1e-4f);
 }
 
 TEST(RealFaces, SongMouth) {
