@@ -110,6 +110,7 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     mesh.touched_begin = mesh.touched_end = static_cast<std::uint32_t>(touched_.size());
     mesh.normal_vertex_begin = mesh.normal_vertex_end = static_cast<std::uint32_t>(normal_vertices_.size());
     mesh.normal_tri_begin = mesh.normal_tri_end = static_cast<std::uint32_t>(normal_tris_.size());
+    mesh.check_tri_begin = mesh.check_tri_end = static_cast<std::uint32_t>(check_tris_.size());
     if (!mesh.deformable) continue;
     std::vector<char> touched(mesh.size, 0), affected(mesh.size, 0);
     for (const RegionRef& ref : by_mesh[m]) {
@@ -132,13 +133,16 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     for (const glm::uvec3& t : triangles) {
       const std::uint8_t write = static_cast<std::uint8_t>((affected[t.x] ? 1 : 0) | (affected[t.y] ? 2 : 0) |
                                                            (affected[t.z] ? 4 : 0));
-      const bool moves = touched[t.x] || touched[t.y] || touched[t.z];
-      if (write) {
-        normal_tris_.push_back(
-            {t.x, t.y, t.z, write, moves, glm::cross(rest[t.y] - rest[t.x], rest[t.z] - rest[t.x])});
+      if (write) normal_tris_.push_back({t.x, t.y, t.z, write});
+      // A triangle with a moving corner can fold; one of zero rest area has no side to turn over.
+      const glm::vec3 rest_normal = glm::cross(rest[t.y] - rest[t.x], rest[t.z] - rest[t.x]);
+      const float rest_area2 = glm::dot(rest_normal, rest_normal);
+      if ((touched[t.x] || touched[t.y] || touched[t.z]) && rest_area2 > 0) {
+        check_tris_.push_back({t.x, t.y, t.z, rest_normal, kFoldLimit * rest_area2});
       }
     }
     mesh.normal_tri_end = static_cast<std::uint32_t>(normal_tris_.size());
+    mesh.check_tri_end = static_cast<std::uint32_t>(check_tris_.size());
   }
   // The fold guard's tables: per vertex, the regions it is in (CSR over the flat vertex index).
   vertex_region_offsets_.assign(total + 1, 0);
@@ -188,12 +192,26 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
       }
     }
   }
+  // Per mesh, its lid vertices in one run (stable: a vertex under both eyes' lids keeps its order).
+  std::vector<std::uint32_t> mesh_of(total);
+  for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    std::fill_n(mesh_of.begin() + static_cast<std::ptrdiff_t>(meshes_[m].offset), meshes_[m].size, static_cast<std::uint32_t>(m));
+  }
+  std::stable_sort(lid_vertices_.begin(), lid_vertices_.end(),
+                   [&](const LidVertex& a, const LidVertex& b) { return mesh_of[a.vertex] < mesh_of[b.vertex]; });
+  for (std::size_t m = 0, l = 0; m < meshes_.size(); ++m) {
+    meshes_[m].lid_begin = static_cast<std::uint32_t>(l);
+    while (l < lid_vertices_.size() && mesh_of[lid_vertices_[l].vertex] == m) ++l;
+    meshes_[m].lid_end = static_cast<std::uint32_t>(l);
+  }
   region_scale_.assign(regions_.size(), 1.0f);
   next_scale_.assign(regions_.size(), 1.0f);
   fault_.assign(regions_.size(), 0.0f);
   fault_listed_.assign(regions_.size(), 0);
   fault_regions_.reserve(regions_.size());
-  folded_.reserve(normal_tris_.size());
+  folded_.reserve(check_tris_.size());
+  fold_state_.assign(check_tris_.size(), 0);
+  vertex_dirty_.assign(total, 0);
   if (rigid_.has_jaw) {
     if (const auto chin = model.fdpPosition({2, 1})) {
       const glm::vec2 arm(chin->y - rigid_.jaw_pivot.y, chin->z - rigid_.jaw_pivot.z);
@@ -215,16 +233,29 @@ void FaceDeformer::poseRigid(const Mesh& mesh, const glm::mat3& rotation, const 
   }
 }
 
-std::uint32_t FaceDeformer::recomputeNormals(const Mesh& mesh) {
-  glm::vec3* p = local_positions_.data() + mesh.offset;
-  glm::vec3* n = local_normals_.data() + mesh.offset;
+std::uint32_t FaceDeformer::checkFolds(const Mesh& mesh, bool incremental) {
+  const glm::vec3* p = local_positions_.data() + mesh.offset;
+  const std::uint8_t* dirty = vertex_dirty_.data() + mesh.offset;
   folded_.clear();
+  for (std::uint32_t i = mesh.check_tri_begin; i < mesh.check_tri_end; ++i) {
+    const CheckTri& t = check_tris_[i];
+    if (!incremental || (dirty[t.a] | dirty[t.b] | dirty[t.c])) {
+      const glm::vec3 face = glm::cross(p[t.b] - p[t.a], p[t.c] - p[t.a]);
+      fold_state_[i] = glm::dot(face, t.rest_normal) < t.limit;
+    }
+    if (fold_state_[i]) folded_.push_back(i);
+  }
+  if (incremental) std::memset(vertex_dirty_.data() + mesh.offset, 0, mesh.size);
+  return static_cast<std::uint32_t>(folded_.size());
+}
+
+void FaceDeformer::recomputeNormals(const Mesh& mesh) {
+  const glm::vec3* p = local_positions_.data() + mesh.offset;
+  glm::vec3* n = local_normals_.data() + mesh.offset;
   for (std::uint32_t i = mesh.normal_vertex_begin; i < mesh.normal_vertex_end; ++i) n[normal_vertices_[i]] = glm::vec3(0);
   for (std::uint32_t i = mesh.normal_tri_begin; i < mesh.normal_tri_end; ++i) {
     const NormalTri& t = normal_tris_[i];
     const glm::vec3 face = glm::cross(p[t.b] - p[t.a], p[t.c] - p[t.a]);
-    const float rest_area2 = glm::dot(t.rest_normal, t.rest_normal);
-    if (t.moves && rest_area2 > 0 && glm::dot(face, t.rest_normal) < kFoldLimit * rest_area2) folded_.push_back(i);
     if (t.write & 1) n[t.a] += face;
     if (t.write & 2) n[t.b] += face;
     if (t.write & 4) n[t.c] += face;
@@ -234,7 +265,6 @@ std::uint32_t FaceDeformer::recomputeNormals(const Mesh& mesh) {
     const float length = glm::length(normal);
     normal = length > 0 ? normal / length : glm::vec3(0, 0, 1);
   }
-  return static_cast<std::uint32_t>(folded_.size());
 }
 
 void FaceDeformer::displace(const Mesh& mesh, bool from_rest_copy) {
@@ -268,7 +298,7 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
   const glm::vec3* p = local_positions_.data() + mesh.offset;
   for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) next_scale_[r] = region_scale_[r];
   for (std::uint32_t i : folded_) {
-    const NormalTri& t = normal_tris_[i];
+    const CheckTri& t = check_tris_[i];
     const glm::vec3 e1 = p[t.b] - p[t.a], e2 = p[t.c] - p[t.a];
     const float rest_area2 = glm::dot(t.rest_normal, t.rest_normal);
     const float q = glm::dot(glm::cross(e1, e2), t.rest_normal) / rest_area2;
@@ -309,22 +339,27 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
     }
   }
   // Only the regions whose scale changed move again, by the difference (displacement is linear).
-  const std::span<glm::vec3> local(local_positions_.data() + mesh.offset, mesh.size);
+  // (Written out rather than through DisplaceJob: the same sum, marking each vertex it moves.)
+  glm::vec3* local = local_positions_.data() + mesh.offset;
+  std::uint8_t* dirty = vertex_dirty_.data() + mesh.offset;
   bool changed = false;
   for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
     if (next_scale_[r] == region_scale_[r]) continue;
     changed = true;
     const RegionRef& ref = regions_[r];
-    DisplaceJob{.entries = std::span(entries_).subspan(ref.begin, ref.end - ref.begin),
-                .axis = ref.axis,
-                .amount = amounts_[ref.slot] * (next_scale_[r] - region_scale_[r]),
-                .positions = local}
-        .run();
+    const float amount = amounts_[ref.slot] * (next_scale_[r] - region_scale_[r]);
+    float* base = &local->x + ref.axis;
+    for (std::uint32_t e = ref.begin; e < ref.end; ++e) {
+      const InfluenceEntry& entry = entries_[e];
+      base[3 * static_cast<std::size_t>(entry.vertex)] += entry.weight * amount;
+      dirty[entry.vertex] = 1;
+    }
     region_scale_[r] = next_scale_[r];
   }
   // The lid vertices were pushed out of the eyeballs (not linear): recomputed from rest.
-  for (const LidVertex& lid : lid_vertices_) {
-    if (lid.vertex < mesh.offset || lid.vertex >= mesh.offset + mesh.size) continue;
+  for (std::uint32_t l = mesh.lid_begin; l < mesh.lid_end; ++l) {
+    const LidVertex& lid = lid_vertices_[l];
+    vertex_dirty_[lid.vertex] = 1;
     glm::vec3 lid_position = rest_positions_[lid.vertex];
     for (std::uint32_t j = vertex_region_offsets_[lid.vertex]; j < vertex_region_offsets_[lid.vertex + 1]; ++j) {
       const VertexRegion& vr = vertex_regions_[j];
@@ -338,8 +373,8 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
 }
 
 void FaceDeformer::pushLidsOut(const Mesh& mesh) {
-  for (const LidVertex& lid : lid_vertices_) {
-    if (lid.vertex < mesh.offset || lid.vertex >= mesh.offset + mesh.size) continue;
+  for (std::uint32_t l = mesh.lid_begin; l < mesh.lid_end; ++l) {
+    const LidVertex& lid = lid_vertices_[l];
     const glm::vec3 centre = lid.eye == 0 ? rigid_.left_eye_centre : rigid_.right_eye_centre;
     glm::vec3& p = local_positions_[lid.vertex];
     const float distance = glm::distance(p, centre);
@@ -381,11 +416,15 @@ void FaceDeformer::apply(const FapValues& faps) {
       if (moved || mesh.moved_last_frame || tongue) {
         // Parts riding on the skin copy its weights: guarding them apart would tear them off it.
         const bool guarded = fold_guard_ && (mesh.role == PartRole::kSkin || tongue);
-        for (int round = 0; moved && recomputeNormals(mesh) > 0 && guarded && round <= kFoldRounds; ++round) {
-          if (!limitFolds(mesh, round == kFoldRounds)) break;  // only near-folds that have not turned
-          guard_.rounds = round + 1;
+        if (moved && guarded) {
+          // After round 0, only the triangles around what the last round moved are tested again.
+          for (int round = 0; round <= kFoldRounds && checkFolds(mesh, round > 0) > 0; ++round) {
+            if (!limitFolds(mesh, round == kFoldRounds)) break;  // only near-folds that have not turned
+            guard_.rounds = round + 1;
+          }
+          std::memset(vertex_dirty_.data() + mesh.offset, 0, mesh.size);
         }
-        if (!moved) recomputeNormals(mesh);
+        recomputeNormals(mesh);  // once, from the final positions
         if (guard_.rounds > 0) {
           for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
             if (region_scale_[r] < 1.0f) {

@@ -129,6 +129,8 @@ class FaceDeformer {
     std::uint32_t touched_begin = 0, touched_end = 0;  // vertices some region may move
     std::uint32_t normal_vertex_begin = 0, normal_vertex_end = 0;
     std::uint32_t normal_tri_begin = 0, normal_tri_end = 0;
+    std::uint32_t check_tri_begin = 0, check_tri_end = 0;
+    std::uint32_t lid_begin = 0, lid_end = 0;  // into lid_vertices_
     bool moved_last_frame = false;
   };
   struct Term {  // amount[slot] += faps[fap_index] * scale
@@ -143,9 +145,12 @@ class FaceDeformer {
   };
   struct NormalTri {
     std::uint32_t a, b, c;  // mesh-local vertex indices
-    std::uint8_t write;     // bit i set: corner i belongs to the recomputed set
-    bool moves;             // some corner is in a region: the fold guard checks it
-    glm::vec3 rest_normal;  // cross(b - a, c - a) at rest, unnormalized
+    std::uint32_t write;    // bit i set: corner i belongs to the recomputed set
+  };
+  struct CheckTri {         // a triangle the fold guard tests: some corner moves, rest area > 0
+    std::uint32_t a, b, c;  // mesh-local vertex indices
+    glm::vec3 rest_normal;  // n0 = cross(b - a, c - a) at rest, unnormalized
+    float limit;            // kFoldLimit * |n0|^2
   };
   struct LidVertex {         // a skin vertex that the eyelid FAPs move, kept outside its eyeball
     std::uint32_t vertex;    // flat index
@@ -159,10 +164,14 @@ class FaceDeformer {
 
   void poseRigid(const Mesh& mesh, const glm::mat3& rotation, const glm::vec3& centre, const glm::vec3& shift);
   void displace(const Mesh& mesh, bool from_rest_copy);
-  // Normals of the moved vertices; returns how many moved triangles fold (recorded in folded_).
-  std::uint32_t recomputeNormals(const Mesh& mesh);
+  // The fold test over the mesh's guarded triangles (check_tris_), filling folded_; returns its size.
+  // `incremental`: only the triangles with a corner in vertex_dirty_ are tested again, the others
+  // keep the state of the last test (their corners did not move since).
+  std::uint32_t checkFolds(const Mesh& mesh, bool incremental);
+  // Unit normals of the vertices whose normal the regions change, from the posed positions.
+  void recomputeNormals(const Mesh& mesh);
   // One guard round over folded_: lowers region_scale_ of the regions at fault and moves them back
-  // by the difference. False when it changed nothing.
+  // by the difference, marking the vertices it moves in vertex_dirty_. False when it changed nothing.
   bool limitFolds(const Mesh& mesh, bool last_round);
   void pushLidsOut(const Mesh& mesh);
 
@@ -176,7 +185,9 @@ class FaceDeformer {
   std::vector<float> region_scale_;                       // per region, this frame's guard scale
   std::vector<std::uint32_t> vertex_region_offsets_;      // per flat vertex + 1: into vertex_regions_
   std::vector<VertexRegion> vertex_regions_;
-  std::vector<std::uint32_t> folded_;                      // normal_tris_ indices, this round
+  std::vector<std::uint32_t> folded_;                      // check_tris_ indices, this round
+  std::vector<std::uint8_t> fold_state_;                   // per check_tris_: folded at its last test
+  std::vector<std::uint8_t> vertex_dirty_;                 // per flat vertex: moved by the last guard round
   std::vector<float> fault_;                               // per region: d(dot)/d(scale), scratch
   std::vector<std::uint8_t> fault_listed_;                 // per region: in fault_regions_, scratch
   std::vector<std::uint32_t> fault_regions_;               // regions with fault_ set, scratch
@@ -186,6 +197,7 @@ class FaceDeformer {
   std::vector<std::uint32_t> touched_;
   std::vector<std::uint32_t> normal_vertices_;
   std::vector<NormalTri> normal_tris_;
+  std::vector<CheckTri> check_tris_;
   std::vector<glm::vec3> rest_positions_, rest_normals_;
   std::vector<glm::vec3> local_positions_, local_normals_;  // in the head's frame
   std::vector<glm::vec3> posed_positions_, posed_normals_;  // after head rotation
