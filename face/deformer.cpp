@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 
 namespace mien::face {
@@ -109,8 +110,8 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     mesh.deformable = mesh.region_end > mesh.region_begin;
     mesh.touched_begin = mesh.touched_end = static_cast<std::uint32_t>(touched_.size());
     mesh.normal_vertex_begin = mesh.normal_vertex_end = static_cast<std::uint32_t>(normal_vertices_.size());
-    mesh.normal_tri_begin = mesh.normal_tri_end = static_cast<std::uint32_t>(normal_tris_.size());
-    mesh.check_tri_begin = mesh.check_tri_end = static_cast<std::uint32_t>(check_tris_.size());
+    mesh.moving_tri_begin = mesh.moving_tri_end = static_cast<std::uint32_t>(moving_tris_.size());
+    mesh.face_begin = static_cast<std::uint32_t>(faces_.size());
     if (!mesh.deformable) continue;
     std::vector<char> touched(mesh.size, 0), affected(mesh.size, 0);
     for (const RegionRef& ref : by_mesh[m]) {
@@ -129,20 +130,50 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
       if (affected[v]) normal_vertices_.push_back(v);
     }
     mesh.normal_vertex_end = static_cast<std::uint32_t>(normal_vertices_.size());
+    // The triangles around the affected vertices: the moving ones first (their faces are redone
+    // per frame), then the still ones (faces fixed at rest). Each affected vertex sums its faces in
+    // triangle order, a triangle once per corner it has there.
     const auto& rest = model.meshes[m].positions;
-    for (const glm::uvec3& t : triangles) {
-      const std::uint8_t write = static_cast<std::uint8_t>((affected[t.x] ? 1 : 0) | (affected[t.y] ? 2 : 0) |
-                                                           (affected[t.z] ? 4 : 0));
-      if (write) normal_tris_.push_back({t.x, t.y, t.z, write});
-      // A triangle with a moving corner can fold; one of zero rest area has no side to turn over.
+    std::vector<std::uint32_t> face_of(triangles.size(), 0);
+    std::vector<glm::vec3> still_faces;
+    std::uint32_t moving = 0;
+    for (const glm::uvec3& t : triangles) moving += touched[t.x] || touched[t.y] || touched[t.z];
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+      const glm::uvec3 t = triangles[i];
+      if (!(affected[t.x] || affected[t.y] || affected[t.z])) continue;
       const glm::vec3 rest_normal = glm::cross(rest[t.y] - rest[t.x], rest[t.z] - rest[t.x]);
-      const float rest_area2 = glm::dot(rest_normal, rest_normal);
-      if ((touched[t.x] || touched[t.y] || touched[t.z]) && rest_area2 > 0) {
-        check_tris_.push_back({t.x, t.y, t.z, rest_normal, kFoldLimit * rest_area2});
+      if (touched[t.x] || touched[t.y] || touched[t.z]) {
+        const float rest_area2 = glm::dot(rest_normal, rest_normal);
+        face_of[i] = mesh.face_begin + static_cast<std::uint32_t>(moving_tris_.size()) - mesh.moving_tri_begin;
+        moving_tris_.push_back({t.x, t.y, t.z, rest_normal,
+                                rest_area2 > 0 ? kFoldLimit * rest_area2 : -std::numeric_limits<float>::infinity()});
+      } else {
+        face_of[i] = mesh.face_begin + moving + static_cast<std::uint32_t>(still_faces.size());
+        still_faces.push_back(rest_normal);
       }
     }
-    mesh.normal_tri_end = static_cast<std::uint32_t>(normal_tris_.size());
-    mesh.check_tri_end = static_cast<std::uint32_t>(check_tris_.size());
+    mesh.moving_tri_end = static_cast<std::uint32_t>(moving_tris_.size());
+    faces_.resize(faces_.size() + moving, glm::vec3(0));
+    faces_.insert(faces_.end(), still_faces.begin(), still_faces.end());
+    std::vector<std::uint32_t> vertex_slot(mesh.size, 0);  // affected vertex -> its normal_vertices_ entry
+    for (std::uint32_t i = mesh.normal_vertex_begin; i < mesh.normal_vertex_end; ++i) vertex_slot[normal_vertices_[i]] = i;
+    if (normal_face_offsets_.empty()) normal_face_offsets_.push_back(0);
+    const std::size_t first = normal_face_offsets_.size() - 1;  // == mesh.normal_vertex_begin
+    std::vector<std::uint32_t> count(mesh.normal_vertex_end - mesh.normal_vertex_begin, 0);
+    const auto corners = [&](std::size_t i, auto&& each) {
+      const glm::uvec3 t = triangles[i];
+      for (const std::uint32_t v : {t.x, t.y, t.z}) {
+        if (affected[v]) each(vertex_slot[v] - mesh.normal_vertex_begin);
+      }
+    };
+    for (std::size_t i = 0; i < triangles.size(); ++i) corners(i, [&](std::uint32_t slot) { ++count[slot]; });
+    for (const std::uint32_t c : count) normal_face_offsets_.push_back(normal_face_offsets_.back() + c);
+    normal_faces_.resize(normal_face_offsets_.back());
+    std::vector<std::uint32_t> fill(normal_face_offsets_.begin() + static_cast<std::ptrdiff_t>(first),
+                                    normal_face_offsets_.end() - 1);
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+      corners(i, [&](std::uint32_t slot) { normal_faces_[fill[slot]++] = face_of[i]; });
+    }
   }
   // The fold guard's tables: per vertex, the regions it is in (CSR over the flat vertex index).
   vertex_region_offsets_.assign(total + 1, 0);
@@ -209,8 +240,9 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
   fault_.assign(regions_.size(), 0.0f);
   fault_listed_.assign(regions_.size(), 0);
   fault_regions_.reserve(regions_.size());
-  folded_.reserve(check_tris_.size());
-  fold_state_.assign(check_tris_.size(), 0);
+  if (normal_face_offsets_.empty()) normal_face_offsets_.push_back(0);
+  folded_.reserve(moving_tris_.size());
+  fold_state_.assign(moving_tris_.size(), 0);
   vertex_dirty_.assign(total, 0);
   if (rigid_.has_jaw) {
     if (const auto chin = model.fdpPosition({2, 1})) {
@@ -233,37 +265,37 @@ void FaceDeformer::poseRigid(const Mesh& mesh, const glm::mat3& rotation, const 
   }
 }
 
-std::uint32_t FaceDeformer::checkFolds(const Mesh& mesh, bool incremental) {
+std::uint32_t FaceDeformer::updateFaces(const Mesh& mesh, bool test, bool incremental) {
   const glm::vec3* p = local_positions_.data() + mesh.offset;
   const std::uint8_t* dirty = vertex_dirty_.data() + mesh.offset;
+  const MovingTri* tris = moving_tris_.data() + mesh.moving_tri_begin;
+  glm::vec3* faces = faces_.data() + mesh.face_begin;
+  std::uint8_t* state = fold_state_.data() + mesh.moving_tri_begin;
+  const std::uint32_t count = mesh.moving_tri_end - mesh.moving_tri_begin;
   folded_.clear();
-  for (std::uint32_t i = mesh.check_tri_begin; i < mesh.check_tri_end; ++i) {
-    const CheckTri& t = check_tris_[i];
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const MovingTri& t = tris[i];
     if (!incremental || (dirty[t.a] | dirty[t.b] | dirty[t.c])) {
       const glm::vec3 face = glm::cross(p[t.b] - p[t.a], p[t.c] - p[t.a]);
-      fold_state_[i] = glm::dot(face, t.rest_normal) < t.limit;
+      faces[i] = face;
+      state[i] = test && glm::dot(face, t.rest_normal) < t.limit;
     }
-    if (fold_state_[i]) folded_.push_back(i);
+    if (state[i]) folded_.push_back(mesh.moving_tri_begin + i);
   }
   if (incremental) std::memset(vertex_dirty_.data() + mesh.offset, 0, mesh.size);
   return static_cast<std::uint32_t>(folded_.size());
 }
 
 void FaceDeformer::recomputeNormals(const Mesh& mesh) {
-  const glm::vec3* p = local_positions_.data() + mesh.offset;
   glm::vec3* n = local_normals_.data() + mesh.offset;
-  for (std::uint32_t i = mesh.normal_vertex_begin; i < mesh.normal_vertex_end; ++i) n[normal_vertices_[i]] = glm::vec3(0);
-  for (std::uint32_t i = mesh.normal_tri_begin; i < mesh.normal_tri_end; ++i) {
-    const NormalTri& t = normal_tris_[i];
-    const glm::vec3 face = glm::cross(p[t.b] - p[t.a], p[t.c] - p[t.a]);
-    if (t.write & 1) n[t.a] += face;
-    if (t.write & 2) n[t.b] += face;
-    if (t.write & 4) n[t.c] += face;
-  }
+  const glm::vec3* faces = faces_.data();
+  const std::uint32_t* offsets = normal_face_offsets_.data();
+  const std::uint32_t* adjacent = normal_faces_.data();
   for (std::uint32_t i = mesh.normal_vertex_begin; i < mesh.normal_vertex_end; ++i) {
-    glm::vec3& normal = n[normal_vertices_[i]];
+    glm::vec3 normal(0.0f);
+    for (std::uint32_t j = offsets[i]; j < offsets[i + 1]; ++j) normal += faces[adjacent[j]];
     const float length = glm::length(normal);
-    normal = length > 0 ? normal / length : glm::vec3(0, 0, 1);
+    n[normal_vertices_[i]] = length > 0 ? normal / length : glm::vec3(0, 0, 1);
   }
 }
 
@@ -298,7 +330,7 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
   const glm::vec3* p = local_positions_.data() + mesh.offset;
   for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) next_scale_[r] = region_scale_[r];
   for (std::uint32_t i : folded_) {
-    const CheckTri& t = check_tris_[i];
+    const MovingTri& t = moving_tris_[i];
     const glm::vec3 e1 = p[t.b] - p[t.a], e2 = p[t.c] - p[t.a];
     const float rest_area2 = glm::dot(t.rest_normal, t.rest_normal);
     const float q = glm::dot(glm::cross(e1, e2), t.rest_normal) / rest_area2;
@@ -418,11 +450,18 @@ void FaceDeformer::apply(const FapValues& faps) {
         const bool guarded = fold_guard_ && (mesh.role == PartRole::kSkin || tongue);
         if (moved && guarded) {
           // After round 0, only the triangles around what the last round moved are tested again.
-          for (int round = 0; round <= kFoldRounds && checkFolds(mesh, round > 0) > 0; ++round) {
+          bool faces_current = false;
+          for (int round = 0; round <= kFoldRounds; ++round) {
+            faces_current = true;
+            if (updateFaces(mesh, true, round > 0) == 0) break;
             if (!limitFolds(mesh, round == kFoldRounds)) break;  // only near-folds that have not turned
+            faces_current = false;
             guard_.rounds = round + 1;
           }
+          if (!faces_current) updateFaces(mesh, false, true);  // the last round's moves
           std::memset(vertex_dirty_.data() + mesh.offset, 0, mesh.size);
+        } else {
+          updateFaces(mesh, false, false);
         }
         recomputeNormals(mesh);  // once, from the final positions
         if (guard_.rounds > 0) {

@@ -128,8 +128,8 @@ class FaceDeformer {
     std::uint32_t region_begin = 0, region_end = 0;
     std::uint32_t touched_begin = 0, touched_end = 0;  // vertices some region may move
     std::uint32_t normal_vertex_begin = 0, normal_vertex_end = 0;
-    std::uint32_t normal_tri_begin = 0, normal_tri_end = 0;
-    std::uint32_t check_tri_begin = 0, check_tri_end = 0;
+    std::uint32_t moving_tri_begin = 0, moving_tri_end = 0;  // into moving_tris_
+    std::uint32_t face_begin = 0;  // into faces_: the moving triangles first, then the still ones
     std::uint32_t lid_begin = 0, lid_end = 0;  // into lid_vertices_
     bool moved_last_frame = false;
   };
@@ -143,14 +143,10 @@ class FaceDeformer {
     std::uint32_t begin, end;  // into table entries
     FdpId fdp;
   };
-  struct NormalTri {
-    std::uint32_t a, b, c;  // mesh-local vertex indices
-    std::uint32_t write;    // bit i set: corner i belongs to the recomputed set
-  };
-  struct CheckTri {         // a triangle the fold guard tests: some corner moves, rest area > 0
+  struct MovingTri {         // a triangle with a corner in some region
     std::uint32_t a, b, c;  // mesh-local vertex indices
     glm::vec3 rest_normal;  // n0 = cross(b - a, c - a) at rest, unnormalized
-    float limit;            // kFoldLimit * |n0|^2
+    float limit;            // kFoldLimit * |n0|^2; -infinity (never folds) when the rest area is 0
   };
   struct LidVertex {         // a skin vertex that the eyelid FAPs move, kept outside its eyeball
     std::uint32_t vertex;    // flat index
@@ -164,11 +160,11 @@ class FaceDeformer {
 
   void poseRigid(const Mesh& mesh, const glm::mat3& rotation, const glm::vec3& centre, const glm::vec3& shift);
   void displace(const Mesh& mesh, bool from_rest_copy);
-  // The fold test over the mesh's guarded triangles (check_tris_), filling folded_; returns its size.
-  // `incremental`: only the triangles with a corner in vertex_dirty_ are tested again, the others
-  // keep the state of the last test (their corners did not move since).
-  std::uint32_t checkFolds(const Mesh& mesh, bool incremental);
-  // Unit normals of the vertices whose normal the regions change, from the posed positions.
+  // The face normals of the mesh's moving triangles into faces_, and with `test` the fold test,
+  // filling folded_ (returns its size). `incremental`: only the triangles with a corner in
+  // vertex_dirty_ are redone, the others keep their face and state (their corners did not move).
+  std::uint32_t updateFaces(const Mesh& mesh, bool test, bool incremental);
+  // Unit normals of the vertices whose normal the regions change: the sum of their faces_.
   void recomputeNormals(const Mesh& mesh);
   // One guard round over folded_: lowers region_scale_ of the regions at fault and moves them back
   // by the difference, marking the vertices it moves in vertex_dirty_. False when it changed nothing.
@@ -185,8 +181,8 @@ class FaceDeformer {
   std::vector<float> region_scale_;                       // per region, this frame's guard scale
   std::vector<std::uint32_t> vertex_region_offsets_;      // per flat vertex + 1: into vertex_regions_
   std::vector<VertexRegion> vertex_regions_;
-  std::vector<std::uint32_t> folded_;                      // check_tris_ indices, this round
-  std::vector<std::uint8_t> fold_state_;                   // per check_tris_: folded at its last test
+  std::vector<std::uint32_t> folded_;                      // moving_tris_ indices, this round
+  std::vector<std::uint8_t> fold_state_;                   // per moving_tris_: folded at its last test
   std::vector<std::uint8_t> vertex_dirty_;                 // per flat vertex: moved by the last guard round
   std::vector<float> fault_;                               // per region: d(dot)/d(scale), scratch
   std::vector<std::uint8_t> fault_listed_;                 // per region: in fault_regions_, scratch
@@ -196,8 +192,10 @@ class FaceDeformer {
   std::vector<RegionRef> regions_;
   std::vector<std::uint32_t> touched_;
   std::vector<std::uint32_t> normal_vertices_;
-  std::vector<NormalTri> normal_tris_;
-  std::vector<CheckTri> check_tris_;
+  std::vector<MovingTri> moving_tris_;
+  std::vector<glm::vec3> faces_;  // per triangle around a moving vertex: cross(b - a, c - a), posed
+  std::vector<std::uint32_t> normal_face_offsets_;  // per normal_vertices_ entry + 1: into normal_faces_
+  std::vector<std::uint32_t> normal_faces_;         // faces_ indices, in triangle order per vertex
   std::vector<glm::vec3> rest_positions_, rest_normals_;
   std::vector<glm::vec3> local_positions_, local_normals_;  // in the head's frame
   std::vector<glm::vec3> posed_positions_, posed_normals_;  // after head rotation
