@@ -191,7 +191,8 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
       for (std::uint32_t r = meshes_[m].region_begin; r < meshes_[m].region_end; ++r) {
         for (std::uint32_t e = regions_[r].begin; e < regions_[r].end; ++e) {
-          vertex_regions_[fill[meshes_[m].offset + entries_[e].vertex]++] = {r, entries_[e].weight};
+          vertex_regions_[fill[meshes_[m].offset + entries_[e].vertex]++] = {r, entries_[e].weight, regions_[r].slot,
+                                                                              regions_[r].axis};
         }
       }
     }
@@ -234,6 +235,18 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     meshes_[m].lid_begin = static_cast<std::uint32_t>(l);
     while (l < lid_vertices_.size() && mesh_of[lid_vertices_[l].vertex] == m) ++l;
     meshes_[m].lid_end = static_cast<std::uint32_t>(l);
+  }
+  // Each lid vertex's regions split by axis (each axis keeps the order of vertex_regions_): the
+  // guard's recomputation then sums three independent runs.
+  lid_term_offsets_.assign(1, 0);
+  for (const LidVertex& lid : lid_vertices_) {
+    for (std::uint8_t axis = 0; axis < 3; ++axis) {
+      for (std::uint32_t j = vertex_region_offsets_[lid.vertex]; j < vertex_region_offsets_[lid.vertex + 1]; ++j) {
+        const VertexRegion& vr = vertex_regions_[j];
+        if (vr.axis == axis) lid_terms_.push_back({vr.weight, vr.slot, vr.region});
+      }
+      lid_term_offsets_.push_back(static_cast<std::uint32_t>(lid_terms_.size()));
+    }
   }
   region_scale_.assign(regions_.size(), 1.0f);
   next_scale_.assign(regions_.size(), 1.0f);
@@ -341,12 +354,11 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
       for (std::uint32_t j = vertex_region_offsets_[v]; j < vertex_region_offsets_[v + 1]; ++j) {
         const VertexRegion& vr = vertex_regions_[j];
         glm::vec3 axis(0.0f);
-        axis[regions_[vr.region].axis] = 1.0f;
+        axis[vr.axis] = 1.0f;
         // d(n)/d(corner k moving along axis), dotted with n0, per unit displacement.
         const glm::vec3 at_b = glm::cross(axis, e2), at_c = glm::cross(e1, axis);
         const glm::vec3 rate = k == 0 ? -(at_b + at_c) : k == 1 ? at_b : at_c;
-        const float g = glm::dot(rate, t.rest_normal) / rest_area2 * vr.weight * amounts_[regions_[vr.region].slot] *
-                        region_scale_[vr.region];
+        const float g = glm::dot(rate, t.rest_normal) / rest_area2 * vr.weight * amounts_[vr.slot] * region_scale_[vr.region];
         if (!fault_listed_[vr.region]) {
           fault_listed_[vr.region] = 1;
           fault_regions_.push_back(vr.region);
@@ -374,6 +386,7 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
   // (Written out rather than through DisplaceJob: the same sum, marking each vertex it moves.)
   glm::vec3* local = local_positions_.data() + mesh.offset;
   std::uint8_t* dirty = vertex_dirty_.data() + mesh.offset;
+  const InfluenceEntry* entries = entries_.data();
   bool changed = false;
   for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
     if (next_scale_[r] == region_scale_[r]) continue;
@@ -382,31 +395,38 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
     const float amount = amounts_[ref.slot] * (next_scale_[r] - region_scale_[r]);
     float* base = &local->x + ref.axis;
     for (std::uint32_t e = ref.begin; e < ref.end; ++e) {
-      const InfluenceEntry& entry = entries_[e];
+      const InfluenceEntry& entry = entries[e];
       base[3 * static_cast<std::size_t>(entry.vertex)] += entry.weight * amount;
       dirty[entry.vertex] = 1;
     }
     region_scale_[r] = next_scale_[r];
   }
-  // The lid vertices were pushed out of the eyeballs (not linear): recomputed from rest.
+  // The lid vertices were pushed out of the eyeballs (not linear): those in a region just changed
+  // are recomputed from rest. (The others hold what this would give them: displace() sums the same
+  // terms in the same order at scale 1, or an earlier round recomputed them at today's scales.)
+  const std::uint8_t* moved = vertex_dirty_.data();
   for (std::uint32_t l = mesh.lid_begin; l < mesh.lid_end; ++l) {
     const LidVertex& lid = lid_vertices_[l];
-    vertex_dirty_[lid.vertex] = 1;
+    if (!moved[lid.vertex]) continue;
     glm::vec3 lid_position = rest_positions_[lid.vertex];
-    for (std::uint32_t j = vertex_region_offsets_[lid.vertex]; j < vertex_region_offsets_[lid.vertex + 1]; ++j) {
-      const VertexRegion& vr = vertex_regions_[j];
-      const RegionRef& ref = regions_[vr.region];
-      lid_position[ref.axis] += vr.weight * amounts_[ref.slot] * region_scale_[vr.region];
+    for (int axis = 0; axis < 3; ++axis) {
+      float sum = lid_position[axis];
+      for (std::uint32_t j = lid_term_offsets_[3 * l + axis]; j < lid_term_offsets_[3 * l + axis + 1]; ++j) {
+        const LidTerm& term = lid_terms_[j];
+        sum += term.weight * amounts_[term.slot] * region_scale_[term.region];
+      }
+      lid_position[axis] = sum;
     }
     local_positions_[lid.vertex] = lid_position;
   }
-  pushLidsOut(mesh);
+  pushLidsOut(mesh, true);
   return changed;
 }
 
-void FaceDeformer::pushLidsOut(const Mesh& mesh) {
+void FaceDeformer::pushLidsOut(const Mesh& mesh, bool only_dirty) {
   for (std::uint32_t l = mesh.lid_begin; l < mesh.lid_end; ++l) {
     const LidVertex& lid = lid_vertices_[l];
+    if (only_dirty && !vertex_dirty_[lid.vertex]) continue;
     const glm::vec3 centre = lid.eye == 0 ? rigid_.left_eye_centre : rigid_.right_eye_centre;
     glm::vec3& p = local_positions_[lid.vertex];
     const float distance = glm::distance(p, centre);

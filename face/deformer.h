@@ -156,6 +156,8 @@ class FaceDeformer {
   struct VertexRegion {     // vertex v is in region `region` with `weight`
     std::uint32_t region;
     float weight;
+    std::uint32_t slot;     // the region's (copied: the guard reads them per corner)
+    std::uint8_t axis;
   };
 
   void poseRigid(const Mesh& mesh, const glm::mat3& rotation, const glm::vec3& centre, const glm::vec3& shift);
@@ -169,7 +171,8 @@ class FaceDeformer {
   // One guard round over folded_: lowers region_scale_ of the regions at fault and moves them back
   // by the difference, marking the vertices it moves in vertex_dirty_. False when it changed nothing.
   bool limitFolds(const Mesh& mesh, bool last_round);
-  void pushLidsOut(const Mesh& mesh);
+  // Keeps the mesh's lid vertices outside their eyeballs; `only_dirty`: those in vertex_dirty_.
+  void pushLidsOut(const Mesh& mesh, bool only_dirty = false);
 
   const FaceModel* model_;
   std::vector<InfluenceEntry> entries_;
@@ -178,6 +181,12 @@ class FaceDeformer {
   std::vector<Term> terms_;
   std::vector<float> amounts_;
   std::vector<LidVertex> lid_vertices_;
+  struct LidTerm {           // lid_position[axis] += weight * amounts_[slot] * region_scale_[region]
+    float weight;
+    std::uint32_t slot, region;
+  };
+  std::vector<std::uint32_t> lid_term_offsets_;  // per lid vertex and axis (3 l + axis) + 1: into lid_terms_
+  std::vector<LidTerm> lid_terms_;               // a lid vertex's regions (vertex_regions_ order) by axis
   std::vector<float> region_scale_;                       // per region, this frame's guard scale
   std::vector<std::uint32_t> vertex_region_offsets_;      // per flat vertex + 1: into vertex_regions_
   std::vector<VertexRegion> vertex_regions_;
