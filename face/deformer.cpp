@@ -254,7 +254,7 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
   fault_listed_.assign(regions_.size(), 0);
   fault_regions_.reserve(regions_.size());
   if (normal_face_offsets_.empty()) normal_face_offsets_.push_back(0);
-  folded_.reserve(moving_tris_.size());
+  folded_.assign(moving_tris_.size(), 0);
   fold_state_.assign(moving_tris_.size(), 0);
   vertex_dirty_.assign(total, 0);
   if (rigid_.has_jaw) {
@@ -279,24 +279,36 @@ void FaceDeformer::poseRigid(const Mesh& mesh, const glm::mat3& rotation, const 
 }
 
 std::uint32_t FaceDeformer::updateFaces(const Mesh& mesh, bool test, bool incremental) {
+  if (test) return incremental ? updateFacesOf<true, true>(mesh) : updateFacesOf<true, false>(mesh);
+  return incremental ? updateFacesOf<false, true>(mesh) : updateFacesOf<false, false>(mesh);
+}
+
+template <bool kTest, bool kIncremental>
+std::uint32_t FaceDeformer::updateFacesOf(const Mesh& mesh) {
   const glm::vec3* p = local_positions_.data() + mesh.offset;
   const std::uint8_t* dirty = vertex_dirty_.data() + mesh.offset;
   const MovingTri* tris = moving_tris_.data() + mesh.moving_tri_begin;
   glm::vec3* faces = faces_.data() + mesh.face_begin;
   std::uint8_t* state = fold_state_.data() + mesh.moving_tri_begin;
-  const std::uint32_t count = mesh.moving_tri_end - mesh.moving_tri_begin;
-  folded_.clear();
+  std::uint32_t* folded = folded_.data();
+  const std::uint32_t count = mesh.moving_tri_end - mesh.moving_tri_begin, first = mesh.moving_tri_begin;
+  std::uint32_t found = 0;
   for (std::uint32_t i = 0; i < count; ++i) {
     const MovingTri& t = tris[i];
-    if (!incremental || (dirty[t.a] | dirty[t.b] | dirty[t.c])) {
+    bool folds;
+    if (!kIncremental || (dirty[t.a] | dirty[t.b] | dirty[t.c])) {
       const glm::vec3 face = glm::cross(p[t.b] - p[t.a], p[t.c] - p[t.a]);
       faces[i] = face;
-      state[i] = test && glm::dot(face, t.rest_normal) < t.limit;
+      folds = kTest && glm::dot(face, t.rest_normal) < t.limit;
+      state[i] = folds;
+    } else {
+      folds = state[i];
     }
-    if (state[i]) folded_.push_back(mesh.moving_tri_begin + i);
+    if (kTest && folds) folded[found++] = first + i;
   }
-  if (incremental) std::memset(vertex_dirty_.data() + mesh.offset, 0, mesh.size);
-  return static_cast<std::uint32_t>(folded_.size());
+  if (kIncremental) std::memset(vertex_dirty_.data() + mesh.offset, 0, mesh.size);
+  folded_count_ = found;
+  return found;
 }
 
 void FaceDeformer::recomputeNormals(const Mesh& mesh) {
@@ -342,23 +354,29 @@ void FaceDeformer::displace(const Mesh& mesh, bool from_rest_copy) {
 bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
   const glm::vec3* p = local_positions_.data() + mesh.offset;
   for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) next_scale_[r] = region_scale_[r];
-  for (std::uint32_t i : folded_) {
+  for (std::uint32_t f = 0; f < folded_count_; ++f) {
+    const std::uint32_t i = folded_[f];
     const MovingTri& t = moving_tris_[i];
     const glm::vec3 e1 = p[t.b] - p[t.a], e2 = p[t.c] - p[t.a];
     const float rest_area2 = glm::dot(t.rest_normal, t.rest_normal);
     const float q = glm::dot(glm::cross(e1, e2), t.rest_normal) / rest_area2;
     fault_regions_.clear();
+    // d(n)/d(corner k moving along axis), dotted with n0, per unit displacement: 9 values.
+    float rate[3][3];
+    for (int axis_index = 0; axis_index < 3; ++axis_index) {
+      glm::vec3 axis(0.0f);
+      axis[axis_index] = 1.0f;
+      const glm::vec3 at_b = glm::cross(axis, e2), at_c = glm::cross(e1, axis);
+      rate[0][axis_index] = glm::dot(-(at_b + at_c), t.rest_normal) / rest_area2;
+      rate[1][axis_index] = glm::dot(at_b, t.rest_normal) / rest_area2;
+      rate[2][axis_index] = glm::dot(at_c, t.rest_normal) / rest_area2;
+    }
     const std::uint32_t corners[3] = {t.a, t.b, t.c};
     for (int k = 0; k < 3; ++k) {
       const std::size_t v = mesh.offset + corners[k];
       for (std::uint32_t j = vertex_region_offsets_[v]; j < vertex_region_offsets_[v + 1]; ++j) {
         const VertexRegion& vr = vertex_regions_[j];
-        glm::vec3 axis(0.0f);
-        axis[vr.axis] = 1.0f;
-        // d(n)/d(corner k moving along axis), dotted with n0, per unit displacement.
-        const glm::vec3 at_b = glm::cross(axis, e2), at_c = glm::cross(e1, axis);
-        const glm::vec3 rate = k == 0 ? -(at_b + at_c) : k == 1 ? at_b : at_c;
-        const float g = glm::dot(rate, t.rest_normal) / rest_area2 * vr.weight * amounts_[vr.slot] * region_scale_[vr.region];
+        const float g = rate[k][vr.axis] * vr.weight * amounts_[vr.slot] * region_scale_[vr.region];
         if (!fault_listed_[vr.region]) {
           fault_listed_[vr.region] = 1;
           fault_regions_.push_back(vr.region);

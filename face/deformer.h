@@ -166,6 +166,8 @@ class FaceDeformer {
   // filling folded_ (returns its size). `incremental`: only the triangles with a corner in
   // vertex_dirty_ are redone, the others keep their face and state (their corners did not move).
   std::uint32_t updateFaces(const Mesh& mesh, bool test, bool incremental);
+  template <bool kTest, bool kIncremental>
+  std::uint32_t updateFacesOf(const Mesh& mesh);
   // Unit normals of the vertices whose normal the regions change: the sum of their faces_.
   void recomputeNormals(const Mesh& mesh);
   // One guard round over folded_: lowers region_scale_ of the regions at fault and moves them back
@@ -190,7 +192,8 @@ class FaceDeformer {
   std::vector<float> region_scale_;                       // per region, this frame's guard scale
   std::vector<std::uint32_t> vertex_region_offsets_;      // per flat vertex + 1: into vertex_regions_
   std::vector<VertexRegion> vertex_regions_;
-  std::vector<std::uint32_t> folded_;                      // moving_tris_ indices, this round
+  std::vector<std::uint32_t> folded_;                      // moving_tris_ indices, this round: the first
+  std::uint32_t folded_count_ = 0;                         // folded_count_ (sized for all of them)
   std::vector<std::uint8_t> fold_state_;                   // per moving_tris_: folded at its last test
   std::vector<std::uint8_t> vertex_dirty_;                 // per flat vertex: moved by the last guard round
   std::vector<float> fault_;                               // per region: d(dot)/d(scale), scratch
