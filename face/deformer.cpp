@@ -7,6 +7,10 @@
 #include <limits>
 #include <map>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace mien::face {
 namespace {
 
@@ -66,6 +70,7 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     }
   }
   local_positions_ = rest_positions_;
+  local_positions_.emplace_back(0.0f);  // padding: the face kernel reads 16 bytes per vertex
   local_normals_ = rest_normals_;
   posed_positions_ = rest_positions_;
   posed_normals_ = rest_normals_;
@@ -135,7 +140,7 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     // triangle order, a triangle once per corner it has there.
     const auto& rest = model.meshes[m].positions;
     std::vector<std::uint32_t> face_of(triangles.size(), 0);
-    std::vector<glm::vec3> still_faces;
+    std::vector<glm::vec4> still_faces;
     std::uint32_t moving = 0;
     for (const glm::uvec3& t : triangles) moving += touched[t.x] || touched[t.y] || touched[t.z];
     for (std::size_t i = 0; i < triangles.size(); ++i) {
@@ -149,11 +154,11 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
                                 rest_area2 > 0 ? kFoldLimit * rest_area2 : -std::numeric_limits<float>::infinity()});
       } else {
         face_of[i] = mesh.face_begin + moving + static_cast<std::uint32_t>(still_faces.size());
-        still_faces.push_back(rest_normal);
+        still_faces.emplace_back(rest_normal, 0.0f);
       }
     }
     mesh.moving_tri_end = static_cast<std::uint32_t>(moving_tris_.size());
-    faces_.resize(faces_.size() + moving, glm::vec3(0));
+    faces_.resize(faces_.size() + moving, glm::vec4(0));
     faces_.insert(faces_.end(), still_faces.begin(), still_faces.end());
     std::vector<std::uint32_t> vertex_slot(mesh.size, 0);  // affected vertex -> its normal_vertices_ entry
     for (std::uint32_t i = mesh.normal_vertex_begin; i < mesh.normal_vertex_end; ++i) vertex_slot[normal_vertices_[i]] = i;
@@ -288,7 +293,7 @@ std::uint32_t FaceDeformer::updateFacesOf(const Mesh& mesh) {
   const glm::vec3* p = local_positions_.data() + mesh.offset;
   const std::uint8_t* dirty = vertex_dirty_.data() + mesh.offset;
   const MovingTri* tris = moving_tris_.data() + mesh.moving_tri_begin;
-  glm::vec3* faces = faces_.data() + mesh.face_begin;
+  glm::vec4* faces = faces_.data() + mesh.face_begin;
   std::uint8_t* state = fold_state_.data() + mesh.moving_tri_begin;
   std::uint32_t* folded = folded_.data();
   const std::uint32_t count = mesh.moving_tri_end - mesh.moving_tri_begin, first = mesh.moving_tri_begin;
@@ -297,9 +302,27 @@ std::uint32_t FaceDeformer::updateFacesOf(const Mesh& mesh) {
     const MovingTri& t = tris[i];
     bool folds;
     if (!kIncremental || (dirty[t.a] | dirty[t.b] | dirty[t.c])) {
+#if defined(__SSE2__)
+      // glm::cross and glm::dot lane by lane, in their order of operations (the same bits); a
+      // 16-byte load takes x, y, z and the next vertex's x (local_positions_ has a padding vertex).
+      const __m128 a = _mm_loadu_ps(&p[t.a].x), b = _mm_loadu_ps(&p[t.b].x), c = _mm_loadu_ps(&p[t.c].x);
+      const __m128 e1 = _mm_sub_ps(b, a), e2 = _mm_sub_ps(c, a);
+      const __m128 e1_yzx = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 0, 2, 1)), e1_zxy = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 1, 0, 2));
+      const __m128 e2_yzx = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 0, 2, 1)), e2_zxy = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 1, 0, 2));
+      const __m128 xyz = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
+      const __m128 face = _mm_and_ps(_mm_sub_ps(_mm_mul_ps(e1_yzx, e2_zxy), _mm_mul_ps(e1_zxy, e2_yzx)), xyz);
+      _mm_storeu_ps(&faces[i].x, face);
+      folds = false;
+      if constexpr (kTest) {
+        const __m128 m = _mm_mul_ps(face, _mm_loadu_ps(&t.rest_normal.x));  // lane 3: 0 * limit
+        const float dot = (_mm_cvtss_f32(m) + _mm_cvtss_f32(_mm_shuffle_ps(m, m, 1))) + _mm_cvtss_f32(_mm_movehl_ps(m, m));
+        folds = dot < t.limit;
+      }
+#else
       const glm::vec3 face = glm::cross(p[t.b] - p[t.a], p[t.c] - p[t.a]);
-      faces[i] = face;
+      faces[i] = glm::vec4(face, 0.0f);
       folds = kTest && glm::dot(face, t.rest_normal) < t.limit;
+#endif
       state[i] = folds;
     } else {
       folds = state[i];
@@ -313,12 +336,18 @@ std::uint32_t FaceDeformer::updateFacesOf(const Mesh& mesh) {
 
 void FaceDeformer::recomputeNormals(const Mesh& mesh) {
   glm::vec3* n = local_normals_.data() + mesh.offset;
-  const glm::vec3* faces = faces_.data();
+  const glm::vec4* faces = faces_.data();
   const std::uint32_t* offsets = normal_face_offsets_.data();
   const std::uint32_t* adjacent = normal_faces_.data();
   for (std::uint32_t i = mesh.normal_vertex_begin; i < mesh.normal_vertex_end; ++i) {
+#if defined(__SSE2__)
+    __m128 sum = _mm_setzero_ps();
+    for (std::uint32_t j = offsets[i]; j < offsets[i + 1]; ++j) sum = _mm_add_ps(sum, _mm_loadu_ps(&faces[adjacent[j]].x));
+    const glm::vec3 normal(_mm_cvtss_f32(sum), _mm_cvtss_f32(_mm_shuffle_ps(sum, sum, 1)), _mm_cvtss_f32(_mm_movehl_ps(sum, sum)));
+#else
     glm::vec3 normal(0.0f);
-    for (std::uint32_t j = offsets[i]; j < offsets[i + 1]; ++j) normal += faces[adjacent[j]];
+    for (std::uint32_t j = offsets[i]; j < offsets[i + 1]; ++j) normal += glm::vec3(faces[adjacent[j]]);
+#endif
     const float length = glm::length(normal);
     n[normal_vertices_[i]] = length > 0 ? normal / length : glm::vec3(0, 0, 1);
   }
@@ -545,7 +574,7 @@ void FaceDeformer::apply(const FapValues& faps) {
   if (head_turned_) {
     const glm::mat3 rotation = rotationY(yaw) * rotationX(pitch) * rotationZ(roll);
     const glm::vec3 pivot = rigid_.neck_pivot;
-    for (std::size_t i = 0; i < local_positions_.size(); ++i) {
+    for (std::size_t i = 0; i < rest_positions_.size(); ++i) {
       posed_positions_[i] = pivot + rotation * (local_positions_[i] - pivot);
       posed_normals_[i] = rotation * local_normals_[i];
     }

@@ -147,7 +147,7 @@ class FaceDeformer {
     std::uint32_t a, b, c;  // mesh-local vertex indices
     glm::vec3 rest_normal;  // n0 = cross(b - a, c - a) at rest, unnormalized
     float limit;            // kFoldLimit * |n0|^2; -infinity (never folds) when the rest area is 0
-  };
+  };                        // (rest_normal and limit adjacent: the face kernel loads them as 16 bytes)
   struct LidVertex {         // a skin vertex that the eyelid FAPs move, kept outside its eyeball
     std::uint32_t vertex;    // flat index
     std::uint8_t eye;        // 0 left, 1 right
@@ -205,11 +205,11 @@ class FaceDeformer {
   std::vector<std::uint32_t> touched_;
   std::vector<std::uint32_t> normal_vertices_;
   std::vector<MovingTri> moving_tris_;
-  std::vector<glm::vec3> faces_;  // per triangle around a moving vertex: cross(b - a, c - a), posed
+  std::vector<glm::vec4> faces_;  // per triangle around a moving vertex: cross(b - a, c - a), posed; w = 0
   std::vector<std::uint32_t> normal_face_offsets_;  // per normal_vertices_ entry + 1: into normal_faces_
   std::vector<std::uint32_t> normal_faces_;         // faces_ indices, in triangle order per vertex
   std::vector<glm::vec3> rest_positions_, rest_normals_;
-  std::vector<glm::vec3> local_positions_, local_normals_;  // in the head's frame
+  std::vector<glm::vec3> local_positions_, local_normals_;  // in the head's frame (positions: + 1 padding)
   std::vector<glm::vec3> posed_positions_, posed_normals_;  // after head rotation
   bool head_turned_ = false;
   bool fold_guard_ = true;
