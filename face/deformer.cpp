@@ -241,16 +241,32 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     while (l < lid_vertices_.size() && mesh_of[lid_vertices_[l].vertex] == m) ++l;
     meshes_[m].lid_end = static_cast<std::uint32_t>(l);
   }
-  // Each lid vertex's regions split by axis (each axis keeps the order of vertex_regions_): the
-  // guard's recomputation then sums three independent runs.
-  lid_term_offsets_.assign(1, 0);
-  for (const LidVertex& lid : lid_vertices_) {
-    for (std::uint8_t axis = 0; axis < 3; ++axis) {
-      for (std::uint32_t j = vertex_region_offsets_[lid.vertex]; j < vertex_region_offsets_[lid.vertex + 1]; ++j) {
-        const VertexRegion& vr = vertex_regions_[j];
-        if (vr.axis == axis) lid_terms_.push_back({vr.weight, vr.slot, vr.region});
+  // Each lid vertex once in lid_sums_, and per region the lid vertices it moves (the guard sums
+  // each axis of a lid vertex in region order, as vertex_regions_ lists them).
+  {
+    std::vector<std::uint32_t> sum_of(total, std::numeric_limits<std::uint32_t>::max());
+    for (Mesh& mesh : meshes_) {
+      mesh.lid_sum_begin = static_cast<std::uint32_t>(lid_sum_vertex_.size());
+      for (std::uint32_t l = mesh.lid_begin; l < mesh.lid_end; ++l) {
+        const std::uint32_t v = lid_vertices_[l].vertex;
+        if (sum_of[v] == std::numeric_limits<std::uint32_t>::max()) {
+          sum_of[v] = static_cast<std::uint32_t>(lid_sum_vertex_.size());
+          lid_sum_vertex_.push_back(v);
+        }
+        lid_sum_of_.push_back(sum_of[v]);
       }
-      lid_term_offsets_.push_back(static_cast<std::uint32_t>(lid_terms_.size()));
+      mesh.lid_sum_end = static_cast<std::uint32_t>(lid_sum_vertex_.size());
+    }
+    lid_sums_.assign(lid_sum_vertex_.size(), glm::vec3(0));
+    lid_entry_offsets_.assign(1, 0);
+    for (const Mesh& mesh : meshes_) {
+      for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
+        for (std::uint32_t e = regions_[r].begin; e < regions_[r].end; ++e) {
+          const std::uint32_t sum = sum_of[mesh.offset + entries_[e].vertex];
+          if (sum != std::numeric_limits<std::uint32_t>::max()) lid_entries_.push_back({sum, entries_[e].weight});
+        }
+        lid_entry_offsets_.push_back(static_cast<std::uint32_t>(lid_entries_.size()));
+      }
     }
   }
   region_scale_.assign(regions_.size(), 1.0f);
@@ -343,13 +359,25 @@ void FaceDeformer::recomputeNormals(const Mesh& mesh) {
 #if defined(__SSE2__)
     __m128 sum = _mm_setzero_ps();
     for (std::uint32_t j = offsets[i]; j < offsets[i + 1]; ++j) sum = _mm_add_ps(sum, _mm_loadu_ps(&faces[adjacent[j]].x));
-    const glm::vec3 normal(_mm_cvtss_f32(sum), _mm_cvtss_f32(_mm_shuffle_ps(sum, sum, 1)), _mm_cvtss_f32(_mm_movehl_ps(sum, sum)));
+    // glm::length, then normal / length in one division of the three lanes (the divider is the
+    // bottleneck here; each lane is the same IEEE quotient).
+    const __m128 square = _mm_mul_ps(sum, sum);
+    const float length = std::sqrt((_mm_cvtss_f32(square) + _mm_cvtss_f32(_mm_shuffle_ps(square, square, 1))) +
+                                   _mm_cvtss_f32(_mm_movehl_ps(square, square)));
+    glm::vec3& normal = n[normal_vertices_[i]];
+    if (length > 0) {
+      const __m128 unit = _mm_div_ps(sum, _mm_set1_ps(length));
+      _mm_storel_pi(reinterpret_cast<__m64*>(&normal.x), unit);
+      normal.z = _mm_cvtss_f32(_mm_movehl_ps(unit, unit));
+    } else {
+      normal = glm::vec3(0, 0, 1);
+    }
 #else
     glm::vec3 normal(0.0f);
     for (std::uint32_t j = offsets[i]; j < offsets[i + 1]; ++j) normal += glm::vec3(faces[adjacent[j]]);
-#endif
     const float length = glm::length(normal);
     n[normal_vertices_[i]] = length > 0 ? normal / length : glm::vec3(0, 0, 1);
+#endif
   }
 }
 
@@ -451,20 +479,21 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
   // The lid vertices were pushed out of the eyeballs (not linear): those in a region just changed
   // are recomputed from rest. (The others hold what this would give them: displace() sums the same
   // terms in the same order at scale 1, or an earlier round recomputed them at today's scales.)
-  const std::uint8_t* moved = vertex_dirty_.data();
-  for (std::uint32_t l = mesh.lid_begin; l < mesh.lid_end; ++l) {
-    const LidVertex& lid = lid_vertices_[l];
-    if (!moved[lid.vertex]) continue;
-    glm::vec3 lid_position = rest_positions_[lid.vertex];
-    for (int axis = 0; axis < 3; ++axis) {
-      float sum = lid_position[axis];
-      for (std::uint32_t j = lid_term_offsets_[3 * l + axis]; j < lid_term_offsets_[3 * l + axis + 1]; ++j) {
-        const LidTerm& term = lid_terms_[j];
-        sum += term.weight * amounts_[term.slot] * region_scale_[term.region];
+  if (mesh.lid_sum_end > mesh.lid_sum_begin) {
+    for (std::uint32_t u = mesh.lid_sum_begin; u < mesh.lid_sum_end; ++u) lid_sums_[u] = rest_positions_[lid_sum_vertex_[u]];
+    for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
+      const float amount = amounts_[regions_[r].slot], scale = region_scale_[r];
+      float* base = &lid_sums_.data()->x + regions_[r].axis;
+      for (std::uint32_t j = lid_entry_offsets_[r]; j < lid_entry_offsets_[r + 1]; ++j) {
+        const LidEntry& entry = lid_entries_[j];
+        base[3 * static_cast<std::size_t>(entry.sum)] += entry.weight * amount * scale;
       }
-      lid_position[axis] = sum;
     }
-    local_positions_[lid.vertex] = lid_position;
+    const std::uint8_t* moved = vertex_dirty_.data();
+    for (std::uint32_t l = mesh.lid_begin; l < mesh.lid_end; ++l) {
+      const std::uint32_t v = lid_vertices_[l].vertex;
+      if (moved[v]) local_positions_[v] = lid_sums_[lid_sum_of_[l]];
+    }
   }
   pushLidsOut(mesh, true);
   return changed;

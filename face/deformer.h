@@ -131,6 +131,7 @@ class FaceDeformer {
     std::uint32_t moving_tri_begin = 0, moving_tri_end = 0;  // into moving_tris_
     std::uint32_t face_begin = 0;  // into faces_: the moving triangles first, then the still ones
     std::uint32_t lid_begin = 0, lid_end = 0;  // into lid_vertices_
+    std::uint32_t lid_sum_begin = 0, lid_sum_end = 0;  // into lid_sums_
     bool moved_last_frame = false;
   };
   struct Term {  // amount[slot] += faps[fap_index] * scale
@@ -183,12 +184,16 @@ class FaceDeformer {
   std::vector<Term> terms_;
   std::vector<float> amounts_;
   std::vector<LidVertex> lid_vertices_;
-  struct LidTerm {           // lid_position[axis] += weight * amounts_[slot] * region_scale_[region]
+  // The guard recomputes the lid vertices region by region, into lid_sums_ (one per lid vertex).
+  struct LidEntry {
+    std::uint32_t sum;  // into lid_sums_
     float weight;
-    std::uint32_t slot, region;
   };
-  std::vector<std::uint32_t> lid_term_offsets_;  // per lid vertex and axis (3 l + axis) + 1: into lid_terms_
-  std::vector<LidTerm> lid_terms_;               // a lid vertex's regions (vertex_regions_ order) by axis
+  std::vector<std::uint32_t> lid_entry_offsets_;  // per region + 1: into lid_entries_
+  std::vector<LidEntry> lid_entries_;             // the region's lid vertices
+  std::vector<std::uint32_t> lid_sum_of_;         // per lid_vertices_ entry: its lid_sums_ slot
+  std::vector<std::uint32_t> lid_sum_vertex_;     // per lid_sums_ slot: the flat vertex
+  std::vector<glm::vec3> lid_sums_;               // scratch
   std::vector<float> region_scale_;                       // per region, this frame's guard scale
   std::vector<std::uint32_t> vertex_region_offsets_;      // per flat vertex + 1: into vertex_regions_
   std::vector<VertexRegion> vertex_regions_;
