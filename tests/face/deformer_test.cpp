@@ -280,6 +280,59 @@ TEST(Deformer, FoldGuardStopsFoldsAndLeavesOrdinaryFramesExact) {
   EXPECT_NEAR(deformer.featurePoint({4, 1}).x, brow.x - 40 * deformer.fapu().es, 1e-6f);
 }
 
+// Every FAP at 600 FAPU folds the procedural face in many places: the guard's rounds (incremental
+// after the first) must leave no flipped triangle, and the normals of the final pose, not of a
+// round's: each mesh's normals are those computeNormals gives for its posed positions.
+TEST(Deformer, FoldGuardRoundsEndWithNormalsOfTheFinalPose) {
+  const FaceModel face = proceduralFace({.columns = 41});
+  FaceDeformer deformer(face, buildInfluence(face));
+  FapValues values{};
+  for (int k = 3; k <= kFapCount; ++k) values[static_cast<std::size_t>(k - 1)] = 600.0f * std::sin(0.7f * static_cast<float>(k));
+  for (int k : {48, 49, 50}) values[static_cast<std::size_t>(k - 1)] = 0;  // normals in the head's frame
+  deformer.apply(values);
+  EXPECT_GE(deformer.lastFoldGuard().rounds, 3);
+  EXPECT_EQ(test::flippedTriangles(face, deformer, values), 0);
+  for (std::size_t m = 0; m < face.meshes.size(); ++m) {
+    if (face.meshes[m].role != PartRole::kSkin && face.meshes[m].role != PartRole::kTongue) continue;
+    const std::vector<glm::vec3> expected = computeNormals(deformer.positions(m), face.meshes[m].triangles);
+    float worst = 0;
+    for (std::size_t v = 0; v < expected.size(); ++v) worst = std::max(worst, glm::distance(deformer.normals(m)[v], expected[v]));
+    EXPECT_LT(worst, 1e-5f) << "mesh " << m;
+  }
+}
+
+// The guard's per-frame state (scales, fold states, moved marks, lid sums) starts afresh: a frame
+// gives the same pose whatever came before it.
+TEST(Deformer, AFrameDoesNotDependOnThePreviousOne) {
+  const FaceModel face = proceduralFace({.columns = 41});
+  FaceDeformer deformer(face, buildInfluence(face));
+  FapValues strong{}, other{};
+  for (int k = 3; k <= kFapCount; ++k) {
+    strong[static_cast<std::size_t>(k - 1)] = 600.0f * std::sin(0.7f * static_cast<float>(k));
+    other[static_cast<std::size_t>(k - 1)] = 300.0f * std::cos(1.3f * static_cast<float>(k));
+  }
+  const auto pose = [&] {
+    std::vector<glm::vec3> out;
+    for (std::size_t m = 0; m < face.meshes.size(); ++m) {
+      out.insert(out.end(), deformer.positions(m).begin(), deformer.positions(m).end());
+      out.insert(out.end(), deformer.normals(m).begin(), deformer.normals(m).end());
+    }
+    return out;
+  };
+  deformer.apply(strong);
+  const std::vector<glm::vec3> first = pose();
+  const FoldGuardReport report = deformer.lastFoldGuard();
+  ASSERT_GT(report.rounds, 0);
+  for (const FapValues& before : {other, FapValues{}, faps({{37, 4000}}), strong}) {
+    deformer.apply(before);
+    deformer.apply(strong);
+    EXPECT_EQ(pose(), first);
+    EXPECT_EQ(deformer.lastFoldGuard().rounds, report.rounds);
+    EXPECT_EQ(deformer.lastFoldGuard().limited_regions, report.limited_regions);
+    EXPECT_EQ(deformer.lastFoldGuard().smallest_scale, report.smallest_scale);
+  }
+}
+
 // With the guard off the same squeeze turns the skin over and the brow goes all the way.
 TEST(Deformer, FoldGuardCanBeTurnedOffToMeasureTheRig) {
   const FaceModel face = proceduralFace({.columns = 31});
