@@ -44,15 +44,24 @@
 // for this frame, just enough by the linearization to reach kFoldTarget, and the mesh is displaced
 // again (by the difference); at most kFoldRounds rounds, then the regions still at fault are
 // stopped. It guards the skin and the tongue; parts riding on the skin follow their own copies of
-// its regions unguarded. A frame that folds nothing costs one dot product per moved triangle
-// more; each round costs about one more normal pass. lastFoldGuard() reports what it did.
+// its regions unguarded. lastFoldGuard() reports what it did.
+// Cost: the test rides on the face normals that the vertex normals need anyway, so a frame that
+// folds nothing costs one dot product per moved triangle more. A round moves only the regions it
+// scaled (by the difference), recomputes only the lid vertices in them, and tests again only the
+// triangles with a corner it moved: a triangle's test depends on its corners alone, so the result
+// is the same, bit for bit, as testing every moved triangle each round. The vertex normals are
+// summed once, from the final faces. At 100k vertices (procedural face, every FAP at 150 FAPU,
+// influence_bench) a round costs about as much as the frame's first displacement and face pass
+// (its regions cover most of the skin); see the benchmark for figures.
 //
 // Pupil dilation (29, 30) changes no geometry (it belongs to the eye texture): it does nothing.
 // A part the model lacks makes its FAPs do nothing; the builder warned about it once.
 //
 // Frame loop contract (style-anchors habits 3-4): the constructor allocates every buffer; apply()
 // allocates nothing, throws nothing, and costs in proportion to the influenced vertices (plus a
-// pass over every vertex when the head turns).
+// pass over every vertex when the head turns). The face and normal kernels use SSE2 where the
+// compiler offers it, computing glm's expressions lane by lane in glm's order (the same bits as
+// the scalar code beside them).
 #pragma once
 
 #include <cstddef>
