@@ -202,19 +202,27 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
       }
     }
   }
-  // The lids and the eyeballs they slide on.
+  // The lids and the eyeballs they slide on; per mesh, its lid vertices in one run (the left eye's,
+  // then the right eye's: a vertex under both lids is pushed out of both, in that order).
+  float radius[2] = {0, 0};
+  bool eye_present[2] = {false, false};
   for (int eye = 0; eye < 2; ++eye) {
-    const bool has = eye == 0 ? rigid_.has_left_eye : rigid_.has_right_eye;
-    const PartRole role = eye == 0 ? PartRole::kLeftEye : PartRole::kRightEye;
+    const SubMesh* ball = model.part(eye == 0 ? PartRole::kLeftEye : PartRole::kRightEye);
+    eye_present[eye] = (eye == 0 ? rigid_.has_left_eye : rigid_.has_right_eye) && ball;
     const glm::vec3 centre = eye == 0 ? rigid_.left_eye_centre : rigid_.right_eye_centre;
-    const SubMesh* ball = model.part(role);
-    if (!has || !ball) continue;
-    float radius = 0;
-    for (const glm::vec3& p : ball->positions) radius = std::max(radius, glm::distance(p, centre));
-    std::vector<char> seen(total, 0);
-    for (std::size_t m = 0; m < meshes_.size(); ++m) {
-      // The skin, and the parts riding on it (eyelashes: skin_attachment.h), but not the tongue.
-      if (!meshes_[m].deformable || static_cast<std::int32_t>(m) == rigid_.tongue_mesh) continue;
+    if (eye_present[eye]) {
+      for (const glm::vec3& p : ball->positions) radius[eye] = std::max(radius[eye], glm::distance(p, centre));
+    }
+  }
+  std::vector<char> seen(total, 0);
+  for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    meshes_[m].lid_begin = meshes_[m].lid_end = static_cast<std::uint32_t>(lid_vertices_.size());
+    // The skin, and the parts riding on it (eyelashes: skin_attachment.h), but not the tongue.
+    if (!meshes_[m].deformable || static_cast<std::int32_t>(m) == rigid_.tongue_mesh) continue;
+    for (int eye = 0; eye < 2; ++eye) {
+      if (!eye_present[eye]) continue;
+      const glm::vec3 centre = eye == 0 ? rigid_.left_eye_centre : rigid_.right_eye_centre;
+      std::fill_n(seen.begin() + static_cast<std::ptrdiff_t>(meshes_[m].offset), meshes_[m].size, 0);
       for (std::uint32_t r = meshes_[m].region_begin; r < meshes_[m].region_end; ++r) {
         const FdpId fdp = regions_[r].fdp;
         if (!(fdp.group == 3 && fdp.index >= 1 && fdp.index <= 4 && (fdp.index % 2 == 1) == (eye == 0))) continue;
@@ -224,22 +232,11 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
           seen[flat] = 1;
           const float rest = glm::distance(rest_positions_[flat], centre);
           lid_vertices_.push_back({static_cast<std::uint32_t>(flat), static_cast<std::uint8_t>(eye),
-                                   std::min(rest, 1.05f * radius)});
+                                   std::min(rest, 1.05f * radius[eye])});
         }
       }
     }
-  }
-  // Per mesh, its lid vertices in one run (stable: a vertex under both eyes' lids keeps its order).
-  std::vector<std::uint32_t> mesh_of(total);
-  for (std::size_t m = 0; m < meshes_.size(); ++m) {
-    std::fill_n(mesh_of.begin() + static_cast<std::ptrdiff_t>(meshes_[m].offset), meshes_[m].size, static_cast<std::uint32_t>(m));
-  }
-  std::stable_sort(lid_vertices_.begin(), lid_vertices_.end(),
-                   [&](const LidVertex& a, const LidVertex& b) { return mesh_of[a.vertex] < mesh_of[b.vertex]; });
-  for (std::size_t m = 0, l = 0; m < meshes_.size(); ++m) {
-    meshes_[m].lid_begin = static_cast<std::uint32_t>(l);
-    while (l < lid_vertices_.size() && mesh_of[lid_vertices_[l].vertex] == m) ++l;
-    meshes_[m].lid_end = static_cast<std::uint32_t>(l);
+    meshes_[m].lid_end = static_cast<std::uint32_t>(lid_vertices_.size());
   }
   // Each lid vertex once in lid_sums_, and per region the lid vertices it moves (the guard sums
   // each axis of a lid vertex in region order, as vertex_regions_ lists them).
