@@ -87,7 +87,8 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
   for (const FapInfo& fap : fapTable()) {
     const auto add = [&](FdpId fdp, float scale) {
       const auto it = slots.find({fdp, fap.axis});
-      if (it != slots.end()) terms_.push_back({static_cast<std::uint32_t>(fap.number - 1), it->second, scale});
+      if (it != slots.end())
+        terms_.push_back({static_cast<std::uint32_t>(fap.number - 1), it->second, scale});
     };
     if (fap.motion == Motion::kTranslate && fap.fdp.valid()) {
       add(fap.fdp, fapu_.of(fap.unit) * static_cast<float>(fap.sign));
@@ -149,9 +150,11 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
       const glm::vec3 rest_normal = glm::cross(rest[t.y] - rest[t.x], rest[t.z] - rest[t.x]);
       if (touched[t.x] || touched[t.y] || touched[t.z]) {
         const float rest_area2 = glm::dot(rest_normal, rest_normal);
-        face_of[i] = mesh.face_begin + static_cast<std::uint32_t>(moving_tris_.size()) - mesh.moving_tri_begin;
-        moving_tris_.push_back({t.x, t.y, t.z, rest_normal,
-                                rest_area2 > 0 ? kFoldLimit * rest_area2 : -std::numeric_limits<float>::infinity()});
+        face_of[i] =
+            mesh.face_begin + static_cast<std::uint32_t>(moving_tris_.size()) - mesh.moving_tri_begin;
+        moving_tris_.push_back(
+            {t.x, t.y, t.z, rest_normal,
+             rest_area2 > 0 ? kFoldLimit * rest_area2 : -std::numeric_limits<float>::infinity()});
       } else {
         face_of[i] = mesh.face_begin + moving + static_cast<std::uint32_t>(still_faces.size());
         still_faces.emplace_back(rest_normal, 0.0f);
@@ -161,7 +164,8 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     faces_.resize(faces_.size() + moving, glm::vec4(0));
     faces_.insert(faces_.end(), still_faces.begin(), still_faces.end());
     std::vector<std::uint32_t> vertex_slot(mesh.size, 0);  // affected vertex -> its normal_vertices_ entry
-    for (std::uint32_t i = mesh.normal_vertex_begin; i < mesh.normal_vertex_end; ++i) vertex_slot[normal_vertices_[i]] = i;
+    for (std::uint32_t i = mesh.normal_vertex_begin; i < mesh.normal_vertex_end; ++i)
+      vertex_slot[normal_vertices_[i]] = i;
     if (normal_face_offsets_.empty()) normal_face_offsets_.push_back(0);
     const std::size_t first = normal_face_offsets_.size() - 1;  // == mesh.normal_vertex_begin
     std::vector<std::uint32_t> count(mesh.normal_vertex_end - mesh.normal_vertex_begin, 0);
@@ -196,8 +200,8 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
       for (std::uint32_t r = meshes_[m].region_begin; r < meshes_[m].region_end; ++r) {
         for (std::uint32_t e = regions_[r].begin; e < regions_[r].end; ++e) {
-          vertex_regions_[fill[meshes_[m].offset + entries_[e].vertex]++] = {r, entries_[e].weight, regions_[r].slot,
-                                                                              regions_[r].axis};
+          vertex_regions_[fill[meshes_[m].offset + entries_[e].vertex]++] = {
+              r, entries_[e].weight, regions_[r].slot, regions_[r].axis};
         }
       }
     }
@@ -211,7 +215,8 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     eye_present[eye] = (eye == 0 ? rigid_.has_left_eye : rigid_.has_right_eye) && ball;
     const glm::vec3 centre = eye == 0 ? rigid_.left_eye_centre : rigid_.right_eye_centre;
     if (eye_present[eye]) {
-      for (const glm::vec3& p : ball->positions) radius[eye] = std::max(radius[eye], glm::distance(p, centre));
+      for (const glm::vec3& p : ball->positions)
+        radius[eye] = std::max(radius[eye], glm::distance(p, centre));
     }
   }
   std::vector<char> seen(total, 0);
@@ -260,7 +265,8 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
       for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
         for (std::uint32_t e = regions_[r].begin; e < regions_[r].end; ++e) {
           const std::uint32_t sum = sum_of[mesh.offset + entries_[e].vertex];
-          if (sum != std::numeric_limits<std::uint32_t>::max()) lid_entries_.push_back({sum, entries_[e].weight});
+          if (sum != std::numeric_limits<std::uint32_t>::max())
+            lid_entries_.push_back({sum, entries_[e].weight});
         }
         lid_entry_offsets_.push_back(static_cast<std::uint32_t>(lid_entries_.size()));
       }
@@ -320,15 +326,18 @@ std::uint32_t FaceDeformer::updateFacesOf(const Mesh& mesh) {
       // 16-byte load takes x, y, z and the next vertex's x (local_positions_ has a padding vertex).
       const __m128 a = _mm_loadu_ps(&p[t.a].x), b = _mm_loadu_ps(&p[t.b].x), c = _mm_loadu_ps(&p[t.c].x);
       const __m128 e1 = _mm_sub_ps(b, a), e2 = _mm_sub_ps(c, a);
-      const __m128 e1_yzx = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 0, 2, 1)), e1_zxy = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 1, 0, 2));
-      const __m128 e2_yzx = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 0, 2, 1)), e2_zxy = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 1, 0, 2));
+      const __m128 e1_yzx = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 0, 2, 1)),
+                   e1_zxy = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 1, 0, 2));
+      const __m128 e2_yzx = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 0, 2, 1)),
+                   e2_zxy = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 1, 0, 2));
       const __m128 xyz = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
       const __m128 face = _mm_and_ps(_mm_sub_ps(_mm_mul_ps(e1_yzx, e2_zxy), _mm_mul_ps(e1_zxy, e2_yzx)), xyz);
       _mm_storeu_ps(&faces[i].x, face);
       folds = false;
       if constexpr (kTest) {
         const __m128 m = _mm_mul_ps(face, _mm_loadu_ps(&t.rest_normal.x));  // lane 3: 0 * limit
-        const float dot = (_mm_cvtss_f32(m) + _mm_cvtss_f32(_mm_shuffle_ps(m, m, 1))) + _mm_cvtss_f32(_mm_movehl_ps(m, m));
+        const float dot =
+            (_mm_cvtss_f32(m) + _mm_cvtss_f32(_mm_shuffle_ps(m, m, 1))) + _mm_cvtss_f32(_mm_movehl_ps(m, m));
         folds = dot < t.limit;
       }
 #else
@@ -355,12 +364,14 @@ void FaceDeformer::recomputeNormals(const Mesh& mesh) {
   for (std::uint32_t i = mesh.normal_vertex_begin; i < mesh.normal_vertex_end; ++i) {
 #if defined(__SSE2__)
     __m128 sum = _mm_setzero_ps();
-    for (std::uint32_t j = offsets[i]; j < offsets[i + 1]; ++j) sum = _mm_add_ps(sum, _mm_loadu_ps(&faces[adjacent[j]].x));
+    for (std::uint32_t j = offsets[i]; j < offsets[i + 1]; ++j)
+      sum = _mm_add_ps(sum, _mm_loadu_ps(&faces[adjacent[j]].x));
     // glm::length, then normal / length in one division of the three lanes (the divider is the
     // bottleneck here; each lane is the same IEEE quotient).
     const __m128 square = _mm_mul_ps(sum, sum);
-    const float length = std::sqrt((_mm_cvtss_f32(square) + _mm_cvtss_f32(_mm_shuffle_ps(square, square, 1))) +
-                                   _mm_cvtss_f32(_mm_movehl_ps(square, square)));
+    const float length =
+        std::sqrt((_mm_cvtss_f32(square) + _mm_cvtss_f32(_mm_shuffle_ps(square, square, 1))) +
+                  _mm_cvtss_f32(_mm_movehl_ps(square, square)));
     glm::vec3& normal = n[normal_vertices_[i]];
     if (length > 0) {
       const __m128 unit = _mm_div_ps(sum, _mm_set1_ps(length));
@@ -477,7 +488,8 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
   // are recomputed from rest. (The others hold what this would give them: displace() sums the same
   // terms in the same order at scale 1, or an earlier round recomputed them at today's scales.)
   if (mesh.lid_sum_end > mesh.lid_sum_begin) {
-    for (std::uint32_t u = mesh.lid_sum_begin; u < mesh.lid_sum_end; ++u) lid_sums_[u] = rest_positions_[lid_sum_vertex_[u]];
+    for (std::uint32_t u = mesh.lid_sum_begin; u < mesh.lid_sum_end; ++u)
+      lid_sums_[u] = rest_positions_[lid_sum_vertex_[u]];
     for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
       const float amount = amounts_[regions_[r].slot], scale = region_scale_[r];
       float* base = &lid_sums_.data()->x + regions_[r].axis;

@@ -138,7 +138,7 @@ class FaceDeformer {
     std::uint32_t touched_begin = 0, touched_end = 0;  // vertices some region may move
     std::uint32_t normal_vertex_begin = 0, normal_vertex_end = 0;
     std::uint32_t moving_tri_begin = 0, moving_tri_end = 0;  // into moving_tris_
-    std::uint32_t face_begin = 0;  // into faces_: the moving triangles first, then the still ones
+    std::uint32_t face_begin = 0;              // into faces_: the moving triangles first, then the still ones
     std::uint32_t lid_begin = 0, lid_end = 0;  // into lid_vertices_
     std::uint32_t lid_sum_begin = 0, lid_sum_end = 0;  // into lid_sums_
     bool moved_last_frame = false;
@@ -153,7 +153,7 @@ class FaceDeformer {
     std::uint32_t begin, end;  // into table entries
     FdpId fdp;
   };
-  struct MovingTri {         // a triangle with a corner in some region
+  struct MovingTri {        // a triangle with a corner in some region
     std::uint32_t a, b, c;  // mesh-local vertex indices
     glm::vec3 rest_normal;  // n0 = cross(b - a, c - a) at rest, unnormalized
     float limit;            // kFoldLimit * |n0|^2; -infinity (never folds) when the rest area is 0
@@ -166,7 +166,7 @@ class FaceDeformer {
   struct VertexRegion {     // vertex v is in region `region` with `weight`
     std::uint32_t region;
     float weight;
-    std::uint32_t slot;     // the region's (copied: the guard reads them per corner)
+    std::uint32_t slot;  // the region's (copied: the guard reads them per corner)
     std::uint8_t axis;
   };
 
@@ -198,11 +198,11 @@ class FaceDeformer {
     std::uint32_t sum;  // into lid_sums_
     float weight;
   };
-  std::vector<std::uint32_t> lid_entry_offsets_;  // per region + 1: into lid_entries_
-  std::vector<LidEntry> lid_entries_;             // the region's lid vertices
-  std::vector<std::uint32_t> lid_sum_of_;         // per lid_vertices_ entry: its lid_sums_ slot
-  std::vector<std::uint32_t> lid_sum_vertex_;     // per lid_sums_ slot: the flat vertex
-  std::vector<glm::vec3> lid_sums_;               // scratch
+  std::vector<std::uint32_t> lid_entry_offsets_;          // per region + 1: into lid_entries_
+  std::vector<LidEntry> lid_entries_;                     // the region's lid vertices
+  std::vector<std::uint32_t> lid_sum_of_;                 // per lid_vertices_ entry: its lid_sums_ slot
+  std::vector<std::uint32_t> lid_sum_vertex_;             // per lid_sums_ slot: the flat vertex
+  std::vector<glm::vec3> lid_sums_;                       // scratch
   std::vector<float> region_scale_;                       // per region, this frame's guard scale
   std::vector<std::uint32_t> vertex_region_offsets_;      // per flat vertex + 1: into vertex_regions_
   std::vector<VertexRegion> vertex_regions_;

@@ -287,7 +287,8 @@ TEST(Deformer, FoldGuardRoundsEndWithNormalsOfTheFinalPose) {
   const FaceModel face = proceduralFace({.columns = 41});
   FaceDeformer deformer(face, buildInfluence(face));
   FapValues values{};
-  for (int k = 3; k <= kFapCount; ++k) values[static_cast<std::size_t>(k - 1)] = 600.0f * std::sin(0.7f * static_cast<float>(k));
+  for (int k = 3; k <= kFapCount; ++k)
+    values[static_cast<std::size_t>(k - 1)] = 600.0f * std::sin(0.7f * static_cast<float>(k));
   for (int k : {48, 49, 50}) values[static_cast<std::size_t>(k - 1)] = 0;  // normals in the head's frame
   deformer.apply(values);
   EXPECT_GE(deformer.lastFoldGuard().rounds, 3);
@@ -296,7 +297,8 @@ TEST(Deformer, FoldGuardRoundsEndWithNormalsOfTheFinalPose) {
     if (face.meshes[m].role != PartRole::kSkin && face.meshes[m].role != PartRole::kTongue) continue;
     const std::vector<glm::vec3> expected = computeNormals(deformer.positions(m), face.meshes[m].triangles);
     float worst = 0;
-    for (std::size_t v = 0; v < expected.size(); ++v) worst = std::max(worst, glm::distance(deformer.normals(m)[v], expected[v]));
+    for (std::size_t v = 0; v < expected.size(); ++v)
+      worst = std::max(worst, glm::distance(deformer.normals(m)[v], expected[v]));
     EXPECT_LT(worst, 1e-5f) << "mesh " << m;
   }
 }

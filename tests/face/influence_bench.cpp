@@ -9,9 +9,9 @@
 //     Song's head, the default head and the 100k procedural face. Counters: ms per frame,
 //     x_memcpy (our time / a plain memcpy of the posed positions' bytes, timed in the same run),
 //     moved_share (quality: share of vertices the frame moves), guard_rounds (the fold guard's
-//     re-displacements: at 150 FAPU on every FAP each head folds somewhere). Goals: <= 0.3 ms for
-//     Song, <= 2 ms for 100k. BM_DeformProcedural100kNoFold: the same at 15 FAPU, a frame the
-//     guard leaves alone.
+//     re-displacements: at 150 FAPU on every FAP each head folds somewhere), flipped (skin triangles
+//     turned over after the guard: must be 0). Goals: <= 0.3 ms for Song, <= 2 ms for 100k.
+//     BM_DeformProcedural100kNoFold: the same at 15 FAPU, a frame the guard leaves alone.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -25,6 +25,7 @@
 #include "face/build/influence_builder.h"
 #include "face/build/procedural_face.h"
 #include "face/deformer.h"
+#include "tests/face/face_fixtures.h"
 
 namespace {
 
@@ -134,6 +135,12 @@ void deformBenchmark(benchmark::State& state, const FaceModel& face, float ampli
     state.SkipWithError("nothing moved");
     return;
   }
+  // The fold guard's promise (deformer.h): whatever it had to scale down, no skin triangle turned over.
+  const int flipped = test::flippedTriangles(face, deformer, values);
+  if (flipped > 0) {
+    state.SkipWithError("the guarded frame flips skin triangles");
+    return;
+  }
   state.counters["vertices"] = static_cast<double>(vertices);
   state.counters["ms"] = best * 1e3;
   state.counters["x_memcpy"] = best / copy;
@@ -141,6 +148,7 @@ void deformBenchmark(benchmark::State& state, const FaceModel& face, float ampli
   state.counters["moved_share"] = static_cast<double>(moved) / static_cast<double>(vertices);
   // The fold guard's re-displacements in this frame (0: the frame folds nothing; see deformer.h).
   state.counters["guard_rounds"] = deformer.lastFoldGuard().rounds;
+  state.counters["flipped"] = flipped;  // skin triangles turned over (test::flippedTriangles): 0
 }
 
 void BM_DeformSong(benchmark::State& state) {
