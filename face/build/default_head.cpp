@@ -18,7 +18,7 @@ constexpr float kMouthY = -44.0f;     // lip line (2.2, 2.3); a grid row
 constexpr float kEyeRadius = 12.0f;   // eyeball
 constexpr float kIrisRadius = 5.9f;   // IRISD0 = 11.8 mm
 constexpr float kPupilRadius = kIrisRadius / 3.0f;  // neutral pupil: a third of the iris
-constexpr float kLidGap = 0.6f;       // skin sphere over the eyeball
+constexpr float kLidGap = 1.0f;                     // skin sphere over the eyeball
 constexpr float kEyeZ = 66.0f;        // eyeball centre depth
 constexpr float kEyeHalfX = 32.0f;    // aimed-for pupil x (the grid column decides the exact value)
 constexpr float kOcclusalY = -46.5f;  // where upper and lower teeth meet
@@ -47,6 +47,31 @@ float smoothstep(float e0, float e1, float x) {
 
 vec3 eyeCentre(float side, float x) { return {side * x, kEyeY, kEyeZ}; }
 
+// The left ear (m.x > 0; the right one mirrors): a plate standing out from the side of the head,
+// with a rolled rim (helix) over its top and down its back, a ridge inside the rim (antihelix), a
+// hollow in front of the canal (concha), a tragus before it and a soft lobe below.
+constexpr vec3 kEar{71, 3, -13};  // the plate's centre
+float earShape(vec3 m) {
+  const vec3 c = kEar;
+  // Far from the ear its box's distance will do (it underestimates, as marching needs, and is
+  // beyond the blend with the head): the details cost half the head's build time otherwise.
+  const float bound = sdEllipsoid(m, c, {14, 36, 24});
+  if (bound > 8) return bound;
+  float d = sdEllipsoid(m, c, {6.5f, 29, 16});
+  // Helix: an elliptic tube round the plate's edge, absent at the front below the crus.
+  const vec2 q{(m.z - c.z) / 14.5f, (m.y - c.y) / 26.5f};
+  const float angle = std::atan2(q.y, q.x);  // 0 toward the face, pi/2 up, +-pi back
+  const float present = angle > 0 ? smoothstep(0.2f, 0.9f, angle) : smoothstep(-1.5f, -2.3f, angle);
+  const float rim = glm::length(vec2((glm::length(q) - 1) * 20.0f, m.x - (c.x + 4.0f)));
+  d = smin(d, rim - 2.6f * present + 3.0f * (1 - present), 1.5f);
+  d = ssub(d, sdEllipsoid(m, {c.x + 6.5f, c.y - 4, c.z + 3}, {5, 9.5f, 7.5f}), 1.5f);  // concha
+  d = smin(d, sdCapsule(m, {c.x + 4.5f, c.y + 17, c.z - 3}, {c.x + 4.5f, c.y - 7, c.z - 9}, 1.8f),
+           2);                                                                       // antihelix
+  d = smin(d, sdEllipsoid(m, {c.x + 2.5f, c.y - 5, c.z + 14}, {3, 4, 3}), 2);        // tragus
+  d = smin(d, sdEllipsoid(m, {c.x + 0.5f, c.y - 23, c.z - 1}, {4.5f, 7.5f, 8}), 3);  // lobe
+  return d;
+}
+
 // The skin as an implicit surface: negative inside.
 struct HeadShape {
   float eye_x = kEyeHalfX;
@@ -54,39 +79,44 @@ struct HeadShape {
   float operator()(vec3 p) const {
     const vec3 m{std::abs(p.x), p.y, p.z};  // mirror symmetric
     float d = sdEllipsoid(p, {0, 30, -10}, {74, 90, 96});                     // cranium
-    d = smin(d, sdEllipsoid(p, {0, -6, 16}, {64, 60, 70}), 16);               // mid-face
-    d = smin(d, sdEllipsoid(p, {0, -50, 12}, {58, 40, 68}), 12);              // jaw
-    d = smin(d, sdEllipsoid(p, {0, -75, 60}, {23, 15, 19}), 14);              // chin
-    d = smin(d, sdCapsule(p, {0, -260, -22}, {0, -45, -22}, 44), 24);         // neck
-    d = smin(d, sdEllipsoid(p, {0, 37, 74}, {56, 10, 16}), 10);               // brow ridge
-    d = smin(d, sdEllipsoid(m, {42, 0, 52}, {24, 20, 26}), 16);               // cheek
+    // Mid-face and jaw narrower in front than the cranium, so the face turns back toward the ears
+    // instead of facing forward flat to the cheeks.
+    d = smin(d, sdEllipsoid(p, {0, -6, 8}, {58, 60, 78}), 24);    // mid-face
+    d = smin(d, sdEllipsoid(p, {0, -47, 8}, {55, 39, 71}), 16);   // jaw
+    d = smin(d, sdEllipsoid(p, {0, -72, 60}, {23, 14, 19}), 14);  // chin
+    // Neck: an elliptic column (wider than deep), leaning forward as it rises; a small blend keeps
+    // the jaw line.
+    d = smin(d, sdCapsule(vec3(p.x * 0.9f, p.y, p.z), {0, -260, -38}, {0, -40, -22}, 50), 12);
+    d = smin(d, sdEllipsoid(p, {0, 34, 73}, {48, 9, 16}), 13);     // brow ridge
+    d = smin(d, sdEllipsoid(m, {46, 6, 42}, {17, 11, 22}), 16);    // cheekbone
+    d = smin(d, sdEllipsoid(m, {35, -16, 50}, {20, 19, 19}), 18);  // cheek
     // Eye socket, then the skin sphere the lids lie on.
-    d = ssub(d, sdEllipsoid(m, {eye_x, kEyeY + 1, 78}, {19, 13, 15}), 6);
-    d = smin(d, glm::length(m - vec3(eye_x, kEyeY, kEyeZ)) - (kEyeRadius + kLidGap), 2.5f);
-    // Nose: bridge to tip, tip ball, wings.
-    float nose = sdCapsule(p, {0, 14, 84}, {0, -8, 104}, 6.5f);
+    d = ssub(d, sdEllipsoid(m, {eye_x, kEyeY + 1.5f, 77}, {19, 12.5f, 15}), 6);
+    d = smin(d, glm::length(m - vec3(eye_x, kEyeY, kEyeZ)) - (kEyeRadius + kLidGap), 4.0f);
+    // Nose: bridge to tip (wider than deep, widening toward the base), tip ball, wings that
+    // blend into the cheeks.
+    const float widen = 1.0f - 0.12f * smoothstep(14.0f, -8.0f, p.y);
+    float nose = sdCapsule(vec3(p.x * 0.85f * widen, p.y, p.z), {0, 14, 84}, {0, -8, 104}, 6.5f);
     nose = smin(nose, sdEllipsoid(p, {0, -11, 102}, {9, 8, 9}), 5);
-    nose = smin(nose, sdEllipsoid(m, {11, -15, 90}, {6.5f, 6, 7.5f}), 8);
+    nose = smin(nose, sdEllipsoid(m, {11, -15, 90}, {6.5f, 6, 7.5f}), 6);
     d = smin(d, nose, 7);
     // Lips and the groove where they meet.
     d = smin(d, sdEllipsoid(p, {0, -39.5f, 79}, {25, 6.5f, 8}), 8);
     d = smin(d, sdEllipsoid(p, {0, -49.5f, 78}, {23, 7, 8}), 8);
     d = ssub(d, sdEllipsoid(p, {0, kMouthY, 89}, {26, 1.2f, 6}), 1.5f);
-    // Ears.
-    const float ear = sdEllipsoid(m, {70, -6, -12}, {7, 28, 15});
-    d = smin(d, ear, 9);
+    d = smin(d, earShape(m), 5);
     return d;
   }
 };
 
 // The outermost crossing of the surface along origin + t * dir, t in (0, 140]: march inward from
-// outside, by the distance bound (at most 2 mm, so thin parts such as the ears are not jumped),
-// then bisect.
+// outside, by the distance bound (at most 4 mm, under the ear helix's 5 mm tube, so thin parts are not
+// jumped; 2 mm gave the same mesh in 1.3x the time), then bisect.
 vec3 castToSurface(const HeadShape& shape, vec3 origin, vec3 dir) {
   float t = 140.0f, outside = t;
   for (float d = shape(origin + t * dir); d > 0 && t > 0; d = shape(origin + t * dir)) {
     outside = t;
-    t -= std::clamp(0.8f * d, 0.05f, 2.0f);
+    t -= std::clamp(0.8f * d, 0.05f, 4.0f);
   }
   float inside = std::max(t, 0.0f);
   for (int i = 0; i < 20; ++i) {
@@ -97,7 +127,7 @@ vec3 castToSurface(const HeadShape& shape, vec3 origin, vec3 dir) {
 }
 
 // ---- The skin grid ----
-constexpr int kColumns = 128;
+constexpr int kColumns = 136;
 constexpr int kNeckRows = 10;    // y = -150 .. -105, 5 mm apart
 constexpr int kFaceRows = 101;   // y = -100 .. 60, 1.6 mm apart
 constexpr int kCapRows = 35;     // elevation steps over the cranium, then the pole
@@ -106,10 +136,34 @@ constexpr int kRows = kNeckRows + kFaceRows + kCapRows;
 constexpr int kMouthRow = kNeckRows + 35;  // -100 + 35 * 1.6 = -44
 constexpr int kEyeRow = kNeckRows + 76;    // -100 + 76 * 1.6 = 21.6
 
-// Azimuth of column j: 0 looks along +z, +pi/2 toward +x. Columns crowd the front.
+// Azimuth of column j: 0 looks along +z, +pi/2 toward +x, j = 0 looks back (-pi). Columns crowd
+// the front, where the features are, and the ears (about 1.75 rad), whose rims would otherwise
+// fall between columns; the back of the head, smooth under the hair, gets the fewest.
+float columnDensity(float azimuth) {  // relative columns per radian
+  const float u = std::abs(azimuth);
+  return 0.22f + 0.78f * std::exp(-u * u) + 0.45f * std::exp(-(u - 1.75f) * (u - 1.75f) / (0.24f * 0.24f));
+}
 float columnAzimuth(int j) {
-  const float s = 2.0f * static_cast<float>(j) / kColumns - 1.0f;
-  return kPi * s * (0.5f + 0.5f * s * s);
+  static const std::array<float, kColumns / 2 + 1> kHalf = [] {
+    // Invert the cumulative density on [0, pi] (midpoint rule), one azimuth per column.
+    constexpr int kSteps = 4096;
+    std::array<float, kSteps + 1> cumulative{};
+    for (int k = 0; k < kSteps; ++k) {
+      cumulative[k + 1] = cumulative[k] + columnDensity(kPi * (k + 0.5f) / kSteps) * kPi / kSteps;
+    }
+    std::array<float, kColumns / 2 + 1> half{};
+    int k = 0;
+    for (int c = 0; c <= kColumns / 2; ++c) {
+      const float target = cumulative[kSteps] * static_cast<float>(c) / (kColumns / 2);
+      while (k < kSteps - 1 && cumulative[k + 1] < target) ++k;
+      const float t = std::clamp((target - cumulative[k]) / (cumulative[k + 1] - cumulative[k]), 0.0f, 1.0f);
+      half[c] = kPi * (k + t) / kSteps;
+    }
+    half[kColumns / 2] = kPi;
+    return half;
+  }();
+  const int c = j - kColumns / 2;
+  return c < 0 ? -kHalf[-c] : kHalf[c];
 }
 int nearestColumn(float azimuth) {
   int best = 0;
@@ -151,6 +205,7 @@ float rowHeight(int i) {
 constexpr vec3 kSkin{0.60f, 0.34f, 0.24f};
 constexpr vec3 kLip{0.50f, 0.16f, 0.14f};
 constexpr vec3 kBrow{0.10f, 0.06f, 0.035f};
+constexpr vec3 kLash{0.015f, 0.01f, 0.008f};
 constexpr vec3 kHair{0.045f, 0.028f, 0.018f};
 constexpr vec3 kSclera{0.86f, 0.84f, 0.80f};
 constexpr vec3 kIris{0.16f, 0.09f, 0.04f};
@@ -172,10 +227,18 @@ float interpolate(std::span<const vec2> table, float x) {
   return table.back().y;
 }
 
-vec3 skinColor(vec3 p) {
+// `eye_x`: the eyeball centres' distance from the midline (mm).
+vec3 skinColor(vec3 p, float eye_x) {
   vec3 color = kSkin;
   const float ax = std::abs(p.x);
   if (p.z > 55) {
+    // Upper lid crease: a soft shadow where the lid, lying on the eyeball, meets the socket under
+    // the brow, so the lid reads as a fold of skin rather than a bare ball.
+    const float from_eye = glm::length(vec3(ax, p.y, p.z) - vec3(eye_x, kEyeY, kEyeZ));
+    const float crease = smoothstep(1.4f, 0.0f, std::abs(from_eye - (kEyeRadius + kLidGap + 1.2f))) *
+                         smoothstep(kEyeY + 3.0f, kEyeY + 8.0f, p.y) *
+                         smoothstep(eye_x + 17.0f, eye_x + 11.0f, ax);
+    color *= 1.0f - 0.3f * crease;
     // Lips: between the lip line and the vermilion borders (a Cupid's bow on top).
     const float bow = 1.2f * std::exp(-ax * ax / 6.0f);
     const float top = kMouthY + (9.0f - bow) * std::pow(std::max(0.0f, 1 - (ax / 25.5f) * (ax / 25.5f)), 0.6f);
@@ -187,11 +250,13 @@ vec3 skinColor(vec3 p) {
     // Eyebrows: an arched band, thinning outward.
     if (ax > 9 && ax < 56) {
       const float t = (ax - 11) / 42.0f;
-      const float centre = 36.5f + 5.5f * std::sin(kPi * std::clamp(t * 0.9f, 0.0f, 1.0f));
-      const float half = 3.4f * (1 - 0.55f * std::clamp(t, 0.0f, 1.0f));
-      const float brow = smoothstep(half + 1.6f, half - 1.2f, std::abs(p.y - centre)) *
-                         smoothstep(9.0f, 13.0f, ax) * smoothstep(56.0f, 50.0f, ax);
-      color = glm::mix(color, kBrow, 0.92f * brow);
+      const float centre = 35.5f + 4.0f * std::sin(kPi * std::clamp(t * 0.9f, 0.0f, 1.0f));
+      const float half = 3.8f * (1 - 0.4f * std::clamp(t, 0.0f, 1.0f));
+      // Soft edges over about two rows, and the tail fainter than the head: a hard-edged band of
+      // one density read as a painted stripe.
+      const float brow = smoothstep(half + 2.4f, half - 1.6f, std::abs(p.y - centre)) *
+                         smoothstep(9.0f, 13.0f, ax) * smoothstep(56.0f, 49.0f, ax);
+      color = glm::mix(color, kBrow, (0.92f - 0.3f * std::clamp(t, 0.0f, 1.0f)) * brow);
     }
   }
   // Hair: above a hairline that depends on the azimuth (front, temples, over the ears, nape).
@@ -206,7 +271,13 @@ vec3 skinColor(vec3 p) {
                                                   {kPi, -42}}};
   const float azimuth = std::abs(std::atan2(p.x, p.z + 10.0f));
   const float line = interpolate(kHairline, azimuth);
-  color = glm::mix(color, kHair, smoothstep(line - 3.0f, line + 4.0f, p.y));
+  // The ramp runs across the hairline, not up the column: where the line falls steeply (the
+  // temples, behind the ears) a vertical ramp is narrower than a column and draws stairs.
+  const float slope =
+      (interpolate(kHairline, azimuth + 0.01f) - interpolate(kHairline, std::max(azimuth - 0.01f, 0.0f))) /
+      (0.02f * std::max(glm::length(vec2(p.x, p.z + 10.0f)), 1.0f));  // mm of height per mm of arc
+  const float across = (p.y - line) / std::sqrt(1 + slope * slope);
+  color = glm::mix(color, kHair, smoothstep(-3.0f, 4.0f, across));
   return color;
 }
 
@@ -250,7 +321,9 @@ vec3 eyeColor(float theta) {
   if (theta <= pupil + 1e-4f) return kPupil;
   if (theta <= iris - 0.035f) return glm::mix(kIris, kIrisRim, 0.0f);
   if (theta <= iris + 1e-4f) return kIrisRim;
-  return kSclera;
+  // The white dims toward the eye corners, where the lids and the socket shade it: a uniformly
+  // bright white made the eyes look as if they bulged.
+  return kSclera * (1.0f - 0.3f * smoothstep(0.55f, 1.15f, theta));
 }
 
 SubMesh makeEye(std::string name, PartRole role, vec3 centre) {
@@ -321,7 +394,10 @@ SubMesh makeTeeth(std::string name, PartRole role, float front_z, float edge_y, 
       };
       advance(kWidth[k] * 0.5f);
       const vec3 centre_xz = arch(t);
-      const vec3 tangent = glm::normalize(arch(t + 0.01f) - arch(t - 0.01f));
+      // The central incisors turn less than the arch at their centres, so their front faces meet
+      // flush at the midline instead of in a dark V.
+      const float turn_at = k == 0 ? 0.3f * t : t;
+      const vec3 tangent = glm::normalize(arch(turn_at + 0.01f) - arch(turn_at - 0.01f));
       advance(kWidth[k] * 0.5f);
       walked += kWidth[k];
       const vec3 outward{tangent.z, 0, -tangent.x};  // away from the arch centre
@@ -330,8 +406,9 @@ SubMesh makeTeeth(std::string name, PartRole role, float front_z, float edge_y, 
       centre -= outward * vec3(side, 1, 1) * (kDepth[k] * 0.5f - 0.5f);
       const vec3 along = glm::normalize(vec3(side * tangent.x, 0, tangent.z));
       const vec3 out = glm::normalize(vec3(side * outward.x, 0, outward.z));
+      // The incisors squarer (their biting edges show): rounder corners left dark notches between them.
       addRoundedBox(teeth, centre, along, vec3(0, 1, 0), out,
-                    {kWidth[k] * 0.47f, height * 0.5f, kDepth[k] * 0.5f}, 0.35f);
+                    {kWidth[k] * 0.52f, height * 0.5f, kDepth[k] * 0.5f}, k < 2 ? 0.22f : 0.35f);
     }
     (void)walked;
   }
@@ -354,7 +431,7 @@ FaceModel makeDefaultHead() {
                       kIrisRadius, kIrisRadius};
   const Slit right_eye{kEyeRow, kColumns - left_eye.hi, kColumns - left_eye.mid, kColumns - left_eye.lo,
                        kIrisRadius, kIrisRadius};
-  const int mouth_half = centre_column - nearestColumn(-std::atan2(25.0f, 80.0f));
+  const int mouth_half = centre_column - nearestColumn(-std::atan2(22.5f, 80.0f));
   const Slit mouth{kMouthRow, centre_column - mouth_half, centre_column, centre_column + mouth_half};
   const std::array<const Slit*, 3> slits{&mouth, &left_eye, &right_eye};
 
@@ -371,6 +448,15 @@ FaceModel makeDefaultHead() {
       const float row_y = rowHeight(slit->row);
       const int s = side != 0 ? side : (y >= row_y ? 1 : -1);
       y += slit->shift(j, y, row_y, s);
+    }
+    // At the mouth corners the rows next to the lip line stand farther off (2.7 mm instead of 1.6,
+    // the rows beyond 1.3 mm apart): the corner FDPs move their own vertex fully and its ring less,
+    // and over a 1.6 mm gap a raised corner folded the skin.
+    const int to_corner = std::min(std::abs(j - mouth.lo), std::abs(j - mouth.hi));
+    const float from_lip = y - kMouthY;
+    if (to_corner < 4 && std::abs(from_lip) > 0.5f && std::abs(from_lip) < 8.0f) {  // the lip line stays
+      const float along = 0.5f * (1 + std::cos(kPi * to_corner / 4.0f));
+      y += along * 1.4f * (1 - std::abs(from_lip) / 8.0f) * (from_lip > 0 ? 1.0f : -1.0f);
     }
     return castToSurface(shape, {0, y, 0}, {std::sin(u), 0, std::cos(u)});
   };
@@ -407,7 +493,30 @@ FaceModel makeDefaultHead() {
     }
   }
   for (int j = 0; j < kColumns; ++j) addTriangle(skin, grid(kRows - 1, j), grid(kRows - 1, j + 1), pole);
-  for (const vec3& p : skin.positions) skin.colors.push_back(skinColor(p));
+  for (const vec3& p : skin.positions) skin.colors.push_back(skinColor(p, shape.eye_x));
+  // Mouth corners: a small shadow in each commissure, where the lips fold in; it rides with the
+  // corners, so their rise in a smile shows.
+  for (const int j : {mouth.lo, mouth.hi}) {
+    const vec3 corner = skin.positions[grid(kMouthRow, j)];
+    for (std::size_t v = 0; v < skin.positions.size(); ++v) {
+      const vec3 q = skin.positions[v] - corner;
+      if (q.z < -12 || std::abs(q.x) > 6 || std::abs(q.y) > 6) continue;
+      const float shade = smoothstep(3.5f, 0.5f, glm::length(vec2(q.x * 0.7f, q.y)));
+      skin.colors[v] *= 1.0f - 0.55f * shade;
+    }
+  }
+  // Lash lines: the upper lid margin (the slit's upper copies) and the rows above it dark, the lower
+  // margin faintly, so the eye opening has an edge instead of a bare white almond.
+  for (const Slit* eye : {&left_eye, &right_eye}) {
+    for (int j = eye->lo + 1; j < eye->hi; ++j) {
+      const float along = eye->profile(j, 0.3f);
+      skin.colors[above(eye->row, j)] = glm::mix(skin.colors[above(eye->row, j)], kLash, 0.9f * along);
+      skin.colors[grid(eye->row + 1, j)] = glm::mix(skin.colors[grid(eye->row + 1, j)], kLash, 0.9f * along);
+      skin.colors[grid(eye->row + 2, j)] = glm::mix(skin.colors[grid(eye->row + 2, j)], kLash, 0.6f * along);
+      skin.colors[grid(eye->row + 3, j)] = glm::mix(skin.colors[grid(eye->row + 3, j)], kLash, 0.2f * along);
+      skin.colors[grid(eye->row, j)] = glm::mix(skin.colors[grid(eye->row, j)], kLash, 0.3f * along);
+    }
+  }
 
   // ---- Rigid parts ----
   const vec3 left_centre = eyeCentre(+1, shape.eye_x), right_centre = eyeCentre(-1, shape.eye_x);
@@ -513,7 +622,7 @@ FaceModel makeDefaultHead() {
     return side > 0 ? above(slit.row, j) : grid(slit.row, j);
   };
   // 2: chin, inner lips, jaw.
-  add(2, 1, kSkinMesh, midline({0, -96, 58}));
+  add(2, 1, kSkinMesh, midline({0, -92, 58}));
   add(2, 2, kSkinMesh, slitVertex(mouth, centre_column, +1));
   add(2, 3, kSkinMesh, slitVertex(mouth, centre_column, -1));
   add(2, 4, kSkinMesh, grid(kMouthRow, mouth.hi));
@@ -522,9 +631,9 @@ FaceModel makeDefaultHead() {
   add(2, 7, kSkinMesh, slitVertex(mouth, centre_column - mouth_half / 2, +1));
   add(2, 8, kSkinMesh, slitVertex(mouth, centre_column + mouth_half / 2, -1));
   add(2, 9, kSkinMesh, slitVertex(mouth, centre_column - mouth_half / 2, -1));
-  add(2, 10, kSkinMesh, front(0, -78));
-  add(2, 11, kSkinMesh, front(17, -83));
-  add(2, 12, kSkinMesh, front(-17, -83));
+  add(2, 10, kSkinMesh, front(0, -75));
+  add(2, 11, kSkinMesh, front(17, -80));
+  add(2, 12, kSkinMesh, front(-17, -80));
   add(2, 13, kSkinMesh, nearest(s, {54, -64, -4}));
   add(2, 14, kSkinMesh, nearest(s, {-54, -64, -4}));
   // 3: eyes (left = +x).
@@ -536,24 +645,29 @@ FaceModel makeDefaultHead() {
   add(3, 6, kRightEyeMesh, 0);
   add(3, 7, kSkinMesh, grid(kEyeRow, left_eye.hi));
   add(3, 8, kSkinMesh, grid(kEyeRow, right_eye.hi));
-  add(3, 9, kSkinMesh, front(shape.eye_x, kEyeY - 10.5f));
-  add(3, 10, kSkinMesh, front(-shape.eye_x, kEyeY - 10.5f));
+  // The outer lid points lie midway between the eye corners (fdp.csv), like 3.1 and 3.3 nearly do.
+  const float lid_x =
+      0.5f * (s.positions[grid(kEyeRow, left_eye.lo)].x + s.positions[grid(kEyeRow, left_eye.hi)].x);
+  add(3, 9, kSkinMesh, front(lid_x, kEyeY - 10.5f));
+  add(3, 10, kSkinMesh, front(-lid_x, kEyeY - 10.5f));
   add(3, 11, kSkinMesh, grid(kEyeRow, left_eye.lo));
   add(3, 12, kSkinMesh, grid(kEyeRow, right_eye.lo));
-  add(3, 13, kSkinMesh, front(shape.eye_x, kEyeY + 10.5f));
-  add(3, 14, kSkinMesh, front(-shape.eye_x, kEyeY + 10.5f));
-  // 4: eyebrows.
+  add(3, 13, kSkinMesh, front(lid_x, kEyeY + 10.5f));
+  add(3, 14, kSkinMesh, front(-lid_x, kEyeY + 10.5f));
+  // 4: eyebrows, on the painted brow's centre line (skinColor), 4.1 at the upper edge of its head (on
+  // its centre, on the brow ridge's crest, lowered brows folded the glabella); 4.3 midway in x.
   add(4, 1, kSkinMesh, front(13, 37.5f));
   add(4, 2, kSkinMesh, front(-13, 37.5f));
-  add(4, 3, kSkinMesh, front(31, 42));
-  add(4, 4, kSkinMesh, front(-31, 42));
-  add(4, 5, kSkinMesh, front(51, 37));
-  add(4, 6, kSkinMesh, front(-51, 37));
-  // 5: cheeks.
-  add(5, 1, kSkinMesh, front(40, -18));
-  add(5, 2, kSkinMesh, front(-40, -18));
-  add(5, 3, kSkinMesh, front(47, 3));
-  add(5, 4, kSkinMesh, front(-47, 3));
+  add(4, 3, kSkinMesh, front(32, 39.5f));
+  add(4, 4, kSkinMesh, front(-32, 39.5f));
+  add(4, 5, kSkinMesh, front(51, 37.2f));
+  add(4, 6, kSkinMesh, front(-51, 37.2f));
+  // 5: cheeks: 5.1 at the height of the lip corners, 5.3 between the pupil and the outer eye corner
+  // in x and between the nose base and the nose bone in y (fdp.csv).
+  add(5, 1, kSkinMesh, front(44, kMouthY));
+  add(5, 2, kSkinMesh, front(-44, kMouthY));
+  add(5, 3, kSkinMesh, front(42, 0.5f));
+  add(5, 4, kSkinMesh, front(-42, 0.5f));
   // 6: tongue (pole 0 is the tip; its ring vertices give the body and the borders).
   const SubMesh& tg = model.meshes[kTongueMesh];
   add(6, 1, kTongueMesh, 0);
@@ -565,12 +679,15 @@ FaceModel makeDefaultHead() {
   // 8: outer lip contour.
   add(8, 1, kSkinMesh, front(0, kMouthY + 7.8f));
   add(8, 2, kSkinMesh, front(0, kMouthY - 10.5f));
-  add(8, 3, kSkinMesh, grid(kMouthRow, mouth.hi + 1));
-  add(8, 4, kSkinMesh, grid(kMouthRow, mouth.lo - 1));
-  add(8, 5, kSkinMesh, front(13, kMouthY + 7.5f));
-  add(8, 6, kSkinMesh, front(-13, kMouthY + 7.5f));
-  add(8, 7, kSkinMesh, front(12.5f, kMouthY - 9.0f));
-  add(8, 8, kSkinMesh, front(-12.5f, kMouthY - 9.0f));
+  // The outer corners two columns (about 3.5 mm) beyond the inner ones: with the two on neighbouring
+  // vertices the rig could not tell their regions apart, and a raised corner folded the skin.
+  const float outer_x = s.positions[grid(kMouthRow, mouth.hi + 2)].x;
+  add(8, 3, kSkinMesh, grid(kMouthRow, mouth.hi + 2));
+  add(8, 4, kSkinMesh, grid(kMouthRow, mouth.lo - 2));
+  add(8, 5, kSkinMesh, front(0.5f * outer_x, kMouthY + 7.5f));
+  add(8, 6, kSkinMesh, front(-0.5f * outer_x, kMouthY + 7.5f));
+  add(8, 7, kSkinMesh, front(0.5f * outer_x, kMouthY - 9.0f));
+  add(8, 8, kSkinMesh, front(-0.5f * outer_x, kMouthY - 9.0f));
   add(8, 9, kSkinMesh, front(-4.5f, kMouthY + 9.0f));
   add(8, 10, kSkinMesh, front(4.5f, kMouthY + 9.0f));
   // 9: nose and teeth.
@@ -588,18 +705,24 @@ FaceModel makeDefaultHead() {
   add(9, 10, kUpperTeethMesh, nearest(ut, {0, kOcclusalY - 2, 80}));
   add(9, 11, kLowerTeethMesh, nearest(lt, {0, kOcclusalY + 2, 78}));
   add(9, 12, kSkinMesh, front(0, 2));
-  add(9, 13, kSkinMesh, front(9, -3));
-  add(9, 14, kSkinMesh, front(-9, -3));
+  add(9, 13, kSkinMesh, front(9, 1.5f));  // y midway between 9.6 and 9.3
+  add(9, 14, kSkinMesh, front(-9, 1.5f));
   add(9, 15, kSkinMesh, midline({0, -23, 100}));
-  // 10: ears.
+  // 10: ears, relative to the ear plate's centre (earShape).
   for (int side : {1, -1}) {
     const auto sx = static_cast<float>(side);
     const std::uint8_t odd = side > 0 ? 0 : 1;
-    add(10, static_cast<std::uint8_t>(1 + odd), kSkinMesh, nearest(s, {sx * 80, 26, -10}));
-    add(10, static_cast<std::uint8_t>(3 + odd), kSkinMesh, nearest(s, {sx * 80, -6, -28}));
-    add(10, static_cast<std::uint8_t>(5 + odd), kSkinMesh, nearest(s, {sx * 78, -38, -8}));
-    add(10, static_cast<std::uint8_t>(7 + odd), kSkinMesh, nearest(s, {sx * 70, -31, 2}));
-    add(10, static_cast<std::uint8_t>(9 + odd), kSkinMesh, nearest(s, {sx * 70, 18, 2}));
+    const auto ear = [&](float x, float y, float z) {
+      return nearest(s, {sx * (kEar.x + x), kEar.y + y, kEar.z + z});
+    };
+    const std::uint32_t top = ear(6, 26, -2), lobe = ear(1, -31, -1);
+    add(10, static_cast<std::uint8_t>(1 + odd), kSkinMesh, top);
+    add(10, static_cast<std::uint8_t>(5 + odd), kSkinMesh, lobe);
+    // The back of the ear midway between its top and the lobe's bottom (fdp.csv).
+    const float mid_y = 0.5f * (s.positions[top].y + s.positions[lobe].y) - kEar.y;
+    add(10, static_cast<std::uint8_t>(3 + odd), kSkinMesh, ear(5, mid_y, -16));
+    add(10, static_cast<std::uint8_t>(7 + odd), kSkinMesh, ear(-2, -22, 9));
+    add(10, static_cast<std::uint8_t>(9 + odd), kSkinMesh, ear(-2, 16, 14));
   }
   // 11: hairline and skull.
   add(11, 1, kSkinMesh, front(0, 74));
@@ -609,7 +732,10 @@ FaceModel makeDefaultHead() {
   add(11, 5, kSkinMesh, pole);
   std::uint32_t back = grid(0, 0);  // the back column (azimuth pi): x is 0 up to rounding
   for (int i = 0; i < kRows; ++i) {
-    if (glm::distance(s.positions[grid(i, 0)], vec3(0, 25, -120)) < glm::distance(s.positions[back], vec3(0, 25, -120))) back = grid(i, 0);
+    // At the height of the pupils (fdp.csv: 11.6.y = 3.5.y).
+    if (glm::distance(s.positions[grid(i, 0)], vec3(0, kEyeY, -120)) <
+        glm::distance(s.positions[back], vec3(0, kEyeY, -120)))
+      back = grid(i, 0);
   }
   add(11, 6, kSkinMesh, back);
 
