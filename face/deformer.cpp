@@ -286,9 +286,11 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
   }
   region_scale_.assign(regions_.size(), 1.0f);
   next_scale_.assign(regions_.size(), 1.0f);
-  fault_.assign(regions_.size(), 0.0f);
-  fault_listed_.assign(regions_.size(), 0);
-  fault_regions_.reserve(regions_.size());
+  std::uint32_t most_regions = 0;  // of one vertex
+  for (std::size_t v = 0; v < total; ++v) {
+    most_regions = std::max(most_regions, vertex_region_offsets_[v + 1] - vertex_region_offsets_[v]);
+  }
+  faults_.resize(3 * static_cast<std::size_t>(most_regions));
   if (normal_face_offsets_.empty()) normal_face_offsets_.push_back(0);
   folded_.assign(moving_tris_.size(), 0);
   fold_state_.assign(moving_tris_.size(), 0);
@@ -437,7 +439,6 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
     const glm::vec3 e1 = p[t.b] - p[t.a], e2 = p[t.c] - p[t.a];
     const float rest_area2 = glm::dot(t.rest_normal, t.rest_normal);
     const float q = glm::dot(glm::cross(e1, e2), t.rest_normal) / rest_area2;
-    fault_regions_.clear();
     // d(n)/d(corner k moving along axis), dotted with n0, per unit displacement: 9 values.
     float rate[3][3];
     for (int axis_index = 0; axis_index < 3; ++axis_index) {
@@ -448,33 +449,47 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
       rate[1][axis_index] = glm::dot(at_b, t.rest_normal) / rest_area2;
       rate[2][axis_index] = glm::dot(at_c, t.rest_normal) / rest_area2;
     }
+    // The corners' region lists (each ascending) merged: a region's rate sums its corners in
+    // corner order.
     const std::uint32_t corners[3] = {t.a, t.b, t.c};
+    const VertexRegion* next[3];
+    const VertexRegion* end[3];
     for (int k = 0; k < 3; ++k) {
       const std::size_t v = mesh.offset + corners[k];
-      for (std::uint32_t j = vertex_region_offsets_[v]; j < vertex_region_offsets_[v + 1]; ++j) {
-        const VertexRegion& vr = vertex_regions_[j];
-        const float g = rate[k][vr.axis] * vr.weight * amounts_[vr.slot] * region_scale_[vr.region];
-        if (!fault_listed_[vr.region]) {
-          fault_listed_[vr.region] = 1;
-          fault_regions_.push_back(vr.region);
-        }
-        fault_[vr.region] += g;
+      next[k] = vertex_regions_.data() + vertex_region_offsets_[v];
+      end[k] = vertex_regions_.data() + vertex_region_offsets_[v + 1];
+    }
+    std::uint32_t fault_count = 0;
+    for (;;) {
+      std::uint32_t region = std::numeric_limits<std::uint32_t>::max();
+      for (int k = 0; k < 3; ++k) {
+        if (next[k] != end[k]) region = std::min(region, next[k]->region);
+      }
+      if (region == std::numeric_limits<std::uint32_t>::max()) break;
+      Fault& fault = faults_[fault_count++];
+      fault = {region, 0.0f, 3};
+      for (int k = 0; k < 3; ++k) {
+        if (next[k] == end[k] || next[k]->region != region) continue;
+        const VertexRegion& vr = *next[k]++;
+        fault.rate += rate[k][vr.axis] * vr.weight * amounts_[vr.slot] * region_scale_[vr.region];
+        fault.first_corner = std::min(fault.first_corner, k);
       }
     }
-    float pushing = 0;  // sum of s_r g_r over the regions that lower q (negative)
-    for (std::uint32_t r : fault_regions_) pushing += std::min(fault_[r], 0.0f);
+    // Sum of s_r g_r over the regions that lower q (negative), in the order the corners meet them.
+    float pushing = 0;
+    for (int k = 0; k < 3; ++k) {
+      for (std::uint32_t j = 0; j < fault_count; ++j) {
+        if (faults_[j].first_corner == k) pushing += std::min(faults_[j].rate, 0.0f);
+      }
+    }
     // Cross-axis terms and the lids' push off the eyeballs can fold a triangle that no single
     // region pushes: halve all its regions then, but only once it has turned over (q <= 0).
-    if (!(pushing < 0) && q > 0) {
-      for (std::uint32_t r : fault_regions_) fault_[r] = 0.0f, fault_listed_[r] = 0;
-      continue;
-    }
+    if (!(pushing < 0) && q > 0) continue;
     const bool linear = pushing < 0 && !last_round;
     const float alpha = linear ? std::clamp(1.0f - (kFoldTarget - q) / -pushing, 0.0f, 0.9f) : last_round ? 0.0f : 0.5f;
-    for (std::uint32_t r : fault_regions_) {
-      if (!linear || fault_[r] < 0) next_scale_[r] = std::min(next_scale_[r], region_scale_[r] * alpha);
-      fault_[r] = 0.0f;
-      fault_listed_[r] = 0;
+    for (std::uint32_t j = 0; j < fault_count; ++j) {
+      const std::uint32_t r = faults_[j].region;
+      if (!linear || faults_[j].rate < 0) next_scale_[r] = std::min(next_scale_[r], region_scale_[r] * alpha);
     }
   }
   // Only the regions whose scale changed move again, by the difference (displacement is linear).

@@ -217,9 +217,12 @@ class FaceDeformer {
   std::uint32_t folded_count_ = 0;                         // folded_count_ (sized for all of them)
   std::vector<std::uint8_t> fold_state_;                   // per moving_tris_: folded at its last test
   std::vector<std::uint8_t> vertex_dirty_;                 // per flat vertex: moved by the last guard round
-  std::vector<float> fault_;                               // per region: d(dot)/d(scale), scratch
-  std::vector<std::uint8_t> fault_listed_;                 // per region: in fault_regions_, scratch
-  std::vector<std::uint32_t> fault_regions_;               // regions with fault_ set, scratch
+  struct Fault {                                           // a region moving a folded triangle
+    std::uint32_t region;
+    float rate;       // d(dot)/d(scale): the sum over the triangle's corners in the region
+    int first_corner; // the first of them (0..2)
+  };
+  std::vector<Fault> faults_;  // scratch, sized for three vertices' regions
   std::vector<float> next_scale_;                          // per region, scratch
   FoldGuardReport guard_;
   std::vector<RegionRef> regions_;
