@@ -213,16 +213,16 @@ class FaceDeformer {
   std::vector<float> region_scale_;                       // per region, this frame's guard scale
   std::vector<std::uint32_t> vertex_region_offsets_;      // per flat vertex + 1: into vertex_regions_
   std::vector<VertexRegion> vertex_regions_;
-  std::vector<std::uint32_t> folded_;                      // moving_tris_ indices, this round: the first
-  std::uint32_t folded_count_ = 0;                         // folded_count_ (sized for all of them)
-  std::vector<std::uint8_t> fold_state_;                   // per moving_tris_: folded at its last test
-  std::vector<std::uint8_t> vertex_dirty_;                 // per flat vertex: moved by the last guard round
-  struct Fault {                                           // a region moving a folded triangle
+  std::vector<std::uint32_t> folded_;       // moving_tris_ indices, this round: the first
+  std::uint32_t folded_count_ = 0;          // folded_count_ (sized for all of them)
+  std::vector<std::uint8_t> fold_state_;    // per moving_tris_: folded at its last test
+  std::vector<std::uint8_t> vertex_dirty_;  // per flat vertex: moved by the last guard round
+  struct Fault {                            // a region moving a folded triangle
     std::uint32_t region;
-    float rate;       // d(dot)/d(scale): the sum over the triangle's corners in the region
-    int first_corner; // the first of them (0..2)
+    float rate;        // d(dot)/d(scale): the sum over the triangle's corners in the region
+    int first_corner;  // the first of them (0..2)
   };
-  std::vector<Fault> faults_;  // scratch, sized for three vertices' regions
+  std::vector<Fault> faults_;                              // scratch, sized for three vertices' regions
   std::vector<float> next_scale_;                          // per region, scratch
   FoldGuardReport guard_;
   std::vector<RegionRef> regions_;
