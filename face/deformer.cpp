@@ -4,7 +4,12 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace mien::face {
 namespace {
@@ -65,6 +70,7 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     }
   }
   local_positions_ = rest_positions_;
+  local_positions_.emplace_back(0.0f);  // padding: the face kernel reads 16 bytes per vertex
   local_normals_ = rest_normals_;
   posed_positions_ = rest_positions_;
   posed_normals_ = rest_normals_;
@@ -122,7 +128,8 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     mesh.deformable = mesh.region_end > mesh.region_begin;
     mesh.touched_begin = mesh.touched_end = static_cast<std::uint32_t>(touched_.size());
     mesh.normal_vertex_begin = mesh.normal_vertex_end = static_cast<std::uint32_t>(normal_vertices_.size());
-    mesh.normal_tri_begin = mesh.normal_tri_end = static_cast<std::uint32_t>(normal_tris_.size());
+    mesh.moving_tri_begin = mesh.moving_tri_end = static_cast<std::uint32_t>(moving_tris_.size());
+    mesh.face_begin = static_cast<std::uint32_t>(faces_.size());
     if (!mesh.deformable) continue;
     std::vector<char> touched(mesh.size, 0), affected(mesh.size, 0);
     for (const RegionRef& ref : by_mesh[m]) {
@@ -141,17 +148,53 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
       if (affected[v]) normal_vertices_.push_back(v);
     }
     mesh.normal_vertex_end = static_cast<std::uint32_t>(normal_vertices_.size());
+    // The triangles around the affected vertices: the moving ones first (their faces are redone
+    // per frame), then the still ones (faces fixed at rest). Each affected vertex sums its faces in
+    // triangle order, a triangle once per corner it has there.
     const auto& rest = model.meshes[m].positions;
-    for (const glm::uvec3& t : triangles) {
-      const std::uint8_t write = static_cast<std::uint8_t>((affected[t.x] ? 1 : 0) | (affected[t.y] ? 2 : 0) |
-                                                           (affected[t.z] ? 4 : 0));
-      const bool moves = touched[t.x] || touched[t.y] || touched[t.z];
-      if (write) {
-        normal_tris_.push_back(
-            {t.x, t.y, t.z, write, moves, glm::cross(rest[t.y] - rest[t.x], rest[t.z] - rest[t.x])});
+    std::vector<std::uint32_t> face_of(triangles.size(), 0);
+    std::vector<glm::vec4> still_faces;
+    std::uint32_t moving = 0;
+    for (const glm::uvec3& t : triangles) moving += touched[t.x] || touched[t.y] || touched[t.z];
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+      const glm::uvec3 t = triangles[i];
+      if (!(affected[t.x] || affected[t.y] || affected[t.z])) continue;
+      const glm::vec3 rest_normal = glm::cross(rest[t.y] - rest[t.x], rest[t.z] - rest[t.x]);
+      if (touched[t.x] || touched[t.y] || touched[t.z]) {
+        const float rest_area2 = glm::dot(rest_normal, rest_normal);
+        face_of[i] =
+            mesh.face_begin + static_cast<std::uint32_t>(moving_tris_.size()) - mesh.moving_tri_begin;
+        moving_tris_.push_back(
+            {t.x, t.y, t.z, rest_normal,
+             rest_area2 > 0 ? kFoldLimit * rest_area2 : -std::numeric_limits<float>::infinity()});
+      } else {
+        face_of[i] = mesh.face_begin + moving + static_cast<std::uint32_t>(still_faces.size());
+        still_faces.emplace_back(rest_normal, 0.0f);
       }
     }
-    mesh.normal_tri_end = static_cast<std::uint32_t>(normal_tris_.size());
+    mesh.moving_tri_end = static_cast<std::uint32_t>(moving_tris_.size());
+    faces_.resize(faces_.size() + moving, glm::vec4(0));
+    faces_.insert(faces_.end(), still_faces.begin(), still_faces.end());
+    std::vector<std::uint32_t> vertex_slot(mesh.size, 0);  // affected vertex -> its normal_vertices_ entry
+    for (std::uint32_t i = mesh.normal_vertex_begin; i < mesh.normal_vertex_end; ++i)
+      vertex_slot[normal_vertices_[i]] = i;
+    if (normal_face_offsets_.empty()) normal_face_offsets_.push_back(0);
+    const std::size_t first = normal_face_offsets_.size() - 1;  // == mesh.normal_vertex_begin
+    std::vector<std::uint32_t> count(mesh.normal_vertex_end - mesh.normal_vertex_begin, 0);
+    const auto corners = [&](std::size_t i, auto&& each) {
+      const glm::uvec3 t = triangles[i];
+      for (const std::uint32_t v : {t.x, t.y, t.z}) {
+        if (affected[v]) each(vertex_slot[v] - mesh.normal_vertex_begin);
+      }
+    };
+    for (std::size_t i = 0; i < triangles.size(); ++i) corners(i, [&](std::uint32_t slot) { ++count[slot]; });
+    for (const std::uint32_t c : count) normal_face_offsets_.push_back(normal_face_offsets_.back() + c);
+    normal_faces_.resize(normal_face_offsets_.back());
+    std::vector<std::uint32_t> fill(normal_face_offsets_.begin() + static_cast<std::ptrdiff_t>(first),
+                                    normal_face_offsets_.end() - 1);
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+      corners(i, [&](std::uint32_t slot) { normal_faces_[fill[slot]++] = face_of[i]; });
+    }
   }
   // The fold guard's tables: per vertex, the regions it is in (CSR over the flat vertex index).
   vertex_region_offsets_.assign(total + 1, 0);
@@ -169,24 +212,34 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
       for (std::uint32_t r = meshes_[m].region_begin; r < meshes_[m].region_end; ++r) {
         for (std::uint32_t e = regions_[r].begin; e < regions_[r].end; ++e) {
-          vertex_regions_[fill[meshes_[m].offset + entries_[e].vertex]++] = {r, entries_[e].weight};
+          vertex_regions_[fill[meshes_[m].offset + entries_[e].vertex]++] = {
+              r, entries_[e].weight, regions_[r].slot, regions_[r].axis};
         }
       }
     }
   }
-  // The lids and the eyeballs they slide on.
+  // The lids and the eyeballs they slide on; per mesh, its lid vertices in one run (the left eye's,
+  // then the right eye's: a vertex under both lids is pushed out of both, in that order).
+  float radius[2] = {0, 0};
+  bool eye_present[2] = {false, false};
   for (int eye = 0; eye < 2; ++eye) {
-    const bool has = eye == 0 ? rigid_.has_left_eye : rigid_.has_right_eye;
-    const PartRole role = eye == 0 ? PartRole::kLeftEye : PartRole::kRightEye;
+    const SubMesh* ball = model.part(eye == 0 ? PartRole::kLeftEye : PartRole::kRightEye);
+    eye_present[eye] = (eye == 0 ? rigid_.has_left_eye : rigid_.has_right_eye) && ball;
     const glm::vec3 centre = eye == 0 ? rigid_.left_eye_centre : rigid_.right_eye_centre;
-    const SubMesh* ball = model.part(role);
-    if (!has || !ball) continue;
-    float radius = 0;
-    for (const glm::vec3& p : ball->positions) radius = std::max(radius, glm::distance(p, centre));
-    std::vector<char> seen(total, 0);
-    for (std::size_t m = 0; m < meshes_.size(); ++m) {
-      // The skin, and the parts riding on it (eyelashes: skin_attachment.h), but not the tongue.
-      if (!meshes_[m].deformable || static_cast<std::int32_t>(m) == rigid_.tongue_mesh) continue;
+    if (eye_present[eye]) {
+      for (const glm::vec3& p : ball->positions)
+        radius[eye] = std::max(radius[eye], glm::distance(p, centre));
+    }
+  }
+  std::vector<char> seen(total, 0);
+  for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    meshes_[m].lid_begin = meshes_[m].lid_end = static_cast<std::uint32_t>(lid_vertices_.size());
+    // The skin, and the parts riding on it (eyelashes: skin_attachment.h), but not the tongue.
+    if (!meshes_[m].deformable || static_cast<std::int32_t>(m) == rigid_.tongue_mesh) continue;
+    for (int eye = 0; eye < 2; ++eye) {
+      if (!eye_present[eye]) continue;
+      const glm::vec3 centre = eye == 0 ? rigid_.left_eye_centre : rigid_.right_eye_centre;
+      std::fill_n(seen.begin() + static_cast<std::ptrdiff_t>(meshes_[m].offset), meshes_[m].size, 0);
       for (std::uint32_t r = meshes_[m].region_begin; r < meshes_[m].region_end; ++r) {
         const FdpId fdp = regions_[r].fdp;
         if (!(fdp.group == 3 && fdp.index >= 1 && fdp.index <= 4 && (fdp.index % 2 == 1) == (eye == 0))) continue;
@@ -196,17 +249,52 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
           seen[flat] = 1;
           const float rest = glm::distance(rest_positions_[flat], centre);
           lid_vertices_.push_back({static_cast<std::uint32_t>(flat), static_cast<std::uint8_t>(eye),
-                                   std::min(rest, 1.05f * radius)});
+                                   std::min(rest, 1.05f * radius[eye])});
         }
+      }
+    }
+    meshes_[m].lid_end = static_cast<std::uint32_t>(lid_vertices_.size());
+  }
+  // Each lid vertex once in lid_sums_, and per region the lid vertices it moves (the guard sums
+  // each axis of a lid vertex in region order, as vertex_regions_ lists them).
+  {
+    std::vector<std::uint32_t> sum_of(total, std::numeric_limits<std::uint32_t>::max());
+    for (Mesh& mesh : meshes_) {
+      mesh.lid_sum_begin = static_cast<std::uint32_t>(lid_sum_vertex_.size());
+      for (std::uint32_t l = mesh.lid_begin; l < mesh.lid_end; ++l) {
+        const std::uint32_t v = lid_vertices_[l].vertex;
+        if (sum_of[v] == std::numeric_limits<std::uint32_t>::max()) {
+          sum_of[v] = static_cast<std::uint32_t>(lid_sum_vertex_.size());
+          lid_sum_vertex_.push_back(v);
+        }
+        lid_sum_of_.push_back(sum_of[v]);
+      }
+      mesh.lid_sum_end = static_cast<std::uint32_t>(lid_sum_vertex_.size());
+    }
+    lid_sums_.assign(lid_sum_vertex_.size(), glm::vec3(0));
+    lid_entry_offsets_.assign(1, 0);
+    for (const Mesh& mesh : meshes_) {
+      for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
+        for (std::uint32_t e = regions_[r].begin; e < regions_[r].end; ++e) {
+          const std::uint32_t sum = sum_of[mesh.offset + entries_[e].vertex];
+          if (sum != std::numeric_limits<std::uint32_t>::max())
+            lid_entries_.push_back({sum, entries_[e].weight});
+        }
+        lid_entry_offsets_.push_back(static_cast<std::uint32_t>(lid_entries_.size()));
       }
     }
   }
   region_scale_.assign(regions_.size(), 1.0f);
   next_scale_.assign(regions_.size(), 1.0f);
-  fault_.assign(regions_.size(), 0.0f);
-  fault_listed_.assign(regions_.size(), 0);
-  fault_regions_.reserve(regions_.size());
-  folded_.reserve(normal_tris_.size());
+  std::uint32_t most_regions = 0;  // of one vertex
+  for (std::size_t v = 0; v < total; ++v) {
+    most_regions = std::max(most_regions, vertex_region_offsets_[v + 1] - vertex_region_offsets_[v]);
+  }
+  faults_.resize(3 * static_cast<std::size_t>(most_regions));
+  if (normal_face_offsets_.empty()) normal_face_offsets_.push_back(0);
+  folded_.assign(moving_tris_.size(), 0);
+  fold_state_.assign(moving_tris_.size(), 0);
+  vertex_dirty_.assign(total, 0);
   if (rigid_.has_jaw) {
     if (const auto chin = model.fdpPosition({2, 1})) {
       const glm::vec2 arm(chin->y - rigid_.jaw_pivot.y, chin->z - rigid_.jaw_pivot.z);
@@ -228,26 +316,91 @@ void FaceDeformer::poseRigid(const Mesh& mesh, const glm::mat3& rotation, const 
   }
 }
 
-std::uint32_t FaceDeformer::recomputeNormals(const Mesh& mesh) {
-  glm::vec3* p = local_positions_.data() + mesh.offset;
+std::uint32_t FaceDeformer::updateFaces(const Mesh& mesh, bool test, bool incremental) {
+  if (test) return incremental ? updateFacesOf<true, true>(mesh) : updateFacesOf<true, false>(mesh);
+  return incremental ? updateFacesOf<false, true>(mesh) : updateFacesOf<false, false>(mesh);
+}
+
+template <bool kTest, bool kIncremental>
+std::uint32_t FaceDeformer::updateFacesOf(const Mesh& mesh) {
+  const glm::vec3* p = local_positions_.data() + mesh.offset;
+  const std::uint8_t* dirty = vertex_dirty_.data() + mesh.offset;
+  const MovingTri* tris = moving_tris_.data() + mesh.moving_tri_begin;
+  glm::vec4* faces = faces_.data() + mesh.face_begin;
+  std::uint8_t* state = fold_state_.data() + mesh.moving_tri_begin;
+  std::uint32_t* folded = folded_.data();
+  const std::uint32_t count = mesh.moving_tri_end - mesh.moving_tri_begin, first = mesh.moving_tri_begin;
+  std::uint32_t found = 0;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const MovingTri& t = tris[i];
+    bool folds;
+    if (!kIncremental || (dirty[t.a] | dirty[t.b] | dirty[t.c])) {
+#if defined(__SSE2__)
+      // glm::cross and glm::dot lane by lane, in their order of operations (the same bits); a
+      // 16-byte load takes x, y, z and the next vertex's x (local_positions_ has a padding vertex).
+      const __m128 a = _mm_loadu_ps(&p[t.a].x), b = _mm_loadu_ps(&p[t.b].x), c = _mm_loadu_ps(&p[t.c].x);
+      const __m128 e1 = _mm_sub_ps(b, a), e2 = _mm_sub_ps(c, a);
+      const __m128 e1_yzx = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 0, 2, 1)),
+                   e1_zxy = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 1, 0, 2));
+      const __m128 e2_yzx = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 0, 2, 1)),
+                   e2_zxy = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 1, 0, 2));
+      const __m128 xyz = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
+      const __m128 face = _mm_and_ps(_mm_sub_ps(_mm_mul_ps(e1_yzx, e2_zxy), _mm_mul_ps(e1_zxy, e2_yzx)), xyz);
+      _mm_storeu_ps(&faces[i].x, face);
+      folds = false;
+      if constexpr (kTest) {
+        const __m128 m = _mm_mul_ps(face, _mm_loadu_ps(&t.rest_normal.x));  // lane 3: 0 * limit
+        const float dot =
+            (_mm_cvtss_f32(m) + _mm_cvtss_f32(_mm_shuffle_ps(m, m, 1))) + _mm_cvtss_f32(_mm_movehl_ps(m, m));
+        folds = dot < t.limit;
+      }
+#else
+      const glm::vec3 face = glm::cross(p[t.b] - p[t.a], p[t.c] - p[t.a]);
+      faces[i] = glm::vec4(face, 0.0f);
+      folds = kTest && glm::dot(face, t.rest_normal) < t.limit;
+#endif
+      state[i] = folds;
+    } else {
+      folds = state[i];
+    }
+    if (kTest && folds) folded[found++] = first + i;
+  }
+  if (kIncremental) std::memset(vertex_dirty_.data() + mesh.offset, 0, mesh.size);
+  folded_count_ = found;
+  return found;
+}
+
+void FaceDeformer::recomputeNormals(const Mesh& mesh) {
   glm::vec3* n = local_normals_.data() + mesh.offset;
-  folded_.clear();
-  for (std::uint32_t i = mesh.normal_vertex_begin; i < mesh.normal_vertex_end; ++i) n[normal_vertices_[i]] = glm::vec3(0);
-  for (std::uint32_t i = mesh.normal_tri_begin; i < mesh.normal_tri_end; ++i) {
-    const NormalTri& t = normal_tris_[i];
-    const glm::vec3 face = glm::cross(p[t.b] - p[t.a], p[t.c] - p[t.a]);
-    const float rest_area2 = glm::dot(t.rest_normal, t.rest_normal);
-    if (t.moves && rest_area2 > 0 && glm::dot(face, t.rest_normal) < kFoldLimit * rest_area2) folded_.push_back(i);
-    if (t.write & 1) n[t.a] += face;
-    if (t.write & 2) n[t.b] += face;
-    if (t.write & 4) n[t.c] += face;
-  }
+  const glm::vec4* faces = faces_.data();
+  const std::uint32_t* offsets = normal_face_offsets_.data();
+  const std::uint32_t* adjacent = normal_faces_.data();
   for (std::uint32_t i = mesh.normal_vertex_begin; i < mesh.normal_vertex_end; ++i) {
+#if defined(__SSE2__)
+    __m128 sum = _mm_setzero_ps();
+    for (std::uint32_t j = offsets[i]; j < offsets[i + 1]; ++j)
+      sum = _mm_add_ps(sum, _mm_loadu_ps(&faces[adjacent[j]].x));
+    // glm::length, then normal / length in one division of the three lanes (the divider is the
+    // bottleneck here; each lane is the same IEEE quotient).
+    const __m128 square = _mm_mul_ps(sum, sum);
+    const float length =
+        std::sqrt((_mm_cvtss_f32(square) + _mm_cvtss_f32(_mm_shuffle_ps(square, square, 1))) +
+                  _mm_cvtss_f32(_mm_movehl_ps(square, square)));
     glm::vec3& normal = n[normal_vertices_[i]];
+    if (length > 0) {
+      const __m128 unit = _mm_div_ps(sum, _mm_set1_ps(length));
+      _mm_storel_pi(reinterpret_cast<__m64*>(&normal.x), unit);
+      normal.z = _mm_cvtss_f32(_mm_movehl_ps(unit, unit));
+    } else {
+      normal = glm::vec3(0, 0, 1);
+    }
+#else
+    glm::vec3 normal(0.0f);
+    for (std::uint32_t j = offsets[i]; j < offsets[i + 1]; ++j) normal += glm::vec3(faces[adjacent[j]]);
     const float length = glm::length(normal);
-    normal = length > 0 ? normal / length : glm::vec3(0, 0, 1);
+    n[normal_vertices_[i]] = length > 0 ? normal / length : glm::vec3(0, 0, 1);
+#endif
   }
-  return static_cast<std::uint32_t>(folded_.size());
 }
 
 void FaceDeformer::displace(const Mesh& mesh, bool from_rest_copy) {
@@ -280,79 +433,112 @@ void FaceDeformer::displace(const Mesh& mesh, bool from_rest_copy) {
 bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
   const glm::vec3* p = local_positions_.data() + mesh.offset;
   for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) next_scale_[r] = region_scale_[r];
-  for (std::uint32_t i : folded_) {
-    const NormalTri& t = normal_tris_[i];
+  for (std::uint32_t f = 0; f < folded_count_; ++f) {
+    const std::uint32_t i = folded_[f];
+    const MovingTri& t = moving_tris_[i];
     const glm::vec3 e1 = p[t.b] - p[t.a], e2 = p[t.c] - p[t.a];
     const float rest_area2 = glm::dot(t.rest_normal, t.rest_normal);
     const float q = glm::dot(glm::cross(e1, e2), t.rest_normal) / rest_area2;
-    fault_regions_.clear();
+    // d(n)/d(corner k moving along axis), dotted with n0, per unit displacement: 9 values.
+    float rate[3][3];
+    for (int axis_index = 0; axis_index < 3; ++axis_index) {
+      glm::vec3 axis(0.0f);
+      axis[axis_index] = 1.0f;
+      const glm::vec3 at_b = glm::cross(axis, e2), at_c = glm::cross(e1, axis);
+      rate[0][axis_index] = glm::dot(-(at_b + at_c), t.rest_normal) / rest_area2;
+      rate[1][axis_index] = glm::dot(at_b, t.rest_normal) / rest_area2;
+      rate[2][axis_index] = glm::dot(at_c, t.rest_normal) / rest_area2;
+    }
+    // The corners' region lists (each ascending) merged: a region's rate sums its corners in
+    // corner order.
     const std::uint32_t corners[3] = {t.a, t.b, t.c};
+    const VertexRegion* next[3];
+    const VertexRegion* end[3];
     for (int k = 0; k < 3; ++k) {
       const std::size_t v = mesh.offset + corners[k];
-      for (std::uint32_t j = vertex_region_offsets_[v]; j < vertex_region_offsets_[v + 1]; ++j) {
-        const VertexRegion& vr = vertex_regions_[j];
-        glm::vec3 axis(0.0f);
-        axis[regions_[vr.region].axis] = 1.0f;
-        // d(n)/d(corner k moving along axis), dotted with n0, per unit displacement.
-        const glm::vec3 at_b = glm::cross(axis, e2), at_c = glm::cross(e1, axis);
-        const glm::vec3 rate = k == 0 ? -(at_b + at_c) : k == 1 ? at_b : at_c;
-        const float g = glm::dot(rate, t.rest_normal) / rest_area2 * vr.weight * amounts_[regions_[vr.region].slot] *
-                        region_scale_[vr.region];
-        if (!fault_listed_[vr.region]) {
-          fault_listed_[vr.region] = 1;
-          fault_regions_.push_back(vr.region);
-        }
-        fault_[vr.region] += g;
+      next[k] = vertex_regions_.data() + vertex_region_offsets_[v];
+      end[k] = vertex_regions_.data() + vertex_region_offsets_[v + 1];
+    }
+    std::uint32_t fault_count = 0;
+    for (;;) {
+      std::uint32_t region = std::numeric_limits<std::uint32_t>::max();
+      for (int k = 0; k < 3; ++k) {
+        if (next[k] != end[k]) region = std::min(region, next[k]->region);
+      }
+      if (region == std::numeric_limits<std::uint32_t>::max()) break;
+      Fault& fault = faults_[fault_count++];
+      fault = {region, 0.0f, 3};
+      for (int k = 0; k < 3; ++k) {
+        if (next[k] == end[k] || next[k]->region != region) continue;
+        const VertexRegion& vr = *next[k]++;
+        fault.rate += rate[k][vr.axis] * vr.weight * amounts_[vr.slot] * region_scale_[vr.region];
+        fault.first_corner = std::min(fault.first_corner, k);
       }
     }
-    float pushing = 0;  // sum of s_r g_r over the regions that lower q (negative)
-    for (std::uint32_t r : fault_regions_) pushing += std::min(fault_[r], 0.0f);
+    // Sum of s_r g_r over the regions that lower q (negative), in the order the corners meet them.
+    float pushing = 0;
+    for (int k = 0; k < 3; ++k) {
+      for (std::uint32_t j = 0; j < fault_count; ++j) {
+        if (faults_[j].first_corner == k) pushing += std::min(faults_[j].rate, 0.0f);
+      }
+    }
     // Cross-axis terms and the lids' push off the eyeballs can fold a triangle that no single
     // region pushes: halve all its regions then, but only once it has turned over (q <= 0).
-    if (!(pushing < 0) && q > 0) {
-      for (std::uint32_t r : fault_regions_) fault_[r] = 0.0f, fault_listed_[r] = 0;
-      continue;
-    }
+    if (!(pushing < 0) && q > 0) continue;
     const bool linear = pushing < 0 && !last_round;
     const float alpha = linear ? std::clamp(1.0f - (kFoldTarget - q) / -pushing, 0.0f, 0.9f) : last_round ? 0.0f : 0.5f;
-    for (std::uint32_t r : fault_regions_) {
-      if (!linear || fault_[r] < 0) next_scale_[r] = std::min(next_scale_[r], region_scale_[r] * alpha);
-      fault_[r] = 0.0f;
-      fault_listed_[r] = 0;
+    for (std::uint32_t j = 0; j < fault_count; ++j) {
+      const std::uint32_t r = faults_[j].region;
+      if (!linear || faults_[j].rate < 0) next_scale_[r] = std::min(next_scale_[r], region_scale_[r] * alpha);
     }
   }
   // Only the regions whose scale changed move again, by the difference (displacement is linear).
-  const std::span<glm::vec3> local(local_positions_.data() + mesh.offset, mesh.size);
+  // (Written out rather than through DisplaceJob: the same sum, marking each vertex it moves.)
+  glm::vec3* local = local_positions_.data() + mesh.offset;
+  std::uint8_t* dirty = vertex_dirty_.data() + mesh.offset;
+  const InfluenceEntry* entries = entries_.data();
   bool changed = false;
   for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
     if (next_scale_[r] == region_scale_[r]) continue;
     changed = true;
     const RegionRef& ref = regions_[r];
-    DisplaceJob{.entries = std::span(entries_).subspan(ref.begin, ref.end - ref.begin),
-                .axis = ref.axis,
-                .amount = amounts_[ref.slot] * (next_scale_[r] - region_scale_[r]),
-                .positions = local}
-        .run();
+    const float amount = amounts_[ref.slot] * (next_scale_[r] - region_scale_[r]);
+    float* base = &local->x + ref.axis;
+    for (std::uint32_t e = ref.begin; e < ref.end; ++e) {
+      const InfluenceEntry& entry = entries[e];
+      base[3 * static_cast<std::size_t>(entry.vertex)] += entry.weight * amount;
+      dirty[entry.vertex] = 1;
+    }
     region_scale_[r] = next_scale_[r];
   }
-  // The lid vertices were pushed out of the eyeballs (not linear): recomputed from rest.
-  for (const LidVertex& lid : lid_vertices_) {
-    if (lid.vertex < mesh.offset || lid.vertex >= mesh.offset + mesh.size) continue;
-    glm::vec3 lid_position = rest_positions_[lid.vertex];
-    for (std::uint32_t j = vertex_region_offsets_[lid.vertex]; j < vertex_region_offsets_[lid.vertex + 1]; ++j) {
-      const VertexRegion& vr = vertex_regions_[j];
-      const RegionRef& ref = regions_[vr.region];
-      lid_position[ref.axis] += vr.weight * amounts_[ref.slot] * region_scale_[vr.region];
+  // The lid vertices were pushed out of the eyeballs (not linear): those in a region just changed
+  // are recomputed from rest. (The others hold what this would give them: displace() sums the same
+  // terms in the same order at scale 1, or an earlier round recomputed them at today's scales.)
+  if (mesh.lid_sum_end > mesh.lid_sum_begin) {
+    for (std::uint32_t u = mesh.lid_sum_begin; u < mesh.lid_sum_end; ++u)
+      lid_sums_[u] = rest_positions_[lid_sum_vertex_[u]];
+    for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
+      const float amount = amounts_[regions_[r].slot], scale = region_scale_[r];
+      float* base = &lid_sums_.data()->x + regions_[r].axis;
+      for (std::uint32_t j = lid_entry_offsets_[r]; j < lid_entry_offsets_[r + 1]; ++j) {
+        const LidEntry& entry = lid_entries_[j];
+        base[3 * static_cast<std::size_t>(entry.sum)] += entry.weight * amount * scale;
+      }
     }
-    local_positions_[lid.vertex] = lid_position;
+    const std::uint8_t* moved = vertex_dirty_.data();
+    for (std::uint32_t l = mesh.lid_begin; l < mesh.lid_end; ++l) {
+      const std::uint32_t v = lid_vertices_[l].vertex;
+      if (moved[v]) local_positions_[v] = lid_sums_[lid_sum_of_[l]];
+    }
   }
-  pushLidsOut(mesh);
+  pushLidsOut(mesh, true);
   return changed;
 }
 
-void FaceDeformer::pushLidsOut(const Mesh& mesh) {
-  for (const LidVertex& lid : lid_vertices_) {
-    if (lid.vertex < mesh.offset || lid.vertex >= mesh.offset + mesh.size) continue;
+void FaceDeformer::pushLidsOut(const Mesh& mesh, bool only_dirty) {
+  for (std::uint32_t l = mesh.lid_begin; l < mesh.lid_end; ++l) {
+    const LidVertex& lid = lid_vertices_[l];
+    if (only_dirty && !vertex_dirty_[lid.vertex]) continue;
     const glm::vec3 centre = lid.eye == 0 ? rigid_.left_eye_centre : rigid_.right_eye_centre;
     glm::vec3& p = local_positions_[lid.vertex];
     const float distance = glm::distance(p, centre);
@@ -400,11 +586,22 @@ void FaceDeformer::apply(const FapValues& faps) {
       if (moved || mesh.moved_last_frame || tongue) {
         // Parts riding on the skin copy its weights: guarding them apart would tear them off it.
         const bool guarded = fold_guard_ && (mesh.role == PartRole::kSkin || tongue);
-        for (int round = 0; moved && recomputeNormals(mesh) > 0 && guarded && round <= kFoldRounds; ++round) {
-          if (!limitFolds(mesh, round == kFoldRounds)) break;  // only near-folds that have not turned
-          guard_.rounds = round + 1;
+        if (moved && guarded) {
+          // After round 0, only the triangles around what the last round moved are tested again.
+          bool faces_current = false;
+          for (int round = 0; round <= kFoldRounds; ++round) {
+            faces_current = true;
+            if (updateFaces(mesh, true, round > 0) == 0) break;
+            if (!limitFolds(mesh, round == kFoldRounds)) break;  // only near-folds that have not turned
+            faces_current = false;
+            guard_.rounds = round + 1;
+          }
+          if (!faces_current) updateFaces(mesh, false, true);  // the last round's moves
+          std::memset(vertex_dirty_.data() + mesh.offset, 0, mesh.size);
+        } else {
+          updateFaces(mesh, false, false);
         }
-        if (!moved) recomputeNormals(mesh);
+        recomputeNormals(mesh);  // once, from the final positions
         if (guard_.rounds > 0) {
           for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
             if (region_scale_[r] < 1.0f) {
@@ -448,7 +645,7 @@ void FaceDeformer::apply(const FapValues& faps) {
   if (head_turned_) {
     const glm::mat3 rotation = rotationY(yaw) * rotationX(pitch) * rotationZ(roll);
     const glm::vec3 pivot = rigid_.neck_pivot;
-    for (std::size_t i = 0; i < local_positions_.size(); ++i) {
+    for (std::size_t i = 0; i < rest_positions_.size(); ++i) {
       posed_positions_[i] = pivot + rotation * (local_positions_[i] - pivot);
       posed_normals_[i] = rotation * local_normals_[i];
     }

@@ -44,8 +44,15 @@
 // for this frame, just enough by the linearization to reach kFoldTarget, and the mesh is displaced
 // again (by the difference); at most kFoldRounds rounds, then the regions still at fault are
 // stopped. It guards the skin and the tongue; parts riding on the skin follow their own copies of
-// its regions unguarded. A frame that folds nothing costs one dot product per moved triangle
-// more; each round costs about one more normal pass. lastFoldGuard() reports what it did.
+// its regions unguarded. lastFoldGuard() reports what it did.
+// Cost: the test rides on the face normals that the vertex normals need anyway, so a frame that
+// folds nothing costs one dot product per moved triangle more. A round moves only the regions it
+// scaled (by the difference), recomputes only the lid vertices in them, and tests again only the
+// triangles with a corner it moved: a triangle's test depends on its corners alone, so the result
+// is the same, bit for bit, as testing every moved triangle each round. The vertex normals are
+// summed once, from the final faces. At 100k vertices (procedural face, every FAP at 150 FAPU,
+// influence_bench) a round costs about as much as the frame's first displacement and face pass
+// (its regions cover most of the skin); see the benchmark for figures.
 //
 // FDPs on one vertex (Song's inner and outer lip corners 2.4 and 8.3): the builder gives the
 // point one set of regions, under the lowest id, and the FAPs of all of them move it by their mean
@@ -57,7 +64,9 @@
 //
 // Frame loop contract (style-anchors habits 3-4): the constructor allocates every buffer; apply()
 // allocates nothing, throws nothing, and costs in proportion to the influenced vertices (plus a
-// pass over every vertex when the head turns).
+// pass over every vertex when the head turns). The face and normal kernels use SSE2 where the
+// compiler offers it, computing glm's expressions lane by lane in glm's order (the same bits as
+// the scalar code beside them).
 #pragma once
 
 #include <cstddef>
@@ -133,7 +142,10 @@ class FaceDeformer {
     std::uint32_t region_begin = 0, region_end = 0;
     std::uint32_t touched_begin = 0, touched_end = 0;  // vertices some region may move
     std::uint32_t normal_vertex_begin = 0, normal_vertex_end = 0;
-    std::uint32_t normal_tri_begin = 0, normal_tri_end = 0;
+    std::uint32_t moving_tri_begin = 0, moving_tri_end = 0;  // into moving_tris_
+    std::uint32_t face_begin = 0;              // into faces_: the moving triangles first, then the still ones
+    std::uint32_t lid_begin = 0, lid_end = 0;  // into lid_vertices_
+    std::uint32_t lid_sum_begin = 0, lid_sum_end = 0;  // into lid_sums_
     bool moved_last_frame = false;
   };
   struct Term {  // amount[slot] += faps[fap_index] * scale
@@ -146,12 +158,11 @@ class FaceDeformer {
     std::uint32_t begin, end;  // into table entries
     FdpId fdp;
   };
-  struct NormalTri {
+  struct MovingTri {        // a triangle with a corner in some region
     std::uint32_t a, b, c;  // mesh-local vertex indices
-    std::uint8_t write;     // bit i set: corner i belongs to the recomputed set
-    bool moves;             // some corner is in a region: the fold guard checks it
-    glm::vec3 rest_normal;  // cross(b - a, c - a) at rest, unnormalized
-  };
+    glm::vec3 rest_normal;  // n0 = cross(b - a, c - a) at rest, unnormalized
+    float limit;            // kFoldLimit * |n0|^2; -infinity (never folds) when the rest area is 0
+  };                        // (rest_normal and limit adjacent: the face kernel loads them as 16 bytes)
   struct LidVertex {         // a skin vertex that the eyelid FAPs move, kept outside its eyeball
     std::uint32_t vertex;    // flat index
     std::uint8_t eye;        // 0 left, 1 right
@@ -160,16 +171,25 @@ class FaceDeformer {
   struct VertexRegion {     // vertex v is in region `region` with `weight`
     std::uint32_t region;
     float weight;
+    std::uint32_t slot;  // the region's (copied: the guard reads them per corner)
+    std::uint8_t axis;
   };
 
   void poseRigid(const Mesh& mesh, const glm::mat3& rotation, const glm::vec3& centre, const glm::vec3& shift);
   void displace(const Mesh& mesh, bool from_rest_copy);
-  // Normals of the moved vertices; returns how many moved triangles fold (recorded in folded_).
-  std::uint32_t recomputeNormals(const Mesh& mesh);
+  // The face normals of the mesh's moving triangles into faces_, and with `test` the fold test,
+  // filling folded_ (returns its size). `incremental`: only the triangles with a corner in
+  // vertex_dirty_ are redone, the others keep their face and state (their corners did not move).
+  std::uint32_t updateFaces(const Mesh& mesh, bool test, bool incremental);
+  template <bool kTest, bool kIncremental>
+  std::uint32_t updateFacesOf(const Mesh& mesh);
+  // Unit normals of the vertices whose normal the regions change: the sum of their faces_.
+  void recomputeNormals(const Mesh& mesh);
   // One guard round over folded_: lowers region_scale_ of the regions at fault and moves them back
-  // by the difference. False when it changed nothing.
+  // by the difference, marking the vertices it moves in vertex_dirty_. False when it changed nothing.
   bool limitFolds(const Mesh& mesh, bool last_round);
-  void pushLidsOut(const Mesh& mesh);
+  // Keeps the mesh's lid vertices outside their eyeballs; `only_dirty`: those in vertex_dirty_.
+  void pushLidsOut(const Mesh& mesh, bool only_dirty = false);
 
   const FaceModel* model_;
   std::vector<InfluenceEntry> entries_;
@@ -180,21 +200,40 @@ class FaceDeformer {
   std::vector<std::uint32_t> shared_slots_;  // slots moved by several FDPs on one vertex
   std::vector<std::uint8_t> movers_;         // per slot, this frame: its FAP terms that are non-zero
   std::vector<LidVertex> lid_vertices_;
+  // The guard recomputes the lid vertices region by region, into lid_sums_ (one per lid vertex).
+  struct LidEntry {
+    std::uint32_t sum;  // into lid_sums_
+    float weight;
+  };
+  std::vector<std::uint32_t> lid_entry_offsets_;          // per region + 1: into lid_entries_
+  std::vector<LidEntry> lid_entries_;                     // the region's lid vertices
+  std::vector<std::uint32_t> lid_sum_of_;                 // per lid_vertices_ entry: its lid_sums_ slot
+  std::vector<std::uint32_t> lid_sum_vertex_;             // per lid_sums_ slot: the flat vertex
+  std::vector<glm::vec3> lid_sums_;                       // scratch
   std::vector<float> region_scale_;                       // per region, this frame's guard scale
   std::vector<std::uint32_t> vertex_region_offsets_;      // per flat vertex + 1: into vertex_regions_
   std::vector<VertexRegion> vertex_regions_;
-  std::vector<std::uint32_t> folded_;                      // normal_tris_ indices, this round
-  std::vector<float> fault_;                               // per region: d(dot)/d(scale), scratch
-  std::vector<std::uint8_t> fault_listed_;                 // per region: in fault_regions_, scratch
-  std::vector<std::uint32_t> fault_regions_;               // regions with fault_ set, scratch
+  std::vector<std::uint32_t> folded_;       // moving_tris_ indices, this round: the first
+  std::uint32_t folded_count_ = 0;          // folded_count_ (sized for all of them)
+  std::vector<std::uint8_t> fold_state_;    // per moving_tris_: folded at its last test
+  std::vector<std::uint8_t> vertex_dirty_;  // per flat vertex: moved by the last guard round
+  struct Fault {                            // a region moving a folded triangle
+    std::uint32_t region;
+    float rate;        // d(dot)/d(scale): the sum over the triangle's corners in the region
+    int first_corner;  // the first of them (0..2)
+  };
+  std::vector<Fault> faults_;                              // scratch, sized for three vertices' regions
   std::vector<float> next_scale_;                          // per region, scratch
   FoldGuardReport guard_;
   std::vector<RegionRef> regions_;
   std::vector<std::uint32_t> touched_;
   std::vector<std::uint32_t> normal_vertices_;
-  std::vector<NormalTri> normal_tris_;
+  std::vector<MovingTri> moving_tris_;
+  std::vector<glm::vec4> faces_;  // per triangle around a moving vertex: cross(b - a, c - a), posed; w = 0
+  std::vector<std::uint32_t> normal_face_offsets_;  // per normal_vertices_ entry + 1: into normal_faces_
+  std::vector<std::uint32_t> normal_faces_;         // faces_ indices, in triangle order per vertex
   std::vector<glm::vec3> rest_positions_, rest_normals_;
-  std::vector<glm::vec3> local_positions_, local_normals_;  // in the head's frame
+  std::vector<glm::vec3> local_positions_, local_normals_;  // in the head's frame (positions: + 1 padding)
   std::vector<glm::vec3> posed_positions_, posed_normals_;  // after head rotation
   bool head_turned_ = false;
   bool fold_guard_ = true;
