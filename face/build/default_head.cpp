@@ -679,11 +679,11 @@ FaceModel makeDefaultHead() {
   // 8: outer lip contour.
   add(8, 1, kSkinMesh, front(0, kMouthY + 7.8f));
   add(8, 2, kSkinMesh, front(0, kMouthY - 10.5f));
-  // The outer corners two columns (about 3.5 mm) beyond the inner ones: with the two on neighbouring
-  // vertices the rig could not tell their regions apart, and a raised corner folded the skin.
-  const float outer_x = s.positions[grid(kMouthRow, mouth.hi + 2)].x;
-  add(8, 3, kSkinMesh, grid(kMouthRow, mouth.hi + 2));
-  add(8, 4, kSkinMesh, grid(kMouthRow, mouth.lo - 2));
+  // The outer corners on the next column beyond the inner ones; two columns out (tried) made the
+  // smile FAPs fold more with the nearest-fellow rig.
+  const float outer_x = s.positions[grid(kMouthRow, mouth.hi + 1)].x;
+  add(8, 3, kSkinMesh, grid(kMouthRow, mouth.hi + 1));
+  add(8, 4, kSkinMesh, grid(kMouthRow, mouth.lo - 1));
   add(8, 5, kSkinMesh, front(0.5f * outer_x, kMouthY + 7.5f));
   add(8, 6, kSkinMesh, front(-0.5f * outer_x, kMouthY + 7.5f));
   add(8, 7, kSkinMesh, front(0.5f * outer_x, kMouthY - 9.0f));

@@ -27,7 +27,7 @@
 // Skin `colors` paint the lips, the eyebrows, the lash lines along the lid margins and the hair.
 //
 // All 84 feature points are placed on vertices (11.5, the top of the hair, shares 11.4's vertex: the
-// hair is painted, it has no thickness). FAPU come out near an adult's: IRISD0 11.8, ES0 64, MW0 ~52.
+// hair is painted, it has no thickness). FAPU come out near an adult's: IRISD0 11.8, ES0 64, MW0 ~49.
 #pragma once
 
 #include "face/face_model.h"
