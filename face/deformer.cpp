@@ -642,8 +642,9 @@ void FaceDeformer::apply(const FapValues& faps) {
   // The head turns last, about the neck pivot.
   const float pitch = fap(48) * Fapu::kAngle, yaw = fap(49) * Fapu::kAngle, roll = fap(50) * Fapu::kAngle;
   head_turned_ = pitch != 0 || yaw != 0 || roll != 0;
+  head_rotation_ = head_turned_ ? rotationY(yaw) * rotationX(pitch) * rotationZ(roll) : glm::mat3(1.0f);
   if (head_turned_) {
-    const glm::mat3 rotation = rotationY(yaw) * rotationX(pitch) * rotationZ(roll);
+    const glm::mat3& rotation = head_rotation_;
     const glm::vec3 pivot = rigid_.neck_pivot;
     for (std::size_t i = 0; i < rest_positions_.size(); ++i) {
       posed_positions_[i] = pivot + rotation * (local_positions_[i] - pivot);

@@ -133,6 +133,10 @@ class FaceDeformer {
   // The FAPU this deformer animates with (modelFapu of the model).
   const Fapu& fapu() const { return fapu_; }
   const FoldGuardReport& lastFoldGuard() const { return guard_; }
+  // The head's turn in the last apply() (FAPs 48-50, identity when still) and its pivot, model
+  // units: parts a renderer adds to the face (a mouth bowl) turn with it by p' = pivot + R (p - pivot).
+  const glm::mat3& headRotation() const { return head_rotation_; }
+  glm::vec3 neckPivot() const { return rigid_.neck_pivot; }
 
  private:
   struct Mesh {
@@ -236,6 +240,7 @@ class FaceDeformer {
   std::vector<glm::vec3> local_positions_, local_normals_;  // in the head's frame (positions: + 1 padding)
   std::vector<glm::vec3> posed_positions_, posed_normals_;  // after head rotation
   bool head_turned_ = false;
+  glm::mat3 head_rotation_{1.0f};
   bool fold_guard_ = true;
   float jaw_radius_ = 0;  // |2.1 - jaw pivot| in the yz plane
   float tongue_half_width_ = 0;

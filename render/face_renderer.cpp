@@ -409,7 +409,9 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
     std::vector<glm::vec3> positions, normals;
     std::vector<glm::uvec3> triangles;
     makeBowl(centre, glm::vec3(0.4f, 0.4f, 0.5f) * mouth_width, positions, normals, triangles);
-    extra_meshes_.push_back(makeMesh(positions, normals, triangles, {}, {}, kCavity, look_.cavity, false));
+    extra_meshes_.push_back(makeMesh(positions, normals, triangles, {}, {}, kCavity, look_.cavity, true));
+    bowl_rest_positions_ = bowl_positions_ = positions;
+    bowl_rest_normals_ = bowl_normals_ = normals;
   }
   glBindVertexArray(0);
   checkGl("FaceRenderer");
@@ -488,6 +490,22 @@ void FaceRenderer::setPupilDilation(float left, float right) {
     const float pupil = mesh.pupil_rest + (std::isfinite(value) ? value : 0.0f) * mesh.pupil_scale;
     mesh.pupil = std::clamp(pupil, kPupilMin * iris, kPupilMax * iris);
   }
+}
+
+void FaceRenderer::setHeadPose(const glm::mat3& rotation, glm::vec3 pivot) {
+  if (extra_meshes_.empty() || rotation == bowl_rotation_) return;
+  bowl_rotation_ = rotation;
+  for (std::size_t i = 0; i < bowl_rest_positions_.size(); ++i) {
+    bowl_positions_[i] = pivot + rotation * (bowl_rest_positions_[i] - pivot);
+    bowl_normals_[i] = rotation * bowl_rest_normals_[i];
+  }
+  const GpuMesh& bowl = extra_meshes_.front();
+  glBindBuffer(GL_ARRAY_BUFFER, bowl.positions.id());
+  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bowl_positions_.size() * sizeof(glm::vec3)),
+                  bowl_positions_.data());
+  glBindBuffer(GL_ARRAY_BUFFER, bowl.normals.id());
+  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bowl_normals_.size() * sizeof(glm::vec3)),
+                  bowl_normals_.data());
 }
 
 float FaceRenderer::pupilRadius(std::size_t mesh) const {

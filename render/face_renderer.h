@@ -67,6 +67,10 @@ class FaceRenderer {
   // FAPU cannot dilate), 0.2 eyeball radii on a procedural one whose IRISD is its 0.96-radius
   // iris diameter / 1024. Clamped to 10..95 % of the iris radius. Non-finite values count as 0.
   void setPupilDilation(float left, float right);
+  // Turns what the renderer adds to the face (the mouth bowl) with the head: p' = pivot + R (p -
+  // pivot), as FaceDeformer::headRotation() and neckPivot() give them. The model's own sub-meshes
+  // come posed already (upload). No allocation.
+  void setHeadPose(const glm::mat3& rotation, glm::vec3 pivot);
   // The pupil radius of eye sub-mesh `mesh` in its eye frame (sine of the angle from the eye's
   // axis); 0 for other sub-meshes. For tests.
   float pupilRadius(std::size_t mesh) const;
@@ -102,6 +106,9 @@ class FaceRenderer {
   std::vector<MaterialProgram> programs_;  // indexed by material: skin, eye, teeth, tongue, cavity, other
   std::vector<GpuMesh> meshes_;            // one per model sub-mesh, same order
   std::vector<GpuMesh> extra_meshes_;      // the mouth cavity
+  std::vector<glm::vec3> bowl_rest_positions_, bowl_rest_normals_;  // its unturned shape
+  std::vector<glm::vec3> bowl_positions_, bowl_normals_;            // scratch for setHeadPose
+  glm::mat3 bowl_rotation_{1.0f};
   Camera default_camera_;
   Look look_;
   float lip_z_ = 0.0f, mouth_depth_ = 1.0f;  // model units: where the inner-mouth shadow starts, its depth

@@ -304,6 +304,7 @@ VideoStats renderVideo(const face::FaceModel& model, const VideoJob& job, const 
 
 bool uploadPose(FaceRenderer& renderer, const face::FaceDeformer& deformer) {
   if (deformer.meshCount() != renderer.meshCount()) return false;
+  renderer.setHeadPose(deformer.headRotation(), deformer.neckPivot());
   bool ok = true;
   for (std::size_t m = 0; m < deformer.meshCount(); ++m)
     ok = renderer.upload(m, deformer.positions(m), deformer.normals(m)) && ok;

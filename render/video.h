@@ -105,7 +105,8 @@ struct VideoStats {
 // (no frames and no sound, fps out of 1..240, a bad WAV) and RuntimeError when EGL or ffmpeg fail.
 VideoStats renderVideo(const face::FaceModel& model, const VideoJob& job, const VideoOptions& options = {});
 
-// Uploads every sub-mesh of the deformer's current pose. Returns false when the deformer was built
+// Uploads every sub-mesh of the deformer's current pose, and turns the renderer's mouth bowl with
+// the head (FaceRenderer::setHeadPose). Returns false when the deformer was built
 // for another model than the renderer's (mesh count or a vertex count differs). Allocates nothing.
 bool uploadPose(FaceRenderer& renderer, const face::FaceDeformer& deformer);
 // The same, and the pupils from FAPs 29/30 of `faps` (the frame the deformer was applied with).

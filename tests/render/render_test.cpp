@@ -392,6 +392,47 @@ TEST_F(RenderTest, PaintedPupilsOfTheDefaultHeadDilate) {
   EXPECT_LT(darkPixels(dilated, right_at, 12), right_rest * 3 / 4);
 }
 
+// The mouth bowl the renderer adds turns with the head: on a head turned by 0.5 rad with its mouth
+// closed, no dark cavity shows through the cheeks (before, the unturned bowl drew a dark arc
+// beside the jaw beyond about 25 degrees of yaw).
+TEST_F(RenderTest, TheMouthBowlTurnsWithTheHead) {
+  const face::FaceModel model = face::makeDefaultHead();
+  FaceRenderer renderer(model);
+  face::FaceDeformer deformer(model, face::build::buildInfluence(model));
+  const int size = 512;
+  const Camera camera = renderer.defaultCamera();
+  const auto darkBesideTheMouth = [&](float yaw) {
+    face::FapValues faps{};
+    faps[49 - 1] = yaw;
+    deformer.apply(faps);
+    EXPECT_TRUE(uploadPose(renderer, deformer, faps));
+    OffscreenTarget target(size, size, 0);
+    target.bind();
+    renderer.draw(camera, {size, size});
+    const RgbaImage image = target.readImage();
+    // Below the nose tip and above the chin, outside the lips' box (posed FDPs, a margin of 6 px).
+    const glm::ivec2 nose = project(camera, deformer.featurePoint({9, 3}), size);
+    const glm::ivec2 chin = project(camera, deformer.featurePoint({2, 1}), size);
+    glm::ivec2 low(size), high(0);
+    for (const face::FdpId id : {face::FdpId{8, 1}, face::FdpId{8, 2}, face::FdpId{8, 3}, face::FdpId{8, 4}}) {
+      const glm::ivec2 at = project(camera, deformer.featurePoint(id), size);
+      low = glm::min(low, at - 6);
+      high = glm::max(high, at + 6);
+    }
+    int dark = 0;
+    for (int y = nose.y; y < chin.y; ++y)
+      for (int x = 0; x < size; ++x) {
+        const bool lips = x >= low.x && x <= high.x && y >= low.y && y <= high.y;
+        const glm::vec3 c = pixelAt(image, {x, y});
+        dark += !lips && c.r + c.g + c.b < 120;
+      }
+    return dark;
+  };
+  EXPECT_EQ(darkBesideTheMouth(0), 0);
+  EXPECT_EQ(darkBesideTheMouth(50000), 0);
+  EXPECT_EQ(darkBesideTheMouth(-50000), 0);
+}
+
 TEST_F(RenderTest, FrameLoopAllocatesNothing) {
   const face::FaceModel model = mien::test::makeTestHead();
   FaceRenderer renderer(model);
