@@ -90,15 +90,16 @@
 // length), where the built weights are smooth already and the pinned FDP vertex turned smoothing
 // into a cusp. Weights under kMinWeight are dropped.
 //
-// Measured on the shared .fap files (1,145 frames) with the fold guard off, (triangle, frame)
-// pairs turned over, kPaper -> kNearestFellow, default head / Song: 45,301 -> 54,568 / 30,371 ->
-// 9,152, of which Crystal TTVS interpolation_emot.fap (values no face can follow) 40,823 -> 50,706
-// / 6,405 -> 4,969; frames that fold 576 -> 340 / 1,020 -> 628 (that file: 200 -> 189 / 215 ->
-// 204). The default head's count grows only in that file; elsewhere it falls 4,478 -> 3,862
-// and Song's 23,966 -> 4,183. The six Ekman
-// expressions at full weight: the guard's smallest scale rose from 0.18 / 0.45 / 0 / 0.54 / 0.85 /
-// 0.62 (joy ... surprise) to 0.67 / 1 / 0.59 / 1 / 1 / 1 on the default head, and on Song from
-// 0.28 / 0.06 / 0.08 / 0.41 / 0.06 / 0.57 to 1 / 1 / 0.14 / 1 / 1 / 0.31.
+// Measured, kPaper -> kNearestFellow, on the default head / Song (both with the anchors and the
+// merged FDPs above). The six Ekman expressions at full weight, the fold guard's smallest region
+// scale (joy, sadness, anger, fear, disgust, surprise; 1 = the guard did nothing):
+// 0.41 0.48 0.41 0.43 0.74 0.56 -> 0.86 1 1 1 1 1, and on Song 0.28 0.06 0.08 0.41 0.06 0.57 ->
+// 1 1 0.14 1 1 0.31 (Song's anger and surprise fold one sliver triangle at each outer eye corner,
+// 3 % as high as it is long). The shared .fap files (1,145 frames), guard off: frames that turn a triangle
+// over 738 -> 326 / 973 -> 628; (triangle, frame) pairs 33,677 -> 64,832 / 14,256 -> 9,152. On the
+// default head the pairs grow, almost all in Crystal TTVS interpolation_emot.fap (29,196 ->
+// 58,686), whose values no face can follow (eyeball yaw of 600,000 AU, brows squeezed past each
+// other): where a frame asks too much, the sharper regions turn more triangles at once.
 //
 // Rigid parts (RigidParts in face/influence_table.h): eye centres are their meshes' bounding-box
 // centres; the jaw pivot is the midpoint of 10.9 and 10.10 (where the ears meet the face, near the
