@@ -233,7 +233,8 @@ std::vector<ExpressionConfig> ekmanExpressions() {
   // by the real deformer, and cross-checked against the profiles Xface's authors posed for Song
   // (crystal-ttvs/Expression/7_basic_emotion.fap), which reach 350 FAPU at the lip corners.
   // Anger squeezes the brows by 120 ES each (7.5 mm on the default head, whose inner brows are
-  // 27 mm apart): at 200 the skin between them had to shrink by 93 % and turned over.
+  // 27 mm apart): at 200 the skin between them had to shrink by 93 % and turned over. Joy lifts
+  // the cheeks by 120 ENS: at 200 the lifted skin bunched into a ridge below the eyes.
   return {
       {"joy",
        1,
@@ -247,8 +248,8 @@ std::vector<ExpressionConfig> ekmanExpressions() {
         {"13", 330},
         {"21", 150},
         {"22", 150},
-        {"41", 200},
-        {"42", 200},
+        {"41", 120},
+        {"42", 120},
         {"51", -80},
         {"52", -40},
         {"53", 120},

@@ -83,7 +83,7 @@ appraisal:
 expressions:
   - name: joy
     mpeg4_code: 1
-    faps: {4: -80, 5: -40, 6: 120, 7: 120, 8: -100, 9: -100, 12: 330, 13: 330, 21: 150, 22: 150, 41: 200, 42: 200, 51: -80, 52: -40, 53: 120, 54: 120, 55: -100, 56: -100, 59: 330, 60: 330}
+    faps: {4: -80, 5: -40, 6: 120, 7: 120, 8: -100, 9: -100, 12: 330, 13: 330, 21: 150, 22: 150, 41: 120, 42: 120, 51: -80, 52: -40, 53: 120, 54: 120, 55: -100, 56: -100, 59: 330, 60: 330}
     bias: 0
     from_emotions: {joy: 1, hope: 0.4, satisfaction: 0.8, relief: 0.6, happy_for: 0.8, gloating: 0.6, pride: 0.7, admiration: 0.6, gratification: 0.9, gratitude: 0.8, love: 0.8, liking: 0.5}
     from_mood: {pleasure: 0.3}
