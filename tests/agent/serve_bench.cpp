@@ -30,9 +30,11 @@
 #include <thread>
 #include <vector>
 
+#include "tests/agent/ws_test_client.h"
+
 namespace {
 
-using WsClient = websocketpp::client<websocketpp::config::asio_client>;
+using WsClient = mien::test::WsTestClient::Client;
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
@@ -119,9 +121,8 @@ double percentile(std::vector<double> values, double p) {
 
 // One connection whose thread timestamps what arrives.
 struct Probe {
-  WsClient client;
-  websocketpp::connection_hdl handle;
-  std::thread thread;
+  mien::test::WsTestClient socket;
+  WsClient& client = socket.client;
   std::mutex mutex;
   std::condition_variable changed;
   bool opened = false;
@@ -133,9 +134,6 @@ struct Probe {
   bool got_start = false, got_frame = false, got_audio = false, got_reply = false, got_end = false;
 
   explicit Probe(int port) {
-    client.clear_access_channels(websocketpp::log::alevel::all);
-    client.clear_error_channels(websocketpp::log::elevel::all);
-    client.init_asio();
     client.set_open_handler([this](websocketpp::connection_hdl opened_handle) {
       // Small messages in a row: a client should disable Nagle's algorithm as the server does.
       std::error_code ec;
@@ -175,22 +173,10 @@ struct Probe {
       }
       changed.notify_all();
     });
-    std::error_code ec;
-    auto connection = client.get_connection("ws://127.0.0.1:" + std::to_string(port) + "/", ec);
-    handle = connection->get_handle();
-    client.connect(connection);
-    thread = std::thread([this] { client.run(); });
+    socket.connect(port);
   }
-  ~Probe() {
-    std::error_code ec;
-    client.close(handle, websocketpp::close::status::normal, "", ec);
-    client.stop();
-    thread.join();
-  }
-  void send(const std::string& text) {
-    std::error_code ec;
-    client.send(handle, text, websocketpp::frame::opcode::text, ec);
-  }
+  ~Probe() { socket.stop(); }  // before the members its handlers touch
+  void send(const std::string& text) { socket.send(text); }
   template <class Predicate>
   bool wait(Predicate predicate, double seconds = 10.0) {
     std::unique_lock<std::mutex> lock(mutex);

@@ -20,11 +20,12 @@
 #include <thread>
 #include <vector>
 
+#include "tests/agent/ws_test_client.h"
 #include "tests/support/run_mien.h"
 
 namespace {
 
-using WsClient = websocketpp::client<websocketpp::config::asio_client>;
+using WsClient = mien::test::WsTestClient::Client;
 using nlohmann::json;
 
 // Runs `mien serve ARGS` and reads its {"listening": "HOST:PORT"} line.
@@ -68,9 +69,8 @@ struct ServeProcess {
 
 // A client that records what it receives, on its own thread.
 struct Recorder {
-  WsClient client;
-  websocketpp::connection_hdl handle;
-  std::thread thread;
+  mien::test::WsTestClient socket;
+  WsClient& client = socket.client;
   std::recursive_mutex mutex;
   std::vector<std::string> texts;
   std::vector<std::string> binaries;
@@ -79,9 +79,6 @@ struct Recorder {
   int http_status = 0;
 
   Recorder(int port, const std::string& query = "", const std::string& authorization = "") {
-    client.clear_access_channels(websocketpp::log::alevel::all);
-    client.clear_error_channels(websocketpp::log::elevel::all);
-    client.init_asio();
     client.set_open_handler([this](websocketpp::connection_hdl) {
       std::lock_guard<std::recursive_mutex> lock(mutex);
       opened = true;
@@ -105,23 +102,10 @@ struct Recorder {
         texts.push_back(message->get_payload());
       }
     });
-    std::error_code ec;
-    auto connection = client.get_connection("ws://127.0.0.1:" + std::to_string(port) + "/" + query, ec);
-    if (!authorization.empty()) connection->append_header("Authorization", authorization);
-    handle = connection->get_handle();
-    client.connect(connection);
-    thread = std::thread([this] { client.run(); });
+    socket.connect(port, query, authorization);
   }
-  ~Recorder() {
-    std::error_code ec;
-    client.close(handle, websocketpp::close::status::normal, "", ec);
-    client.stop();
-    thread.join();
-  }
-  void send(const std::string& text) {
-    std::error_code ec;
-    client.send(handle, text, websocketpp::frame::opcode::text, ec);
-  }
+  ~Recorder() { socket.stop(); }  // before the members its handlers touch
+  void send(const std::string& text) { socket.send(text); }
   template <class Predicate>
   bool waitFor(Predicate predicate, double seconds = 5.0) {
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);

@@ -22,11 +22,7 @@ namespace {
 using build::buildInfluence;
 using build::proceduralFace;
 
-FapValues faps(std::initializer_list<std::pair<int, float>> values) {
-  FapValues out{};
-  for (auto [k, v] : values) out[static_cast<std::size_t>(k - 1)] = v;
-  return out;
-}
+using test::faps;
 
 TEST(Deformer, NeutralFrameIsTheRestPose) {
   const FaceModel face = proceduralFace({.columns = 31});
