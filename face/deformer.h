@@ -114,7 +114,8 @@ class FaceDeformer {
   FaceDeformer(const FaceModel& model, const InfluenceTable& table);
 
   // The fold guard is on by default. Off, apply() poses the rig's regions as they are (for
-  // measuring the rig itself: tests, `mien face folds`); lastFoldGuard() then reports nothing.
+  // measuring the rig itself: tests, `mien face pose --no-fold-guard`); lastFoldGuard() then
+  // reports nothing.
   void setFoldGuard(bool on) { fold_guard_ = on; }
   bool foldGuard() const { return fold_guard_; }
 

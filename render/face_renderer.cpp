@@ -480,6 +480,7 @@ bool FaceRenderer::upload(std::size_t mesh, std::span<const glm::vec3> positions
 void FaceRenderer::uploadNeutral(const face::FaceModel& model) {
   for (std::size_t i = 0; i < model.meshes.size() && i < meshes_.size(); ++i)
     upload(i, model.meshes[i].positions, model.meshes[i].normals);
+  setHeadPose(glm::mat3(1.0f), glm::vec3(0.0f));  // the bowl too
 }
 
 void FaceRenderer::setPupilDilation(float left, float right) {

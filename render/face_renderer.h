@@ -59,7 +59,7 @@ class FaceRenderer {
   // Replaces the pose of sub-mesh `mesh` (model units; unit normals). Returns false, changing
   // nothing, when `mesh` is out of range or a span's size differs from the mesh's vertex count.
   bool upload(std::size_t mesh, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals);
-  // Puts every sub-mesh back in the model's neutral pose.
+  // Puts every sub-mesh (and the mouth bowl) back in the model's neutral pose.
   void uploadNeutral(const face::FaceModel& model);
   // Pupil size from FAPs 29 (left) and 30 (right), dilate_l/r_pupil, in IRISD: the pupil diameter
   // grows by value * IRISD (MPEG-4; the deformer leaves these FAPs to the renderer). The neutral

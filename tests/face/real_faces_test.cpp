@@ -117,7 +117,7 @@ TEST(RealFaces, DefaultHeadLipsPartWhenTheJawOpens) {
 
 // A full smile (FAPs 12, 13, 59, 60 at 330 MNS) needs little of the fold guard: the lip-corner
 // regions carry the skin round the corners along (influence_builder.h, kNearestFellow). With the
-// paper's balanced distance (--weights paper) the guard keeps 0.57 of it on the default head and
+// paper's balanced distance (--weights paper) the guard keeps 0.45 of it on the default head and
 // 0.24 on Song.
 TEST(RealFaces, ASmileKeepsMostOfItsMotion) {
   const FapValues smile = faps({{12, 330}, {13, 330}, {59, 330}, {60, 330}});
