@@ -1,8 +1,10 @@
 # mien::face: the run-time half of the face (FAP and FDP tables, FAP files, the rig, the deformer).
-# It needs GLM and nothing else of mien's but the shared error wording (mien::errors).
+# It needs GLM (and threads: FaceDeformer::setThreads) and nothing else of mien's but the shared
+# error wording (mien::errors).
 find_package(glm CONFIG REQUIRED)
+find_package(Threads REQUIRED)
 mien_module(face SOURCES feature_points.cpp fap_table.cpp fap_file.cpp face_model.cpp
-            influence_table.cpp deformer.cpp high_level.cpp LIBS mien::errors glm::glm)
+            influence_table.cpp deformer.cpp high_level.cpp LIBS mien::errors glm::glm Threads::Threads)
 
 # mien::face_build: the offline half (loaders, geodesics, the influence builder and its overrides).
 add_subdirectory(build)

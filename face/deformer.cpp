@@ -1,11 +1,17 @@
 #include "face/deformer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <map>
+#include <string>
+#include <thread>
+
+#include "config/error.h"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -29,7 +35,121 @@ glm::mat3 rotationZ(float angle) {
 
 float finite(float value) { return std::isfinite(value) ? value : 0.0f; }
 
+// A pass's range for part `part` of `parts` (1: all of [begin, end); 2: cut at `split`).
+struct Range {
+  std::uint32_t begin, end;
+};
+Range partOf(std::uint32_t begin, std::uint32_t split, std::uint32_t end, int part, int parts) {
+  if (parts == 1) return {begin, end};
+  return part == 0 ? Range{begin, split} : Range{split, end};
+}
+
+void cpuRelax() {
+#if defined(__SSE2__)
+  _mm_pause();
+#endif
+}
+
+// Spins on `flag` until it differs from `old`, for up to `budget`, then sleeps in wait().
+template <typename Budget>
+std::uint32_t awaitChange(const std::atomic<std::uint32_t>& flag, std::uint32_t old, Budget budget) {
+  std::uint32_t now = flag.load(std::memory_order_acquire);
+  const auto until = std::chrono::steady_clock::now() + budget;
+  for (std::uint32_t i = 1; now == old; ++i) {
+    cpuRelax();
+    if (i % 256 == 0 && std::chrono::steady_clock::now() > until) flag.wait(old, std::memory_order_acquire);
+    now = flag.load(std::memory_order_acquire);
+  }
+  return now;
+}
+
 }  // namespace
+
+// The second thread of setThreads(2). post() hands it part 1 of the pass in the owner's job_
+// fields; wait() returns once it has finished. Between frames it spins a moment (the next pass of
+// a frame follows within microseconds), then sleeps on the counter.
+struct FaceDeformer::Worker {
+  static constexpr std::chrono::microseconds kWorkerSpin{500}, kCallerSpin{3000};
+  std::atomic<std::uint32_t> posted{0}, finished{0};
+  std::atomic<bool> stop{false};
+  std::atomic<FaceDeformer*> owner{nullptr};
+  std::thread thread;
+
+  Worker() : thread([this] { loop(); }) {}
+  ~Worker() {
+    stop.store(true, std::memory_order_relaxed);
+    posted.fetch_add(1, std::memory_order_release);
+    posted.notify_one();
+    thread.join();
+  }
+  void post(FaceDeformer* deformer) {
+    owner.store(deformer, std::memory_order_relaxed);
+    posted.fetch_add(1, std::memory_order_release);
+    posted.notify_one();
+  }
+  void wait() {
+    const std::uint32_t target = posted.load(std::memory_order_relaxed);
+    for (std::uint32_t done = finished.load(std::memory_order_acquire); done != target;)
+      done = awaitChange(finished, done, kCallerSpin);
+  }
+  void loop() {
+    std::uint32_t seen = 0;
+    for (;;) {
+      seen = awaitChange(posted, seen, kWorkerSpin);
+      if (stop.load(std::memory_order_relaxed)) return;
+      owner.load(std::memory_order_relaxed)->runPart(1, 2);
+      finished.store(seen, std::memory_order_release);
+      finished.notify_one();
+    }
+  }
+};
+
+FaceDeformer::~FaceDeformer() = default;
+FaceDeformer::FaceDeformer(FaceDeformer&&) noexcept = default;
+FaceDeformer& FaceDeformer::operator=(FaceDeformer&&) noexcept = default;
+
+void FaceDeformer::setThreads(int count) {
+  if (count != 1 && count != 2) {
+    throw InputError(errorText("face::FaceDeformer::setThreads", "thread count", "1 or 2", std::to_string(count)));
+  }
+  if (count == 1) {
+    worker_.reset();
+  } else if (!worker_) {
+    worker_ = std::make_unique<Worker>();
+  }
+}
+
+bool FaceDeformer::run(Pass pass, const Mesh* mesh) {
+  job_pass_ = pass;
+  job_mesh_ = mesh;
+  if (!worker_ || (mesh ? mesh->size : rest_positions_.size()) < kSplitVertices) {
+    runPart(0, 1);
+    return false;
+  }
+  worker_->post(this);
+  runPart(0, 2);
+  worker_->wait();
+  return true;
+}
+
+void FaceDeformer::runPart(int part, int parts) {
+  switch (job_pass_) {
+    case Pass::kDisplace: displacePart(*job_mesh_, part, parts); break;
+    case Pass::kFaces:
+      if (job_test_) {
+        job_incremental_ ? updateFacesOf<true, true>(*job_mesh_, part, parts)
+                         : updateFacesOf<true, false>(*job_mesh_, part, parts);
+      } else {
+        job_incremental_ ? updateFacesOf<false, true>(*job_mesh_, part, parts)
+                         : updateFacesOf<false, false>(*job_mesh_, part, parts);
+      }
+      break;
+    case Pass::kFoldRates: foldRates(*job_mesh_, part, parts); break;
+    case Pass::kRedisplace: redisplace(*job_mesh_, part, parts); break;
+    case Pass::kNormals: recomputeNormals(*job_mesh_, part, parts); break;
+    case Pass::kHeadTurn: headTurn(part, parts); break;
+  }
+}
 
 bool DisplaceJob::validate() const {
   if (axis < 0 || axis > 2) return false;
@@ -218,6 +338,30 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
       }
     }
   }
+  // Where two threads cut each deformable mesh (setThreads): touched vertices weighed by their
+  // entries plus one (the reset), triangles and normal vertices by count.
+  for (Mesh& mesh : meshes_) {
+    if (!mesh.deformable) continue;
+    std::uint64_t total_work = 0, work = 0;
+    const auto work_of = [&](std::uint32_t i) {
+      const std::size_t v = mesh.offset + touched_[i];
+      return 1u + vertex_region_offsets_[v + 1] - vertex_region_offsets_[v];
+    };
+    for (std::uint32_t i = mesh.touched_begin; i < mesh.touched_end; ++i) total_work += work_of(i);
+    mesh.touched_split = mesh.touched_begin;
+    while (mesh.touched_split < mesh.touched_end && 2 * work < total_work) work += work_of(mesh.touched_split++);
+    mesh.vertex_split = mesh.touched_split < mesh.touched_end ? touched_[mesh.touched_split]
+                                                              : static_cast<std::uint32_t>(mesh.size);
+    for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
+      RegionRef& ref = regions_[r];
+      const auto first = entries_.begin() + ref.begin, last = entries_.begin() + ref.end;
+      ref.split = static_cast<std::uint32_t>(
+          std::partition_point(first, last, [&](const InfluenceEntry& e) { return e.vertex < mesh.vertex_split; }) -
+          entries_.begin());
+    }
+    mesh.moving_tri_split = mesh.moving_tri_begin + (mesh.moving_tri_end - mesh.moving_tri_begin) / 2;
+    mesh.normal_vertex_split = mesh.normal_vertex_begin + (mesh.normal_vertex_end - mesh.normal_vertex_begin) / 2;
+  }
   // The lids and the eyeballs they slide on; per mesh, its lid vertices in one run (the left eye's,
   // then the right eye's: a vertex under both lids is pushed out of both, in that order).
   float radius[2] = {0, 0};
@@ -273,12 +417,15 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     }
     lid_sums_.assign(lid_sum_vertex_.size(), glm::vec3(0));
     lid_entry_offsets_.assign(1, 0);
+    lid_entry_splits_.assign(regions_.size(), 0);
     for (const Mesh& mesh : meshes_) {
       for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
+        lid_entry_splits_[r] = static_cast<std::uint32_t>(lid_entries_.size());
         for (std::uint32_t e = regions_[r].begin; e < regions_[r].end; ++e) {
           const std::uint32_t sum = sum_of[mesh.offset + entries_[e].vertex];
           if (sum != std::numeric_limits<std::uint32_t>::max())
             lid_entries_.push_back({sum, entries_[e].weight});
+          if (e < regions_[r].split) lid_entry_splits_[r] = static_cast<std::uint32_t>(lid_entries_.size());
         }
         lid_entry_offsets_.push_back(static_cast<std::uint32_t>(lid_entries_.size()));
       }
@@ -286,11 +433,15 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
   }
   region_scale_.assign(regions_.size(), 1.0f);
   next_scale_.assign(regions_.size(), 1.0f);
+  next_scale_second_.assign(regions_.size(), 1.0f);
+  region_step_.assign(regions_.size(), 0.0f);
+  region_stepped_.assign(regions_.size(), 0);
   std::uint32_t most_regions = 0;  // of one vertex
   for (std::size_t v = 0; v < total; ++v) {
     most_regions = std::max(most_regions, vertex_region_offsets_[v + 1] - vertex_region_offsets_[v]);
   }
-  faults_.resize(3 * static_cast<std::size_t>(most_regions));
+  faults_per_part_ = 3 * static_cast<std::size_t>(most_regions);
+  faults_.resize(2 * faults_per_part_);
   if (normal_face_offsets_.empty()) normal_face_offsets_.push_back(0);
   folded_.assign(moving_tris_.size(), 0);
   fold_state_.assign(moving_tris_.size(), 0);
@@ -317,21 +468,34 @@ void FaceDeformer::poseRigid(const Mesh& mesh, const glm::mat3& rotation, const 
 }
 
 std::uint32_t FaceDeformer::updateFaces(const Mesh& mesh, bool test, bool incremental) {
-  if (test) return incremental ? updateFacesOf<true, true>(mesh) : updateFacesOf<true, false>(mesh);
-  return incremental ? updateFacesOf<false, true>(mesh) : updateFacesOf<false, false>(mesh);
+  job_test_ = test;
+  job_incremental_ = incremental;
+  const bool split = run(Pass::kFaces, &mesh);
+  std::uint32_t found = part_found_[0];
+  if (split) {  // part 1 listed its folds after its first triangle: close the gap
+    const std::uint32_t second = mesh.moving_tri_split - mesh.moving_tri_begin;
+    if (part_found_[1] > 0) {
+      std::memmove(folded_.data() + found, folded_.data() + second, part_found_[1] * sizeof(std::uint32_t));
+    }
+    found += part_found_[1];
+  }
+  if (incremental) std::memset(vertex_dirty_.data() + mesh.offset, 0, mesh.size);
+  folded_count_ = test ? found : 0;
+  return folded_count_;
 }
 
 template <bool kTest, bool kIncremental>
-std::uint32_t FaceDeformer::updateFacesOf(const Mesh& mesh) {
+void FaceDeformer::updateFacesOf(const Mesh& mesh, int part, int parts) {
   const glm::vec3* p = local_positions_.data() + mesh.offset;
   const std::uint8_t* dirty = vertex_dirty_.data() + mesh.offset;
   const MovingTri* tris = moving_tris_.data() + mesh.moving_tri_begin;
   glm::vec4* faces = faces_.data() + mesh.face_begin;
   std::uint8_t* state = fold_state_.data() + mesh.moving_tri_begin;
-  std::uint32_t* folded = folded_.data();
-  const std::uint32_t count = mesh.moving_tri_end - mesh.moving_tri_begin, first = mesh.moving_tri_begin;
+  const std::uint32_t first = mesh.moving_tri_begin;
+  const Range range = partOf(0, mesh.moving_tri_split - first, mesh.moving_tri_end - first, part, parts);
+  std::uint32_t* folded = folded_.data() + range.begin;  // each part lists from its first triangle on
   std::uint32_t found = 0;
-  for (std::uint32_t i = 0; i < count; ++i) {
+  for (std::uint32_t i = range.begin; i < range.end; ++i) {
     const MovingTri& t = tris[i];
     bool folds;
     if (!kIncremental || (dirty[t.a] | dirty[t.b] | dirty[t.c])) {
@@ -365,17 +529,16 @@ std::uint32_t FaceDeformer::updateFacesOf(const Mesh& mesh) {
     }
     if (kTest && folds) folded[found++] = first + i;
   }
-  if (kIncremental) std::memset(vertex_dirty_.data() + mesh.offset, 0, mesh.size);
-  folded_count_ = found;
-  return found;
+  part_found_[part] = found;
 }
 
-void FaceDeformer::recomputeNormals(const Mesh& mesh) {
+void FaceDeformer::recomputeNormals(const Mesh& mesh, int part, int parts) {
   glm::vec3* n = local_normals_.data() + mesh.offset;
   const glm::vec4* faces = faces_.data();
   const std::uint32_t* offsets = normal_face_offsets_.data();
   const std::uint32_t* adjacent = normal_faces_.data();
-  for (std::uint32_t i = mesh.normal_vertex_begin; i < mesh.normal_vertex_end; ++i) {
+  const Range range = partOf(mesh.normal_vertex_begin, mesh.normal_vertex_split, mesh.normal_vertex_end, part, parts);
+  for (std::uint32_t i = range.begin; i < range.end; ++i) {
 #if defined(__SSE2__)
     __m128 sum = _mm_setzero_ps();
     for (std::uint32_t j = offsets[i]; j < offsets[i + 1]; ++j)
@@ -404,11 +567,19 @@ void FaceDeformer::recomputeNormals(const Mesh& mesh) {
 }
 
 void FaceDeformer::displace(const Mesh& mesh, bool from_rest_copy) {
+  job_from_rest_copy_ = from_rest_copy;
+  run(Pass::kDisplace, &mesh);
+}
+
+void FaceDeformer::displacePart(const Mesh& mesh, int part, int parts) {
   const std::span<glm::vec3> local(local_positions_.data() + mesh.offset, mesh.size);
-  if (from_rest_copy) {
-    std::memcpy(local.data(), rest_positions_.data() + mesh.offset, mesh.size * sizeof(glm::vec3));
+  if (job_from_rest_copy_) {
+    const Range range = partOf(0, mesh.vertex_split, static_cast<std::uint32_t>(mesh.size), part, parts);
+    std::memcpy(local.data() + range.begin, rest_positions_.data() + mesh.offset + range.begin,
+                (range.end - range.begin) * sizeof(glm::vec3));
   } else {
-    for (std::uint32_t i = mesh.touched_begin; i < mesh.touched_end; ++i) {
+    const Range range = partOf(mesh.touched_begin, mesh.touched_split, mesh.touched_end, part, parts);
+    for (std::uint32_t i = range.begin; i < range.end; ++i) {
       const std::uint32_t v = touched_[i];
       local[v] = rest_positions_[mesh.offset + v];
     }
@@ -417,13 +588,14 @@ void FaceDeformer::displace(const Mesh& mesh, bool from_rest_copy) {
     const RegionRef& ref = regions_[r];
     const float amount = amounts_[ref.slot] * region_scale_[r];
     if (amount == 0.0f) continue;
-    DisplaceJob{.entries = std::span(entries_).subspan(ref.begin, ref.end - ref.begin),
+    const Range range = partOf(ref.begin, ref.split, ref.end, part, parts);
+    DisplaceJob{.entries = std::span(entries_).subspan(range.begin, range.end - range.begin),
                 .axis = ref.axis,
                 .amount = amount,
                 .positions = local}
         .run();
   }
-  pushLidsOut(mesh);
+  pushLidsOut(mesh, false, part, parts);  // this part's vertices are final: it owns all their entries
 }
 
 // For a folded triangle with current dot q = n·n0 (normalized by |n0|^2), region r's share of the
@@ -431,9 +603,36 @@ void FaceDeformer::displace(const Mesh& mesh, bool from_rest_copy) {
 // n = (b - a) x (c - a) by e x (c - a) at b, (b - a) x e at c and minus their sum at a. Scaling the
 // regions with g_r < 0 by alpha gives q + (alpha - 1) * sum(s_r g_r) = kFoldTarget.
 bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
+  for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
+    next_scale_[r] = region_scale_[r];
+    next_scale_second_[r] = region_scale_[r];
+  }
+  job_last_round_ = last_round;
+  if (run(Pass::kFoldRates, &mesh)) {
+    for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r)
+      next_scale_[r] = std::min(next_scale_[r], next_scale_second_[r]);
+  }
+  // Only the regions whose scale changed move again, by the difference (displacement is linear).
+  bool changed = false;
+  for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
+    region_stepped_[r] = next_scale_[r] != region_scale_[r];
+    if (!region_stepped_[r]) continue;
+    changed = true;
+    region_step_[r] = amounts_[regions_[r].slot] * (next_scale_[r] - region_scale_[r]);
+    region_scale_[r] = next_scale_[r];
+  }
+  // (Nothing changed: no vertex is dirty, the lids hold.)
+  if (changed) run(Pass::kRedisplace, &mesh);
+  return changed;
+}
+
+void FaceDeformer::foldRates(const Mesh& mesh, int part, int parts) {
+  const bool last_round = job_last_round_;
   const glm::vec3* p = local_positions_.data() + mesh.offset;
-  for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) next_scale_[r] = region_scale_[r];
-  for (std::uint32_t f = 0; f < folded_count_; ++f) {
+  float* next_scale = part == 0 ? next_scale_.data() : next_scale_second_.data();
+  Fault* faults = faults_.data() + static_cast<std::size_t>(part) * faults_per_part_;
+  const Range range = partOf(0, folded_count_ / 2, folded_count_, part, parts);
+  for (std::uint32_t f = range.begin; f < range.end; ++f) {
     const std::uint32_t i = folded_[f];
     const MovingTri& t = moving_tris_[i];
     const glm::vec3 e1 = p[t.b] - p[t.a], e2 = p[t.c] - p[t.a];
@@ -466,7 +665,7 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
         if (next[k] != end[k]) region = std::min(region, next[k]->region);
       }
       if (region == std::numeric_limits<std::uint32_t>::max()) break;
-      Fault& fault = faults_[fault_count++];
+      Fault& fault = faults[fault_count++];
       fault = {region, 0.0f, 3};
       for (int k = 0; k < 3; ++k) {
         if (next[k] == end[k] || next[k]->region != region) continue;
@@ -479,7 +678,7 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
     float pushing = 0;
     for (int k = 0; k < 3; ++k) {
       for (std::uint32_t j = 0; j < fault_count; ++j) {
-        if (faults_[j].first_corner == k) pushing += std::min(faults_[j].rate, 0.0f);
+        if (faults[j].first_corner == k) pushing += std::min(faults[j].rate, 0.0f);
       }
     }
     // Cross-axis terms and the lids' push off the eyeballs can fold a triangle that no single
@@ -488,39 +687,45 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
     const bool linear = pushing < 0 && !last_round;
     const float alpha = linear ? std::clamp(1.0f - (kFoldTarget - q) / -pushing, 0.0f, 0.9f) : last_round ? 0.0f : 0.5f;
     for (std::uint32_t j = 0; j < fault_count; ++j) {
-      const std::uint32_t r = faults_[j].region;
-      if (!linear || faults_[j].rate < 0) next_scale_[r] = std::min(next_scale_[r], region_scale_[r] * alpha);
+      const std::uint32_t r = faults[j].region;
+      if (!linear || faults[j].rate < 0) next_scale[r] = std::min(next_scale[r], region_scale_[r] * alpha);
     }
   }
-  // Only the regions whose scale changed move again, by the difference (displacement is linear).
-  // (Written out rather than through DisplaceJob: the same sum, marking each vertex it moves.)
+}
+
+// (Written out rather than through DisplaceJob: the same sum, marking each vertex it moves.)
+void FaceDeformer::redisplace(const Mesh& mesh, int part, int parts) {
   glm::vec3* local = local_positions_.data() + mesh.offset;
   std::uint8_t* dirty = vertex_dirty_.data() + mesh.offset;
   const InfluenceEntry* entries = entries_.data();
-  bool changed = false;
   for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
-    if (next_scale_[r] == region_scale_[r]) continue;
-    changed = true;
+    if (!region_stepped_[r]) continue;
     const RegionRef& ref = regions_[r];
-    const float amount = amounts_[ref.slot] * (next_scale_[r] - region_scale_[r]);
+    const float amount = region_step_[r];
     float* base = &local->x + ref.axis;
-    for (std::uint32_t e = ref.begin; e < ref.end; ++e) {
+    const Range range = partOf(ref.begin, ref.split, ref.end, part, parts);
+    for (std::uint32_t e = range.begin; e < range.end; ++e) {
       const InfluenceEntry& entry = entries[e];
       base[3 * static_cast<std::size_t>(entry.vertex)] += entry.weight * amount;
       dirty[entry.vertex] = 1;
     }
-    region_scale_[r] = next_scale_[r];
   }
-  // The lid vertices were pushed out of the eyeballs (not linear): those in a region just changed
-  // are recomputed from rest. (The others hold what this would give them: displace() sums the same
-  // terms in the same order at scale 1, or an earlier round recomputed them at today's scales.)
+  // The lid vertices were pushed out of the eyeballs (not linear): this part's that a region just
+  // moved are recomputed from rest. (The others hold what this would give them: displace() sums
+  // the same terms in the same order at scale 1, or an earlier round recomputed them at today's
+  // scales.)
   if (mesh.lid_sum_end > mesh.lid_sum_begin) {
-    for (std::uint32_t u = mesh.lid_sum_begin; u < mesh.lid_sum_end; ++u)
-      lid_sums_[u] = rest_positions_[lid_sum_vertex_[u]];
+    const auto mine = [&](std::uint32_t flat) {
+      return parts == 1 || (flat - mesh.offset < mesh.vertex_split) == (part == 0);
+    };
+    for (std::uint32_t u = mesh.lid_sum_begin; u < mesh.lid_sum_end; ++u) {
+      if (mine(lid_sum_vertex_[u])) lid_sums_[u] = rest_positions_[lid_sum_vertex_[u]];
+    }
     for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
       const float amount = amounts_[regions_[r].slot], scale = region_scale_[r];
       float* base = &lid_sums_.data()->x + regions_[r].axis;
-      for (std::uint32_t j = lid_entry_offsets_[r]; j < lid_entry_offsets_[r + 1]; ++j) {
+      const Range range = partOf(lid_entry_offsets_[r], lid_entry_splits_[r], lid_entry_offsets_[r + 1], part, parts);
+      for (std::uint32_t j = range.begin; j < range.end; ++j) {
         const LidEntry& entry = lid_entries_[j];
         base[3 * static_cast<std::size_t>(entry.sum)] += entry.weight * amount * scale;
       }
@@ -528,16 +733,27 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
     const std::uint8_t* moved = vertex_dirty_.data();
     for (std::uint32_t l = mesh.lid_begin; l < mesh.lid_end; ++l) {
       const std::uint32_t v = lid_vertices_[l].vertex;
-      if (moved[v]) local_positions_[v] = lid_sums_[lid_sum_of_[l]];
+      if (mine(v) && moved[v]) local_positions_[v] = lid_sums_[lid_sum_of_[l]];
     }
   }
-  pushLidsOut(mesh, true);
-  return changed;
+  pushLidsOut(mesh, true, part, parts);
 }
 
-void FaceDeformer::pushLidsOut(const Mesh& mesh, bool only_dirty) {
+void FaceDeformer::headTurn(int part, int parts) {
+  const glm::mat3& rotation = head_rotation_;
+  const glm::vec3 pivot = rigid_.neck_pivot;
+  const auto total = static_cast<std::uint32_t>(rest_positions_.size());
+  const Range range = partOf(0, total / 2, total, part, parts);
+  for (std::size_t i = range.begin; i < range.end; ++i) {
+    posed_positions_[i] = pivot + rotation * (local_positions_[i] - pivot);
+    posed_normals_[i] = rotation * local_normals_[i];
+  }
+}
+
+void FaceDeformer::pushLidsOut(const Mesh& mesh, bool only_dirty, int part, int parts) {
   for (std::uint32_t l = mesh.lid_begin; l < mesh.lid_end; ++l) {
     const LidVertex& lid = lid_vertices_[l];
+    if (parts == 2 && (lid.vertex - mesh.offset < mesh.vertex_split) != (part == 0)) continue;  // the other's
     if (only_dirty && !vertex_dirty_[lid.vertex]) continue;
     const glm::vec3 centre = lid.eye == 0 ? rigid_.left_eye_centre : rigid_.right_eye_centre;
     glm::vec3& p = local_positions_[lid.vertex];
@@ -601,7 +817,7 @@ void FaceDeformer::apply(const FapValues& faps) {
         } else {
           updateFaces(mesh, false, false);
         }
-        recomputeNormals(mesh);  // once, from the final positions
+        run(Pass::kNormals, &mesh);  // once, from the final positions
         if (guard_.rounds > 0) {
           for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
             if (region_scale_[r] < 1.0f) {
@@ -643,14 +859,7 @@ void FaceDeformer::apply(const FapValues& faps) {
   const float pitch = fap(48) * Fapu::kAngle, yaw = fap(49) * Fapu::kAngle, roll = fap(50) * Fapu::kAngle;
   head_turned_ = pitch != 0 || yaw != 0 || roll != 0;
   head_rotation_ = head_turned_ ? rotationY(yaw) * rotationX(pitch) * rotationZ(roll) : glm::mat3(1.0f);
-  if (head_turned_) {
-    const glm::mat3& rotation = head_rotation_;
-    const glm::vec3 pivot = rigid_.neck_pivot;
-    for (std::size_t i = 0; i < rest_positions_.size(); ++i) {
-      posed_positions_[i] = pivot + rotation * (local_positions_[i] - pivot);
-      posed_normals_[i] = rotation * local_normals_[i];
-    }
-  }
+  if (head_turned_) run(Pass::kHeadTurn, nullptr);
 }
 
 std::span<const glm::vec3> FaceDeformer::positions(std::size_t mesh) const {

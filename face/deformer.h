@@ -67,10 +67,19 @@
 // pass over every vertex when the head turns). The face and normal kernels use SSE2 where the
 // compiler offers it, computing glm's expressions lane by lane in glm's order (the same bits as
 // the scalar code beside them).
+//
+// Two threads (setThreads(2)): every pass over a big mesh is cut at a vertex, chosen so the halves
+// carry about equal work; each half writes only what it owns. Displacement sums each vertex's
+// regions in the same order whichever thread sums them, the lids of a half are pushed out by that
+// half once its vertices are final, the face pass of each half lists its folds after its first
+// triangle (joined in triangle order after), and the guard's scales are a minimum, whatever the
+// order: so the pose is the same, bit for bit, as on one thread (tests: TwoThreadsGiveTheSameBits*).
+// The caller thread waits for the worker at the end of each pass (about eight a guarded frame).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -112,6 +121,18 @@ class FaceDeformer {
   // Allocates everything once. `model` must outlive the deformer (its triangles are read per
   // frame). Throws InputError when `table` was not built from `model` (checkTableMatches).
   FaceDeformer(const FaceModel& model, const InfluenceTable& table);
+  ~FaceDeformer();
+  FaceDeformer(FaceDeformer&&) noexcept;
+  FaceDeformer& operator=(FaceDeformer&&) noexcept;
+
+  // Threads apply() uses: 1 (the default) or 2, the caller's and a worker this starts (it spins
+  // briefly after each pass, then sleeps until the next frame). The passes over a mesh of at
+  // least kSplitVertices are cut in two at a vertex (or triangle) each half owns; the output is
+  // the same, bit for bit. Worth it for big meshes only (influence_bench: the 100k face). Throws
+  // InputError for another count; allocates (the thread), so call it outside the frame loop.
+  void setThreads(int count);
+  int threads() const { return worker_ ? 2 : 1; }
+  static constexpr std::size_t kSplitVertices = 16384;
 
   // The fold guard is on by default. Off, apply() poses the rig's regions as they are (for
   // measuring the rig itself: tests, `mien face pose --no-fold-guard`); lastFoldGuard() then
@@ -152,7 +173,14 @@ class FaceDeformer {
     std::uint32_t lid_begin = 0, lid_end = 0;  // into lid_vertices_
     std::uint32_t lid_sum_begin = 0, lid_sum_end = 0;  // into lid_sums_
     bool moved_last_frame = false;
+    // Where two threads cut the mesh's passes: the second owns the vertices from vertex_split on
+    // (mesh-local), touched_ from touched_split, moving_tris_ from moving_tri_split, and
+    // normal_vertices_ from normal_vertex_split. Chosen so the halves carry about equal work.
+    std::uint32_t vertex_split = 0, touched_split = 0, moving_tri_split = 0, normal_vertex_split = 0;
   };
+  // A pass apply() may run in two parts (setThreads): its inputs are the job_ fields.
+  enum class Pass : std::uint8_t { kDisplace, kFaces, kFoldRates, kRedisplace, kNormals, kHeadTurn };
+  struct Worker;
   struct Term {  // amount[slot] += faps[fap_index] * scale
     std::uint32_t fap_index, slot;
     float scale;
@@ -162,6 +190,7 @@ class FaceDeformer {
     std::uint8_t axis;
     std::uint32_t begin, end;  // into table entries
     FdpId fdp;
+    std::uint32_t split = 0;   // the first entry at or past its mesh's vertex_split
   };
   struct MovingTri {        // a triangle with a corner in some region
     std::uint32_t a, b, c;  // mesh-local vertex indices
@@ -181,20 +210,32 @@ class FaceDeformer {
   };
 
   void poseRigid(const Mesh& mesh, const glm::mat3& rotation, const glm::vec3& centre, const glm::vec3& shift);
+  // Runs `pass` over job_mesh_ (the whole model for kHeadTurn): in two parts at once when a worker
+  // runs and the mesh is big enough (returns true), else in one.
+  bool run(Pass pass, const Mesh* mesh);
+  // Part `part` of `parts` (1 or 2) of the pass in job_pass_.
+  void runPart(int part, int parts);
   void displace(const Mesh& mesh, bool from_rest_copy);
+  void displacePart(const Mesh& mesh, int part, int parts);
   // The face normals of the mesh's moving triangles into faces_, and with `test` the fold test,
   // filling folded_ (returns its size). `incremental`: only the triangles with a corner in
   // vertex_dirty_ are redone, the others keep their face and state (their corners did not move).
   std::uint32_t updateFaces(const Mesh& mesh, bool test, bool incremental);
   template <bool kTest, bool kIncremental>
-  std::uint32_t updateFacesOf(const Mesh& mesh);
+  void updateFacesOf(const Mesh& mesh, int part, int parts);
   // Unit normals of the vertices whose normal the regions change: the sum of their faces_.
-  void recomputeNormals(const Mesh& mesh);
+  void recomputeNormals(const Mesh& mesh, int part, int parts);
+  // Part of limitFolds(): the scales the folded triangles in folded_ ask for, into next_scale_
+  // (part 0) or next_scale_second_ (part 1).
+  void foldRates(const Mesh& mesh, int part, int parts);
+  // Part of limitFolds(): the regions in region_step_ moved by it, their vertices marked dirty.
+  void redisplace(const Mesh& mesh, int part, int parts);
+  void headTurn(int part, int parts);
   // One guard round over folded_: lowers region_scale_ of the regions at fault and moves them back
   // by the difference, marking the vertices it moves in vertex_dirty_. False when it changed nothing.
   bool limitFolds(const Mesh& mesh, bool last_round);
-  // Keeps the mesh's lid vertices outside their eyeballs; `only_dirty`: those in vertex_dirty_.
-  void pushLidsOut(const Mesh& mesh, bool only_dirty = false);
+  // Keeps the mesh's lid vertices (this part's) outside their eyeballs; `only_dirty`: those in vertex_dirty_.
+  void pushLidsOut(const Mesh& mesh, bool only_dirty, int part, int parts);
 
   const FaceModel* model_;
   std::vector<InfluenceEntry> entries_;
@@ -211,6 +252,7 @@ class FaceDeformer {
     float weight;
   };
   std::vector<std::uint32_t> lid_entry_offsets_;          // per region + 1: into lid_entries_
+  std::vector<std::uint32_t> lid_entry_splits_;           // per region: its first entry past vertex_split
   std::vector<LidEntry> lid_entries_;                     // the region's lid vertices
   std::vector<std::uint32_t> lid_sum_of_;                 // per lid_vertices_ entry: its lid_sums_ slot
   std::vector<std::uint32_t> lid_sum_vertex_;             // per lid_sums_ slot: the flat vertex
@@ -228,7 +270,16 @@ class FaceDeformer {
     int first_corner;  // the first of them (0..2)
   };
   std::vector<Fault> faults_;                              // scratch, sized for three vertices' regions
-  std::vector<float> next_scale_;                          // per region, scratch
+  std::vector<float> next_scale_, next_scale_second_;      // per region, scratch (per part)
+  std::vector<float> region_step_;                         // per region, scratch: amount of a guard round
+  std::vector<std::uint8_t> region_stepped_;               // per region, scratch: moved by a guard round
+  std::uint32_t part_found_[2] = {0, 0};                   // folds each part of a face pass found
+  std::size_t faults_per_part_ = 0;
+  // The pass being run (run()), read by both threads.
+  Pass job_pass_ = Pass::kDisplace;
+  const Mesh* job_mesh_ = nullptr;
+  bool job_test_ = false, job_incremental_ = false, job_from_rest_copy_ = false, job_last_round_ = false;
+  std::unique_ptr<Worker> worker_;
   FoldGuardReport guard_;
   std::vector<RegionRef> regions_;
   std::vector<std::uint32_t> touched_;

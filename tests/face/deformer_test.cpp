@@ -5,9 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <chrono>
 #include <filesystem>
+#include <thread>
+#include <utility>
 
 #include "config/error.h"
+#include "face/build/face_loader.h"
 #include "face/build/influence_builder.h"
 #include "face/build/procedural_face.h"
 #include "face/fap_file.h"
@@ -184,6 +188,115 @@ TEST(Deformer, ApplyAllocatesNothing) {
     deformer.apply(values);
   }
   EXPECT_EQ(mien::test::allocationCount() - before, 0u);
+}
+
+// The smallest procedural face whose skin two threads split (FaceDeformer::kSplitVertices).
+FaceModel splitSizedFace() {
+  int columns = 9;
+  while (build::proceduralSkinVertices(columns) < FaceDeformer::kSplitVertices) columns += 2;
+  return proceduralFace({.columns = columns});
+}
+
+// Every frame kind the passes take different paths for: guarded (several rounds), the head and
+// the eyes turned, ordinary, neutral, one squeezed brow, the lids shut.
+std::vector<FapValues> framesOfEveryKind() {
+  std::vector<FapValues> frames(3);
+  for (int k = 3; k <= kFapCount; ++k) {
+    frames[0][static_cast<std::size_t>(k - 1)] = 600.0f * std::sin(0.7f * static_cast<float>(k));
+    frames[1][static_cast<std::size_t>(k - 1)] = 150.0f * std::sin(0.7f * static_cast<float>(k));
+    frames[2][static_cast<std::size_t>(k - 1)] = 15.0f * std::cos(1.3f * static_cast<float>(k));
+  }
+  for (int k : {23, 24, 25, 26, 48, 49, 50}) frames[1][static_cast<std::size_t>(k - 1)] = 8000.0f;
+  frames.push_back(FapValues{});
+  frames.push_back(faps({{37, 4000}}));
+  frames.push_back(faps({{19, 1500}, {20, 1500}, {21, -300}, {22, -300}}));
+  return frames;
+}
+
+// Positions and normals of every mesh, and the guard's report, equal bit for bit.
+void expectSameBits(const FaceDeformer& a, const FaceDeformer& b, const char* frame) {
+  ASSERT_EQ(a.meshCount(), b.meshCount());
+  for (std::size_t m = 0; m < a.meshCount(); ++m) {
+    ASSERT_EQ(a.positions(m).size(), b.positions(m).size());
+    EXPECT_EQ(std::memcmp(a.positions(m).data(), b.positions(m).data(), a.positions(m).size_bytes()), 0)
+        << frame << ": positions of mesh " << m;
+    EXPECT_EQ(std::memcmp(a.normals(m).data(), b.normals(m).data(), a.normals(m).size_bytes()), 0)
+        << frame << ": normals of mesh " << m;
+  }
+  EXPECT_EQ(a.lastFoldGuard().rounds, b.lastFoldGuard().rounds) << frame;
+  EXPECT_EQ(a.lastFoldGuard().limited_regions, b.lastFoldGuard().limited_regions) << frame;
+  EXPECT_EQ(a.lastFoldGuard().smallest_scale, b.lastFoldGuard().smallest_scale) << frame;
+}
+
+void expectTwoThreadsMatchOne(const FaceModel& face) {
+  ASSERT_GE(face.meshes[0].positions.size(), FaceDeformer::kSplitVertices);
+  const InfluenceTable table = buildInfluence(face);
+  FaceDeformer one(face, table), two(face, table);
+  two.setThreads(2);
+  EXPECT_EQ(one.threads(), 1);
+  EXPECT_EQ(two.threads(), 2);
+  int guarded = 0;
+  const std::vector<FapValues> frames = framesOfEveryKind();
+  for (int pass = 0; pass < 2; ++pass) {  // the second time round, each frame follows another kind
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      one.apply(frames[f]);
+      two.apply(frames[f]);
+      guarded += one.lastFoldGuard().rounds > 0;
+      expectSameBits(one, two, ("frame " + std::to_string(f)).c_str());
+    }
+  }
+  EXPECT_GE(guarded, 2);  // the test reached the guard's passes
+  // After a pause the worker sleeps; the next frame wakes it.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  one.apply(frames[1]);
+  two.apply(frames[1]);
+  expectSameBits(one, two, "after a pause");
+  // A moved deformer takes its worker along.
+  FaceDeformer moved = std::move(two);
+  EXPECT_EQ(moved.threads(), 2);
+  one.apply(frames[0]);
+  moved.apply(frames[0]);
+  expectSameBits(one, moved, "after a move");
+  // And back to one thread.
+  moved.setThreads(1);
+  EXPECT_EQ(moved.threads(), 1);
+  one.apply(frames[2]);
+  moved.apply(frames[2]);
+  expectSameBits(one, moved, "after setThreads(1)");
+}
+
+TEST(Deformer, TwoThreadsGiveTheSameBitsAsOne) { expectTwoThreadsMatchOne(splitSizedFace()); }
+
+TEST(Deformer, TwoThreadsGiveTheSameBitsAsOneOnTheDefaultHead) {
+  expectTwoThreadsMatchOne(loadFaceModel("default"));
+}
+
+TEST(Deformer, ApplyOnTwoThreadsAllocatesNothing) {
+  const FaceModel face = splitSizedFace();
+  FaceDeformer deformer(face, buildInfluence(face));
+  deformer.setThreads(2);
+  const std::vector<FapValues> frames = framesOfEveryKind();
+  deformer.apply(frames[0]);  // the worker thread has started and run once
+  const std::size_t before = mien::test::allocationCount();
+  for (int round = 0; round < 10; ++round) {
+    for (const FapValues& values : frames) deformer.apply(values);
+  }
+  EXPECT_EQ(mien::test::allocationCount() - before, 0u);
+}
+
+TEST(Deformer, RejectsAThreadCountOtherThanOneOrTwo) {
+  const FaceModel face = proceduralFace({.columns = 21});
+  FaceDeformer deformer(face, buildInfluence(face));
+  for (const int count : {0, 3, -1}) {
+    try {
+      deformer.setThreads(count);
+      FAIL() << count;
+    } catch (const InputError& error) {
+      EXPECT_EQ(std::string(error.what()),
+                "face::FaceDeformer::setThreads(): thread count, expected 1 or 2 but got " + std::to_string(count));
+    }
+  }
+  EXPECT_EQ(deformer.threads(), 1);
 }
 
 TEST(Deformer, RejectsATableOfAnotherModel) {

@@ -11,7 +11,10 @@
 //     moved_share (quality: share of vertices the frame moves), guard_rounds (the fold guard's
 //     re-displacements: at 150 FAPU on every FAP each head folds somewhere), flipped (skin triangles
 //     turned over after the guard: must be 0). Goals: <= 0.3 ms for Song, <= 2 ms for 100k.
-//     BM_DeformProcedural100kNoFold: the same at 15 FAPU, a frame the guard leaves alone.
+//     BM_DeformProcedural100kNoFold: the same at 15 FAPU, a frame the guard leaves alone. The 100k
+//     benchmarks run on 1 and on 2 threads (FaceDeformer::setThreads, the argument); on 2 they
+//     also time a 1-thread deformer on the same frame, frame about with ours (x_one_thread: its
+//     time / ours), and check that both give the same bits.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -19,6 +22,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 #include "face/build/face_loader.h"
@@ -97,9 +101,22 @@ FapValues everyFap(float amplitude = 150.0f) {
   return values;
 }
 
-void deformBenchmark(benchmark::State& state, const FaceModel& face, float amplitude = 150.0f) {
+// Best-of time of `deformer.apply(values)` over `frames` frames, seconds.
+double bestFrame(FaceDeformer& deformer, const FapValues& values, int frames) {
+  double best = 1e9;
+  for (int i = 0; i < frames; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    deformer.apply(values);
+    benchmark::ClobberMemory();
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return best;
+}
+
+void deformBenchmark(benchmark::State& state, const FaceModel& face, float amplitude = 150.0f, int threads = 1) {
   const InfluenceTable table = build::buildInfluence(face);
   FaceDeformer deformer(face, table);
+  deformer.setThreads(threads);
   const FapValues values = everyFap(amplitude);
   // Baseline: memcpy of every posed position's bytes, best of 50.
   std::size_t vertices = face.vertexCount();
@@ -111,12 +128,12 @@ void deformBenchmark(benchmark::State& state, const FaceModel& face, float ampli
     benchmark::ClobberMemory();
     copy = std::min(copy, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
-  double best = 1e9;
+  // On 2 threads the 1-thread baseline runs the same frame between ours (the same machine noise).
+  std::unique_ptr<FaceDeformer> one = threads > 1 ? std::make_unique<FaceDeformer>(face, table) : nullptr;
+  double best = 1e9, one_thread = 1e9;
   for (auto _ : state) {
-    const auto start = std::chrono::steady_clock::now();
-    deformer.apply(values);
-    benchmark::ClobberMemory();
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    best = std::min(best, bestFrame(deformer, values, 1));
+    if (one) one_thread = std::min(one_thread, bestFrame(*one, values, 1));
   }
   // Check: the head turned, so the nose tip is where the rigid turn of its FAP-moved position puts it;
   // here we check the cheaper invariant that it moved and stayed finite.
@@ -149,6 +166,18 @@ void deformBenchmark(benchmark::State& state, const FaceModel& face, float ampli
   // The fold guard's re-displacements in this frame (0: the frame folds nothing; see deformer.h).
   state.counters["guard_rounds"] = deformer.lastFoldGuard().rounds;
   state.counters["flipped"] = flipped;  // skin triangles turned over (test::flippedTriangles): 0
+  state.counters["threads"] = threads;
+  if (one) {  // and the same bits
+    for (std::size_t m = 0; m < face.meshes.size(); ++m) {
+      if (std::memcmp(one->positions(m).data(), deformer.positions(m).data(), one->positions(m).size_bytes()) != 0 ||
+          std::memcmp(one->normals(m).data(), deformer.normals(m).data(), one->normals(m).size_bytes()) != 0) {
+        state.SkipWithError("two threads and one give different poses");
+        return;
+      }
+    }
+    state.counters["x_one_thread"] = one_thread / best;
+    state.counters["one_thread_ms"] = one_thread * 1e3;
+  }
 }
 
 void BM_DeformSong(benchmark::State& state) {
@@ -166,14 +195,16 @@ void BM_DeformDefaultHead(benchmark::State& state) { deformBenchmark(state, load
 BENCHMARK(BM_DeformDefaultHead)->Unit(benchmark::kMicrosecond);
 
 void BM_DeformProcedural100k(benchmark::State& state) {
-  deformBenchmark(state, build::proceduralFace({.columns = columnsFor(100000)}));
+  deformBenchmark(state, build::proceduralFace({.columns = columnsFor(100000)}), 150.0f,
+                  static_cast<int>(state.range(0)));
 }
-BENCHMARK(BM_DeformProcedural100k)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DeformProcedural100k)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 void BM_DeformProcedural100kNoFold(benchmark::State& state) {
-  deformBenchmark(state, build::proceduralFace({.columns = columnsFor(100000)}), 15.0f);
+  deformBenchmark(state, build::proceduralFace({.columns = columnsFor(100000)}), 15.0f,
+                  static_cast<int>(state.range(0)));
 }
-BENCHMARK(BM_DeformProcedural100kNoFold)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DeformProcedural100kNoFold)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
