@@ -35,15 +35,6 @@ glm::mat3 rotationZ(float angle) {
 
 float finite(float value) { return std::isfinite(value) ? value : 0.0f; }
 
-// A pass's range for part `part` of `parts` (1: all of [begin, end); 2: cut at `split`).
-struct Range {
-  std::uint32_t begin, end;
-};
-Range partOf(std::uint32_t begin, std::uint32_t split, std::uint32_t end, int part, int parts) {
-  if (parts == 1) return {begin, end};
-  return part == 0 ? Range{begin, split} : Range{split, end};
-}
-
 void cpuRelax() {
 #if defined(__SSE2__)
   _mm_pause();
@@ -65,12 +56,12 @@ std::uint32_t awaitChange(const std::atomic<std::uint32_t>& flag, std::uint32_t 
 
 }  // namespace
 
-// The second thread of setThreads(2). post() hands it part 1 of the pass in the owner's job_
-// fields; wait() returns once it has finished. Between frames it spins a moment (the next pass of
+// The second thread of setThreads(2). post() has it take chunks of the pass in the owner's job_
+// fields (next_chunk: the first not yet taken); wait() returns once it has found none left. Between frames it spins a moment (the next pass of
 // a frame follows within microseconds), then sleeps on the counter.
 struct FaceDeformer::Worker {
   static constexpr std::chrono::microseconds kWorkerSpin{500}, kCallerSpin{3000};
-  std::atomic<std::uint32_t> posted{0}, finished{0};
+  std::atomic<std::uint32_t> posted{0}, finished{0}, next_chunk{0};
   std::atomic<bool> stop{false};
   std::atomic<FaceDeformer*> owner{nullptr};
   std::thread thread;
@@ -97,7 +88,7 @@ struct FaceDeformer::Worker {
     for (;;) {
       seen = awaitChange(posted, seen, kWorkerSpin);
       if (stop.load(std::memory_order_relaxed)) return;
-      owner.load(std::memory_order_relaxed)->runPart(1, 2);
+      owner.load(std::memory_order_relaxed)->drain(1);
       finished.store(seen, std::memory_order_release);
       finished.notify_one();
     }
@@ -119,35 +110,43 @@ void FaceDeformer::setThreads(int count) {
   }
 }
 
-bool FaceDeformer::run(Pass pass, const Mesh* mesh) {
+void FaceDeformer::run(Pass pass, const Mesh* mesh) {
   job_pass_ = pass;
   job_mesh_ = mesh;
-  if (!worker_ || (mesh ? mesh->size : rest_positions_.size()) < kSplitVertices) {
-    runPart(0, 1);
-    return false;
+  job_chunks_ = mesh ? mesh->chunks : static_cast<std::uint32_t>(head_cuts_.size() - 1);
+  if (!worker_ || job_chunks_ == 1) {
+    for (std::uint32_t chunk = 0; chunk < job_chunks_; ++chunk) runChunk(chunk, 0);
+    return;
   }
+  worker_->next_chunk.store(0, std::memory_order_relaxed);  // published by post()
   worker_->post(this);
-  runPart(0, 2);
+  drain(0);
   worker_->wait();
-  return true;
 }
 
-void FaceDeformer::runPart(int part, int parts) {
+void FaceDeformer::drain(int thread) {
+  for (;;) {
+    const std::uint32_t chunk = worker_->next_chunk.fetch_add(1, std::memory_order_relaxed);
+    if (chunk >= job_chunks_) return;
+    runChunk(chunk, thread);
+  }
+}
+
+void FaceDeformer::runChunk(std::uint32_t chunk, int thread) {
   switch (job_pass_) {
-    case Pass::kDisplace: displacePart(*job_mesh_, part, parts); break;
+    case Pass::kDisplace: displaceChunk(*job_mesh_, chunk); break;
     case Pass::kFaces:
       if (job_test_) {
-        job_incremental_ ? updateFacesOf<true, true>(*job_mesh_, part, parts)
-                         : updateFacesOf<true, false>(*job_mesh_, part, parts);
+        job_incremental_ ? updateFacesOf<true, true>(*job_mesh_, chunk) : updateFacesOf<true, false>(*job_mesh_, chunk);
       } else {
-        job_incremental_ ? updateFacesOf<false, true>(*job_mesh_, part, parts)
-                         : updateFacesOf<false, false>(*job_mesh_, part, parts);
+        job_incremental_ ? updateFacesOf<false, true>(*job_mesh_, chunk)
+                         : updateFacesOf<false, false>(*job_mesh_, chunk);
       }
       break;
-    case Pass::kFoldRates: foldRates(*job_mesh_, part, parts); break;
-    case Pass::kRedisplace: redisplace(*job_mesh_, part, parts); break;
-    case Pass::kNormals: recomputeNormals(*job_mesh_, part, parts); break;
-    case Pass::kHeadTurn: headTurn(part, parts); break;
+    case Pass::kFoldRates: foldRates(*job_mesh_, chunk, thread); break;
+    case Pass::kRedisplace: redisplace(*job_mesh_, chunk); break;
+    case Pass::kNormals: recomputeNormals(*job_mesh_, chunk); break;
+    case Pass::kHeadTurn: headTurn(chunk); break;
   }
 }
 
@@ -338,30 +337,47 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
       }
     }
   }
-  // Where two threads cut each deformable mesh (setThreads): touched vertices weighed by their
-  // entries plus one (the reset), triangles and normal vertices by count.
+  // Chunks (setThreads): a big mesh's touched vertices are cut where the work (each vertex's
+  // entries, plus one for its reset) reaches c / kChunks of the whole; triangles and normal
+  // vertices by count. Every mesh has chunks + 1 cuts in each table, small ones 1 chunk.
+  region_cuts_.assign(regions_.size() * (kChunks + 1), 0);
   for (Mesh& mesh : meshes_) {
-    if (!mesh.deformable) continue;
-    std::uint64_t total_work = 0, work = 0;
-    const auto work_of = [&](std::uint32_t i) {
+    mesh.chunks = mesh.deformable && mesh.size >= kSplitVertices ? kChunks : 1;
+    mesh.cut_begin = static_cast<std::uint32_t>(vertex_cuts_.size());
+    const auto work_of = [&](std::uint32_t i) -> std::uint64_t {
       const std::size_t v = mesh.offset + touched_[i];
       return 1u + vertex_region_offsets_[v + 1] - vertex_region_offsets_[v];
     };
+    std::uint64_t total_work = 0, work = 0;
     for (std::uint32_t i = mesh.touched_begin; i < mesh.touched_end; ++i) total_work += work_of(i);
-    mesh.touched_split = mesh.touched_begin;
-    while (mesh.touched_split < mesh.touched_end && 2 * work < total_work) work += work_of(mesh.touched_split++);
-    mesh.vertex_split = mesh.touched_split < mesh.touched_end ? touched_[mesh.touched_split]
-                                                              : static_cast<std::uint32_t>(mesh.size);
-    for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
-      RegionRef& ref = regions_[r];
-      const auto first = entries_.begin() + ref.begin, last = entries_.begin() + ref.end;
-      ref.split = static_cast<std::uint32_t>(
-          std::partition_point(first, last, [&](const InfluenceEntry& e) { return e.vertex < mesh.vertex_split; }) -
-          entries_.begin());
+    std::uint32_t next = mesh.touched_begin;
+    const auto share = [&](std::uint32_t begin, std::uint32_t end, std::uint32_t c) {
+      return begin + static_cast<std::uint32_t>(static_cast<std::uint64_t>(end - begin) * c / mesh.chunks);
+    };
+    for (std::uint32_t c = 0; c <= mesh.chunks; ++c) {
+      if (c == mesh.chunks) next = mesh.touched_end;
+      while (next < mesh.touched_end && work * mesh.chunks < total_work * c) work += work_of(next++);
+      touched_cuts_.push_back(next);
+      vertex_cuts_.push_back(c == 0 ? 0 : next < mesh.touched_end ? touched_[next] : static_cast<std::uint32_t>(mesh.size));
+      tri_cuts_.push_back(share(mesh.moving_tri_begin, mesh.moving_tri_end, c));
+      normal_cuts_.push_back(share(mesh.normal_vertex_begin, mesh.normal_vertex_end, c));
     }
-    mesh.moving_tri_split = mesh.moving_tri_begin + (mesh.moving_tri_end - mesh.moving_tri_begin) / 2;
-    mesh.normal_vertex_split = mesh.normal_vertex_begin + (mesh.normal_vertex_end - mesh.normal_vertex_begin) / 2;
+    for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
+      const auto first = entries_.begin() + regions_[r].begin, last = entries_.begin() + regions_[r].end;
+      for (std::uint32_t c = 0; c <= mesh.chunks; ++c) {
+        const std::uint32_t cut = vertex_cuts_[mesh.cut_begin + c];
+        region_cuts_[r * (kChunks + 1) + c] = static_cast<std::uint32_t>(
+            std::partition_point(first, last, [&](const InfluenceEntry& e) { return e.vertex < cut; }) - entries_.begin());
+      }
+    }
   }
+  {
+    const auto flat = static_cast<std::uint32_t>(total);
+    const std::uint32_t chunks = total >= kSplitVertices ? kChunks : 1;
+    for (std::uint32_t c = 0; c <= chunks; ++c)
+      head_cuts_.push_back(static_cast<std::uint32_t>(static_cast<std::uint64_t>(flat) * c / chunks));
+  }
+  chunk_found_.assign(kChunks, 0);
   // The lids and the eyeballs they slide on; per mesh, its lid vertices in one run (the left eye's,
   // then the right eye's: a vertex under both lids is pushed out of both, in that order).
   float radius[2] = {0, 0};
@@ -399,35 +415,53 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     }
     meshes_[m].lid_end = static_cast<std::uint32_t>(lid_vertices_.size());
   }
+  // Each mesh's lid vertices grouped by chunk (stable: a vertex under both lids keeps its order).
+  for (const Mesh& mesh : meshes_) {
+    const std::uint32_t* cuts = vertex_cuts_.data() + mesh.cut_begin;
+    const auto chunk_of = [&](const LidVertex& lid) {
+      return std::upper_bound(cuts + 1, cuts + mesh.chunks, lid.vertex - static_cast<std::uint32_t>(mesh.offset)) - (cuts + 1);
+    };
+    const auto first = lid_vertices_.begin() + mesh.lid_begin, last = lid_vertices_.begin() + mesh.lid_end;
+    std::stable_sort(first, last, [&](const LidVertex& a, const LidVertex& b) { return chunk_of(a) < chunk_of(b); });
+    for (std::uint32_t c = 0; c <= mesh.chunks; ++c) {
+      lid_cuts_.push_back(static_cast<std::uint32_t>(
+          std::partition_point(first, last, [&](const LidVertex& lid) { return chunk_of(lid) < c; }) - lid_vertices_.begin()));
+    }
+  }
   // Each lid vertex once in lid_sums_, and per region the lid vertices it moves (the guard sums
   // each axis of a lid vertex in region order, as vertex_regions_ lists them).
   {
     std::vector<std::uint32_t> sum_of(total, std::numeric_limits<std::uint32_t>::max());
     for (Mesh& mesh : meshes_) {
       mesh.lid_sum_begin = static_cast<std::uint32_t>(lid_sum_vertex_.size());
-      for (std::uint32_t l = mesh.lid_begin; l < mesh.lid_end; ++l) {
-        const std::uint32_t v = lid_vertices_[l].vertex;
-        if (sum_of[v] == std::numeric_limits<std::uint32_t>::max()) {
-          sum_of[v] = static_cast<std::uint32_t>(lid_sum_vertex_.size());
-          lid_sum_vertex_.push_back(v);
+      for (std::uint32_t c = 0; c < mesh.chunks; ++c) {  // a chunk's sums are its vertices'
+        lid_sum_cuts_.push_back(static_cast<std::uint32_t>(lid_sum_vertex_.size()));
+        for (std::uint32_t l = lid_cuts_[mesh.cut_begin + c]; l < lid_cuts_[mesh.cut_begin + c + 1]; ++l) {
+          const std::uint32_t v = lid_vertices_[l].vertex;
+          if (sum_of[v] == std::numeric_limits<std::uint32_t>::max()) {
+            sum_of[v] = static_cast<std::uint32_t>(lid_sum_vertex_.size());
+            lid_sum_vertex_.push_back(v);
+          }
+          lid_sum_of_.push_back(sum_of[v]);
         }
-        lid_sum_of_.push_back(sum_of[v]);
       }
+      lid_sum_cuts_.push_back(static_cast<std::uint32_t>(lid_sum_vertex_.size()));
       mesh.lid_sum_end = static_cast<std::uint32_t>(lid_sum_vertex_.size());
     }
     lid_sums_.assign(lid_sum_vertex_.size(), glm::vec3(0));
-    lid_entry_offsets_.assign(1, 0);
-    lid_entry_splits_.assign(regions_.size(), 0);
+    lid_entry_cuts_.assign(regions_.size() * (kChunks + 1), 0);
     for (const Mesh& mesh : meshes_) {
       for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
-        lid_entry_splits_[r] = static_cast<std::uint32_t>(lid_entries_.size());
+        std::uint32_t* cuts = lid_entry_cuts_.data() + r * (kChunks + 1);
+        const std::uint32_t* entry_cuts = region_cuts_.data() + r * (kChunks + 1);
+        std::uint32_t c = 0;
         for (std::uint32_t e = regions_[r].begin; e < regions_[r].end; ++e) {
+          for (; c <= mesh.chunks && entry_cuts[c] <= e; ++c) cuts[c] = static_cast<std::uint32_t>(lid_entries_.size());
           const std::uint32_t sum = sum_of[mesh.offset + entries_[e].vertex];
           if (sum != std::numeric_limits<std::uint32_t>::max())
             lid_entries_.push_back({sum, entries_[e].weight});
-          if (e < regions_[r].split) lid_entry_splits_[r] = static_cast<std::uint32_t>(lid_entries_.size());
         }
-        lid_entry_offsets_.push_back(static_cast<std::uint32_t>(lid_entries_.size()));
+        for (; c <= mesh.chunks; ++c) cuts[c] = static_cast<std::uint32_t>(lid_entries_.size());
       }
     }
   }
@@ -440,8 +474,8 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
   for (std::size_t v = 0; v < total; ++v) {
     most_regions = std::max(most_regions, vertex_region_offsets_[v + 1] - vertex_region_offsets_[v]);
   }
-  faults_per_part_ = 3 * static_cast<std::size_t>(most_regions);
-  faults_.resize(2 * faults_per_part_);
+  faults_per_thread_ = 3 * static_cast<std::size_t>(most_regions);
+  faults_.resize(2 * faults_per_thread_);
   if (normal_face_offsets_.empty()) normal_face_offsets_.push_back(0);
   folded_.assign(moving_tris_.size(), 0);
   fold_state_.assign(moving_tris_.size(), 0);
@@ -470,32 +504,32 @@ void FaceDeformer::poseRigid(const Mesh& mesh, const glm::mat3& rotation, const 
 std::uint32_t FaceDeformer::updateFaces(const Mesh& mesh, bool test, bool incremental) {
   job_test_ = test;
   job_incremental_ = incremental;
-  const bool split = run(Pass::kFaces, &mesh);
-  std::uint32_t found = part_found_[0];
-  if (split) {  // part 1 listed its folds after its first triangle: close the gap
-    const std::uint32_t second = mesh.moving_tri_split - mesh.moving_tri_begin;
-    if (part_found_[1] > 0) {
-      std::memmove(folded_.data() + found, folded_.data() + second, part_found_[1] * sizeof(std::uint32_t));
+  run(Pass::kFaces, &mesh);
+  // Each chunk listed its folds from its first triangle on: close the gaps, in triangle order.
+  std::uint32_t found = 0;
+  for (std::uint32_t c = 0; c < mesh.chunks; ++c) {
+    const std::uint32_t from = tri_cuts_[mesh.cut_begin + c] - mesh.moving_tri_begin;
+    if (chunk_found_[c] > 0 && from != found) {
+      std::memmove(folded_.data() + found, folded_.data() + from, chunk_found_[c] * sizeof(std::uint32_t));
     }
-    found += part_found_[1];
+    found += chunk_found_[c];
   }
   if (incremental) std::memset(vertex_dirty_.data() + mesh.offset, 0, mesh.size);
   folded_count_ = test ? found : 0;
   return folded_count_;
 }
-
 template <bool kTest, bool kIncremental>
-void FaceDeformer::updateFacesOf(const Mesh& mesh, int part, int parts) {
+void FaceDeformer::updateFacesOf(const Mesh& mesh, std::uint32_t chunk) {
   const glm::vec3* p = local_positions_.data() + mesh.offset;
   const std::uint8_t* dirty = vertex_dirty_.data() + mesh.offset;
   const MovingTri* tris = moving_tris_.data() + mesh.moving_tri_begin;
   glm::vec4* faces = faces_.data() + mesh.face_begin;
   std::uint8_t* state = fold_state_.data() + mesh.moving_tri_begin;
   const std::uint32_t first = mesh.moving_tri_begin;
-  const Range range = partOf(0, mesh.moving_tri_split - first, mesh.moving_tri_end - first, part, parts);
-  std::uint32_t* folded = folded_.data() + range.begin;  // each part lists from its first triangle on
+  const std::uint32_t begin = tri_cuts_[mesh.cut_begin + chunk] - first, end = tri_cuts_[mesh.cut_begin + chunk + 1] - first;
+  std::uint32_t* folded = folded_.data() + begin;  // each chunk lists from its first triangle on
   std::uint32_t found = 0;
-  for (std::uint32_t i = range.begin; i < range.end; ++i) {
+  for (std::uint32_t i = begin; i < end; ++i) {
     const MovingTri& t = tris[i];
     bool folds;
     if (!kIncremental || (dirty[t.a] | dirty[t.b] | dirty[t.c])) {
@@ -529,16 +563,16 @@ void FaceDeformer::updateFacesOf(const Mesh& mesh, int part, int parts) {
     }
     if (kTest && folds) folded[found++] = first + i;
   }
-  part_found_[part] = found;
+  chunk_found_[chunk] = found;
 }
 
-void FaceDeformer::recomputeNormals(const Mesh& mesh, int part, int parts) {
+void FaceDeformer::recomputeNormals(const Mesh& mesh, std::uint32_t chunk) {
   glm::vec3* n = local_normals_.data() + mesh.offset;
   const glm::vec4* faces = faces_.data();
   const std::uint32_t* offsets = normal_face_offsets_.data();
   const std::uint32_t* adjacent = normal_faces_.data();
-  const Range range = partOf(mesh.normal_vertex_begin, mesh.normal_vertex_split, mesh.normal_vertex_end, part, parts);
-  for (std::uint32_t i = range.begin; i < range.end; ++i) {
+  const std::uint32_t begin = normal_cuts_[mesh.cut_begin + chunk], end = normal_cuts_[mesh.cut_begin + chunk + 1];
+  for (std::uint32_t i = begin; i < end; ++i) {
 #if defined(__SSE2__)
     __m128 sum = _mm_setzero_ps();
     for (std::uint32_t j = offsets[i]; j < offsets[i + 1]; ++j)
@@ -571,15 +605,14 @@ void FaceDeformer::displace(const Mesh& mesh, bool from_rest_copy) {
   run(Pass::kDisplace, &mesh);
 }
 
-void FaceDeformer::displacePart(const Mesh& mesh, int part, int parts) {
+void FaceDeformer::displaceChunk(const Mesh& mesh, std::uint32_t chunk) {
   const std::span<glm::vec3> local(local_positions_.data() + mesh.offset, mesh.size);
+  const std::uint32_t cut = mesh.cut_begin + chunk;
   if (job_from_rest_copy_) {
-    const Range range = partOf(0, mesh.vertex_split, static_cast<std::uint32_t>(mesh.size), part, parts);
-    std::memcpy(local.data() + range.begin, rest_positions_.data() + mesh.offset + range.begin,
-                (range.end - range.begin) * sizeof(glm::vec3));
+    std::memcpy(local.data() + vertex_cuts_[cut], rest_positions_.data() + mesh.offset + vertex_cuts_[cut],
+                (vertex_cuts_[cut + 1] - vertex_cuts_[cut]) * sizeof(glm::vec3));
   } else {
-    const Range range = partOf(mesh.touched_begin, mesh.touched_split, mesh.touched_end, part, parts);
-    for (std::uint32_t i = range.begin; i < range.end; ++i) {
+    for (std::uint32_t i = touched_cuts_[cut]; i < touched_cuts_[cut + 1]; ++i) {
       const std::uint32_t v = touched_[i];
       local[v] = rest_positions_[mesh.offset + v];
     }
@@ -588,16 +621,15 @@ void FaceDeformer::displacePart(const Mesh& mesh, int part, int parts) {
     const RegionRef& ref = regions_[r];
     const float amount = amounts_[ref.slot] * region_scale_[r];
     if (amount == 0.0f) continue;
-    const Range range = partOf(ref.begin, ref.split, ref.end, part, parts);
-    DisplaceJob{.entries = std::span(entries_).subspan(range.begin, range.end - range.begin),
+    const std::uint32_t* entry_cuts = region_cuts_.data() + r * (kChunks + 1) + chunk;
+    DisplaceJob{.entries = std::span(entries_).subspan(entry_cuts[0], entry_cuts[1] - entry_cuts[0]),
                 .axis = ref.axis,
                 .amount = amount,
                 .positions = local}
         .run();
   }
-  pushLidsOut(mesh, false, part, parts);  // this part's vertices are final: it owns all their entries
+  pushLidsOut(mesh, chunk, false);  // the chunk's vertices are final: it owns all their entries
 }
-
 // For a folded triangle with current dot q = n·n0 (normalized by |n0|^2), region r's share of the
 // motion changes q at the rate g_r = d q / d s_r (s_r its scale): moving corner k by e_axis changes
 // n = (b - a) x (c - a) by e x (c - a) at b, (b - a) x e at c and minus their sum at a. Scaling the
@@ -608,10 +640,9 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
     next_scale_second_[r] = region_scale_[r];
   }
   job_last_round_ = last_round;
-  if (run(Pass::kFoldRates, &mesh)) {
-    for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r)
-      next_scale_[r] = std::min(next_scale_[r], next_scale_second_[r]);
-  }
+  run(Pass::kFoldRates, &mesh);
+  for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r)  // the threads' minima
+    next_scale_[r] = std::min(next_scale_[r], next_scale_second_[r]);
   // Only the regions whose scale changed move again, by the difference (displacement is linear).
   bool changed = false;
   for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
@@ -626,13 +657,15 @@ bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
   return changed;
 }
 
-void FaceDeformer::foldRates(const Mesh& mesh, int part, int parts) {
+void FaceDeformer::foldRates(const Mesh& mesh, std::uint32_t chunk, int thread) {
   const bool last_round = job_last_round_;
   const glm::vec3* p = local_positions_.data() + mesh.offset;
-  float* next_scale = part == 0 ? next_scale_.data() : next_scale_second_.data();
-  Fault* faults = faults_.data() + static_cast<std::size_t>(part) * faults_per_part_;
-  const Range range = partOf(0, folded_count_ / 2, folded_count_, part, parts);
-  for (std::uint32_t f = range.begin; f < range.end; ++f) {
+  float* next_scale = thread == 0 ? next_scale_.data() : next_scale_second_.data();
+  Fault* faults = faults_.data() + static_cast<std::size_t>(thread) * faults_per_thread_;
+  const auto share = [&](std::uint32_t c) {
+    return static_cast<std::uint32_t>(static_cast<std::uint64_t>(folded_count_) * c / mesh.chunks);
+  };
+  for (std::uint32_t f = share(chunk); f < share(chunk + 1); ++f) {
     const std::uint32_t i = folded_[f];
     const MovingTri& t = moving_tris_[i];
     const glm::vec3 e1 = p[t.b] - p[t.a], e2 = p[t.c] - p[t.a];
@@ -694,7 +727,7 @@ void FaceDeformer::foldRates(const Mesh& mesh, int part, int parts) {
 }
 
 // (Written out rather than through DisplaceJob: the same sum, marking each vertex it moves.)
-void FaceDeformer::redisplace(const Mesh& mesh, int part, int parts) {
+void FaceDeformer::redisplace(const Mesh& mesh, std::uint32_t chunk) {
   glm::vec3* local = local_positions_.data() + mesh.offset;
   std::uint8_t* dirty = vertex_dirty_.data() + mesh.offset;
   const InfluenceEntry* entries = entries_.data();
@@ -703,57 +736,50 @@ void FaceDeformer::redisplace(const Mesh& mesh, int part, int parts) {
     const RegionRef& ref = regions_[r];
     const float amount = region_step_[r];
     float* base = &local->x + ref.axis;
-    const Range range = partOf(ref.begin, ref.split, ref.end, part, parts);
-    for (std::uint32_t e = range.begin; e < range.end; ++e) {
+    const std::uint32_t* entry_cuts = region_cuts_.data() + r * (kChunks + 1) + chunk;
+    for (std::uint32_t e = entry_cuts[0]; e < entry_cuts[1]; ++e) {
       const InfluenceEntry& entry = entries[e];
       base[3 * static_cast<std::size_t>(entry.vertex)] += entry.weight * amount;
       dirty[entry.vertex] = 1;
     }
   }
-  // The lid vertices were pushed out of the eyeballs (not linear): this part's that a region just
+  // The lid vertices were pushed out of the eyeballs (not linear): this chunk's that a region just
   // moved are recomputed from rest. (The others hold what this would give them: displace() sums
   // the same terms in the same order at scale 1, or an earlier round recomputed them at today's
   // scales.)
   if (mesh.lid_sum_end > mesh.lid_sum_begin) {
-    const auto mine = [&](std::uint32_t flat) {
-      return parts == 1 || (flat - mesh.offset < mesh.vertex_split) == (part == 0);
-    };
-    for (std::uint32_t u = mesh.lid_sum_begin; u < mesh.lid_sum_end; ++u) {
-      if (mine(lid_sum_vertex_[u])) lid_sums_[u] = rest_positions_[lid_sum_vertex_[u]];
-    }
+    const std::uint32_t cut = mesh.cut_begin + chunk;
+    for (std::uint32_t u = lid_sum_cuts_[cut]; u < lid_sum_cuts_[cut + 1]; ++u)
+      lid_sums_[u] = rest_positions_[lid_sum_vertex_[u]];
     for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
       const float amount = amounts_[regions_[r].slot], scale = region_scale_[r];
       float* base = &lid_sums_.data()->x + regions_[r].axis;
-      const Range range = partOf(lid_entry_offsets_[r], lid_entry_splits_[r], lid_entry_offsets_[r + 1], part, parts);
-      for (std::uint32_t j = range.begin; j < range.end; ++j) {
+      const std::uint32_t* lid_cuts = lid_entry_cuts_.data() + r * (kChunks + 1) + chunk;
+      for (std::uint32_t j = lid_cuts[0]; j < lid_cuts[1]; ++j) {
         const LidEntry& entry = lid_entries_[j];
         base[3 * static_cast<std::size_t>(entry.sum)] += entry.weight * amount * scale;
       }
     }
     const std::uint8_t* moved = vertex_dirty_.data();
-    for (std::uint32_t l = mesh.lid_begin; l < mesh.lid_end; ++l) {
+    for (std::uint32_t l = lid_cuts_[cut]; l < lid_cuts_[cut + 1]; ++l) {
       const std::uint32_t v = lid_vertices_[l].vertex;
-      if (mine(v) && moved[v]) local_positions_[v] = lid_sums_[lid_sum_of_[l]];
+      if (moved[v]) local_positions_[v] = lid_sums_[lid_sum_of_[l]];
     }
   }
-  pushLidsOut(mesh, true, part, parts);
+  pushLidsOut(mesh, chunk, true);
 }
 
-void FaceDeformer::headTurn(int part, int parts) {
+void FaceDeformer::headTurn(std::uint32_t chunk) {
   const glm::mat3& rotation = head_rotation_;
   const glm::vec3 pivot = rigid_.neck_pivot;
-  const auto total = static_cast<std::uint32_t>(rest_positions_.size());
-  const Range range = partOf(0, total / 2, total, part, parts);
-  for (std::size_t i = range.begin; i < range.end; ++i) {
+  for (std::size_t i = head_cuts_[chunk]; i < head_cuts_[chunk + 1]; ++i) {
     posed_positions_[i] = pivot + rotation * (local_positions_[i] - pivot);
     posed_normals_[i] = rotation * local_normals_[i];
   }
 }
-
-void FaceDeformer::pushLidsOut(const Mesh& mesh, bool only_dirty, int part, int parts) {
-  for (std::uint32_t l = mesh.lid_begin; l < mesh.lid_end; ++l) {
+void FaceDeformer::pushLidsOut(const Mesh& mesh, std::uint32_t chunk, bool only_dirty) {
+  for (std::uint32_t l = lid_cuts_[mesh.cut_begin + chunk]; l < lid_cuts_[mesh.cut_begin + chunk + 1]; ++l) {
     const LidVertex& lid = lid_vertices_[l];
-    if (parts == 2 && (lid.vertex - mesh.offset < mesh.vertex_split) != (part == 0)) continue;  // the other's
     if (only_dirty && !vertex_dirty_[lid.vertex]) continue;
     const glm::vec3 centre = lid.eye == 0 ? rigid_.left_eye_centre : rigid_.right_eye_centre;
     glm::vec3& p = local_positions_[lid.vertex];

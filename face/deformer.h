@@ -127,12 +127,14 @@ class FaceDeformer {
 
   // Threads apply() uses: 1 (the default) or 2, the caller's and a worker this starts (it spins
   // briefly after each pass, then sleeps until the next frame). The passes over a mesh of at
-  // least kSplitVertices are cut in two at a vertex (or triangle) each half owns; the output is
-  // the same, bit for bit. Worth it for big meshes only (influence_bench: the 100k face). Throws
-  // InputError for another count; allocates (the thread), so call it outside the frame loop.
+  // least kSplitVertices run in kChunks chunks that the two threads take in turn; each chunk
+  // owns its vertices (or triangles), so the output is the same, bit for bit. Worth it for big
+  // meshes only (influence_bench: the 100k face). Throws InputError for another count; allocates
+  // (the thread), so call it outside the frame loop.
   void setThreads(int count);
   int threads() const { return worker_ ? 2 : 1; }
   static constexpr std::size_t kSplitVertices = 16384;
+  static constexpr std::uint32_t kChunks = 16;  // per pass over such a mesh: the threads take them in turn
 
   // The fold guard is on by default. Off, apply() poses the rig's regions as they are (for
   // measuring the rig itself: tests, `mien face pose --no-fold-guard`); lastFoldGuard() then
@@ -173,12 +175,14 @@ class FaceDeformer {
     std::uint32_t lid_begin = 0, lid_end = 0;  // into lid_vertices_
     std::uint32_t lid_sum_begin = 0, lid_sum_end = 0;  // into lid_sums_
     bool moved_last_frame = false;
-    // Where two threads cut the mesh's passes: the second owns the vertices from vertex_split on
-    // (mesh-local), touched_ from touched_split, moving_tris_ from moving_tri_split, and
-    // normal_vertices_ from normal_vertex_split. Chosen so the halves carry about equal work.
-    std::uint32_t vertex_split = 0, touched_split = 0, moving_tri_split = 0, normal_vertex_split = 0;
+    // Its passes run in `chunks` chunks (kChunks for a mesh of kSplitVertices or more, else 1):
+    // chunk c owns mesh-local vertices [vertex_cuts_[cut_begin + c], vertex_cuts_[cut_begin + c + 1]),
+    // and likewise touched_ (touched_cuts_), moving_tris_ (tri_cuts_), normal_vertices_
+    // (normal_cuts_), lid_vertices_ (lid_cuts_) and lid_sums_ (lid_sum_cuts_).
+    std::uint32_t chunks = 1, cut_begin = 0;
   };
-  // A pass apply() may run in two parts (setThreads): its inputs are the job_ fields.
+  // A pass apply() runs chunk by chunk, on one thread or two (setThreads): its inputs are the job_
+  // fields.
   enum class Pass : std::uint8_t { kDisplace, kFaces, kFoldRates, kRedisplace, kNormals, kHeadTurn };
   struct Worker;
   struct Term {  // amount[slot] += faps[fap_index] * scale
@@ -190,7 +194,6 @@ class FaceDeformer {
     std::uint8_t axis;
     std::uint32_t begin, end;  // into table entries
     FdpId fdp;
-    std::uint32_t split = 0;   // the first entry at or past its mesh's vertex_split
   };
   struct MovingTri {        // a triangle with a corner in some region
     std::uint32_t a, b, c;  // mesh-local vertex indices
@@ -210,32 +213,33 @@ class FaceDeformer {
   };
 
   void poseRigid(const Mesh& mesh, const glm::mat3& rotation, const glm::vec3& centre, const glm::vec3& shift);
-  // Runs `pass` over job_mesh_ (the whole model for kHeadTurn): in two parts at once when a worker
-  // runs and the mesh is big enough (returns true), else in one.
-  bool run(Pass pass, const Mesh* mesh);
-  // Part `part` of `parts` (1 or 2) of the pass in job_pass_.
-  void runPart(int part, int parts);
+  // Runs `pass` over `mesh` (the whole model for kHeadTurn, nullptr), every chunk once; two threads
+  // take the chunks in turn when a worker runs and there is more than one.
+  void run(Pass pass, const Mesh* mesh);
+  // Takes chunks of the pass in job_pass_ until none is left; `thread` 0 is the caller's, 1 the worker's.
+  void drain(int thread);
+  void runChunk(std::uint32_t chunk, int thread);
   void displace(const Mesh& mesh, bool from_rest_copy);
-  void displacePart(const Mesh& mesh, int part, int parts);
+  void displaceChunk(const Mesh& mesh, std::uint32_t chunk);
   // The face normals of the mesh's moving triangles into faces_, and with `test` the fold test,
   // filling folded_ (returns its size). `incremental`: only the triangles with a corner in
   // vertex_dirty_ are redone, the others keep their face and state (their corners did not move).
   std::uint32_t updateFaces(const Mesh& mesh, bool test, bool incremental);
   template <bool kTest, bool kIncremental>
-  void updateFacesOf(const Mesh& mesh, int part, int parts);
+  void updateFacesOf(const Mesh& mesh, std::uint32_t chunk);
   // Unit normals of the vertices whose normal the regions change: the sum of their faces_.
-  void recomputeNormals(const Mesh& mesh, int part, int parts);
+  void recomputeNormals(const Mesh& mesh, std::uint32_t chunk);
   // Part of limitFolds(): the scales the folded triangles in folded_ ask for, into next_scale_
-  // (part 0) or next_scale_second_ (part 1).
-  void foldRates(const Mesh& mesh, int part, int parts);
+  // (thread 0) or next_scale_second_ (thread 1).
+  void foldRates(const Mesh& mesh, std::uint32_t chunk, int thread);
   // Part of limitFolds(): the regions in region_step_ moved by it, their vertices marked dirty.
-  void redisplace(const Mesh& mesh, int part, int parts);
-  void headTurn(int part, int parts);
+  void redisplace(const Mesh& mesh, std::uint32_t chunk);
+  void headTurn(std::uint32_t chunk);
   // One guard round over folded_: lowers region_scale_ of the regions at fault and moves them back
   // by the difference, marking the vertices it moves in vertex_dirty_. False when it changed nothing.
   bool limitFolds(const Mesh& mesh, bool last_round);
-  // Keeps the mesh's lid vertices (this part's) outside their eyeballs; `only_dirty`: those in vertex_dirty_.
-  void pushLidsOut(const Mesh& mesh, bool only_dirty, int part, int parts);
+  // Keeps the chunk's lid vertices outside their eyeballs; `only_dirty`: those in vertex_dirty_.
+  void pushLidsOut(const Mesh& mesh, std::uint32_t chunk, bool only_dirty);
 
   const FaceModel* model_;
   std::vector<InfluenceEntry> entries_;
@@ -251,8 +255,7 @@ class FaceDeformer {
     std::uint32_t sum;  // into lid_sums_
     float weight;
   };
-  std::vector<std::uint32_t> lid_entry_offsets_;          // per region + 1: into lid_entries_
-  std::vector<std::uint32_t> lid_entry_splits_;           // per region: its first entry past vertex_split
+  std::vector<std::uint32_t> lid_entry_cuts_;             // per region, kChunks + 1: chunk c's lid entries
   std::vector<LidEntry> lid_entries_;                     // the region's lid vertices
   std::vector<std::uint32_t> lid_sum_of_;                 // per lid_vertices_ entry: its lid_sums_ slot
   std::vector<std::uint32_t> lid_sum_vertex_;             // per lid_sums_ slot: the flat vertex
@@ -270,11 +273,15 @@ class FaceDeformer {
     int first_corner;  // the first of them (0..2)
   };
   std::vector<Fault> faults_;                              // scratch, sized for three vertices' regions
-  std::vector<float> next_scale_, next_scale_second_;      // per region, scratch (per part)
+  std::vector<float> next_scale_, next_scale_second_;      // per region, scratch (per thread)
   std::vector<float> region_step_;                         // per region, scratch: amount of a guard round
   std::vector<std::uint8_t> region_stepped_;               // per region, scratch: moved by a guard round
-  std::uint32_t part_found_[2] = {0, 0};                   // folds each part of a face pass found
-  std::size_t faults_per_part_ = 0;
+  std::vector<std::uint32_t> chunk_found_;                 // folds each chunk of a face pass found
+  std::size_t faults_per_thread_ = 0;
+  std::vector<std::uint32_t> vertex_cuts_, touched_cuts_, tri_cuts_, normal_cuts_, lid_cuts_, lid_sum_cuts_;
+  std::vector<std::uint32_t> region_cuts_;  // per region, kChunks + 1: chunk c's entries of it
+  std::vector<std::uint32_t> head_cuts_;    // the head turn's chunks of the flat vertices
+  std::uint32_t job_chunks_ = 1;
   // The pass being run (run()), read by both threads.
   Pass job_pass_ = Pass::kDisplace;
   const Mesh* job_mesh_ = nullptr;
