@@ -13,8 +13,10 @@
 //     turned over after the guard: must be 0). Goals: <= 0.3 ms for Song, <= 2 ms for 100k.
 //     BM_DeformProcedural100kNoFold: the same at 15 FAPU, a frame the guard leaves alone. The 100k
 //     benchmarks run on 1 and on 2 threads (FaceDeformer::setThreads, the argument); on 2 they
-//     also time a 1-thread deformer on the same frame, frame about with ours (x_one_thread: its
-//     time / ours), and check that both give the same bits.
+//     also time a 1-thread deformer on the same frame, 8 frames after every 32 of ours (so both
+//     see the same machine; x_one_thread: its time / ours), check that both give the same bits,
+//     and time a frame after a 2 ms pause, when the worker has gone to sleep (after_pause_ms: a
+//     frame at 25 fps pays this wake-up; the steady figure is ms).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -23,6 +25,7 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include "face/build/face_loader.h"
@@ -128,12 +131,20 @@ void deformBenchmark(benchmark::State& state, const FaceModel& face, float ampli
     benchmark::ClobberMemory();
     copy = std::min(copy, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
-  // On 2 threads the 1-thread baseline runs the same frame between ours (the same machine noise).
   std::unique_ptr<FaceDeformer> one = threads > 1 ? std::make_unique<FaceDeformer>(face, table) : nullptr;
   double best = 1e9, one_thread = 1e9;
+  int frames = 0;
   for (auto _ : state) {
     best = std::min(best, bestFrame(deformer, values, 1));
-    if (one) one_thread = std::min(one_thread, bestFrame(*one, values, 1));
+    if (one && ++frames % 32 == 0) one_thread = std::min(one_thread, bestFrame(*one, values, 8));
+  }
+  double after_pause = 1e9;
+  if (one) {
+    if (frames < 32) one_thread = bestFrame(*one, values, 8);  // a short run (Google Benchmark's first)
+    for (int i = 0; i < 20; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      after_pause = std::min(after_pause, bestFrame(deformer, values, 1));
+    }
   }
   // Check: the head turned, so the nose tip is where the rigid turn of its FAP-moved position puts it;
   // here we check the cheaper invariant that it moved and stayed finite.
@@ -177,6 +188,7 @@ void deformBenchmark(benchmark::State& state, const FaceModel& face, float ampli
     }
     state.counters["x_one_thread"] = one_thread / best;
     state.counters["one_thread_ms"] = one_thread * 1e3;
+    state.counters["after_pause_ms"] = after_pause * 1e3;
   }
 }
 
