@@ -68,13 +68,19 @@
 // compiler offers it, computing glm's expressions lane by lane in glm's order (the same bits as
 // the scalar code beside them).
 //
-// Two threads (setThreads(2)): every pass over a big mesh is cut at a vertex, chosen so the halves
-// carry about equal work; each half writes only what it owns. Displacement sums each vertex's
-// regions in the same order whichever thread sums them, the lids of a half are pushed out by that
-// half once its vertices are final, the face pass of each half lists its folds after its first
-// triangle (joined in triangle order after), and the guard's scales are a minimum, whatever the
-// order: so the pose is the same, bit for bit, as on one thread (tests: TwoThreadsGiveTheSameBits*).
-// The caller thread waits for the worker at the end of each pass (about eight a guarded frame).
+// Two threads (setThreads(2)): every pass over a mesh of kSplitVertices or more runs in kChunks
+// chunks, cut at vertices (the touched ones weighed by their entries) or by count of triangles;
+// the caller's thread and the worker take chunks from one counter until none is left, so a slow
+// core (a busy host) takes fewer. A chunk writes only what it owns: displacement sums each of its
+// vertices' regions in the same order whichever thread runs it, it pushes its own lid vertices
+// out once they are final, a face pass lists its folds after its first triangle (joined in
+// triangle order after), and the guard's scales are a minimum per thread, merged. So the pose is
+// the same, bit for bit, as on one thread (tests: TwoThreadsGiveTheSameBits*). The caller waits
+// for the worker at the end of each pass (about eight in a guarded frame); the worker spins for
+// 0.5 ms after a pass, then sleeps until the next frame wakes it.
+// Measured on this project's 2-core VM (influence_bench, the 100k worst frame): about 1.1-1.7 ms on
+// two threads against 2.0-2.6 ms on one; memory bandwidth, not arithmetic, bounds it (two threads
+// copy memory only 1.5 times as fast as one there).
 #pragma once
 
 #include <cstddef>
