@@ -26,6 +26,7 @@
 #include <filesystem>
 #include <memory>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "face/build/face_loader.h"
@@ -93,7 +94,7 @@ void BM_BuildInfluence(benchmark::State& state) {
   state.counters["us_per_vertex"] = best * 1e6 / static_cast<double>(vertices);
   state.counters["influences_per_vertex"] = build::influenceStats(table).influences_per_vertex;
 }
-BENCHMARK(BM_BuildInfluence)->Arg(431)->Arg(2020)->Arg(5781)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BuildInfluence)->Arg(431)->Arg(2020)->Arg(5781)->Arg(100000)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 
 // Every low-level FAP set, at `amplitude` FAPU: 150 folds the skin somewhere on every head (the
 // fold guard acts: its rounds are a counter); 15 is an ordinary frame that folds nothing.
@@ -116,8 +117,24 @@ double bestFrame(FaceDeformer& deformer, const FapValues& values, int frames) {
   return best;
 }
 
-void deformBenchmark(benchmark::State& state, const FaceModel& face, float amplitude = 150.0f, int threads = 1) {
-  const InfluenceTable table = build::buildInfluence(face);
+// A face and its influence table, built once per program: Google Benchmark calls a benchmark
+// several times while it settles the iteration count.
+struct Rig {
+  FaceModel face;
+  InfluenceTable table;
+};
+const Rig& procedural100k() {
+  static const Rig rig = [] {
+    FaceModel face = build::proceduralFace({.columns = columnsFor(100000)});
+    InfluenceTable table = build::buildInfluence(face);
+    return Rig{std::move(face), std::move(table)};
+  }();
+  return rig;
+}
+
+void deformBenchmark(benchmark::State& state, const Rig& rig, float amplitude = 150.0f, int threads = 1) {
+  const FaceModel& face = rig.face;
+  const InfluenceTable& table = rig.table;
   FaceDeformer deformer(face, table);
   deformer.setThreads(threads);
   const FapValues values = everyFap(amplitude);
@@ -199,24 +216,36 @@ void BM_DeformSong(benchmark::State& state) {
     state.SkipWithError("MIEN_SHARED_DATA lacks crystal-ttvs/Song/song.fdp");
     return;
   }
-  deformBenchmark(state, loadFaceModel(song.string()));
+  static const Rig rig = [&] {
+    FaceModel face = loadFaceModel(song.string());
+    InfluenceTable table = build::buildInfluence(face);
+    return Rig{std::move(face), std::move(table)};
+  }();
+  deformBenchmark(state, rig);
 }
-BENCHMARK(BM_DeformSong)->Unit(benchmark::kMicrosecond);
+// The best of a frame wants a few hundred frames, whatever --benchmark_min_time CTest passes.
+constexpr double kDeformSeconds = 0.3;
+BENCHMARK(BM_DeformSong)->Unit(benchmark::kMicrosecond)->MinTime(kDeformSeconds);
 
-void BM_DeformDefaultHead(benchmark::State& state) { deformBenchmark(state, loadFaceModel("default")); }
-BENCHMARK(BM_DeformDefaultHead)->Unit(benchmark::kMicrosecond);
+void BM_DeformDefaultHead(benchmark::State& state) {
+  static const Rig rig = [] {
+    FaceModel face = loadFaceModel("default");
+    InfluenceTable table = build::buildInfluence(face);
+    return Rig{std::move(face), std::move(table)};
+  }();
+  deformBenchmark(state, rig);
+}
+BENCHMARK(BM_DeformDefaultHead)->Unit(benchmark::kMicrosecond)->MinTime(kDeformSeconds);
 
 void BM_DeformProcedural100k(benchmark::State& state) {
-  deformBenchmark(state, build::proceduralFace({.columns = columnsFor(100000)}), 150.0f,
-                  static_cast<int>(state.range(0)));
+  deformBenchmark(state, procedural100k(), 150.0f, static_cast<int>(state.range(0)));
 }
-BENCHMARK(BM_DeformProcedural100k)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DeformProcedural100k)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(kDeformSeconds);
 
 void BM_DeformProcedural100kNoFold(benchmark::State& state) {
-  deformBenchmark(state, build::proceduralFace({.columns = columnsFor(100000)}), 15.0f,
-                  static_cast<int>(state.range(0)));
+  deformBenchmark(state, procedural100k(), 15.0f, static_cast<int>(state.range(0)));
 }
-BENCHMARK(BM_DeformProcedural100kNoFold)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DeformProcedural100kNoFold)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(kDeformSeconds);
 
 }  // namespace
 
