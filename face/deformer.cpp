@@ -150,6 +150,16 @@ void FaceDeformer::runChunk(std::uint32_t chunk, int thread) {
   }
 }
 
+float FaceDeformer::foldLimit(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+  const glm::vec3 n0 = glm::cross(b - a, c - a);
+  const float area2 = glm::dot(n0, n0);
+  if (!(area2 > 0)) return -std::numeric_limits<float>::infinity();
+  const float longest2 = std::max({glm::dot(b - a, b - a), glm::dot(c - b, c - b), glm::dot(a - c, a - c)});
+  const float twice_area = std::sqrt(area2);  // = height * L
+  if (twice_area < kSliverAspect * longest2) return -kSliverAspect * longest2 * twice_area;
+  return kFoldLimit * area2;
+}
+
 bool DisplaceJob::validate() const {
   if (axis < 0 || axis > 2) return false;
   return entries.empty() || entries.back().vertex < positions.size();
@@ -280,12 +290,9 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
       if (!(affected[t.x] || affected[t.y] || affected[t.z])) continue;
       const glm::vec3 rest_normal = glm::cross(rest[t.y] - rest[t.x], rest[t.z] - rest[t.x]);
       if (touched[t.x] || touched[t.y] || touched[t.z]) {
-        const float rest_area2 = glm::dot(rest_normal, rest_normal);
         face_of[i] =
             mesh.face_begin + static_cast<std::uint32_t>(moving_tris_.size()) - mesh.moving_tri_begin;
-        moving_tris_.push_back(
-            {t.x, t.y, t.z, rest_normal,
-             rest_area2 > 0 ? kFoldLimit * rest_area2 : -std::numeric_limits<float>::infinity()});
+        moving_tris_.push_back({t.x, t.y, t.z, rest_normal, foldLimit(rest[t.x], rest[t.y], rest[t.z])});
       } else {
         face_of[i] = mesh.face_begin + moving + static_cast<std::uint32_t>(still_faces.size());
         still_faces.emplace_back(rest_normal, 0.0f);
@@ -716,9 +723,12 @@ void FaceDeformer::foldRates(const Mesh& mesh, std::uint32_t chunk, int thread) 
     }
     // Cross-axis terms and the lids' push off the eyeballs can fold a triangle that no single
     // region pushes: halve all its regions then, but only once it has turned over (q <= 0).
-    if (!(pushing < 0) && q > 0) continue;
+    // (A sliver, its limit negative, has turned over beyond its allowance; it aims at half of it.)
+    const float limit = t.limit / rest_area2;
+    if (!(pushing < 0) && q > std::min(0.0f, limit)) continue;
+    const float target = limit > 0 ? kFoldTarget : 0.5f * limit;
     const bool linear = pushing < 0 && !last_round;
-    const float alpha = linear ? std::clamp(1.0f - (kFoldTarget - q) / -pushing, 0.0f, 0.9f) : last_round ? 0.0f : 0.5f;
+    const float alpha = linear ? std::clamp(1.0f - (target - q) / -pushing, 0.0f, 0.9f) : last_round ? 0.0f : 0.5f;
     for (std::uint32_t j = 0; j < fault_count; ++j) {
       const std::uint32_t r = faults[j].region;
       if (!linear || faults[j].rate < 0) next_scale[r] = std::min(next_scale[r], region_scale_[r] * alpha);

@@ -44,7 +44,8 @@
 // for this frame, just enough by the linearization to reach kFoldTarget, and the mesh is displaced
 // again (by the difference); at most kFoldRounds rounds, then the regions still at fault are
 // stopped. It guards the skin and the tongue; parts riding on the skin follow their own copies of
-// its regions unguarded. lastFoldGuard() reports what it did.
+// its regions unguarded. Slivers have their own, looser limit (kSliverAspect, foldLimit()).
+// lastFoldGuard() reports what it did.
 // Cost: the test rides on the face normals that the vertex normals need anyway, so a frame that
 // folds nothing costs one dot product per moved triangle more. A round moves only the regions it
 // scaled (by the difference), recomputes only the lid vertices in them, and tests again only the
@@ -123,6 +124,17 @@ class FaceDeformer {
   static constexpr float kFoldLimit = 0.05f;   // of the rest area, projected; below it: folding
   static constexpr float kFoldTarget = 0.08f;  // what a guard round aims for
   static constexpr int kFoldRounds = 6;
+  // A sliver: a triangle whose rest height is under kSliverAspect of its longest edge L (Song has
+  // two, at its outer eye corners, 3 %). Any motion across one turns it over: guarding it as any
+  // other held whole expressions back (Song's anger brows to 0.14 of their motion). So a sliver
+  // may turn over as far as it was thin: it folds once its posed area, projected on its rest
+  // plane, is negative by more than that of a kSliverAspect triangle on L.
+  static constexpr float kSliverAspect = 0.05f;
+  // The fold limit on dot(n, n0) of a triangle with rest corners a, b, c (n, n0 the posed and
+  // rest cross products (b - a) x (c - a), unnormalized): kFoldLimit |n0|^2, or for a sliver
+  // -kSliverAspect L^2 |n0|; -infinity (never folds) when the rest area is 0. The guard keeps
+  // dot(n, n0) above it; a triangle counts as turned over (tests) at dot(n, n0) <= min(0, limit).
+  static float foldLimit(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c);
 
   // Allocates everything once. `model` must outlive the deformer (its triangles are read per
   // frame). Throws InputError when `table` was not built from `model` (checkTableMatches).

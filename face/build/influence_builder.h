@@ -94,8 +94,9 @@
 // merged FDPs above). The six Ekman expressions at full weight, the fold guard's smallest region
 // scale (joy, sadness, anger, fear, disgust, surprise; 1 = the guard did nothing):
 // 0.39 0.48 0.41 0.43 0.74 0.56 -> 0.81 1 1 1 1 1, and on Song 0.23 0.06 0.08 0.41 0.06 0.57 ->
-// 1 1 0.14 1 1 0.31 (Song's anger and surprise fold one sliver triangle at each outer eye corner,
-// 3 % as high as it is long). The shared .fap files (1,145 frames), guard off: frames that turn a triangle
+// 1 1 0.14 1 1 0.31 (Song's anger folded one sliver triangle at each outer eye corner, 3 % as high
+// as it is long: 0.57 since the guard lets slivers turn over within their thinness,
+// FaceDeformer::kSliverAspect; surprise folds a fan of small triangles there). The shared .fap files (1,145 frames), guard off: frames that turn a triangle
 // over 738 -> 326 / 973 -> 628; (triangle, frame) pairs 33,677 -> 64,832 / 14,256 -> 9,152. On the
 // default head the pairs grow, almost all in Crystal TTVS interpolation_emot.fap (29,196 ->
 // 58,686), whose values no face can follow (eyeball yaw of 600,000 AU, brows squeezed past each

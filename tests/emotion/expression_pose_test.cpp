@@ -6,6 +6,7 @@
 // lower lids, which the fold guard keeps from turning over by holding the brows back.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -33,7 +34,8 @@ struct Posed {
   }
 };
 
-// Triangles of skin meshes whose normal turned against its rest normal.
+// Triangles of skin meshes whose normal turned against its rest normal (a sliver: beyond what
+// face::FaceDeformer::foldLimit allows it).
 int flippedTriangles(const face::FaceModel& model, const face::FaceDeformer& deformer) {
   int flipped = 0;
   for (std::size_t m = 0; m < model.meshes.size(); ++m) {
@@ -43,7 +45,8 @@ int flippedTriangles(const face::FaceModel& model, const face::FaceDeformer& def
     for (const glm::uvec3& t : mesh.triangles) {
       const glm::vec3 n0 = glm::cross(mesh.positions[t.y] - mesh.positions[t.x], mesh.positions[t.z] - mesh.positions[t.x]);
       const glm::vec3 n = glm::cross(posed[t.y] - posed[t.x], posed[t.z] - posed[t.x]);
-      if (glm::dot(n, n0) < 0) ++flipped;
+      const float limit = face::FaceDeformer::foldLimit(mesh.positions[t.x], mesh.positions[t.y], mesh.positions[t.z]);
+      if (glm::dot(n, n0) < std::min(0.0f, limit)) ++flipped;
     }
   }
   return flipped;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <chrono>
 #include <filesystem>
+#include <limits>
 #include <thread>
 #include <utility>
 
@@ -297,6 +298,21 @@ TEST(Deformer, RejectsAThreadCountOtherThanOneOrTwo) {
     }
   }
   EXPECT_EQ(deformer.threads(), 1);
+}
+
+// foldLimit by hand: a fat triangle folds at 5 % of its rest area (projected), a sliver (height 1 %
+// of its longest edge, 1) only once it has turned over by more than a 5 % triangle on that edge.
+TEST(Deformer, FoldLimitGivesASliverItsThinnessAsAllowance) {
+  const glm::vec3 a(0, 0, 0), b(1, 0, 0);
+  EXPECT_FLOAT_EQ(FaceDeformer::foldLimit(a, b, glm::vec3(0, 1, 0)), 0.05f);  // |n0|^2 = 1
+  const glm::vec3 tip(0.5f, 0.01f, 0);                                       // |n0| = 0.01, L = 1
+  const float limit = FaceDeformer::foldLimit(a, b, tip);
+  EXPECT_FLOAT_EQ(limit, -0.05f * 1.0f * 0.01f);
+  const glm::vec3 n0 = glm::cross(b - a, tip - a);
+  const auto dot_when_tip_at = [&](float y) { return glm::dot(glm::cross(b - a, glm::vec3(0.5f, y, 0) - a), n0); };
+  EXPECT_GT(dot_when_tip_at(-0.04f), limit);  // turned over, 4 % high: within the allowance
+  EXPECT_LT(dot_when_tip_at(-0.06f), limit);  // 6 %: folded
+  EXPECT_EQ(FaceDeformer::foldLimit(a, b, glm::vec3(2, 0, 0)), -std::numeric_limits<float>::infinity());
 }
 
 TEST(Deformer, RejectsATableOfAnotherModel) {

@@ -55,7 +55,8 @@ inline SubMesh strip(int count, float x0, float height) {
 
 // Flipped triangles of the posed skin (issue 3's "no flipped triangle"). A skin triangle of non-zero
 // rest area is flipped when its posed normal points against its rest normal turned by the frame's
-// head rotation: dot(n_posed, R n_rest) <= 0, R = Ry(FAP 49) Rx(FAP 48) Rz(FAP 50) as the deformer
+// head rotation: dot(n_posed, R n_rest) <= 0 (a sliver: <= FaceDeformer::foldLimit, its allowance),
+// R = Ry(FAP 49) Rx(FAP 48) Rz(FAP 50) as the deformer
 // turns the head. (The turn is rigid and flips nothing; against the unturned rest normal, a triangle
 // that the expression stood on edge would count as flipped once the head tilts.)
 inline int flippedTriangles(const FaceModel& model, const FaceDeformer& deformer, const FapValues& faps) {
@@ -75,7 +76,8 @@ inline int flippedTriangles(const FaceModel& model, const FaceDeformer& deformer
       const glm::vec3 n0 = glm::cross(rest[t.y] - rest[t.x], rest[t.z] - rest[t.x]);
       if (!(glm::dot(n0, n0) > 0)) continue;
       const glm::vec3 n1 = glm::cross(posed[t.y] - posed[t.x], posed[t.z] - posed[t.x]);
-      flipped += glm::dot(n1, turn * n0) <= 0;
+      // (turned over as FaceDeformer::foldLimit judges it: a sliver within its allowance is not)
+      flipped += glm::dot(n1, turn * n0) <= std::min(0.0f, FaceDeformer::foldLimit(rest[t.x], rest[t.y], rest[t.z]));
     }
   }
   return flipped;

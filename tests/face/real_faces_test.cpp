@@ -138,6 +138,25 @@ TEST(RealFaces, ASmileKeepsMostOfItsMotion) {
   EXPECT_NEAR(on_song.featurePoint({2, 4}).y - song_model.fdpPosition({2, 4})->y, 330 * on_song.fapu().mns, 1e-4f);
 }
 
+// Song's outer eye corners each have a sliver (rest height 3 % of its longest edge) that the brows
+// and lids turn over at once. Guarded as any other triangle it held anger's brows to 0.14 of their
+// motion; with a sliver's allowance (FaceDeformer::kSliverAspect) they keep over half of it, and
+// nothing turns over beyond what foldLimit allows.
+TEST(RealFaces, SongsAngerIsNotHeldBackByItsSlivers) {
+  MIEN_REQUIRE_SHARED_DATA(path, "crystal-ttvs/Song/song.fdp");
+  const FaceModel song = loadFaceModel(path.string());
+  FaceDeformer deformer(song, build::buildInfluence(song));
+  const FapValues anger = faps({{6, -80}, {7, -80}, {12, -80}, {13, -80}, {19, -150}, {20, -150}, {21, 150},
+                                {22, 150}, {31, -200}, {32, -200}, {33, -150}, {34, -150}, {35, -60}, {36, -60},
+                                {37, 120}, {38, 120}, {53, -80}, {54, -80}, {59, -80}, {60, -80}});
+  deformer.apply(anger);
+  EXPECT_GE(deformer.lastFoldGuard().smallest_scale, 0.5f);  // was 0.14
+  // The middle of the left brow (4.3, FAP 33 at -150 ENS) comes down by over half of what it asks.
+  const float asked = 150 * deformer.fapu().ens;
+  EXPECT_GT(song.fdpPosition({4, 3})->y - deformer.featurePoint({4, 3}).y, 0.5f * asked);
+  EXPECT_EQ(test::flippedTriangles(song, deformer, anger), 0);
+}
+
 TEST(RealFaces, SongMouth) {
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
   checkMouth(loadFaceModel(song.string()));
