@@ -57,8 +57,9 @@ std::uint32_t awaitChange(const std::atomic<std::uint32_t>& flag, std::uint32_t 
 }  // namespace
 
 // The second thread of setThreads(2). post() has it take chunks of the pass in the owner's job_
-// fields (next_chunk: the first not yet taken); wait() returns once it has found none left. Between frames it spins a moment (the next pass of
-// a frame follows within microseconds), then sleeps on the counter.
+// fields (next_chunk: the first not yet taken); wait() returns once it has found none left.
+// Between passes it spins a moment (the next pass of a frame follows within microseconds), then
+// sleeps on the counter until the next frame.
 struct FaceDeformer::Worker {
   static constexpr std::chrono::microseconds kWorkerSpin{500}, kCallerSpin{3000};
   std::atomic<std::uint32_t> posted{0}, finished{0}, next_chunk{0};
@@ -525,6 +526,7 @@ std::uint32_t FaceDeformer::updateFaces(const Mesh& mesh, bool test, bool increm
   folded_count_ = test ? found : 0;
   return folded_count_;
 }
+
 template <bool kTest, bool kIncremental>
 void FaceDeformer::updateFacesOf(const Mesh& mesh, std::uint32_t chunk) {
   const glm::vec3* p = local_positions_.data() + mesh.offset;
@@ -637,10 +639,12 @@ void FaceDeformer::displaceChunk(const Mesh& mesh, std::uint32_t chunk) {
   }
   pushLidsOut(mesh, chunk, false);  // the chunk's vertices are final: it owns all their entries
 }
+
 // For a folded triangle with current dot q = n·n0 (normalized by |n0|^2), region r's share of the
 // motion changes q at the rate g_r = d q / d s_r (s_r its scale): moving corner k by e_axis changes
 // n = (b - a) x (c - a) by e x (c - a) at b, (b - a) x e at c and minus their sum at a. Scaling the
-// regions with g_r < 0 by alpha gives q + (alpha - 1) * sum(s_r g_r) = kFoldTarget.
+// regions with g_r < 0 by alpha gives q + (alpha - 1) * sum(s_r g_r) = the target (kFoldTarget; for
+// a sliver, half its negative limit).
 bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
   for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
     next_scale_[r] = region_scale_[r];
@@ -787,6 +791,7 @@ void FaceDeformer::headTurn(std::uint32_t chunk) {
     posed_normals_[i] = rotation * local_normals_[i];
   }
 }
+
 void FaceDeformer::pushLidsOut(const Mesh& mesh, std::uint32_t chunk, bool only_dirty) {
   for (std::uint32_t l = lid_cuts_[mesh.cut_begin + chunk]; l < lid_cuts_[mesh.cut_begin + chunk + 1]; ++l) {
     const LidVertex& lid = lid_vertices_[l];
