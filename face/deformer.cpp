@@ -202,6 +202,7 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
   local_positions_ = rest_positions_;
   local_positions_.emplace_back(0.0f);  // padding: the face kernel reads 16 bytes per vertex
   local_normals_ = rest_normals_;
+  local_normals_.emplace_back(0.0f);  // padding: the head turn reads 16 bytes per vertex
   posed_positions_ = rest_positions_;
   posed_normals_ = rest_normals_;
 
@@ -620,6 +621,10 @@ void FaceDeformer::displaceChunk(const Mesh& mesh, std::uint32_t chunk) {
   if (job_from_rest_copy_) {
     std::memcpy(local.data() + vertex_cuts_[cut], rest_positions_.data() + mesh.offset + vertex_cuts_[cut],
                 (vertex_cuts_[cut + 1] - vertex_cuts_[cut]) * sizeof(glm::vec3));
+  } else if (touched_cuts_[cut + 1] - touched_cuts_[cut] == vertex_cuts_[cut + 1] - vertex_cuts_[cut]) {
+    // The chunk's vertices are all touched (a big face's usually are): one copy.
+    std::memcpy(local.data() + vertex_cuts_[cut], rest_positions_.data() + mesh.offset + vertex_cuts_[cut],
+                (vertex_cuts_[cut + 1] - vertex_cuts_[cut]) * sizeof(glm::vec3));
   } else {
     for (std::uint32_t i = touched_cuts_[cut]; i < touched_cuts_[cut + 1]; ++i) {
       const std::uint32_t v = touched_[i];
@@ -750,8 +755,10 @@ void FaceDeformer::redisplace(const Mesh& mesh, std::uint32_t chunk) {
     const RegionRef& ref = regions_[r];
     const float amount = region_step_[r];
     float* base = &local->x + ref.axis;
-    const std::uint32_t* entry_cuts = region_cuts_.data() + r * (kChunks + 1) + chunk;
-    for (std::uint32_t e = entry_cuts[0]; e < entry_cuts[1]; ++e) {
+    // (Bounds in locals: the byte stores to dirty may alias anything, so the compiler would
+    // reload them from memory every entry.)
+    const std::uint32_t first = region_cuts_[r * (kChunks + 1) + chunk], last = region_cuts_[r * (kChunks + 1) + chunk + 1];
+    for (std::uint32_t e = first; e < last; ++e) {
       const InfluenceEntry& entry = entries[e];
       base[3 * static_cast<std::size_t>(entry.vertex)] += entry.weight * amount;
       dirty[entry.vertex] = 1;
@@ -786,10 +793,32 @@ void FaceDeformer::redisplace(const Mesh& mesh, std::uint32_t chunk) {
 void FaceDeformer::headTurn(std::uint32_t chunk) {
   const glm::mat3& rotation = head_rotation_;
   const glm::vec3 pivot = rigid_.neck_pivot;
+#if defined(__SSE2__)
+  // glm's pivot + R (p - pivot) and R n lane by lane, in its order (the same bits): R v is
+  // (col0 v.x + col1 v.y) + col2 v.z. 16-byte loads (both local buffers have a padding vertex),
+  // 12-byte stores (a 16-byte one would write the next vertex's x, maybe another chunk's).
+  const auto column = [&](int c) { return _mm_setr_ps(rotation[c][0], rotation[c][1], rotation[c][2], 0.0f); };
+  const __m128 col0 = column(0), col1 = column(1), col2 = column(2);
+  const __m128 centre = _mm_setr_ps(pivot.x, pivot.y, pivot.z, 0.0f);
+  const auto turn = [&](__m128 v) {
+    const __m128 x = _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 0, 0, 0)), y = _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 1, 1, 1)),
+                 z = _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 2, 2, 2));
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(col0, x), _mm_mul_ps(col1, y)), _mm_mul_ps(col2, z));
+  };
+  const auto store = [](glm::vec3& out, __m128 v) {
+    _mm_storel_pi(reinterpret_cast<__m64*>(&out.x), v);
+    out.z = _mm_cvtss_f32(_mm_movehl_ps(v, v));
+  };
+  for (std::size_t i = head_cuts_[chunk]; i < head_cuts_[chunk + 1]; ++i) {
+    store(posed_positions_[i], _mm_add_ps(centre, turn(_mm_sub_ps(_mm_loadu_ps(&local_positions_[i].x), centre))));
+    store(posed_normals_[i], turn(_mm_loadu_ps(&local_normals_[i].x)));
+  }
+#else
   for (std::size_t i = head_cuts_[chunk]; i < head_cuts_[chunk + 1]; ++i) {
     posed_positions_[i] = pivot + rotation * (local_positions_[i] - pivot);
     posed_normals_[i] = rotation * local_normals_[i];
   }
+#endif
 }
 
 void FaceDeformer::pushLidsOut(const Mesh& mesh, std::uint32_t chunk, bool only_dirty) {
