@@ -322,6 +322,29 @@ glm::vec3 paintedIris(std::span<const glm::vec3> local, std::span<const glm::vec
   return count > 0 ? sum / static_cast<float>(count) : fallback;
 }
 
+// True when the triangles close a volume with outward (counter-clockwise) winding: every edge is
+// used once in each direction and the signed volume is positive. Seen from outside, the back faces
+// of such a part lie behind its front faces, so culling them changes no pixel.
+bool closedOutward(std::span<const glm::vec3> positions, std::span<const glm::uvec3> triangles) {
+  if (triangles.empty()) return false;
+  std::vector<std::uint64_t> edges, reversed;
+  edges.reserve(triangles.size() * 3);
+  reversed.reserve(triangles.size() * 3);
+  double volume = 0.0;  // six times the signed volume
+  for (const glm::uvec3& tri : triangles) {
+    const std::uint64_t corner[3] = {tri.x, tri.y, tri.z};
+    for (int i = 0; i < 3; ++i) {
+      edges.push_back(corner[i] << 32 | corner[(i + 1) % 3]);
+      reversed.push_back(corner[(i + 1) % 3] << 32 | corner[i]);
+    }
+    const glm::dvec3 a(positions[tri.x]), b(positions[tri.y]), c(positions[tri.z]);
+    volume += glm::dot(a, glm::cross(b, c));
+  }
+  std::sort(edges.begin(), edges.end());
+  std::sort(reversed.begin(), reversed.end());
+  return std::adjacent_find(edges.begin(), edges.end()) == edges.end() && edges == reversed && volume > 0.0;
+}
+
 }  // namespace
 
 FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : look_(look) {
@@ -390,10 +413,13 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
       gpu.left_eye = mesh.role == face::PartRole::kLeftEye;
     }
     // Skin and eyeballs are closed or face the camera, and hold most of the triangles: culling
-    // their back faces halves llvmpipe's work. Small inner parts are drawn two-sided, so that a
-    // model with inconsistent winding there still shows them.
+    // their back faces halves llvmpipe's work. Other parts are culled when they are closed and
+    // wound outward (the default head's teeth, tongue and eye sockets: 5 % off its frame, see
+    // render_bench), else drawn two-sided, so that a model with inconsistent winding there, or an
+    // open pouch, still shows them.
     if (material == kSkin && look_.per_pixel_skin) meshes_.back().material = kSkinPerPixel;
-    meshes_.back().cull = material == kSkin || material == kEye || material == kPaintedEye;
+    meshes_.back().cull = material == kSkin || material == kEye || material == kPaintedEye ||
+                          closedOutward(mesh.positions, mesh.triangles);
   }
 
   // The mouth: lips at the outer lip midpoints, a bowl behind them sized from the mouth width.

@@ -14,8 +14,8 @@
 // mesh works. Radii are fractions of the eyeball radius: iris 0.48, pupil 0.2 (a 24 mm eyeball with a 12 mm
 // iris and a 5 mm pupil; Bekerman et al. 2014, "Variations in eyeball diameters"). Inner mouth: a dark bowl
 // (an open-fronted half-ellipsoid sized from MW, two-sided) is placed behind the lips so that an open mouth
-// never shows the background, the far side of the head or of a mask-like mesh. Back faces of the skin and
-// eyes are culled (counter-clockwise is the front).
+// never shows the background, the far side of the head or of a mask-like mesh. Back faces of the skin, the
+// eyes and every closed, outward-wound part are culled (counter-clockwise is the front).
 #pragma once
 
 #include <cstdint>

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <new>
@@ -335,6 +336,62 @@ RgbaImage drawWithPupils(const face::FaceModel& model, FaceRenderer& renderer, f
 }
 
 // FAPs 29/30 (dilate_l/r_pupil, IRISD): the pupil diameter grows by value * IRISD.
+// Closed, outward-wound parts are drawn with their back faces culled (llvmpipe then skips half of
+// their triangles), other parts two-sided: culling must change no pixel. An octahedron, once closed
+// and once with a stray triangle (off the picture) that keeps it from being closed, looks the same
+// from every side, the right way out and inside out (which must not be culled: its far faces would
+// show); a lone triangle seen from behind still shows.
+TEST_F(RenderTest, CullingClosedPartsChangesNoPixel) {
+  const auto part = [](std::vector<glm::vec3> positions, std::vector<glm::uvec3> triangles) {
+    face::FaceModel model;
+    model.name = "part";
+    face::SubMesh& mesh = model.meshes.emplace_back();
+    mesh.name = "tongue";
+    mesh.role = face::PartRole::kTongue;
+    mesh.positions = std::move(positions);
+    mesh.triangles = std::move(triangles);
+    for (const glm::vec3& p : mesh.positions) mesh.normals.push_back(glm::normalize(p));
+    return model;
+  };
+  const auto octahedron = [&](bool inside_out, bool stray) {
+    std::vector<glm::vec3> positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    std::vector<glm::uvec3> triangles = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+                                         {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+    if (inside_out)
+      for (glm::uvec3& t : triangles) std::swap(t.y, t.z);
+    if (stray) {
+      positions.insert(positions.end(), {{50, 50, 50}, {51, 50, 50}, {50, 51, 50}});
+      triangles.push_back({6, 7, 8});
+    }
+    return part(positions, triangles);
+  };
+  const auto render = [](const face::FaceModel& model, const Camera& camera) {
+    FaceRenderer renderer(model);
+    OffscreenTarget target(96, 96, 0);
+    target.bind();
+    renderer.draw(camera, {96, 96});
+    return target.readImage();
+  };
+  const auto covered = [](const RgbaImage& image) {
+    int count = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x)
+        count += std::memcmp(image.pixel(x, y), image.pixel(0, 0), 3) != 0;
+    return count;
+  };
+  const Camera front{.eye = {0.0f, 0.0f, 6.0f}};
+  for (const Camera& camera : {front, front.orbited(2.0f, 0.5f), front.orbited(-2.5f, -0.9f)}) {
+    for (const bool inside_out : {false, true}) {
+      const RgbaImage closed = render(octahedron(inside_out, false), camera);
+      EXPECT_GT(covered(closed), 500) << inside_out;
+      EXPECT_EQ(compareImages(closed, render(octahedron(inside_out, true), camera), 0).max_abs, 0)
+          << inside_out;
+    }
+  }
+  // Clockwise seen from the camera: a back face, drawn because the part is open.
+  EXPECT_GT(covered(render(part({{-1, -1, 0}, {0, 1, 0}, {1, -1, 0}}, {{0, 1, 2}}), front)), 300);
+}
+
 TEST_F(RenderTest, PupilsFollowFaps29And30OnAProceduralEye) {
   const face::FaceModel model = mien::test::makeTestHead();
   FaceRenderer renderer(model);
