@@ -57,8 +57,9 @@ std::uint32_t awaitChange(const std::atomic<std::uint32_t>& flag, std::uint32_t 
 }  // namespace
 
 // The second thread of setThreads(2). post() has it take chunks of the pass in the owner's job_
-// fields (next_chunk: the first not yet taken); wait() returns once it has found none left. Between frames it spins a moment (the next pass of
-// a frame follows within microseconds), then sleeps on the counter.
+// fields (next_chunk: the first not yet taken); wait() returns once it has found none left.
+// Between passes it spins a moment (the next pass of a frame follows within microseconds), then
+// sleeps on the counter until the next frame.
 struct FaceDeformer::Worker {
   static constexpr std::chrono::microseconds kWorkerSpin{500}, kCallerSpin{3000};
   std::atomic<std::uint32_t> posted{0}, finished{0}, next_chunk{0};
@@ -148,6 +149,16 @@ void FaceDeformer::runChunk(std::uint32_t chunk, int thread) {
     case Pass::kNormals: recomputeNormals(*job_mesh_, chunk); break;
     case Pass::kHeadTurn: headTurn(chunk); break;
   }
+}
+
+float FaceDeformer::foldLimit(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+  const glm::vec3 n0 = glm::cross(b - a, c - a);
+  const float area2 = glm::dot(n0, n0);
+  if (!(area2 > 0)) return -std::numeric_limits<float>::infinity();
+  const float longest2 = std::max({glm::dot(b - a, b - a), glm::dot(c - b, c - b), glm::dot(a - c, a - c)});
+  const float twice_area = std::sqrt(area2);  // = height * L
+  if (twice_area < kSliverAspect * longest2) return -kSliverAspect * longest2 * twice_area;
+  return kFoldLimit * area2;
 }
 
 bool DisplaceJob::validate() const {
@@ -280,12 +291,9 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
       if (!(affected[t.x] || affected[t.y] || affected[t.z])) continue;
       const glm::vec3 rest_normal = glm::cross(rest[t.y] - rest[t.x], rest[t.z] - rest[t.x]);
       if (touched[t.x] || touched[t.y] || touched[t.z]) {
-        const float rest_area2 = glm::dot(rest_normal, rest_normal);
         face_of[i] =
             mesh.face_begin + static_cast<std::uint32_t>(moving_tris_.size()) - mesh.moving_tri_begin;
-        moving_tris_.push_back(
-            {t.x, t.y, t.z, rest_normal,
-             rest_area2 > 0 ? kFoldLimit * rest_area2 : -std::numeric_limits<float>::infinity()});
+        moving_tris_.push_back({t.x, t.y, t.z, rest_normal, foldLimit(rest[t.x], rest[t.y], rest[t.z])});
       } else {
         face_of[i] = mesh.face_begin + moving + static_cast<std::uint32_t>(still_faces.size());
         still_faces.emplace_back(rest_normal, 0.0f);
@@ -518,6 +526,7 @@ std::uint32_t FaceDeformer::updateFaces(const Mesh& mesh, bool test, bool increm
   folded_count_ = test ? found : 0;
   return folded_count_;
 }
+
 template <bool kTest, bool kIncremental>
 void FaceDeformer::updateFacesOf(const Mesh& mesh, std::uint32_t chunk) {
   const glm::vec3* p = local_positions_.data() + mesh.offset;
@@ -630,10 +639,12 @@ void FaceDeformer::displaceChunk(const Mesh& mesh, std::uint32_t chunk) {
   }
   pushLidsOut(mesh, chunk, false);  // the chunk's vertices are final: it owns all their entries
 }
+
 // For a folded triangle with current dot q = n·n0 (normalized by |n0|^2), region r's share of the
 // motion changes q at the rate g_r = d q / d s_r (s_r its scale): moving corner k by e_axis changes
 // n = (b - a) x (c - a) by e x (c - a) at b, (b - a) x e at c and minus their sum at a. Scaling the
-// regions with g_r < 0 by alpha gives q + (alpha - 1) * sum(s_r g_r) = kFoldTarget.
+// regions with g_r < 0 by alpha gives q + (alpha - 1) * sum(s_r g_r) = the target (kFoldTarget; for
+// a sliver, half its negative limit).
 bool FaceDeformer::limitFolds(const Mesh& mesh, bool last_round) {
   for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
     next_scale_[r] = region_scale_[r];
@@ -716,9 +727,12 @@ void FaceDeformer::foldRates(const Mesh& mesh, std::uint32_t chunk, int thread) 
     }
     // Cross-axis terms and the lids' push off the eyeballs can fold a triangle that no single
     // region pushes: halve all its regions then, but only once it has turned over (q <= 0).
-    if (!(pushing < 0) && q > 0) continue;
+    // (A sliver, its limit negative, has turned over beyond its allowance; it aims at half of it.)
+    const float limit = t.limit / rest_area2;
+    if (!(pushing < 0) && q > std::min(0.0f, limit)) continue;
+    const float target = limit > 0 ? kFoldTarget : 0.5f * limit;
     const bool linear = pushing < 0 && !last_round;
-    const float alpha = linear ? std::clamp(1.0f - (kFoldTarget - q) / -pushing, 0.0f, 0.9f) : last_round ? 0.0f : 0.5f;
+    const float alpha = linear ? std::clamp(1.0f - (target - q) / -pushing, 0.0f, 0.9f) : last_round ? 0.0f : 0.5f;
     for (std::uint32_t j = 0; j < fault_count; ++j) {
       const std::uint32_t r = faults[j].region;
       if (!linear || faults[j].rate < 0) next_scale[r] = std::min(next_scale[r], region_scale_[r] * alpha);
@@ -777,6 +791,7 @@ void FaceDeformer::headTurn(std::uint32_t chunk) {
     posed_normals_[i] = rotation * local_normals_[i];
   }
 }
+
 void FaceDeformer::pushLidsOut(const Mesh& mesh, std::uint32_t chunk, bool only_dirty) {
   for (std::uint32_t l = lid_cuts_[mesh.cut_begin + chunk]; l < lid_cuts_[mesh.cut_begin + chunk + 1]; ++l) {
     const LidVertex& lid = lid_vertices_[l];
