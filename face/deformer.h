@@ -80,7 +80,7 @@
 // for the worker at the end of each pass (about eight in a guarded frame); the worker spins for
 // 0.5 ms after a pass, then sleeps until the next frame wakes it.
 // Measured on this project's 2-core VM (influence_bench, the 100k worst frame): about 1.1-1.7 ms on
-// two threads against 2.0-2.6 ms on one; memory bandwidth, not arithmetic, bounds it (two threads
+// two threads against 2.0-2.3 ms on one; memory bandwidth, not arithmetic, bounds it (two threads
 // copy memory only 1.5 times as fast as one there).
 #pragma once
 
