@@ -441,8 +441,7 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
   // each axis of a lid vertex in region order, as vertex_regions_ lists them).
   {
     std::vector<std::uint32_t> sum_of(total, std::numeric_limits<std::uint32_t>::max());
-    for (Mesh& mesh : meshes_) {
-      mesh.lid_sum_begin = static_cast<std::uint32_t>(lid_sum_vertex_.size());
+    for (const Mesh& mesh : meshes_) {
       for (std::uint32_t c = 0; c < mesh.chunks; ++c) {  // a chunk's sums are its vertices'
         lid_sum_cuts_.push_back(static_cast<std::uint32_t>(lid_sum_vertex_.size()));
         for (std::uint32_t l = lid_cuts_[mesh.cut_begin + c]; l < lid_cuts_[mesh.cut_begin + c + 1]; ++l) {
@@ -455,7 +454,6 @@ FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
         }
       }
       lid_sum_cuts_.push_back(static_cast<std::uint32_t>(lid_sum_vertex_.size()));
-      mesh.lid_sum_end = static_cast<std::uint32_t>(lid_sum_vertex_.size());
     }
     lid_sums_.assign(lid_sum_vertex_.size(), glm::vec3(0));
     lid_entry_cuts_.assign(regions_.size() * (kChunks + 1), 0);
@@ -618,11 +616,9 @@ void FaceDeformer::displace(const Mesh& mesh, bool from_rest_copy) {
 void FaceDeformer::displaceChunk(const Mesh& mesh, std::uint32_t chunk) {
   const std::span<glm::vec3> local(local_positions_.data() + mesh.offset, mesh.size);
   const std::uint32_t cut = mesh.cut_begin + chunk;
-  if (job_from_rest_copy_) {
-    std::memcpy(local.data() + vertex_cuts_[cut], rest_positions_.data() + mesh.offset + vertex_cuts_[cut],
-                (vertex_cuts_[cut + 1] - vertex_cuts_[cut]) * sizeof(glm::vec3));
-  } else if (touched_cuts_[cut + 1] - touched_cuts_[cut] == vertex_cuts_[cut + 1] - vertex_cuts_[cut]) {
-    // The chunk's vertices are all touched (a big face's usually are): one copy.
+  // One copy when the whole chunk starts from rest: the tongue, or all of its vertices touched (a
+  // big face's usually are).
+  if (job_from_rest_copy_ || touched_cuts_[cut + 1] - touched_cuts_[cut] == vertex_cuts_[cut + 1] - vertex_cuts_[cut]) {
     std::memcpy(local.data() + vertex_cuts_[cut], rest_positions_.data() + mesh.offset + vertex_cuts_[cut],
                 (vertex_cuts_[cut + 1] - vertex_cuts_[cut]) * sizeof(glm::vec3));
   } else {
@@ -768,8 +764,8 @@ void FaceDeformer::redisplace(const Mesh& mesh, std::uint32_t chunk) {
   // moved are recomputed from rest. (The others hold what this would give them: displace() sums
   // the same terms in the same order at scale 1, or an earlier round recomputed them at today's
   // scales.)
-  if (mesh.lid_sum_end > mesh.lid_sum_begin) {
-    const std::uint32_t cut = mesh.cut_begin + chunk;
+  const std::uint32_t cut = mesh.cut_begin + chunk;
+  if (lid_sum_cuts_[cut + 1] > lid_sum_cuts_[cut]) {
     for (std::uint32_t u = lid_sum_cuts_[cut]; u < lid_sum_cuts_[cut + 1]; ++u)
       lid_sums_[u] = rest_positions_[lid_sum_vertex_[u]];
     for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {

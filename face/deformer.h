@@ -191,7 +191,6 @@ class FaceDeformer {
     std::uint32_t moving_tri_begin = 0, moving_tri_end = 0;  // into moving_tris_
     std::uint32_t face_begin = 0;              // into faces_: the moving triangles first, then the still ones
     std::uint32_t lid_begin = 0, lid_end = 0;  // into lid_vertices_
-    std::uint32_t lid_sum_begin = 0, lid_sum_end = 0;  // into lid_sums_
     bool moved_last_frame = false;
     // Its passes run in `chunks` chunks (kChunks for a mesh of kSplitVertices or more, else 1):
     // chunk c owns mesh-local vertices [vertex_cuts_[cut_begin + c], vertex_cuts_[cut_begin + c + 1]),
@@ -216,7 +215,7 @@ class FaceDeformer {
   struct MovingTri {        // a triangle with a corner in some region
     std::uint32_t a, b, c;  // mesh-local vertex indices
     glm::vec3 rest_normal;  // n0 = cross(b - a, c - a) at rest, unnormalized
-    float limit;            // kFoldLimit * |n0|^2; -infinity (never folds) when the rest area is 0
+    float limit;            // foldLimit() of its rest corners: folded when dot(n, n0) < limit
   };                        // (rest_normal and limit adjacent: the face kernel loads them as 16 bytes)
   struct LidVertex {         // a skin vertex that the eyelid FAPs move, kept outside its eyeball
     std::uint32_t vertex;    // flat index
@@ -281,8 +280,8 @@ class FaceDeformer {
   std::vector<float> region_scale_;                       // per region, this frame's guard scale
   std::vector<std::uint32_t> vertex_region_offsets_;      // per flat vertex + 1: into vertex_regions_
   std::vector<VertexRegion> vertex_regions_;
-  std::vector<std::uint32_t> folded_;       // moving_tris_ indices, this round: the first
-  std::uint32_t folded_count_ = 0;          // folded_count_ (sized for all of them)
+  std::vector<std::uint32_t> folded_;       // moving_tris_ indices folded this round (sized for all)
+  std::uint32_t folded_count_ = 0;          // how many of folded_ are this round's
   std::vector<std::uint8_t> fold_state_;    // per moving_tris_: folded at its last test
   std::vector<std::uint8_t> vertex_dirty_;  // per flat vertex: moved by the last guard round
   struct Fault {                            // a region moving a folded triangle
@@ -314,7 +313,7 @@ class FaceDeformer {
   std::vector<std::uint32_t> normal_face_offsets_;  // per normal_vertices_ entry + 1: into normal_faces_
   std::vector<std::uint32_t> normal_faces_;         // faces_ indices, in triangle order per vertex
   std::vector<glm::vec3> rest_positions_, rest_normals_;
-  std::vector<glm::vec3> local_positions_, local_normals_;  // in the head's frame (positions: + 1 padding)
+  std::vector<glm::vec3> local_positions_, local_normals_;  // in the head's frame (+ 1 padding vertex each)
   std::vector<glm::vec3> posed_positions_, posed_normals_;  // after head rotation
   bool head_turned_ = false;
   glm::mat3 head_rotation_{1.0f};

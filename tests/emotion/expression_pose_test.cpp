@@ -14,6 +14,7 @@
 #include "face/build/face_loader.h"
 #include "face/build/influence_builder.h"
 #include "face/deformer.h"
+#include "tests/face/face_fixtures.h"
 #include "tests/support/shared_data.h"
 
 namespace {
@@ -33,24 +34,6 @@ struct Posed {
     return (deformer.featurePoint(id)[axis] - rest[axis]) / unit0;
   }
 };
-
-// Triangles of skin meshes whose normal turned against its rest normal (a sliver: beyond what
-// face::FaceDeformer::foldLimit allows it).
-int flippedTriangles(const face::FaceModel& model, const face::FaceDeformer& deformer) {
-  int flipped = 0;
-  for (std::size_t m = 0; m < model.meshes.size(); ++m) {
-    const face::SubMesh& mesh = model.meshes[m];
-    if (mesh.role != face::PartRole::kSkin) continue;
-    const auto posed = deformer.positions(m);
-    for (const glm::uvec3& t : mesh.triangles) {
-      const glm::vec3 n0 = glm::cross(mesh.positions[t.y] - mesh.positions[t.x], mesh.positions[t.z] - mesh.positions[t.x]);
-      const glm::vec3 n = glm::cross(posed[t.y] - posed[t.x], posed[t.z] - posed[t.x]);
-      const float limit = face::FaceDeformer::foldLimit(mesh.positions[t.x], mesh.positions[t.y], mesh.positions[t.z]);
-      if (glm::dot(n, n0) < std::min(0.0f, limit)) ++flipped;
-    }
-  }
-  return flipped;
-}
 
 // What each expression must show, as FDP motions in FAPU0 (+y up, +x the face's own left).
 void expectSignature(const std::string& expression, const Posed& face, double brow_rise) {
@@ -96,7 +79,7 @@ void checkExpressions(const face::FaceModel& model, double brow_rise) {
     for (std::size_t m = 0; m < model.meshes.size(); ++m) {
       for (const glm::vec3& p : deformer.positions(m)) ASSERT_TRUE(std::isfinite(p.x + p.y + p.z));
     }
-    EXPECT_EQ(flippedTriangles(model, deformer), 0);
+    EXPECT_EQ(face::test::flippedTriangles(model, deformer, faps), 0);
     expectSignature(ekman.expression_names[x], posed, brow_rise);
   }
 }

@@ -123,12 +123,12 @@ struct Rig {
   FaceModel face;
   InfluenceTable table;
 };
+Rig rigOf(FaceModel face) {
+  InfluenceTable table = build::buildInfluence(face);
+  return Rig{std::move(face), std::move(table)};
+}
 const Rig& procedural100k() {
-  static const Rig rig = [] {
-    FaceModel face = build::proceduralFace({.columns = columnsFor(100000)});
-    InfluenceTable table = build::buildInfluence(face);
-    return Rig{std::move(face), std::move(table)};
-  }();
+  static const Rig rig = rigOf(build::proceduralFace({.columns = columnsFor(100000)}));
   return rig;
 }
 
@@ -216,11 +216,7 @@ void BM_DeformSong(benchmark::State& state) {
     state.SkipWithError("MIEN_SHARED_DATA lacks crystal-ttvs/Song/song.fdp");
     return;
   }
-  static const Rig rig = [&] {
-    FaceModel face = loadFaceModel(song.string());
-    InfluenceTable table = build::buildInfluence(face);
-    return Rig{std::move(face), std::move(table)};
-  }();
+  static const Rig rig = rigOf(loadFaceModel(song.string()));
   deformBenchmark(state, rig);
 }
 // The best of a frame wants a few hundred frames, whatever --benchmark_min_time CTest passes.
@@ -228,11 +224,7 @@ constexpr double kDeformSeconds = 0.3;
 BENCHMARK(BM_DeformSong)->Unit(benchmark::kMicrosecond)->MinTime(kDeformSeconds);
 
 void BM_DeformDefaultHead(benchmark::State& state) {
-  static const Rig rig = [] {
-    FaceModel face = loadFaceModel("default");
-    InfluenceTable table = build::buildInfluence(face);
-    return Rig{std::move(face), std::move(table)};
-  }();
+  static const Rig rig = rigOf(loadFaceModel("default"));
   deformBenchmark(state, rig);
 }
 BENCHMARK(BM_DeformDefaultHead)->Unit(benchmark::kMicrosecond)->MinTime(kDeformSeconds);
