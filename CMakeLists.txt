@@ -3,7 +3,7 @@
 # Modules and the one direction their dependencies run in:
 #
 #   config (strict YAML records, errors)  <- every module may use it
-#   face   (runtime: GLM only)            <- face_build (loaders, influence builder)
+#   face   (runtime: GLM only)            <- face_offline (loaders, influence builder)
 #   emotion                               (no other mien module)
 #   speech -> face                        (espeak-ng lives only here)
 #   render -> face                        (GL, EGL and GLFW live only here)

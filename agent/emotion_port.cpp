@@ -15,7 +15,7 @@ std::string numberText(double value) {
 
 }  // namespace
 
-void compileAppraisal(const AppraisalEvent& named, std::string_view prospect, std::string_view agent,
+void compileAppraisal(const NamedEvent& named, std::string_view prospect, std::string_view agent,
                       std::string_view goal, const emotion::Model& model, std::vector<std::string>& goals,
                       std::string_view where, CompiledAppraisal& out) {
   out.event = {};

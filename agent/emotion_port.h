@@ -1,4 +1,4 @@
-// The protocol's appraisal events (agent::AppraisalEvent: a name and named values, plus a prospect,
+// The protocol's appraisal events (agent::NamedEvent: a name and named values, plus a prospect,
 // a goal and the acting agent) translated into emotion::Engine events, for `mien serve` sessions.
 // (The emotion port, EngineEmotion, is in agent/live_agent.h.)
 #pragma once
@@ -28,7 +28,7 @@ struct CompiledAppraisal {
 
 // Throws InputError `where(): values.KEY, expected ... but got ...` for an unknown key or a value
 // out of range. `goals` maps goal names to ids; new names are appended.
-void compileAppraisal(const AppraisalEvent& named, std::string_view prospect, std::string_view agent,
+void compileAppraisal(const NamedEvent& named, std::string_view prospect, std::string_view agent,
                       std::string_view goal, const emotion::Model& model, std::vector<std::string>& goals,
                       std::string_view where, CompiledAppraisal& out);
 

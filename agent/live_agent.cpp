@@ -41,7 +41,7 @@ std::size_t wordAt(std::string_view text, std::size_t offset) {
   return in_word && offset < text.size() && text[offset] != ' ' ? words - 1 : words;
 }
 
-std::optional<std::string> ssmlWithBreaks(const Utterance& utterance) {
+std::optional<std::string> ssmlWithBreaks(const MarkedText& utterance) {
   if (std::none_of(utterance.marks.begin(), utterance.marks.end(),
                    [](const Mark& mark) { return mark.kind == Mark::Kind::kPause; })) {
     return std::nullopt;
@@ -191,7 +191,7 @@ LiveAgent::LiveAgent(const LiveAgentConfig& config)
 
 LiveAgent::~LiveAgent() = default;
 
-const SpokenUtterance& LiveAgent::say(const Utterance& utterance) {
+const SpokenUtterance& LiveAgent::say(const MarkedText& utterance) {
   speech::TtsRequest request{.text = utterance.text, .voice = config_.voice};
   if (std::optional<std::string> ssml = ssmlWithBreaks(utterance)) {
     request.text = std::move(*ssml);
@@ -257,7 +257,7 @@ void LiveAgent::impulse(std::string_view emotion, double intensity) {
   engine_.appraise(event);
 }
 
-void LiveAgent::appraise(const AppraisalEvent& event) {
+void LiveAgent::appraise(const NamedEvent& event) {
   // The same translation, and the same errors, as the `event` message of `mien serve`.
   compileAppraisal(event, "none", "none", "", model_, goals_, "agent::LiveAgent::appraise", appraisal_);
   engine_.appraise(appraisal_.event);

@@ -71,7 +71,7 @@ speech::ExpressionInput speakingExpressionOf(const emotion::Engine& engine, cons
 // a mark inside a word belongs to that word): where an inline mark takes effect.
 std::size_t wordAt(std::string_view text, std::size_t offset);
 // `utterance` as SSML with a <break> at each pause mark, or nullopt when it has none.
-std::optional<std::string> ssmlWithBreaks(const Utterance& utterance);
+std::optional<std::string> ssmlWithBreaks(const MarkedText& utterance);
 
 struct LiveAgentConfig {
   int fps = 25;                         // 25, 30 or 60
@@ -98,13 +98,13 @@ class LiveAgent {
 
   // Speaks `utterance` from the next frame, interrupting any utterance still playing. Throws
   // InputError for a bad voice or text, or a mark naming no emotion of the model.
-  const SpokenUtterance& say(const Utterance& utterance);
+  const SpokenUtterance& say(const MarkedText& utterance);
   // The direct impulse of a designer: `emotion` of the model at `intensity` in [0, 1].
   void impulse(std::string_view emotion, double intensity);
   // A script's or client's appraisal event, compiled by compileAppraisal (agent/emotion_port.h):
   // values name appraisal variables (desirability, likelihood, ... see emotion/model.h) or
   // emotions of the model (direct impulses in [-1, 1]). Throws InputError naming `values.KEY`.
-  void appraise(const AppraisalEvent& event);
+  void appraise(const NamedEvent& event);
   // Shows expression `name` of the model at `intensity` for `seconds` (0 = until changed).
   void express(const ExpressionSpec& expression);
   void gesture(Gesture gesture) { timeline_.behaviour().trigger(gesture); }

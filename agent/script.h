@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "agent/behaviour.h"
+#include "agent/marks.h"
 #include "config/schema.h"
 
 namespace mien::agent {
@@ -108,30 +109,10 @@ struct ScriptSpec {
 
 // --- the compiled script -----------------------------------------------------------------------
 
-// An inline mark of a `say` text, at a byte offset of the plain text.
-struct Mark {
-  enum class Kind : std::uint8_t { kEmotion, kGesture, kPause };
-  Kind kind = Kind::kEmotion;
-  std::size_t offset = 0;  // bytes into Utterance::text where the mark stood
-  std::string name;        // emotion name, or the gesture's name; "pause" for pauses
-  double value = 0.0;      // emotion intensity 0..1, or pause seconds
-  Gesture gesture = Gesture::kNod;
-  bool operator==(const Mark&) const = default;
-};
-
-struct Utterance {
-  std::string text;  // marks removed, variables substituted, spaces tidied
-  std::vector<Mark> marks;
-};
-
-struct AppraisalEvent {
+struct NamedEvent {
   std::string name;
   config::OrderedMap<double> values;
 };
-
-// Parses the marks of a say text (variables are substituted later). Throws InputError whose
-// message names the mark; `where` prefixes it (e.g. "scenes.lobby.on_enter[0].say").
-Utterance parseMarks(std::string_view text, std::string_view where);
 
 struct Condition {
   std::size_t variable = 0;
@@ -142,8 +123,8 @@ struct Condition {
 
 struct Reaction {
   enum class Kind : std::uint8_t { kSay, kEvent, kExpression, kGesture, kWait, kSet, kAdd, kGoto } kind;
-  Utterance say;              // kSay: text may hold {variable} references
-  AppraisalEvent event;       // kEvent
+  MarkedText say;              // kSay: text may hold {variable} references
+  NamedEvent event;       // kEvent
   ExpressionSpec expression;  // kExpression
   Gesture gesture = Gesture::kNod;
   double seconds = 0.0;      // kWait
@@ -200,8 +181,8 @@ class ScriptHost {
  public:
   virtual ~ScriptHost() = default;
   // Starts an utterance; returns how many seconds it lasts (the script waits that long).
-  virtual double say(const Utterance& utterance) = 0;
-  virtual void event(const AppraisalEvent& event) = 0;
+  virtual double say(const MarkedText& utterance) = 0;
+  virtual void event(const NamedEvent& event) = 0;
   virtual void expression(const ExpressionSpec& expression) = 0;
   virtual void gesture(Gesture gesture) = 0;
 };

@@ -6,5 +6,5 @@ find_package(Threads REQUIRED)
 mien_module(face SOURCES feature_points.cpp fap_table.cpp fap_file.cpp face_model.cpp
             influence_table.cpp deformer.cpp high_level.cpp LIBS mien::errors glm::glm Threads::Threads)
 
-# mien::face_build: the offline half (loaders, geodesics, the influence builder and its overrides).
-add_subdirectory(build)
+# mien::face_offline: the offline half (loaders, geodesics, the influence builder and its overrides).
+add_subdirectory(offline)

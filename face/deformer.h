@@ -4,7 +4,7 @@
 // low-level FAP k with value v moves its FDP by v * FAPU(k) * sign along its axis (fap_table.h);
 // every vertex of that FDP's region for that axis moves by weight * that displacement, and the
 // displacements of overlapping regions add up (the builder has already scaled the weights so
-// that they sum to at most 1 per vertex and axis: see face/build/influence_builder.h).
+// that they sum to at most 1 per vertex and axis: see face/offline/influence_builder.h).
 //
 // Rigid parts (issue 3 §3):
 //   * eyeballs rotate about their centre: yaw (FAP 23 left, 24 right) about y, pitch (25, 26)
@@ -19,13 +19,13 @@
 //     low-level motion being in the head's own frame (mpeg4-fba.md §3);
 //   * upper teeth and "other" parts move with the head only.
 // The jaw carries the lower lip: the builder gives 2.1's regions (moved by FAPs 3, 14, 15) weight
-// 1 on the lower lip and chin (face/build/influence_builder.h), so the lips part as the jaw opens.
+// 1 on the lower lip and chin (face/offline/influence_builder.h), so the lips part as the jaw opens.
 //
 // The lids slide on the eyeballs (not in the paper): FAPs 19-22 move the lids straight down or up,
 // which takes them through the front of a round eyeball, out of sight. A skin vertex in a lid
 // region (3.1-3.4, any axis) is kept at least min(rest distance, 1.05 r) from its eye's centre
 // (r: the eyeball's radius), pushed out along the radius when a frame takes it closer; so is a
-// vertex of a part riding on the lids (eyelashes, face/build/skin_attachment.h).
+// vertex of a part riding on the lids (eyelashes, face/offline/skin_attachment.h).
 //
 // FAPU: the model's declared FAPU when its source states them (modelFapu: an Xface .fdp's <fapu>),
 // else the FDP measurement (computeFapu). FAP streams made for a face package were authored against

@@ -1,5 +1,5 @@
 // The face rig: sub-meshes in the neutral pose, MPEG-4 feature points placed on their vertices,
-// and the FAPU measured from those points. Loaders (face/build) produce it; the influence builder
+// and the FAPU measured from those points. Loaders (face/offline) produce it; the influence builder
 // and the deformer read it; render/ draws it.
 //
 // Coordinates follow MPEG-4 (mpeg4-fba.md §1): right-handed, +y up, +z out of the face (the gaze),

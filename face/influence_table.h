@@ -1,6 +1,6 @@
 // The run-time influence data of a face: which vertices follow which feature point, and how much.
 //
-// Built offline by face/build/influence_builder.h (Garchery, Egges and Magnenat-Thalmann 2005, §2.2)
+// Built offline by face/offline/influence_builder.h (Garchery, Egges and Magnenat-Thalmann 2005, §2.2)
 // or read back from the versioned file below; the deformer (face/deformer.h) only reads it.
 // Immutable: no public setters; only the builder or the loader creates one.
 //
@@ -43,8 +43,8 @@
 
 namespace mien::face {
 
-namespace build {
-class InfluenceTableWriter;  // the builder's private access (face/build)
+namespace offline {
+class InfluenceTableWriter;  // the builder's private access (face/offline)
 }
 
 // One vertex of a region and its weight, 0 < weight <= 1 (a unitless share of the FDP's motion).
@@ -103,7 +103,7 @@ class InfluenceTable {
   }
 
  private:
-  friend class build::InfluenceTableWriter;
+  friend class offline::InfluenceTableWriter;
   friend InfluenceTable parseInfluenceTable(std::string_view text, std::string_view source);
 
   std::vector<InfluenceRegion> regions_;

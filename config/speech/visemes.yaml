@@ -122,7 +122,7 @@ legibility:
   # Inner-lip gap FDP 2.2-2.3 of the neutral face, MNS FAPU (MPEG-4's neutral face has its lips touching).
   neutral_lip_gap: 0
   # Share of open_jaw that the lower lip follows on the deformer: 1 on mien's, whose jaw carries the
-  # lower lip (face/build/influence_builder.h; measured by tests/speech/default_head_test); 0 for a
+  # lower lip (face/offline/influence_builder.h; measured by tests/speech/default_head_test); 0 for a
   # rig where only the lip FAPs move the lip points, as MPEG-4 describes open_jaw.
   jaw_lip_coupling: 1
   # open_jaw allowed during p/b/m, MNS FAPU.

@@ -15,8 +15,8 @@ if(TARGET agent_say_test)
   # Mesa's llvmpipe leaks a few bytes LeakSanitizer cannot attribute (platform-notes.md §2).
   set_tests_properties(agent_say_test PROPERTIES ENVIRONMENT "${mien_test_environment};ASAN_OPTIONS=detect_leaks=0")
 endif()
-mien_test(agent_session_test agent SOURCES session_test.cpp LIBS mien::agent)
-# End to end over loopback with websocketpp clients; C++17 like agent/ws_transport.cpp.
+mien_test(agent_session_test agent SOURCES session_test.cpp LIBS mien::agent_serve)
+# End to end over loopback with websocketpp clients; C++17 like agent/serve/ws_transport.cpp.
 find_package(websocketpp CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 mien_test(agent_serve_test agent SOURCES serve_test.cpp LIBS websocketpp::websocketpp nlohmann_json::nlohmann_json Threads::Threads)

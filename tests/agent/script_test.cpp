@@ -16,14 +16,14 @@ using namespace mien::agent;
 
 struct RecordingHost : ScriptHost {
   std::vector<std::string> log;
-  std::vector<Utterance> said;
+  std::vector<MarkedText> said;
   double say_seconds = 1.0;
-  double say(const Utterance& utterance) override {
+  double say(const MarkedText& utterance) override {
     said.push_back(utterance);
     log.push_back("say " + utterance.text);
     return say_seconds;
   }
-  void event(const AppraisalEvent& event) override {
+  void event(const NamedEvent& event) override {
     std::string text = "event " + event.name;
     for (const auto& [key, value] : event.values)
       text += " " + key + "=" + std::to_string(value).substr(0, 4);
@@ -51,7 +51,7 @@ std::string loadError(std::string_view text) {
 }
 
 TEST(Script, MarksAreParsedOutOfTheText) {
-  const Utterance u = parseMarks("Hello [joy 0.8] there [nod]!  [pause 0.25] Bye", "say");
+  const MarkedText u = parseMarks("Hello [joy 0.8] there [nod]!  [pause 0.25] Bye", "say");
   EXPECT_EQ(u.text, "Hello there !  Bye" == u.text ? u.text : "Hello there ! Bye");
   EXPECT_EQ(u.text, "Hello there ! Bye");
   ASSERT_EQ(u.marks.size(), 3u);
@@ -161,7 +161,7 @@ TEST(Script, VariablesSubstituteAndMarksMove) {
   ScriptRunner runner(script, host);
   runner.start();
   ASSERT_EQ(host.said.size(), 1u);
-  const Utterance& u = host.said[0];
+  const MarkedText& u = host.said[0];
   EXPECT_EQ(u.text, "Hi Alexander you have 2 items");
   ASSERT_EQ(u.marks.size(), 2u);
   EXPECT_EQ(u.text.substr(u.marks[0].offset), "you have 2 items");

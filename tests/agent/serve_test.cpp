@@ -1,5 +1,5 @@
 // `mien serve` end to end: the real executable on a loopback port, real WebSocket clients
-// (websocketpp). Compiled as C++17, like agent/ws_transport.cpp (websocketpp 0.8.2 is not C++20).
+// (websocketpp). Compiled as C++17, like agent/serve/ws_transport.cpp (websocketpp 0.8.2 is not C++20).
 #define ASIO_STANDALONE
 #define _WEBSOCKETPP_CPP11_STL_
 #include <websocketpp/client.hpp>

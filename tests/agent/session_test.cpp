@@ -4,14 +4,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "agent/agent_services.h"
-#include "agent/session.h"
+#include "agent/serve/agent_services.h"
+#include "agent/serve/session.h"
 #include "emotion/state_json.h"
 
 namespace {
 
-using mien::agent::ServeConfig;
-using mien::agent::Session;
+using mien::agent::serve::ServeConfig;
+using mien::agent::serve::Session;
 using nlohmann::json;
 
 json reply(Session& session, std::string_view message) {
@@ -138,7 +138,7 @@ TEST(Session, BadMessagesGetExactErrorsAndTheSessionGoesOn) {
 
 // ---- with real speech (espeak-ng) and a real emotion engine ----
 
-using mien::agent::AgentServices;
+using mien::agent::serve::AgentServices;
 
 AgentServices& services() {
   static AgentServices instance({}, true);  // synchronous: results arrive inside handle()
@@ -206,12 +206,12 @@ TEST(SessionSpeech, SayPlaysAudioVisemesAndWordsOnTheSessionClock) {
   // Audio: contiguous chunks with the header of protocol.md, together exactly the utterance.
   std::size_t total = 0;
   for (const std::string& chunk : drained.audio) {
-    ASSERT_GE(chunk.size(), mien::agent::kAudioHeaderBytes);
+    ASSERT_GE(chunk.size(), mien::agent::serve::kAudioHeaderBytes);
     EXPECT_EQ(chunk.substr(0, 4), "\xFFMAU");
     EXPECT_EQ(le32(chunk, 4), 1u);
     EXPECT_EQ(le32(chunk, 8), total);
     EXPECT_EQ(le32(chunk, 12), 22050u);
-    total += (chunk.size() - mien::agent::kAudioHeaderBytes) / 2;
+    total += (chunk.size() - mien::agent::serve::kAudioHeaderBytes) / 2;
   }
   EXPECT_EQ(total, samples);
   // The first chunk carries the first frame plus the audio lead (0.2 s), the others one frame.
@@ -504,11 +504,11 @@ TEST(SessionScript, SnapshotKeepsTheScriptPosition) {
 TEST(SessionScript, ScriptsAreCheckedAgainstTheEmotionModelAtLoad) {
   const mien::emotion::Model* model = services().emotionModel();
   ASSERT_NE(model, nullptr);
-  EXPECT_NO_THROW(mien::agent::checkScriptForModel(*desk(), model));
-  EXPECT_NO_THROW(mien::agent::checkScriptForModel(*desk(), nullptr));
+  EXPECT_NO_THROW(mien::agent::serve::checkScriptForModel(*desk(), model));
+  EXPECT_NO_THROW(mien::agent::serve::checkScriptForModel(*desk(), nullptr));
   const auto error = [&](std::string_view text) -> std::string {
     try {
-      mien::agent::checkScriptForModel(mien::agent::loadScriptText(text, "m.yaml"), model);
+      mien::agent::serve::checkScriptForModel(mien::agent::loadScriptText(text, "m.yaml"), model);
     } catch (const mien::InputError& e) {
       return e.what();
     }

@@ -5,4 +5,4 @@ if(TARGET emotion_cli_test)
 endif()
 mien_benchmark(emotion_bench emotion SOURCES emotion_bench.cpp LIBS mien::emotion)
 # The shipped expression profiles posed on real faces (the default head, Song) by face/.
-mien_test(emotion_pose_test emotion SOURCES expression_pose_test.cpp LIBS mien::emotion mien::face_build)
+mien_test(emotion_pose_test emotion SOURCES expression_pose_test.cpp LIBS mien::emotion mien::face_offline)

@@ -11,8 +11,8 @@
 #include <functional>
 
 #include "emotion/model.h"
-#include "face/build/face_loader.h"
-#include "face/build/influence_builder.h"
+#include "face/offline/face_loader.h"
+#include "face/offline/influence_builder.h"
 #include "face/deformer.h"
 #include "tests/face/face_fixtures.h"
 #include "tests/support/shared_data.h"
@@ -67,7 +67,7 @@ void expectSignature(const std::string& expression, const Posed& face, double br
 
 void checkExpressions(const face::FaceModel& model, double brow_rise) {
   const emotion::Model ekman = emotion::findModel("ekman");
-  const face::InfluenceTable table = face::build::buildInfluence(model);
+  const face::InfluenceTable table = face::offline::buildInfluence(model);
   face::FaceDeformer deformer(model, table);
   const Posed posed{model, deformer, face::modelFapu(model)};
   ASSERT_EQ(ekman.expressionCount(), 6u);
@@ -84,11 +84,11 @@ void checkExpressions(const face::FaceModel& model, double brow_rise) {
   }
 }
 
-TEST(ExpressionPose, TheSixShowOnTheDefaultHead) { checkExpressions(face::loadFaceModel("default"), 0.15); }
+TEST(ExpressionPose, TheSixShowOnTheDefaultHead) { checkExpressions(face::offline::loadFaceModel("default"), 0.15); }
 
 TEST(ExpressionPose, TheSixShowOnSong) {
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
-  checkExpressions(face::loadFaceModel(song.string()), 0.05);
+  checkExpressions(face::offline::loadFaceModel(song.string()), 0.05);
 }
 
 }  // namespace

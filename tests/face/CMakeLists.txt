@@ -2,18 +2,18 @@ mien_test(face_fap_test face SOURCES fap_table_test.cpp fap_file_test.cpp face_m
 mien_benchmark(fap_file_bench face SOURCES fap_file_bench.cpp LIBS mien::face)
 # face-influence: geodesics, the influence builder, tables, overrides, the deformer.
 mien_test(face_influence_test face SOURCES geodesic_test.cpp influence_test.cpp influence_table_test.cpp
-          influence_overrides_test.cpp LIBS mien::face_build)
+          influence_overrides_test.cpp LIBS mien::face_offline)
 mien_test(face_deformer_test face SOURCES deformer_test.cpp high_level_test.cpp ../support/allocation_counter.cpp
-          LIBS mien::face_build)
-mien_test(face_real_rig_test face SOURCES real_faces_test.cpp LIBS mien::face_build)
-mien_benchmark(face_influence_bench face SOURCES influence_bench.cpp LIBS mien::face_build)
-mien_test(face_cli_test face SOURCES cli_face_test.cpp LIBS mien::face_build)
+          LIBS mien::face_offline)
+mien_test(face_real_rig_test face SOURCES real_faces_test.cpp LIBS mien::face_offline)
+mien_benchmark(face_influence_bench face SOURCES influence_bench.cpp LIBS mien::face_offline)
+mien_test(face_cli_test face SOURCES cli_face_test.cpp LIBS mien::face_offline)
 if(TARGET face_cli_test)
   add_dependencies(face_cli_test mien)
 endif()
-# face-assets: loaders and the default head (mien::face_build).
+# face-assets: loaders and the default head (mien::face_offline).
 mien_test(face_build_test face SOURCES face_loader_test.cpp default_head_test.cpp face_cli_test.cpp
-          LIBS mien::face_build)
-mien_benchmark(face_loader_bench face SOURCES face_loader_bench.cpp LIBS mien::face_build)
+          LIBS mien::face_offline)
+mien_benchmark(face_loader_bench face SOURCES face_loader_bench.cpp LIBS mien::face_offline)
 # Parts that ride on the skin (eyelashes ...).
-mien_test(face_attachment_test face SOURCES skin_attachment_test.cpp LIBS mien::face_build)
+mien_test(face_attachment_test face SOURCES skin_attachment_test.cpp LIBS mien::face_offline)

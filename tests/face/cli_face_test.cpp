@@ -4,13 +4,14 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "face/build/face_loader.h"
+#include "face/offline/face_loader.h"
 #include "tests/support/run_mien.h"
 #include "tests/support/shared_data.h"
 
 namespace mien::face {
 namespace {
 
+using namespace offline;
 using test::runMien;
 
 std::filesystem::path scratch(const std::string& name) {

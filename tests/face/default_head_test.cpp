@@ -1,14 +1,16 @@
 // The default head's invariants: every FDP, plausible FAPU, the neutral pose, symmetry, clean mesh.
-#include "face/build/default_head.h"
+#include "face/offline/default_head.h"
 
 #include <gtest/gtest.h>
 
 #include <set>
 
-#include "face/build/mesh_check.h"
+#include "face/offline/mesh_check.h"
 
 namespace mien::face {
 namespace {
+
+using namespace offline;
 
 const FaceModel& head() {
   static const FaceModel model = makeDefaultHead();

@@ -12,9 +12,9 @@
 #include <utility>
 
 #include "config/error.h"
-#include "face/build/face_loader.h"
-#include "face/build/influence_builder.h"
-#include "face/build/procedural_face.h"
+#include "face/offline/face_loader.h"
+#include "face/offline/influence_builder.h"
+#include "face/offline/procedural_face.h"
 #include "face/fap_file.h"
 #include "face/high_level.h"
 #include "tests/face/face_fixtures.h"
@@ -24,8 +24,10 @@
 namespace mien::face {
 namespace {
 
-using build::buildInfluence;
-using build::proceduralFace;
+using namespace offline;
+
+using offline::buildInfluence;
+using offline::proceduralFace;
 
 using test::faps;
 
@@ -194,7 +196,7 @@ TEST(Deformer, ApplyAllocatesNothing) {
 // The smallest procedural face whose skin two threads split (FaceDeformer::kSplitVertices).
 FaceModel splitSizedFace() {
   int columns = 9;
-  while (build::proceduralSkinVertices(columns) < FaceDeformer::kSplitVertices) columns += 2;
+  while (offline::proceduralSkinVertices(columns) < FaceDeformer::kSplitVertices) columns += 2;
   return proceduralFace({.columns = columns});
 }
 

@@ -42,7 +42,7 @@ TEST(FaceCli, BadModelExitsWithTwo) {
   const auto run = runMien("face info /nonexistent/head.glb");
   EXPECT_EQ(run.code, 2);
   EXPECT_EQ(run.out,
-            "mien: face::loadFaceModel(): cannot read model /nonexistent/head.glb, expected \"default\" or a readable "
+            "mien: face::offline::loadFaceModel(): cannot read model /nonexistent/head.glb, expected \"default\" or a readable "
             ".gltf, .glb, .obj, .fdp, .wrl or .wfm file but got no such file\n");
   EXPECT_EQ(runMien("face info").code, 2);
   EXPECT_EQ(runMien("face").code, 2);

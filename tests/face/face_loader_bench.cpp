@@ -5,8 +5,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "face/build/default_head.h"
-#include "face/build/face_loader.h"
+#include "face/offline/default_head.h"
+#include "face/offline/face_loader.h"
 
 namespace {
 
@@ -39,7 +39,7 @@ void BM_LoadSong(benchmark::State& state) {
   std::size_t vertices = 0, fdps = 0;
   for (auto _ : state) {
     std::vector<std::string> warnings;
-    const mien::face::FaceModel model = mien::face::loadFaceModel(song().string(), &warnings);
+    const mien::face::FaceModel model = mien::face::offline::loadFaceModel(song().string(), &warnings);
     vertices = model.vertexCount();
     fdps = model.feature_points.size();
     benchmark::DoNotOptimize(vertices);
@@ -53,7 +53,7 @@ BENCHMARK(BM_LoadSong)->Unit(benchmark::kMillisecond);
 void BM_BuildDefaultHead(benchmark::State& state) {
   std::size_t vertices = 0, fdps = 0;
   for (auto _ : state) {
-    const mien::face::FaceModel model = mien::face::makeDefaultHead();
+    const mien::face::FaceModel model = mien::face::offline::makeDefaultHead();
     vertices = model.vertexCount();
     fdps = model.feature_points.size();
     benchmark::DoNotOptimize(vertices);

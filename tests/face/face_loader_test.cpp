@@ -1,5 +1,5 @@
 // Loaders: tiny files checked by hand, every error text exact, and Song (Crystal TTVS) on real data.
-#include "face/build/face_loader.h"
+#include "face/offline/face_loader.h"
 
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>
@@ -9,11 +9,13 @@
 #include <fstream>
 
 #include "config/error.h"
-#include "face/build/vrml.h"
+#include "face/offline/vrml.h"
 #include "tests/support/shared_data.h"
 
 namespace mien::face {
 namespace {
+
+using namespace offline;
 
 namespace fs = std::filesystem;
 using test::testData;
@@ -63,17 +65,17 @@ TEST(ObjLoader, ErrorsNameFileAndLine) {
   const fs::path bad = scratch("bad.obj");
   writeText(bad, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
   EXPECT_EQ(inputError([&] { readObj(bad); }),
-            bad.string() + ":4: face::readObj(): face vertex index, expected 1..3 (vertices so far) but got 9");
+            bad.string() + ":4: face::offline::readObj(): face vertex index, expected 1..3 (vertices so far) but got 9");
   writeText(bad, "v 0 0 zero\n");
   EXPECT_EQ(inputError([&] { readObj(bad); }),
-            bad.string() + ":1: face::readObj(): vertex coordinate, expected a number but got \"zero\"");
+            bad.string() + ":1: face::offline::readObj(): vertex coordinate, expected a number but got \"zero\"");
   EXPECT_EQ(inputError([] { loadFaceModel("/nonexistent/head.obj"); }),
-            "face::loadFaceModel(): cannot read model /nonexistent/head.obj, expected \"default\" or a readable .gltf, "
+            "face::offline::loadFaceModel(): cannot read model /nonexistent/head.obj, expected \"default\" or a readable .gltf, "
             ".glb, .obj, .fdp, .wrl or .wfm file but got no such file");
   const fs::path odd = scratch("head.stl");
   writeText(odd, "solid\n");
   EXPECT_EQ(inputError([&] { loadFaceModel(odd.string()); }),
-            "face::loadFaceModel(): model format of " + odd.string() +
+            "face::offline::loadFaceModel(): model format of " + odd.string() +
                 ", expected \"default\" or one of .gltf, .glb, .obj, .fdp, .wrl, .wfm but got \".stl\"");
 }
 
@@ -103,7 +105,7 @@ TEST(Sidecar, ErrorsNameTheField) {
     FaceModel copy = model;
     return inputError([&] { applyFdpSidecar(copy, sidecar); });
   };
-  const std::string where = sidecar.string() + ": face::applyFdpSidecar(): field ";
+  const std::string where = sidecar.string() + ": face::offline::applyFdpSidecar(): field ";
   EXPECT_EQ(error(R"({"feature_points": {"12.3": 0}})"),
             where + "feature_points.12.3, expected an MPEG-4 feature point id such as 2.1 (one of the 84 in fdp.csv) but "
                     "got \"12.3\"");
@@ -121,12 +123,12 @@ TEST(Sidecar, ErrorsNameTheField) {
             where + "roles.skin, expected one of: skin, left_eye, right_eye, upper_teeth, lower_teeth, tongue, other but "
                     "got \"face\"");
   EXPECT_EQ(error("{"), sidecar.string() +
-                            ": face::applyFdpSidecar(): JSON syntax, expected valid JSON but got "
+                            ": face::offline::applyFdpSidecar(): JSON syntax, expected valid JSON but got "
                             "[json.exception.parse_error.101] parse error at line 1, column 2: syntax error while "
                             "parsing object key - unexpected end of input; expected string literal");
   EXPECT_EQ(inputError([&] { applyFdpSidecar(model, "/nonexistent.json"); }),
-            "face::applyFdpSidecar(): cannot read FDP sidecar /nonexistent.json, expected a readable JSON file (see "
-            "face/build/face_loader.h) but got no such file");
+            "face::offline::applyFdpSidecar(): cannot read FDP sidecar /nonexistent.json, expected a readable JSON file (see "
+            "face/offline/face_loader.h) but got no such file");
 }
 
 TEST(Vrml, TinySceneByHand) {
@@ -152,12 +154,12 @@ TEST(Vrml, ErrorsCarryLineNumbers) {
   };
   EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet {\n coord Coordinate { point [0 0 0, 1 0 0, 0 1 0] }\n"
                   " coordIndex [0 1 3 -1] } }\n"),
-            "t.wrl:4: face::readVrml(): coordIndex of t.wrl_0, expected indices 0..2 or -1 but got 3");
+            "t.wrl:4: face::offline::readVrml(): coordIndex of t.wrl_0, expected indices 0..2 or -1 but got 3");
   EXPECT_EQ(error("#VRML V2.0 utf8\nShape {\n geometry IndexedFaceSet {\n"),
-            "t.wrl:4: face::readVrml(): field of IndexedFaceSet, expected a field name or } but got the end of the file");
-  EXPECT_EQ(error("#VRML V1.0 ascii\n"), "t.wrl:1: face::readVrml(): header, expected #VRML V2.0 utf8 but got \"#VRML V1.0 ascii\"");
+            "t.wrl:4: face::offline::readVrml(): field of IndexedFaceSet, expected a field name or } but got the end of the file");
+  EXPECT_EQ(error("#VRML V1.0 ascii\n"), "t.wrl:1: face::offline::readVrml(): header, expected #VRML V2.0 utf8 but got \"#VRML V1.0 ascii\"");
   EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0 1] }\n coordIndex [] } }"),
-            "t.wrl:2: face::readVrml(): point list of t.wrl_0, expected x y z triples but got 4 numbers");
+            "t.wrl:2: face::offline::readVrml(): point list of t.wrl_0, expected x y z triples but got 4 numbers");
   // Polygons of two vertices are skipped with a warning.
   parseVrml("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0, 1 0 0, 0 1 0] }\n"
             " coordIndex [0 1 2 -1 0 1 -1] } }",
@@ -202,23 +204,23 @@ TEST(XfaceLoader, ErrorsNameFileAndLine) {
   };
   const std::string where = (dir / "tiny.fdp").string();
   EXPECT_EQ(error("name=\"3.5\"", "name=\"3.15\""),
-            where + ":21: face::readXfacePackage(): <fdp> name, expected an MPEG-4 feature point id such as 2.1 (one of "
+            where + ":21: face::offline::readXfacePackage(): <fdp> name, expected an MPEG-4 feature point id such as 2.1 (one of "
                     "the 84 in fdp.csv) but got \"3.15\"");
   EXPECT_EQ(error("index=\"2\"", "index=\"3\""),
-            where + ":21: face::readXfacePackage(): <fdp name=\"3.5\"> index, expected a vertex index below 3 (vertices "
+            where + ":21: face::offline::readXfacePackage(): <fdp name=\"3.5\"> index, expected a vertex index below 3 (vertices "
                     "of tiny_eye-FACES) but got 3");
   EXPECT_EQ(error("fap=\"2\"", "fap=\"68\""),
-            where + ":19: face::readXfacePackage(): <influence> fap, expected 0..67 (Xface counts FAPs from 0) but got 68");
+            where + ":19: face::offline::readXfacePackage(): <influence> fap, expected 0..67 (Xface counts FAPs from 0) but got 68");
   EXPECT_EQ(error("affects=\"tiny_eye-FACES\">\n        <indices>0 </indices>\n    </fdp>\n    <fdp",
                   "affects=\"nose\">\n        <indices>0 </indices>\n    </fdp>\n    <fdp"),
-            where + ":21: face::readXfacePackage(): <fdp name=\"3.5\"> affects, expected a mesh of the model "
+            where + ":21: face::offline::readXfacePackage(): <fdp name=\"3.5\"> affects, expected a mesh of the model "
                     "(tiny_head-FACES, tiny_eye-FACES) but got \"nose\"");
   EXPECT_EQ(error("</xfdp>", "</xfd>"),
-            where + ":3: face::readXfacePackage(): XML, expected well-formed XML but got XML_ERROR_MISMATCHED_ELEMENT");
+            where + ":3: face::offline::readXfacePackage(): XML, expected well-formed XML but got XML_ERROR_MISMATCHED_ELEMENT");
   EXPECT_EQ(error("MNS0=\"2.048\"", "MNS0=\"two\""),
-            where + ":6: face::readXfacePackage(): <fapu> attribute MNS0, expected a number but got \"two\"");
+            where + ":6: face::offline::readXfacePackage(): <fapu> attribute MNS0, expected a number but got \"two\"");
   EXPECT_EQ(inputError([] { loadFaceModel("/nonexistent/face.fdp"); }),
-            "face::loadFaceModel(): cannot read model /nonexistent/face.fdp, expected \"default\" or a readable .gltf, "
+            "face::offline::loadFaceModel(): cannot read model /nonexistent/face.fdp, expected \"default\" or a readable .gltf, "
             ".glb, .obj, .fdp, .wrl or .wfm file but got no such file");
 }
 
@@ -280,7 +282,7 @@ TEST(GltfLoader, NodeTransformAndPlainIndexSidecar) {
   writeText(scratch("broken.glb"), "glTF but not really");
   const std::string broken = inputError([] { readGltf(scratch("broken.glb")); });
   EXPECT_TRUE(broken.starts_with(scratch("broken.glb").string() +
-                                 ": face::readGltf(): glTF, expected a valid glTF 2.0 file but got "))
+                                 ": face::offline::readGltf(): glTF, expected a valid glTF 2.0 file but got "))
       << broken;
 }
 
@@ -340,6 +342,8 @@ TEST(Song, LoadsWithItsCountsFrameAndFapu) {
 namespace mien::face {
 namespace {
 
+using namespace offline;
+
 TEST(CandideLoader, LoadsTheWfmWithItsFdpTable) {
   MIEN_REQUIRE_SHARED_DATA(wfm, "candide3/candide3-3.1.6.wfm");
   std::vector<std::string> warnings;
@@ -365,11 +369,11 @@ TEST(CandideLoader, ErrorsNameFileAndLine) {
   writeText(wfm, "# VERTEX LIST:\n3\n0 0 0\n1 0 0\n0 1 0\n\n# FACE LIST:\n1\n0 1 3\n");
   writeText(table, "fdp,candide_vertices,note\n2.1,0,\n");
   EXPECT_EQ(inputError([&] { loadFaceModel(wfm.string(), {.fdp_sidecar = table}, nullptr); }),
-            wfm.string() + ":9: face::readCandide(): face vertex, expected 0..2 but got 3");
+            wfm.string() + ":9: face::offline::readCandide(): face vertex, expected 0..2 but got 3");
   writeText(wfm, "# VERTEX LIST:\n3\n0 0 0\n1 0 0\n0 1 0\n\n# FACE LIST:\n1\n0 1 2\n");
   writeText(table, "fdp,candide_vertices,note\n2.1,0,\n2.2,7,\n");
   EXPECT_EQ(inputError([&] { loadFaceModel(wfm.string(), {.fdp_sidecar = table}, nullptr); }),
-            table.string() + ":3: face::readCandide(): candide_vertices of 2.2, expected vertex numbers below 3 but got \"7\"");
+            table.string() + ":3: face::offline::readCandide(): candide_vertices of 2.2, expected vertex numbers below 3 but got \"7\"");
   writeText(table, "fdp,candide_vertices,note\n2.1,0,\n");
   const FaceModel tiny = loadFaceModel(wfm.string(), {.fdp_sidecar = table}, nullptr);
   EXPECT_EQ(tiny.meshes[0].triangles[0], glm::uvec3(0, 2, 1));  // reversed to counter-clockwise

@@ -1,13 +1,13 @@
-#include "face/build/geodesic.h"
+#include "face/offline/geodesic.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
 
-#include "face/build/procedural_face.h"
+#include "face/offline/procedural_face.h"
 
-namespace mien::face::build {
+namespace mien::face::offline {
 namespace {
 
 // A 3 x 3 grid, unit spacing, each square split along its (i, j)-(i+1, j+1) diagonal.
@@ -71,4 +71,4 @@ TEST(Geodesic, PathsGoAroundTheMouth) {
 }
 
 }  // namespace
-}  // namespace mien::face::build
+}  // namespace mien::face::offline

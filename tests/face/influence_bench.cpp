@@ -29,22 +29,23 @@
 #include <utility>
 #include <vector>
 
-#include "face/build/face_loader.h"
-#include "face/build/influence_builder.h"
-#include "face/build/procedural_face.h"
+#include "face/offline/face_loader.h"
+#include "face/offline/influence_builder.h"
+#include "face/offline/procedural_face.h"
 #include "face/deformer.h"
 #include "tests/face/face_fixtures.h"
 
 namespace {
 
 using namespace mien::face;
+using namespace mien::face::offline;
 
 // The odd column count whose procedural skin is nearest `vertices`.
 int columnsFor(std::size_t vertices) {
   int best = 9;
   for (int c = 9; c < 400; c += 2) {
     const auto diff = [&](int cols) {
-      return std::abs(static_cast<double>(build::proceduralSkinVertices(cols)) - static_cast<double>(vertices));
+      return std::abs(static_cast<double>(offline::proceduralSkinVertices(cols)) - static_cast<double>(vertices));
     };
     if (diff(c) < diff(best)) best = c;
   }
@@ -73,14 +74,14 @@ bool checkTable(const FaceModel& face, const InfluenceTable& table) {
 }
 
 void BM_BuildInfluence(benchmark::State& state) {
-  const FaceModel face = build::proceduralFace(
+  const FaceModel face = offline::proceduralFace(
       {.columns = columnsFor(static_cast<std::size_t>(state.range(0))), .eyes = false, .teeth = false, .tongue = false});
   const std::size_t vertices = face.vertexCount();
   double best = 1e9;
   InfluenceTable table;
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
-    table = build::buildInfluence(face);
+    table = offline::buildInfluence(face);
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     benchmark::DoNotOptimize(table);
   }
@@ -92,7 +93,7 @@ void BM_BuildInfluence(benchmark::State& state) {
   state.counters["ms"] = best * 1e3;
   state.counters["x_paper"] = paperSeconds(vertices) / best;
   state.counters["us_per_vertex"] = best * 1e6 / static_cast<double>(vertices);
-  state.counters["influences_per_vertex"] = build::influenceStats(table).influences_per_vertex;
+  state.counters["influences_per_vertex"] = offline::influenceStats(table).influences_per_vertex;
 }
 BENCHMARK(BM_BuildInfluence)->Arg(431)->Arg(2020)->Arg(5781)->Arg(100000)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 
@@ -124,11 +125,11 @@ struct Rig {
   InfluenceTable table;
 };
 Rig rigOf(FaceModel face) {
-  InfluenceTable table = build::buildInfluence(face);
+  InfluenceTable table = offline::buildInfluence(face);
   return Rig{std::move(face), std::move(table)};
 }
 const Rig& procedural100k() {
-  static const Rig rig = rigOf(build::proceduralFace({.columns = columnsFor(100000)}));
+  static const Rig rig = rigOf(offline::proceduralFace({.columns = columnsFor(100000)}));
   return rig;
 }
 

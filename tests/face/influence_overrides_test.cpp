@@ -1,12 +1,12 @@
-#include "face/build/influence_overrides.h"
+#include "face/offline/influence_overrides.h"
 
 #include <gtest/gtest.h>
 
 #include "config/error.h"
-#include "face/build/influence_builder.h"
-#include "face/build/procedural_face.h"
+#include "face/offline/influence_builder.h"
+#include "face/offline/procedural_face.h"
 
-namespace mien::face::build {
+namespace mien::face::offline {
 namespace {
 
 InfluenceOverrides overridesFrom(const std::string& yaml) {
@@ -63,16 +63,16 @@ TEST(Overrides, ExcludeSetAndReachSurviveARebuild) {
 TEST(Overrides, ErrorTexts) {
   const FaceModel face = proceduralFace({.columns = 21});
   EXPECT_EQ(buildError(face, "regions:\n  - fdp: \"2.14\"\n"),
-            "edits.yaml: face::build::buildInfluence(): regions[0].fdp, expected a feature point of model "
+            "edits.yaml: face::offline::buildInfluence(): regions[0].fdp, expected a feature point of model "
             "\"procedural:21\" on mesh 0 that a FAP moves but got \"2.14\"");
   EXPECT_EQ(buildError(face, "regions:\n  - fdp: \"2.4\"\n    axis: z\n"),
-            "edits.yaml: face::build::buildInfluence(): regions[0].axis, expected an axis some FAP moves 2.4 along (x, "
+            "edits.yaml: face::offline::buildInfluence(): regions[0].axis, expected an axis some FAP moves 2.4 along (x, "
             "y) or all but got \"z\"");
   EXPECT_EQ(buildError(face, "regions:\n  - fdp: \"2.3\"\n    exclude: [1, 99999]\n"),
-            "edits.yaml: face::build::buildInfluence(): regions[0].exclude[1], expected a vertex index less than 530 "
+            "edits.yaml: face::offline::buildInfluence(): regions[0].exclude[1], expected a vertex index less than 530 "
             "(vertices of skin) but got 99999");
   EXPECT_EQ(buildError(face, "regions:\n  - fdp: \"2.3\"\n    mesh: 9\n"),
-            "edits.yaml: face::build::buildInfluence(): regions[0].mesh, expected a sub-mesh index less than 6 but got 9");
+            "edits.yaml: face::offline::buildInfluence(): regions[0].mesh, expected a sub-mesh index less than 6 but got 9");
   try {
     overridesFrom("regions:\n  - fdp: \"2.3\"\n    raech: 2\n");
     FAIL();
@@ -84,4 +84,4 @@ TEST(Overrides, ErrorTexts) {
 }
 
 }  // namespace
-}  // namespace mien::face::build
+}  // namespace mien::face::offline

@@ -7,15 +7,15 @@
 #include <fstream>
 
 #include "config/error.h"
-#include "face/build/influence_builder.h"
-#include "face/build/procedural_face.h"
+#include "face/offline/influence_builder.h"
+#include "face/offline/procedural_face.h"
 #include "face/deformer.h"
 
 namespace mien::face {
 namespace {
 
-using build::buildInfluence;
-using build::proceduralFace;
+using offline::buildInfluence;
+using offline::proceduralFace;
 
 std::string parseError(const std::string& text) {
   try {

@@ -1,4 +1,4 @@
-#include "face/build/influence_builder.h"
+#include "face/offline/influence_builder.h"
 
 #include <gtest/gtest.h>
 
@@ -9,12 +9,12 @@
 #include <numbers>
 
 #include "config/error.h"
-#include "face/build/geodesic.h"
-#include "face/build/procedural_face.h"
+#include "face/offline/geodesic.h"
+#include "face/offline/procedural_face.h"
 #include "face/deformer.h"
 #include "tests/face/face_fixtures.h"
 
-namespace mien::face::build {
+namespace mien::face::offline {
 namespace {
 
 float weightOf(const InfluenceTable& table, FdpId fdp, int axis, std::uint32_t mesh, std::uint32_t vertex) {
@@ -376,4 +376,4 @@ TEST(Influence, MissingFapuPointsAreRejected) {
 }
 
 }  // namespace
-}  // namespace mien::face::build
+}  // namespace mien::face::offline

@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <limits>
 
-#include "face/build/face_loader.h"
-#include "face/build/geodesic.h"
-#include "face/build/influence_builder.h"
+#include "face/offline/face_loader.h"
+#include "face/offline/geodesic.h"
+#include "face/offline/influence_builder.h"
 #include "face/deformer.h"
 #include "face/fap_file.h"
 #include "face/high_level.h"
@@ -20,6 +20,8 @@
 namespace mien::face {
 namespace {
 
+using namespace offline;
+
 using test::faps;
 
 // Lower-lip FAPs leave the upper lip still, and the reverse. The lips: skin vertices between the
@@ -27,7 +29,7 @@ using test::faps;
 // upper lip when it is clearly nearer 2.2 than 2.3 along the mesh (by 10 %: the corners belong to both) (the lips' inner sides curl past the lip
 // line inside the mouth, so height alone cannot tell them apart).
 void checkMouth(const FaceModel& model) {
-  const InfluenceTable table = build::buildInfluence(model);
+  const InfluenceTable table = offline::buildInfluence(model);
   FaceDeformer deformer(model, table);
   const glm::vec3 top = *model.fdpPosition({8, 1}), bottom = *model.fdpPosition({8, 2});
   const glm::vec3 upper_inner = *model.fdpPosition({2, 2}), lower_inner = *model.fdpPosition({2, 3});
@@ -35,12 +37,12 @@ void checkMouth(const FaceModel& model) {
   const float front = std::min(upper_inner.z, lower_inner.z) - 0.3f * (left - right);
   const std::uint32_t skin = model.find({2, 2})->mesh;
   const auto& rest = model.meshes[skin].positions;
-  build::GeodesicSolver solver(rest, model.meshes[skin].triangles);
+  offline::GeodesicSolver solver(rest, model.meshes[skin].triangles);
   const auto distances = [&](std::uint32_t source) {
-    std::vector<build::Reached> reached;
+    std::vector<offline::Reached> reached;
     solver.distancesWithin(source, std::numeric_limits<float>::max(), reached);
     std::vector<float> d(rest.size(), std::numeric_limits<float>::infinity());
-    for (const build::Reached& r : reached) d[r.vertex] = r.distance;
+    for (const offline::Reached& r : reached) d[r.vertex] = r.distance;
     return d;
   };
   const std::vector<float> from_upper = distances(model.find({2, 2})->vertex);
@@ -74,7 +76,7 @@ void checkMouth(const FaceModel& model) {
 // (test::flippedTriangles: posed normal against the rest normal turned with the head) and the
 // frames in which the deformer's fold guard had to act.
 int playAll(const FaceModel& model, const std::filesystem::path& root, bool* finite) {
-  FaceDeformer deformer(model, build::buildInfluence(model));
+  FaceDeformer deformer(model, offline::buildInfluence(model));
   int flipped = 0, frames = 0, guarded = 0;
   float smallest = 1;
   *finite = true;
@@ -104,7 +106,7 @@ TEST(RealFaces, DefaultHeadMouth) { checkMouth(loadFaceModel("default")); }
 // stays, and an ordinary opening needs no fold guard.
 TEST(RealFaces, DefaultHeadLipsPartWhenTheJawOpens) {
   const FaceModel model = loadFaceModel("default");
-  FaceDeformer deformer(model, build::buildInfluence(model));
+  FaceDeformer deformer(model, offline::buildInfluence(model));
   for (const float open : {150.0f, 400.0f, 550.0f}) {
     deformer.apply(faps({{3, open}}));
     const float drop = open * deformer.fapu().mns;
@@ -122,7 +124,7 @@ TEST(RealFaces, DefaultHeadLipsPartWhenTheJawOpens) {
 TEST(RealFaces, ASmileKeepsMostOfItsMotion) {
   const FapValues smile = faps({{12, 330}, {13, 330}, {59, 330}, {60, 330}});
   const FaceModel head = loadFaceModel("default");
-  FaceDeformer deformer(head, build::buildInfluence(head));
+  FaceDeformer deformer(head, offline::buildInfluence(head));
   deformer.apply(smile);
   EXPECT_GE(deformer.lastFoldGuard().smallest_scale, 0.7f);
   EXPECT_GT(deformer.featurePoint({2, 4}).y - head.fdpPosition({2, 4})->y, 0.7f * 330 * deformer.fapu().mns);
@@ -132,7 +134,7 @@ TEST(RealFaces, ASmileKeepsMostOfItsMotion) {
   const std::filesystem::path song = std::filesystem::path(root ? root : "") / "crystal-ttvs/Song/song.fdp";
   if (!root || !std::filesystem::exists(song)) GTEST_SKIP() << "MIEN_SHARED_DATA lacks crystal-ttvs/Song/song.fdp";
   const FaceModel song_model = loadFaceModel(song.string());
-  FaceDeformer on_song(song_model, build::buildInfluence(song_model));
+  FaceDeformer on_song(song_model, offline::buildInfluence(song_model));
   on_song.apply(smile);
   EXPECT_EQ(on_song.lastFoldGuard().rounds, 0);
   EXPECT_NEAR(on_song.featurePoint({2, 4}).y - song_model.fdpPosition({2, 4})->y, 330 * on_song.fapu().mns, 1e-4f);
@@ -145,7 +147,7 @@ TEST(RealFaces, ASmileKeepsMostOfItsMotion) {
 TEST(RealFaces, SongsAngerIsNotHeldBackByItsSlivers) {
   MIEN_REQUIRE_SHARED_DATA(path, "crystal-ttvs/Song/song.fdp");
   const FaceModel song = loadFaceModel(path.string());
-  FaceDeformer deformer(song, build::buildInfluence(song));
+  FaceDeformer deformer(song, offline::buildInfluence(song));
   const FapValues anger = faps({{6, -80}, {7, -80}, {12, -80}, {13, -80}, {19, -150}, {20, -150}, {21, 150},
                                 {22, 150}, {31, -200}, {32, -200}, {33, -150}, {34, -150}, {35, -60}, {36, -60},
                                 {37, 120}, {38, 120}, {53, -80}, {54, -80}, {59, -80}, {60, -80}});

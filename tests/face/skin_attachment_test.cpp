@@ -1,11 +1,11 @@
-// Parts that ride on the skin (face/build/skin_attachment.h): a tiny case by hand, and Song's
+// Parts that ride on the skin (face/offline/skin_attachment.h): a tiny case by hand, and Song's
 // eyelashes, which must close with its eyelids while its hair stays put.
-#include "face/build/skin_attachment.h"
+#include "face/offline/skin_attachment.h"
 
 #include <gtest/gtest.h>
 
-#include "face/build/face_loader.h"
-#include "face/build/influence_builder.h"
+#include "face/offline/face_loader.h"
+#include "face/offline/influence_builder.h"
 #include "face/deformer.h"
 #include "tests/face/face_fixtures.h"
 #include "tests/support/shared_data.h"
@@ -13,6 +13,7 @@
 namespace {
 
 using namespace mien::face;
+using namespace mien::face::offline;
 
 SubMesh triangle(glm::vec3 a, glm::vec3 b, glm::vec3 c) {
   SubMesh mesh;
@@ -29,11 +30,11 @@ TEST(SkinAttachment, AThinPieceTakesTheWeightsOfTheSkinUnderIt) {
   // A piece 0.05 above skin vertices 0, 1 and 3, and one that reaches 3 units off the skin.
   model.meshes.push_back(triangle({0, 0, 0.05f}, {1, 0, 0.05f}, {0, 1, 0.05f}));
   model.meshes.push_back(triangle({2, 0, 0.05f}, {2, 1, 0.05f}, {2, 0.5f, 3.0f}));
-  std::vector<build::RegionRow> rows;
+  std::vector<offline::RegionRow> rows;
   rows.emplace_back(FdpId{2, 1}, 1, 0u, std::vector<InfluenceEntry>{{0, 1.0f}, {1, 0.5f}, {3, 0.25f}});
   rows.emplace_back(FdpId{2, 1}, 2, 0u, std::vector<InfluenceEntry>{{1, 0.75f}});
 
-  EXPECT_EQ(build::attachToSkin(model, 0.2f, rows), 3u);
+  EXPECT_EQ(offline::attachToSkin(model, 0.2f, rows), 3u);
   ASSERT_EQ(rows.size(), 4u);
   const auto& [fdp_y, axis_y, mesh_y, entries_y] = rows[2];
   EXPECT_EQ(fdp_y, (FdpId{2, 1}));
@@ -52,16 +53,16 @@ TEST(SkinAttachment, NothingRidesWhenTurnedOff) {
   FaceModel model;
   model.meshes.push_back(test::strip(2, 0.0f, 1.0f));
   model.meshes.push_back(triangle({0, 0, 0.01f}, {1, 0, 0.01f}, {0, 1, 0.01f}));
-  std::vector<build::RegionRow> rows;
+  std::vector<offline::RegionRow> rows;
   rows.emplace_back(FdpId{2, 1}, 1, 0u, std::vector<InfluenceEntry>{{0, 1.0f}});
-  EXPECT_EQ(build::attachToSkin(model, 0.0f, rows), 0u);
+  EXPECT_EQ(offline::attachToSkin(model, 0.0f, rows), 0u);
   EXPECT_EQ(rows.size(), 1u);
 }
 
 TEST(SkinAttachment, SongsEyelashesCloseWithItsEyelidsAndItsHairStays) {
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
   const FaceModel model = loadFaceModel(song.string());
-  const InfluenceTable table = build::buildInfluence(model);
+  const InfluenceTable table = offline::buildInfluence(model);
   const auto meshIndex = [&](std::string_view name) {
     for (std::size_t m = 0; m < model.meshes.size(); ++m) {
       if (model.meshes[m].name == name) return m;

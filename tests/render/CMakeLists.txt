@@ -3,7 +3,7 @@
 # is off for them; ASan's other checks stay on. render_test replaces operator new to count
 # allocations, and Mesa's LLVM JIT then frees with free() what ASan saw it allocate with new: the
 # alloc/dealloc pairing check is off for that reason, not for mien's code.
-mien_test(render_test render SOURCES render_test.cpp ../support/allocation_counter.cpp LIBS mien::render mien::face_build)
+mien_test(render_test render SOURCES render_test.cpp ../support/allocation_counter.cpp LIBS mien::render mien::face_offline)
 if(TARGET render_test)
   set_tests_properties(render_test PROPERTIES ENVIRONMENT "${mien_test_environment};ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0")
 endif()
@@ -11,7 +11,7 @@ mien_test(render_video_test render SOURCES video_test.cpp LIBS mien::render)
 if(TARGET render_video_test)
   set_tests_properties(render_video_test PROPERTIES ENVIRONMENT "${mien_test_environment};ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0")
 endif()
-mien_benchmark(render_bench render SOURCES render_bench.cpp LIBS mien::render mien::face_build)
+mien_benchmark(render_bench render SOURCES render_bench.cpp LIBS mien::render mien::face_offline)
 if(TARGET render_bench)
   add_dependencies(render_bench mien)  # BM_SayToMp4 runs the main job
   set_tests_properties(render_bench PROPERTIES ENVIRONMENT "${mien_test_environment};ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0")

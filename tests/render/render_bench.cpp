@@ -18,7 +18,7 @@
 //     of the same text (TTS and lip-sync only). Checks: the MP4 holds ceil(audio * 25) frames and
 //     all of the audio. Quality figure: seconds of speech.
 //
-// The head is the built-in default head (face/build/default_head.h), posed by the influence deformer
+// The head is the built-in default head (face/offline/default_head.h), posed by the influence deformer
 // with a talking jaw (open_jaw at 4 Hz, about a syllable rate) and lip corners.
 #include <benchmark/benchmark.h>
 
@@ -29,8 +29,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "face/build/default_head.h"
-#include "face/build/influence_builder.h"
+#include "face/offline/default_head.h"
+#include "face/offline/influence_builder.h"
 #include "face/deformer.h"
 #include "render/face_renderer.h"
 #include "render/gl_context.h"
@@ -66,8 +66,8 @@ std::filesystem::path outputDir() {
 }
 
 struct Head {
-  mien::face::FaceModel model = mien::face::makeDefaultHead();
-  mien::face::InfluenceTable table = mien::face::build::buildInfluence(model);
+  mien::face::FaceModel model = mien::face::offline::makeDefaultHead();
+  mien::face::InfluenceTable table = mien::face::offline::buildInfluence(model);
 };
 const Head& head() {
   static const Head instance;

@@ -15,8 +15,8 @@
 #include <type_traits>
 
 #include "config/error.h"
-#include "face/build/default_head.h"
-#include "face/build/influence_builder.h"
+#include "face/offline/default_head.h"
+#include "face/offline/influence_builder.h"
 #include "face/deformer.h"
 #include "render/camera.h"
 #include "render/face_renderer.h"
@@ -428,7 +428,7 @@ TEST_F(RenderTest, PupilsFollowFaps29And30OnAProceduralEye) {
 // The default head paints its pupils; dilation darkens (constriction re-paints in the iris colour)
 // the ring between the painted and the new pupil, and a third of IRISD0 is the neutral diameter.
 TEST_F(RenderTest, PaintedPupilsOfTheDefaultHeadDilate) {
-  const face::FaceModel model = face::makeDefaultHead();
+  const face::FaceModel model = face::offline::makeDefaultHead();
   FaceRenderer renderer(model);
   const std::size_t left = meshWithRole(model, face::PartRole::kLeftEye);
   const float rest = renderer.pupilRadius(left);
@@ -453,9 +453,9 @@ TEST_F(RenderTest, PaintedPupilsOfTheDefaultHeadDilate) {
 // closed, no dark cavity shows through the cheeks (before, the unturned bowl drew a dark arc
 // beside the jaw beyond about 25 degrees of yaw).
 TEST_F(RenderTest, TheMouthBowlTurnsWithTheHead) {
-  const face::FaceModel model = face::makeDefaultHead();
+  const face::FaceModel model = face::offline::makeDefaultHead();
   FaceRenderer renderer(model);
-  face::FaceDeformer deformer(model, face::build::buildInfluence(model));
+  face::FaceDeformer deformer(model, face::offline::buildInfluence(model));
   const int size = 512;
   const Camera camera = renderer.defaultCamera();
   const auto darkBesideTheMouth = [&](float yaw) {
@@ -564,7 +564,7 @@ TEST(GoldenSet, PosesAreDistinguishable) {
   }
 }
 
-// Golden images of the default head (face/build) posed by the deformer: neutral, jaw open, joy,
+// Golden images of the default head (face/offline) posed by the deformer: neutral, jaw open, joy,
 // a blink. Same tolerances and regeneration as the stand-in's.
 struct DefaultHeadCase {
   const char* name;
@@ -575,8 +575,8 @@ class DefaultHeadGolden : public RenderTest, public ::testing::WithParamInterfac
  protected:
   static void SetUpTestSuite() {
     RenderTest::SetUpTestSuite();
-    model_ = new face::FaceModel(face::makeDefaultHead());
-    table_ = new face::InfluenceTable(face::build::buildInfluence(*model_));
+    model_ = new face::FaceModel(face::offline::makeDefaultHead());
+    table_ = new face::InfluenceTable(face::offline::buildInfluence(*model_));
   }
   static void TearDownTestSuite() {
     delete table_;

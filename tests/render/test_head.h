@@ -1,7 +1,7 @@
 // A procedural stand-in head for render tests: an ellipsoid skin with eye and mouth openings, two
 // eyeballs, upper and lower teeth, a tongue and the feature points the camera and renderer use, plus
 // a toy pose (jaw, smile, blink) that moves vertices the way the real deformer's FAPs would.
-// It exists so the renderer can be tested on its own; golden images of the default head (face/build)
+// It exists so the renderer can be tested on its own; golden images of the default head (face/offline)
 // are checked too once that head is available.
 #pragma once
 

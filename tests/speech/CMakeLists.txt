@@ -3,5 +3,5 @@ mien_test(speech_test speech SOURCES tts_test.cpp config_test.cpp pca_test.cpp l
 # espeak-ng's one-time initialisation (missing data, LC_CTYPE) needs a fresh process of its own.
 mien_test(speech_espeak_init_test speech SOURCES espeak_init_test.cpp LIBS mien::speech)
 mien_benchmark(speech_bench speech SOURCES speech_bench.cpp LIBS mien::speech mien::emotion)
-# On the default head through the real deformer (face_build: loader and influence builder).
-mien_test(speech_head_test speech SOURCES default_head_test.cpp LIBS mien::speech mien::face_build mien::emotion)
+# On the default head through the real deformer (face_offline: loader and influence builder).
+mien_test(speech_head_test speech SOURCES default_head_test.cpp LIBS mien::speech mien::face_offline mien::emotion)

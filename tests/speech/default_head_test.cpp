@@ -5,8 +5,8 @@
 
 #include <iostream>
 
-#include "face/build/face_loader.h"
-#include "face/build/influence_builder.h"
+#include "face/offline/face_loader.h"
+#include "face/offline/influence_builder.h"
 #include "face/deformer.h"
 #include "tests/speech/speech_fixtures.h"
 
@@ -23,8 +23,8 @@ struct Head {
 const Head& head() {
   static const Head value = [] {
     Head h;
-    h.model = face::loadFaceModel("default");
-    h.table = face::build::buildInfluence(h.model);
+    h.model = face::offline::loadFaceModel("default");
+    h.table = face::offline::buildInfluence(h.model);
     h.mns0 = face::modelFapu(h.model).mns * 1024.0;
     return h;
   }();

@@ -1,0 +1,41 @@
+// The `mien` command line: one file per command group adds its subcommands, and the config kinds
+// it owns. Every command returns through main(), which maps exceptions to the documented exit codes
+// (0 ok, 1 runtime failure, 2 bad input or usage; see config/error.h).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "agent/cli/config_kinds.h"
+
+namespace mien::agent::cli {
+
+// `mien say TEXT -o OUT.mp4`: the main job, every module together (say.cpp).
+void addSayCommand(CLI::App& app);
+// `mien view [MODEL]`: the agent live in a GLFW window with sound (view.cpp).
+void addViewCommand(CLI::App& app);
+// `mien config kinds|dump|check` (config.cpp).
+void addConfigCommands(CLI::App& app, const ConfigKinds& kinds);
+// `mien fap info|encode|decode`: MPEG-4 FAP files and the compact FAP stream (fap.cpp).
+void addFapCommands(CLI::App& app);
+// `mien behave`, and the behaviour config kind (behave.cpp).
+void addBehaveCommand(CLI::App& app, ConfigKinds& kinds);
+// `mien script check|run`, and the dialogue-script config kind (script.cpp).
+void addScriptCommands(CLI::App& app, ConfigKinds& kinds);
+// `mien serve`, and the serve config kind (serve.cpp).
+void addServeCommand(CLI::App& app, ConfigKinds& kinds);
+// `mien face info|influence|pose`, and the influence-overrides config kind (face.cpp).
+void addFaceCommands(CLI::App& app);
+void addFaceConfigKinds(ConfigKinds& kinds);
+// `mien render`: headless video of a face from a FAP file and a WAV (render.cpp).
+void addRenderCommands(CLI::App& app);
+// `mien emotion models|simulate`, and the emotion config kinds (emotion.cpp).
+void addEmotionCommands(CLI::App& app);
+void addEmotionConfigKinds(ConfigKinds& kinds);
+// `mien speech say|animate|train-pca`, and the speech config kinds (speech.cpp).
+void addSpeechCommands(CLI::App& app);
+void addSpeechConfigKinds(ConfigKinds& kinds);
+
+// Builds the whole CLI. `kinds` must outlive `app`.
+void buildCli(CLI::App& app, ConfigKinds& kinds);
+
+}  // namespace mien::agent::cli

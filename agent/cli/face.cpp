@@ -1,0 +1,306 @@
+// `mien face ...`: inspect face models (face-assets: `info`) and build / pose their rigs
+// (face-influence: `influence`, `pose`). Each subcommand keeps to its own block below.
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "agent/cli/commands.h"
+#include "config/error.h"
+#include "face/offline/face_loader.h"
+#include "face/offline/influence_builder.h"
+#include "face/deformer.h"
+#include "face/fap_file.h"
+#include "face/high_level.h"
+#include "face/influence_table.h"
+
+namespace mien::agent::cli {
+namespace {
+
+nlohmann::ordered_json fapuJson(const face::Fapu& fapu) {
+  // FAPU0 (model units), as the MPEG-4 text and Xface's .fdp header state them.
+  nlohmann::ordered_json out;
+  out["IRISD0"] = fapu.irisd * 1024;
+  out["ES0"] = fapu.es * 1024;
+  out["ENS0"] = fapu.ens * 1024;
+  out["MNS0"] = fapu.mns * 1024;
+  out["MW0"] = fapu.mw * 1024;
+  return out;
+}
+
+// ---- face info (face-assets) ----
+void addFaceInfo(CLI::App& face) {
+  struct Options {
+    std::string model;
+    std::string sidecar;
+  };
+  auto options = std::make_shared<Options>();
+  auto* info = face.add_subcommand("info", "Print a face model's sub-meshes, feature points and FAPU, as JSON");
+  info->add_option("MODEL", options->model, "\"default\" (the built-in head) or a .gltf, .glb, .obj, .fdp, .wrl or .wfm file")
+      ->required();
+  info->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of a glTF/OBJ model (default: MODEL's stem + .fdp.json), or the FDP table CSV of a .wfm");
+  info->footer("Warnings about the model go to stderr, one line each.");
+  info->callback([options] {
+    std::vector<std::string> warnings;
+    const face::FaceModel model = face::offline::loadFaceModel(options->model, {.fdp_sidecar = options->sidecar}, &warnings);
+    for (const std::string& warning : warnings) std::cerr << "mien: warning: " << warning << "\n";
+    nlohmann::ordered_json out;
+    out["name"] = model.name;
+    std::size_t triangles = 0;
+    nlohmann::ordered_json meshes = nlohmann::json::array();
+    for (const face::SubMesh& mesh : model.meshes) {
+      meshes.push_back({{"name", mesh.name},
+                        {"role", std::string(face::roleName(mesh.role))},
+                        {"vertices", mesh.positions.size()},
+                        {"triangles", mesh.triangles.size()}});
+      triangles += mesh.triangles.size();
+    }
+    out["vertices"] = model.vertexCount();
+    out["triangles"] = triangles;
+    out["meshes"] = meshes;
+    std::vector<std::string> found, missing;
+    for (const face::FdpInfo& fdp : face::fdpTable()) (model.find(fdp.id) ? found : missing).push_back(fdp.id.text());
+    out["fdps_found"] = found.size();
+    out["fdps_missing"] = missing;
+    std::optional<face::Fapu> measured;
+    std::string why;
+    try {
+      measured = face::computeFapu(model);
+    } catch (const InputError& error) {
+      why = error.what();
+    }
+    if (model.declared_fapu) {
+      out["fapu"] = fapuJson(*model.declared_fapu);
+      out["fapu_source"] = "declared";
+    } else if (measured) {
+      out["fapu"] = fapuJson(*measured);
+      out["fapu_source"] = "measured";
+    } else {
+      out["fapu"] = nullptr;
+      out["fapu_source"] = why;
+    }
+    if (measured && model.declared_fapu) out["fapu_measured"] = fapuJson(*measured);
+    std::cout << out.dump() << "\n";
+  });
+}
+// ---- end face info ----
+
+// ---- face influence, face pose (face-influence) ----
+face::FaceModel loadModel(const std::string& spec, const std::string& sidecar) {
+  std::vector<std::string> warnings;
+  face::FaceModel model = face::offline::loadFaceModel(spec, {.fdp_sidecar = sidecar}, &warnings);
+  for (const std::string& warning : warnings) std::cerr << "mien: warning: " << warning << "\n";
+  return model;
+}
+
+// --weights: the default rig, or the paper's balanced distance (face/offline/influence_builder.h).
+constexpr const char* kWeightsHelp =
+    "Influence weights: nearest-fellow (default) or paper (the balanced distance of Garchery et al. 2005 §2.2)";
+
+face::InfluenceTable buildTable(const face::FaceModel& model, const std::string& overrides_file, double* milliseconds,
+                                const std::string& weights) {
+  face::offline::InfluenceOptions options;
+  options.weights = weights == "paper" ? face::offline::InfluenceOptions::Weights::kPaper
+                                       : face::offline::InfluenceOptions::Weights::kNearestFellow;
+  if (!overrides_file.empty()) options.overrides = face::offline::loadInfluenceOverrides(overrides_file);
+  const auto start = std::chrono::steady_clock::now();
+  face::InfluenceTable table = face::offline::buildInfluence(model, options);
+  if (milliseconds) {
+    *milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
+  for (const std::string& warning : table.warnings()) std::cerr << "mien: warning: " << warning << "\n";
+  return table;
+}
+
+void addFaceInfluence(CLI::App& face) {
+  struct Options {
+    std::string model, sidecar, output, overrides;
+    std::string weights = "nearest-fellow";
+  };
+  auto options = std::make_shared<Options>();
+  auto* influence = face.add_subcommand(
+      "influence", "Build a model's influence table (Garchery et al. 2005 §2.2) and print its statistics as JSON");
+  influence->add_option("MODEL", options->model, "\"default\" or a .gltf, .glb, .obj, .fdp or .wrl file")->required();
+  influence->add_option("-o,--output", options->output, "Write the table (versioned text, face/influence_table.h)");
+  influence->add_option("--overrides", options->overrides, "Designer edits (YAML, face/offline/influence_overrides.h)");
+  influence->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of a glTF/OBJ model");
+  influence->add_option("--weights", options->weights, kWeightsHelp)
+      ->check(CLI::IsMember({"nearest-fellow", "paper"}));
+  influence->callback([options] {
+    const face::FaceModel model = loadModel(options->model, options->sidecar);
+    double milliseconds = 0;
+    const face::InfluenceTable table = buildTable(model, options->overrides, &milliseconds, options->weights);
+    if (!options->output.empty()) face::writeInfluenceTable(options->output, table);
+    const face::offline::InfluenceStats stats = face::offline::influenceStats(table);
+    nlohmann::ordered_json out;
+    out["model"] = model.name;
+    out["vertices"] = model.vertexCount();
+    out["regions"] = stats.regions;
+    out["entries"] = stats.entries;
+    out["influenced_vertices"] = stats.influenced_vertices;
+    out["influences_per_vertex"] = stats.influences_per_vertex;
+    out["max_influences_per_vertex"] = stats.max_influences;
+    out["vertices_per_region"] = stats.vertices_per_region;
+    out["max_region"] = stats.max_region;
+    out["build_ms"] = milliseconds;
+    out["warnings"] = std::vector<std::string>(table.warnings().begin(), table.warnings().end());
+    if (!options->output.empty()) out["table"] = options->output;
+    std::cout << out.dump() << "\n";
+  });
+}
+
+// "N=VALUE" with N a low-level FAP (3..68) and VALUE in FAPU.
+std::pair<int, float> parseFapAssignment(const std::string& text) {
+  const auto fail = [&]() -> std::pair<int, float> {
+    throw InputError(errorText("agent::face pose", "--fap", "N=VALUE with N a low-level FAP 3..68 and VALUE in FAPU",
+                               quote(text)));
+  };
+  const std::size_t equals = text.find('=');
+  if (equals == std::string::npos) return fail();
+  int number = 0;
+  float value = 0;
+  const char* begin = text.data();
+  const auto n = std::from_chars(begin, begin + equals, number);
+  const auto v = std::from_chars(begin + equals + 1, begin + text.size(), value);
+  if (n.ec != std::errc() || n.ptr != begin + equals || v.ec != std::errc() || v.ptr != begin + text.size() ||
+      number < 3 || number > face::kFapCount || !std::isfinite(value)) {
+    return fail();
+  }
+  return {number, value};
+}
+
+void addFacePose(CLI::App& face) {
+  struct Options {
+    std::string model, sidecar, table, overrides, fap_file, obj, fdp_json;
+    std::vector<std::string> faps;
+    int frame = 0;
+    std::string weights = "nearest-fellow";
+    bool no_fold_guard = false;
+  };
+  auto options = std::make_shared<Options>();
+  auto* pose = face.add_subcommand("pose", "Pose a model with FAP values; write the posed mesh and feature points");
+  pose->add_option("MODEL", options->model, "\"default\" or a .gltf, .glb, .obj, .fdp or .wrl file")->required();
+  pose->add_option("--table", options->table, "Influence table written by `mien face influence -o` (else built now)");
+  pose->add_option("--overrides", options->overrides, "Designer edits for the table built now (YAML)");
+  pose->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of a glTF/OBJ model");
+  pose->add_option("--weights", options->weights, std::string(kWeightsHelp) + ", for the table built now")
+      ->check(CLI::IsMember({"nearest-fellow", "paper"}));
+  pose->add_flag("--no-fold-guard", options->no_fold_guard,
+                 "Pose the rig as built, without the deformer's fold guard (face/deformer.h)");
+  auto* fap = pose->add_option("--fap", options->faps, "A low-level FAP value N=VALUE (FAPU; AU for angles), repeatable");
+  auto* file = pose->add_option("--fap-file", options->fap_file, "Take the FAP values from a .fap file ...");
+  pose->add_option("--frame", options->frame, "... at this frame (0-based; default 0)")->needs(file);
+  fap->excludes(file);
+  pose->add_option("--obj", options->obj, "Write the posed geometry as OBJ (one object per sub-mesh, original order)");
+  pose->add_option("--fdp-json", options->fdp_json, "Write the posed feature points as JSON {\"2.1\": [x, y, z], ...}");
+  pose->callback([options] {
+    if (options->faps.empty() && options->fap_file.empty()) {
+      throw InputError(errorText("agent::face pose", "FAP values", "--fap N=VALUE ... or --fap-file F.fap", "neither"));
+    }
+    face::FapValues values{};
+    for (const std::string& text : options->faps) {
+      const auto [number, value] = parseFapAssignment(text);
+      values[static_cast<std::size_t>(number - 1)] = value;
+    }
+    if (!options->fap_file.empty()) {
+      const face::FapSequence sequence = face::readFapFile(options->fap_file);
+      const int frames = static_cast<int>(sequence.frames.size());
+      if (options->frame < 0 || options->frame >= frames) {
+        throw InputError(errorText("agent::face pose", "--frame of " + options->fap_file,
+                                   frames ? "0.." + std::to_string(frames - 1) : std::string("a file with frames"),
+                                   std::to_string(options->frame)));
+      }
+      const face::FapFrame& frame = sequence.frames[static_cast<std::size_t>(options->frame)];
+      if (frame.mask[0] || frame.mask[1]) {
+        std::cerr << "mien: warning: FAPs 1 and 2 (viseme, expression) need viseme and expression tables; ignored\n";
+      }
+      values = face::expandHighLevel(frame, face::HighLevelTables{});
+    }
+    const face::FaceModel model = loadModel(options->model, options->sidecar);
+    const face::InfluenceTable table =
+        options->table.empty() ? buildTable(model, options->overrides, nullptr, options->weights)
+                               : face::readInfluenceTable(options->table);
+    if (!options->table.empty()) face::checkTableMatches(table, model, options->table);
+    face::FaceDeformer deformer(model, table);
+    deformer.setFoldGuard(!options->no_fold_guard);
+    deformer.apply(values);
+
+    face::FaceModel posed = model;
+    float largest = 0;
+    std::size_t moved = 0;
+    for (std::size_t m = 0; m < posed.meshes.size(); ++m) {
+      const auto positions = deformer.positions(m);
+      const auto normals = deformer.normals(m);
+      for (std::size_t v = 0; v < positions.size(); ++v) {
+        const float d = glm::distance(positions[v], model.meshes[m].positions[v]);
+        largest = std::max(largest, d);
+        moved += d > 0;
+      }
+      posed.meshes[m].positions.assign(positions.begin(), positions.end());
+      posed.meshes[m].normals.assign(normals.begin(), normals.end());
+    }
+    if (!options->obj.empty()) face::offline::writeObj(posed, options->obj);
+    nlohmann::ordered_json fdps;
+    for (const face::FeaturePoint& point : model.feature_points) {
+      const glm::vec3 p = deformer.featurePoint(point.id);
+      fdps[point.id.text()] = {p.x, p.y, p.z};
+    }
+    if (!options->fdp_json.empty()) {
+      std::ofstream stream(options->fdp_json);
+      stream << fdps.dump(2) << "\n";
+      stream.close();
+      if (!stream) {
+        throw RuntimeError(errorText("agent::face pose", "cannot write file " + quote(options->fdp_json)));
+      }
+    }
+    nlohmann::ordered_json out;
+    out["model"] = model.name;
+    nlohmann::ordered_json used;
+    for (int k = 3; k <= face::kFapCount; ++k) {
+      if (values[static_cast<std::size_t>(k - 1)] != 0) used[std::to_string(k)] = values[static_cast<std::size_t>(k - 1)];
+    }
+    out["faps"] = used;
+    out["moved_vertices"] = moved;
+    out["max_displacement"] = largest;
+    const face::FoldGuardReport& guard = deformer.lastFoldGuard();
+    out["fold_guard"] = {{"on", deformer.foldGuard()},
+                         {"rounds", guard.rounds},
+                         {"limited_regions", guard.limited_regions},
+                         {"smallest_scale", guard.smallest_scale}};
+    std::cout << out.dump() << "\n";
+  });
+}
+// ---- end face influence, face pose ----
+
+}  // namespace
+
+void addFaceConfigKinds(ConfigKinds& kinds) {
+  kinds.add({"influence-overrides", "designer edits of a face's influence regions (mien face influence --overrides)",
+             [] {
+               return config::dump(face::offline::InfluenceOverrides{},
+                                   "mien influence overrides: edits applied after every automatic build.\n"
+                                   "Example:\n"
+                                   "  regions:\n"
+                                   "    - fdp: \"2.3\"      # keep the upper lip out of the lower lip's region\n"
+                                   "      axis: y\n"
+                                   "      exclude: [812, 813]\n"
+                                   "    - fdp: \"2.1\"\n"
+                                   "      reach: 1.3      # grow the chin's region\n"
+                                   "      weights: [{vertex: 77, weight: 0.5}]");
+             },
+             [](const std::filesystem::path& file) { face::offline::loadInfluenceOverrides(file); }});
+}
+
+void addFaceCommands(CLI::App& app) {
+  auto* face = app.add_subcommand("face", "Inspect face models and their rigs");
+  face->require_subcommand(1);
+  addFaceInfo(*face);
+  addFaceInfluence(*face);
+  addFacePose(*face);
+}
+
+}  // namespace mien::agent::cli

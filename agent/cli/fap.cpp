@@ -1,0 +1,97 @@
+// `mien fap info|encode|decode`: inspect MPEG-4 FAP files and convert them to and from the compact
+// FAP stream (agent/docs/fap-stream.md).
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "agent/cli/commands.h"
+#include "agent/fap_stream.h"
+#include "config/error.h"
+#include "face/fap_file.h"
+
+namespace mien::agent::cli {
+namespace {
+
+std::vector<std::uint8_t> readBytes(const std::string& file, std::string_view where) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(errorText(where, "cannot read file " + file, "a readable file", "no such file"));
+  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void writeBytes(const std::string& file, std::span<const std::uint8_t> bytes, std::string_view where) {
+  std::ofstream out(file, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (!out) throw RuntimeError(errorText(where, "cannot write file " + file));
+}
+
+void addFapStreamCommands(CLI::App* fap) {
+  struct Options {
+    std::string in, out;
+    int fap_quant = FapStreamConfig{}.fap_quant;
+    int intra_period = FapStreamConfig{}.intra_period;
+  };
+  auto options = std::make_shared<Options>();
+  auto* encode =
+      fap->add_subcommand("encode", "Encode a .fap file as a compact FAP stream (agent/docs/fap-stream.md)");
+  encode->add_option("FILE", options->in, ".fap file")->required();
+  encode->add_option("-o,--output", options->out, "Stream file to write (length-prefixed packets)")
+      ->required();
+  encode->add_option("--quant", options->fap_quant, "fap_quant, 1..31: multiplies each FAP's quant_step");
+  encode->add_option("--intra", options->intra_period, "Frames between I frames");
+  encode->footer("Prints {\"frames\", \"bytes\", \"bytes_per_frame\", \"kbps\", \"fap_bytes\"} as JSON.");
+  encode->callback([options] {
+    const face::FapSequence sequence = face::readFapFile(options->in);
+    const auto bytes =
+        encodeFapStream(sequence, {.fap_quant = options->fap_quant, .intra_period = options->intra_period});
+    writeBytes(options->out, bytes, "agent::fapEncode");
+    const double frames = static_cast<double>(sequence.frames.size());
+    nlohmann::ordered_json out;
+    out["frames"] = sequence.frames.size();
+    out["bytes"] = bytes.size();
+    out["bytes_per_frame"] =
+        frames > 0 ? std::round(static_cast<double>(bytes.size()) / frames * 100) / 100 : 0.0;
+    out["kbps"] =
+        frames > 0 ? std::round(static_cast<double>(bytes.size()) * 8 * sequence.fps / frames) / 1000 : 0.0;
+    out["fap_bytes"] = face::formatFap(sequence).size();
+    std::cout << out.dump() << "\n";
+  });
+
+  auto decode_options = std::make_shared<Options>();
+  auto* decode = fap->add_subcommand("decode", "Decode a compact FAP stream into a .fap file");
+  decode->add_option("FILE", decode_options->in, "Stream file")->required();
+  decode->add_option("-o,--output", decode_options->out, ".fap file to write (version 2.1)")->required();
+  decode->callback([decode_options] {
+    const auto bytes = readBytes(decode_options->in, "agent::fapDecode");
+    const face::FapSequence sequence = decodeFapStream(bytes, decode_options->in);
+    face::writeFapFile(decode_options->out, sequence);
+  });
+}
+
+}  // namespace
+
+// `mien fap info|encode|decode`.
+void addFapCommands(CLI::App& app) {
+  auto* fap = app.add_subcommand("fap", "Inspect MPEG-4 FAP files");
+  fap->require_subcommand(1);
+
+  auto file = std::make_shared<std::string>();
+  auto* info = fap->add_subcommand("info", "Print a FAP file's header and the FAPs it uses, as JSON");
+  info->add_option("FILE", *file, ".fap file (versions 2.0-2.2)")->required();
+  info->callback([file] {
+    const face::FapSequence sequence = face::readFapFile(*file);
+    nlohmann::ordered_json out;
+    out["version"] = sequence.version;
+    out["name"] = sequence.name;
+    out["fps"] = sequence.fps;
+    out["frames"] = sequence.frames.size();
+    out["faps_used"] = sequence.fapsUsed();
+    std::cout << out.dump() << "\n";
+  });
+  addFapStreamCommands(fap);
+}
+
+}  // namespace mien::agent::cli

@@ -1,0 +1,87 @@
+// `mien serve`: the WebSocket / JSON-lines server for chatbot front-ends (agent/docs/protocol.md);
+// registers the serve config kind.
+#include <csignal>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "agent/cli/commands.h"
+#include "agent/serve/agent_services.h"
+#include "agent/serve/server.h"
+#include "agent/timeline.h"
+#include "config/schema.h"
+
+namespace mien::agent::cli {
+
+using serve::AgentServices;
+using serve::ServeConfig;
+using serve::Server;
+using serve::serveJsonLines;
+
+void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
+  kinds.add(
+      {"serve", "The `mien serve` WebSocket server: address, token, limits (agent/serve/session.h)",
+       [] { return config::dump(ServeConfig{}, "mien serve config (agent/serve/session.h, agent/docs/protocol.md)."); },
+       [](const std::filesystem::path& file) { (void)config::load<ServeConfig>(file); }});
+
+  struct Options {
+    std::string config, host, token, state_dir, emotion_model, voice, script;
+    std::optional<int> port, fps;
+    bool stdio = false;
+    std::int64_t frames = 0;
+  };
+  auto options = std::make_shared<Options>();
+  auto* command = app.add_subcommand("serve", "Serve chatbot front-ends over WebSocket (agent/docs/protocol.md)");
+  command->add_option("--config", options->config, "Server config (`mien config dump serve`)");
+  command->add_option("--host", options->host, "Bind address (default 127.0.0.1; others need --token)");
+  command->add_option("--port", options->port, "TCP port (default 8765; 0 = any free port)")
+      ->check(CLI::Range(0, 65535));
+  command->add_option("--token", options->token,
+                    "Token clients must send (Authorization: Bearer TOKEN or ?token=)");
+  command->add_option("--fps", options->fps, "Frame rate: 25, 30 or 60");
+  command->add_flag("--stdio", options->stdio, "JSON lines on stdin/stdout instead of WebSocket");
+  command->add_option("--state-dir", options->state_dir,
+                    "Snapshot sessions here; a client reconnecting with ?session=ID resumes its session");
+  command->add_option("--emotion-model", options->emotion_model, "Emotion model of the sessions (none: arousal/valence)");
+  command->add_option("--voice", options->voice, "espeak-ng voice of `say`");
+  command->add_option("--script", options->script,
+                    "Dialogue script every session runs (reloaded when it changes; `input` messages feed it)");
+  command->add_option("--frames", options->frames,
+                    "Stop after this many frames (stdio mode; 0 = until end of input)");
+  command->footer("Prints {\"listening\": \"HOST:PORT\"} once bound. Stop with SIGINT or SIGTERM.");
+  command->callback([options] {
+    ServeConfig config;
+    if (!options->config.empty()) config = config::load<ServeConfig>(options->config);
+    if (!options->host.empty()) config.host = options->host;
+    if (!options->token.empty()) config.token = options->token;
+    if (options->port) config.port = *options->port;
+    if (options->fps) config.fps = *options->fps;
+    if (!options->state_dir.empty()) config.state_dir = options->state_dir;
+    if (!options->emotion_model.empty()) config.emotion_model = options->emotion_model;
+    if (!options->voice.empty()) config.voice = options->voice;
+    if (!options->script.empty()) config.script = options->script;
+    if (options->stdio) {
+      Timeline check({.fps = config.fps});  // rejects a bad frame rate with the usual message
+      AgentServices services(config, true);
+      serveJsonLines(config, std::cin, std::cout, options->frames, &services);
+      return;
+    }
+    AgentServices services(config, false);  // speech (espeak-ng) and emotion for every session
+    Server server(config, &services);
+    const std::uint16_t port = server.listen();
+    std::cout << nlohmann::json{{"listening", config.host + ":" + std::to_string(port)}}.dump() << std::endl;
+    static Server* running = nullptr;
+    running = &server;
+    const auto stop = [](int) {
+      if (running) running->stop();
+    };
+    std::signal(SIGINT, stop);
+    std::signal(SIGTERM, stop);
+    server.run();
+    running = nullptr;
+  });
+}
+
+}  // namespace mien::agent::cli

@@ -1,0 +1,11 @@
+# mien::agent_serve: `mien serve`'s server. Sessions (one live agent each, the protocol of
+# agent/docs/protocol.md), their snapshots, and the WebSocket transport (websocketpp over standalone
+# asio, Debian's libwebsocketpp-dev + libasio-dev).
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(websocketpp CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+mien_module(agent_serve SOURCES session.cpp server.cpp ws_transport.cpp agent_services.cpp
+            LIBS mien::agent nlohmann_json::nlohmann_json Threads::Threads)
+# websocketpp 0.8.2 does not compile as C++20: its one user is a C++17 file behind a plain header.
+set_source_files_properties(ws_transport.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+target_link_libraries(mien_agent_serve PRIVATE websocketpp::websocketpp)

@@ -1,0 +1,468 @@
+#include "agent/serve/server.h"
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "agent/serve/ws_transport.h"
+#include "config/error.h"
+
+namespace mien::agent::serve {
+
+bool isLoopback(std::string_view host) {
+  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
+namespace {
+
+std::string rateText(double rate) {
+  char buffer[32];
+  const int n = std::snprintf(buffer, sizeof buffer, "%g", rate);
+  return std::string(buffer, static_cast<std::size_t>(std::max(n, 0)));
+}
+
+struct Client {
+  std::unique_ptr<Session> session;
+  double tokens = 0.0;  // rate-limit bucket
+  std::chrono::steady_clock::time_point refilled;
+  bool dropped = false;  // missed a frame: send an I frame when it catches up
+  int ahead = 0;         // frames sent early (speech start): skip that many ticks
+  std::int64_t ticks = 0;
+};
+
+// Where a worker thread's speech results go: the transport's loop, while the server lives.
+struct Mailbox {
+  std::mutex mutex;
+  WsTransport* transport = nullptr;
+};
+
+// "a=1&session=42&b" -> "42"; empty when absent.
+std::string queryValue(const std::string& resource, std::string_view key) {
+  const std::size_t query = resource.find('?');
+  if (query == std::string::npos) return {};
+  const std::string params = "&" + resource.substr(query + 1) + "&";
+  const std::string needle = "&" + std::string(key) + "=";
+  const std::size_t at = params.find(needle);
+  if (at == std::string::npos) return {};
+  const std::size_t begin = at + needle.size();
+  return params.substr(begin, params.find('&', begin) - begin);
+}
+
+std::optional<std::uint64_t> sessionNumber(const std::string& text) {
+  if (text.empty() || text.size() > 19 || text.find_first_not_of("0123456789") != std::string::npos)
+    return {};
+  return std::stoull(text);
+}
+
+}  // namespace
+
+std::filesystem::path snapshotPath(const std::filesystem::path& dir, std::uint64_t session) {
+  return dir / ("session-" + std::to_string(session) + ".json");
+}
+
+void writeSnapshot(const std::filesystem::path& dir, std::uint64_t session, const std::string& json) {
+  const std::filesystem::path target = snapshotPath(dir, session);
+  std::filesystem::path temporary = target;
+  temporary += ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << json << "\n";
+    out.flush();
+    if (!out) {
+      throw RuntimeError(errorText("agent::writeSnapshot", "cannot write " + temporary.string(),
+                                   "a writable state directory", std::strerror(errno)));
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, target, error);  // atomic: a reader sees the old or the new file
+  if (error) {
+    throw RuntimeError(errorText("agent::writeSnapshot", "cannot rename " + temporary.string(),
+                                 "a writable state directory", error.message()));
+  }
+}
+
+struct Server::Impl {
+  ServeConfig config;
+  SessionHooks* hooks = nullptr;
+  std::unique_ptr<WsTransport> transport;
+  std::shared_ptr<Mailbox> mailbox = std::make_shared<Mailbox>();
+  std::map<WsTransport::Id, Client> clients;
+  std::map<std::uint64_t, WsTransport::Id> by_session;
+  std::uint64_t next_id = 1;
+  std::atomic<std::uint64_t> dropped{0};
+  std::atomic<std::size_t> session_count{0};
+  std::int64_t snapshot_frames = 0;
+  bool snapshot_warned = false;
+  std::unique_ptr<ScriptWatcher> script;  // with config.script
+  std::shared_ptr<const Script> running;  // the last script that also fits the emotion model
+  std::int64_t ticks = 0;
+  std::string script_error;  // the last reload error reported
+
+  // Four times a second: a changed script goes to every session; a bad edit is reported once
+  // and the running script carries on.
+  void pollScript() {
+    if (!script || ++ticks % std::max(1, config.fps / 4) != 0) return;
+    if (auto reloaded = script->poll()) {
+      try {
+        checkScriptForModel(*reloaded, hooks ? hooks->emotionModel() : nullptr);
+      } catch (const InputError& error) {
+        script_error = error.what();
+        std::cerr << "mien serve: " << script_error << " (the previous script runs on)\n";
+        return;
+      }
+      std::cerr << "mien serve: reloaded " << config.script << "\n";
+      script_error.clear();
+      running = reloaded;
+      for (auto& [id, client] : clients) client.session->replaceScript(reloaded);
+    } else if (!script->error().empty() && script->error() != script_error) {
+      script_error = script->error();
+      std::cerr << "mien serve: " << script_error << " (the previous script runs on)\n";
+    }
+  }
+
+  int validate(const std::string& authorization, const std::string& resource) const {
+    if (clients.size() >= config.max_sessions) return 503;
+    if (!config.token.empty() && authorization != "Bearer " + config.token &&
+        queryValue(resource, "token") != config.token) {
+      return 401;
+    }
+    const std::string resume = queryValue(resource, "session");
+    if (!resume.empty()) {
+      const auto number = sessionNumber(resume);
+      if (!number || config.state_dir.empty()) return 404;
+      if (by_session.count(*number)) return 409;  // connected elsewhere
+      std::error_code error;
+      if (!std::filesystem::is_regular_file(snapshotPath(config.state_dir, *number), error)) return 404;
+    }
+    return 0;
+  }
+
+  void save(Session& session) {
+    if (config.state_dir.empty()) return;
+    try {
+      writeSnapshot(config.state_dir, session.id(), session.snapshot());
+      session.clearDirty();
+    } catch (const std::exception& error) {
+      if (!snapshot_warned) std::cerr << "mien serve: " << error.what() << "\n";
+      snapshot_warned = true;
+    }
+  }
+
+  // Sends what the session queued; frames are skipped for a slow client, which is closed when
+  // even its audio and events back up.
+  void flush(WsTransport::Id id, Client& client) {
+    std::vector<Outgoing>& outbox = client.session->outbox();
+    for (Outgoing& message : outbox) {
+      const std::size_t buffered = transport->buffered(id);
+      if (message.frame) {
+        if (buffered > config.max_buffered_bytes) {
+          client.dropped = true;  // a slow reader: skip its frame, never wait for it
+          ++dropped;
+          continue;
+        }
+      } else if (buffered > 4 * config.max_buffered_bytes) {
+        outbox.clear();
+        transport->close(id, 1008, "client too slow");
+        return;
+      }
+      if (message.binary) {
+        transport->sendBinary(id, reinterpret_cast<const std::uint8_t*>(message.data.data()),
+                              message.data.size());
+      } else {
+        transport->sendText(id, message.data);
+      }
+    }
+    outbox.clear();
+  }
+
+  void deliver(SpeechResult result) {
+    const auto found_session = by_session.find(result.session);
+    if (found_session == by_session.end()) return;  // gone
+    const WsTransport::Id id = found_session->second;
+    Client& client = clients.at(id);
+    if (client.session->startSpeech(std::move(result))) {
+      // The first speech frame and audio leave now, not at the next tick: one frame early.
+      step(id, client);
+      ++client.ahead;
+    }
+    flush(id, client);
+  }
+
+  void open(WsTransport::Id id, const std::string& resource) {
+    Client client;
+    const auto resume = sessionNumber(queryValue(resource, "session"));
+    const std::uint64_t number = resume ? *resume : next_id++;
+    client.session = std::make_unique<Session>(config, number, hooks, running);
+    if (resume) {
+      try {
+        std::ifstream in(snapshotPath(config.state_dir, number), std::ios::binary);
+        const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        client.session->restore(text, snapshotPath(config.state_dir, number).string());
+      } catch (const std::exception& error) {
+        transport->sendText(id, nlohmann::ordered_json{{"type", "error"}, {"error", error.what()}}.dump());
+        transport->close(id, 1011, "cannot resume session");
+        return;
+      }
+    }
+    std::weak_ptr<Mailbox> mailbox_ref = mailbox;
+    Impl* impl = this;
+    client.session->setSpeechDone([mailbox_ref, impl](SpeechResult result) {
+      const auto box = mailbox_ref.lock();
+      if (!box) return;
+      const std::lock_guard lock(box->mutex);
+      if (!box->transport) return;
+      auto shared = std::make_shared<SpeechResult>(std::move(result));
+      box->transport->post([impl, shared] { impl->deliver(std::move(*shared)); });
+    });
+    client.tokens = 2.0 * config.max_messages_per_second;
+    client.refilled = std::chrono::steady_clock::now();
+    std::string welcome = client.session->welcome();
+    if (resume) welcome.insert(welcome.size() - 1, ",\"resumed\":true");
+    transport->sendText(id, welcome);
+    const auto header = client.session->encoder().header();
+    transport->sendBinary(id, header.data(), header.size());
+    by_session[number] = id;
+    clients.emplace(id, std::move(client));
+    session_count = clients.size();
+  }
+
+  void close(WsTransport::Id id) {
+    const auto found = clients.find(id);
+    if (found == clients.end()) return;
+    save(*found->second.session);
+    by_session.erase(found->second.session->id());
+    clients.erase(found);
+    session_count = clients.size();
+  }
+
+  void message(WsTransport::Id id, const std::string& payload, bool binary) {
+    const auto found = clients.find(id);
+    if (found == clients.end()) return;
+    Client& client = found->second;
+    const auto now = std::chrono::steady_clock::now();
+    const double rate = config.max_messages_per_second;
+    client.tokens = std::min(
+        2.0 * rate, client.tokens + rate * std::chrono::duration<double>(now - client.refilled).count());
+    client.refilled = now;
+    std::string reply;
+    if (client.tokens < 1.0) {
+      reply = nlohmann::ordered_json{{"type", "error"},
+                                     {"error", errorText("agent::Server", "rate limit",
+                                                         "at most " + rateText(rate) + " messages per second",
+                                                         "more; message dropped")}}
+                  .dump();
+    } else if (binary) {
+      client.tokens -= 1.0;
+      reply = nlohmann::ordered_json{{"type", "error"},
+                                     {"error", errorText("agent::Session::handle", "message",
+                                                         "a JSON text message", "a binary one")}}
+                  .dump();
+    } else {
+      client.tokens -= 1.0;
+      reply = client.session->handle(payload);
+    }
+    transport->sendText(id, reply);
+    flush(id, client);
+    if (client.session->dirty()) save(*client.session);
+  }
+
+  void step(WsTransport::Id id, Client& client) {
+    if (client.dropped && transport->buffered(id) <= config.max_buffered_bytes) {
+      client.session->encoder().forceIntra();  // caught up: start again from an I frame
+      client.dropped = false;
+    }
+    client.session->tick();
+  }
+
+  void tick() {
+    pollScript();
+    for (auto& [id, client] : clients) {
+      ++client.ticks;
+      if (snapshot_frames > 0 &&
+          (client.ticks + static_cast<std::int64_t>(client.session->id())) % snapshot_frames == 0)
+        save(*client.session);
+      if (client.ahead > 0) {
+        --client.ahead;
+        continue;
+      }
+      step(id, client);
+      flush(id, client);
+    }
+  }
+};
+
+Server::Server(const ServeConfig& config, SessionHooks* hooks) : impl_(std::make_unique<Impl>()) {
+  if (!isLoopback(config.host) && config.token.empty()) {
+    throw InputError(errorText("agent::Server", "token",
+                               "a token when binding " + config.host + " (not loopback)", "none"));
+  }
+  if (config.fps != 25 && config.fps != 30 && config.fps != 60) {
+    throw InputError(errorText("agent::Server", "fps", "25, 30 or 60", std::to_string(config.fps)));
+  }
+  impl_->config = config;
+  impl_->hooks = hooks;
+  if (!config.script.empty()) {  // InputError for a bad script
+    impl_->script = std::make_unique<ScriptWatcher>(config.script);
+    checkScriptForModel(*impl_->script->current(), hooks ? hooks->emotionModel() : nullptr);
+    impl_->running = impl_->script->current();
+  }
+  if (!config.state_dir.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(config.state_dir, error);
+    if (!std::filesystem::is_directory(config.state_dir, error)) {
+      throw RuntimeError(
+          errorText("agent::Server", "state_dir", "a directory it can create or use", config.state_dir));
+    }
+    // New sessions never reuse the number of one that may still resume.
+    for (const auto& entry : std::filesystem::directory_iterator(config.state_dir, error)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("session-", 0) != 0 || entry.path().extension() != ".json") continue;
+      if (const auto number = sessionNumber(name.substr(8, name.size() - 8 - 5)))
+        impl_->next_id = std::max(impl_->next_id, *number + 1);
+    }
+    impl_->snapshot_frames = std::max<std::int64_t>(1, std::llround(config.snapshot_period * config.fps));
+  }
+  Impl* impl = impl_.get();
+  WsTransport::Handlers handlers;
+  handlers.validate = [impl](const std::string& authorization, const std::string& resource) {
+    return impl->validate(authorization, resource);
+  };
+  handlers.open = [impl](WsTransport::Id id, const std::string& resource) { impl->open(id, resource); };
+  handlers.close = [impl](WsTransport::Id id) { impl->close(id); };
+  handlers.message = [impl](WsTransport::Id id, const std::string& payload, bool binary) {
+    impl->message(id, payload, binary);
+  };
+  handlers.tick = [impl] { impl->tick(); };
+  impl_->transport = std::make_unique<WsTransport>(std::move(handlers), config.max_message_bytes,
+                                                   std::chrono::nanoseconds(1'000'000'000LL / config.fps));
+  impl_->mailbox->transport = impl_->transport.get();
+}
+
+Server::~Server() {
+  {
+    const std::lock_guard lock(impl_->mailbox->mutex);
+    impl_->mailbox->transport = nullptr;
+  }
+  for (auto& [id, client] : impl_->clients) impl_->save(*client.session);
+}
+
+std::uint16_t Server::listen() {
+  std::string error;
+  const std::string host = impl_->config.host == "localhost" ? "127.0.0.1" : impl_->config.host;
+  const std::uint16_t port =
+      impl_->transport->listen(host, static_cast<std::uint16_t>(impl_->config.port), error);
+  if (port == 0) {
+    throw RuntimeError(
+        errorText("agent::Server::listen",
+                  "cannot listen on " + impl_->config.host + ":" + std::to_string(impl_->config.port),
+                  "a free address and port", error));
+  }
+  return port;
+}
+
+void Server::run() {
+  impl_->transport->run();
+}
+void Server::stop() {
+  impl_->transport->stop();
+}
+std::size_t Server::sessionCount() const {
+  return impl_->session_count;
+}
+std::uint64_t Server::framesDropped() const {
+  return impl_->dropped;
+}
+
+// --- stdin/stdout -------------------------------------------------------------------------------
+
+void serveJsonLines(const ServeConfig& config, std::istream& in, std::ostream& out, std::int64_t frames,
+                    SessionHooks* hooks) {
+  std::unique_ptr<ScriptWatcher> script;
+  if (!config.script.empty()) {
+    script = std::make_unique<ScriptWatcher>(config.script);
+    checkScriptForModel(*script->current(), hooks ? hooks->emotionModel() : nullptr);
+  }
+  Session session(config, 1, hooks, script ? script->current() : nullptr);
+  (void)session.handle(R"({"type":"set_format","format":"json","audio":"base64"})");  // text lines only here
+  session.outbox().clear();
+  const auto drain = [&] {
+    for (const Outgoing& message : session.outbox()) out << message.data << "\n";
+    session.outbox().clear();
+  };
+  // Shared with the reader thread, which may outlive this call while blocked on input.
+  struct Inbox {
+    std::mutex mutex;
+    std::deque<std::string> lines;
+    bool ended = false;
+  };
+  auto inbox = std::make_shared<Inbox>();
+  std::thread reader([inbox, &in] {
+    std::string line;
+    while (std::getline(in, line)) {
+      const std::lock_guard lock(inbox->mutex);
+      inbox->lines.push_back(line);
+    }
+    const std::lock_guard lock(inbox->mutex);
+    inbox->ended = true;
+  });
+  out << session.welcome() << "\n";
+  const auto period = std::chrono::nanoseconds(1'000'000'000LL / config.fps);
+  auto next = std::chrono::steady_clock::now();
+  bool done = false;
+  for (std::int64_t frame = 0; frames <= 0 || frame < frames; ++frame) {
+    std::deque<std::string> batch;
+    {
+      const std::lock_guard lock(inbox->mutex);
+      batch.swap(inbox->lines);
+      done = inbox->ended;
+    }
+    for (const std::string& line : batch) {
+      if (line.empty()) continue;
+      out << session.handle(line) << "\n";
+      drain();
+    }
+    if (done && frames <= 0 && !session.timeline().speaking() &&
+        !(session.script() && session.script()->busy()))
+      break;  // input over, speech and script reactions finished
+    if (script && frame % std::max(1, config.fps / 4) == 0) {
+      if (auto reloaded = script->poll()) {
+        try {
+          checkScriptForModel(*reloaded, hooks ? hooks->emotionModel() : nullptr);
+          session.replaceScript(reloaded);
+        } catch (const InputError& error) {
+          std::cerr << "mien serve: " << error.what() << " (the previous script runs on)\n";
+        }
+      }
+    }
+    session.tick();
+    drain();
+    out.flush();
+    next += period;
+    std::this_thread::sleep_until(next);
+  }
+  out.flush();
+  {
+    const std::lock_guard lock(inbox->mutex);
+    done = inbox->ended;
+  }
+  if (done) {
+    reader.join();
+  } else {
+    reader.detach();  // blocked on input: it owns its state and ends with the process
+  }
+}
+
+}  // namespace mien::agent::serve

@@ -1,0 +1,216 @@
+// One chatbot front-end's session of the `mien serve` protocol, independent of the transport:
+// the WebSocket server (server.h) and the stdin/stdout JSON-lines mode both drive it.
+// Messages, stream and examples: agent/docs/protocol.md.
+//
+// A session owns a Timeline (behaviour, layers, clock), a FapStreamEncoder and, when its hooks
+// provide an emotion model, an emotion::Engine (emotion/engine.h) that `event`, `set_emotion` and
+// the emotion marks of `say` drive and whose expression and mood feed the timeline. Without an
+// emotion model, `set_emotion` sets plain arousal and valence (FixedAffect). Speech comes from
+// SessionHooks::say (agent/serve/agent_services.h connects speech/ and espeak-ng); the session plays
+// the result: mouth FAPs through the timeline, audio chunks, viseme and word events.
+//
+// With a dialogue script, the session runs a ScriptRunner whose say/event/expression/gesture take
+// the same paths as those messages; `input` and `event` messages feed it, and snapshots keep its
+// scene and variables.
+//
+// Everything a session sends besides replies goes through its outbox (outbox()), filled by
+// tick(), startSpeech() and handle(); the owner drains it after each call, in order.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "agent/emotion_port.h"
+#include "agent/fap_stream.h"
+#include "agent/live_agent.h"
+#include "agent/script.h"
+#include "agent/timeline.h"
+#include "emotion/engine.h"
+#include "speech/speak.h"
+
+namespace mien::agent::serve {
+
+struct ServeConfig {
+  std::string host = "127.0.0.1";               // bind address
+  int port = 8765;                              // 0 picks a free port
+  std::string token;                            // required from clients when set; must be set off loopback
+  int fps = 25;                                 // 25, 30 or 60
+  std::size_t max_message_bytes = 64 * 1024;    // larger messages close the connection (1009)
+  double max_messages_per_second = 20.0;        // per client, burst of twice that
+  std::size_t max_buffered_bytes = 256 * 1024;  // per client; frames are dropped beyond it
+  std::size_t max_sessions = 1000;
+  std::string voice = "en";             // espeak-ng voice of `say` unless the message names one
+  std::string emotion_model = "occ";    // shipped name or YAML file; "none": plain arousal/valence
+  std::string personality = "average";  // shipped name or YAML file
+  double audio_lead = 0.2;              // seconds of audio sent ahead of the frames
+  double state_period = 1.0;            // seconds between pushed `state` messages; 0: none
+  std::string state_dir;                // where sessions snapshot their state; empty: nowhere
+  double snapshot_period = 5.0;         // seconds between snapshots of a session (also on change)
+  std::string script;                   // dialogue script every session runs; empty: none
+  BehaviourConfig behaviour;
+  void describe(config::Schema& s);
+};
+
+// Plain arousal and valence (-1..1) as an emotion port: what `set_emotion` sets without a model.
+class FixedAffect final : public EmotionPort {
+ public:
+  void advance(double) override {}
+  void expression(LayerFrame& out) const override { out.weight = 0.0f; }
+  float arousal() const override { return arousal_; }
+  float valence() const override { return valence_; }
+  void set(float arousal, float valence) {
+    arousal_ = arousal;
+    valence_ = valence;
+  }
+
+ private:
+  float arousal_ = 0.0f, valence_ = 0.0f;
+};
+
+// One utterance to synthesise.
+struct SpeechRequest {
+  std::uint64_t session = 0;
+  std::uint32_t utterance = 0;  // per session, from 1
+  speech::TtsRequest tts;
+  speech::ExpressionInput expression;  // the expression it starts under, shaped for articulation
+  int fps = 25;
+};
+
+// What synthesis gave: the speech (audio, timings, mouth FAPs at the session's rate), or why not.
+struct SpeechResult {
+  std::uint64_t session = 0;
+  std::uint32_t utterance = 0;
+  std::shared_ptr<const speech::Speech> speech;  // null when synthesis failed
+  std::string error;                             // the error text when it failed
+  double synthesis_seconds = 0.0;                // wall time of speech::speak
+};
+using SpeechDone = std::function<void(SpeechResult)>;
+
+// What a session cannot do alone: synthesis, and the emotion model its engine runs.
+class SessionHooks {
+ public:
+  virtual ~SessionHooks() = default;
+  // Starts synthesising `request`. `done` gets the result, later and possibly on another thread
+  // (the server posts it to its loop), or before say() returns. Returns false when speech is not
+  // available; the client is then told so.
+  virtual bool say(const SpeechRequest& request, SpeechDone done) = 0;
+  // The model (outliving every session) and personality of each session's emotion engine, or
+  // nullptr for no engine.
+  virtual const emotion::Model* emotionModel() const { return nullptr; }
+  virtual std::span<const double> personality() const { return {}; }
+  // The expression `engine` shows now, as speech takes it (articulation styles of speech/).
+  virtual speech::ExpressionInput speakingExpression(const emotion::Engine& engine) const {
+    return speech::expressionFromFaps(engine.expressionFaps());
+  }
+};
+
+// A message for the client: a text (JSON) or a binary (compact frame, audio chunk) message.
+struct Outgoing {
+  bool binary = false;
+  std::string data;
+  bool frame = false;  // a FAP frame: the one kind a slow client may miss
+};
+
+class Session {
+ public:
+  // With a `script`, the session runs its own ScriptRunner on it (protocol.md "Dialogue scripts"),
+  // entering the start scene at its first tick unless restore() put it somewhere.
+  Session(const ServeConfig& config, std::uint64_t id, SessionHooks* hooks = nullptr,
+          std::shared_ptr<const Script> script = nullptr);
+  ~Session();
+
+  // Handles one client message (JSON text) and returns the one JSON reply. Never throws.
+  std::string handle(std::string_view message);
+  // Advances one frame; queues the frame (compact or JSON), due audio, viseme, word, speech_end
+  // and state messages in the outbox, in that order. Returns the frame.
+  const face::FapFrame& tick();
+  // Plays a synthesis result from the next frame, if it is the utterance the session waits for
+  // (an interrupted or replaced one is dropped). Queues speech_start (or speech_error). Returns
+  // true when speech started. Call on the session's thread.
+  bool startSpeech(SpeechResult result);
+  // Where SessionHooks::say results go; by default straight to startSpeech() (same thread).
+  void setSpeechDone(SpeechDone done) { speech_done_ = std::move(done); }
+
+  std::vector<Outgoing>& outbox() { return outbox_; }
+
+  // The frame as the client asked for it: a compact packet, or a JSON text.
+  bool compact() const { return compact_; }
+  std::span<const std::uint8_t> compactFrame(const face::FapFrame& frame) { return encoder_.encode(frame); }
+  std::string jsonFrame(const face::FapFrame& frame) const;
+  FapStreamEncoder& encoder() { return encoder_; }
+  // The first message of a connection: {"type":"welcome", ...}.
+  std::string welcome() const;
+
+  std::uint64_t id() const { return id_; }
+  Timeline& timeline() { return timeline_; }
+  emotion::Engine* engine() { return engine_.get(); }
+  std::string state() const;  // the `state` message
+  // The session's script runner; nullptr without a script.
+  const ScriptRunner* script() const { return runner_.get(); }
+  // A reloaded script (ScriptWatcher): ScriptRunner::replace. Ignored without a script.
+  void replaceScript(std::shared_ptr<const Script> script);
+
+  // Persistence (protocol.md "Persistence"): the session's state as JSON: clock, emotion engine
+  // state (emotion/state_json.h), affect, liveliness, formats. restore() takes it back; throws
+  // InputError naming `source` and the field.
+  std::string snapshot() const;
+  void restore(std::string_view json, std::string_view source);
+  // True when a message changed the state since the last snapshot (clearDirty() after saving).
+  bool dirty() const { return dirty_; }
+  void clearDirty() { dirty_ = false; }
+
+ private:
+  struct Playback;
+  class ScriptBridge;
+  // Starts `utterance` as the `say` message does; returns its number, 0 when nothing is spoken
+  // (no speech hooks or no text). Throws (a bad-message error) for an emotion mark the model lacks.
+  std::uint32_t speak(const MarkedText& utterance, const std::string& voice);
+  void scriptError(std::string text);        // queues {"type":"script_error", ...}
+  void stopSpeech(std::string_view reason);  // ends the pending and the playing utterance
+  void endPending(std::string_view reason);  // ends the one being synthesised
+  void queueText(std::string text) { outbox_.push_back({false, std::move(text)}); }
+  void queueAudio(std::int64_t end_sample);
+  // The emotion marks of `utterance`, checked against the model (none without an engine).
+  std::vector<Mark> emotionMarks(const MarkedText& utterance) const;
+  void impulse(std::size_t emotion, float intensity);
+
+  ServeConfig config_;
+  std::uint64_t id_;
+  SessionHooks* hooks_;
+  Timeline timeline_;
+  FixedAffect affect_;
+  std::unique_ptr<emotion::Engine> engine_;
+  std::unique_ptr<EngineEmotion> engine_port_;
+  int arousal_axis_ = -1, valence_axis_ = -1;  // mood axes of set_emotion's arousal and valence
+  std::vector<std::string> goals_;             // goal names of `event` messages -> prospect ids
+  FapStreamEncoder encoder_;
+  bool compact_ = true;
+  enum class AudioFormat : std::uint8_t { kBinary, kBase64, kOff } audio_ = AudioFormat::kBinary;
+  std::uint32_t last_utterance_ = 0;     // the last one asked for
+  std::uint32_t pending_utterance_ = 0;  // being synthesised; 0 for none
+  std::string pending_text_;
+  std::vector<Mark> pending_marks_;  // emotion marks of the pending utterance
+  std::unique_ptr<Playback> playback_;
+  SpeechDone speech_done_;
+  std::vector<Outgoing> outbox_;
+  std::int64_t state_every_ = 0;  // frames between pushed states; 0: none
+  std::unique_ptr<ScriptBridge> script_host_;
+  std::unique_ptr<ScriptRunner> runner_;
+  bool script_started_ = false;
+  bool script_speaking_ = false;  // the runner waits for an utterance it started
+  bool dirty_ = false;
+};
+
+// Checks what a script asks of the emotion model of `mien serve` sessions: emotion marks of
+// `say`, `expression` names and `event` values. Throws InputError with the reaction's
+// file:line:column. Nothing to check without a model.
+void checkScriptForModel(const Script& script, const emotion::Model* model);
+
+// The binary audio chunk header (protocol.md "Audio chunks"): 16 bytes, then mono 16-bit PCM.
+inline constexpr std::size_t kAudioHeaderBytes = 16;
+
+}  // namespace mien::agent::serve

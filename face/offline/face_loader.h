@@ -1,0 +1,80 @@
+// Loading a face: any supported file (or the built-in head) into a FaceModel in the neutral pose,
+// with its feature points (FDPs) placed on vertices and its sub-meshes given roles.
+//
+// loadFaceModel(spec):
+//   "default"        the built-in head (face/offline/default_head.h)
+//   *.gltf, *.glb    glTF 2.0 through tinygltf: every triangle primitive of every mesh node becomes a
+//                    sub-mesh (named after the node, or the mesh, then "_<primitive>" if it has several),
+//                    node transforms applied. FDPs from a sidecar (below).
+//   *.obj            Wavefront OBJ: each `o` (or `g`) starts a sub-mesh; polygons are triangulated as
+//                    fans; v/vt/vn indices (also negative) accepted, only positions kept. FDPs from a sidecar.
+//   *.fdp            an Xface face package: the XML FDP file (version 0.2) plus the VRML 2.0 mesh its
+//                    <source><entity alias="Rest"><mesh file=...> names (one sub-mesh per IndexedFaceSet,
+//                    named after its DEF). See xface.h for the conventions.
+//   *.wrl            a VRML mesh with an Xface .fdp of the same stem next to it.
+//   *.wfm            Candide-3, with its FDP table (CSV "fdp,candide_vertices,note"): the sidecar option,
+//                    else mpeg4_fdp_to_candide3_vertex.csv next to the model. One skin mesh, no eyes.
+//
+// The FDP sidecar (JSON) of a glTF or OBJ model; by default <model stem>.fdp.json next to the model
+// (head.obj -> head.fdp.json), or the path given in FaceLoadOptions::fdp_sidecar:
+//
+//   {
+//     "feature_points": {
+//       "2.1": {"mesh": "head", "vertex": 1043},   // mesh by name ...
+//       "3.5": {"mesh": 1, "vertex": 0},           // ... or by index (load order, see `mien face info`)
+//       "9.3": 5120                                // a plain vertex index: only for one-mesh models
+//     },
+//     "roles": {"eye.L": "left_eye", "Teeth_low": "lower_teeth"}   // optional, by sub-mesh name
+//   }
+//
+// Every key is checked: an id that is not one of the 84 MPEG-4 FDPs, a mesh that does not exist, a
+// vertex index out of range or an unknown key is an InputError naming the sidecar and the field.
+//
+// Roles not given are guessed from sub-mesh names (case-insensitive): "tongue"; "teeth"/"tooth" with
+// "up"/"top" or "low"/"bot"; "eye"/"pupil"/"iris" with "left"/"right" (or a trailing l/r) and else the
+// side of the mesh's centre (+x is the face's left); "hair", "brow", "blow", "lash", "lid", "throat",
+// "cavity", "beard" -> other; anything else is skin.
+//
+// Errors: InputError (bad file: the message names the file and the line or field) or RuntimeError
+// (unreadable file), in the wording of config/error.h. Warnings, one line each, go to `warnings`
+// (when given): degenerate or non-manifold geometry (which is kept, or for triangles that repeat a
+// vertex, dropped), FDPs that Xface places on several meshes, FDPs guessed (Song's 9.15), missing
+// rigid parts (one warning for all: their FAPs do nothing).
+//
+// Every model returned has normals, FDPs sorted and valid, and MPEG-4 axes (see face_model.h).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "face/face_model.h"
+
+namespace mien::face::offline {
+
+struct FaceLoadOptions {
+  std::filesystem::path fdp_sidecar;  // glTF/OBJ sidecar (empty: <stem>.fdp.json beside the model); .wfm FDP table
+};
+
+FaceModel loadFaceModel(const std::string& spec, std::vector<std::string>* warnings = nullptr);
+FaceModel loadFaceModel(const std::string& spec, const FaceLoadOptions& options, std::vector<std::string>* warnings);
+
+// The format readers behind loadFaceModel, for callers that know the format. They return the
+// geometry with feature points, before the common finishing steps (roles, checks, normals).
+FaceModel readObj(const std::filesystem::path& file);
+FaceModel readGltf(const std::filesystem::path& file);
+FaceModel readXfacePackage(const std::filesystem::path& fdp_file, std::vector<std::string>& warnings);
+FaceModel readCandide(const std::filesystem::path& wfm, const std::filesystem::path& fdp_table,
+                      std::vector<std::string>& warnings);
+
+// Applies an FDP sidecar (format above) to `model`. Throws InputError naming `sidecar` and the field.
+void applyFdpSidecar(FaceModel& model, const std::filesystem::path& sidecar);
+
+// The role a sub-mesh name suggests, or nullopt for "no idea" (the loader then decides).
+std::optional<PartRole> guessRole(std::string_view mesh_name);
+
+// Writes the model as OBJ: one `o` per sub-mesh, vertices in their original order, 1-based indices
+// counted over the whole file. Throws RuntimeError when the file cannot be written.
+void writeObj(const FaceModel& model, const std::filesystem::path& file);
+
+}  // namespace mien::face::offline

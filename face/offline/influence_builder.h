@@ -1,0 +1,161 @@
+// The offline influence builder: which vertices follow which feature point, with what weight.
+//
+// Algorithm: Garchery, Egges and Magnenat-Thalmann 2005 §2.2, as issue 3 §3 states it.
+//   * Metric: the shortest path along mesh edges (geodesic.h), limited to a radius.
+//   * Three passes, one per displacement axis; a pass uses only the FDPs that some FAP moves
+//     along its axis (the paper's Figure 3), e.g. 2.4 is in the x pass (FAP 6) and the y pass
+//     (FAP 12) but not the z pass. Added (not in the paper): anchors, FDPs that no FAP moves
+//     along the axis but that bound its regions as fellows that stay still (their share of a
+//     vertex's weight moves nothing, their own vertex stays put): in the y pass the eye corners
+//     3.7, 3.8, 3.11, 3.12 and the hairline 11.1-11.3, in the x pass the eye corners and the
+//     middle and outer brows 4.3-4.6. Without them a closing lid dragged the eye's corners down
+//     (folding the lower lid there), raised brows dragged the whole forehead up to the scalp in
+//     ripples, and squeezed brows (FAPs 37, 38 move 4.1, 4.2 along x, the only x FDPs up there)
+//     dragged the outer eye corners along.
+//   * Influencing FDPs of a vertex P: from the candidates, take the closest F; drop every
+//     candidate G beyond the plane through F perpendicular to P->F, i.e. (G - F)·(F - P) > 0;
+//     take the next closest of those left; repeat until none remain.
+//   * Balanced distance d = Σ dᵢ·cos θᵢ / Σ cos θᵢ; weight Wᵢ = sin(π/2 · (1 - dᵢ/d)), clamped to
+//     [0, 1]. This is InfluenceOptions::Weights::kPaper. The default, kNearestFellow, keeps the
+//     sine but bounds each reach by the nearest fellow instead of the cosine-weighted mean and
+//     shares a vertex by W² (below): with the mean, the weights of FDPs that move together do not
+//     sum to 1 near each of them, so a vertex next to one FDP followed it only partly and large
+//     FAPs folded the skin there.
+//
+// The choices the paper leaves open, and what each is meant to give (tests/face/influence_test.cpp
+// checks every one):
+//   * Positions are seen from P in one metric: each candidate at its Euclidean direction from P but
+//     at its path length (a geodesic polar map about P). The plane test reads "drop G when
+//     d_G cos θ_GF > d_F"; with raw Euclidean positions it would disagree with the path lengths by
+//     the detour factor of the mesh and cut regions where the distances say nothing.
+//   * What θᵢ is measured against, and which dᵢ the balance uses: as in the method's origin
+//     (Kshirsagar, Garchery and Magnenat-Thalmann 2001, "Feature point based mesh deformation
+//     applied to MPEG-4 facial animation"), the weight of F_k at P balances F_k's fellows in the
+//     set: d = Σ d_ki cos θ_ki / Σ cos θ_ki, with d_ki the path length from F_k to fellow F_i and
+//     θ_ki the angle at F_k between P and F_i, over the fellows on P's side (cos θ_ki > 0); then
+//     W_k = sin(π/2 · (1 - d_kP/d)). So d is how far F_k's region reaches in P's direction: the
+//     weight is 1 at F_k, falls with distance and reaches 0 at the fellows (on the segment between
+//     two FDPs the two weights are sin and cos of the same angle). Measuring θ at P against the
+//     closest FDP instead (the other reading) makes the weight small right next to an FDP whose
+//     fellows lie sideways, and we measured fields that rise away from their FDP.
+//   * The reach d (kNearestFellow, the default): over the same fellows, d = min d_ki / cos θ_ki,
+//     where P's direction from F_k meets the plane through fellow F_i normal to F_k -> F_i. So W_k
+//     is exactly 0 at every fellow (the mean reached past them: next to the default head's mouth
+//     corner 2.4, the region of 2.6, 14.5 mm away, still had W = 0.83 and took half the vertex),
+//     falls with distance, and on the segment between two FDPs the shares are sin² and cos² of one
+//     angle, which sum to 1 (the paper's divided sin and cos do not: 0.5 each at the midpoint,
+//     but 0.71 / 0.29 at a quarter against sin² 0.85 / 0.15). With no fellow on P's side the
+//     outward reach below applies, and d changes continuously as a fellow turns sideways (d_ki /
+//     cos θ grows without bound).
+//   * Shares (kNearestFellow): a vertex's total share is min(1, Σ W_k), split in proportion to W_k²
+//     (kPaper: each W_k divided by Σ W_k when that passes 1). The nearest FDP, whose W is near 1,
+//     keeps its vertex; the total, and so the motion when all move together, is unchanged.
+//   * FDPs on one vertex that play the same part in every pass (Song's 2.4 and 8.3, 2.5 and 8.4)
+//     are one point: the lowest id gets the regions, and an override of another edits them too.
+//     The deformer moves that point by the mean of the non-zero FAPs on it (face/deformer.h). Two
+//     regions on one vertex would each have taken half of every vertex round it (a cusp) and moved
+//     it twice as far when both FAPs act, as an expression sets them.
+//   * A vertex on an FDP's own vertex belongs to that FDP alone: weight 1 there, 0 for the others.
+//     So a FAP moves its FDP exactly.
+//   * A single candidate, or no fellow on P's side (P beyond the feature points' hull, under the
+//     chin say): the balance has nothing to weigh, so d is the outward reach R_out, the search
+//     radius (or the path to the nearest other FDP of the pass when that is longer). The region
+//     fades out beyond the hull instead of stopping, and slowly: with the nearest FDP's distance
+//     (our first choice) a brow raised by 600 ENS or a jaw opened by 700 MNS folded the skin above
+//     the brow and under the chin. Fellows only partly on P's side (Σ cos θ_ki < 1, P near the
+//     edge of the hull) hand the rest of the balance to R_out: d = Σ d_ki cos θ_ki + R_out (1 - Σ
+//     cos θ_ki), so d does not jump where the last fellow turns sideways.
+//   * The jaw (not in the paper: MPEG-4 leaves opening the lips to the lip FAPs, but a lower lip
+//     that stays while the chin drops stretches the skin between them until it folds, and the lips
+//     would not part): 2.1's regions (moved by open_jaw 3, thrust_jaw 14, shift_jaw 15 only) are
+//     replaced by the jaw's field, the share of the jaw FDPs (2.1, 2.3, 2.8, 2.9, 2.10, 8.2, 8.7,
+//     8.8) in P's y-pass weights, faded beyond the hull: w = S_jaw / S_all * min(1, 1.5 S_all).
+//     It is 1 on the lower lip and the chin, 0 on the upper lip and at the lip corners, so the
+//     lips part when the jaw opens and the lip FAPs move the lower lip relative to the jaw. (Adding
+//     the jaw's motion to each lower-lip FDP instead folded the skin at each one: the paper's
+//     weights of FDPs moving together sum to less than 1 between them, 0.76 under 8.2.)
+//   * Overlapping regions add their displacements at run time (each FAP moves its FDP
+//     independently, as MPEG-4 defines). So that regions of FDPs moving together never push a
+//     vertex past them, the weights of a vertex in one pass are divided by their sum when it
+//     exceeds 1 (FDP vertices excepted): the motion is then a convex combination of the FDPs'.
+//   * Skin: sub-meshes with role kSkin get the regions of the FDPs placed on them, except the
+//     tongue's group 6; the tongue mesh gets the regions of group 6 only. Regions never cross
+//     sub-meshes (paths run along one mesh's edges). Every other part is rigid, except where it
+//     lies on the skin (attach_es): eyelashes and the like then follow the skin under them.
+//   * Radius limit: FDPs farther than `radius_es` eye separations (ES0) along the mesh do not
+//     count as candidates; it bounds cost and keeps ears from reaching round the back of the head.
+//     It is measured in FAPU, so it scales with the face, not with the mesh density.
+// Then the umbrella smoothing (smoothing_es, see InfluenceOptions); with kNearestFellow it fades
+// out towards the FDPs of the pass (smoothstep of the path to the nearest, over the smoothing
+// length), where the built weights are smooth already and the pinned FDP vertex turned smoothing
+// into a cusp. Weights under kMinWeight are dropped.
+//
+// Measured, kPaper -> kNearestFellow, on the default head / Song (both with the anchors and the
+// merged FDPs above). The six Ekman expressions at full weight, the fold guard's smallest region
+// scale (joy, sadness, anger, fear, disgust, surprise; 1 = the guard did nothing):
+// 0.39 0.48 0.41 0.43 0.74 0.56 -> 0.81 1 1 1 1 1, and on Song 0.23 0.06 0.08 0.41 0.06 0.57 ->
+// 1 1 0.14 1 1 0.31 (Song's anger folded one sliver triangle at each outer eye corner, 3 % as high
+// as it is long: 0.57 since the guard lets slivers turn over within their thinness,
+// FaceDeformer::kSliverAspect; surprise folds a fan of small triangles there). The shared .fap files (1,145 frames), guard off: frames that turn a triangle
+// over 738 -> 326 / 973 -> 628; (triangle, frame) pairs 33,677 -> 64,832 / 14,256 -> 9,152. On the
+// default head the pairs grow, almost all in Crystal TTVS interpolation_emot.fap (29,196 ->
+// 58,686), whose values no face can follow (eyeball yaw of 600,000 AU, brows squeezed past each
+// other): where a frame asks too much, the sharper regions turn more triangles at once.
+//
+// Rigid parts (RigidParts in face/influence_table.h): eye centres are their meshes' bounding-box
+// centres; the jaw pivot is the midpoint of 10.9 and 10.10 (where the ears meet the face, near the
+// jaw joint) when both exist, else 2.1 + (0, 1, -1.2) * ES0; the neck pivot is 7.1, else the bottom
+// centre of the skin's bounding box. A missing eye, lower teeth or tongue mesh (or FDP 2.1) adds one
+// warning to InfluenceTable::warnings() and its FAPs do nothing.
+//
+// Overrides (influence_overrides.h) are applied last: reach scales Rᵢ and the dᵢ/d ratio of their
+// FDP, then excluded vertices are removed and set weights replace the automatic ones.
+#pragma once
+
+#include "face/offline/influence_overrides.h"
+#include "face/face_model.h"
+#include "face/influence_table.h"
+
+namespace mien::face::offline {
+
+struct InfluenceOptions {
+  static constexpr float kMinWeight = 1e-3f;
+  // How far a region reaches and how overlapping weights share a vertex (see the header).
+  //   kPaper: the paper's balanced distance, shares divided by their sum past 1, plain smoothing.
+  //   kNearestFellow (default): the nearest fellow's plane bounds the reach, shares split by W²,
+  //   smoothing faded near the FDPs. It folds far less (numbers in the header).
+  enum class Weights { kPaper, kNearestFellow };
+  Weights weights = Weights::kNearestFellow;
+  float radius_es = 1.0f;           // candidate search radius, in ES0 (= 1024 ES) along edges
+  // Umbrella smoothing of each region after the build: not in the paper. Its set selection is
+  // discrete, so weights jump between some neighbouring vertices (Influence.MostlyContinuous...)
+  // and large FAPs fold the skin there. The umbrella operator diffuses over about
+  // edge * sqrt(passes), so the number of passes follows the mesh: passes = round((L / e)^2) with
+  // L = smoothing_es * ES0 and e the mesh's mean edge length, at most kMaxSmoothingPasses (a fixed
+  // count made a mesh twice as dense smooth half as far: p95 of the density test 12.5 % against
+  // 7.7 %). The default L gives 4 passes on the procedural face at 41 columns, 13 on the default
+  // head, 3 on Song. 0 = the paper's weights.
+  static constexpr int kMaxSmoothingPasses = 24;  // bounds the build's cost on dense meshes
+  float smoothing_es = 0.19f;
+  // Parts on the skin (face/offline/skin_attachment.h): a connected piece of an `other` mesh lying
+  // wholly within this many ES0 of the skin follows the skin under it. 0 = every `other` part rigid.
+  float attach_es = 0.2f;
+  InfluenceOverrides overrides;     // designer edits, applied after the automatic build
+};
+
+// Builds the influence table of `model`. Throws InputError when FAPU cannot be measured
+// (computeFapu), or an override names an FDP the model lacks, an axis, mesh or vertex out of range.
+InfluenceTable buildInfluence(const FaceModel& model, const InfluenceOptions& options = {});
+
+// Statistics for `mien face influence` and the benchmarks.
+struct InfluenceStats {
+  std::size_t regions = 0, entries = 0;
+  std::size_t influenced_vertices = 0;   // vertices in at least one region
+  double influences_per_vertex = 0;      // mean (FDP, axis) regions per influenced vertex
+  std::size_t max_influences = 0;        // most regions on one vertex
+  double vertices_per_region = 0;        // mean entries per region
+  std::size_t max_region = 0;            // largest region
+};
+InfluenceStats influenceStats(const InfluenceTable& table);
+
+}  // namespace mien::face::offline

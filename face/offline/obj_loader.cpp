@@ -1,0 +1,108 @@
+// Wavefront OBJ: positions and faces; `o` or `g` starts a sub-mesh. Everything else (vt, vn,
+// materials, smoothing groups) is skipped: the face rig needs only the surface.
+#include <charconv>
+#include <fstream>
+
+#include "config/error.h"
+#include "face/offline/face_loader.h"
+
+namespace mien::face::offline {
+namespace {
+
+constexpr const char* kReader = "face::offline::readObj";
+
+[[noreturn]] void fail(const std::filesystem::path& file, int line, std::string_view what, std::string_view expected,
+                       std::string_view got) {
+  throw InputError(placeText(file.string(), line, 0, errorText(kReader, what, expected, got)));
+}
+
+std::vector<std::string_view> split(std::string_view text) {
+  std::vector<std::string_view> tokens;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    while (i < text.size() && (text[i] == ' ' || text[i] == '\t' || text[i] == '\r')) ++i;
+    std::size_t j = i;
+    while (j < text.size() && text[j] != ' ' && text[j] != '\t' && text[j] != '\r') ++j;
+    if (j > i) tokens.push_back(text.substr(i, j - i));
+    i = j;
+  }
+  return tokens;
+}
+
+}  // namespace
+
+FaceModel readObj(const std::filesystem::path& file) {
+  std::ifstream stream(file, std::ios::binary);
+  if (!stream) {
+    throw InputError(errorText(kReader, "cannot read file " + file.string(), "a readable .obj file", "no such file"));
+  }
+  FaceModel model;
+  model.name = file.stem().string();
+  std::vector<glm::vec3> positions;  // the file's global vertex list
+  // Per sub-mesh: global index -> local index.
+  struct Open {
+    std::vector<std::int64_t> local;
+  };
+  std::vector<Open> open;
+  const auto startMesh = [&](std::string name) {
+    model.meshes.push_back(SubMesh{.name = std::move(name)});
+    open.push_back({});
+  };
+  std::string line;
+  int number = 0;
+  while (std::getline(stream, line)) {
+    ++number;
+    const auto tokens = split(line);
+    if (tokens.empty() || tokens[0][0] == '#') continue;
+    const std::string_view kind = tokens[0];
+    if (kind == "v") {
+      if (tokens.size() < 4) fail(file, number, "vertex", "3 coordinates", std::to_string(tokens.size() - 1));
+      glm::vec3 p;
+      for (int k = 0; k < 3; ++k) {
+        const std::string_view t = tokens[k + 1];
+        const auto result = std::from_chars(t.data(), t.data() + t.size(), p[k]);
+        if (result.ec != std::errc() || result.ptr != t.data() + t.size()) fail(file, number, "vertex coordinate", "a number", quote(t));
+      }
+      positions.push_back(p);
+    } else if (kind == "o" || kind == "g") {
+      std::string name = tokens.size() > 1 ? std::string(tokens[1]) : "mesh" + std::to_string(model.meshes.size());
+      // A `g` right after an `o` (or a repeated name) continues the same sub-mesh.
+      if (!model.meshes.empty() && (model.meshes.back().triangles.empty() || model.meshes.back().name == name)) {
+        if (model.meshes.back().triangles.empty()) model.meshes.back().name = name;
+        continue;
+      }
+      startMesh(name);
+    } else if (kind == "f") {
+      if (tokens.size() < 4) fail(file, number, "face", "at least 3 vertices", std::to_string(tokens.size() - 1));
+      if (model.meshes.empty()) startMesh(model.name);
+      SubMesh& mesh = model.meshes.back();
+      std::vector<std::int64_t>& local = open.back().local;
+      std::vector<std::uint32_t> corner;
+      for (std::size_t k = 1; k < tokens.size(); ++k) {
+        const std::string_view t = tokens[k].substr(0, tokens[k].find('/'));
+        long long index = 0;
+        const auto result = std::from_chars(t.data(), t.data() + t.size(), index);
+        if (result.ec != std::errc() || result.ptr != t.data() + t.size() || index == 0) {
+          fail(file, number, "face vertex", "a vertex number (1-based, or negative from the end)", quote(tokens[k]));
+        }
+        const long long global = index > 0 ? index - 1 : static_cast<long long>(positions.size()) + index;
+        if (global < 0 || global >= static_cast<long long>(positions.size())) {
+          fail(file, number, "face vertex index", "1.." + std::to_string(positions.size()) + " (vertices so far)",
+               std::to_string(index));
+        }
+        if (local.size() < positions.size()) local.resize(positions.size(), -1);
+        if (local[global] < 0) {
+          local[global] = static_cast<std::int64_t>(mesh.positions.size());
+          mesh.positions.push_back(positions[global]);
+        }
+        corner.push_back(static_cast<std::uint32_t>(local[global]));
+      }
+      for (std::size_t k = 1; k + 1 < corner.size(); ++k) mesh.triangles.push_back({corner[0], corner[k], corner[k + 1]});
+    }
+  }
+  std::erase_if(model.meshes, [](const SubMesh& mesh) { return mesh.positions.empty(); });
+  if (model.meshes.empty()) fail(file, number, "geometry", "at least one face (f line)", "none");
+  return model;
+}
+
+}  // namespace mien::face::offline
