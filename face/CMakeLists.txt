@@ -4,7 +4,8 @@
 find_package(glm CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 mien_module(face SOURCES feature_points.cpp fap_table.cpp fap_file.cpp face_model.cpp
-            influence_table.cpp deformer.cpp high_level.cpp LIBS mien::errors glm::glm Threads::Threads)
+            influence_table.cpp deform_kernels.cpp chunk_runner.cpp
+            deform_plan.cpp fold_guard.cpp deformer.cpp high_level.cpp LIBS mien::errors glm::glm Threads::Threads)
 
 # mien::face_offline: the offline half (loaders, geodesics, the influence builder and its overrides).
 add_subdirectory(offline)
