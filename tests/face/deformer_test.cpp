@@ -8,10 +8,13 @@
 #include <chrono>
 #include <filesystem>
 #include <limits>
+#include <memory>
+#include <string>
 #include <thread>
 #include <utility>
 
 #include "config/error.h"
+#include "face/deform_plan.h"
 #include "face/offline/face_loader.h"
 #include "face/offline/influence_builder.h"
 #include "face/offline/procedural_face.h"
@@ -328,6 +331,119 @@ TEST(Deformer, RejectsATableOfAnotherModel) {
                  "face::FaceDeformer: face::checkTableMatches(): influence table for model \"procedural:23\", expected "
                  "vertex counts [649 108 108 27 27 42] but got vertex counts [530 108 108 27 27 42]");
   }
+}
+
+// Plan and job: deformers sharing one DeformPlan give the same bits, frame after frame, as a
+// deformer with a plan of its own, whatever the others did in between and on whichever thread;
+// the plan needs neither the model nor the table it was built from.
+TEST(Deformer, DeformersSharingAPlanGiveTheSameBitsAsOneWithItsOwn) {
+  const FaceModel face = loadFaceModel("default");
+  const InfluenceTable table = buildInfluence(face);
+  FaceDeformer own(face, table);
+  std::shared_ptr<const DeformPlan> plan;
+  {
+    const FaceModel model_copy = face;
+    const InfluenceTable table_copy = table;
+    plan = std::make_shared<const DeformPlan>(model_copy, table_copy);
+  }
+  FaceDeformer first(plan), second(plan);
+  EXPECT_EQ(first.plan(), second.plan());
+  EXPECT_EQ(first.meshCount(), own.meshCount());
+  EXPECT_EQ(first.neckPivot(), own.neckPivot());
+  const std::vector<FapValues> frames = framesOfEveryKind();
+  int guarded = 0, turned = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      const std::string name = "frame " + std::to_string(f);
+      own.apply(frames[f]);
+      first.apply(frames[f]);
+      second.apply(frames[frames.size() - 1 - f]);  // another frame on the same plan in between
+      guarded += own.lastFoldGuard().rounds > 0;
+      turned += own.headRotation() != glm::mat3(1.0f);
+      expectSameBits(own, first, name.c_str());
+      EXPECT_EQ(first.headRotation(), own.headRotation()) << name;
+      EXPECT_EQ(first.featurePoint({4, 1}), own.featurePoint({4, 1})) << name;
+      second.apply(frames[f]);
+      expectSameBits(own, second, name.c_str());
+    }
+  }
+  EXPECT_GE(guarded, 2);  // guarded frames, the head turned and the lids shut (framesOfEveryKind)
+  EXPECT_GE(turned, 2);
+
+  // Two deformers on one plan at once, on two threads (one of them with a worker of its own).
+  const auto play = [&](FaceDeformer& deformer, std::vector<std::vector<glm::vec3>>& poses) {
+    for (const FapValues& values : frames) {
+      deformer.apply(values);
+      std::vector<glm::vec3> pose;
+      for (std::size_t m = 0; m < deformer.meshCount(); ++m) {
+        pose.insert(pose.end(), deformer.positions(m).begin(), deformer.positions(m).end());
+        pose.insert(pose.end(), deformer.normals(m).begin(), deformer.normals(m).end());
+      }
+      poses.push_back(std::move(pose));
+    }
+  };
+  second.setThreads(2);
+  std::vector<std::vector<glm::vec3>> expected, first_poses, second_poses;
+  play(own, expected);
+  std::thread other([&] { play(second, second_poses); });
+  play(first, first_poses);
+  other.join();
+  ASSERT_EQ(first_poses.size(), expected.size());
+  ASSERT_EQ(second_poses.size(), expected.size());
+  for (std::size_t f = 0; f < expected.size(); ++f) {
+    ASSERT_EQ(expected[f].size(), first_poses[f].size());
+    EXPECT_EQ(std::memcmp(expected[f].data(), first_poses[f].data(), expected[f].size() * sizeof(glm::vec3)), 0) << f;
+    EXPECT_EQ(std::memcmp(expected[f].data(), second_poses[f].data(), expected[f].size() * sizeof(glm::vec3)), 0)
+        << f;
+  }
+}
+
+// Frame-loop contract (deformer.h): bad data, a non-finite FAP value, is treated as 0, counted,
+// and makes apply() return false; the pose is that of the frame with those values at 0.
+TEST(DeformerContract, NonFiniteFapsAreCountedAndPoseAsZero) {
+  const FaceModel face = proceduralFace({.columns = 21});
+  const auto plan = std::make_shared<const DeformPlan>(face, buildInfluence(face));
+  FaceDeformer bad(plan), clean(plan);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  FapValues values = faps({{3, nan}, {19, 300}, {37, -inf}, {49, inf}, {51, 120}});
+  values[0] = nan;  // the high-level slots are not read here: not counted
+  EXPECT_FALSE(bad.apply(values));
+  EXPECT_EQ(bad.lastNonFiniteFaps(), 3u);
+  EXPECT_TRUE(clean.apply(faps({{19, 300}, {51, 120}})));
+  EXPECT_EQ(clean.lastNonFiniteFaps(), 0u);
+  expectSameBits(bad, clean, "non-finite as 0");
+  EXPECT_TRUE(bad.apply(faps({{19, 300}})));
+  EXPECT_EQ(bad.lastNonFiniteFaps(), 0u);
+}
+
+// A caller's bug asserts (debug builds; release builds leave it undefined).
+#ifndef NDEBUG
+TEST(DeformerContractDeathTest, CallersBugsAssert) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  const FaceModel face = proceduralFace({.columns = 21});
+  FaceDeformer deformer(face, buildInfluence(face));
+  EXPECT_DEATH((void)deformer.positions(deformer.meshCount()), "mesh index out of range");
+  EXPECT_DEATH((void)deformer.normals(deformer.meshCount() + 3), "mesh index out of range");
+  EXPECT_DEATH((void)deformer.featurePoint({15, 17}), "the model lacks this feature point");
+  EXPECT_DEATH(FaceDeformer{std::shared_ptr<const DeformPlan>{}}, "the plan is null");
+}
+#endif
+
+// Deformers over a shared plan allocate nothing per frame either, bad data included.
+TEST(Deformer, ApplyOnASharedPlanAllocatesNothing) {
+  const FaceModel face = proceduralFace({.columns = 41});
+  const auto plan = std::make_shared<const DeformPlan>(face, buildInfluence(face));
+  FaceDeformer first(plan), second(plan);
+  std::vector<FapValues> frames = framesOfEveryKind();
+  frames.push_back(faps({{3, std::numeric_limits<float>::quiet_NaN()}, {49, std::numeric_limits<float>::infinity()}}));
+  const std::size_t before = mien::test::allocationCount();
+  for (int round = 0; round < 5; ++round) {
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      first.apply(frames[f]);
+      second.apply(frames[frames.size() - 1 - f]);
+    }
+  }
+  EXPECT_EQ(mien::test::allocationCount() - before, 0u);
 }
 
 TEST(DisplaceJob, ValidatesBeforeWriting) {
