@@ -23,7 +23,29 @@ DeformPlan::DeformPlan(const FaceModel& model, const InfluenceTable& table)
   checkTableMatches(table, model, "face::FaceDeformer");
   fapu_ = modelFapu(model);
 
-  // Flat buffers, one slice per sub-mesh.
+  addRestPose(model);
+  const auto slots = addSlots(model, table);
+  addRegions(model, table, slots);
+  addVertexRegions();
+  addChunkCuts();
+  addLids(model);
+  const std::size_t total = rest_positions_.size();
+  std::uint32_t most_regions = 0;  // of one vertex
+  for (std::size_t v = 0; v < total; ++v) {
+    most_regions = std::max(most_regions, vertex_region_offsets_[v + 1] - vertex_region_offsets_[v]);
+  }
+  faults_per_thread_ = 3 * static_cast<std::size_t>(most_regions);
+  if (normal_face_offsets_.empty()) normal_face_offsets_.push_back(0);
+  if (rigid_.has_jaw) {
+    if (const auto chin = model.fdpPosition({2, 1})) {
+      const glm::vec2 arm(chin->y - rigid_.jaw_pivot.y, chin->z - rigid_.jaw_pivot.z);
+      jaw_radius_ = glm::length(arm);
+    }
+  }
+}
+
+// Flat buffers, one slice per sub-mesh.
+void DeformPlan::addRestPose(const FaceModel& model) {
   std::size_t total = 0;
   for (const SubMesh& sub : model.meshes) {
     Mesh mesh;
@@ -44,8 +66,11 @@ DeformPlan::DeformPlan(const FaceModel& model, const InfluenceTable& table)
       rest_normals_.insert(rest_normals_.end(), normals.begin(), normals.end());
     }
   }
+}
 
-  // One amount slot per (FDP, axis) that has regions; the FAP terms that feed it.
+// One amount slot per (FDP, axis) that has regions; the FAP terms that feed it.
+std::map<std::pair<FdpId, int>, std::uint32_t> DeformPlan::addSlots(const FaceModel& model,
+                                                                    const InfluenceTable& table) {
   std::map<std::pair<FdpId, int>, std::uint32_t> slots;
   for (const InfluenceRegion& region : table.regions()) {
     slots.try_emplace({region.fdp, region.axis}, static_cast<std::uint32_t>(slots.size()));
@@ -87,7 +112,11 @@ DeformPlan::DeformPlan(const FaceModel& model, const InfluenceTable& table)
 
   std::sort(shared_slots_.begin(), shared_slots_.end());
   shared_slots_.erase(std::unique(shared_slots_.begin(), shared_slots_.end()), shared_slots_.end());
+  return slots;
+}
 
+void DeformPlan::addRegions(const FaceModel& model, const InfluenceTable& table,
+                            const std::map<std::pair<FdpId, int>, std::uint32_t>& slots) {
   // Regions grouped by mesh; per deformable mesh, the vertices they touch and the normals to redo.
   std::vector<std::vector<RegionRef>> by_mesh(meshes_.size());
   for (const InfluenceRegion& region : table.regions()) {
@@ -168,6 +197,10 @@ DeformPlan::DeformPlan(const FaceModel& model, const InfluenceTable& table)
       corners(i, [&](std::uint32_t slot) { normal_faces_[fill[slot]++] = face_of[i]; });
     }
   }
+}
+
+void DeformPlan::addVertexRegions() {
+  const std::size_t total = rest_positions_.size();
   // The fold guard's tables: per vertex, the regions it is in (CSR over the flat vertex index).
   vertex_region_offsets_.assign(total + 1, 0);
   for (std::size_t m = 0; m < meshes_.size(); ++m) {
@@ -190,7 +223,11 @@ DeformPlan::DeformPlan(const FaceModel& model, const InfluenceTable& table)
       }
     }
   }
-  // Chunks (setThreads): a big mesh's touched vertices are cut where the work (each vertex's
+}
+
+void DeformPlan::addChunkCuts() {
+  const std::size_t total = rest_positions_.size();
+  // Chunks (FaceDeformer::setThreads): a big mesh's touched vertices are cut where the work (each vertex's
   // entries, plus one for its reset) reaches c / kChunks of the whole; triangles and normal
   // vertices by count. Every mesh has chunks + 1 cuts in each table, small ones 1 chunk.
   region_cuts_.assign(regions_.size() * (kChunks + 1), 0);
@@ -233,6 +270,10 @@ DeformPlan::DeformPlan(const FaceModel& model, const InfluenceTable& table)
     for (std::uint32_t c = 0; c <= chunks; ++c)
       head_cuts_.push_back(static_cast<std::uint32_t>(static_cast<std::uint64_t>(flat) * c / chunks));
   }
+}
+
+void DeformPlan::addLids(const FaceModel& model) {
+  const std::size_t total = rest_positions_.size();
   // The lids and the eyeballs they slide on; per mesh, its lid vertices in one run (the left eye's,
   // then the right eye's: a vertex under both lids is pushed out of both, in that order).
   float radius[2] = {0, 0};
@@ -321,18 +362,6 @@ DeformPlan::DeformPlan(const FaceModel& model, const InfluenceTable& table)
         }
         for (; c <= mesh.chunks; ++c) cuts[c] = static_cast<std::uint32_t>(lid_entries_.size());
       }
-    }
-  }
-  std::uint32_t most_regions = 0;  // of one vertex
-  for (std::size_t v = 0; v < total; ++v) {
-    most_regions = std::max(most_regions, vertex_region_offsets_[v + 1] - vertex_region_offsets_[v]);
-  }
-  faults_per_thread_ = 3 * static_cast<std::size_t>(most_regions);
-  if (normal_face_offsets_.empty()) normal_face_offsets_.push_back(0);
-  if (rigid_.has_jaw) {
-    if (const auto chin = model.fdpPosition({2, 1})) {
-      const glm::vec2 arm(chin->y - rigid_.jaw_pivot.y, chin->z - rigid_.jaw_pivot.z);
-      jaw_radius_ = glm::length(arm);
     }
   }
 }

@@ -16,6 +16,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -89,6 +91,17 @@ class DeformPlan {
     std::uint32_t slot;  // the region's (copied: the guard reads them per corner)
     std::uint8_t axis;
   };
+
+  // The constructor's steps, in order.
+  void addRestPose(const FaceModel& model);
+  std::map<std::pair<FdpId, int>, std::uint32_t> addSlots(const FaceModel& model,
+                                                          const InfluenceTable& table);
+  // The regions per sub-mesh, the vertices they touch, the moving triangles and the normal tables.
+  void addRegions(const FaceModel& model, const InfluenceTable& table,
+                  const std::map<std::pair<FdpId, int>, std::uint32_t>& slots);
+  void addVertexRegions();
+  void addChunkCuts();
+  void addLids(const FaceModel& model);
 
   std::vector<FeaturePoint> feature_points_;  // sorted by id
   std::vector<InfluenceEntry> entries_;

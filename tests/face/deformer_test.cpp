@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
-#include <chrono>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -15,11 +15,11 @@
 
 #include "config/error.h"
 #include "face/deform_plan.h"
+#include "face/fap_file.h"
+#include "face/high_level.h"
 #include "face/offline/face_loader.h"
 #include "face/offline/influence_builder.h"
 #include "face/offline/procedural_face.h"
-#include "face/fap_file.h"
-#include "face/high_level.h"
 #include "tests/face/face_fixtures.h"
 #include "tests/support/allocation_counter.h"
 #include "tests/support/shared_data.h"
@@ -392,9 +392,9 @@ TEST(Deformer, DeformersSharingAPlanGiveTheSameBitsAsOneWithItsOwn) {
   ASSERT_EQ(second_poses.size(), expected.size());
   for (std::size_t f = 0; f < expected.size(); ++f) {
     ASSERT_EQ(expected[f].size(), first_poses[f].size());
-    EXPECT_EQ(std::memcmp(expected[f].data(), first_poses[f].data(), expected[f].size() * sizeof(glm::vec3)), 0) << f;
-    EXPECT_EQ(std::memcmp(expected[f].data(), second_poses[f].data(), expected[f].size() * sizeof(glm::vec3)), 0)
-        << f;
+    const std::size_t bytes = expected[f].size() * sizeof(glm::vec3);
+    EXPECT_EQ(std::memcmp(expected[f].data(), first_poses[f].data(), bytes), 0) << f;
+    EXPECT_EQ(std::memcmp(expected[f].data(), second_poses[f].data(), bytes), 0) << f;
   }
 }
 
@@ -435,7 +435,8 @@ TEST(Deformer, ApplyOnASharedPlanAllocatesNothing) {
   const auto plan = std::make_shared<const DeformPlan>(face, buildInfluence(face));
   FaceDeformer first(plan), second(plan);
   std::vector<FapValues> frames = framesOfEveryKind();
-  frames.push_back(faps({{3, std::numeric_limits<float>::quiet_NaN()}, {49, std::numeric_limits<float>::infinity()}}));
+  frames.push_back(
+      faps({{3, std::numeric_limits<float>::quiet_NaN()}, {49, std::numeric_limits<float>::infinity()}}));
   const std::size_t before = mien::test::allocationCount();
   for (int round = 0; round < 5; ++round) {
     for (std::size_t f = 0; f < frames.size(); ++f) {
