@@ -201,9 +201,7 @@ const SpokenUtterance& LiveAgent::say(const MarkedText& utterance) {
       speech::speak(*tts_, request, assets_, speakingExpressionOf(engine_, assets_.articulation), config_.fps);
 
   // Marks first, so that a bad one leaves the agent as it was.
-  const std::int64_t start = timeline_.frameIndex();
-  const speech::Utterance& audio = spoken.utterance;
-  std::vector<PendingMark> due;
+  std::vector<EmotionCue> cues;
   for (const Mark& mark : utterance.marks) {
     if (mark.kind != Mark::Kind::kEmotion) continue;
     const int emotion = model_.emotionIndex(mark.name);
@@ -212,29 +210,16 @@ const SpokenUtterance& LiveAgent::say(const MarkedText& utterance) {
                                  "an emotion of model " + model_.name + " (" + joined(model_.emotion_names) + ")",
                                  quote(mark.name)));
     }
-    // The word the mark stands before, when espeak-ng's words line up with the text's; else
-    // the same fraction of the audio as of the text.
-    const std::size_t word = wordAt(utterance.text, mark.offset);
-    double seconds = 0.0;
-    if (word < audio.words.size()) {
-      seconds = audio.seconds(audio.words[word].start);
-    } else if (!utterance.text.empty()) {
-      seconds = audio.duration() * static_cast<double>(mark.offset) / static_cast<double>(utterance.text.size());
-    }
-    due.push_back({start + static_cast<std::int64_t>(std::floor(seconds * config_.fps)),
-                   static_cast<std::size_t>(emotion), static_cast<float>(mark.value)});
+    cues.push_back({mark.offset, static_cast<std::size_t>(emotion), static_cast<float>(mark.value)});
   }
-  std::stable_sort(due.begin(), due.end(), [](const PendingMark& a, const PendingMark& b) { return a.frame < b.frame; });
 
   interrupt();
-  marks_ = std::move(due);
+  const std::int64_t start = timeline_.frameIndex();
+  playback_.emplace(spoken, utterance.text, cues, config_.fps, start);
   for (const Mark& mark : utterance.marks) {
     if (mark.kind == Mark::Kind::kGesture) gesture(mark.gesture);
   }
-  audio_.resize(audio.pcm.size());
-  for (std::size_t i = 0; i < audio_.size(); ++i) audio_[i] = static_cast<float>(audio.pcm[i]) / 32768.0f;
-  speech_port_ = std::make_unique<FapSequenceSpeech>(spoken.faps, audio_, audio.sample_rate);
-  timeline_.attachSpeech(speech_port_.get());
+  timeline_.attachSpeech(&playback_->port());
   spoken_ = SpokenUtterance{start, std::move(spoken)};
   return *spoken_;
 }
@@ -277,16 +262,15 @@ void LiveAgent::express(const ExpressionSpec& expression) {
 
 void LiveAgent::interrupt() {
   timeline_.attachSpeech(nullptr);
-  marks_.clear();
+  playback_.reset();
 }
 
 const face::FapFrame& LiveAgent::step() {
-  std::size_t fired = 0;
-  while (fired < marks_.size() && marks_[fired].frame <= timeline_.frameIndex()) {
-    impulse(model_.emotion_names[marks_[fired].emotion], std::clamp(marks_[fired].intensity, 0.0f, 1.0f));
-    ++fired;
+  if (playback_) {
+    playback_->fireDue(timeline_.frameIndex(), [this](std::size_t emotion, float intensity) {
+      impulse(model_.emotion_names[emotion], std::clamp(intensity, 0.0f, 1.0f));
+    });
   }
-  if (fired > 0) marks_.erase(marks_.begin(), marks_.begin() + static_cast<std::ptrdiff_t>(fired));
   return timeline_.step();
 }
 

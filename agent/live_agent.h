@@ -1,4 +1,4 @@
-// An agent (issue §1): an emotion engine, a voice and non-verbal behaviour advanced on one clock.
+// An agent: an emotion engine, a voice and non-verbal behaviour advanced on one clock.
 // `mien say`, `mien script run`, `mien serve` and `mien view` all drive one of these.
 //
 //   LiveAgent agent({.emotion_model = "ekman", .personality = "average"});
@@ -8,9 +8,10 @@
 //
 // Time is the timeline's frame clock. say() starts the utterance at the next frame; its gestures
 // fire at once, its emotion marks when the speech reaches the word they stand before (the word
-// events of espeak-ng), and each new utterance is shaped by the expression it starts under
-// (speech/'s legibility constraints). Speech is synthesised whole at say(): espeak-ng runs at
-// some hundred times real time, so a sentence costs milliseconds.
+// events of espeak-ng; the frame rule is SpeechPlayback's, speech_playback.h), and each new
+// utterance is shaped by the expression it starts under (speech/'s legibility constraints). Speech is
+// synthesised whole at say(): espeak-ng runs at some hundred times real time, so a sentence costs
+// milliseconds.
 #pragma once
 
 #include <memory>
@@ -21,6 +22,7 @@
 
 #include "agent/emotion_port.h"
 #include "agent/script.h"
+#include "agent/speech_playback.h"
 #include "agent/timeline.h"
 #include "emotion/engine.h"
 #include "emotion/model.h"
@@ -111,7 +113,12 @@ class LiveAgent {
   // Stops speech at once; the mouth returns to the expression.
   void interrupt();
 
-  // Advances one frame (emotion marks that fall due fire first). Allocation-free.
+  // Advances one frame: the emotion marks due at this frame fire first (SpeechPlayback::fireDue),
+  // then the timeline steps. The frame-loop contract: step() has no precondition a caller can
+  // break and no data it can reject, so it neither asserts nor fails. Everything it reads was
+  // checked when it entered: mark names at say() (InputError), appraisals at appraise(), and a
+  // mark's intensity is clamped to [0, 1] as it fires. Allocation-free once the emotion engine
+  // has run a frame (tests/agent/live_agent_test.cpp counts).
   const face::FapFrame& step();
 
   bool speaking() const { return timeline_.speaking(); }
@@ -124,12 +131,6 @@ class LiveAgent {
   const SpokenUtterance* lastUtterance() const { return spoken_ ? &*spoken_ : nullptr; }
 
  private:
-  struct PendingMark {
-    std::int64_t frame;
-    std::size_t emotion;
-    float intensity;
-  };
-
   LiveAgentConfig config_;
   emotion::Model model_;
   emotion::Engine engine_;
@@ -138,9 +139,7 @@ class LiveAgent {
   Timeline timeline_;
   EngineEmotion emotion_port_;
   std::optional<SpokenUtterance> spoken_;
-  std::vector<float> audio_;  // the utterance as floats, for the speech port's loudness
-  std::unique_ptr<FapSequenceSpeech> speech_port_;
-  std::vector<PendingMark> marks_;  // sorted by frame
+  std::optional<SpeechPlayback> playback_;  // the utterance playing; empty when interrupted
   std::vector<float> impulses_;     // scratch, emotionCount()
   std::vector<std::string> goals_;  // goal names of appraisals (none from scripts yet)
   CompiledAppraisal appraisal_;     // scratch of appraise(), reused

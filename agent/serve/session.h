@@ -15,6 +15,10 @@
 //
 // Everything a session sends besides replies goes through its outbox (outbox()), filled by
 // tick(), startSpeech() and handle(); the owner drains it after each call, in order.
+//
+// Files: session.cpp (construction, speech playback, the frame), session_messages.cpp (handle():
+// one handler per message type over the field descriptions of json_fields.h) and
+// session_snapshot.cpp (snapshot() and restore()).
 #pragma once
 
 #include <cstdint>
@@ -28,6 +32,7 @@
 #include "agent/fap_stream.h"
 #include "agent/live_agent.h"
 #include "agent/script.h"
+#include "agent/speech_playback.h"
 #include "agent/timeline.h"
 #include "emotion/engine.h"
 #include "speech/speak.h"
@@ -166,16 +171,21 @@ class Session {
  private:
   struct Playback;
   class ScriptBridge;
+  struct Messages;  // one handler per client message type (session_messages.cpp)
+  enum class AudioFormat : std::uint8_t { kBinary, kBase64, kOff };
+  static AudioFormat audioFormat(std::string_view name);  // "binary", "base64" or "off"
+  void startScript();  // enters the script's start scene unless it has started
   // Starts `utterance` as the `say` message does; returns its number, 0 when nothing is spoken
   // (no speech hooks or no text). Throws (a bad-message error) for an emotion mark the model lacks.
   std::uint32_t speak(const MarkedText& utterance, const std::string& voice);
   void scriptError(std::string text);        // queues {"type":"script_error", ...}
   void stopSpeech(std::string_view reason);  // ends the pending and the playing utterance
+  std::uint32_t currentUtterance() const;    // the playing one, else the pending one; 0 for none
   void endPending(std::string_view reason);  // ends the one being synthesised
   void queueText(std::string text) { outbox_.push_back({false, std::move(text)}); }
   void queueAudio(std::int64_t end_sample);
   // The emotion marks of `utterance`, checked against the model (none without an engine).
-  std::vector<Mark> emotionMarks(const MarkedText& utterance) const;
+  std::vector<EmotionCue> emotionMarks(const MarkedText& utterance) const;
   void impulse(std::size_t emotion, float intensity);
 
   ServeConfig config_;
@@ -189,11 +199,11 @@ class Session {
   std::vector<std::string> goals_;             // goal names of `event` messages -> prospect ids
   FapStreamEncoder encoder_;
   bool compact_ = true;
-  enum class AudioFormat : std::uint8_t { kBinary, kBase64, kOff } audio_ = AudioFormat::kBinary;
+  AudioFormat audio_ = AudioFormat::kBinary;
   std::uint32_t last_utterance_ = 0;     // the last one asked for
   std::uint32_t pending_utterance_ = 0;  // being synthesised; 0 for none
   std::string pending_text_;
-  std::vector<Mark> pending_marks_;  // emotion marks of the pending utterance
+  std::vector<EmotionCue> pending_marks_;  // emotion marks of the pending utterance
   std::unique_ptr<Playback> playback_;
   SpeechDone speech_done_;
   std::vector<Outgoing> outbox_;

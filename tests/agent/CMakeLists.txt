@@ -24,7 +24,7 @@ if(TARGET agent_serve_test)
   set_source_files_properties(serve_test.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
   add_dependencies(agent_serve_test mien)
 endif()
-mien_test(agent_live_test agent SOURCES live_agent_test.cpp LIBS mien::agent)
+mien_test(agent_live_test agent SOURCES live_agent_test.cpp ../support/allocation_counter.cpp LIBS mien::agent)
 # `mien serve` under load over loopback: say latency, 500 concurrent sessions (C++17 for websocketpp).
 mien_benchmark(agent_serve_bench agent SOURCES serve_bench.cpp
                LIBS websocketpp::websocketpp nlohmann_json::nlohmann_json Threads::Threads)

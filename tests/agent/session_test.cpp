@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "agent/live_agent.h"
 #include "agent/serve/agent_services.h"
 #include "agent/serve/session.h"
 #include "emotion/state_json.h"
@@ -343,6 +344,41 @@ TEST(SessionSpeech, EmotionMarksFireWhenTheirWordIsSpoken) {
     }
   }
   EXPECT_GT(alice - before, 0.5);
+}
+
+TEST(SessionSpeech, AMarkFiresAtTheSameFrameAsInTheLiveAgent) {
+  // One timing rule (agent/speech_playback.h) for both players of an utterance.
+  const std::string text = "One two three four five six [joy 0.9] seven eight nine.";
+  mien::agent::LiveAgent agent({});
+  const auto& spoken = agent.say(mien::agent::parseMarks(text, "say"));
+  const auto joyOf = [&] {
+    return agent.emotion().emotions()[static_cast<std::size_t>(agent.model().emotionIndex("joy"))];
+  };
+  std::int64_t live_frame = -1;
+  for (int i = 0; i < 200 && live_frame < 0; ++i) {
+    const double before = joyOf();
+    const std::int64_t frame = agent.timeline().frameIndex();
+    agent.step();
+    if (joyOf() > before + 0.3) live_frame = frame;
+  }
+  const mien::agent::MarkedText marked = mien::agent::parseMarks(text, "say");
+  ASSERT_EQ(marked.marks.size(), 1u);
+  EXPECT_EQ(live_frame, mien::agent::SpeechPlayback::cueFrame(spoken.speech.utterance, marked.text,
+                                                              marked.marks[0].offset, 25));
+
+  Session session({}, 1, &services());
+  (void)reply(session, json{{"type", "say"}, {"text", text}}.dump());
+  std::int64_t session_frame = -1;
+  for (int i = 0; i < 200 && session_frame < 0; ++i) {
+    const double before = json::parse(session.state()).at("emotion").at("joy");
+    const std::int64_t frame = session.timeline().frameIndex();
+    session.tick();
+    session.outbox().clear();
+    if (json::parse(session.state()).at("emotion").at("joy").get<double>() > before + 0.3)
+      session_frame = frame;
+  }
+  EXPECT_GT(live_frame, 0);
+  EXPECT_EQ(session_frame, live_frame);
 }
 
 TEST(SessionSpeech, ABadVoiceIsASpeechError) {
