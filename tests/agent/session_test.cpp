@@ -137,6 +137,83 @@ TEST(Session, BadMessagesGetExactErrorsAndTheSessionGoesOn) {
   session.tick();
 }
 
+TEST(Session, ErrorsComeInTheOrderOfTheChecks) {
+  Session session({}, 1);
+  const std::string prefix = "agent::Session::handle(): ";
+  // The type first, then unknown keys (in key order), then the fields as the handler reads them.
+  EXPECT_EQ(error(session, R"({"type":"dance","zzz":1})"),
+            prefix +
+                "type, expected one of say, event, input, set_emotion, set_liveliness, gesture, interrupt, "
+                "set_format, "
+                "get_state but got \"dance\"");
+  EXPECT_EQ(error(session, R"({"type":"say","text":5,"speed":2,"alpha":1})"),
+            prefix + "unknown key alpha, expected one of: type, id, text, voice but got \"alpha\"");
+  EXPECT_EQ(error(session, R"({"type":"event","name":"x","values":{"a":"b"},"prospect":5})"),
+            prefix + "values.a, expected a number but got \"b\"");
+  EXPECT_EQ(error(session, R"({"type":"event","name":"x","values":[1]})"),
+            prefix + "values, expected an object of numbers but got an array");
+  // Without an emotion model, the model's settings are refused before arousal is range-checked.
+  EXPECT_EQ(
+      error(session, R"({"type":"set_emotion","arousal":2,"mood":{}})"),
+      prefix + "mood, expected arousal and valence only (no emotion model) but got an emotion model setting");
+  EXPECT_EQ(error(session, R"({"type":"set_liveliness","gaze":null,"head":2,"blink":4})"),
+            prefix + "head, expected a number in [0, 1] but got 2");
+  EXPECT_EQ(error(session, R"({"type":"set_liveliness","blink":4})"),
+            prefix + "blink, expected a number in [0, 3] but got 4");
+  EXPECT_EQ(error(session, R"({"type":"set_format","format":5})"),
+            prefix + "format, expected a string but got 5");
+  EXPECT_EQ(error(session, R"({"type":"set_format","format":"json","audio":"mp3"})"),
+            prefix + "audio, expected binary, base64 or off but got \"mp3\"");
+  EXPECT_EQ(error(session, R"({"type":"get_state","x":5})"),
+            prefix + "unknown key x, expected one of: type, id but got \"x\"");
+}
+
+TEST(SessionPersistence, BadSnapshotsGetExactErrorsInFieldOrder) {
+  Session fresh({}, 3);
+  json good = json::parse(fresh.snapshot());
+  const auto restoreError = [](json snapshot) {
+    Session session({}, 3);
+    try {
+      session.restore(snapshot.dump(), "DIR/session-3.json");
+    } catch (const mien::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string prefix = "agent::Session::restore(): DIR/session-3.json: ";
+  EXPECT_EQ(restoreError(good), "no error");
+  json bad = good;
+  bad["fps"] = 30;
+  EXPECT_EQ(restoreError(bad), prefix + "fps, expected 25 (the server's rate) but got 30");  // protocol.md
+  bad["session"] = 4;  // checked before fps
+  EXPECT_EQ(restoreError(bad), prefix + "session, expected 3 but got 4");
+  bad = good;
+  bad.erase("format");
+  EXPECT_EQ(restoreError(bad), prefix + "format, expected a value but got nothing");
+  bad = good;
+  bad["format"] = 5;
+  EXPECT_EQ(restoreError(bad), prefix + "format, expected compact or json but got 5");
+  bad = good;
+  bad["frame"] = 1.5;
+  EXPECT_EQ(restoreError(bad), prefix + "frame, expected a frame count >= 0 but got 1.5");
+  bad = good;
+  bad["affect"] = {{"arousal", 1}};
+  bad["goals"] = 5;  // checked after affect
+  EXPECT_EQ(restoreError(bad),
+            prefix + "affect, expected {\"arousal\": number, \"valence\": number} but got {\"arousal\":1}");
+  bad = good;
+  bad["liveliness"]["gaze"] = "x";
+  EXPECT_EQ(
+      restoreError(bad),
+      prefix +
+          "liveliness, expected overall, gaze, head, idle and blink numbers (gaze, head, idle may be null) "
+          "but got " +
+          bad["liveliness"].dump());
+  bad = good;
+  bad["goals"] = {"a", nullptr};
+  EXPECT_EQ(restoreError(bad), prefix + "goals, expected an array of names but got [\"a\",null]");
+}
+
 // ---- with real speech (espeak-ng) and a real emotion engine ----
 
 using mien::agent::serve::AgentServices;
