@@ -18,7 +18,7 @@
 
 namespace mien::agent {
 
-// The emotion state as the timeline sees it (the lead connects mien::emotion to it).
+// The emotion state as the timeline sees it (EngineEmotion in live_agent.h adapts mien::emotion).
 class EmotionPort {
  public:
   virtual ~EmotionPort() = default;
@@ -39,7 +39,7 @@ struct SpeechSample {
   bool pause = false;     // a pause starts in this frame
 };
 
-// A speech track as the timeline sees it (the lead connects mien::speech to it).
+// A speech track as the timeline sees it (FapSequenceSpeech below plays mien::speech's output).
 class SpeechPort {
  public:
   virtual ~SpeechPort() = default;
@@ -89,7 +89,10 @@ class Timeline {
   Behaviour& behaviour() { return behaviour_; }
   const LayerStack& layers() const { return stack_; }
 
-  // Advances one frame and returns it. Allocation-free.
+  // Advances one frame and returns it. Allocation-free when the attached ports are (their
+  // contracts above). The frame-loop contract: step() has no precondition a caller can break
+  // (the frame rate is checked at construction, an absent port is allowed, a finished speech
+  // track detaches itself) and it trusts its ports' data, so it neither asserts nor fails.
   const face::FapFrame& step();
   // Steps `count` frames into a sequence (for tools and tests; allocates).
   face::FapSequence run(std::int64_t count);

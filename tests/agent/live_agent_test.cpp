@@ -109,7 +109,9 @@ TEST(LiveAgent, StepAcceptsEveryStateAndDoesNotFail) {
 
 TEST(LiveAgent, ASteadyStateStepAllocatesNothing) {
   LiveAgent agent({});
+  const std::size_t at_say = mien::test::allocationCount();
   agent.say(parseMarks("Hello there, how are you today? [joy 0.5] Fine.", "say"));
+  ASSERT_GT(mien::test::allocationCount(), at_say);  // the counter counts: say() allocates
   for (int i = 0; i < 2; ++i) agent.step();  // warm up: the engine and the layers size their scratch
   const std::size_t before = mien::test::allocationCount();
   for (int i = 0; i < 100; ++i) agent.step();  // speaking, the mark firing, then idle
