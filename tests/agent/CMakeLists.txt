@@ -3,6 +3,7 @@ if(TARGET agent_cli_test)
   add_dependencies(agent_cli_test mien)
 endif()
 mien_test(agent_core_test agent SOURCES behaviour_test.cpp layers_test.cpp fap_stream_test.cpp script_test.cpp
+          timeline_test.cpp ../support/allocation_counter.cpp
           LIBS mien::agent)
 mien_test(agent_cli_agent_test agent SOURCES cli_agent_test.cpp LIBS mien::face mien::config mien::speech)
 if(TARGET agent_cli_agent_test)
@@ -24,7 +25,7 @@ if(TARGET agent_serve_test)
   set_source_files_properties(serve_test.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
   add_dependencies(agent_serve_test mien)
 endif()
-mien_test(agent_live_test agent SOURCES live_agent_test.cpp LIBS mien::agent)
+mien_test(agent_live_test agent SOURCES live_agent_test.cpp ../support/allocation_counter.cpp LIBS mien::agent)
 # `mien serve` under load over loopback: say latency, 500 concurrent sessions (C++17 for websocketpp).
 mien_benchmark(agent_serve_bench agent SOURCES serve_bench.cpp
                LIBS websocketpp::websocketpp nlohmann_json::nlohmann_json Threads::Threads)
