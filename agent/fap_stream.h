@@ -17,7 +17,7 @@
 //                   prediction error (P) to its left partner's, when that is masked too
 //
 // QP[k] is face::fapInfo(k).quant_step, so decoded values lie within QP * fap_quant / 2 of the
-// input (MPEG-4's own quantiser, ISO/IEC 14496-2 FBA; ../shared/reference/mpeg4-fba.md §5).
+// input (MPEG-4's own quantiser, ISO/IEC 14496-2 FBA; docs/mpeg4.md §5).
 // A byte stream (file, pipe) frames each packet with its length as an unsigned LEB128 varint;
 // over a WebSocket, each packet is one binary message.
 //

@@ -18,7 +18,8 @@
 
 namespace mien::agent {
 
-// The emotion state as the timeline sees it (the lead connects mien::emotion to it).
+// The emotion state as the timeline sees it (agent::EngineEmotion in agent/live_agent.h wraps an
+// emotion::Engine; serve's FixedAffect holds a set state).
 class EmotionPort {
  public:
   virtual ~EmotionPort() = default;
@@ -39,7 +40,8 @@ struct SpeechSample {
   bool pause = false;     // a pause starts in this frame
 };
 
-// A speech track as the timeline sees it (the lead connects mien::speech to it).
+// A speech track as the timeline sees it (FapSequenceSpeech below; agent/live_agent.h feeds it
+// mien::speech's utterances).
 class SpeechPort {
  public:
   virtual ~SpeechPort() = default;

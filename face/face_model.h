@@ -2,7 +2,7 @@
 // and the FAPU measured from those points. Loaders (face/offline) produce it; the influence builder
 // and the deformer read it; render/ draws it.
 //
-// Coordinates follow MPEG-4 (mpeg4-fba.md §1): right-handed, +y up, +z out of the face (the gaze),
+// Coordinates follow MPEG-4 (ISO/IEC 14496-2; docs/mpeg4.md §1): right-handed, +y up, +z out of the face (the gaze),
 // +x to the face's own left. Lengths are in model units, whatever the source file used.
 #pragma once
 
@@ -59,7 +59,7 @@ struct FeaturePoint {
 
 // Facial Animation Parameter Units, in model units per FAPU (FAPU0 / 1024).
 //
-// Formula chosen where sources disagree (mpeg4-fba.md §10): the standard's axis-aligned
+// Formula chosen where sources disagree (docs/mpeg4.md §10): the standard's axis-aligned
 // differences, as absolute values, averaged over the left and right points where both exist:
 //   IRISD0 = |3.1.y - 3.3.y| (and |3.2.y - 3.4.y|)   ES0 = |3.5.x - 3.6.x|
 //   ENS0   = |3.5.y - 9.15.y| (and 3.6)              MNS0 = |9.15.y - 2.2.y|
@@ -99,7 +99,7 @@ Fapu computeFapu(const FaceModel& model);
 
 // The FAPU to animate `model` with: its declared_fapu when the source stated them, else computeFapu().
 // Xface's editor measures FAPU its own way (3D distances between clicked surface points, MNS0 to the
-// midpoint of the mouth corners: mpeg4-fba.md §2), so the standard formula cannot reproduce them
+// midpoint of the mouth corners: docs/mpeg4.md §10), so the standard formula cannot reproduce them
 // (on Song MNS0 comes out 8.9 against the stated 13.9); the stated units are what its FAP files assume.
 Fapu modelFapu(const FaceModel& model);
 

@@ -1,5 +1,5 @@
 // MPEG-4 FAP sequences and the ASCII `.fap` file (the reference FBA codec's format, as Xface and
-// Greta use it). Layout and reader tolerances: ../shared/reference/mpeg4-fba.md §6.
+// Greta use it). Layout and reader tolerances: docs/mpeg4.md §6.
 //
 //   <version> <name ...> <fps> <frame_count>      header; the name may contain spaces
 //   <68 mask flags 0/1>                            per frame; a 69th flag (Greta) is ignored

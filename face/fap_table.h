@@ -1,6 +1,6 @@
 // The 68 MPEG-4 Facial Animation Parameters, compiled into code.
 //
-// Source: ISO/IEC 14496-2 Annex C as rebuilt in ../shared/reference/fap.csv and mpeg4-fba.md §3.
+// Source: the FAP table of ISO/IEC 14496-2 (Annex C); summarised in docs/mpeg4.md §3.
 // Coordinates: right-handed, +y up, +z out of the face, +x to the face's own left.
 //
 // A low-level FAP k with value v moves its feature point by v * FAPU(k) along `axis`, times `sign`.

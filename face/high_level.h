@@ -1,7 +1,7 @@
 // Expansion of the high-level FAPs 1 (viseme) and 2 (expression) into low-level FAP values,
 // through tables the caller supplies (the standard leaves their geometry to the decoder).
 //
-// Blend formulas of mpeg4-fba.md §4:
+// Blend formulas of ISO/IEC 14496-2 for FAPs 1 and 2 (docs/mpeg4.md §4):
 //   FAP 1: visemes[select1] * blend/63 + visemes[select2] * (1 - blend/63)
 //   FAP 2: expressions[select1] * intensity1/63 + expressions[select2] * intensity2/63
 // The frame's own low-level FAPs are added on top. Per-frame code: no allocation, no throw.

@@ -4,12 +4,12 @@
 // or read back from the versioned file below; the deformer (face/deformer.h) only reads it.
 // Immutable: no public setters; only the builder or the loader creates one.
 //
-// Layout (flat and sorted, style-anchors habit 5): one Region per (FDP, displacement axis,
+// Layout (flat and sorted): one Region per (FDP, displacement axis,
 // sub-mesh), sorted by (fdp, axis, mesh); each region is a CSR row [begin, end) of entries
 // sorted by vertex, so the deformer's writes run forward through memory.
 //
 // File format "mien-influence", version 1 (text, one token stream, `#` comments ignored), in the
-// spirit of MPEG-4 FaceDefMesh (mpeg4-fba.md §7): for each FDP and axis, its vertices with weights.
+// spirit of MPEG-4 FaceDefMesh (ISO/IEC 14496-1 BIFS; docs/mpeg4.md §7): for each FDP and axis, its vertices with weights.
 //
 //   mien-influence 1
 //   source_hash 9f0c2a51d3e4b677            FNV-1a 64 of the source model (meshHash)
@@ -63,7 +63,7 @@ struct InfluenceRegion {
   bool operator==(const InfluenceRegion&) const = default;
 };
 
-// Pivots and parts of the rigid motions (issue 3 §3 "Rigid parts"). Model units.
+// Pivots and parts of the rigid motions (face/deformer.h, "Rigid parts"). Model units.
 struct RigidParts {
   bool has_left_eye = false, has_right_eye = false;
   glm::vec3 left_eye_centre{0}, right_eye_centre{0};  // centre of the eyeball mesh's bounding box

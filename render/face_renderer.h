@@ -63,7 +63,7 @@ class FaceRenderer {
   void uploadNeutral(const face::FaceModel& model);
   // Pupil size from FAPs 29 (left) and 30 (right), dilate_l/r_pupil, in IRISD: the pupil diameter
   // grows by value * IRISD (MPEG-4; the deformer leaves these FAPs to the renderer). The neutral
-  // pupil is the paint's on a painted eye (a third of IRISD0, mpeg4-fba.md §1; a model without
+  // pupil is the paint's on a painted eye (a third of IRISD0, docs/mpeg4.md §1; a model without
   // FAPU cannot dilate), 0.2 eyeball radii on a procedural one whose IRISD is its 0.96-radius
   // iris diameter / 1024. Clamped to 10..95 % of the iris radius. Non-finite values count as 0.
   void setPupilDilation(float left, float right);

@@ -3,7 +3,7 @@
 // The influence metric of Garchery, Egges and Magnenat-Thalmann 2005 §2.2: "the length of the
 // shortest path along mesh edges". Unlike straight-line distance it goes around holes (the mouth,
 // the eyes), so the upper lip is far from the lower lip. Offline only: never call it per frame.
-// The cost grows with the number of vertices reached (style-anchors habit 6).
+// The cost grows with the number of vertices reached, not with the mesh.
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // Xface face packages: the XML FDP file (XfaceEd, version 0.2) and the VRML mesh it names.
 //
-// Conventions (mpeg4-fba.md §8; Xface's FDPLoader.cpp):
+// Conventions (docs/mpeg4.md §8; Xface's FDPLoader.cpp):
 // - <fapu ES0 IRISD0 ENS0 MNS0 MW0> are FAPU0 in model units; FAPU = FAPU0 / 1024. They become
 //   FaceModel::declared_fapu (see modelFapu() for why they win over the standard measurement).
 // - <source><entity alias="Rest"> is the neutral face: its <mesh file> elements are loaded. Other

@@ -1,6 +1,6 @@
 // `mien serve` benchmarks over real loopback sockets against the real executable (real espeak-ng):
 //   * BM_SayToFirstFrameAndAudio: a 20-word `say` to the first FAP frame of the utterance and to
-//     its first audio chunk, p50 and p99 (issue #6: p50 <= 30 ms, p99 <= 60 ms); baseline: the
+//     its first audio chunk, p50 and p99 (goals: p50 <= 30 ms, p99 <= 60 ms); baseline: the
 //     round trip of a `get_state` on the same connection, measured in the same run.
 //   * BM_ConcurrentSessions: 500 sessions streaming at 25 fps from one server, held by one client
 //     thread; frames per second per session (min and mean), the server's CPU (cores) and its

@@ -53,11 +53,10 @@ inline SubMesh strip(int count, float x0, float height) {
   return mesh;
 }
 
-// Flipped triangles of the posed skin (issue 3's "no flipped triangle"). A skin triangle of non-zero
-// rest area is flipped when its posed normal points against its rest normal turned by the frame's
-// head rotation: dot(n_posed, R n_rest) <= 0 (a sliver: <= FaceDeformer::foldLimit, its allowance),
-// R = Ry(FAP 49) Rx(FAP 48) Rz(FAP 50) as the deformer
-// turns the head. (The turn is rigid and flips nothing; against the unturned rest normal, a triangle
+// Flipped triangles of the posed skin. A skin triangle of non-zero rest area is flipped when its
+// posed normal points against its rest normal turned by the frame's head rotation:
+// dot(n_posed, R n_rest) <= 0 (a sliver: <= FaceDeformer::foldLimit, its allowance),
+// R = Ry(FAP 49) Rx(FAP 48) Rz(FAP 50) as the deformer turns the head. (The turn is rigid and flips nothing; against the unturned rest normal, a triangle
 // that the expression stood on edge would count as flipped once the head tilts.)
 inline int flippedTriangles(const FaceModel& model, const FaceDeformer& deformer, const FapValues& faps) {
   const auto angle = [&](int fap) {

@@ -318,7 +318,7 @@ TEST(Song, LoadsWithItsCountsFrameAndFapu) {
   // 9.15 found at the subnasale.
   EXPECT_EQ(song.find({9, 15})->vertex, 2528u);
   // FAPU: the header's, and the standard measurement agrees within 10 % for all but MNS0 (Xface
-  // measures MNS0 as a 3D distance to the mouth corners' midpoint: mpeg4-fba.md §2).
+  // measures MNS0 as a 3D distance to the mouth corners' midpoint: docs/mpeg4.md §10).
   const Fapu declared = modelFapu(song);
   EXPECT_NEAR(declared.es * 1024, 35.3143, 1e-3);
   EXPECT_NEAR(declared.irisd * 1024, 5.66434, 1e-4);

@@ -174,7 +174,7 @@ TEST(RealFaces, FapFilesPlayWithoutNaN) {
   EXPECT_TRUE(finite);
 }
 
-// Issue 3: no flipped triangle, on either head, over every frame of every shared .fap file.
+// No flipped triangle, on either head, over every frame of every shared .fap file.
 TEST(RealFaces, FapFilesPlayWithoutFlippedTriangles) {
   MIEN_REQUIRE_SHARED_DATA(root, "");
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");

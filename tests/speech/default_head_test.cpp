@@ -1,6 +1,6 @@
 // Bilabial closure on the default head, through the real deformer: the inner-lip gap between FDP
 // 2.2 and 2.3 at the middle of every p, b and m is at most 5 % of MNS0, also under joy and
-// surprise at full intensity (issue 5, quality tests).
+// surprise at full intensity (the legibility rule of speech/lipsync.h: the lips close for p/b/m).
 #include <gtest/gtest.h>
 
 #include <iostream>

@@ -36,7 +36,7 @@ const std::vector<Spoken>& english() {
 }
 
 // Largest inner-lip gap at the middle of any p, b, m over the sentences, in MNS FAPU: the gap is
-// the neutral gap minus FAPs 4 and 5 (the FAPU measure), and, stricter, also with the
+// the neutral gap minus FAPs 4 and 5 (the closure measure in MNS FAPU), and, stricter, also with the
 // lower lip following open_jaw (jaw_lip_coupling 1).
 std::pair<double, double> worstClosure(const speech::ExpressionInput& expression, int* count) {
   const auto& lipsync = speechAssets().lipsync;
