@@ -85,9 +85,9 @@ vec3 shade(vec3 albedo, vec3 n, vec3 v, float wrap, float specular, float shinin
 
 // Skin (MATERIAL 0) is lit per vertex, Gouraud style: the default head has 23k vertices for ~90k
 // skin pixels at 512x512 and its lighting varies far more slowly than the vertex spacing, so the
-// fragment shader only interpolates and gamma-encodes. This cuts llvmpipe's CPU per 512x512 frame
-// of the default head from 11.4 to 7.0 ms (render_bench BM_HeadlessFrame, which also reports the
-// mean difference from per-pixel lighting, MATERIAL 7 = Look::per_pixel_skin, as its quality figure).
+// fragment shader only interpolates and gamma-encodes, which costs llvmpipe much less CPU per frame
+// than per-pixel lighting (MATERIAL 7 = Look::per_pixel_skin). render_bench BM_HeadlessFrame times
+// both and reports their mean difference as its quality figure (docs/performance.md).
 // Varyings cost llvmpipe per triangle and per pixel: only the procedural eye gets the eye frame.
 constexpr const char* kVertexShader = R"(
 layout(location = 0) in vec3 a_position;
@@ -151,8 +151,8 @@ uniform float u_pupil;
 uniform float u_pupil_rest;
 out vec4 o_colour;
 
-// Gamma 2.0 (sqrt) rather than sRGB's ~2.2: pow() is what llvmpipe pays most for per pixel (12.0 ->
-// 9.3 ms CPU per 512x512 frame of the default head), and the colours are chosen under this curve.
+// Gamma 2.0 (sqrt) rather than sRGB's ~2.2: pow() is what llvmpipe pays most for per pixel
+// (docs/performance.md), and the colours are chosen under this curve.
 vec4 encode(vec3 colour) { return vec4(sqrt(max(colour, vec3(0.0))), 1.0); }
 
 const vec3 kPupilColour = vec3(0.012);
@@ -386,7 +386,7 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
       if (material == kEye) {
         material = kPaintedEye;
         // The paint's own pupil is the neutral one: a third of the iris diameter IRISD0
-        // (mpeg4-fba.md §1); without FAPU the pupils cannot dilate (scale 0).
+        // (docs/mpeg4.md §1); without FAPU the pupils cannot dilate (scale 0).
         const float irisd0 = eye_fapu.irisd * 1024.0f;
         pupil_scale = 0.0f;
         if (irisd0 > 0.0f && eye_radius > 0.0f) {

@@ -107,9 +107,9 @@ void tuneAllocatorForSoftwareGl() {
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
     // llvmpipe bins triangles on the calling thread and rasterises on LP_NUM_THREADS threads, one
-    // per core by default. Twice that overlaps the two better: 512x512 frames of the default head
-    // ran at 166, 169 and 139 fps against 150, 149 and 130 with the default, on 2 cores
-    // (render_bench, alternating runs). The pixels do not change with it; the user's setting wins.
+    // per core by default. Twice that overlaps the two better (render_bench BM_HeadlessFrame with
+    // and without LP_NUM_THREADS set: docs/performance.md). The pixels do not change with it; the
+    // user's setting wins.
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     setenv("LP_NUM_THREADS", std::to_string(std::min(2 * cores, 16u)).c_str(), /*overwrite=*/0);
   });

@@ -82,9 +82,8 @@ void checkGl(std::string_view where);
 
 // Tunes glibc's malloc for llvmpipe, once per process: llvmpipe's draw module mallocs and frees
 // vertex buffers of a few hundred KB on every draw call, and with glibc's defaults each becomes an
-// mmap/munmap pair or a heap trim whose page faults cost ~17 ms a frame on this machine's VM
-// (measured with perf: 19.6 -> 1.9 ms of main-thread CPU per 512x512 frame). Raising the mmap and
-// trim thresholds keeps that memory in the heap. Also sets LP_NUM_THREADS, unless the user has,
+// mmap/munmap pair or a heap trim whose page faults cost more main-thread CPU than the frame's
+// drawing (docs/performance.md). Raising the mmap and trim thresholds keeps that memory in the heap. Also sets LP_NUM_THREADS, unless the user has,
 // to twice the cores (see gl.cpp). Called by both contexts before Mesa starts.
 void tuneAllocatorForSoftwareGl();
 

@@ -73,7 +73,7 @@ class VideoEncoder {
 struct VideoOptions {
   int width = 512;   // pixels
   int height = 512;  // pixels
-  int samples = 0;   // MSAA samples, 0 for none (max 4 on llvmpipe; 4x costs 3x the CPU, see render_bench)
+  int samples = 0;   // MSAA samples, 0 for none (max 4 on llvmpipe; its cost: docs/performance.md)
   Look look;
   EncoderOptions encoder;
   std::filesystem::path png_dir;  // when set, each frame is also written as png_dir/frame_00000.png ...

@@ -10,7 +10,7 @@
 //   copy for the rows above and one for the rows below. The lips therefore touch in the neutral pose
 //   (2.2 and 2.3 are two vertices at one place) and part when the lower lip moves; the eyelid copies
 //   are spread apart to an almond opening whose height at the pupil is the iris diameter (eyelids
-//   tangent to the iris, mpeg4-fba.md §1). Near the eye the skin lies on a sphere 1 mm outside the
+//   tangent to the iris, docs/mpeg4.md §1). Near the eye the skin lies on a sphere 1 mm outside the
 //   eyeball, so the lids wrap it. At the mouth corners the rows next to the lip line stand 2.7 mm
 //   off it (1.6 mm elsewhere), so that a raised corner does not fold its first ring of triangles.
 //   The neck ends in an open boundary.
@@ -34,7 +34,7 @@
 
 namespace mien::face::offline {
 
-// Builds the head (24,559 vertices, 48,728 triangles; about 0.2 s of one core, see face_loader_bench).
+// Builds the head (24,559 vertices, 48,728 triangles; face_loader_bench BM_BuildDefaultHead times it).
 // Deterministic: the same on every call.
 FaceModel makeDefaultHead();
 

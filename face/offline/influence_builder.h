@@ -1,6 +1,6 @@
 // The offline influence builder: which vertices follow which feature point, with what weight.
 //
-// Algorithm: Garchery, Egges and Magnenat-Thalmann 2005 §2.2, as issue 3 §3 states it.
+// Algorithm: Garchery, Egges and Magnenat-Thalmann 2005 §2.2.
 //   * Metric: the shortest path along mesh edges (geodesic.h), limited to a radius.
 //   * Three passes, one per displacement axis; a pass uses only the FDPs that some FAP moves
 //     along its axis (the paper's Figure 3), e.g. 2.4 is in the x pass (FAP 6) and the y pass
@@ -90,17 +90,11 @@
 // length), where the built weights are smooth already and the pinned FDP vertex turned smoothing
 // into a cusp. Weights under kMinWeight are dropped.
 //
-// Measured, kPaper -> kNearestFellow, on the default head / Song (both with the anchors and the
-// merged FDPs above). The six Ekman expressions at full weight, the fold guard's smallest region
-// scale (joy, sadness, anger, fear, disgust, surprise; 1 = the guard did nothing):
-// 0.39 0.48 0.41 0.43 0.74 0.56 -> 0.81 1 1 1 1 1, and on Song 0.23 0.06 0.08 0.41 0.06 0.57 ->
-// 1 1 0.14 1 1 0.31 (Song's anger folded one sliver triangle at each outer eye corner, 3 % as high
-// as it is long: 0.57 since the guard lets slivers turn over within their thinness,
-// FaceDeformer::kSliverAspect; surprise folds a fan of small triangles there). The shared .fap files (1,145 frames), guard off: frames that turn a triangle
-// over 738 -> 326 / 973 -> 628; (triangle, frame) pairs 33,677 -> 64,832 / 14,256 -> 9,152. On the
-// default head the pairs grow, almost all in Crystal TTVS interpolation_emot.fap (29,196 ->
-// 58,686), whose values no face can follow (eyeball yaw of 600,000 AU, brows squeezed past each
-// other): where a frame asks too much, the sharper regions turn more triangles at once.
+// kNearestFellow against kPaper, on the default head and Song: the six Ekman expressions at full
+// weight leave the fold guard less to do (a larger smallest region scale), and fewer frames of the
+// shared .fap files turn a triangle over with the guard off; where a frame asks more than any face
+// can follow, the sharper regions turn more triangles at once. The figures are in
+// docs/performance.md ("Influence weights"), with how to reproduce them.
 //
 // Rigid parts (RigidParts in face/influence_table.h): eye centres are their meshes' bounding-box
 // centres; the jaw pivot is the midpoint of 10.9 and 10.10 (where the ears meet the face, near the
