@@ -1,19 +1,8 @@
 #include "agent/emotion_port.h"
 
-#include <cstdio>
-
 #include "config/error.h"
 
 namespace mien::agent {
-namespace {
-
-std::string numberText(double value) {
-  char buffer[32];
-  const int n = std::snprintf(buffer, sizeof buffer, "%g", value);
-  return std::string(buffer, static_cast<std::size_t>(n > 0 ? n : 0));
-}
-
-}  // namespace
 
 void compileAppraisal(const NamedEvent& named, std::string_view prospect, std::string_view agent,
                       std::string_view goal, const emotion::Model& model, std::vector<std::string>& goals,
@@ -39,9 +28,7 @@ void compileAppraisal(const NamedEvent& named, std::string_view prospect, std::s
     }
     const int emotion_index = model.emotionIndex(key);
     if (emotion_index < 0) {
-      std::string known;
-      for (std::string_view name : emotion::kVariableNames) known += (known.empty() ? "" : ", ") + std::string(name);
-      for (const std::string& name : model.emotion_names) known += ", " + name;
+      const std::string known = joinNames(emotion::kVariableNames) + ", " + joinNames(model.emotion_names);
       throw InputError(errorText(where, "values." + key,
                                  "an appraisal variable or an emotion of model " + model.name + " (" + known + ")",
                                  quote(key)));

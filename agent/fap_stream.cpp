@@ -182,12 +182,6 @@ void writeHighLevel(BitWriter& w, const face::FapFrame& frame) {
   }
 }
 
-std::string numberText(double value) {
-  char buffer[32];
-  const int n = std::snprintf(buffer, sizeof buffer, "%g", value);
-  return std::string(buffer, static_cast<std::size_t>(std::max(n, 0)));
-}
-
 }  // namespace
 
 namespace detail {

@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cmath>
-#include <cstdio>
 
 #include "config/error.h"
 
@@ -13,12 +11,6 @@ namespace {
 
 constexpr std::string_view kLoad = "agent::loadScript";
 constexpr std::string_view kGestureChoices[] = {"nod", "shake", "blink", "look_away", "look_at"};
-
-std::string numberText(double value) {
-  char buffer[32];
-  const int n = std::snprintf(buffer, sizeof buffer, "%g", value);
-  return std::string(buffer, static_cast<std::size_t>(std::max(n, 0)));
-}
 
 }  // namespace
 
@@ -145,14 +137,9 @@ class Compiler {
     throw InputError(place.text(errorText(kLoad, what, expected, got)));
   }
 
-  std::string sceneNames() const {
-    std::string names;
-    for (const Scene& scene : script_.scenes) names += (names.empty() ? "" : ", ") + scene.name;
-    return names;
-  }
+  std::string sceneNames() const { return joinNames(script_.scenes, &Scene::name); }
   std::string variableNames() const {
-    std::string names;
-    for (const Variable& variable : script_.variables) names += (names.empty() ? "" : ", ") + variable.name;
+    const std::string names = joinNames(script_.variables, &Variable::name);
     return names.empty() ? "none declared" : names;
   }
 
@@ -522,17 +509,16 @@ void ScriptRunner::restore(const State& state, std::string_view source) {
   };
   const auto scene = script_->findScene(state.scene);
   if (!scene) {
-    std::string names;
-    for (const Scene& known : script_->scenes) names += (names.empty() ? "" : ", ") + known.name;
-    fail("script.scene", "one of the scenes of " + script_->source + ": " + names, quote(state.scene));
+    fail("script.scene",
+         "one of the scenes of " + script_->source + ": " + joinNames(script_->scenes, &Scene::name),
+         quote(state.scene));
   }
   std::vector<std::string> values = values_;
   for (std::size_t v = 0; v < values.size(); ++v) values[v] = script_->variables[v].initial;
   for (const auto& [name, value] : state.variables) {
     const auto found = script_->findVariable(name);
     if (!found) {
-      std::string names;
-      for (const Variable& known : script_->variables) names += (names.empty() ? "" : ", ") + known.name;
+      const std::string names = joinNames(script_->variables, &Variable::name);
       fail("script.variables." + name,
            "a variable of " + script_->source + " (" + (names.empty() ? "none declared" : names) + ")",
            quote(name));

@@ -1,5 +1,9 @@
 #include "config/error.h"
 
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
 namespace mien {
 
 std::string errorText(std::string_view where, std::string_view what, std::string_view expected,
@@ -20,6 +24,18 @@ std::string placeText(std::string_view file, int line, int column, std::string_v
   text.append(":").append(std::to_string(line));
   if (column > 0) text.append(":").append(std::to_string(column));
   return text.append(": ").append(message);
+}
+
+std::string numberText(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[32];
+  int length = 0;
+  for (int digits = 6; digits <= 17; ++digits) {
+    length = std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+    if (std::strtod(buffer, nullptr) == value) break;
+  }
+  return std::string(buffer, static_cast<std::size_t>(length > 0 ? length : 0));
 }
 
 std::string quote(std::string_view token) {

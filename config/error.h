@@ -8,6 +8,7 @@
 // job up front and reports with a bool.
 #pragma once
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -45,5 +46,26 @@ std::string placeText(std::string_view file, int line, int column, std::string_v
 
 // Quotes a user-supplied token for an error message: "abc" (shortened past 40 characters).
 std::string quote(std::string_view token);
+
+// A number as errors and config dumps print it: printf's "%g" (6 significant digits) when that
+// reads back as the same double, else the fewest more significant digits that do (at most 17),
+// so every text reads back exactly: 0 -> "0", -1.5 -> "-1.5", 1e-7 -> "1e-07", 1e21 -> "1e+21",
+// 1234567 -> "1234567", 0.1 + 0.2 -> "0.30000000000000004"; NaN -> "nan", infinities "inf", "-inf".
+std::string numberText(double value);
+
+// Names joined with ", " in the order given: "" for none, "a", "a, b", "a, b, c". `name` maps an
+// item to something a std::string_view is made from (default: the item itself), e.g.
+// joinNames(scenes, &Scene::name).
+template <class Range, class Name = std::identity>
+std::string joinNames(const Range& items, Name name = {}) {
+  std::string text;
+  bool first = true;
+  for (const auto& item : items) {
+    if (!first) text.append(", ");
+    first = false;
+    text.append(std::string_view(std::invoke(name, item)));
+  }
+  return text;
+}
 
 }  // namespace mien

@@ -10,12 +10,6 @@ namespace {
 
 constexpr std::string_view kWhere = "config::load";
 
-std::string numberText(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
 }  // namespace
 
 namespace detail {
@@ -118,9 +112,7 @@ void Schema::rejectUnknownKeys() const {
     bool known = false;
     for (const std::string& declared : declared_) known = known || declared == key;
     if (known) continue;
-    std::string expected = "one of: ";
-    for (std::size_t i = 0; i < declared_.size(); ++i) expected += (i ? ", " : "") + declared_[i];
-    if (declared_.empty()) expected = "no keys here";
+    const std::string expected = declared_.empty() ? "no keys here" : "one of: " + joinNames(declared_);
     fail(entry.first, "unknown key " + childPath(key), expected, quote(key));
   }
 }
@@ -164,9 +156,7 @@ std::string Schema::optionsDoc(const FieldOptions& options) {
     text = " At most " + numberText(*options.max) + ".";
   }
   if (!options.choices.empty()) {
-    text += " One of:";
-    for (std::string_view choice : options.choices) text += " " + std::string(choice);
-    text += ".";
+    text += " One of: " + joinNames(options.choices) + ".";
   }
   if (options.required) text += " Required.";
   return text;
@@ -191,12 +181,10 @@ void Schema::checkOptions(const YAML::Node& node, const std::string& path, doubl
 void Schema::checkChoice(const YAML::Node& node, const std::string& path, const std::string& value,
                          const FieldOptions& options) const {
   if (options.choices.empty()) return;
-  std::string expected = "one of";
   for (std::string_view choice : options.choices) {
     if (choice == value) return;
-    expected += " " + std::string(choice);
   }
-  fail(node, path, expected, quote(value));
+  fail(node, path, "one of " + joinNames(options.choices), quote(value));
 }
 
 YAML::Node parseYaml(std::string_view text, std::string_view source) {

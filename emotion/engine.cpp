@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <charconv>
 #include <cmath>
 
 #include "config/error.h"
@@ -18,12 +17,6 @@ double dot(const double* row, std::span<const double> values) {
   return sum;
 }
 
-std::string number(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
 }  // namespace
 
 Engine::Engine(const Model& model, std::span<const double> personality)
@@ -36,10 +29,10 @@ Engine::Engine(const Model& model, std::span<const double> personality)
   for (std::size_t t = 0; t < n; ++t) {
     const double value = personality[t];
     if (!(value >= model.trait_low[t] && value <= model.trait_high[t])) {
-      throw InputError(
-          errorText("emotion::Engine", "trait " + model.trait_names[t],
-                    "a value in [" + number(model.trait_low[t]) + ", " + number(model.trait_high[t]) + "]",
-                    number(value)));
+      throw InputError(errorText(
+          "emotion::Engine", "trait " + model.trait_names[t],
+          "a value in [" + numberText(model.trait_low[t]) + ", " + numberText(model.trait_high[t]) + "]",
+          numberText(value)));
     }
   }
   emotion_baseline_.resize(m);
@@ -299,12 +292,12 @@ void Engine::restore(const State& state) {
   }
   for (std::size_t i = 0; i < state.emotion.size(); ++i) {
     if (!(state.emotion[i] >= model.emotion_low[i] && state.emotion[i] <= model.emotion_high[i])) {
-      fail("emotion " + model.emotion_names[i], "a value in its range", number(state.emotion[i]));
+      fail("emotion " + model.emotion_names[i], "a value in its range", numberText(state.emotion[i]));
     }
   }
   for (std::size_t j = 0; j < state.mood.size(); ++j) {
     if (!(state.mood[j] >= model.mood_low[j] && state.mood[j] <= model.mood_high[j])) {
-      fail("mood " + model.mood_names[j], "a value in its range", number(state.mood[j]));
+      fail("mood " + model.mood_names[j], "a value in its range", numberText(state.mood[j]));
     }
   }
   if (state.prospects.size() > state_.prospects.capacity() ||

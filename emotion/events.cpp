@@ -1,8 +1,8 @@
 #include "emotion/events.h"
 
 #include <algorithm>
-#include <charconv>
 
+#include "config/error.h"
 #include "emotion/names.h"
 
 namespace mien::emotion {
@@ -19,12 +19,6 @@ struct LogScope {
   std::vector<std::string> pending_goals;
 };
 thread_local LogScope* t_log = nullptr;
-
-std::string number(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
 
 }  // namespace
 
@@ -52,8 +46,8 @@ void EventConfig::describe(config::Schema& s) {
   s.check(prospect != "none" || goal.empty(), "prospect",
           "pending, confirmed or disconfirmed for goal " + quote(goal), "none");
   if (!t_log) return;
-  s.check(time >= t_log->last_time, "time", "times in order, at least " + number(t_log->last_time),
-          number(time));
+  s.check(time >= t_log->last_time, "time", "times in order, at least " + numberText(t_log->last_time),
+          numberText(time));
   t_log->last_time = time;
   if (!other.empty() && !liking) {
     bool known = false;

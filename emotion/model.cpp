@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 
+#include "config/error.h"
 #include "config/paths.h"
 #include "emotion/names.h"
 
@@ -685,10 +686,9 @@ Model findModel(const std::string& name_or_path) {
   if (name_or_path.find('/') == std::string::npos && std::filesystem::exists(shipped))
     return loadModel(shipped);
   if (std::filesystem::exists(name_or_path)) return loadModel(name_or_path);
-  std::string known;
-  for (const ModelEntry& entry : shippedModels()) known += (known.empty() ? "" : ", ") + entry.name;
-  throw InputError(errorText("emotion::findModel", "model " + quote(name_or_path),
-                             "a shipped model (" + known + ") or a YAML file", "neither"));
+  throw InputError(errorText(
+      "emotion::findModel", "model " + quote(name_or_path),
+      "a shipped model (" + joinNames(shippedModels(), &ModelEntry::name) + ") or a YAML file", "neither"));
 }
 
 }  // namespace mien::emotion

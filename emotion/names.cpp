@@ -1,5 +1,6 @@
 #include "emotion/names.h"
 
+#include "config/error.h"
 #include "emotion/model.h"
 
 namespace mien::emotion::names {
@@ -88,8 +89,7 @@ void checkKeys(config::Schema& s, const config::OrderedMap<double>& map, std::st
     if (indexOf(known, key) >= 0) continue;
     std::string expected =
         std::string(kind == Kind::kEmotion ? "an " : "a ") + std::string(kindName(kind)) + " of the model (";
-    for (std::size_t i = 0; i < known.size(); ++i) expected += (i ? ", " : "") + known[i];
-    s.check(false, std::string(field) + "." + key, expected + ")", quote(key));
+    s.check(false, std::string(field) + "." + key, expected + joinNames(known) + ")", quote(key));
   }
 }
 

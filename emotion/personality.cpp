@@ -1,7 +1,6 @@
 #include "emotion/personality.h"
 
-#include <charconv>
-
+#include "config/error.h"
 #include "config/paths.h"
 #include "emotion/names.h"
 
@@ -9,11 +8,6 @@ namespace mien::emotion {
 namespace {
 thread_local const Model* t_model = nullptr;
 
-std::string number(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
 }  // namespace
 
 void PersonalityConfig::describe(config::Schema& s) {
@@ -30,7 +24,7 @@ void PersonalityConfig::describe(config::Schema& s) {
       found = true;
       const double low = t_model->trait_low[t], high = t_model->trait_high[t];
       s.check(value >= low && value <= high, "traits." + key,
-              "a value in [" + number(low) + ", " + number(high) + "]", number(value));
+              "a value in [" + numberText(low) + ", " + numberText(high) + "]", numberText(value));
     }
     if (!found) missing += (missing.empty() ? "" : ", ") + t_model->trait_names[t];
   }
@@ -74,9 +68,8 @@ std::vector<double> findPersonality(const std::string& name_or_path, const Model
   for (const auto& item : std::filesystem::directory_iterator(dir, error))
     stems.push_back(item.path().stem().string());
   std::sort(stems.begin(), stems.end());
-  for (const std::string& stem : stems) known += (known.empty() ? "" : ", ") + stem;
   throw InputError(errorText("emotion::findPersonality", "personality " + quote(name_or_path),
-                             "a shipped personality (" + known + ") or a YAML file", "neither"));
+                             "a shipped personality (" + joinNames(stems) + ") or a YAML file", "neither"));
 }
 
 }  // namespace mien::emotion

@@ -119,7 +119,7 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& output, int width, int h
                                "positive even width and height (yuv420p)",
                                std::to_string(width) + "x" + std::to_string(height)));
   if (!(fps >= 1.0 && fps <= 240.0))
-    throw InputError(errorText("render::VideoEncoder", "frame rate", "1..240 fps", std::to_string(fps)));
+    throw InputError(errorText("render::VideoEncoder", "frame rate", "1..240 fps", numberText(fps)));
   frame_bytes_ = static_cast<std::size_t>(width) * height * 4;
   char name[] = "/tmp/mien-ffmpeg-XXXXXX";
   const int fd = mkstemp(name);
@@ -186,7 +186,7 @@ VideoStats renderVideo(const face::FaceModel& model, const VideoJob& job, const 
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   if (!(job.fps >= 1.0 && job.fps <= 240.0))
-    throw InputError(errorText("render::renderVideo", "frame rate", "1..240 fps", std::to_string(job.fps)));
+    throw InputError(errorText("render::renderVideo", "frame rate", "1..240 fps", numberText(job.fps)));
   if (job.output.empty() && options.png_dir.empty())
     throw InputError(
         errorText("render::renderVideo", "destination", "an output file or a PNG folder", "neither"));

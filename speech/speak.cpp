@@ -9,12 +9,11 @@
 namespace mien::speech {
 
 const PhonemeTable& SpeechAssets::table(std::string_view language) const {
-  std::string known;
   for (const auto& t : tables) {
     if (t.language == language) return t;
-    known += (known.empty() ? "" : ", ") + t.language;
   }
-  throw InputError(errorText("speech::SpeechAssets::table", "language", "one with a phoneme table: " + known,
+  throw InputError(errorText("speech::SpeechAssets::table", "language",
+                             "one with a phoneme table: " + joinNames(tables, &PhonemeTable::language),
                              quote(language)));
 }
 

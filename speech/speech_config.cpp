@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 
+#include "config/error.h"
 #include "config/paths.h"
 
 namespace mien::speech {
@@ -190,8 +191,7 @@ std::vector<std::string> shippedLanguages() {
 PhonemeTable loadShippedPhonemeTable(std::string_view language) {
   const auto file = shippedSpeechDir() / ("phonemes-" + std::string(language) + ".yaml");
   if (!std::filesystem::exists(file)) {
-    std::string known;
-    for (const auto& name : shippedLanguages()) known += (known.empty() ? "" : ", ") + name;
+    const std::string known = joinNames(shippedLanguages());
     throw InputError(errorText("speech::loadShippedPhonemeTable", "language",
                                "one with a phoneme table in " + shippedSpeechDir().string() + ": " + known,
                                quote(language)));

@@ -3,7 +3,6 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
-#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <filesystem>
@@ -27,12 +26,6 @@ bool isLoopback(std::string_view host) {
 }
 
 namespace {
-
-std::string rateText(double rate) {
-  char buffer[32];
-  const int n = std::snprintf(buffer, sizeof buffer, "%g", rate);
-  return std::string(buffer, static_cast<std::size_t>(std::max(n, 0)));
-}
 
 struct Client {
   std::unique_ptr<Session> session;
@@ -259,11 +252,12 @@ struct Server::Impl {
     client.refilled = now;
     std::string reply;
     if (client.tokens < 1.0) {
-      reply = nlohmann::ordered_json{{"type", "error"},
-                                     {"error", errorText("agent::Server", "rate limit",
-                                                         "at most " + rateText(rate) + " messages per second",
-                                                         "more; message dropped")}}
-                  .dump();
+      reply =
+          nlohmann::ordered_json{{"type", "error"},
+                                 {"error", errorText("agent::Server", "rate limit",
+                                                     "at most " + numberText(rate) + " messages per second",
+                                                     "more; message dropped")}}
+              .dump();
     } else if (binary) {
       client.tokens -= 1.0;
       reply = nlohmann::ordered_json{{"type", "error"},

@@ -165,9 +165,8 @@ void applyFdpSidecar(FaceModel& model, const std::filesystem::path& sidecar) {
       for (std::size_t m = 0; m < model.meshes.size(); ++m) {
         if (model.meshes[m].name == name) return static_cast<std::uint32_t>(m);
       }
-      std::string names;
-      for (const SubMesh& mesh : model.meshes) names += (names.empty() ? "" : ", ") + mesh.name;
-      sidecarError(sidecar, field, "a mesh of the model (" + names + ")", quote(name));
+      sidecarError(sidecar, field, "a mesh of the model (" + joinNames(model.meshes, &SubMesh::name) + ")",
+                   quote(name));
     }
     sidecarError(sidecar, field, "a mesh name or index", ref.type_name());
   };

@@ -134,11 +134,7 @@ FaceModel readXfacePackage(const std::filesystem::path& fdp_file, std::vector<st
     }
     return std::nullopt;
   };
-  const auto meshNames = [&] {
-    std::string names;
-    for (const VrmlMesh& m : meshes) names += (names.empty() ? "" : ", ") + m.name;
-    return names;
-  };
+  const auto meshNames = [&] { return joinNames(meshes, &VrmlMesh::name); };
   for (VrmlMesh& m : meshes) {
     SubMesh mesh{.name = m.name, .positions = std::move(m.positions), .triangles = std::move(m.triangles)};
     mesh.role = guessRole(mesh.name).value_or(PartRole::kSkin);

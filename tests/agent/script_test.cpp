@@ -198,8 +198,8 @@ TEST(Script, StructuralErrorsNameFileLineColumn) {
             "expression, gesture, wait, set, add, goto but got \"sya\"");
   EXPECT_EQ(
       loadError("start: a\nscenes:\n  a:\n    on_enter:\n      - gesture: wave\n"),
-      "s.yaml:5:18: config::load(): scenes.a.on_enter[0].gesture, expected one of nod shake blink look_away "
-      "look_at but got \"wave\"");
+      "s.yaml:5:18: config::load(): scenes.a.on_enter[0].gesture, expected one of nod, shake, blink, "
+      "look_away, look_at but got \"wave\"");
   EXPECT_EQ(
       loadError("start: a\nscenes:\n  a:\n    on_enter:\n      - wait: -1\n"),
       "s.yaml:5:15: config::load(): scenes.a.on_enter[0].wait, expected a value in [0, 3600] but got -1");

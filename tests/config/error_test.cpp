@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
 namespace mien {
 namespace {
 
@@ -16,6 +22,42 @@ TEST(ErrorText, PlacesAndQuotes) {
   EXPECT_EQ(placeText("a.yaml", 3, 7, "m"), "a.yaml:3:7: m");
   EXPECT_EQ(quote("abc"), "\"abc\"");
   EXPECT_EQ(quote(std::string(50, 'x')), "\"" + std::string(40, 'x') + "...\"");
+}
+
+TEST(NumberText, TinyCasesByHand) {
+  EXPECT_EQ(numberText(0), "0");
+  EXPECT_EQ(numberText(-0.0), "-0");
+  EXPECT_EQ(numberText(1), "1");
+  EXPECT_EQ(numberText(-1.5), "-1.5");
+  EXPECT_EQ(numberText(0.01), "0.01");
+  EXPECT_EQ(numberText(655.35), "655.35");
+  EXPECT_EQ(numberText(1e-7), "1e-07");
+  EXPECT_EQ(numberText(1e21), "1e+21");
+  EXPECT_EQ(numberText(100000), "100000");    // %g's form, not "1e+05"
+  EXPECT_EQ(numberText(1234567), "1234567");  // %g alone would say 1.23457e+06
+  EXPECT_EQ(numberText(0.1 + 0.2), "0.30000000000000004");
+  EXPECT_EQ(numberText(std::numeric_limits<double>::quiet_NaN()), "nan");
+  EXPECT_EQ(numberText(std::numeric_limits<double>::infinity()), "inf");
+  EXPECT_EQ(numberText(-std::numeric_limits<double>::infinity()), "-inf");
+}
+
+TEST(NumberText, ReadsBackAsTheSameDouble) {
+  for (const double value :
+       {1.0 / 3.0, 2.0 / 3.0, 1e-300, 5e-324, 1.7976931348623157e308, 123456.789, -0.1}) {
+    EXPECT_EQ(std::strtod(numberText(value).c_str(), nullptr), value) << numberText(value);
+  }
+}
+
+TEST(JoinNames, TinyCasesByHand) {
+  EXPECT_EQ(joinNames(std::vector<std::string>{}), "");
+  EXPECT_EQ(joinNames(std::vector<std::string>{"a"}), "a");
+  EXPECT_EQ(joinNames(std::vector<std::string>{"a", "b"}), "a, b");
+  constexpr std::string_view kMany[] = {"say", "event", "wait", "goto"};
+  EXPECT_EQ(joinNames(kMany), "say, event, wait, goto");
+  struct Named {
+    std::string name;
+  };
+  EXPECT_EQ(joinNames(std::vector<Named>{{"x"}, {""}, {"z"}}, &Named::name), "x, , z");
 }
 
 TEST(ExitCodes, AreTheDocumentedNumbers) {

@@ -121,7 +121,7 @@ TEST(SchemaErrors, RangeChoiceRequiredAndCrossFieldChecks) {
   EXPECT_EQ(loadError("decay: {steps: 11}\n"),
             "model.yaml:1:16: config::load(): decay.steps, expected a value in [1, 10] but got 11");
   EXPECT_EQ(loadError("shape: cubic\n"),
-            "model.yaml:1:8: config::load(): shape, expected one of linear smooth but got \"cubic\"");
+            "model.yaml:1:8: config::load(): shape, expected one of linear, smooth but got \"cubic\"");
   EXPECT_EQ(loadError("dimensions:\n  - low: 0\n"),
             "model.yaml:2:5: config::load(): missing key dimensions[0].name, expected a value for it but got nothing");
   EXPECT_EQ(loadError("dimensions:\n  - {name: a, low: 2, high: 1}\n"),
@@ -153,7 +153,7 @@ TEST(SchemaDump, DocumentsEveryKeyAndLoadsBackToTheSameValues) {
   const std::string text = dump(model, "Test model");
   EXPECT_NE(text.find("# Test model\n"), std::string::npos);
   EXPECT_NE(text.find("# Seconds for an intensity to halve. At least 0.\n  half_life: 2.5\n"), std::string::npos);
-  EXPECT_NE(text.find("# Curve shape. One of: linear smooth.\nshape: \"linear\"\n"), std::string::npos);
+  EXPECT_NE(text.find("# Curve shape. One of: linear, smooth.\nshape: \"linear\"\n"), std::string::npos);
   EXPECT_NE(text.find("  # Each item:\n  #   name: Dimension name. Required.\n"), std::string::npos);
   EXPECT_NE(text.find("  - name: \"joy\"\n    low: 0\n    high: 1\n"), std::string::npos);
 

@@ -151,9 +151,9 @@ TEST(ModelErrors, UnknownNamesAreRejectedWhereTheyAreUsed) {
   EXPECT_EQ(modelError("emotions:\n  - {name: joy}\nappraisal:\n  - {emotion: jo}\n"),
             "m.yaml:4:15: config::load(): appraisal[0].emotion, expected one of joy but got \"jo\"");
   EXPECT_EQ(modelError("appraisal:\n  - {emotion: joy, factors: [desirablity]}\n"),
-            "m.yaml:2:30: config::load(): appraisal[0].factors[0], expected one of desirability "
-            "desirability_for_other "
-            "likelihood importance praiseworthiness appealingness liking but got \"desirablity\"");
+            "m.yaml:2:30: config::load(): appraisal[0].factors[0], expected one of desirability, "
+            "desirability_for_other, "
+            "likelihood, importance, praiseworthiness, appealingness, liking but got \"desirablity\"");
   EXPECT_EQ(modelError("mood:\n  - {name: good_bad, from_personality: {warmth: 1}}\n"),
             "m.yaml:2:5: config::load(): mood[0]: from_personality.warmth, expected a trait of the model "
             "(openness, "

@@ -112,7 +112,7 @@ TEST(SpeechConfig, VisemeConfigErrorsNameThePlace) {
               config::loadText<speech::VisemeConfig>("visemes:\n  - name: PP\n    constraint: pressed\n",
                                                      "v.yaml");
             }),
-            "v.yaml:3:17: config::load(): visemes[0].constraint, expected one of none bilabial labiodental "
+            "v.yaml:3:17: config::load(): visemes[0].constraint, expected one of none, bilabial, labiodental, "
             "rounded but "
             "got \"pressed\"");
   EXPECT_EQ(loadError([] { speech::loadVisemeConfig("/nonexistent/visemes.yaml"); }),
