@@ -1,6 +1,7 @@
 #include "agent/timeline.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include "config/error.h"
@@ -83,6 +84,31 @@ int checkedFps(int fps) {
   return fps;
 }
 
+// Unmasks the values of `layer` that are not finite and sets them to 0; a weight that is not
+// finite becomes 0. True when there were none.
+bool dropNonFinite(LayerFrame& layer) {
+  bool clean = true;
+  for (std::size_t i = 0; i < layer.values.size(); ++i) {
+    if (!std::isfinite(layer.values[i])) {
+      layer.values[i] = 0.0f;
+      layer.mask.reset(i);
+      clean = false;
+    }
+  }
+  if (!std::isfinite(layer.weight)) {
+    layer.weight = 0.0f;
+    clean = false;
+  }
+  return clean;
+}
+
+// `value` when finite, else 0 with `clean` set to false.
+float finiteOrZero(float value, bool& clean) {
+  if (std::isfinite(value)) return value;
+  clean = false;
+  return 0.0f;
+}
+
 }  // namespace
 
 Timeline::Timeline(const TimelineConfig& config)
@@ -92,13 +118,29 @@ Timeline::Timeline(const TimelineConfig& config)
 }
 
 void Timeline::attachSpeech(SpeechPort* speech) {
+  assert(!stepping_ && "Timeline::attachSpeech() called from a port's callback");
   speech_ = speech;
   speech_start_ = time();
 }
 
-const face::FapFrame& Timeline::step() {
+bool Timeline::resumeAt(std::int64_t frame) {
+  assert(!stepping_ && "Timeline::resumeAt() called from a port's callback");
+  speech_ = nullptr;
+  if (frame < 0) {
+    ++rejected_frames_;
+    frame_ = 0;
+    return false;
+  }
+  frame_ = frame;
+  return true;
+}
+
+bool Timeline::advance() {
+  assert(!stepping_ && "Timeline::advance() called from a port's callback");
+  stepping_ = true;
   const double dt = 1.0 / fps_;
   const double t = time();
+  bool clean = true;
 
   BehaviourInput input;
   LayerFrame& expression = stack_[Layer::kExpression];
@@ -106,14 +148,19 @@ const face::FapFrame& Timeline::step() {
   if (emotion_) {
     emotion_->advance(dt);
     emotion_->expression(expression);
-    input.arousal = emotion_->arousal();
-    input.valence = emotion_->valence();
+    clean = dropNonFinite(expression) && clean;
+    input.arousal = finiteOrZero(emotion_->arousal(), clean);
+    input.valence = finiteOrZero(emotion_->valence(), clean);
   } else {
     expression.weight = 0.0f;
   }
 
   LayerFrame& mouth = stack_[Layer::kSpeech];
   mouth.clear();
+  if (speech_ && !std::isfinite(speech_->duration())) {
+    speech_ = nullptr;
+    clean = false;
+  }
   if (speech_) {
     const double local = t - speech_start_;
     if (local >= speech_->duration()) {
@@ -122,19 +169,23 @@ const face::FapFrame& Timeline::step() {
       mouth.weight = 0.0f;
     } else {
       const SpeechSample sample = speech_->sample(local, dt, mouth);
+      clean = dropNonFinite(mouth) && clean;
       input.speaking = sample.speaking;
-      input.loudness = sample.loudness;
-      input.stress = sample.stress;
+      input.loudness = finiteOrZero(sample.loudness, clean);
+      input.stress = finiteOrZero(sample.stress, clean);
       input.pause = sample.pause;
     }
   } else {
     mouth.weight = 0.0f;
   }
+  clean = dropNonFinite(stack_[Layer::kManual]) && clean;
 
   behaviour_.advance(dt, input, stack_);
   mixLayers(stack_, out_);
   ++frame_;
-  return out_;
+  if (!clean) ++rejected_frames_;
+  stepping_ = false;
+  return clean;
 }
 
 face::FapSequence Timeline::run(std::int64_t count) {

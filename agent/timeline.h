@@ -5,8 +5,21 @@
 // plug in behind two small interfaces, EmotionPort and SpeechPort; either may be absent (an agent
 // with neither still blinks, looks around and breathes). FapSequenceSpeech adapts a FapSequence
 // plus mono audio samples to SpeechPort.
+//
+// Frame loop contract (as ozz-animation's jobs validate): a caller's bug asserts; bad data
+// returns false and is counted.
+//   * A caller's bug (assert, debug builds): calling advance(), step(), attachEmotion(),
+//     attachSpeech() or resumeAt() from inside a port's callback while the timeline is stepping.
+//   * Bad data (advance() returns false, rejectedFrames() counts it): a value that is not finite
+//     from a port or in the manual layer (a FAP value or layer weight, arousal, valence, loudness,
+//     stress), or a speech track whose duration is not finite. The frame is still made, without
+//     the bad values: a FAP value is unmasked and set to 0, a weight or prosody value is taken as
+//     0, the track is detached. resumeAt() with a negative frame returns false, counts it and
+//     starts at frame 0.
+// With good data the frames are those of the same calls without these checks.
 #pragma once
 
+#include <cassert>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -81,7 +94,10 @@ class Timeline {
   // Throws InputError when fps is not one of 25, 30, 60.
   explicit Timeline(const TimelineConfig& config);
 
-  void attachEmotion(EmotionPort* emotion) { emotion_ = emotion; }
+  void attachEmotion(EmotionPort* emotion) {
+    assert(!stepping_ && "Timeline::attachEmotion() called from a port's callback");
+    emotion_ = emotion;
+  }
   // Starts `speech` at the next frame; nullptr stops speech. The timeline does not own it.
   void attachSpeech(SpeechPort* speech);
   bool speaking() const { return speech_ != nullptr; }
@@ -91,19 +107,27 @@ class Timeline {
   Behaviour& behaviour() { return behaviour_; }
   const LayerStack& layers() const { return stack_; }
 
-  // Advances one frame and returns it. Allocation-free.
-  const face::FapFrame& step();
+  // Advances one frame into frame(). False when bad data reached it (see the contract above).
+  // Allocation-free, no throw.
+  bool advance();
+  // Advances one frame and returns it: advance() without its verdict. Allocation-free, no throw.
+  const face::FapFrame& step() {
+    advance();
+    return out_;
+  }
+  // The frame made by the last advance() (neutral before the first).
+  const face::FapFrame& frame() const { return out_; }
+  // Calls of advance() that returned false, plus resumeAt() calls with a negative frame.
+  std::int64_t rejectedFrames() const { return rejected_frames_; }
   // Steps `count` frames into a sequence (for tools and tests; allocates).
   face::FapSequence run(std::int64_t count);
 
   int fps() const { return fps_; }
   std::int64_t frameIndex() const { return frame_; }
   double time() const { return static_cast<double>(frame_) / fps_; }
-  // Continues the clock at frame `frame` (a resumed session); stops speech.
-  void resumeAt(std::int64_t frame) {
-    frame_ = frame < 0 ? 0 : frame;
-    speech_ = nullptr;
-  }
+  // Continues the clock at frame `frame` (a resumed session); stops speech. A negative frame is
+  // bad data: the clock starts at 0 and the call returns false.
+  bool resumeAt(std::int64_t frame);
 
  private:
   int fps_;
@@ -114,6 +138,8 @@ class Timeline {
   EmotionPort* emotion_ = nullptr;
   SpeechPort* speech_ = nullptr;
   double speech_start_ = 0.0;
+  std::int64_t rejected_frames_ = 0;
+  bool stepping_ = false;  // inside advance(): the ports' callbacks run
 };
 
 }  // namespace mien::agent

@@ -1,6 +1,7 @@
 #include "speech/lipsync.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include "config/error.h"
@@ -176,8 +177,21 @@ std::array<double, 4> LipSync::constraintActivity(const SpeechPlan& plan, double
   return activity;
 }
 
-void LipSync::frame(const SpeechPlan& plan, double t, const ExpressionInput& expression,
+bool LipSync::frame(const SpeechPlan& plan, double t, const ExpressionInput& expression,
                     face::FapFrame& out) const {
+  assert(plan.reach >= 0 && std::isfinite(plan.reach) && "LipSync::frame(): a plan that plan() did not make");
+  assert(std::is_sorted(plan.segments.begin(), plan.segments.end(),
+                        [](const Segment& a, const Segment& b) { return a.centre < b.centre; }) &&
+         "LipSync::frame(): a plan whose segments are not sorted by centre");
+  bool clean = std::isfinite(t) && t >= 0 && t <= plan.duration + plan.reach &&
+               std::isfinite(expression.jaw_scale) && std::isfinite(expression.lip_tension);
+  for (const float value : expression.faps) clean = clean && std::isfinite(value);
+  if (!clean) {
+    out.values.fill(0.0f);
+    out.mask.reset();
+    rejected_frames_.count.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
   std::array<double, kMaxComponents> coordinates{};
   evaluate(plan, t, coordinates);
   face::FapValues& f = out.values;
@@ -232,6 +246,7 @@ void LipSync::frame(const SpeechPlan& plan, double t, const ExpressionInput& exp
           lerp(f[idx(fap)], std::max<double>(f[idx(fap)], rules.rounding_protrusion_min), a));
     }
   }
+  return true;
 }
 
 face::FapSequence LipSync::animate(const SpeechPlan& plan, const ExpressionInput& expression, double fps,

@@ -26,9 +26,20 @@
 //
 // Offline vs run time: plan() builds the segments of an utterance (allocates, may throw);
 // evaluate() and frame() are per-frame code (no allocation, no throw).
+//
+// Frame loop contract of frame() (as ozz-animation's jobs validate): a caller's bug asserts; bad
+// data returns false and is counted.
+//   * A caller's bug (assert, debug builds): a plan that plan() did not make, i.e. segments not
+//     sorted by centre, or a reach that is negative or not finite.
+//   * Bad data (frame() returns false, rejectedFrames() counts it, `out` holds no FAPs): a time
+//     that is not finite or lies outside [0, plan.duration + plan.reach] seconds, or an expression
+//     whose FAP values, jaw_scale or lip_tension are not finite.
+// With good data the frames are those of the same calls without these checks.
 #pragma once
 
 #include <array>
+#include <atomic>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -91,9 +102,12 @@ class LipSync {
   double weight(const SpeechPlan& plan, std::size_t segment, double t) const;
   // Activity in [0, 1] of each constraint at `t` (index: Constraint). Per frame.
   std::array<double, 4> constraintActivity(const SpeechPlan& plan, double t) const;
-  // The whole frame at `t`: speech FAPs, articulation shaped, expression added, constraints
-  // re-imposed. Sets `out.mask` to the speech FAPs plus the expression's. Per frame.
-  void frame(const SpeechPlan& plan, double t, const ExpressionInput& expression, face::FapFrame& out) const;
+  // The whole frame at `t` seconds: speech FAPs, articulation shaped, expression added,
+  // constraints re-imposed. Sets `out.mask` to the speech FAPs plus the expression's. Per frame.
+  // False on bad data (see the contract above).
+  bool frame(const SpeechPlan& plan, double t, const ExpressionInput& expression, face::FapFrame& out) const;
+  // Calls of frame() that returned false, over every thread, since construction.
+  std::uint64_t rejectedFrames() const { return rejected_frames_.count.load(std::memory_order_relaxed); }
 
   // Frames at `fps` covering `samples` samples at `sample_rate` Hz: frame i is at exactly
   // i / fps seconds, i.e. sample i · sample_rate / fps; ceil(samples · fps / sample_rate) frames.
@@ -105,6 +119,17 @@ class LipSync {
   MouthPca model_;
   std::array<std::array<double, kMaxComponents>, kVisemeCount> points_{};
   std::array<double, kMaxComponents> neutral_{};
+  // A count that const per-frame code bumps from any thread; a copy starts from the same value.
+  struct Counter {
+    mutable std::atomic<std::uint64_t> count{0};
+    Counter() = default;
+    Counter(const Counter& other) : count(other.count.load(std::memory_order_relaxed)) {}
+    Counter& operator=(const Counter& other) {
+      count.store(other.count.load(std::memory_order_relaxed), std::memory_order_relaxed);
+      return *this;
+    }
+  };
+  Counter rejected_frames_;
 };
 
 // Inner-lip gap at the middle of the lips implied by a frame, MNS FAPU (the measure of the

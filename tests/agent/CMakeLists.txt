@@ -3,6 +3,7 @@ if(TARGET agent_cli_test)
   add_dependencies(agent_cli_test mien)
 endif()
 mien_test(agent_core_test agent SOURCES behaviour_test.cpp layers_test.cpp fap_stream_test.cpp script_test.cpp
+          timeline_test.cpp ../support/allocation_counter.cpp
           LIBS mien::agent)
 mien_test(agent_cli_agent_test agent SOURCES cli_agent_test.cpp LIBS mien::face mien::config mien::speech)
 if(TARGET agent_cli_agent_test)

@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "config/error.h"
 #include "tests/speech/speech_fixtures.h"
+#include "tests/support/allocation_counter.h"
 
 namespace {
 
@@ -137,6 +139,59 @@ TEST(LipSync, UnknownPhonemeIsAnError) {
                  "table but "
                  "got \"Q9\"");
   }
+}
+
+// Frame-loop contract (speech/lipsync.h): bad data returns false, is counted and leaves `out`
+// without FAPs; good data is unchanged by the checks; a caller's bug asserts.
+TEST(LipSyncContract, BadDataReturnsFalseAndIsCounted) {
+  const auto lipsync = tinyLipSync();
+  const auto plan = lipsync.plan(tinyUtterance(), tinyTable());
+  face::FapFrame frame;
+  EXPECT_TRUE(lipsync.frame(plan, 0.1, {}, frame));
+  EXPECT_TRUE(lipsync.frame(plan, 0.0, {}, frame));
+  EXPECT_TRUE(lipsync.frame(plan, plan.duration + plan.reach, {}, frame));
+  EXPECT_EQ(lipsync.rejectedFrames(), 0u);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double t : {nan, inf, -inf, -0.01, plan.duration + plan.reach + 0.01}) {
+    frame.mask.set(2);
+    EXPECT_FALSE(lipsync.frame(plan, t, {}, frame)) << t;
+    EXPECT_TRUE(frame.mask.none()) << t;
+  }
+  speech::ExpressionInput bad;
+  bad.faps[30] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_FALSE(lipsync.frame(plan, 0.1, bad, frame));
+  EXPECT_FALSE(lipsync.frame(plan, 0.1, {.jaw_scale = inf}, frame));
+  EXPECT_FALSE(lipsync.frame(plan, 0.1, {.lip_tension = nan}, frame));
+  EXPECT_EQ(lipsync.rejectedFrames(), 8u);
+  // A copy starts from the same count.
+  const speech::LipSync copy = lipsync;
+  EXPECT_EQ(copy.rejectedFrames(), 8u);
+}
+
+#ifndef NDEBUG
+TEST(LipSyncContractDeathTest, APlanThatPlanDidNotMakeAsserts) {
+  const auto lipsync = tinyLipSync();
+  auto plan = lipsync.plan(tinyUtterance(), tinyTable());
+  std::swap(plan.segments.front(), plan.segments.back());  // no longer sorted by centre
+  face::FapFrame frame;
+  EXPECT_DEATH(lipsync.frame(plan, 0.1, {}, frame), "not sorted by centre");
+  plan = lipsync.plan(tinyUtterance(), tinyTable());
+  plan.reach = -1;
+  EXPECT_DEATH(lipsync.frame(plan, 0.1, {}, frame), "plan\\(\\) did not make");
+}
+#endif
+
+TEST(LipSyncContract, FramesAllocateNothing) {
+  const auto lipsync = tinyLipSync();
+  const auto plan = lipsync.plan(tinyUtterance(), tinyTable());
+  speech::ExpressionInput smile;
+  smile.faps[5] = 50;
+  face::FapFrame frame;
+  lipsync.frame(plan, 0.0, smile, frame);
+  const std::size_t before = test::allocationCount();
+  for (int i = 0; i < 400; ++i) lipsync.frame(plan, i / 1000.0, smile, frame);
+  EXPECT_EQ(test::allocationCount(), before);
 }
 
 }  // namespace

@@ -1,0 +1,160 @@
+// The frame-loop contract of agent::Timeline (agent/timeline.h): good data gives the same frames
+// through step() and advance(); bad data returns false, is counted and leaves no trace in the
+// frame; a caller's bug asserts; a steady frame allocates nothing.
+#include "agent/timeline.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "tests/support/allocation_counter.h"
+
+namespace {
+
+using namespace mien;
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// An emotion port with a fixed expression (FAP -> value) and fixed arousal and valence.
+class FixedEmotion final : public agent::EmotionPort {
+ public:
+  std::vector<std::pair<int, float>> faps = {{31, 80.0f}, {32, 80.0f}, {6, 40.0f}};
+  float arousal_value = 0.3f, valence_value = 0.5f;
+  void advance(double) override {}
+  void expression(agent::LayerFrame& out) const override {
+    for (const auto& [fap, value] : faps) out.set(fap, value);
+  }
+  float arousal() const override { return arousal_value; }
+  float valence() const override { return valence_value; }
+};
+
+// A speech track of `length` seconds that moves the jaw, at a set loudness.
+class TestSpeech final : public agent::SpeechPort {
+ public:
+  double length = 1.0;
+  float loudness = 0.5f;
+  double duration() const override { return length; }
+  agent::SpeechSample sample(double t, double, agent::LayerFrame& mouth) override {
+    mouth.set(3, static_cast<float>(200.0 * std::sin(20.0 * t)));
+    return {.speaking = true, .loudness = loudness};
+  }
+};
+
+bool allFinite(const face::FapFrame& frame) {
+  for (const float value : frame.values) {
+    if (!std::isfinite(value)) return false;
+  }
+  return true;
+}
+
+TEST(TimelineContract, GoodDataGivesTheSameFramesThroughStepAndAdvance) {
+  FixedEmotion emotion;
+  TestSpeech speech_a, speech_b;
+  agent::Timeline a({}), b({});
+  a.attachEmotion(&emotion);
+  b.attachEmotion(&emotion);
+  a.attachSpeech(&speech_a);
+  b.attachSpeech(&speech_b);
+  for (int i = 0; i < 60; ++i) {
+    const face::FapFrame& stepped = a.step();
+    ASSERT_TRUE(b.advance());
+    ASSERT_EQ(stepped, b.frame()) << i;
+  }
+  EXPECT_EQ(a.rejectedFrames(), 0);
+  EXPECT_EQ(b.rejectedFrames(), 0);
+  EXPECT_FALSE(b.speaking());  // the 1 s track ended within the 60 frames (2.4 s)
+}
+
+TEST(TimelineContract, BadDataReturnsFalseIsCountedAndIsDropped) {
+  FixedEmotion clean, bad;
+  bad.faps.push_back({33, kNaN});  // a NaN FAP value
+  agent::Timeline reference({}), timeline({});
+  reference.attachEmotion(&clean);
+  timeline.attachEmotion(&bad);
+  ASSERT_TRUE(reference.advance());
+  EXPECT_FALSE(timeline.advance());
+  EXPECT_EQ(timeline.rejectedFrames(), 1);
+  EXPECT_EQ(timeline.frame(), reference.frame());  // the frame without the bad value
+
+  bad.faps.pop_back();
+  bad.arousal_value = std::numeric_limits<float>::infinity();  // taken as 0
+  EXPECT_FALSE(timeline.advance());
+  EXPECT_EQ(timeline.rejectedFrames(), 2);
+  EXPECT_TRUE(allFinite(timeline.frame()));
+
+  bad.arousal_value = 0.3f;
+  timeline.manual().set(48, kNaN);  // the caller's manual pose
+  timeline.manual().weight = 1.0f;
+  EXPECT_FALSE(timeline.advance());
+  EXPECT_FALSE(timeline.manual().mask[47]);
+  EXPECT_TRUE(allFinite(timeline.frame()));
+
+  TestSpeech speech;
+  speech.loudness = kNaN;
+  timeline.attachSpeech(&speech);
+  EXPECT_FALSE(timeline.advance());
+  speech.loudness = 0.5f;
+  speech.length = std::numeric_limits<double>::quiet_NaN();  // detached
+  EXPECT_FALSE(timeline.advance());
+  EXPECT_FALSE(timeline.speaking());
+  EXPECT_EQ(timeline.rejectedFrames(), 5);
+  EXPECT_TRUE(timeline.advance());  // good data again
+  EXPECT_EQ(timeline.rejectedFrames(), 5);
+}
+
+TEST(TimelineContract, ANegativeFrameIsBadData) {
+  agent::Timeline timeline({});
+  EXPECT_TRUE(timeline.resumeAt(250));
+  EXPECT_EQ(timeline.frameIndex(), 250);
+  EXPECT_FALSE(timeline.resumeAt(-3));
+  EXPECT_EQ(timeline.frameIndex(), 0);
+  EXPECT_EQ(timeline.rejectedFrames(), 1);
+}
+
+#ifndef NDEBUG
+// A port that steps the timeline from its own callback: the caller's bug the contract asserts.
+class ReentrantEmotion final : public agent::EmotionPort {
+ public:
+  agent::Timeline* timeline = nullptr;
+  void advance(double) override { timeline->step(); }
+  void expression(agent::LayerFrame&) const override {}
+  float arousal() const override { return 0; }
+  float valence() const override { return 0; }
+};
+
+TEST(TimelineContractDeathTest, SteppingFromAPortAsserts) {
+  agent::Timeline timeline({});
+  ReentrantEmotion emotion;
+  emotion.timeline = &timeline;
+  timeline.attachEmotion(&emotion);
+  EXPECT_DEATH(timeline.step(), "called from a port's callback");
+}
+#endif
+
+TEST(TimelineContract, SteadyFramesAllocateNothing) {
+  FixedEmotion emotion;
+  face::FapSequence sequence;
+  sequence.fps = 25;
+  sequence.frames.resize(100);
+  for (std::size_t i = 0; i < sequence.frames.size(); ++i) {
+    sequence.frames[i].mask.set(2);
+    sequence.frames[i].values[2] = static_cast<float>(i % 10) * 30.0f;
+  }
+  std::vector<float> audio(4000);
+  for (std::size_t i = 0; i < audio.size(); ++i) audio[i] = 0.3f * static_cast<float>(std::sin(0.05 * i));
+  agent::FapSequenceSpeech speech(std::move(sequence), audio, 1000);
+  agent::Timeline timeline({});
+  timeline.attachEmotion(&emotion);
+  timeline.attachSpeech(&speech);
+  for (int i = 0; i < 10; ++i) timeline.step();
+  const std::size_t before = test::allocationCount();
+  for (int i = 0; i < 500; ++i) {
+    if (i == 200) timeline.attachSpeech(&speech);  // a new utterance
+    timeline.step();
+  }
+  EXPECT_EQ(test::allocationCount(), before);
+}
+
+}  // namespace
