@@ -21,12 +21,6 @@ int firstMoodAxis(const emotion::Model& model, std::initializer_list<std::string
   return -1;
 }
 
-std::string joined(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& name : names) out += (out.empty() ? "" : ", ") + name;
-  return out;
-}
-
 }  // namespace
 
 std::size_t wordAt(std::string_view text, std::size_t offset) {
@@ -120,7 +114,7 @@ void forEachIntensity(std::string_view argument, const std::vector<std::string>&
     const auto found = std::find(names.begin(), names.end(), name);
     if (found == names.end()) {
       throw InputError(errorText(where, "--emotion " + std::string(item),
-                                 std::string(kind) + " of model " + model.name + " (" + joined(names) + ")",
+                                 std::string(kind) + " of model " + model.name + " (" + joinNames(names) + ")",
                                  quote(name)));
     }
     double intensity = 1.0;
@@ -207,7 +201,7 @@ const SpokenUtterance& LiveAgent::say(const MarkedText& utterance) {
     const int emotion = model_.emotionIndex(mark.name);
     if (emotion < 0) {
       throw InputError(errorText("agent::LiveAgent::say", "mark [" + mark.name + "]",
-                                 "an emotion of model " + model_.name + " (" + joined(model_.emotion_names) + ")",
+                                 "an emotion of model " + model_.name + " (" + joinNames(model_.emotion_names) + ")",
                                  quote(mark.name)));
     }
     cues.push_back({mark.offset, static_cast<std::size_t>(emotion), static_cast<float>(mark.value)});
@@ -228,7 +222,7 @@ void LiveAgent::impulse(std::string_view emotion, double intensity) {
   const int index = model_.emotionIndex(emotion);
   if (index < 0) {
     throw InputError(errorText("agent::LiveAgent::impulse", "emotion",
-                               "an emotion of model " + model_.name + " (" + joined(model_.emotion_names) + ")",
+                               "an emotion of model " + model_.name + " (" + joinNames(model_.emotion_names) + ")",
                                quote(emotion)));
   }
   if (!(intensity >= 0.0 && intensity <= 1.0)) {
@@ -252,7 +246,7 @@ void LiveAgent::express(const ExpressionSpec& expression) {
   const auto found = std::find(model_.expression_names.begin(), model_.expression_names.end(), expression.name);
   if (found == model_.expression_names.end()) {
     throw InputError(errorText("agent::LiveAgent::express", "expression",
-                               "an expression of model " + model_.name + " (" + joined(model_.expression_names) + ")",
+                               "an expression of model " + model_.name + " (" + joinNames(model_.expression_names) + ")",
                                quote(expression.name)));
   }
   emotion::FapVector faps = model_.expression_faps[static_cast<std::size_t>(found - model_.expression_names.begin())];

@@ -8,12 +8,6 @@
 namespace mien::agent::serve {
 namespace {
 
-std::string numberText(double value) {
-  char buffer[32];
-  const int n = std::snprintf(buffer, sizeof buffer, "%g", value);
-  return std::string(buffer, static_cast<std::size_t>(std::max(n, 0)));
-}
-
 bool hasType(JsonType type, const nlohmann::json& value) {
   switch (type) {
     case JsonType::kAny:
