@@ -48,6 +48,9 @@ struct SubMesh {
   // Centre of rotation of a rigid part (eyeball), model units, when the source gives one (Xface
   // <bind pivotX=...>, the default head). nullopt: the deformer finds the centre itself.
   std::optional<glm::vec3> pivot;
+  // Per position, its index in the source file's vertex list, when the format has one list for all
+  // sub-meshes (OBJ); empty otherwise. Poses stored as bare vertex lists are read through it.
+  std::vector<std::uint32_t> source_vertices;
 };
 
 // A feature point placed on a vertex of one sub-mesh.
@@ -81,6 +84,9 @@ struct FaceModel {
   // FAPU the source file states for this face (Xface .fdp <fapu>), when it does. FAP streams made
   // for that face were authored against them; see modelFapu().
   std::optional<Fapu> declared_fapu;
+  // Length of the source file's vertex list (OBJ: its `v` lines, referenced by faces or not); 0 for
+  // formats without one. See SubMesh::source_vertices.
+  std::uint32_t source_vertex_count = 0;
 
   std::size_t vertexCount() const;
   // The feature point `id`, or nullptr when the model lacks it.

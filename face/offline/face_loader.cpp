@@ -125,7 +125,7 @@ std::optional<PartRole> guessRole(std::string_view mesh_name) {
     if (contains(name, {"low", "bot"})) return PartRole::kLowerTeeth;
     return std::nullopt;
   }
-  if (contains(name, {"eye", "pupil", "iris"})) {
+  if (contains(name, {"eye", "pupil", "iris", "sclera"})) {
     const bool ends_l = name.size() > 1 && name.back() == 'l' && !std::isalpha(static_cast<unsigned char>(name[name.size() - 2]));
     const bool ends_r = name.size() > 1 && name.back() == 'r' && !std::isalpha(static_cast<unsigned char>(name[name.size() - 2]));
     if (contains(name, {"right"}) || ends_r) return PartRole::kRightEye;

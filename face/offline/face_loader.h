@@ -6,8 +6,12 @@
 //   *.gltf, *.glb    glTF 2.0 through tinygltf: every triangle primitive of every mesh node becomes a
 //                    sub-mesh (named after the node, or the mesh, then "_<primitive>" if it has several),
 //                    node transforms applied. FDPs from a sidecar (below).
-//   *.obj            Wavefront OBJ: each `o` (or `g`) starts a sub-mesh; polygons are triangulated as
-//                    fans; v/vt/vn indices (also negative) accepted, only positions kept. FDPs from a sidecar.
+//   *.obj            Wavefront OBJ: each `o` (or `g`) starts a sub-mesh; in a file with neither, each
+//                    material (`usemtl`, the sub-mesh named after it) does, as in the ICT FaceKit head.
+//                    Vertices are renumbered per sub-mesh in order of first use (SubMesh::source_vertices
+//                    keeps the file's numbers); quads and n-gons are triangulated as fans from their first
+//                    corner; v/vt/vn indices (also negative) accepted, only positions kept. FDPs from a
+//                    sidecar.
 //   *.fdp            an Xface face package: the XML FDP file (version 0.2) plus the VRML 2.0 mesh its
 //                    <source><entity alias="Rest"><mesh file=...> names (one sub-mesh per IndexedFaceSet,
 //                    named after its DEF). See xface.h for the conventions.
@@ -31,9 +35,9 @@
 // vertex index out of range or an unknown key is an InputError naming the sidecar and the field.
 //
 // Roles not given are guessed from sub-mesh names (case-insensitive): "tongue"; "teeth"/"tooth" with
-// "up"/"top" or "low"/"bot"; "eye"/"pupil"/"iris" with "left"/"right" (or a trailing l/r) and else the
-// side of the mesh's centre (+x is the face's left); "hair", "brow", "blow", "lash", "lid", "throat",
-// "cavity", "beard" -> other; anything else is skin.
+// "up"/"top" or "low"/"bot"; "eye"/"pupil"/"iris"/"sclera" with "left"/"right" (or a trailing l/r)
+// and else the side of the mesh's centre (+x is the face's left); "hair", "brow", "blow", "lash",
+// "lid", "throat", "cavity", "beard" -> other; anything else is skin.
 //
 // Errors: InputError (bad file: the message names the file and the line or field) or RuntimeError
 // (unreadable file), in the wording of config/error.h. Warnings, one line each, go to `warnings`
@@ -66,6 +70,13 @@ FaceModel readGltf(const std::filesystem::path& file);
 FaceModel readXfacePackage(const std::filesystem::path& fdp_file, std::vector<std::string>& warnings);
 FaceModel readCandide(const std::filesystem::path& wfm, const std::filesystem::path& fdp_table,
                       std::vector<std::string>& warnings);
+
+// Another pose of an OBJ model: `pose_file` is an OBJ whose `v` lines list the model's source
+// vertices in the same order (faces, if any, are ignored), as the ICT FaceKit's expression and
+// identity shapes do. Returns `model` with those positions (and normals recomputed); feature points,
+// roles and triangles are kept. Throws InputError when `model` was not read from an OBJ or the
+// vertex counts differ (the message gives both).
+FaceModel readObjPose(const FaceModel& model, const std::filesystem::path& pose_file);
 
 // Applies an FDP sidecar (format above) to `model`. Throws InputError naming `sidecar` and the field.
 void applyFdpSidecar(FaceModel& model, const std::filesystem::path& sidecar);

@@ -1,5 +1,7 @@
-// Wavefront OBJ: positions and faces; `o` or `g` starts a sub-mesh. Everything else (vt, vn,
-// materials, smoothing groups) is skipped: the face rig needs only the surface.
+// Wavefront OBJ: positions and faces; `o` or `g` starts a sub-mesh, or, in a file without either,
+// `usemtl`. Everything else (vt, vn, material libraries, smoothing groups) is skipped: the face rig
+// needs only the surface.
+#include <algorithm>
 #include <charconv>
 #include <fstream>
 
@@ -29,24 +31,42 @@ std::vector<std::string_view> split(std::string_view text) {
   return tokens;
 }
 
-}  // namespace
+// Whether any line of the file is an `o` or `g` line. Rewinds the stream.
+bool hasGroupLines(std::ifstream& stream) {
+  std::string line;
+  bool found = false;
+  while (!found && std::getline(stream, line)) {
+    const auto tokens = split(line);
+    found = !tokens.empty() && (tokens[0] == "o" || tokens[0] == "g");
+  }
+  stream.clear();
+  stream.seekg(0);
+  return found;
+}
 
-FaceModel readObj(const std::filesystem::path& file) {
+// Reads `file`; the file's whole vertex list goes to `all_positions`. With `faces_required` false a
+// file of `v` lines only is accepted (and gives a model without meshes).
+FaceModel parseObj(const std::filesystem::path& file, std::vector<glm::vec3>& all_positions,
+                   bool faces_required) {
   std::ifstream stream(file, std::ios::binary);
   if (!stream) {
     throw InputError(errorText(kReader, "cannot read file " + file.string(), "a readable .obj file", "no such file"));
   }
+  const bool split_by_material = !hasGroupLines(stream);
   FaceModel model;
   model.name = file.stem().string();
-  std::vector<glm::vec3> positions;  // the file's global vertex list
+  std::vector<glm::vec3>& positions = all_positions;  // the file's global vertex list
+  positions.clear();
   // Per sub-mesh: global index -> local index.
   struct Open {
     std::vector<std::int64_t> local;
   };
   std::vector<Open> open;
+  std::size_t current = 0;  // the sub-mesh faces go to
   const auto startMesh = [&](std::string name) {
     model.meshes.push_back(SubMesh{.name = std::move(name)});
     open.push_back({});
+    current = model.meshes.size() - 1;
   };
   std::string line;
   int number = 0;
@@ -72,11 +92,24 @@ FaceModel readObj(const std::filesystem::path& file) {
         continue;
       }
       startMesh(name);
+    } else if (kind == "usemtl" && split_by_material) {
+      // One sub-mesh per material, named after it; a material used again continues its sub-mesh.
+      std::string name =
+          tokens.size() > 1 ? std::string(tokens[1]) : "mesh" + std::to_string(model.meshes.size());
+      const auto same = std::find_if(model.meshes.begin(), model.meshes.end(),
+                                     [&](const SubMesh& mesh) { return mesh.name == name; });
+      if (same != model.meshes.end()) {
+        current = static_cast<std::size_t>(same - model.meshes.begin());
+      } else if (!model.meshes.empty() && model.meshes[current].triangles.empty()) {
+        model.meshes[current].name = std::move(name);
+      } else {
+        startMesh(std::move(name));
+      }
     } else if (kind == "f") {
       if (tokens.size() < 4) fail(file, number, "face", "at least 3 vertices", std::to_string(tokens.size() - 1));
       if (model.meshes.empty()) startMesh(model.name);
-      SubMesh& mesh = model.meshes.back();
-      std::vector<std::int64_t>& local = open.back().local;
+      SubMesh& mesh = model.meshes[current];
+      std::vector<std::int64_t>& local = open[current].local;
       std::vector<std::uint32_t> corner;
       for (std::size_t k = 1; k < tokens.size(); ++k) {
         const std::string_view t = tokens[k].substr(0, tokens[k].find('/'));
@@ -94,6 +127,7 @@ FaceModel readObj(const std::filesystem::path& file) {
         if (local[global] < 0) {
           local[global] = static_cast<std::int64_t>(mesh.positions.size());
           mesh.positions.push_back(positions[global]);
+          mesh.source_vertices.push_back(static_cast<std::uint32_t>(global));
         }
         corner.push_back(static_cast<std::uint32_t>(local[global]));
       }
@@ -101,8 +135,41 @@ FaceModel readObj(const std::filesystem::path& file) {
     }
   }
   std::erase_if(model.meshes, [](const SubMesh& mesh) { return mesh.positions.empty(); });
-  if (model.meshes.empty()) fail(file, number, "geometry", "at least one face (f line)", "none");
+  if (model.meshes.empty() && faces_required)
+    fail(file, number, "geometry", "at least one face (f line)", "none");
+  model.source_vertex_count = static_cast<std::uint32_t>(positions.size());
   return model;
+}
+
+}  // namespace
+
+FaceModel readObj(const std::filesystem::path& file) {
+  std::vector<glm::vec3> positions;
+  return parseObj(file, positions, true);
+}
+
+FaceModel readObjPose(const FaceModel& model, const std::filesystem::path& pose_file) {
+  constexpr const char* kPoseReader = "face::offline::readObjPose";
+  std::vector<glm::vec3> positions;
+  parseObj(pose_file, positions, false);
+  if (model.source_vertex_count == 0) {
+    throw InputError(errorText(kPoseReader, "pose " + pose_file.string() + " of model " + model.name,
+                               "a model read from an OBJ file (its vertex order)",
+                               "a model of another format"));
+  }
+  if (positions.size() != model.source_vertex_count) {
+    throw InputError(
+        errorText(kPoseReader, "vertex count of pose " + pose_file.string(),
+                  std::to_string(model.source_vertex_count) + " vertices (as model " + model.name + ")",
+                  std::to_string(positions.size())));
+  }
+  FaceModel posed = model;
+  for (SubMesh& mesh : posed.meshes) {
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v)
+      mesh.positions[v] = positions[mesh.source_vertices[v]];
+    mesh.normals = computeNormals(mesh.positions, mesh.triangles);
+  }
+  return posed;
 }
 
 }  // namespace mien::face::offline

@@ -1,4 +1,5 @@
-// Loaders: tiny files checked by hand, every error text exact, and Song (Crystal TTVS) on real data.
+// Loaders: tiny files checked by hand, every error text exact, and Song (Crystal TTVS) and the ICT
+// FaceKit head on real data.
 #include "face/offline/face_loader.h"
 
 #include <gtest/gtest.h>
@@ -77,6 +78,74 @@ TEST(ObjLoader, ErrorsNameFileAndLine) {
   EXPECT_EQ(inputError([&] { loadFaceModel(odd.string()); }),
             "face::offline::loadFaceModel(): model format of " + odd.string() +
                 ", expected \"default\" or one of .gltf, .glb, .obj, .fdp, .wrl, .wfm but got \".stl\"");
+}
+
+TEST(ObjLoader, MaterialsSplitAFileWithoutGroups) {
+  const fs::path file = scratch("materials.obj");
+  writeText(file,
+            "mtllib m.mtl\n"
+            "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 3 0 0\nv 3 1 0\nv 2.5 1.5 0\nv 2 1 0\n"
+            "usemtl M_Skin\nf 1/1/1 2/2/2 3/3/3 4/4/4\n"  // a quad
+            "usemtl M_Eye\nf 5 6 7 8 9\n"                 // a pentagon
+            "usemtl M_Skin\nf 1 3 4\n");                  // the first material again
+  const FaceModel model = readObj(file);
+  ASSERT_EQ(model.meshes.size(), 2u);
+  EXPECT_EQ(model.meshes[0].name, "M_Skin");
+  EXPECT_EQ(model.meshes[1].name, "M_Eye");
+  ASSERT_EQ(model.meshes[0].triangles.size(), 3u);  // the quad as a fan, then the triangle
+  EXPECT_EQ(model.meshes[0].triangles[0], glm::uvec3(0, 1, 2));
+  EXPECT_EQ(model.meshes[0].triangles[1], glm::uvec3(0, 2, 3));
+  EXPECT_EQ(model.meshes[0].triangles[2], glm::uvec3(0, 2, 3));
+  ASSERT_EQ(model.meshes[1].triangles.size(), 3u);  // the pentagon as a fan from its first corner
+  EXPECT_EQ(model.meshes[1].triangles[0], glm::uvec3(0, 1, 2));
+  EXPECT_EQ(model.meshes[1].triangles[1], glm::uvec3(0, 2, 3));
+  EXPECT_EQ(model.meshes[1].triangles[2], glm::uvec3(0, 3, 4));
+  EXPECT_EQ(model.meshes[1].positions[3], glm::vec3(2.5f, 1.5f, 0));
+  EXPECT_EQ(model.meshes[1].source_vertices, (std::vector<std::uint32_t>{4, 5, 6, 7, 8}));
+  EXPECT_EQ(model.source_vertex_count, 9u);
+}
+
+TEST(ObjLoader, GroupsWinOverMaterials) {
+  const fs::path file = scratch("groups_and_materials.obj");
+  writeText(file,
+            "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+            "o skin\nusemtl A\nf 1 2 3\nusemtl B\nf 1 3 4\n");
+  const FaceModel model = readObj(file);
+  ASSERT_EQ(model.meshes.size(), 1u);
+  EXPECT_EQ(model.meshes[0].name, "skin");
+  EXPECT_EQ(model.meshes[0].triangles.size(), 2u);
+}
+
+TEST(ObjLoader, PositionOnlyFileIsAnotherPose) {
+  const fs::path base = scratch("pose_base.obj");
+  writeText(base,
+            "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 5 5 5\n"
+            "usemtl B\nf 3 4 1\nusemtl A\nf 2 3 1\n");
+  const FaceModel model = readObj(base);
+  ASSERT_EQ(model.meshes.size(), 2u);
+  ASSERT_EQ(model.source_vertex_count, 5u);  // vertex 5 belongs to no face but counts
+  const fs::path pose = scratch("pose_smile.obj");
+  writeText(pose, "# moved\nv 0 0 1\nv 1 0 2\nv 1 1 3\nv 0 1 4\nv 9 9 9\n");
+  const FaceModel posed = readObjPose(model, pose);
+  ASSERT_EQ(posed.meshes.size(), 2u);
+  // Mesh B took vertices 3, 4, 1 of the file in that order; mesh A 2, 3, 1.
+  EXPECT_EQ(posed.meshes[0].positions, (std::vector<glm::vec3>{{1, 1, 3}, {0, 1, 4}, {0, 0, 1}}));
+  EXPECT_EQ(posed.meshes[1].positions, (std::vector<glm::vec3>{{1, 0, 2}, {1, 1, 3}, {0, 0, 1}}));
+  EXPECT_EQ(posed.meshes[1].triangles, model.meshes[1].triangles);
+  EXPECT_EQ(posed.meshes[0].normals.size(), 3u);
+
+  const fs::path short_pose = scratch("pose_short.obj");
+  writeText(short_pose, "v 0 0 1\nv 1 0 2\n");
+  EXPECT_EQ(inputError([&] { readObjPose(model, short_pose); }),
+            "face::offline::readObjPose(): vertex count of pose " + short_pose.string() +
+                ", expected 5 vertices (as model pose_base) but got 2");
+  FaceModel other = model;
+  other.source_vertex_count = 0;
+  EXPECT_EQ(
+      inputError([&] { readObjPose(other, pose); }),
+      "face::offline::readObjPose(): pose " + pose.string() +
+          " of model pose_base, expected a model read from an OBJ file (its vertex order) but got a model of "
+          "another format");
 }
 
 TEST(ObjLoader, DegenerateAndNonManifoldGeometryIsSurvived) {
@@ -378,6 +447,52 @@ TEST(CandideLoader, ErrorsNameFileAndLine) {
   const FaceModel tiny = loadFaceModel(wfm.string(), {.fdp_sidecar = table}, nullptr);
   EXPECT_EQ(tiny.meshes[0].triangles[0], glm::uvec3(0, 2, 1));  // reversed to counter-clockwise
   EXPECT_EQ(tiny.fdpPosition({2, 1}), glm::vec3(0, 0, 0));
+}
+
+}  // namespace
+}  // namespace mien::face
+
+namespace mien::face {
+namespace {
+
+// The ICT FaceKit head (face model light): parts by material, quads triangulated, and its
+// expression and identity shapes read as poses of it. Real data: skipped without MIEN_SHARED_DATA.
+TEST(IctFaceKit, NeutralHeadSplitsByMaterialAndTakesItsPoses) {
+  MIEN_REQUIRE_SHARED_DATA(neutral, "ict-facekit/generic_neutral_mesh.obj");
+  const FaceModel model = offline::readObj(neutral);
+  EXPECT_EQ(model.source_vertex_count, 26719u);
+  // Every vertex of the file is in some part; those on a seam between two materials are in both.
+  std::vector<int> uses(model.source_vertex_count, 0);
+  for (const SubMesh& mesh : model.meshes) {
+    for (std::uint32_t v : mesh.source_vertices) ++uses[v];
+  }
+  EXPECT_EQ(std::count(uses.begin(), uses.end(), 0), 0);
+  EXPECT_EQ(model.vertexCount(), 27081u);
+  std::vector<std::string> names;
+  std::size_t triangles = 0;
+  for (const SubMesh& mesh : model.meshes) names.push_back(mesh.name), triangles += mesh.triangles.size();
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"M_Face", "M_BackHead", "M_GumsTongue", "M_Teeth", "M_ScleraLeft",
+                                      "M_IrisLeft", "M_ScleraRight", "M_IrisRight", "M_LacrimalFluid",
+                                      "M_EyeBlend", "M_EyeOcclusion", "M_EyeLashes"}));
+  EXPECT_EQ(triangles, 25836u * 2 + 548);  // every quad in two
+  // The face part holds the upstream README's face range, vertices 0-9408.
+  const SubMesh& face = model.meshes[0];
+  EXPECT_EQ(face.positions.size(), 9409u);
+  EXPECT_EQ(*std::max_element(face.source_vertices.begin(), face.source_vertices.end()), 9408u);
+
+  MIEN_REQUIRE_SHARED_DATA(jaw, "ict-facekit/expressions/jawOpen.obj");
+  const FaceModel open = offline::readObjPose(model, jaw);
+  float lowest = 0;  // the jaw drops: some face vertex moves down by centimetres
+  for (std::size_t v = 0; v < face.positions.size(); ++v) {
+    lowest = std::min(lowest, open.meshes[0].positions[v].y - face.positions[v].y);
+  }
+  EXPECT_LT(lowest, -1.0f);
+  for (int i = 0; i < 10; ++i) {
+    const std::string name = "ict-facekit/identities/identity00" + std::to_string(i) + ".obj";
+    MIEN_REQUIRE_SHARED_DATA(identity, name);
+    EXPECT_EQ(offline::readObjPose(model, identity).vertexCount(), 27081u) << name;
+  }
 }
 
 }  // namespace
