@@ -11,12 +11,13 @@
 
 #include "agent/cli/commands.h"
 #include "config/error.h"
-#include "face/offline/face_loader.h"
-#include "face/offline/influence_builder.h"
 #include "face/deformer.h"
 #include "face/fap_file.h"
 #include "face/high_level.h"
 #include "face/influence_table.h"
+#include "face/offline/face_loader.h"
+#include "face/offline/fdp_placement.h"
+#include "face/offline/influence_builder.h"
 
 namespace mien::agent::cli {
 namespace {
@@ -276,6 +277,48 @@ void addFacePose(CLI::App& face) {
 }
 // ---- end face influence, face pose ----
 
+// ---- face place-fdp ----
+void addFacePlaceFdp(CLI::App& face) {
+  struct Options {
+    std::string model, landmarks, output;
+  };
+  auto options = std::make_shared<Options>();
+  auto* place = face.add_subcommand(
+      "place-fdp",
+      "Place a model's MPEG-4 feature points from 68 landmark vertices and its geometry; write the sidecar");
+  place->add_option("MODEL", options->model, "A .gltf, .glb or .obj file (or anything loadFaceModel reads)")
+      ->required();
+  place
+      ->add_option("--landmarks", options->landmarks,
+                   "JSON: 68 Multi-PIE landmark vertex indices, or an object with idx_to_landmark_verts")
+      ->required();
+  place->add_option("-o,--output", options->output, "The FDP sidecar to write (MODEL.fdp.json)")->required();
+  place->footer(
+      "The rules (which FDPs come from landmarks, which from geometry) are in face/offline/fdp_placement.h.\n"
+      "Prints the FDPs placed, each with its rule, and those missing with the reason, as JSON.");
+  place->callback([options] {
+    const face::offline::Landmarks landmarks = face::offline::readLandmarks(options->landmarks);
+    std::vector<std::string> warnings;
+    // The model's own sidecar, if any, is not wanted: place from scratch.
+    face::FaceModel model = face::offline::loadFaceModel(options->model, {}, &warnings);
+    const face::offline::FdpPlacement placement = face::offline::placeFdps(model, landmarks);
+    face::offline::writeFdpSidecar(model, placement, options->output);
+    for (const std::string& warning : placement.warnings) std::cerr << "mien: warning: " << warning << "\n";
+    nlohmann::ordered_json out;
+    out["model"] = model.name;
+    out["placed"] = placement.placed.size();
+    nlohmann::ordered_json rules = nlohmann::ordered_json::object();
+    for (const auto& [id, rule] : placement.rules) rules[id.text()] = rule;
+    nlohmann::ordered_json missing = nlohmann::ordered_json::object();
+    for (const auto& [id, why] : placement.missing) missing[id.text()] = why;
+    out["rules"] = rules;
+    out["missing"] = missing;
+    out["sidecar"] = options->output;
+    std::cout << out.dump() << "\n";
+  });
+}
+// ---- end face place-fdp ----
+
 }  // namespace
 
 void addFaceConfigKinds(ConfigKinds& kinds) {
@@ -301,6 +344,7 @@ void addFaceCommands(CLI::App& app) {
   addFaceInfo(*face);
   addFaceInfluence(*face);
   addFacePose(*face);
+  addFacePlaceFdp(*face);
 }
 
 }  // namespace mien::agent::cli

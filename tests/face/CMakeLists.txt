@@ -17,3 +17,5 @@ mien_test(face_build_test face SOURCES face_loader_test.cpp default_head_test.cp
 mien_benchmark(face_loader_bench face SOURCES face_loader_bench.cpp LIBS mien::face_offline)
 # Parts that ride on the skin (eyelashes ...).
 mien_test(face_attachment_test face SOURCES skin_attachment_test.cpp LIBS mien::face_offline)
+# Feature points from 68 landmarks (the ICT FaceKit head on shared data).
+mien_test(face_fdp_test face SOURCES fdp_placement_test.cpp LIBS mien::face_offline)

@@ -60,3 +60,26 @@ TEST(FaceCli, InfoOnSong) {
 }
 
 }  // namespace
+
+namespace {
+
+// `mien face place-fdp` on the ICT FaceKit head (shared data).
+TEST(FaceCli, PlaceFdpOnTheIctHead) {
+  MIEN_REQUIRE_SHARED_DATA(neutral, "ict-facekit/generic_neutral_mesh.obj");
+  MIEN_REQUIRE_SHARED_DATA(indices, "ict-facekit/vertex_indices.json");
+  const std::filesystem::path dir = std::filesystem::path(MIEN_BINARY_DIR) / "tests" / "face_cli_scratch";
+  std::filesystem::create_directories(dir);
+  const std::string sidecar = (dir / "ict.fdp.json").string();
+  const auto run = runMien("face place-fdp " + neutral.string() + " --landmarks " + indices.string() + " -o " + sidecar);
+  ASSERT_EQ(run.code, 0) << run.out;
+  const auto report = nlohmann::json::parse(run.out.substr(run.out.rfind("\n{") + 1));
+  EXPECT_EQ(report["placed"], 83);
+  EXPECT_EQ(report["missing"], nlohmann::json({{"11.5", "no hair mesh"}}));
+  EXPECT_EQ(report["rules"]["8.1"], "landmark 51");
+
+  const auto bad = runMien("face place-fdp " + neutral.string() + " --landmarks " + neutral.string() + " -o " + sidecar);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("face::offline::readLandmarks(): JSON syntax, expected valid JSON"), std::string::npos) << bad.out;
+}
+
+}  // namespace

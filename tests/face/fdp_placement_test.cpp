@@ -1,0 +1,198 @@
+// FDP placement from 68 landmarks: the landmark file's errors, and on the ICT FaceKit's neutral head
+// and its 10 identities (shared data) the FDPs land where ISO/IEC 14496-2 Annex C puts them.
+#include "face/offline/fdp_placement.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <tuple>
+
+#include "config/error.h"
+#include "face/offline/face_loader.h"
+#include "tests/support/shared_data.h"
+
+namespace mien::face {
+namespace {
+
+using namespace offline;
+namespace fs = std::filesystem;
+
+constexpr float kTolerance = 0.2f;  // 2 mm in the ICT head's centimetres
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::path(MIEN_BINARY_DIR) / "tests" / "fdp_placement_scratch";
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+std::string inputError(const fs::path& file, const std::string& text) {
+  std::ofstream(file, std::ios::binary) << text;
+  try {
+    readLandmarks(file);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(Landmarks, ListOrObjectAndTheirErrors) {
+  std::string list = "[";
+  for (int i = 0; i < 68; ++i) list += (i ? "," : "") + std::to_string(100 + i);
+  list += "]";
+  const fs::path plain = scratch("plain.json"), object = scratch("object.json");
+  std::ofstream(plain, std::ios::binary) << list;
+  std::ofstream(object, std::ios::binary) << "{\"other\": 1, \"idx_to_landmark_verts\": " << list << "}";
+  EXPECT_EQ(readLandmarks(plain)[67], 167u);
+  EXPECT_EQ(readLandmarks(object), readLandmarks(plain));
+  const fs::path bad = scratch("bad.json");
+  EXPECT_EQ(inputError(bad, "[1, 2, 3]"),
+            bad.string() +
+                ": face::offline::readLandmarks(): landmarks, expected a list of 68 "
+                "vertex indices but got a list of 3");
+  EXPECT_EQ(inputError(bad, "{\"a\": 1}"),
+            bad.string() +
+                ": face::offline::readLandmarks(): landmarks, expected a list of 68 "
+                "vertex indices, or an object with idx_to_landmark_verts but got an "
+                "object without it");
+  EXPECT_EQ(inputError(bad, "[" + std::string(list.begin() + 1, list.end() - 5) + ", -1]"),
+            bad.string() +
+                ": face::offline::readLandmarks(): landmark 67, expected a vertex index (a whole number "
+                ">= 0) but got -1");
+}
+
+const FaceModel& ictNeutral(const fs::path& file) {
+  static const FaceModel model = loadFaceModel(file.string(), {}, nullptr);
+  return model;
+}
+
+const SubMesh* meshNamed(const FaceModel& model, const std::string& name) {
+  for (const SubMesh& mesh : model.meshes) {
+    if (mesh.name == name) return &mesh;
+  }
+  return nullptr;
+}
+
+glm::vec3 placedAt(const FaceModel& model, const FdpPlacement& placement, FdpId id) {
+  for (const FeaturePoint& p : placement.placed) {
+    if (p.id == id) return model.meshes[p.mesh].positions[p.vertex];
+  }
+  ADD_FAILURE() << "FDP " << id.text() << " not placed";
+  return glm::vec3(0.0f);
+}
+
+// The MPEG-4 checks on one head of the ICT topology.
+void checkIctHead(const FaceModel& model, const Landmarks& landmarks, const std::string& what) {
+  SCOPED_TRACE(what);
+  const FdpPlacement placement = placeFdps(model, landmarks);
+  const auto at = [&](FdpId id) { return placedAt(model, placement, id); };
+  const SubMesh& face = *meshNamed(model, "M_Face");
+  const auto landmark = [&](int i) {
+    const std::uint32_t source = landmarks[static_cast<std::size_t>(i)];
+    const auto it = std::find(face.source_vertices.begin(), face.source_vertices.end(), source);
+    return face.positions[static_cast<std::size_t>(it - face.source_vertices.begin())];
+  };
+  const float mid = (landmark(27).x + landmark(28).x + landmark(29).x + landmark(30).x) / 4;
+  std::string missing;
+  for (const auto& [id, why] : placement.missing) missing += id.text() + " (" + why + ") ";
+  EXPECT_GE(placement.placed.size(), 80u) << missing;
+
+  // 2.1, the bottom of the chin: on the midline, and no midline vertex of the chin's front (facing
+  // forward more than down, z within 1 cm of 2.1's) lies lower.
+  const glm::vec3 chin = at({2, 1});
+  EXPECT_NEAR(chin.x, mid, kTolerance);
+  for (std::size_t v = 0; v < face.positions.size(); ++v) {
+    const glm::vec3 p = face.positions[v];
+    const glm::vec3 n = face.normals[v];
+    if (std::abs(p.x - mid) > kTolerance || n.z < -n.y || p.z < chin.z - 1.0f) continue;
+    EXPECT_GE(p.y, chin.y - kTolerance) << "vertex " << v;
+  }
+  // 3.5 / 3.6, the pupil centres: on the iris, on the axis of the gaze at rest (+z) through the
+  // eyeball's centre, in front.
+  for (const auto& [id, iris_name, sclera_name] : {std::tuple{FdpId{3, 5}, "M_IrisLeft", "M_ScleraLeft"},
+                                                   std::tuple{FdpId{3, 6}, "M_IrisRight", "M_ScleraRight"}}) {
+    const SubMesh& iris = *meshNamed(model, iris_name);
+    const SubMesh& sclera = *meshNamed(model, sclera_name);
+    glm::vec3 centre(0.0f);
+    for (const glm::vec3& p : sclera.positions) centre += p;
+    centre /= static_cast<float>(sclera.positions.size());
+    float front = 0;
+    for (const glm::vec3& p : iris.positions) front = std::max(front, p.z - centre.z);
+    const glm::vec3 pupil = at(id);
+    EXPECT_LT(std::hypot(pupil.x - centre.x, pupil.y - centre.y), kTolerance) << id.text();
+    EXPECT_GT(pupil.z - centre.z, front - kTolerance) << id.text();
+    EXPECT_EQ((id == FdpId{3, 5}), (pupil.x > mid)) << id.text();
+    bool on_iris = false;
+    for (const FeaturePoint& p : placement.placed) on_iris |= p.id == id && &model.meshes[p.mesh] == &iris;
+    EXPECT_TRUE(on_iris) << id.text();
+  }
+  // 9.3, the nose tip: the most forward point of the nose.
+  float tip_z = -1e9f;
+  for (const glm::vec3& p : face.positions) {
+    if (glm::distance(p, landmark(30)) < 3.0f) tip_z = std::max(tip_z, p.z);
+  }
+  EXPECT_NEAR(at({9, 3}).z, tip_z, kTolerance);
+  EXPECT_NEAR(at({9, 3}).x, mid, kTolerance);
+  // 8.1 / 8.2, the outer lip contour's middle points: on the midline, above / below the inner lip.
+  EXPECT_NEAR(at({8, 1}).x, mid, kTolerance);
+  EXPECT_NEAR(at({8, 2}).x, mid, kTolerance);
+  EXPECT_LT(glm::distance(at({8, 1}), landmark(51)), kTolerance);
+  EXPECT_LT(glm::distance(at({8, 2}), landmark(57)), kTolerance);
+  EXPECT_GT(at({8, 1}).y, at({2, 2}).y);
+  EXPECT_LT(at({8, 2}).y, at({2, 3}).y);
+  // FAPU come out positive and the sidecar loads back onto the model.
+  FaceModel placed = model;
+  placed.feature_points = placement.placed;
+  placed.validateFeaturePoints(what);
+  const Fapu fapu = computeFapu(placed);
+  EXPECT_GT(fapu.irisd, 0);
+  EXPECT_GT(fapu.ens, 0);
+  EXPECT_GT(fapu.mns, 0);
+}
+
+TEST(IctFaceKit, PlacesTheFdpsOnTheNeutralAndEveryIdentity) {
+  MIEN_REQUIRE_SHARED_DATA(neutral, "ict-facekit/generic_neutral_mesh.obj");
+  MIEN_REQUIRE_SHARED_DATA(indices, "ict-facekit/vertex_indices.json");
+  const Landmarks landmarks = readLandmarks(indices);
+  const FaceModel& model = ictNeutral(neutral);
+  checkIctHead(model, landmarks, "neutral");
+  for (int i = 0; i < 10; ++i) {
+    const std::string name = "ict-facekit/identities/identity00" + std::to_string(i) + ".obj";
+    MIEN_REQUIRE_SHARED_DATA(identity, name);
+    checkIctHead(readObjPose(model, identity), landmarks, name);
+  }
+}
+
+TEST(IctFaceKit, SidecarLoadsBack) {
+  MIEN_REQUIRE_SHARED_DATA(neutral, "ict-facekit/generic_neutral_mesh.obj");
+  MIEN_REQUIRE_SHARED_DATA(indices, "ict-facekit/vertex_indices.json");
+  const FaceModel& model = ictNeutral(neutral);
+  const FdpPlacement placement = placeFdps(model, readLandmarks(indices));
+  const fs::path sidecar = scratch("ict.fdp.json");
+  writeFdpSidecar(model, placement, sidecar);
+  std::vector<std::string> warnings;
+  const FaceModel loaded = loadFaceModel(neutral.string(), {.fdp_sidecar = sidecar}, &warnings);
+  EXPECT_EQ(loaded.feature_points.size(), placement.placed.size());
+  EXPECT_EQ(loaded.part(PartRole::kLeftEye)->name.find("Left") != std::string::npos, true);
+  EXPECT_NE(loaded.part(PartRole::kTongue), nullptr);
+}
+
+TEST(IctFaceKit, AHeadWithoutTeethReportsTheirFdpsMissing) {
+  MIEN_REQUIRE_SHARED_DATA(neutral, "ict-facekit/generic_neutral_mesh.obj");
+  MIEN_REQUIRE_SHARED_DATA(indices, "ict-facekit/vertex_indices.json");
+  FaceModel model = ictNeutral(neutral);
+  std::erase_if(model.meshes, [](const SubMesh& mesh) { return mesh.name == "M_Teeth"; });
+  const FdpPlacement placement = placeFdps(model, readLandmarks(indices));
+  std::vector<std::string> missing;
+  for (const auto& [id, why] : placement.missing) {
+    if (id.group == 9) missing.push_back(id.text() + ": " + why);
+  }
+  EXPECT_EQ(missing, (std::vector<std::string>{"9.8: no teeth mesh", "9.9: no teeth mesh",
+                                               "9.10: no teeth mesh", "9.11: no teeth mesh"}));
+  for (const FeaturePoint& p : placement.placed)
+    EXPECT_FALSE(p.id.group == 9 && p.id.index >= 8 && p.id.index <= 11);
+}
+
+}  // namespace
+}  // namespace mien::face
