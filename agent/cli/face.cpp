@@ -16,6 +16,7 @@
 #include "face/high_level.h"
 #include "face/influence_table.h"
 #include "face/offline/face_loader.h"
+#include "face/offline/fap_fit.h"
 #include "face/offline/fdp_placement.h"
 #include "face/offline/influence_builder.h"
 
@@ -319,6 +320,48 @@ void addFacePlaceFdp(CLI::App& face) {
 }
 // ---- end face place-fdp ----
 
+// ---- face fit-faps ----
+void addFaceFitFaps(CLI::App& face) {
+  struct Options {
+    std::string model, sidecar, pose, output;
+  };
+  auto options = std::make_shared<Options>();
+  auto* fit = face.add_subcommand(
+      "fit-faps",
+      "FAP values from a posed OBJ's feature-point motion (MPEG-4 definition, face/offline/fap_fit.h)");
+  fit->add_option("MODEL", options->model, "The neutral model: an .obj file (with its FDP sidecar)")
+      ->required();
+  fit->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of the model");
+  fit->add_option("--pose", options->pose, "The posed face: an OBJ of the model's vertices in the same order")
+      ->required();
+  fit->add_option("-o,--output", options->output, "The .fap file to write (one frame)")->required();
+  fit->callback([options] {
+    const face::FaceModel model = loadModel(options->model, options->sidecar);
+    const face::FaceModel posed = face::offline::readObjPose(model, options->pose);
+    const face::FapValues values = face::offline::fitFaps(model, posed);
+    face::FapSequence sequence;
+    sequence.name = std::filesystem::path(options->pose).stem().string();
+    face::FapFrame frame;
+    frame.values = values;
+    nlohmann::ordered_json used = nlohmann::ordered_json::object();
+    for (int k = 3; k <= face::kFapCount; ++k) {
+      const float value = values[static_cast<std::size_t>(k - 1)];
+      if (value == 0) continue;
+      frame.mask.set(static_cast<std::size_t>(k - 1));
+      used[std::to_string(k)] = value;
+    }
+    sequence.frames.push_back(frame);
+    face::writeFapFile(options->output, sequence);
+    nlohmann::ordered_json out;
+    out["model"] = model.name;
+    out["pose"] = options->pose;
+    out["faps"] = used;
+    out["fap_file"] = options->output;
+    std::cout << out.dump() << "\n";
+  });
+}
+// ---- end face fit-faps ----
+
 }  // namespace
 
 void addFaceConfigKinds(ConfigKinds& kinds) {
@@ -345,6 +388,7 @@ void addFaceCommands(CLI::App& app) {
   addFaceInfluence(*face);
   addFacePose(*face);
   addFacePlaceFdp(*face);
+  addFaceFitFaps(*face);
 }
 
 }  // namespace mien::agent::cli

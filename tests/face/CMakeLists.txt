@@ -19,3 +19,5 @@ mien_benchmark(face_loader_bench face SOURCES face_loader_bench.cpp LIBS mien::f
 mien_test(face_attachment_test face SOURCES skin_attachment_test.cpp LIBS mien::face_offline)
 # Feature points from 68 landmarks (the ICT FaceKit head on shared data).
 mien_test(face_fdp_test face SOURCES fdp_placement_test.cpp LIBS mien::face_offline)
+# Realism against the ICT FaceKit's scanned expressions (shared data).
+mien_benchmark(face_realism_bench face SOURCES face_realism_bench.cpp LIBS mien::face_offline)

@@ -63,10 +63,11 @@ TEST(FaceCli, InfoOnSong) {
 
 namespace {
 
-// `mien face place-fdp` on the ICT FaceKit head (shared data).
-TEST(FaceCli, PlaceFdpOnTheIctHead) {
+// `mien face place-fdp` and `mien face fit-faps` on the ICT FaceKit head (shared data).
+TEST(FaceCli, PlaceFdpAndFitFapsOnTheIctHead) {
   MIEN_REQUIRE_SHARED_DATA(neutral, "ict-facekit/generic_neutral_mesh.obj");
   MIEN_REQUIRE_SHARED_DATA(indices, "ict-facekit/vertex_indices.json");
+  MIEN_REQUIRE_SHARED_DATA(jaw, "ict-facekit/expressions/jawOpen.obj");
   const std::filesystem::path dir = std::filesystem::path(MIEN_BINARY_DIR) / "tests" / "face_cli_scratch";
   std::filesystem::create_directories(dir);
   const std::string sidecar = (dir / "ict.fdp.json").string();
@@ -76,6 +77,14 @@ TEST(FaceCli, PlaceFdpOnTheIctHead) {
   EXPECT_EQ(report["placed"], 83);
   EXPECT_EQ(report["missing"], nlohmann::json({{"11.5", "no hair mesh"}}));
   EXPECT_EQ(report["rules"]["8.1"], "landmark 51");
+
+  const std::string fap = (dir / "jawOpen.fap").string();
+  const auto fit = runMien("face fit-faps " + neutral.string() + " --fdp-sidecar " + sidecar + " --pose " +
+                           jaw.string() + " -o " + fap);
+  ASSERT_EQ(fit.code, 0) << fit.out;
+  const auto faps = nlohmann::json::parse(fit.out.substr(fit.out.rfind("\n{") + 1));
+  EXPECT_GT(faps["faps"]["3"].get<double>(), 500);  // the jaw drops by more than half an MNS0
+  EXPECT_TRUE(std::filesystem::exists(fap));
 
   const auto bad = runMien("face place-fdp " + neutral.string() + " --landmarks " + neutral.string() + " -o " + sidecar);
   EXPECT_EQ(bad.code, 2);

@@ -1,0 +1,36 @@
+// FAPs from FDP displacements; the definition is in fap_fit.h.
+#include "face/offline/fap_fit.h"
+
+#include "config/error.h"
+
+namespace mien::face::offline {
+
+FapValues fitFaps(const FaceModel& neutral, const FaceModel& posed) {
+  bool same = neutral.meshes.size() == posed.meshes.size();
+  for (std::size_t m = 0; same && m < neutral.meshes.size(); ++m) {
+    same = neutral.meshes[m].positions.size() == posed.meshes[m].positions.size();
+  }
+  if (!same) {
+    throw InputError(
+        errorText("face::offline::fitFaps", "posed model " + posed.name,
+                  std::to_string(neutral.vertexCount()) + " vertices in " +
+                      std::to_string(neutral.meshes.size()) + " meshes, as " + neutral.name,
+                  std::to_string(posed.vertexCount()) + " in " + std::to_string(posed.meshes.size())));
+  }
+  const Fapu fapu = modelFapu(neutral);
+  FapValues values{};
+  for (const FapInfo& info : fapTable()) {
+    if (info.motion != Motion::kTranslate || !info.fdp.valid()) continue;
+    const FeaturePoint* point = neutral.find(info.fdp);
+    const float unit = fapu.of(info.unit);
+    if (!point || !(unit > 0)) continue;
+    const glm::vec3 moved = posed.meshes[point->mesh].positions[point->vertex] -
+                            neutral.meshes[point->mesh].positions[point->vertex];
+    float value = static_cast<float>(info.sign) * moved[info.axis] / unit;
+    if (info.unidirectional && value < 0) value = 0;
+    values[static_cast<std::size_t>(info.number - 1)] = value;
+  }
+  return values;
+}
+
+}  // namespace mien::face::offline
