@@ -21,3 +21,4 @@ mien_test(face_attachment_test face SOURCES skin_attachment_test.cpp LIBS mien::
 mien_test(face_fdp_test face SOURCES fdp_placement_test.cpp LIBS mien::face_offline)
 # Realism against the ICT FaceKit's scanned expressions (shared data).
 mien_benchmark(face_realism_bench face SOURCES face_realism_bench.cpp LIBS mien::face_offline)
+mien_test(face_realism_test face SOURCES face_realism_test.cpp LIBS mien::face_offline)
