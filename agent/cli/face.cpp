@@ -269,6 +269,10 @@ void addFacePose(CLI::App& face) {
     out["moved_vertices"] = moved;
     out["max_displacement"] = largest;
     const face::FoldGuardReport& guard = deformer.lastFoldGuard();
+    const face::offline::MotionKept kept = face::offline::motionKept(model, values, deformer);
+    out["motion_kept"] = kept.share;
+    out["motion_kept_worst_fdp"] = {{"fdp", kept.worst_fdp.valid() ? kept.worst_fdp.text() : std::string()},
+                                    {"share", kept.worst_fdp_share}};
     out["fold_guard"] = {{"on", deformer.foldGuard()},
                          {"rounds", guard.rounds},
                          {"limited_regions", guard.limited_regions},

@@ -90,6 +90,18 @@ TEST(CliFace, WeightsAndFoldGuard) {
   EXPECT_GT(nlohmann::json::parse(lastLine(raw.out))["max_displacement"].get<double>(),
             nlohmann::json::parse(lastLine(ours.out))["max_displacement"].get<double>());
 
+  // Motion kept (face/offline/fap_fit.h motionKept): all of it unguarded, less where the guard acts,
+  // and all of a small frame the guard leaves alone.
+  const auto kept = [](const test::CommandResult& run) {
+    return nlohmann::json::parse(lastLine(run.out))["motion_kept"].get<double>();
+  };
+  EXPECT_NEAR(kept(raw), 1.0, 1e-3);
+  EXPECT_LT(kept(paper), kept(raw));
+  EXPECT_LE(kept(ours), 1.0);
+  const auto small = runMien("face pose default --fap 12=30");
+  ASSERT_EQ(small.code, 0) << small.out;
+  EXPECT_NEAR(kept(small), 1.0, 1e-3);
+
   const auto built = runMien("face influence default --weights paper");
   ASSERT_EQ(built.code, 0) << built.out;
   const auto bad = runMien("face influence default --weights mean");

@@ -9,13 +9,13 @@
 //      meshes: the face and the back of the head) that S moves by more than 0.1 mm.
 // Printed per shape: the error under the paper's weights and under the current rig (kPaper,
 // kNearestFellow: face/offline/influence_builder.h), each with the fold guard on and off, and how
-// far the guard scaled down (FoldGuardReport::smallest_scale, limited regions); then the means.
+// far the guard scaled down (FoldGuardReport::smallest_scale, limited regions) and the motion kept
+// (face/offline/fap_fit.h motionKept, guard on and off); then the means.
 // BM_RealismIdentities does the same on identities 000-009 with the expression deltas added
 // (identity + S - neutral: another face, the same expression), FDPs placed on each identity.
-// Counters: the four mean errors and the number of shapes. Run time: a few seconds for the neutral,
-// about three times that for the identities.
-// Checks: every error is finite and >= 0; a shape that moves no skin, a head without FAPU or a load
-// error fails the run (SkipWithError).
+// Counters: the four mean errors, the current rig's mean motion kept and the number of shapes. Run time: a
+// few seconds for the neutral, about three times that for the identities. Checks: every error is finite and
+// >= 0; a shape that moves no skin, a head without FAPU or a load error fails the run (SkipWithError).
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -29,18 +29,24 @@ using namespace mien::face::test;
 
 void printHead(const HeadResult& head, bool per_shape) {
   if (per_shape) {
-    std::printf("\n%-20s %8s %8s %8s %8s %7s %7s %5s %5s\n", head.name.c_str(), "paper", "paper-ng",
-                "nearest", "near-ng", "scale-p", "scale-n", "reg-p", "reg-n");
+    std::printf("\n%-20s %8s %8s %8s %8s %7s %7s %5s %5s %6s %6s %6s %6s\n", head.name.c_str(), "paper",
+                "paper-ng", "nearest", "near-ng", "scale-p", "scale-n", "reg-p", "reg-n", "kept-p", "kept-n",
+                "kpt-pn", "kpt-nn");
     for (const ShapeResult& row : head.shapes) {
-      std::printf("%-20s %8.3f %8.3f %8.3f %8.3f %7.2f %7.2f %5u %5u\n", row.name.c_str(), row.error[0][0],
-                  row.error[0][1], row.error[1][0], row.error[1][1], row.smallest_scale[0],
-                  row.smallest_scale[1], row.limited_regions[0], row.limited_regions[1]);
+      std::printf("%-20s %8.3f %8.3f %8.3f %8.3f %7.2f %7.2f %5u %5u %6.2f %6.2f %6.2f %6.2f\n",
+                  row.name.c_str(), row.error[0][0], row.error[0][1], row.error[1][0], row.error[1][1],
+                  row.smallest_scale[0], row.smallest_scale[1], row.limited_regions[0],
+                  row.limited_regions[1], row.motion_kept[0][0], row.motion_kept[1][0], row.motion_kept[0][1],
+                  row.motion_kept[1][1]);
     }
   }
   std::printf("%-20s %8.3f %8.3f %8.3f %8.3f   (mean of %zu shapes; worst %.3f %.3f %.3f %.3f)\n",
               (head.name + " mean").c_str(), head.mean[0][0], head.mean[0][1], head.mean[1][0],
               head.mean[1][1], head.shapes.size(), head.worst[0][0], head.worst[0][1], head.worst[1][0],
               head.worst[1][1]);
+  std::printf("%-20s %8.3f %8.3f %8.3f %8.3f   (motion kept, mean; worst shape %.2f %.2f %.2f %.2f)\n", "",
+              head.mean_kept[0][0], head.mean_kept[0][1], head.mean_kept[1][0], head.mean_kept[1][1],
+              head.worst_kept[0][0], head.worst_kept[0][1], head.worst_kept[1][0], head.worst_kept[1][1]);
 }
 
 void setCounters(benchmark::State& state, const HeadResult& head, double shapes) {
@@ -48,6 +54,7 @@ void setCounters(benchmark::State& state, const HeadResult& head, double shapes)
   state.counters["paper_no_guard"] = head.mean[0][1];
   state.counters["nearest_fellow"] = head.mean[1][0];
   state.counters["nearest_fellow_no_guard"] = head.mean[1][1];
+  state.counters["motion_kept_nearest_fellow"] = head.mean_kept[1][0];
   state.counters["shapes"] = shapes;
 }
 
@@ -63,7 +70,8 @@ void BM_RealismNeutral(benchmark::State& state) {
   const Study& result = study(false);
   std::printf(
       "\nICT FaceKit neutral: relative error per shape (-ng: fold guard off; scale: the guard's smallest "
-      "region scale, reg: regions it scaled; -p paper weights, -n nearest-fellow)\n");
+      "region scale, reg: regions it scaled; kept: motion kept, guard on, kpt-?n guard off; -p paper "
+      "weights, -n nearest-fellow)\n");
   printHead(result.neutral, true);
   setCounters(state, result.neutral, static_cast<double>(result.neutral.shapes.size()));
 }
@@ -89,6 +97,8 @@ void BM_RealismIdentities(benchmark::State& state) {
       for (int g = 0; g < 2; ++g) {
         all.mean[w][g] += head.mean[w][g] / static_cast<double>(result.identities.size());
         all.worst[w][g] = std::max(all.worst[w][g], head.worst[w][g]);
+        all.mean_kept[w][g] += head.mean_kept[w][g] / static_cast<double>(result.identities.size());
+        all.worst_kept[w][g] = std::min(all.worst_kept[w][g], head.worst_kept[w][g]);
       }
     }
     all.shapes.insert(all.shapes.end(), head.shapes.begin(), head.shapes.end());

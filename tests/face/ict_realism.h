@@ -28,6 +28,7 @@ struct ShapeResult {
   double error[2][2] = {};  // [weights: 0 paper, 1 nearest-fellow][guard: 0 on, 1 off]
   float smallest_scale[2] = {1, 1};
   std::uint32_t limited_regions[2] = {};
+  float motion_kept[2][2] = {};  // motionKept().share, [weights][guard]
 };
 
 struct HeadResult {
@@ -35,6 +36,8 @@ struct HeadResult {
   std::vector<ShapeResult> shapes;
   double mean[2][2] = {};
   double worst[2][2] = {};
+  double mean_kept[2][2] = {};                 // mean motion kept
+  double worst_kept[2][2] = {{1, 1}, {1, 1}};  // the shape with the least motion kept
 };
 
 struct Study {
@@ -98,6 +101,7 @@ inline HeadResult measureHead(const std::string& name, const FaceModel& head, co
         deformers[w]->setFoldGuard(g == 0);
         deformers[w]->apply(faps);
         row.error[w][g] = relativeError(head, target, *deformers[w]);
+        row.motion_kept[w][g] = motionKept(head, faps, *deformers[w]).share;
         if (g == 0) {
           row.smallest_scale[w] = deformers[w]->lastFoldGuard().smallest_scale;
           row.limited_regions[w] = deformers[w]->lastFoldGuard().limited_regions;
@@ -111,6 +115,9 @@ inline HeadResult measureHead(const std::string& name, const FaceModel& head, co
       for (const ShapeResult& row : result.shapes) {
         result.mean[w][g] += row.error[w][g] / static_cast<double>(result.shapes.size());
         result.worst[w][g] = std::max(result.worst[w][g], row.error[w][g]);
+        result.mean_kept[w][g] += row.motion_kept[w][g] / static_cast<double>(result.shapes.size());
+        result.worst_kept[w][g] =
+            std::min(result.worst_kept[w][g], static_cast<double>(row.motion_kept[w][g]));
       }
     }
   }
