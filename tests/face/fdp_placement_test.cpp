@@ -1,5 +1,6 @@
 // FDP placement from 68 landmarks: the landmark file's errors, and on the ICT FaceKit's neutral head
-// and its 10 identities (shared data) the FDPs land where ISO/IEC 14496-2 Annex C puts them.
+// and its 10 identities (shared data) the FDPs land where ISO/IEC 14496-2 Annex C puts them. FAPs
+// fitted to FDP motion (fap_fit.h), by hand.
 #include "face/offline/fdp_placement.h"
 
 #include <gtest/gtest.h>
@@ -11,6 +12,8 @@
 
 #include "config/error.h"
 #include "face/offline/face_loader.h"
+#include "face/offline/fap_fit.h"
+#include "tests/face/face_fixtures.h"
 #include "tests/support/shared_data.h"
 
 namespace mien::face {
@@ -192,6 +195,43 @@ TEST(IctFaceKit, AHeadWithoutTeethReportsTheirFdpsMissing) {
                                                "9.10: no teeth mesh", "9.11: no teeth mesh"}));
   for (const FeaturePoint& p : placement.placed)
     EXPECT_FALSE(p.id.group == 9 && p.id.index >= 8 && p.id.index <= 11);
+}
+
+}  // namespace
+}  // namespace mien::face
+
+namespace mien::face {
+namespace {
+
+// FAPs from FDP motion, by hand: FAPU points ES0 = 2, MNS0 = 0.3, MW0 = 1 (face_fixtures.h), 2.2
+// down by 0.3 (= MNS0: FAP 4 lower_t_midlip = 1024), 8.3 out by 0.5 (half MW0: FAP 53
+// stretch_l_cornerlip_o = 512), 8.4 down by 0.1 (FAP 60 raise_r_cornerlip_o, MNS: -341.33).
+TEST(FapFit, ValuesFromFdpMotionAndBack) {
+  FaceModel neutral;
+  neutral.name = "points";
+  test::addFapuPoints(neutral);
+  FaceModel posed = neutral;
+  const auto move = [&](FdpId id, glm::vec3 by) {
+    const FeaturePoint* p = posed.find(id);
+    posed.meshes[p->mesh].positions[p->vertex] += by;
+  };
+  move({2, 2}, {0, -0.3f, 0});
+  move({8, 3}, {0.5f, 0, 0});
+  move({8, 4}, {0, -0.1f, 0});
+  const FapValues values = offline::fitFaps(neutral, posed);
+  EXPECT_NEAR(values[4 - 1], 1024, 1e-2);
+  EXPECT_NEAR(values[53 - 1], 512, 1e-2);
+  EXPECT_NEAR(values[60 - 1], -341.33, 1e-2);
+  EXPECT_EQ(values[3 - 1], 0);  // no 2.1: open_jaw stays 0
+  int nonzero = 0;
+  for (float v : values) nonzero += v != 0;
+  EXPECT_EQ(nonzero, 3);  // 17, 54 and 59 read the same points along axes they did not move on
+  const auto request = offline::requestedFdpMotion(neutral, values);
+  ASSERT_EQ(request.size(), 3u);
+  EXPECT_EQ(request[0].first, (FdpId{2, 2}));
+  EXPECT_NEAR(request[0].second.y, -0.3f, 1e-5);
+  EXPECT_NEAR(request[1].second.x, 0.5f, 1e-5);
+  EXPECT_NEAR(request[2].second.y, -0.1f, 1e-5);
 }
 
 }  // namespace
