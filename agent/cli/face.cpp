@@ -195,21 +195,25 @@ void addFacePose(CLI::App& face) {
                  "Pose the rig as built, without the deformer's fold guard (face/deformer.h)");
   auto* fap = pose->add_option("--fap", options->faps, "A low-level FAP value N=VALUE (FAPU; AU for angles), repeatable");
   auto* file = pose->add_option("--fap-file", options->fap_file, "Take the FAP values from a .fap file ...");
-  pose->add_option("--frame", options->frame, "... at this frame (0-based; default 0)")->needs(file);
+  auto* frame_option = pose->add_option("--frame", options->frame,
+                                        "... at this frame (0-based; default 0; without it, "
+                                        "motion_kept_frames gives every frame's motion kept)");
+  frame_option->needs(file);
   fap->excludes(file);
   pose->add_option("--obj", options->obj, "Write the posed geometry as OBJ (one object per sub-mesh, original order)");
   pose->add_option("--fdp-json", options->fdp_json, "Write the posed feature points as JSON {\"2.1\": [x, y, z], ...}");
-  pose->callback([options] {
+  pose->callback([options, frame_option] {
     if (options->faps.empty() && options->fap_file.empty()) {
       throw InputError(errorText("agent::face pose", "FAP values", "--fap N=VALUE ... or --fap-file F.fap", "neither"));
     }
     face::FapValues values{};
+    face::FapSequence sequence;
     for (const std::string& text : options->faps) {
       const auto [number, value] = parseFapAssignment(text);
       values[static_cast<std::size_t>(number - 1)] = value;
     }
     if (!options->fap_file.empty()) {
-      const face::FapSequence sequence = face::readFapFile(options->fap_file);
+      sequence = face::readFapFile(options->fap_file);
       const int frames = static_cast<int>(sequence.frames.size());
       if (options->frame < 0 || options->frame >= frames) {
         throw InputError(errorText("agent::face pose", "--frame of " + options->fap_file,
@@ -263,7 +267,8 @@ void addFacePose(CLI::App& face) {
     out["model"] = model.name;
     nlohmann::ordered_json used;
     for (int k = 3; k <= face::kFapCount; ++k) {
-      if (values[static_cast<std::size_t>(k - 1)] != 0) used[std::to_string(k)] = values[static_cast<std::size_t>(k - 1)];
+      if (values[static_cast<std::size_t>(k - 1)] != 0)
+        used[std::to_string(k)] = values[static_cast<std::size_t>(k - 1)];
     }
     out["faps"] = used;
     out["moved_vertices"] = moved;
@@ -277,6 +282,24 @@ void addFacePose(CLI::App& face) {
                          {"rounds", guard.rounds},
                          {"limited_regions", guard.limited_regions},
                          {"smallest_scale", guard.smallest_scale}};
+    if (!options->fap_file.empty() && frame_option->count() == 0) {
+      // Every frame posed in turn (the outputs above are frame 0's): the mean and the worst.
+      double sum = 0;
+      float worst = 1;
+      std::size_t worst_frame = 0;
+      for (std::size_t k = 0; k < sequence.frames.size(); ++k) {
+        const face::FapValues frame_values =
+            face::expandHighLevel(sequence.frames[k], face::HighLevelTables{});
+        deformer.apply(frame_values);
+        const float share = face::offline::motionKept(model, frame_values, deformer).share;
+        sum += share;
+        if (share < worst) worst = share, worst_frame = k;
+      }
+      out["motion_kept_frames"] = {{"frames", sequence.frames.size()},
+                                   {"mean", sum / static_cast<double>(sequence.frames.size())},
+                                   {"worst", worst},
+                                   {"worst_frame", worst_frame}};
+    }
     std::cout << out.dump() << "\n";
   });
 }

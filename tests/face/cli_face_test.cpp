@@ -64,6 +64,15 @@ TEST(CliFace, PoseFromAFapFile) {
   const auto ok = runMien("face pose default --fap-file " + joy.string() + " --frame 40");
   ASSERT_EQ(ok.code, 0) << ok.out;
   EXPECT_GT(nlohmann::json::parse(lastLine(ok.out))["moved_vertices"].get<int>(), 100);
+  EXPECT_FALSE(nlohmann::json::parse(lastLine(ok.out)).contains("motion_kept_frames"));
+  // Without --frame: frame 0 posed, and the motion kept of every frame.
+  const auto all = runMien("face pose default --fap-file " + joy.string());
+  ASSERT_EQ(all.code, 0) << all.out;
+  const auto frames = nlohmann::json::parse(lastLine(all.out))["motion_kept_frames"];
+  EXPECT_EQ(frames["frames"], 108);
+  EXPECT_LE(frames["worst"].get<double>(), frames["mean"].get<double>());
+  EXPECT_GT(frames["worst"].get<double>(), 0.0);
+  EXPECT_LE(frames["mean"].get<double>(), 1.0);
   const auto late = runMien("face pose default --fap-file " + joy.string() + " --frame 5000");
   EXPECT_EQ(late.code, 2);
   EXPECT_EQ(lastLine(late.out), "mien: agent::face pose(): --frame of " + joy.string() +
