@@ -6,6 +6,8 @@
 // guard off; the worst shape 1.001 / 1.010 (guard on). Each floor is the baseline plus 0.02, about
 // 2.5 % of the mean: a regression of one shape by 1.0 (53 shapes) or of every shape by 0.02 fails.
 // The worst shape may not pass 1.05. Lower figures pass: lower the floors with them.
+// Motion kept (fap_fit.h motionKept) over the same shapes, baseline 0.733 (paper) and 0.833 (current
+// rig) with the guard, 0.985 without: it may not fall by more than 0.02 either.
 #include <gtest/gtest.h>
 
 #include "tests/face/ict_realism.h"
@@ -13,7 +15,7 @@
 namespace mien::face {
 namespace {
 
-TEST(IctRealism, NeutralMeansStayUnderTheBaselineFloors) {
+TEST(IctRealism, NeutralMeansStayWithinTheBaselineFloors) {
   MIEN_REQUIRE_SHARED_DATA(neutral, "ict-facekit/generic_neutral_mesh.obj");
   const test::Study& study = test::study(false);
   ASSERT_TRUE(study.ok) << study.why;
@@ -25,6 +27,9 @@ TEST(IctRealism, NeutralMeansStayUnderTheBaselineFloors) {
   EXPECT_LE(head.mean[1][1], 0.787) << "nearest-fellow, guard off";
   EXPECT_LE(head.worst[0][0], 1.05);
   EXPECT_LE(head.worst[1][0], 1.05);
+  EXPECT_GE(head.mean_kept[0][0], 0.713) << "paper weights, guard on";
+  EXPECT_GE(head.mean_kept[1][0], 0.813) << "nearest-fellow, guard on";
+  EXPECT_GE(head.mean_kept[1][1], 0.965) << "nearest-fellow, guard off";
 }
 
 }  // namespace
