@@ -28,8 +28,8 @@ FapValues fitFaps(const FaceModel& neutral, const FaceModel& posed);
 // in the head's own frame. FDPs the model lacks are left out. Sorted by id.
 std::vector<std::pair<FdpId, glm::vec3>> requestedFdpMotion(const FaceModel& model, const FapValues& values);
 
-// How much of the requested FDP motion a posed deformer delivers (the "motion kept"),
-// measured from outside the deformer: per requested FDP f with request r (requestedFdpMotion) and
+// How much of the requested FDP motion a posed deformer delivers ("motion kept"), measured from
+// outside the deformer: per requested FDP f with request r (requestedFdpMotion) and
 // delivered motion d (deformer.featurePoint(f) minus its rest position, the head's turn taken out:
 // R^T about the neck pivot), kept_f = clamp(dot(d, r / |r|), 0, |r|). share = sum kept_f / sum |r|
 // (1 when nothing is requested); worst_fdp the smallest kept_f / |r| and its FDP. Motion that other
