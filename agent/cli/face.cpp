@@ -11,12 +11,14 @@
 
 #include "agent/cli/commands.h"
 #include "config/error.h"
-#include "face/offline/face_loader.h"
-#include "face/offline/influence_builder.h"
 #include "face/deformer.h"
 #include "face/fap_file.h"
 #include "face/high_level.h"
 #include "face/influence_table.h"
+#include "face/offline/face_loader.h"
+#include "face/offline/fap_fit.h"
+#include "face/offline/fdp_placement.h"
+#include "face/offline/influence_builder.h"
 
 namespace mien::agent::cli {
 namespace {
@@ -193,21 +195,25 @@ void addFacePose(CLI::App& face) {
                  "Pose the rig as built, without the deformer's fold guard (face/deformer.h)");
   auto* fap = pose->add_option("--fap", options->faps, "A low-level FAP value N=VALUE (FAPU; AU for angles), repeatable");
   auto* file = pose->add_option("--fap-file", options->fap_file, "Take the FAP values from a .fap file ...");
-  pose->add_option("--frame", options->frame, "... at this frame (0-based; default 0)")->needs(file);
+  auto* frame_option = pose->add_option("--frame", options->frame,
+                                        "... at this frame (0-based; default 0; without it, "
+                                        "motion_kept_frames gives every frame's motion kept)");
+  frame_option->needs(file);
   fap->excludes(file);
   pose->add_option("--obj", options->obj, "Write the posed geometry as OBJ (one object per sub-mesh, original order)");
   pose->add_option("--fdp-json", options->fdp_json, "Write the posed feature points as JSON {\"2.1\": [x, y, z], ...}");
-  pose->callback([options] {
+  pose->callback([options, frame_option] {
     if (options->faps.empty() && options->fap_file.empty()) {
       throw InputError(errorText("agent::face pose", "FAP values", "--fap N=VALUE ... or --fap-file F.fap", "neither"));
     }
     face::FapValues values{};
+    face::FapSequence sequence;
     for (const std::string& text : options->faps) {
       const auto [number, value] = parseFapAssignment(text);
       values[static_cast<std::size_t>(number - 1)] = value;
     }
     if (!options->fap_file.empty()) {
-      const face::FapSequence sequence = face::readFapFile(options->fap_file);
+      sequence = face::readFapFile(options->fap_file);
       const int frames = static_cast<int>(sequence.frames.size());
       if (options->frame < 0 || options->frame >= frames) {
         throw InputError(errorText("agent::face pose", "--frame of " + options->fap_file,
@@ -261,20 +267,127 @@ void addFacePose(CLI::App& face) {
     out["model"] = model.name;
     nlohmann::ordered_json used;
     for (int k = 3; k <= face::kFapCount; ++k) {
-      if (values[static_cast<std::size_t>(k - 1)] != 0) used[std::to_string(k)] = values[static_cast<std::size_t>(k - 1)];
+      if (values[static_cast<std::size_t>(k - 1)] != 0)
+        used[std::to_string(k)] = values[static_cast<std::size_t>(k - 1)];
     }
     out["faps"] = used;
     out["moved_vertices"] = moved;
     out["max_displacement"] = largest;
     const face::FoldGuardReport& guard = deformer.lastFoldGuard();
+    const face::offline::MotionKept kept = face::offline::motionKept(model, values, deformer);
+    out["motion_kept"] = kept.share;
+    out["motion_kept_worst_fdp"] = {{"fdp", kept.worst_fdp.valid() ? kept.worst_fdp.text() : std::string()},
+                                    {"share", kept.worst_fdp_share}};
     out["fold_guard"] = {{"on", deformer.foldGuard()},
                          {"rounds", guard.rounds},
                          {"limited_regions", guard.limited_regions},
                          {"smallest_scale", guard.smallest_scale}};
+    if (!options->fap_file.empty() && frame_option->count() == 0) {
+      // Every frame posed in turn (the outputs above are frame 0's): the mean and the worst.
+      double sum = 0;
+      float worst = 1;
+      std::size_t worst_frame = 0;
+      for (std::size_t k = 0; k < sequence.frames.size(); ++k) {
+        const face::FapValues frame_values =
+            face::expandHighLevel(sequence.frames[k], face::HighLevelTables{});
+        deformer.apply(frame_values);
+        const float share = face::offline::motionKept(model, frame_values, deformer).share;
+        sum += share;
+        if (share < worst) worst = share, worst_frame = k;
+      }
+      out["motion_kept_frames"] = {{"frames", sequence.frames.size()},
+                                   {"mean", sum / static_cast<double>(sequence.frames.size())},
+                                   {"worst", worst},
+                                   {"worst_frame", worst_frame}};
+    }
     std::cout << out.dump() << "\n";
   });
 }
 // ---- end face influence, face pose ----
+
+// ---- face place-fdp ----
+void addFacePlaceFdp(CLI::App& face) {
+  struct Options {
+    std::string model, landmarks, output;
+  };
+  auto options = std::make_shared<Options>();
+  auto* place = face.add_subcommand(
+      "place-fdp",
+      "Place a model's MPEG-4 feature points from 68 landmark vertices and its geometry; write the sidecar");
+  place->add_option("MODEL", options->model, "A .gltf, .glb or .obj file (or anything loadFaceModel reads)")
+      ->required();
+  place
+      ->add_option("--landmarks", options->landmarks,
+                   "JSON: 68 Multi-PIE landmark vertex indices, or an object with idx_to_landmark_verts")
+      ->required();
+  place->add_option("-o,--output", options->output, "The FDP sidecar to write (MODEL.fdp.json)")->required();
+  place->footer(
+      "The rules (which FDPs come from landmarks, which from geometry) are in face/offline/fdp_placement.h.\n"
+      "Prints the FDPs placed, each with its rule, and those missing with the reason, as JSON.");
+  place->callback([options] {
+    const face::offline::Landmarks landmarks = face::offline::readLandmarks(options->landmarks);
+    std::vector<std::string> warnings;
+    // The model's own sidecar, if any, is not wanted: place from scratch.
+    face::FaceModel model = face::offline::loadFaceModel(options->model, {}, &warnings);
+    const face::offline::FdpPlacement placement = face::offline::placeFdps(model, landmarks);
+    face::offline::writeFdpSidecar(model, placement, options->output);
+    for (const std::string& warning : placement.warnings) std::cerr << "mien: warning: " << warning << "\n";
+    nlohmann::ordered_json out;
+    out["model"] = model.name;
+    out["placed"] = placement.placed.size();
+    nlohmann::ordered_json rules = nlohmann::ordered_json::object();
+    for (const auto& [id, rule] : placement.rules) rules[id.text()] = rule;
+    nlohmann::ordered_json missing = nlohmann::ordered_json::object();
+    for (const auto& [id, why] : placement.missing) missing[id.text()] = why;
+    out["rules"] = rules;
+    out["missing"] = missing;
+    out["sidecar"] = options->output;
+    std::cout << out.dump() << "\n";
+  });
+}
+// ---- end face place-fdp ----
+
+// ---- face fit-faps ----
+void addFaceFitFaps(CLI::App& face) {
+  struct Options {
+    std::string model, sidecar, pose, output;
+  };
+  auto options = std::make_shared<Options>();
+  auto* fit = face.add_subcommand(
+      "fit-faps",
+      "FAP values from a posed OBJ's feature-point motion (MPEG-4 definition, face/offline/fap_fit.h)");
+  fit->add_option("MODEL", options->model, "The neutral model: an .obj file (with its FDP sidecar)")
+      ->required();
+  fit->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of the model");
+  fit->add_option("--pose", options->pose, "The posed face: an OBJ of the model's vertices in the same order")
+      ->required();
+  fit->add_option("-o,--output", options->output, "The .fap file to write (one frame)")->required();
+  fit->callback([options] {
+    const face::FaceModel model = loadModel(options->model, options->sidecar);
+    const face::FaceModel posed = face::offline::readObjPose(model, options->pose);
+    const face::FapValues values = face::offline::fitFaps(model, posed);
+    face::FapSequence sequence;
+    sequence.name = std::filesystem::path(options->pose).stem().string();
+    face::FapFrame frame;
+    frame.values = values;
+    nlohmann::ordered_json used = nlohmann::ordered_json::object();
+    for (int k = 3; k <= face::kFapCount; ++k) {
+      const float value = values[static_cast<std::size_t>(k - 1)];
+      if (value == 0) continue;
+      frame.mask.set(static_cast<std::size_t>(k - 1));
+      used[std::to_string(k)] = value;
+    }
+    sequence.frames.push_back(frame);
+    face::writeFapFile(options->output, sequence);
+    nlohmann::ordered_json out;
+    out["model"] = model.name;
+    out["pose"] = options->pose;
+    out["faps"] = used;
+    out["fap_file"] = options->output;
+    std::cout << out.dump() << "\n";
+  });
+}
+// ---- end face fit-faps ----
 
 }  // namespace
 
@@ -301,6 +414,8 @@ void addFaceCommands(CLI::App& app) {
   addFaceInfo(*face);
   addFaceInfluence(*face);
   addFacePose(*face);
+  addFacePlaceFdp(*face);
+  addFaceFitFaps(*face);
 }
 
 }  // namespace mien::agent::cli
