@@ -8,6 +8,7 @@
 #   speech -> face                        (espeak-ng lives only here)
 #   render -> face                        (GL, EGL and GLFW live only here)
 #   agent  -> all of the above            (timeline, protocol, the `mien` CLI)
+#   web    -> face (+ agent/fap_stream)    (WebAssembly glue, its packer and browser tests)
 cmake_minimum_required(VERSION 3.25)
 project(mien VERSION 0.1.0 DESCRIPTION "A living face for conversational agents" LANGUAGES CXX)
 
@@ -54,6 +55,14 @@ function(mien_module name)
 endfunction()
 
 add_subdirectory(config)
+if(EMSCRIPTEN)
+  # The WebAssembly build (the wasm preset): the face runtime (its sources as face/CMakeLists.txt
+  # lists them), the FAP stream decoder and the web glue; nothing that needs the host's libraries.
+  include(web/emscripten.cmake)
+  add_subdirectory(face)
+  add_subdirectory(web)
+  return()
+endif()
 add_subdirectory(face)
 foreach(module emotion speech render)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/CMakeLists.txt)

@@ -7,4 +7,7 @@ mien_module(face SOURCES feature_points.cpp fap_table.cpp fap_file.cpp face_mode
             influence_table.cpp deformer.cpp high_level.cpp LIBS mien::errors glm::glm Threads::Threads)
 
 # mien::face_offline: the offline half (loaders, geodesics, the influence builder and its overrides).
-add_subdirectory(offline)
+# The WebAssembly build (web/) takes the run-time half only.
+if(NOT EMSCRIPTEN)
+  add_subdirectory(offline)
+endif()

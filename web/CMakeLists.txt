@@ -1,0 +1,4 @@
+# web/: mien's face in the browser.
+if(EMSCRIPTEN)
+  return()
+endif()
