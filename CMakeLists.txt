@@ -70,6 +70,7 @@ foreach(module emotion speech render)
   endif()
 endforeach()
 add_subdirectory(agent)
+add_subdirectory(web)
 
 if(MIEN_BUILD_TESTS OR MIEN_BUILD_BENCHMARKS)
   enable_testing()

@@ -36,7 +36,8 @@ std::from_chars_result fromChars(const char* first, const char* last, T& value) 
   const char* digits = first;
   if (digits != last && *digits == '-') ++digits;
   const bool leading_space = first != last && (*first == ' ' || (*first >= '\t' && *first <= '\r'));
-  if (first == last || leading_space || *first == '+' || digits == last) return {first, std::errc::invalid_argument};
+  if (first == last || leading_space || *first == '+' || digits == last)
+    return {first, std::errc::invalid_argument};
   std::string text(first, last);  // strtod needs a terminator; load-time code only
   if (digits + 1 < last && digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
     text.resize(static_cast<std::size_t>(digits - first) + 1);  // the "0" before the prefix
