@@ -70,9 +70,10 @@ foreach(module emotion speech render)
   endif()
 endforeach()
 add_subdirectory(agent)
-add_subdirectory(web)
 
 if(MIEN_BUILD_TESTS OR MIEN_BUILD_BENCHMARKS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# After enable_testing(): web/ registers its browser test.
+add_subdirectory(web)

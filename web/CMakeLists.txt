@@ -22,3 +22,35 @@ endif()
 add_executable(mien_web_tool web_tool.cpp ${mien_web_glue})
 target_link_libraries(mien_web_tool PRIVATE mien::face mien::face_offline)
 
+# The browser test (web/test/face_parity.mjs): the wasm build (the wasm preset's build/wasm/web/)
+# against this build, in Node.js and headless Chromium. Registered when the tools are here; under
+# CI (the CI environment variable) a missing tool registers a test that fails and says which.
+if(MIEN_BUILD_TESTS)
+  set(MIEN_WASM_DIR "${PROJECT_SOURCE_DIR}/build/wasm/web" CACHE PATH "The wasm preset's web/ output, for the web tests")
+  find_program(MIEN_NODE node)
+  find_program(MIEN_CHROMIUM chromium)
+  set(missing "")
+  if(NOT MIEN_NODE)
+    list(APPEND missing "node (.ci/setup-web)")
+  endif()
+  if(NOT MIEN_CHROMIUM)
+    list(APPEND missing "chromium (.ci/setup-web)")
+  endif()
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/puppeteer-core)
+    list(APPEND missing "web/node_modules/puppeteer-core (.ci/setup-web)")
+  endif()
+  if(NOT missing)
+    add_test(NAME web_face_parity
+             COMMAND ${MIEN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test/face_parity.mjs --mien $<TARGET_FILE:mien>
+                     --tool $<TARGET_FILE:mien_web_tool> --wasm-dir ${MIEN_WASM_DIR} --data ${MIEN_SHARED_DATA}
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/face_parity --chromium ${MIEN_CHROMIUM})
+    # 77: the shared data (Crystal TTVS) is absent, as the other data tests skip.
+    set_tests_properties(web_face_parity PROPERTIES LABELS web SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL ON)
+  elseif(DEFINED ENV{CI})
+    string(JOIN ", " missing_text ${missing})
+    add_test(NAME web_face_parity COMMAND sh -c "echo 'web tests: tools, expected node, chromium and puppeteer-core but got none of: ${missing_text}' >&2; exit 1")
+    set_tests_properties(web_face_parity PROPERTIES LABELS web)
+  else()
+    message(STATUS "web tests off: missing ${missing}")
+  endif()
+endif()
