@@ -2,7 +2,8 @@
 // (web/CMakeLists.txt builds web/mien_face.{mjs,wasm} from it) and for the native tool that measures
 // the same code (web/web_tool.cpp). JavaScript calls it through web/mien-face.js.
 //
-// Memory: every buffer these functions return lives as long as its face or decoder and never moves:
+// Memory: every buffer these functions return lives as long as its face or decoder and never moves
+// (the pose is in one of two such buffers: mien_face_positions):
 // mien_face_create() and mien_fap_decoder_create() allocate everything, and the frame calls
 // (mien_face_apply*, mien_fap_decoder_decode) allocate nothing and throw nothing. So JavaScript
 // keeps typed-array views on wasm memory (positions, normals, FAP values, the packet buffer) and
@@ -39,7 +40,9 @@ std::uint32_t mien_face_triangle_count(const MienFace* face, std::uint32_t mesh)
 // 3 vertex indices per triangle, counter-clockwise seen from outside.
 const std::uint32_t* mien_face_triangles(const MienFace* face, std::uint32_t mesh);
 // Posed positions (model units, MPEG-4 axes) and unit normals, 3 floats per vertex, as of the last
-// apply (the rest pose before any).
+// apply (the rest pose before any). Ask again after each apply: the deformer keeps the pose in one of
+// two buffers (with or without a head turn, FAPs 48-50), both allocated once, so the address is one
+// of two that never move (a caller may keep a view of each).
 const float* mien_face_positions(const MienFace* face, std::uint32_t mesh);
 const float* mien_face_normals(const MienFace* face, std::uint32_t mesh);
 // Linear RGB, 3 floats per vertex, or null when the mesh has one colour (mien_face_base_color).

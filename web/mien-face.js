@@ -12,7 +12,8 @@
 //
 // Views: positions(), normals(), faps and the decoder's values and mask look straight into wasm
 // memory, which the frame calls never reallocate; they are renewed here when a later load grew the
-// memory (an old view then reads nothing), so take them from these getters, not once for ever.
+// memory (an old view then reads nothing), and positions() and normals() may point into the other
+// of the deformer's two pose buffers after an apply, so take them from these getters each frame.
 
 const kFapCount = 68;
 const kPacketCapacity = 4096;  // kMienPacketCapacity
@@ -20,6 +21,20 @@ const kPacketCapacity = 4096;  // kMienPacketCapacity
 function view(wasm, Type, pointer, length) {
   const heap = Type === Float32Array ? wasm.HEAPF32 : Type === Uint32Array ? wasm.HEAPU32 : wasm.HEAPU8;
   return new Type(heap.buffer, pointer, length);
+}
+
+// Views of a buffer whose address the runtime may switch between frames (the deformer keeps a pose
+// in one of two buffers, after a head turn or without), each one cached while memory stays put.
+class SwitchingView {
+  constructor(wasm, Type, address, length) {
+    Object.assign(this, { wasm, Type, address, length, views: new Map() });
+  }
+  get() {
+    const pointer = this.address();
+    let cached = this.views.get(pointer);
+    if (!cached) this.views.set(pointer, (cached = new View(this.wasm, this.Type, pointer, this.length)));
+    return cached.get();
+  }
 }
 
 // A cached view that follows wasm memory when it grows.
@@ -70,8 +85,8 @@ export class MienFace {
         triangles: view(wasm, Uint32Array, wasm._mien_face_triangles(handle, m), 3 * wasm._mien_face_triangle_count(handle, m)).slice(),
         colors: colors ? view(wasm, Float32Array, colors, 3 * vertices).slice() : null,
         baseColor: view(wasm, Float32Array, wasm._mien_face_base_color(handle, m), 3).slice(),
-        positions: new View(wasm, Float32Array, wasm._mien_face_positions(handle, m), 3 * vertices),
-        normals: new View(wasm, Float32Array, wasm._mien_face_normals(handle, m), 3 * vertices),
+        positions: new SwitchingView(wasm, Float32Array, () => wasm._mien_face_positions(handle, m), 3 * vertices),
+        normals: new SwitchingView(wasm, Float32Array, () => wasm._mien_face_normals(handle, m), 3 * vertices),
       });
     }
     this.fapView = new View(wasm, Float32Array, wasm._mien_face_faps(handle), kFapCount);
