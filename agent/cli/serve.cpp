@@ -27,7 +27,7 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
        [](const std::filesystem::path& file) { (void)config::load<ServeConfig>(file); }});
 
   struct Options {
-    std::string config, host, token, state_dir, emotion_model, voice, script;
+    std::string config, host, token, state_dir, emotion_model, voice, script, web;
     std::optional<int> port, fps;
     bool stdio = false;
     std::int64_t frames = 0;
@@ -48,6 +48,9 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
   command->add_option("--voice", options->voice, "espeak-ng voice of `say`");
   command->add_option("--script", options->script,
                     "Dialogue script every session runs (reloaded when it changes; `input` messages feed it)");
+  command->add_option("--web", options->web,
+                    "Also answer plain HTTP GET on the port with this folder's files (`/` = index.html): "
+                    "the page, the client library, the wasm module, faces (web/stage-site)");
   command->add_option("--frames", options->frames,
                     "Stop after this many frames (stdio mode; 0 = until end of input)");
   command->footer("Prints {\"listening\": \"HOST:PORT\"} once bound. Stop with SIGINT or SIGTERM.");
@@ -70,6 +73,7 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
     }
     AgentServices services(config, false);  // speech (espeak-ng) and emotion for every session
     Server server(config, &services);
+    if (!options->web.empty()) server.serveSite(serve::StaticSite(options->web));
     const std::uint16_t port = server.listen();
     std::cout << nlohmann::json{{"listening", config.host + ":" + std::to_string(port)}}.dump() << std::endl;
     static Server* running = nullptr;

@@ -96,6 +96,7 @@ void writeSnapshot(const std::filesystem::path& dir, std::uint64_t session, cons
 
 struct Server::Impl {
   ServeConfig config;
+  std::optional<StaticSite> site;  // plain HTTP GET (serveSite)
   SessionHooks* hooks = nullptr;
   std::unique_ptr<WsTransport> transport;
   std::shared_ptr<Mailbox> mailbox = std::make_shared<Mailbox>();
@@ -346,6 +347,10 @@ Server::Server(const ServeConfig& config, SessionHooks* hooks) : impl_(std::make
     impl->message(id, payload, binary);
   };
   handlers.tick = [impl] { impl->tick(); };
+  handlers.http = [impl](const std::string& method, const std::string& resource, std::string& body,
+                         std::string& content_type) {
+    return impl->site ? impl->site->get(method, resource, body, content_type) : 404;
+  };
   impl_->transport = std::make_unique<WsTransport>(std::move(handlers), config.max_message_bytes,
                                                    std::chrono::nanoseconds(1'000'000'000LL / config.fps));
   impl_->mailbox->transport = impl_->transport.get();
@@ -372,6 +377,8 @@ std::uint16_t Server::listen() {
   }
   return port;
 }
+
+void Server::serveSite(StaticSite site) { impl_->site = std::move(site); }
 
 void Server::run() {
   impl_->transport->run();

@@ -26,6 +26,7 @@
 #include <memory>
 
 #include "agent/serve/session.h"
+#include "agent/serve/static_site.h"
 
 namespace mien::agent::serve {
 
@@ -39,6 +40,9 @@ class Server {
 
   // Binds and listens. Returns the port (useful with port 0). Throws RuntimeError when it cannot bind.
   std::uint16_t listen();
+  // Also answers plain HTTP GET on the port with the files of `site` (agent/serve/static_site.h);
+  // the WebSocket endpoint stays where it is. Call before run().
+  void serveSite(StaticSite site);
   // Serves until stop(). Call from one thread.
   void run();
   // Thread-safe: makes run() return soon.

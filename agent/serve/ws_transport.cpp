@@ -86,6 +86,19 @@ WsTransport::WsTransport(Handlers handlers, std::size_t max_message_bytes, std::
     impl->handles[id] = handle;
     if (impl->handlers.open) impl->handlers.open(id, impl->server.get_con_from_hdl(handle)->get_resource());
   });
+  server.set_http_handler([impl](Handle handle) {
+    auto con = impl->server.get_con_from_hdl(handle);
+    std::string body, content_type = "text/plain; charset=utf-8";
+    int status = 404;
+    if (impl->handlers.http) {
+      status = impl->handlers.http(con->get_request().get_method(), con->get_resource(), body, content_type);
+    }
+    if (status != 200 && body.empty()) body = std::to_string(status) + "\n";
+    con->set_status(static_cast<websocketpp::http::status_code::value>(status));
+    con->replace_header("Content-Type", content_type);
+    con->replace_header("Connection", "close");  // websocketpp ends the connection after one response
+    con->set_body(body);
+  });
   server.set_close_handler([impl](Handle handle) { impl->forget(handle); });
   server.set_fail_handler([impl](Handle handle) { impl->forget(handle); });
   server.set_message_handler([impl](Handle handle, WsServer::message_ptr message) {

@@ -23,6 +23,11 @@ class WsTransport {
     std::function<void(Id, const std::string& payload, bool binary)> message;
     std::function<void(Id)> close;
     std::function<void()> tick;  // every `period`
+    // A plain HTTP request on the same port (not a WebSocket upgrade): `resource` is the path with
+    // its query; fill `body` and `content_type` and return the status (200, 404 ...). Unset: 404.
+    std::function<int(const std::string& method, const std::string& resource, std::string& body,
+                      std::string& content_type)>
+        http;
   };
 
   WsTransport(Handlers handlers, std::size_t max_message_bytes, std::chrono::nanoseconds period);

@@ -16,6 +16,7 @@ if(TARGET agent_say_test)
   set_tests_properties(agent_say_test PROPERTIES ENVIRONMENT "${mien_test_environment};ASAN_OPTIONS=detect_leaks=0")
 endif()
 mien_test(agent_session_test agent SOURCES session_test.cpp LIBS mien::agent_serve)
+mien_test(agent_static_site_test agent SOURCES static_site_test.cpp LIBS mien::agent_serve)
 # End to end over loopback with websocketpp clients; C++17 like agent/serve/ws_transport.cpp.
 find_package(websocketpp CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
