@@ -21,9 +21,11 @@ endif()
 
 add_executable(mien_web_tool web_tool.cpp ${mien_web_glue})
 target_link_libraries(mien_web_tool PRIVATE mien::face mien::face_offline)
+mien_test(web_face_mesh_test web SOURCES test/face_mesh_file_test.cpp face_mesh_file.cpp LIBS mien::face_offline)
 
-# The browser test (web/test/face_parity.mjs): the wasm build (the wasm preset's build/wasm/web/)
-# against this build, in Node.js and headless Chromium. Registered when the tools are here; under
+# The browser tests: web/test/face_parity.mjs (the wasm build, the wasm preset's build/wasm/web/,
+# against this build, in Node.js and headless Chromium) and web/test/serve_site.mjs (`mien serve
+# --web` and the demo page in Chromium). Registered when the tools are here; under
 # CI (the CI environment variable) a missing tool registers a test that fails and says which.
 if(MIEN_BUILD_TESTS)
   set(MIEN_WASM_DIR "${PROJECT_SOURCE_DIR}/build/wasm/web" CACHE PATH "The wasm preset's web/ output, for the web tests")
@@ -46,10 +48,15 @@ if(MIEN_BUILD_TESTS)
                      --work ${CMAKE_CURRENT_BINARY_DIR}/face_parity --chromium ${MIEN_CHROMIUM})
     # 77: the shared data (Crystal TTVS) is absent, as the other data tests skip.
     set_tests_properties(web_face_parity PROPERTIES LABELS web SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL ON)
+    add_test(NAME web_serve_site
+             COMMAND ${MIEN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test/serve_site.mjs --mien $<TARGET_FILE:mien>
+                     --tool $<TARGET_FILE:mien_web_tool> --wasm-dir ${MIEN_WASM_DIR}
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/serve_site --chromium ${MIEN_CHROMIUM})
+    set_tests_properties(web_serve_site PROPERTIES LABELS web TIMEOUT 300 RUN_SERIAL ON)
   elseif(DEFINED ENV{CI})
     string(JOIN ", " missing_text ${missing})
-    add_test(NAME web_face_parity COMMAND sh -c "echo 'web tests: tools, expected node, chromium and puppeteer-core but got none of: ${missing_text}' >&2; exit 1")
-    set_tests_properties(web_face_parity PROPERTIES LABELS web)
+    add_test(NAME web_tools COMMAND sh -c "echo 'web tests: tools, expected node, chromium and puppeteer-core but got ${missing_text} missing' >&2; exit 1")
+    set_tests_properties(web_tools PROPERTIES LABELS web)
   else()
     message(STATUS "web tests off: missing ${missing}")
   endif()
