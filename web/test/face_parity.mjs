@@ -4,8 +4,9 @@
 //        --data SHARED_DATA --work DIR [--chromium /usr/bin/chromium] [--passes N]
 //
 // 1. Natively: `mien face influence default -o head.table`, `mien_web_tool pack default -o
-//    head.mesh`, `mien fap encode` of Crystal TTVS's interpolation_emot.fap (the C++ encoder) and
-//    `mien fap decode` of that stream (the C++ decoder's reference .fap).
+//    head.mesh`, `mien fap encode` (the C++ encoder) of Crystal TTVS's interpolation_emot.fap and
+//    of 8 s of `mien behave` (blinks, gaze, head turns), and `mien fap decode` of each stream (the
+//    C++ decoder's reference .fap).
 // 2. In wasm (Node.js, then Chromium): decode the stream with the C++ decoder compiled to wasm and
 //    check every frame's mask and values against the reference .fap; pose the frames where the
 //    most moves and compare the positions with `mien face pose --fap-file reference.fap --obj`
@@ -53,12 +54,13 @@ if (!existsSync(source)) {
   process.exit(77);
 }
 const table = join(work, "head.table"), mesh = join(work, "head.mesh");
-const stream = join(work, "emotion.mfs"), reference = join(work, "emotion_decoded.fap");
 run(args.mien, ["face", "influence", "default", "-o", table]);
 run(args.tool, ["pack", "default", "-o", mesh]);
-run(args.mien, ["fap", "encode", source, "-o", stream]);
-run(args.mien, ["fap", "decode", stream, "-o", reference]);
 const info = JSON.parse(run(args.mien, ["face", "info", "default"]));
+// Two streams: Crystal TTVS's expressions (timed), and mien's own behaviour (blinks, gaze, head
+// turns: the eyes' and the head's rotations, the deformer's second pose buffer).
+const cases = [{ name: "emotion", source }, { name: "behave", source: join(work, "behave.fap") }];
+run(args.mien, ["behave", "-o", cases[1].source, "--seconds", "8", "--seed", "7"]);
 
 // The reference .fap (version 2.1 text: header, then per frame a mask line and a values line).
 function parseFap(text) {
@@ -80,19 +82,26 @@ function parseFap(text) {
   }
   return frames;
 }
-const expected = parseFap(readFileSync(reference, "utf8"));
-// Pose the frames where the face moves most (sum of |FAPU|) and a middle one.
-const motion = expected.map((f, i) => [f.values.reduce((s, v) => s + Math.abs(v), 0), i]).sort((a, b) => b[0] - a[0]);
-const poses = [...new Set([motion[0][1], motion[1][1], Math.floor(expected.length / 2)])].sort((a, b) => a - b);
 
-const native = { obj: {}, dump: {} };
-for (const k of poses) {
-  const obj = join(work, `native_${k}.obj`), dump = join(work, `native_${k}.f32`);
-  run(args.mien, ["face", "pose", "default", "--table", table, "--fap-file", reference, "--frame", String(k), "--obj", obj]);
-  run(args.tool, ["bench", mesh, table, stream, "--passes", "1", "--dump-frame", String(k), "--dump", dump]);
-  native.obj[k] = readFileSync(obj, "utf8").split("\n").filter((l) => l.startsWith("v ")).flatMap((l) => l.slice(2).split(" ").map(Number));
-  native.dump[k] = new Float32Array(readFileSync(dump).buffer.slice(0));
+for (const c of cases) {
+  c.stream = join(work, `${c.name}.mfs`);
+  c.reference = join(work, `${c.name}_decoded.fap`);
+  run(args.mien, ["fap", "encode", c.source, "-o", c.stream]);
+  run(args.mien, ["fap", "decode", c.stream, "-o", c.reference]);
+  c.expected = parseFap(readFileSync(c.reference, "utf8"));
+  // Pose the frames where the face moves most (sum of |FAPU|, angles in AU too) and a middle one.
+  const motion = c.expected.map((f, i) => [f.values.reduce((sum, v) => sum + Math.abs(v), 0), i]).sort((a, b) => b[0] - a[0]);
+  c.poses = [...new Set([motion[0][1], motion[1][1], Math.floor(c.expected.length / 2)])].sort((a, b) => a - b);
+  c.native = { obj: {}, dump: {} };
+  for (const k of c.poses) {
+    const obj = join(work, `${c.name}_native_${k}.obj`), dump = join(work, `${c.name}_native_${k}.f32`);
+    run(args.mien, ["face", "pose", "default", "--table", table, "--fap-file", c.reference, "--frame", String(k), "--obj", obj]);
+    run(args.tool, ["bench", mesh, table, c.stream, "--passes", "1", "--dump-frame", String(k), "--dump", dump]);
+    c.native.obj[k] = readFileSync(obj, "utf8").split("\n").filter((l) => l.startsWith("v ")).flatMap((l) => l.slice(2).split(" ").map(Number));
+    c.native.dump[k] = new Float32Array(readFileSync(dump).buffer.slice(0));
+  }
 }
+const stream = cases[0].stream;
 // Native timing before and after the wasm runs, the faster counting (a busy host slows either).
 const benchNative = () => JSON.parse(run(args.tool, ["bench", mesh, table, stream, "--passes", String(passes)]));
 const nativeBench = benchNative();
@@ -103,7 +112,8 @@ const units = Object.values(info.fapu ?? {}).filter((v) => typeof v === "number"
 if (!units.length) fail(`web test: FAPU of the default head, expected five numbers but got ${JSON.stringify(info.fapu)}`);
 const tolerance = 1e-4 * Math.min(...units) / 1024;
 
-function compare(where, result) {
+function compare(where, c, result) {
+  const { expected, poses, native } = c;
   check(result.frames.length === expected.length, `${where}: frames, expected ${expected.length} but got ${result.frames.length}`);
   let badFrames = 0;
   for (let f = 0; f < Math.min(expected.length, result.frames.length); ++f) {
@@ -147,8 +157,10 @@ function compare(where, result) {
 const wasmDir = resolve(args["wasm-dir"]);
 const { default: createMienFaceModule } = await import(pathToFileURL(join(wasmDir, "mien_face.mjs")).href);
 const wasm = await createMienFaceModule({ wasmBinary: readFileSync(join(wasmDir, "mien_face.wasm")) });
-const files = { mesh: new Uint8Array(readFileSync(mesh)), table: readFileSync(table, "utf8"), stream: new Uint8Array(readFileSync(stream)) };
-const nodeResult = compare("node", runParity(wasm, { ...files, poses, passes, now: () => performance.now() }));
+const files = { mesh: new Uint8Array(readFileSync(mesh)), table: readFileSync(table, "utf8") };
+const nodeResults = cases.map((c, i) => compare(`node ${c.name}`, c, runParity(wasm, {
+  ...files, stream: new Uint8Array(readFileSync(c.stream)), poses: c.poses, passes: i === 0 ? passes : 1, now: () => performance.now() })));
+const nodeResult = nodeResults[0];
 
 // ---- Chromium ----
 let chromiumResult = null;
@@ -182,8 +194,12 @@ if (args.chromium) {
     page.on("pageerror", (error) => consoleErrors.push(String(error)));
     await page.goto(`http://127.0.0.1:${server.address().port}/web/test/page.html`);
     await page.waitForFunction("window.pageReady === true", { timeout: 30000 });
-    const result = await page.evaluate((p, n, s) => window.runParityInPage(p, n, s), poses, passes, "emotion.mfs");
-    chromiumResult = { version: await browser.version(), ...compare("chromium", result) };
+    const results = [];
+    for (const [i, c] of cases.entries()) {
+      const result = await page.evaluate((p, n, s) => window.runParityInPage(p, n, s), c.poses, i === 0 ? passes : 1, `${c.name}.mfs`);
+      results.push(compare(`chromium ${c.name}`, c, result));
+    }
+    chromiumResult = { version: await browser.version(), ...results[0], behave: results[1] };
   } finally {
     await browser.close();
     server.close();
@@ -202,8 +218,8 @@ if (chromiumResult) {
   check(chromiumResult.slowdown <= kMaxSlowdown,
         `chromium: deform time, expected at most ${kMaxSlowdown}x native's ${nativeBench.ms_per_frame.toFixed(3)} ms but got ${chromiumResult.slowdown.toFixed(2)}x`);
 }
-console.log(JSON.stringify({ vertices: info.vertices ?? null, frames: expected.length, poses, tolerance,
-                             native: nativeBench, node: nodeResult, chromium: chromiumResult, failures }, null, 1));
+console.log(JSON.stringify({ vertices: info.vertices ?? null, frames: cases.map((c) => c.expected.length), poses: cases.map((c) => c.poses),
+                             tolerance, native: nativeBench, node: { ...nodeResult, behave: nodeResults[1] }, chromium: chromiumResult, failures }, null, 1));
 if (failures.length) {
   for (const message of failures) console.error(message);
   process.exit(1);
