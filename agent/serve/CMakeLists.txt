@@ -4,8 +4,10 @@
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(websocketpp CONFIG REQUIRED)
 find_package(Threads REQUIRED)
-mien_module(agent_serve SOURCES session.cpp server.cpp ws_transport.cpp agent_services.cpp static_site.cpp
+mien_module(agent_serve SOURCES session.cpp server.cpp ws_transport.cpp agent_services.cpp
             LIBS mien::agent nlohmann_json::nlohmann_json Threads::Threads)
 # websocketpp 0.8.2 does not compile as C++20: its one user is a C++17 file behind a plain header.
 set_source_files_properties(ws_transport.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 target_link_libraries(mien_agent_serve PRIVATE websocketpp::websocketpp)
+# The files `mien serve --web DIR` answers plain HTTP GET with.
+target_sources(mien_agent_serve PRIVATE static_site.cpp)
