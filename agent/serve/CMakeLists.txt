@@ -9,3 +9,5 @@ mien_module(agent_serve SOURCES session.cpp session_messages.cpp session_snapsho
 # websocketpp 0.8.2 does not compile as C++20: its one user is a C++17 file behind a plain header.
 set_source_files_properties(ws_transport.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 target_link_libraries(mien_agent_serve PRIVATE websocketpp::websocketpp)
+# The files `mien serve --web DIR` answers plain HTTP GET with.
+target_sources(mien_agent_serve PRIVATE static_site.cpp)
