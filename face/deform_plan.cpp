@@ -316,9 +316,9 @@ void DeformPlan::addLids(const FaceModel& model) {
   for (const Mesh& mesh : meshes_) {
     const std::uint32_t* cuts = vertex_cuts_.data() + mesh.cut_begin;
     const auto chunk_of = [&](const LidVertex& lid) {
-      return std::upper_bound(cuts + 1, cuts + mesh.chunks,
-                              lid.vertex - static_cast<std::uint32_t>(mesh.offset)) -
-             (cuts + 1);
+      return static_cast<std::uint32_t>(
+          std::upper_bound(cuts + 1, cuts + mesh.chunks, lid.vertex - static_cast<std::uint32_t>(mesh.offset)) -
+          (cuts + 1));
     };
     const auto first = lid_vertices_.begin() + mesh.lid_begin, last = lid_vertices_.begin() + mesh.lid_end;
     std::stable_sort(first, last,

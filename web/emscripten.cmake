@@ -24,10 +24,6 @@ add_link_options(-fwasm-exceptions)
 
 # What this libc++ lacks (web/wasm_libcxx.h).
 add_compile_options("SHELL:-include ${PROJECT_SOURCE_DIR}/web/wasm_libcxx.h")
-# wasm32's 32-bit long turns `ptrdiff_t < uint32_t` into a signed/unsigned comparison (a warning the
-# LP64 native build cannot give): reported, not fatal, in sources the native build checks.
-add_compile_options(-Wno-error=sign-compare)
-
 # SIMD: WebAssembly's 128-bit SIMD (in Chromium since 91 and Node.js since 16.4), with Emscripten's
 # SSE2 headers on top (-msse2 defines __SSE2__), so the deformer runs its SSE2 kernels, which give
 # the same bits as its scalar code (face/deformer.h); web/test/face_parity.mjs checks the bits.
