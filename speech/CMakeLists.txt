@@ -1,9 +1,13 @@
-# mien::speech: TTS (espeak-ng, behind an interface), phonemes to visemes, PCA co-articulation,
+# mien::speech: TTS (espeak-ng, behind an interface), audio files, phonemes to visemes, PCA co-articulation,
 # expression-aware lip shapes. espeak-ng is linked here and nowhere else.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
+# Audio files: libsndfile decodes (WAV, FLAC, Ogg Vorbis/Opus, MP3), libsamplerate resamples.
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
 find_package(Eigen3 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
-mien_module(speech SOURCES tts.cpp espeak_engine.cpp speech_config.cpp mouth_pca.cpp lipsync.cpp wav.cpp timings.cpp
-            speak.cpp
-            LIBS mien::config mien::face Eigen3::Eigen nlohmann_json::nlohmann_json PkgConfig::ESPEAK)
+mien_module(speech SOURCES tts.cpp espeak_engine.cpp speech_config.cpp mouth_pca.cpp lipsync.cpp wav.cpp audio_file.cpp
+            timings.cpp speak.cpp
+            LIBS mien::config mien::face Eigen3::Eigen nlohmann_json::nlohmann_json PkgConfig::ESPEAK
+                 PkgConfig::SNDFILE PkgConfig::SAMPLERATE)

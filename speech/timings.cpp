@@ -8,7 +8,7 @@
 #include "config/schema.h"
 #include "speech/json_input.h"
 #include "speech/espeak_engine.h"
-#include "speech/wav.h"
+#include "speech/audio_file.h"
 
 namespace mien::speech {
 namespace {
@@ -168,7 +168,7 @@ Utterance utteranceFromTimings(std::string_view text, std::string_view source, s
 
 Utterance readExternalUtterance(const std::filesystem::path& wav, const std::filesystem::path& timings,
                                 const std::string& voice, EspeakEngine* phonemizer) {
-  Audio audio = readWav(wav);
+  Audio audio = readAudioFile(wav);
   const std::string text = config::readFile(timings, "speech::readTimings");
   return utteranceFromTimings(text, timings.string(), std::move(audio.pcm), audio.sample_rate, voice,
                               phonemizer);

@@ -29,6 +29,7 @@ std::string formatTimings(const Utterance& utterance, const SpeechPlan& plan);
 // Throws InputError `FILE: speech::readTimings(): phonemes[3].start, expected ... but got ...`.
 Utterance utteranceFromTimings(std::string_view json, std::string_view source, std::vector<std::int16_t> pcm,
                                int sample_rate, const std::string& voice, EspeakEngine* phonemizer);
+// `wav` is any file readAudioFile() reads (speech/audio_file.h), at its own sample rate.
 Utterance readExternalUtterance(const std::filesystem::path& wav, const std::filesystem::path& timings,
                                 const std::string& voice, EspeakEngine* phonemizer);
 

@@ -123,7 +123,7 @@ void addSpeechCommands(CLI::App& app) {
   auto animate = std::make_shared<AnimateOptions>();
   auto* animate_command = command->add_subcommand(
       "animate", "Lip-sync another TTS engine's WAV from its phoneme or word timings JSON");
-  animate_command->add_option("--wav", animate->wav, "Input WAV (16-bit PCM or 32-bit float)")->required();
+  animate_command->add_option("--wav", animate->wav, "Input audio: WAV (any rate, 8-32 bit, float), FLAC, Ogg Vorbis/Opus or MP3")->required();
   animate_command
       ->add_option("--timings", animate->timings, "Input timings JSON (phonemes and/or words, seconds)")
       ->required();

@@ -1,5 +1,9 @@
 mien_test(speech_test speech SOURCES tts_test.cpp config_test.cpp pca_test.cpp lipsync_test.cpp quality_test.cpp
           timings_test.cpp cli_speech_test.cpp LIBS mien::speech mien::emotion)
+# Audio files of every format, written by libsndfile itself.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+mien_test(speech_audio_file_test speech SOURCES audio_file_test.cpp LIBS mien::speech PkgConfig::SNDFILE)
 # espeak-ng's one-time initialisation (missing data, LC_CTYPE) needs a fresh process of its own.
 mien_test(speech_espeak_init_test speech SOURCES espeak_init_test.cpp LIBS mien::speech)
 mien_benchmark(speech_bench speech SOURCES speech_bench.cpp LIBS mien::speech mien::emotion)

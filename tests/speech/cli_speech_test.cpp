@@ -103,6 +103,13 @@ TEST(SpeechCli, BadInputExitsWithTwoAndOneWording) {
   EXPECT_EQ(run.out,
             "mien: " + bad.string() +
                 ": speech::readTimings(): phonemes[0].end, expected a number of seconds but got nothing\n");
+  const auto noise = scratch("noise.ogg");
+  { std::ofstream(noise) << "not sound at all"; }
+  run = runMien("speech animate --wav " + noise.string() + " --timings " + bad.string() + " --fap " + fap);
+  EXPECT_EQ(run.code, 2);
+  EXPECT_EQ(run.out, "mien: " + noise.string() +
+                         ": speech::readAudioFile(): audio, expected a WAV, FLAC, Ogg Vorbis/Opus or MP3 file but "
+                         "got contents of no known audio format\n");
   run = runMien("speech train-pca " + bad.string() + " -o " + scratch("m.json").string());
   EXPECT_EQ(run.code, 2);
   EXPECT_EQ(run.out, "mien: agent::speechTrainPca(): training file " + bad.string() +

@@ -1,0 +1,156 @@
+// Audio files: every format and sample layout the pipeline accepts, decoded and resampled to
+// 22050 Hz; bad files rejected with the file's name and what is wrong. The inputs are tiny files
+// written here with libsndfile itself: 0.4 s of a 440 Hz tone at half scale.
+#include <gtest/gtest.h>
+#include <sndfile.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "config/error.h"
+#include "speech/audio_file.h"
+#include "tests/support/shared_data.h"
+
+namespace {
+
+using namespace mien;
+
+constexpr double kTone = 440;       // Hz
+constexpr double kAmplitude = 0.5;  // of full scale
+constexpr double kSeconds = 0.4;
+
+std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "mien_audio_file_test";
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+// Writes the tone with `format` at `rate` Hz; channel 0 carries it, any other channel is silent.
+std::filesystem::path writeTone(const std::string& name, int format, int rate, int channels) {
+  const auto file = scratch(name);
+  SF_INFO info{};
+  info.samplerate = rate;
+  info.channels = channels;
+  info.format = format;
+  SNDFILE* handle = sf_open(file.c_str(), SFM_WRITE, &info);
+  EXPECT_NE(handle, nullptr) << name << ": " << sf_strerror(nullptr);
+  if (!handle) return file;
+  const auto frames = static_cast<std::size_t>(kSeconds * rate);
+  std::vector<float> samples(frames * static_cast<std::size_t>(channels), 0.0f);
+  for (std::size_t i = 0; i < frames; ++i) {
+    samples[i * static_cast<std::size_t>(channels)] = static_cast<float>(
+        kAmplitude * std::sin(2 * std::numbers::pi * kTone * static_cast<double>(i) / rate));
+  }
+  sf_writef_float(handle, samples.data(), static_cast<sf_count_t>(frames));
+  sf_close(handle);
+  return file;
+}
+
+double rms(const speech::Audio& audio) {
+  double sum = 0;
+  for (const std::int16_t s : audio.pcm) sum += double(s) * s;
+  return std::sqrt(sum / static_cast<double>(audio.pcm.size())) / 32768.0;
+}
+
+// Frequency from the upward zero crossings over the loud part (lossy codecs fade in and out).
+double frequency(const speech::Audio& audio) {
+  const std::size_t begin = audio.pcm.size() / 8, end = audio.pcm.size() * 7 / 8;
+  int crossings = 0;
+  std::size_t first = 0, last = 0;
+  for (std::size_t i = begin + 1; i < end; ++i) {
+    if (audio.pcm[i - 1] < 0 && audio.pcm[i] >= 0) {
+      if (crossings == 0) first = i;
+      last = i;
+      ++crossings;
+    }
+  }
+  return crossings > 1
+             ? (crossings - 1) * static_cast<double>(audio.sample_rate) / static_cast<double>(last - first)
+             : 0.0;
+}
+
+struct Case {
+  std::string name;
+  int format;
+  int rate;
+  int channels;
+};
+
+TEST(AudioFile, EveryFormatDecodesAndResamplesTo22050) {
+  const std::vector<Case> cases = {
+      {"u8.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_U8, 8000, 1},
+      {"s16.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 16000, 1},
+      {"s16-stereo.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 44100, 2},
+      {"s24.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_24, 48000, 1},
+      {"s32.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_32, 22050, 1},
+      {"float.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, 24000, 2},
+      {"extensible.wav", SF_FORMAT_WAVEX | SF_FORMAT_PCM_16, 32000, 1},
+      {"tone.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16, 44100, 1},
+      {"tone.ogg", SF_FORMAT_OGG | SF_FORMAT_VORBIS, 44100, 1},
+      {"tone.opus", SF_FORMAT_OGG | SF_FORMAT_OPUS, 48000, 1},
+      {"tone.mp3", SF_FORMAT_MPEG | SF_FORMAT_MPEG_LAYER_III, 44100, 1},
+  };
+  for (const Case& c : cases) {
+    const auto file = writeTone(c.name, c.format, c.rate, c.channels);
+    const speech::Audio audio = speech::readAudioFile(file, 22050);
+    EXPECT_EQ(audio.sample_rate, 22050) << c.name;
+    // Lossy codecs add up to a few tens of ms of priming and padding.
+    EXPECT_NEAR(static_cast<double>(audio.pcm.size()) / 22050, kSeconds, 0.06) << c.name;
+    // A second, silent channel halves the mono mix.
+    const double expected_rms = kAmplitude / std::numbers::sqrt2 / c.channels;
+    EXPECT_NEAR(rms(audio), expected_rms, 0.1 * expected_rms) << c.name;
+    EXPECT_NEAR(frequency(audio), kTone, 0.01 * kTone) << c.name;
+  }
+}
+
+TEST(AudioFile, SixteenBitAtTheSameRateIsExact) {
+  const auto file = writeTone("exact.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 22050, 1);
+  const speech::Audio decoded = speech::readAudioFile(file, 22050);
+  const speech::Audio plain = speech::readWav(file);
+  EXPECT_EQ(decoded.pcm, plain.pcm);
+  EXPECT_EQ(speech::readAudioFile(file).sample_rate, 22050);
+}
+
+std::string message(const std::filesystem::path& file) {
+  try {
+    speech::readAudioFile(file, 22050);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(AudioFile, BadFilesNameTheFileAndTheFault) {
+  const auto text = scratch("not-audio.wav");
+  std::ofstream(text) << "these are words, not sound\n";
+  EXPECT_EQ(message(text),
+            text.string() +
+                ": speech::readAudioFile(): audio, expected a WAV, FLAC, Ogg Vorbis/Opus or MP3 "
+                "file but got contents of no known audio format");
+
+  const auto empty = writeTone("empty.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 16000, 1);
+  {
+    SF_INFO info{.frames = 0,
+                 .samplerate = 16000,
+                 .channels = 1,
+                 .format = SF_FORMAT_WAV | SF_FORMAT_PCM_16,
+                 .sections = 0,
+                 .seekable = 0};
+    sf_close(sf_open(empty.c_str(), SFM_WRITE, &info));
+  }
+  EXPECT_EQ(message(empty),
+            empty.string() + ": speech::readAudioFile(): samples, expected at least one but got 0");
+
+  EXPECT_EQ(
+      message("/nonexistent.mp3"),
+      "speech::readAudioFile(): cannot read file /nonexistent.mp3, expected a readable audio file but got "
+      "no such file");
+  const auto folder = scratch("");
+  EXPECT_EQ(message(folder), "speech::readAudioFile(): cannot read file " + folder.string() +
+                                 ", expected a readable audio file but got not a regular file");
+}
+
+}  // namespace
