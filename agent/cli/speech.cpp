@@ -8,6 +8,8 @@
 #include "agent/live_agent.h"
 #include "config/error.h"
 #include "face/fap_file.h"
+#include "speech/align.h"
+#include "speech/audio_file.h"
 #include "speech/espeak_engine.h"
 #include "speech/speak.h"
 #include "speech/timings.h"
@@ -105,9 +107,10 @@ void addSpeechCommands(CLI::App& app) {
   say_command->callback([say] {
     const speech::SpeechAssets assets = speech::loadShippedSpeechAssets();
     const speech::ExpressionInput expression =
-        say->out.emotion.empty() ? speech::ExpressionInput{}
-                                 : expressionOfModel(emotion::findModel(say->out.emotion_model), say->out.emotion,
-                                                     assets.articulation, "agent::speechSay");
+        say->out.emotion.empty()
+            ? speech::ExpressionInput{}
+            : expressionOfModel(emotion::findModel(say->out.emotion_model), say->out.emotion,
+                                assets.articulation, "agent::speechSay");
     speech::TtsRequest request = say->request;
     request.text = say->text;
     speech::EspeakEngine espeak;
@@ -117,26 +120,44 @@ void addSpeechCommands(CLI::App& app) {
   struct AnimateOptions {
     std::string wav;
     std::string timings;
+    std::string text;
+    std::string timings_out;
     std::string voice = "en";
     SpeechOutputs out;
   };
   auto animate = std::make_shared<AnimateOptions>();
   auto* animate_command = command->add_subcommand(
-      "animate", "Lip-sync another TTS engine's WAV from its phoneme or word timings JSON");
-  animate_command->add_option("--wav", animate->wav, "Input audio: WAV (any rate, 8-32 bit, float), FLAC, Ogg Vorbis/Opus or MP3")->required();
+      "animate",
+      "Lip-sync any voice's audio: from its phoneme or word timings (--timings), or from its text (--text, "
+      "forced alignment)");
   animate_command
-      ->add_option("--timings", animate->timings, "Input timings JSON (phonemes and/or words, seconds)")
+      ->add_option("--wav", animate->wav,
+                   "Input audio: WAV (any rate, 8-32 bit, float), FLAC, Ogg Vorbis/Opus or MP3")
       ->required();
+  auto* timings_option = animate_command->add_option("--timings", animate->timings,
+                                                     "Input timings JSON (phonemes and/or words, seconds)");
+  animate_command
+      ->add_option("--text", animate->text,
+                   "The words spoken in the audio (UTF-8): espeak-ng phonemises them and they are aligned to "
+                   "the audio")
+      ->excludes(timings_option);
+  animate_command->add_option("--timings-out", animate->timings_out,
+                              "Output timings JSON of the phonemes and words as aligned (with --text)");
   animate_command->add_option("--voice", animate->voice,
-                              "Language of the speech (phoneme table; phonemises words)");
+                              "Language of the speech (phoneme table; phonemises words and --text)");
   animate_command->add_option("--fap", animate->out.fap, "Output MPEG-4 FAP 2.1 file")->required();
-  animate_command->add_option("--emotion", animate->out.emotion,
-                              "Expression while speaking: expressions of the emotion model, NAME=INTENSITY[,...]");
-  animate_command->add_option("--emotion-model", animate->out.emotion_model,
-                              "Emotion model whose expressions --emotion names")
+  animate_command->add_option(
+      "--emotion", animate->out.emotion,
+      "Expression while speaking: expressions of the emotion model, NAME=INTENSITY[,...]");
+  animate_command
+      ->add_option("--emotion-model", animate->out.emotion_model,
+                   "Emotion model whose expressions --emotion names")
       ->capture_default_str();
   animate_command->add_option("--fps", animate->out.fps, "Frames per second")->check(CLI::Range(1.0, 1000.0));
   animate_command->callback([animate] {
+    if (animate->timings.empty() && animate->text.empty()) {
+      throw InputError(errorText("agent::speechAnimate", "input", "--timings or --text", "neither"));
+    }
     const speech::SpeechAssets assets = speech::loadShippedSpeechAssets();
     const speech::ExpressionInput expression =
         animate->out.emotion.empty()
@@ -145,12 +166,18 @@ void addSpeechCommands(CLI::App& app) {
                                 assets.articulation, "agent::speechAnimate");
     speech::EspeakEngine espeak;
     speech::Utterance utterance =
-        speech::readExternalUtterance(animate->wav, animate->timings, animate->voice, &espeak);
+        animate->text.empty()
+            ? speech::readExternalUtterance(animate->wav, animate->timings, animate->voice, &espeak)
+            : speech::alignText(espeak, speech::readAudioFile(animate->wav), animate->text, animate->voice);
     const speech::Speech spoken =
         speech::animateUtterance(std::move(utterance), assets, expression, animate->out.fps);
     face::FapSequence sequence = spoken.faps;
     sequence.name = "mien-speech";
     face::writeFapFile(animate->out.fap, sequence);
+    if (!animate->timings_out.empty()) {
+      writeText(animate->timings_out, speech::formatTimings(spoken.utterance, spoken.plan),
+                "agent::speechAnimate");
+    }
     std::cout << "{\"duration\":" << spoken.utterance.duration()
               << ",\"frames\":" << spoken.faps.frames.size() << "}\n";
   });

@@ -9,3 +9,5 @@ mien_test(speech_espeak_init_test speech SOURCES espeak_init_test.cpp LIBS mien:
 mien_benchmark(speech_bench speech SOURCES speech_bench.cpp LIBS mien::speech mien::emotion)
 # On the default head through the real deformer (face_offline: loader and influence builder).
 mien_test(speech_head_test speech SOURCES default_head_test.cpp LIBS mien::speech mien::face_offline mien::emotion)
+# Forced alignment and recognition from audio, on espeak-ng audio and the Crystal TTVS demo.
+mien_test(speech_align_test speech SOURCES align_test.cpp LIBS mien::speech)

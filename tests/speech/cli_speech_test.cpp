@@ -67,6 +67,20 @@ TEST(SpeechCli, SayWritesAlignedFapWavAndTimings) {
   for (std::size_t i = 0; i < sequence.frames.size(); ++i) {
     EXPECT_NEAR(replay_joy.frames[i].values[2], sequence.frames[i].values[2], 2.0f) << i;
   }
+
+  // The same WAV and only its text (forced alignment): a track as long, the phonemes timed within the audio.
+  const auto aligned = scratch("bob-aligned.fap"), aligned_timings = scratch("bob-aligned.json");
+  const auto align =
+      runMien("speech animate --wav " + wav.string() + " --text \"Bob bought a big blue map.\" --voice en" +
+              " --fap " + aligned.string() + " --timings-out " + aligned_timings.string());
+  ASSERT_EQ(align.code, 0) << align.out;
+  EXPECT_EQ(mien::face::readFapFile(aligned).frames.size(), sequence.frames.size());
+  const auto aligned_json = nlohmann::json::parse(mien::test::readText(aligned_timings));
+  EXPECT_EQ(aligned_json["phonemes"].size(), json["phonemes"].size());
+  EXPECT_EQ(aligned_json["phonemes"][0]["phoneme"], "b");
+  EXPECT_NEAR(aligned_json["phonemes"][0]["start"].get<double>(), json["phonemes"][0]["start"].get<double>(),
+              0.02);
+  EXPECT_EQ(aligned_json["words"].size(), 6u);
 }
 
 TEST(SpeechCli, BadInputExitsWithTwoAndOneWording) {
@@ -103,13 +117,17 @@ TEST(SpeechCli, BadInputExitsWithTwoAndOneWording) {
   EXPECT_EQ(run.out,
             "mien: " + bad.string() +
                 ": speech::readTimings(): phonemes[0].end, expected a number of seconds but got nothing\n");
+  run = runMien("speech animate --wav " + scratch("one.wav").string() + " --fap " + fap);
+  EXPECT_EQ(run.code, 2);
+  EXPECT_EQ(run.out, "mien: agent::speechAnimate(): input, expected --timings or --text but got neither\n");
   const auto noise = scratch("noise.ogg");
   { std::ofstream(noise) << "not sound at all"; }
   run = runMien("speech animate --wav " + noise.string() + " --timings " + bad.string() + " --fap " + fap);
   EXPECT_EQ(run.code, 2);
-  EXPECT_EQ(run.out, "mien: " + noise.string() +
-                         ": speech::readAudioFile(): audio, expected a WAV, FLAC, Ogg Vorbis/Opus or MP3 file but "
-                         "got contents of no known audio format\n");
+  EXPECT_EQ(run.out,
+            "mien: " + noise.string() +
+                ": speech::readAudioFile(): audio, expected a WAV, FLAC, Ogg Vorbis/Opus or MP3 file but "
+                "got contents of no known audio format\n");
   run = runMien("speech train-pca " + bad.string() + " -o " + scratch("m.json").string());
   EXPECT_EQ(run.code, 2);
   EXPECT_EQ(run.out, "mien: agent::speechTrainPca(): training file " + bad.string() +

@@ -1,0 +1,48 @@
+// Forced alignment: the phonemes of a known text timed on recorded speech.
+//
+// Method: dynamic time warping against espeak-ng's own rendering of the same text.
+//   1. espeak-ng phonemises and synthesises `text` (the template); its phoneme events give
+//      exact template times (speech/espeak_engine.h).
+//   2. The template is re-synthesised at the speaking rate of the audio: the rate (words per
+//      minute) is scaled by the ratio of the two voiced extents (frames within 35 dB of the
+//      loudest), so that the warp stays near the diagonal.
+//   3. MFCCs (speech/mfcc.h; c0..c12 and deltas, normalised per utterance over each voiced extent
+//      plus 100 ms) of both, every `step` seconds.
+//   4. DTW (Sakoe & Chiba 1978, "Dynamic programming algorithm optimization for spoken word
+//      recognition", IEEE Trans. ASSP 26(1)): symmetric steps (1,0), (0,1) with weight 1 and
+//      (1,1) with weight 2, Euclidean frame distance, within a band of ±(`band_fixed` +
+//      `band_share` · length) around the diagonal of the two extents.
+//   5. Every template phoneme and word boundary goes through the warp path: a template frame maps
+//      to the mean audio frame the path pairs with it, linearly interpolated between frames;
+//      times outside the voiced extents are shifted with their nearer end.
+// Why this rather than a phone recogniser in alignment mode (PocketSphinx): it needs no acoustic
+// model, so it works for every language espeak-ng speaks (mien's en, fr, de, es alike), with
+// exactly the phonemes the phoneme tables know; the warp carries espeak-ng's phoneme durations
+// over, so short phonemes keep plausible lengths where the acoustics are ambiguous. Its limit:
+// pauses the speaker makes where espeak-ng makes none are absorbed by the neighbouring phonemes.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "speech/tts.h"
+#include "speech/wav.h"
+
+namespace mien::speech {
+
+class EspeakEngine;
+
+struct AlignmentOptions {
+  double step = 0.005;       // seconds between feature frames
+  double band_fixed = 0.3;   // seconds of band either side of the diagonal
+  double band_share = 0.15;  // plus this share of the longer voiced extent
+  int template_rate = 175;   // words per minute of the first template
+};
+
+// The phonemes (espeak-ng mnemonics) and words of `text` for `voice`, timed on `audio`; the
+// utterance carries `audio` (its pcm and sample rate). Throws InputError for a bad voice or text
+// and `speech::alignText(): audio, expected speech (a frame within 35 dB of the loudest) but got silence`.
+Utterance alignText(EspeakEngine& espeak, const Audio& audio, std::string_view text, const std::string& voice,
+                    const AlignmentOptions& options = {});
+
+}  // namespace mien::speech
