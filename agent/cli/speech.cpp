@@ -13,6 +13,7 @@
 #include "speech/espeak_engine.h"
 #include "speech/speak.h"
 #include "speech/timings.h"
+#include "speech/viseme_recognizer.h"
 #include "speech/wav.h"
 
 namespace mien::agent::cli {
@@ -128,8 +129,8 @@ void addSpeechCommands(CLI::App& app) {
   auto animate = std::make_shared<AnimateOptions>();
   auto* animate_command = command->add_subcommand(
       "animate",
-      "Lip-sync any voice's audio: from its phoneme or word timings (--timings), or from its text (--text, "
-      "forced alignment)");
+      "Lip-sync any voice's audio: from its phoneme or word timings (--timings), from its text (--text, "
+      "forced alignment), or from the audio alone (visemes recognised)");
   animate_command
       ->add_option("--wav", animate->wav,
                    "Input audio: WAV (any rate, 8-32 bit, float), FLAC, Ogg Vorbis/Opus or MP3")
@@ -142,7 +143,7 @@ void addSpeechCommands(CLI::App& app) {
                    "the audio")
       ->excludes(timings_option);
   animate_command->add_option("--timings-out", animate->timings_out,
-                              "Output timings JSON of the phonemes and words as aligned (with --text)");
+                              "Output timings JSON of the phonemes and words as timed (with --text, or alone)");
   animate_command->add_option("--voice", animate->voice,
                               "Language of the speech (phoneme table; phonemises words and --text)");
   animate_command->add_option("--fap", animate->out.fap, "Output MPEG-4 FAP 2.1 file")->required();
@@ -155,9 +156,6 @@ void addSpeechCommands(CLI::App& app) {
       ->capture_default_str();
   animate_command->add_option("--fps", animate->out.fps, "Frames per second")->check(CLI::Range(1.0, 1000.0));
   animate_command->callback([animate] {
-    if (animate->timings.empty() && animate->text.empty()) {
-      throw InputError(errorText("agent::speechAnimate", "input", "--timings or --text", "neither"));
-    }
     const speech::SpeechAssets assets = speech::loadShippedSpeechAssets();
     const speech::ExpressionInput expression =
         animate->out.emotion.empty()
@@ -165,10 +163,14 @@ void addSpeechCommands(CLI::App& app) {
             : expressionOfModel(emotion::findModel(animate->out.emotion_model), animate->out.emotion,
                                 assets.articulation, "agent::speechAnimate");
     speech::EspeakEngine espeak;
-    speech::Utterance utterance =
-        animate->text.empty()
-            ? speech::readExternalUtterance(animate->wav, animate->timings, animate->voice, &espeak)
-            : speech::alignText(espeak, speech::readAudioFile(animate->wav), animate->text, animate->voice);
+    speech::Utterance utterance;
+    if (!animate->timings.empty()) {
+      utterance = speech::readExternalUtterance(animate->wav, animate->timings, animate->voice, &espeak);
+    } else if (!animate->text.empty()) {
+      utterance = speech::alignText(espeak, speech::readAudioFile(animate->wav), animate->text, animate->voice);
+    } else {
+      utterance = speech::recognizeVisemes(speech::loadShippedVisemeModel(), speech::readAudioFile(animate->wav));
+    }
     const speech::Speech spoken =
         speech::animateUtterance(std::move(utterance), assets, expression, animate->out.fps);
     face::FapSequence sequence = spoken.faps;
@@ -180,6 +182,31 @@ void addSpeechCommands(CLI::App& app) {
     }
     std::cout << "{\"duration\":" << spoken.utterance.duration()
               << ",\"frames\":" << spoken.faps.frames.size() << "}\n";
+  });
+
+  struct TrainVisemesOptions {
+    std::string corpus;
+    std::string output;
+  };
+  auto train_visemes = std::make_shared<TrainVisemesOptions>();
+  auto* train_visemes_command = command->add_subcommand(
+      "train-visemes", "Learn the viseme classes of audio-only lip-sync from espeak-ng speech of a text corpus");
+  train_visemes_command
+      ->add_option("CORPUS", train_visemes->corpus,
+                   "Text corpus (.txt, one sentence a line, `voice: xx` lines switch the voice)")
+      ->required();
+  train_visemes_command->add_option("-o,--output", train_visemes->output, "Output model JSON")->required();
+  train_visemes_command->callback([train_visemes] {
+    speech::EspeakEngine espeak;
+    std::vector<speech::PhonemeTable> tables;
+    for (const auto& language : speech::shippedLanguages()) tables.push_back(speech::loadShippedPhonemeTable(language));
+    const std::filesystem::path corpus = train_visemes->corpus;
+    const speech::VisemeModel model =
+        speech::trainVisemeModel(espeak, config::readFile(corpus, "agent::speechTrainVisemes"), tables);
+    writeText(train_visemes->output, model.toJson({corpus.filename().string()}), "agent::speechTrainVisemes");
+    int frames = 0;
+    for (int n : model.frames) frames += n;
+    std::cout << "{\"frames\":" << frames << "}\n";
   });
 
   struct TrainOptions {

@@ -153,3 +153,29 @@ inline double quantile(std::vector<double> values, double q) {
 }
 
 }  // namespace mien::test
+
+namespace mien::test {
+
+// The reference viseme of each frame (centred at k · step) of the demo: that of the reference
+// phoneme the centre falls in (arpabetViseme), 0 outside them; times shifted by `shift` seconds.
+inline std::vector<int> demoVisemeFrames(const std::vector<ReferencePhoneme>& reference, std::size_t count,
+                                         double step, double shift = 0) {
+  std::vector<int> out(count, 0);
+  for (std::size_t k = 0; k < count; ++k) {
+    const double t = static_cast<double>(k) * step;
+    for (const auto& p : reference) {
+      if (t >= p.start + shift && t < p.end + shift) out[k] = arpabetViseme(p.label);
+    }
+  }
+  return out;
+}
+
+// Share of frames whose classes agree (over the shorter of the two).
+inline double agreement(const std::vector<int>& a, const std::vector<int>& b) {
+  const std::size_t n = std::min(a.size(), b.size());
+  std::size_t same = 0;
+  for (std::size_t k = 0; k < n; ++k) same += a[k] == b[k];
+  return n ? static_cast<double>(same) / static_cast<double>(n) : 0.0;
+}
+
+}  // namespace mien::test

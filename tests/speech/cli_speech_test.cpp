@@ -81,6 +81,12 @@ TEST(SpeechCli, SayWritesAlignedFapWavAndTimings) {
   EXPECT_NEAR(aligned_json["phonemes"][0]["start"].get<double>(), json["phonemes"][0]["start"].get<double>(),
               0.02);
   EXPECT_EQ(aligned_json["words"].size(), 6u);
+
+  // The audio alone (visemes recognised): a track as long.
+  const auto recognised = scratch("bob-recognised.fap");
+  const auto alone = runMien("speech animate --wav " + wav.string() + " --fap " + recognised.string());
+  ASSERT_EQ(alone.code, 0) << alone.out;
+  EXPECT_EQ(mien::face::readFapFile(recognised).frames.size(), sequence.frames.size());
 }
 
 TEST(SpeechCli, BadInputExitsWithTwoAndOneWording) {
@@ -117,9 +123,6 @@ TEST(SpeechCli, BadInputExitsWithTwoAndOneWording) {
   EXPECT_EQ(run.out,
             "mien: " + bad.string() +
                 ": speech::readTimings(): phonemes[0].end, expected a number of seconds but got nothing\n");
-  run = runMien("speech animate --wav " + scratch("one.wav").string() + " --fap " + fap);
-  EXPECT_EQ(run.code, 2);
-  EXPECT_EQ(run.out, "mien: agent::speechAnimate(): input, expected --timings or --text but got neither\n");
   const auto noise = scratch("noise.ogg");
   { std::ofstream(noise) << "not sound at all"; }
   run = runMien("speech animate --wav " + noise.string() + " --timings " + bad.string() + " --fap " + fap);
@@ -132,6 +135,17 @@ TEST(SpeechCli, BadInputExitsWithTwoAndOneWording) {
   EXPECT_EQ(run.code, 2);
   EXPECT_EQ(run.out, "mien: agent::speechTrainPca(): training file " + bad.string() +
                          ", expected a .fap or .txt file but got \".json\"\n");
+}
+
+TEST(SpeechCli, ShippedVisemeModelIsReproducedByTheDocumentedCommand) {
+  // speech/viseme_recognizer.h: `mien speech train-visemes config/speech/viseme_corpus.txt -o
+  // config/speech/viseme_model.json`.
+  const auto model = scratch("viseme_model.json");
+  const auto run = runMien("speech train-visemes " + std::string(MIEN_SOURCE_DIR) +
+                           "/config/speech/viseme_corpus.txt -o " + model.string());
+  ASSERT_EQ(run.code, 0) << run.out;
+  EXPECT_EQ(mien::test::readText(model),
+            mien::test::readText(std::string(MIEN_SOURCE_DIR) + "/config/speech/viseme_model.json"));
 }
 
 TEST(SpeechCli, ShippedModelIsReproducedByTheDocumentedCommand) {

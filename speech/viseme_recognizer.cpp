@@ -1,0 +1,231 @@
+#include "speech/viseme_recognizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "config/error.h"
+#include "config/schema.h"
+#include "speech/json_input.h"
+
+namespace mien::speech {
+namespace {
+
+constexpr double kSilenceRange = 35;   // dB below the loudest frame: silence
+constexpr double kSilenceFloor = -60;  // dB re full scale: silence however quiet the loudest frame
+constexpr float kVarianceFloor = 0.01f;
+
+// The viseme at sample `at` of `utterance`, by its phoneme in `table` (0 outside phonemes, pauses
+// and unknown mnemonics).
+int visemeAt(const Utterance& utterance, const PhonemeTable& table, std::int64_t at) {
+  for (const PhonemeEvent& p : utterance.phonemes) {
+    if (at < p.start || at >= p.start + p.duration) continue;
+    if (p.phoneme.empty() || p.phoneme[0] == '_') return 0;
+    const PhonemeRule* rule = table.find(p.phoneme);
+    if (!rule) return 0;
+    const bool second_half = at >= p.start + p.duration / 2;
+    return second_half && rule->end_viseme >= 0 ? rule->end_viseme : rule->viseme;
+  }
+  return 0;
+}
+
+double logLikelihood(const VisemeModel& model, int v, std::span<const float> x) {
+  const auto vi = static_cast<std::size_t>(v);
+  double sum = model.log_prior[vi];
+  for (std::size_t c = 0; c < kMfccWidth; ++c) {
+    const double d = x[c] - model.mean[vi][c];
+    sum -= 0.5 * (d * d / model.variance[vi][c] + std::log(2 * 3.141592653589793 * model.variance[vi][c]));
+  }
+  return sum;
+}
+
+}  // namespace
+
+std::vector<int> timedVisemeFrames(const Utterance& utterance, const PhonemeTable& table, double step) {
+  const auto count = static_cast<std::size_t>(std::floor(utterance.duration() / step)) + 1;
+  std::vector<int> out(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto at =
+        static_cast<std::int64_t>(std::llround(static_cast<double>(k) * step * utterance.sample_rate));
+    out[k] = visemeAt(utterance, table, at);
+  }
+  return out;
+}
+
+std::string VisemeModel::toJson(const std::vector<std::string>& sources) const {
+  std::ostringstream out;
+  out << std::setprecision(6);
+  out << "{\n  \"format\": \"mien-viseme-model-1\",\n  \"sources\": [";
+  for (std::size_t i = 0; i < sources.size(); ++i)
+    out << (i ? ", " : "") << nlohmann::json(sources[i]).dump();
+  out << "],\n  \"step\": " << step << ",\n  \"switch_penalty\": " << switch_penalty
+      << ",\n  \"classes\": [\n";
+  for (int v = 0; v < kVisemeCount; ++v) {
+    const auto vi = static_cast<std::size_t>(v);
+    out << "    {\"viseme\": " << v << ", \"frames\": " << frames[vi] << ", \"log_prior\": " << log_prior[vi]
+        << ",\n     \"mean\": [";
+    for (std::size_t c = 0; c < kMfccWidth; ++c) out << (c ? ", " : "") << mean[vi][c];
+    out << "],\n     \"variance\": [";
+    for (std::size_t c = 0; c < kMfccWidth; ++c) out << (c ? ", " : "") << variance[vi][c];
+    out << "]}" << (v + 1 < kVisemeCount ? "," : "") << "\n";
+  }
+  out << "  ]\n}\n";
+  return out.str();
+}
+
+VisemeModel VisemeModel::fromJson(std::string_view text, std::string_view source) {
+  const JsonInput input{source, "speech::VisemeModel::fromJson"};
+  const nlohmann::json json = input.parse(text);
+  if (!json.is_object() || !json.contains("classes") || !json["classes"].is_array()) {
+    throw input.error("classes", "an array of 15 classes", json.is_object() ? "nothing" : json.type_name());
+  }
+  const auto& classes = json["classes"];
+  if (classes.size() != kVisemeCount) {
+    throw input.error("classes", "15 classes", std::to_string(classes.size()));
+  }
+  VisemeModel model;
+  if (json.contains("step")) model.step = json["step"].get<double>();
+  if (json.contains("switch_penalty")) model.switch_penalty = json["switch_penalty"].get<double>();
+  for (std::size_t v = 0; v < kVisemeCount; ++v) {
+    const auto& item = classes[v];
+    for (const char* key : {"mean", "variance"}) {
+      if (!item.contains(key) || !item[key].is_array() || item[key].size() != kMfccWidth) {
+        throw input.error(std::string(key) + "[" + std::to_string(v) + "]", "26 numbers",
+                          item.contains(key) ? std::to_string(item[key].size()) : "nothing");
+      }
+    }
+    model.frames[v] = item.value("frames", 0);
+    model.log_prior[v] = item.value("log_prior", -1e9);
+    for (std::size_t c = 0; c < kMfccWidth; ++c) {
+      model.mean[v][c] = item["mean"][c].get<float>();
+      model.variance[v][c] = std::max(kVarianceFloor, item["variance"][c].get<float>());
+    }
+  }
+  return model;
+}
+
+VisemeModel loadShippedVisemeModel() {
+  const auto file = shippedSpeechDir() / "viseme_model.json";
+  return VisemeModel::fromJson(config::readFile(file, "speech::loadShippedVisemeModel"), file.string());
+}
+
+VisemeModel trainVisemeModel(TtsEngine& engine, std::string_view corpus,
+                             const std::vector<PhonemeTable>& tables) {
+  VisemeModel model;
+  std::array<std::array<double, kMfccWidth>, kVisemeCount> sum{}, square{};
+  std::string voice = "en";
+  std::istringstream lines{std::string(corpus)};
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line.rfind("voice:", 0) == 0) {
+      voice = line.substr(6);
+      voice.erase(0, voice.find_first_not_of(' '));
+      continue;
+    }
+    const Utterance utterance = engine.synthesize({.text = line, .voice = voice});
+    const PhonemeTable* table = nullptr;
+    for (const auto& t : tables) {
+      if (t.language == utterance.language) table = &t;
+    }
+    if (!table) {
+      throw InputError(
+          errorText("speech::trainVisemeModel", "voice", "a language with a phoneme table", quote(voice)));
+    }
+    const MfccFrames features = computeMfcc(utterance.pcm, utterance.sample_rate, model.step);
+    const std::vector<float> energy = frameLogEnergy(utterance.pcm, utterance.sample_rate, model.step);
+    const float loudest = *std::max_element(energy.begin(), energy.end());
+    for (std::size_t k = 0; k < features.count(); ++k) {
+      // Silence is decided by energy.
+      if (energy[k] < std::max(loudest - kSilenceRange, kSilenceFloor)) continue;
+      const auto at = static_cast<std::int64_t>(
+          std::llround(static_cast<double>(k) * model.step * utterance.sample_rate));
+      const auto v = static_cast<std::size_t>(visemeAt(utterance, *table, at));
+      const auto x = features.frame(k);
+      for (std::size_t c = 0; c < kMfccWidth; ++c) {
+        sum[v][c] += x[c];
+        square[v][c] += double(x[c]) * x[c];
+      }
+      ++model.frames[v];
+    }
+  }
+  int total = 0;
+  for (int n : model.frames) total += n;
+  for (std::size_t v = 0; v < kVisemeCount; ++v) {
+    const double n = model.frames[v];
+    model.log_prior[v] = n > 0 ? std::log(n / std::max(1, total)) : -1e9;
+    for (std::size_t c = 0; c < kMfccWidth; ++c) {
+      const double mean = n > 0 ? sum[v][c] / n : 0.0;
+      model.mean[v][c] = static_cast<float>(mean);
+      model.variance[v][c] =
+          std::max(kVarianceFloor, static_cast<float>(n > 1 ? square[v][c] / n - mean * mean : 1.0));
+    }
+  }
+  return model;
+}
+
+std::vector<int> recognizeVisemeFrames(const VisemeModel& model, const Audio& audio) {
+  if (audio.pcm.empty()) return {};
+  const MfccFrames features = computeMfcc(audio.pcm, audio.sample_rate, model.step);
+  const std::vector<float> energy = frameLogEnergy(audio.pcm, audio.sample_rate, model.step);
+  const float loudest = *std::max_element(energy.begin(), energy.end());
+  const std::size_t count = features.count();
+  // Viterbi: score[v] is the best path ending in class v; back[k][v] the class before it.
+  std::vector<std::array<std::uint8_t, kVisemeCount>> back(count);
+  std::array<double, kVisemeCount> score{}, next{};
+  constexpr double kForbidden = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < count; ++k) {
+    const bool silent = energy[k] < std::max(loudest - kSilenceRange, kSilenceFloor);
+    std::size_t best_previous = 0;
+    for (std::size_t v = 1; v < kVisemeCount; ++v) {
+      if (score[v] > score[best_previous]) best_previous = v;
+    }
+    for (std::size_t v = 0; v < kVisemeCount; ++v) {
+      double emission = kForbidden;
+      if (silent) {
+        emission = v == 0 ? 0.0 : kForbidden;
+      } else if (model.frames[v] > 0) {
+        emission = logLikelihood(model, static_cast<int>(v), features.frame(k));
+      }
+      const double stay = score[v], change = score[best_previous] - model.switch_penalty;
+      const bool from_other = k > 0 && change > stay;
+      next[v] = (k == 0 ? 0.0 : std::max(stay, change)) + emission;
+      back[k][v] = static_cast<std::uint8_t>(from_other ? best_previous : v);
+    }
+    score = next;
+  }
+  std::vector<int> classes(count);
+  std::size_t v = static_cast<std::size_t>(std::max_element(score.begin(), score.end()) - score.begin());
+  for (std::size_t k = count; k-- > 0;) {
+    classes[k] = static_cast<int>(v);
+    v = back[k][v];
+  }
+  return classes;
+}
+
+Utterance recognizeVisemes(const VisemeModel& model, const Audio& audio) {
+  Utterance out;
+  out.sample_rate = audio.sample_rate;
+  out.pcm = audio.pcm;
+  out.language = "en";
+  const std::vector<int> classes = recognizeVisemeFrames(model, audio);
+  const auto total = static_cast<std::int64_t>(audio.pcm.size());
+  // Frame k covers [k − ½, k + ½) · step.
+  const auto boundary = [&](std::size_t k) {
+    const double t = (static_cast<double>(k) - 0.5) * model.step;
+    return std::clamp<std::int64_t>(std::llround(t * audio.sample_rate), 0, total);
+  };
+  for (std::size_t k = 0; k < classes.size();) {
+    std::size_t end = k;
+    while (end < classes.size() && classes[end] == classes[k]) ++end;
+    const std::int64_t start = boundary(k), stop = end == classes.size() ? total : boundary(end);
+    if (stop > start)
+      out.phonemes.push_back({kVisemeMnemonics[static_cast<std::size_t>(classes[k])], start, stop - start});
+    k = end;
+  }
+  return out;
+}
+
+}  // namespace mien::speech
