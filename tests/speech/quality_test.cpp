@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "speech/lip_metrics.h"
 #include "tests/speech/speech_fixtures.h"
 
 namespace {
@@ -202,20 +203,38 @@ TEST(SpeechQuality, TrackDurationEqualsAudioDuration) {
 }
 
 TEST(SpeechQuality, JawFollowsLoudness) {
-  std::vector<double> jaw, loudness;
+  speech::JawLoudness jaw;
   for (const auto& [u, plan] : english()) {
     const auto track = speechAssets().lipsync.animate(plan, {}, 25.0, static_cast<std::int64_t>(u.pcm.size()),
                                                       u.sample_rate);
-    for (std::size_t i = 0; i < track.frames.size(); ++i) {
-      jaw.push_back(track.frames[i].values[2]);
-      loudness.push_back(
-          test::rmsAround(u.pcm, static_cast<double>(i) * u.sample_rate / 25.0, u.sample_rate / 25.0));
-    }
+    jaw.add(track, u.pcm, u.sample_rate);
   }
-  const double r = test::pearson(jaw, loudness);
-  std::cout << "[ figure ] jaw opening vs RMS loudness (25 fps, 40 ms windows, " << jaw.size()
+  const double r = jaw.r();
+  std::cout << "[ figure ] jaw opening vs RMS loudness (25 fps, 40 ms windows, " << jaw.frames()
             << " frames): Pearson r = " << r << " (Xface's own files: 0.41-0.59)\n";
   EXPECT_GE(r, 0.41);
+}
+
+// The same measure (speech::JawLoudness) in every language, pooled over its sentences and per
+// sentence (mean), with each language's plain voice and en-us. Floor: the lowest pooled figure of
+// the pipeline as it is (es, 0.40) less 0.05; the goal is 0.6 everywhere.
+TEST(SpeechQuality, JawFollowsLoudnessInEveryLanguage) {
+  for (const std::string voice : {"en-us", "en", "fr", "de", "es"}) {
+    const std::string language = speech::languageOfVoice(voice);
+    speech::JawLoudness pooled;
+    double sum = 0;
+    int count = 0;
+    for (const auto& sentence : test::sentences(language)) {
+      const speech::Speech spoken =
+          speech::speak(espeak(), {.text = sentence, .voice = voice}, speechAssets(), {}, 25.0);
+      pooled.add(spoken.faps, spoken.utterance.pcm, spoken.utterance.sample_rate);
+      sum += speech::jawLoudnessCorrelation(spoken.faps, spoken.utterance.pcm, spoken.utterance.sample_rate);
+      ++count;
+    }
+    std::cout << "[ figure ] jaw-loudness r, " << voice << ": pooled " << pooled.r() << ", per sentence "
+              << sum / count << "\n";
+    EXPECT_GE(pooled.r(), 0.35) << voice;
+  }
 }
 
 }  // namespace
