@@ -12,3 +12,4 @@ mien_test(speech_head_test speech SOURCES default_head_test.cpp LIBS mien::speec
 # Forced alignment and recognition from audio, on espeak-ng audio and the Crystal TTVS demo.
 mien_test(speech_align_test speech SOURCES align_test.cpp LIBS mien::speech)
 mien_test(speech_recognition_test speech SOURCES recognition_test.cpp LIBS mien::speech)
+mien_benchmark(speech_voice_bench speech SOURCES voice_bench.cpp LIBS mien::speech)

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "speech/espeak_engine.h"
+#include "speech/lip_metrics.h"
 #include "speech/speak.h"
 #include "tests/speech/speech_fixtures.h"
 
@@ -113,32 +114,7 @@ void BM_SpeakIncludingEspeak(benchmark::State& state) {
       }
       state.PauseTiming();
       // Quality figure: jaw against loudness on this sentence (Pearson r), averaged.
-      std::vector<double> jaw, loud;
-      const auto& u = spoken.utterance;
-      for (std::size_t i = 0; i < spoken.faps.frames.size(); ++i) {
-        jaw.push_back(spoken.faps.frames[i].values[2]);
-        const double centre = static_cast<double>(i) * u.sample_rate / 25.0;
-        double sum = 0;
-        int n = 0;
-        for (auto s = static_cast<std::ptrdiff_t>(centre - u.sample_rate / 50.0);
-             s < static_cast<std::ptrdiff_t>(centre + u.sample_rate / 50.0); ++s) {
-          if (s < 0 || s >= static_cast<std::ptrdiff_t>(u.pcm.size())) continue;
-          sum += double(u.pcm[static_cast<std::size_t>(s)]) * u.pcm[static_cast<std::size_t>(s)];
-          ++n;
-        }
-        loud.push_back(n ? std::sqrt(sum / n) : 0);
-      }
-      double mx = 0, my = 0;
-      for (std::size_t i = 0; i < jaw.size(); ++i) mx += jaw[i], my += loud[i];
-      mx /= static_cast<double>(jaw.size());
-      my /= static_cast<double>(jaw.size());
-      double sxy = 0, sxx = 0, syy = 0;
-      for (std::size_t i = 0; i < jaw.size(); ++i) {
-        sxy += (jaw[i] - mx) * (loud[i] - my);
-        sxx += (jaw[i] - mx) * (jaw[i] - mx);
-        syy += (loud[i] - my) * (loud[i] - my);
-      }
-      r_sum += sxy / std::sqrt(sxx * syy);
+      r_sum += speech::jawLoudnessCorrelation(spoken.faps, spoken.utterance.pcm, spoken.utterance.sample_rate);
       state.ResumeTiming();
     }
   }
