@@ -92,6 +92,50 @@ TEST(ForcedAlignment, RecordedDemo) {
   EXPECT_LE(best_median, 0.125);
 }
 
+// Acoustic landmarks of demoEnglish.wav, read off its waveform in 5 ms steps (RMS and zero
+// crossings): voicing onsets after a burst or a pause, the edges of the one long fricative, and the
+// pause. Each names the phoneme of the espeak-ng rendering that starts there (its n-th occurrence).
+struct Landmark {
+  const char* phoneme;  // espeak-ng mnemonic ("_" any pause)
+  int occurrence;       // 0-based among the phonemes of that name
+  double time;          // seconds
+};
+constexpr Landmark kDemoLandmarks[] = {
+    {"E", 0, 0.420},   // "Getting": voicing after the g burst (0.395)
+    {"s", 0, 1.200},   // "something": frication starts
+    {"V", 0, 1.385},   // and ends
+    {"_", 0, 1.755},   // the pause: silence from here
+    {"j", 0, 2.085},   // "you": voicing after the pause
+    {"u:", 1, 2.310},  // "do": voicing after the d burst (2.285)
+    {"eI", 0, 3.055},  // "take": voicing after the t burst (3.010)
+    {"l", 0, 3.245},   // "lightly": voicing after the k burst (3.180)
+};
+
+TEST(ForcedAlignment, RecordedDemoLandmarks) {
+  MIEN_REQUIRE_SHARED_DATA(demo, "crystal-ttvs/Demo");
+  const speech::Audio audio = speech::readAudioFile(demo / "demoEnglish.wav");
+  const speech::Utterance aligned = speech::alignText(test::espeak(), audio, test::kDemoEnglishText, "en-us");
+  std::vector<double> errors;
+  for (const Landmark& landmark : kDemoLandmarks) {
+    int seen = 0;
+    for (std::size_t i = 1; i < aligned.phonemes.size(); ++i) {
+      const auto& p = aligned.phonemes[i];
+      const bool named = std::string_view(landmark.phoneme) == "_" ? test::isPause(p.phoneme)
+                                                                   : p.phoneme == landmark.phoneme;
+      if (!named || seen++ != landmark.occurrence) continue;
+      errors.push_back(std::abs(aligned.seconds(p.start) - landmark.time));
+      std::cout << "  landmark " << landmark.phoneme << " at " << landmark.time << " s: aligned "
+                << aligned.seconds(p.start) << " s\n";
+      break;
+    }
+  }
+  ASSERT_EQ(errors.size(), std::size(kDemoLandmarks));
+  std::cout << "[ figure ] alignment on demoEnglish.wav's " << errors.size() << " acoustic landmarks: median "
+            << test::quantile(errors, 0.5) * 1000 << " ms, worst " << test::quantile(errors, 1.0) * 1000
+            << " ms\n";
+  EXPECT_LE(test::quantile(errors, 0.5), 0.040);
+}
+
 TEST(ForcedAlignment, SilenceIsRejected) {
   try {
     speech::alignText(test::espeak(), {16000, std::vector<std::int16_t>(16000, 0)}, "hello", "en");
