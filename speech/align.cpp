@@ -51,7 +51,7 @@ Features featuresOf(std::span<const std::int16_t> pcm, int sample_rate, Extent e
 }
 
 // For each template frame, the mean audio frame that the DTW path pairs with it.
-std::vector<double> warp(const MfccFrames& a, const MfccFrames& b, double band_frames) {
+std::vector<double> warp(const MfccFrames& a, const MfccFrames& b, double band_frames, double penalty) {
   const std::size_t n = a.count(), m = b.count();
   const double slope = n > 1 ? static_cast<double>(m - 1) / static_cast<double>(n - 1) : 0.0;
   const auto width = static_cast<std::ptrdiff_t>(std::ceil(band_frames));
@@ -88,8 +88,8 @@ std::vector<double> warp(const MfccFrames& a, const MfccFrames& b, double band_f
         best = d;
       } else {
         if (i > 0 && j > 0 && previous[j - 1] + 2 * d < best) best = previous[j - 1] + 2 * d, from = 0;
-        if (i > 0 && previous[j] + d < best) best = previous[j] + d, from = 1;
-        if (j > 0 && current[j - 1] + d < best) best = current[j - 1] + d, from = 2;
+        if (i > 0 && previous[j] + d + penalty < best) best = previous[j] + d + penalty, from = 1;
+        if (j > 0 && current[j - 1] + d + penalty < best) best = current[j - 1] + d + penalty, from = 2;
       }
       current[j] = best;
       step[offset[i] + (j - lo[i])] = from;
@@ -202,7 +202,7 @@ Utterance alignText(EspeakEngine& espeak, const Audio& audio, std::string_view t
     return options.band_fixed / step +
            options.band_share * static_cast<double>(std::max(a.frames.count(), b.frames.count()));
   };
-  std::vector<double> path = warp(a.frames, b.frames, band());
+  std::vector<double> path = warp(a.frames, b.frames, band(), options.step_penalty);
   // Pauses of the speaker's that the template lacks: a break after the template word whose end the
   // first warp maps nearest to the pause, then a second warp.
   const std::vector<Extent> pauses = pausesWithin(audio.pcm, audio.sample_rate, target, step);
@@ -230,7 +230,7 @@ Utterance alignText(EspeakEngine& espeak, const Audio& audio, std::string_view t
       spoken = espeak.synthesize(request);
       model = voicedExtent(spoken.pcm, spoken.sample_rate, step);
       a = featuresOf(spoken.pcm, spoken.sample_rate, model, step);
-      path = warp(a.frames, b.frames, band());
+      path = warp(a.frames, b.frames, band(), options.step_penalty);
     }
   }
 

@@ -9,9 +9,13 @@
 //   3. MFCCs (speech/mfcc.h; c0..c12 and deltas, normalised per utterance over each voiced extent
 //      plus 100 ms) of both, every `step` seconds.
 //   4. DTW (Sakoe & Chiba 1978, "Dynamic programming algorithm optimization for spoken word
-//      recognition", IEEE Trans. ASSP 26(1)): symmetric steps (1,0), (0,1) with weight 1 and
-//      (1,1) with weight 2, Euclidean frame distance, within a band of ±(`band_fixed` +
-//      `band_share` · length) around the diagonal of the two extents.
+//      recognition", IEEE Trans. ASSP 26(1)): symmetric steps (1,0), (0,1) with weight 1 plus
+//      `step_penalty` and (1,1) with weight 2, Euclidean frame distance, within a band of
+//      ±(`band_fixed` + `band_share` · length) around the diagonal of the two extents. The penalty
+//      keeps a template phoneme from collapsing onto one audio frame where the two voices differ.
+//   4b. Pauses of the speaker's that the template lacks (silences of 120 ms or more inside the
+//      voiced extent) become SSML breaks after the template word whose end the first warp maps
+//      nearest, and the template is rendered and warped once more.
 //   5. Every template phoneme and word boundary goes through the warp path: a template frame maps
 //      to the mean audio frame the path pairs with it, linearly interpolated between frames;
 //      times outside the voiced extents are shifted with their nearer end.
@@ -19,7 +23,8 @@
 // model, so it works for every language espeak-ng speaks (mien's en, fr, de, es alike), with
 // exactly the phonemes the phoneme tables know; the warp carries espeak-ng's phoneme durations
 // over, so short phonemes keep plausible lengths where the acoustics are ambiguous. Its limit:
-// pauses the speaker makes where espeak-ng makes none are absorbed by the neighbouring phonemes.
+// espeak-ng's formant voice is far from a human one, so within a stretch of similar sounds (a
+// liquid and a diphthong, "lightly") a boundary can drift by a phoneme.
 #pragma once
 
 #include <string>
@@ -37,6 +42,7 @@ struct AlignmentOptions {
   double band_fixed = 0.3;   // seconds of band either side of the diagonal
   double band_share = 0.15;  // plus this share of the longer voiced extent
   int template_rate = 175;   // words per minute of the first template
+  double step_penalty = 1;   // added to each (1,0) or (0,1) step; frames of two voices lie about 5 apart
 };
 
 // The phonemes (espeak-ng mnemonics) and words of `text` for `voice`, timed on `audio`; the

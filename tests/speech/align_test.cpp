@@ -44,8 +44,8 @@ std::vector<double> espeakErrors(const Speaker& speaker) {
   return errors;
 }
 
-// Floors: the figures measured when the aligner was written, with about 1.5x headroom for the few
-// samples espeak-ng varies by between runs; a broken warp (a diagonal, say) gives medians of 40 ms or more.
+// Floors: the goal itself (median 20 ms, 90th percentile 50 ms); measured when the aligner was
+// written: medians 1-4 ms, 90th percentiles 3-22 ms (en-us+f3 the hardest: another sex and rate).
 TEST(ForcedAlignment, EspeakAudioOfAnotherVoiceAndRate) {
   for (const Speaker& speaker : speakers()) {
     const auto errors = espeakErrors(speaker);
@@ -87,9 +87,9 @@ TEST(ForcedAlignment, RecordedDemo) {
             << median * 1000 << " ms, 90th percentile " << p90 * 1000 << " ms; reference shifted by "
             << best_shift * 1000 << " ms: median " << best_median * 1000 << " ms, 90th percentile "
             << best_p90 * 1000 << " ms\n";
-  EXPECT_LE(median, 0.290);
-  EXPECT_LE(p90, 0.510);
-  EXPECT_LE(best_median, 0.125);
+  EXPECT_LE(median, 0.265);
+  EXPECT_LE(p90, 0.430);
+  EXPECT_LE(best_median, 0.100);
 }
 
 // Acoustic landmarks of demoEnglish.wav, read off its waveform in 5 ms steps (RMS and zero

@@ -75,7 +75,7 @@ void BM_AlignText(benchmark::State& state) {
   state.counters["espeak_p90_ms"] = espeak_p90 * 1000;
   if (!demo_errors.empty()) {
     const double median = test::quantile(demo_errors, 0.5), p90 = test::quantile(demo_errors, 0.9);
-    if (median > 0.290 || p90 > 0.510) state.SkipWithError("alignment of the demo above its floor");
+    if (median > 0.265 || p90 > 0.430) state.SkipWithError("alignment of the demo above its floor");
     state.counters["demo_median_ms"] = median * 1000;
     state.counters["demo_p90_ms"] = p90 * 1000;
   }
