@@ -78,8 +78,11 @@ std::vector<double> warp(const MfccFrames& a, const MfccFrames& b, double band_f
     }
     return std::sqrt(sum);
   };
+  // Cells outside a row's band are infinite (the rows' other entries are stale).
+  const auto before = [&](std::size_t i, std::size_t j) {
+    return i > 0 && j >= lo[i - 1] && j <= hi[i - 1] ? previous[j] : kInf;
+  };
   for (std::size_t i = 0; i < n; ++i) {
-    std::fill(current.begin(), current.end(), kInf);
     for (std::size_t j = lo[i]; j <= hi[i]; ++j) {
       const double d = distance(i, j);
       double best = kInf;
@@ -87,9 +90,9 @@ std::vector<double> warp(const MfccFrames& a, const MfccFrames& b, double band_f
       if (i == 0 && j == 0) {
         best = d;
       } else {
-        if (i > 0 && j > 0 && previous[j - 1] + 2 * d < best) best = previous[j - 1] + 2 * d, from = 0;
-        if (i > 0 && previous[j] + d + penalty < best) best = previous[j] + d + penalty, from = 1;
-        if (j > 0 && current[j - 1] + d + penalty < best) best = current[j - 1] + d + penalty, from = 2;
+        if (j > 0 && before(i, j - 1) + 2 * d < best) best = before(i, j - 1) + 2 * d, from = 0;
+        if (before(i, j) + d + penalty < best) best = before(i, j) + d + penalty, from = 1;
+        if (j > lo[i] && current[j - 1] + d + penalty < best) best = current[j - 1] + d + penalty, from = 2;
       }
       current[j] = best;
       step[offset[i] + (j - lo[i])] = from;
@@ -199,8 +202,8 @@ Utterance alignText(EspeakEngine& espeak, const Audio& audio, std::string_view t
   const Features b = featuresOf(audio.pcm, audio.sample_rate, target, step);
   Features a = featuresOf(spoken.pcm, spoken.sample_rate, model, step);
   const auto band = [&] {
-    return options.band_fixed / step +
-           options.band_share * static_cast<double>(std::max(a.frames.count(), b.frames.count()));
+    const double longer = static_cast<double>(std::max(a.frames.count(), b.frames.count()));
+    return std::min(options.band_fixed / step + options.band_share * longer, options.band_max / step);
   };
   std::vector<double> path = warp(a.frames, b.frames, band(), options.step_penalty);
   // Pauses of the speaker's that the template lacks: a break after the template word whose end the

@@ -11,8 +11,8 @@
 //   4. DTW (Sakoe & Chiba 1978, "Dynamic programming algorithm optimization for spoken word
 //      recognition", IEEE Trans. ASSP 26(1)): symmetric steps (1,0), (0,1) with weight 1 plus
 //      `step_penalty` and (1,1) with weight 2, Euclidean frame distance, within a band of
-//      ±(`band_fixed` + `band_share` · length) around the diagonal of the two extents. The penalty
-//      keeps a template phoneme from collapsing onto one audio frame where the two voices differ.
+//      ±min(`band_fixed` + `band_share` · length, `band_max`) around the diagonal of the two extents. The
+//      penalty keeps a template phoneme from collapsing onto one audio frame where the two voices differ.
 //   4b. Pauses of the speaker's that the template lacks (silences of 120 ms or more inside the
 //      voiced extent) become SSML breaks after the template word whose end the first warp maps
 //      nearest, and the template is rendered and warped once more.
@@ -41,6 +41,7 @@ struct AlignmentOptions {
   double step = 0.005;       // seconds between feature frames
   double band_fixed = 0.3;   // seconds of band either side of the diagonal
   double band_share = 0.15;  // plus this share of the longer voiced extent
+  double band_max = 3;       // seconds: the band's half-width at most (memory: 1 byte per cell)
   int template_rate = 175;   // words per minute of the first template
   double step_penalty = 1;   // added to each (1,0) or (0,1) step; frames of two voices lie about 5 apart
 };
