@@ -41,7 +41,8 @@ double JawLoudness::r() const {
   return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
 }
 
-double jawLoudnessCorrelation(const face::FapSequence& track, std::span<const std::int16_t> pcm, int sample_rate) {
+double jawLoudnessCorrelation(const face::FapSequence& track, std::span<const std::int16_t> pcm,
+                              int sample_rate) {
   JawLoudness measure;
   measure.add(track, pcm, sample_rate);
   return measure.r();

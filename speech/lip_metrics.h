@@ -25,6 +25,7 @@ class JawLoudness {
 };
 
 // r of one track against its audio (JawLoudness with one track).
-double jawLoudnessCorrelation(const face::FapSequence& track, std::span<const std::int16_t> pcm, int sample_rate);
+double jawLoudnessCorrelation(const face::FapSequence& track, std::span<const std::int16_t> pcm,
+                              int sample_rate);
 
 }  // namespace mien::speech
