@@ -5,3 +5,11 @@ mien_test(speech_espeak_init_test speech SOURCES espeak_init_test.cpp LIBS mien:
 mien_benchmark(speech_bench speech SOURCES speech_bench.cpp LIBS mien::speech mien::emotion)
 # On the default head through the real deformer (face_offline: loader and influence builder).
 mien_test(speech_head_test speech SOURCES default_head_test.cpp LIBS mien::speech mien::face_offline mien::emotion)
+# Forced alignment and recognition from audio, on espeak-ng audio and the Crystal TTVS demo.
+mien_test(speech_align_test speech SOURCES align_test.cpp LIBS mien::speech)
+mien_test(speech_recognition_test speech SOURCES recognition_test.cpp LIBS mien::speech)
+mien_benchmark(speech_voice_bench speech SOURCES voice_bench.cpp LIBS mien::speech)
+# Audio files of every format, written by libsndfile itself.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+mien_test(speech_audio_file_test speech SOURCES audio_file_test.cpp LIBS mien::speech PkgConfig::SNDFILE)
