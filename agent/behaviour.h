@@ -2,7 +2,7 @@
 // idle motion, under one liveliness dial. Deterministic given a seed: each channel draws from its
 // own random stream, so changing one channel's settings never moves another channel's events.
 //
-// Statistics (../shared/reference/affect-and-speech.md §6):
+// Statistics (docs/speech-and-affect.md §1-3):
 //   * blinks: log-normal inter-blink intervals with means for 17 /min at rest and 26 /min in
 //     conversation (Bentivoglio et al. 1997); extra blinks at speech pauses (Nakano and Kitazawa
 //     2010); close ~100 ms, hold 0-50 ms, open ~150 ms, closing faster than opening (Sforza et al.

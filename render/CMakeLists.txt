@@ -1,7 +1,7 @@
 # mien::render: the OpenGL view of a face, offscreen (EGL surfaceless, no X server) or in a GLFW
 # window, and headless video with sound through ffmpeg. GL, EGL and GLFW appear nowhere else.
 #
-# Targets and link order follow ../shared/reference/platform-notes.md: GLVND's libOpenGL dispatches
+# Targets and link order follow docs/platform.md §4: GLVND's libOpenGL dispatches
 # gl* calls to whichever context is current, EGL's or GLFW's (GLX), so one library serves both.
 find_package(glm CONFIG REQUIRED)
 find_package(glfw3 3.3 CONFIG REQUIRED)

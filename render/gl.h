@@ -1,6 +1,6 @@
 // OpenGL 3.3 core for mien: the GL headers and move-only owners of GL objects.
 //
-// Mesa exports every core entry point, so no loader is needed (platform-notes.md §CMake). Every
+// Mesa exports every core entry point, so no loader is needed (docs/platform.md §2). Every
 // object here must be created and destroyed while a context is current; the owners are meant to
 // live inside a renderer that is destroyed before its context.
 #pragma once

@@ -37,8 +37,8 @@ class GlContext {
   std::string description() const;
 };
 
-// EGL surfaceless (platform-notes.md §2b). Throws RuntimeError naming the failing EGL call and its
-// error code, e.g. when Mesa's swrast driver is missing.
+// EGL surfaceless (docs/platform.md §2.1). Throws RuntimeError naming the failing EGL call and its
+// error code, e.g. when Mesa's swrast driver is missing (docs/platform.md §2.2).
 class HeadlessContext final : public GlContext {
  public:
   HeadlessContext();

@@ -1,5 +1,5 @@
 // Headless video: frames rendered offscreen (EGL, no X server) and piped as raw RGBA into ffmpeg,
-// which encodes H.264 and muxes the WAV as AAC into an MP4 (platform-notes.md §4). Rendering and
+// which encodes H.264 and muxes the WAV as AAC into an MP4 (docs/platform.md §3). Rendering and
 // encoding overlap: a writer thread feeds ffmpeg from a small ring of frame buffers.
 //
 // Audio alignment. Frame k is shown over [k / fps, (k + 1) / fps) seconds and the WAV starts at 0.

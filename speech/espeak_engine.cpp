@@ -124,7 +124,7 @@ void selectVoice(EspeakOwner& state, const std::string& voice) {
                                 "an espeak-ng voice or language such as en, en-us, en-gb, fr, de, es",
                                 quote(voice)));
   };
-  // MBROLA voices are listed but produce only silence without mbrola (platform-notes §1).
+  // MBROLA voices are listed but produce only silence without mbrola (docs/platform.md §1.3).
   if (voice.empty() || voice.rfind("mb-", 0) == 0 || voice.find_first_of(" \t\n") != std::string::npos)
     throw reject();
   if (espeak_SetVoiceByName(voice.c_str()) != EE_OK) {

@@ -1,4 +1,4 @@
-// espeak-ng behind TtsEngine, with its traps wrapped (../shared/reference/platform-notes.md §1):
+// espeak-ng behind TtsEngine, with its traps wrapped (docs/platform.md §1.1):
 //   * it is process-global and not thread-safe: every call goes through one process-wide owner
 //     guarded by one mutex, so callers on any thread may share it;
 //   * it cannot be re-initialised (espeak_Terminate + espeak_Initialize hangs later): the owner

@@ -1,8 +1,9 @@
 // Phonemes -> visemes -> co-articulated mouth trajectories in PCA space -> FAPs, blended with an
-// expression under legibility constraints (seed paper §3.1 steps 1-2, after Kshirsagar et al. 2001).
+// expression under legibility constraints (Garchery, Egges and Magnenat-Thalmann 2005 §3.1 steps
+// 1-2, after Kshirsagar et al. 2001; docs/speech-and-affect.md §4).
 //
 // Co-articulation: Cohen & Massaro (1993) dominance functions, evaluated in PC space
-// (affect-and-speech.md §5.2):
+// (docs/speech-and-affect.md §5):
 //     D_s(t) = α_s · exp(−θ_s · |c_s − t|^c)      θ_s = anticipation before the centre c_s, carry-over after
 //     P(t)   = Σ_s D_s(t) · T_s / Σ_s D_s(t)       T_s: the segment's viseme, a point in PC space
 // A pause holds its dominance at α over its length but `pause_edge` seconds at either end (the
@@ -15,7 +16,7 @@
 // of visemes, so every frame stays inside the space of plausible mouth shapes, and it is cheap:
 // K numbers per segment within reach of the frame.
 //
-// Legibility (affect-and-speech.md §5.1 step 4): after the expression is added, the constraints
+// Legibility (docs/speech-and-affect.md §6): after the expression is added, the constraints
 // of the visemes at time t are re-imposed with an activity a(t) in [0, 1] that is 1 over the
 // phoneme and fades over `closure_ramp` seconds around it:
 //   bilabial (p b m): open_jaw <= closure_jaw_max, and each inner-lip pair (4/5, 8/10, 9/11)

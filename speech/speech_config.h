@@ -37,7 +37,7 @@ struct PhonemeTable {
   const PhonemeRule* find(std::string_view mnemonic) const;
 };
 
-// Legibility constraints (affect-and-speech.md §5.1 step 4): what a viseme demands of the lips
+// Legibility constraints (docs/speech-and-affect.md §6): what a viseme demands of the lips
 // whatever the expression.
 enum class Constraint { kNone, kBilabial, kLabiodental, kRounded };
 

@@ -13,7 +13,7 @@ mien_benchmark(agent_bench agent SOURCES agent_bench.cpp LIBS mien::agent)
 mien_test(agent_say_test agent SOURCES say_test.cpp LIBS mien::face mien::speech)
 if(TARGET agent_say_test)
   add_dependencies(agent_say_test mien)
-  # Mesa's llvmpipe leaks a few bytes LeakSanitizer cannot attribute (platform-notes.md §2).
+  # Mesa's llvmpipe leaks a few bytes LeakSanitizer cannot attribute (docs/platform.md §2.4).
   set_tests_properties(agent_say_test PROPERTIES ENVIRONMENT "${mien_test_environment};ASAN_OPTIONS=detect_leaks=0")
 endif()
 mien_test(agent_session_test agent SOURCES session_test.cpp LIBS mien::agent_serve)

@@ -1,5 +1,5 @@
 # render: the OpenGL renderer (EGL surfaceless, no X server), video through ffmpeg, and the GLFW
-# window under Xvfb. Mesa leaks a little in every GL test (platform-notes.md §2), so LeakSanitizer
+# window under Xvfb. Mesa leaks a little in every GL test (docs/platform.md §2.4), so LeakSanitizer
 # is off for them; ASan's other checks stay on. render_test replaces operator new to count
 # allocations, and Mesa's LLVM JIT then frees with free() what ASan saw it allocate with new: the
 # alloc/dealloc pairing check is off for that reason, not for mien's code.
@@ -22,7 +22,7 @@ if(TARGET render_cli_test)
   add_dependencies(render_cli_test mien)
   set_tests_properties(render_cli_test PROPERTIES ENVIRONMENT "${mien_test_environment};ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0")
 endif()
-# The window test needs an X server: xvfb-run -a picks a free display number (platform-notes §2a).
+# The window test needs an X server: xvfb-run -a picks a free display number (docs/platform.md §2.3).
 find_program(MIEN_XVFB_RUN xvfb-run)
 if(MIEN_BUILD_TESTS)
   add_executable(render_window_test window_test.cpp)

@@ -105,7 +105,7 @@ void BM_SpeakIncludingEspeak(benchmark::State& state) {
       const auto spoken = speech::speak(espeak(), {.text = sentence, .voice = "en-us"}, assets(), {}, 25.0);
       speak_total += std::chrono::duration<double>(Clock::now() - start).count();
       audio_seconds += spoken.utterance.duration();
-      // Same text, same engine: the audio agrees within espeak-ng's own drift (platform-notes gotcha 6:
+      // Same text, same engine: the audio agrees within espeak-ng's own drift (docs/platform.md §1.4:
       // a repeated text comes out about 3 % longer than its first synthesis).
       if (std::abs(static_cast<double>(alone.pcm.size()) - static_cast<double>(spoken.utterance.pcm.size())) >
           0.05 * static_cast<double>(alone.pcm.size())) {

@@ -15,7 +15,7 @@ TEST(Espeak, HelloHasContiguousPhonemesWordsAndSentence) {
   const speech::Utterance u = espeak().synthesize({.text = "Hello, how are you today?", .voice = "en-us"});
   EXPECT_EQ(u.sample_rate, 22050);
   EXPECT_EQ(u.language, "en");
-  // platform-notes §1: 32290 samples in a fresh process, within 0.2 % afterwards (+ a first run drift).
+  // docs/platform.md §1.4: 32290 samples in a fresh process, within 0.2 % afterwards (+ a first run drift).
   EXPECT_NEAR(static_cast<double>(u.pcm.size()), 32290.0, 32290.0 * 0.05);
   ASSERT_GT(u.phonemes.size(), 15u);
   EXPECT_EQ(u.phonemes[0].phoneme, "h");
@@ -119,7 +119,7 @@ TEST(Espeak, ReinitialisingWithAnotherFolderIsRefused) {
 }
 
 TEST(Espeak, ManyThreadsShareTheEngineSafely) {
-  // espeak-ng itself crashes when two threads synthesise at once (platform-notes §1, gotcha 1).
+  // espeak-ng itself crashes when two threads synthesise at once (docs/platform.md §1.1).
   std::vector<std::thread> threads;
   std::vector<std::size_t> sizes(8);
   for (std::size_t i = 0; i < sizes.size(); ++i) {
