@@ -7,7 +7,7 @@
 namespace mien::face {
 namespace {
 
-// Generated from ../shared/reference/fdp.csv (id, description).
+// The feature points of ISO/IEC 14496-2 Annex C (docs/mpeg4.md §9): id, description.
 constexpr std::array<FdpInfo, kFdpCount> kFdps{{
     {{2, 1}, "Bottom of the chin"},
     {{2, 2}, "Middle point of the inner upper lip contour"},

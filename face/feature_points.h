@@ -1,6 +1,6 @@
 // MPEG-4 feature points (FDPs): ids, the 84-point table, and parsing of "group.index" names.
 //
-// Source: ISO/IEC 14496-2 Annex C as rebuilt in ../shared/reference/fdp.csv (groups 2-11, group
+// Source: ISO/IEC 14496-2 Annex C (docs/mpeg4.md §9; groups 2-11, group
 // sizes 14, 14, 6, 4, 4, 1, 10, 15, 10, 6). Left and right are the face's own.
 #pragma once
 

@@ -1,5 +1,5 @@
 // FAP values from a posed face's feature-point motion, by the MPEG-4 definition (ISO/IEC 14496-2
-// §C.2, mpeg4-fba.md §3): a low-level FAP k moves its FDP by v * FAPU(k) along its axis times its
+// §C.2, docs/mpeg4.md §3): a low-level FAP k moves its FDP by v * FAPU(k) along its axis times its
 // sign (fap_table.h), so v = sign * (posed - neutral)[axis] of that FDP / FAPU(k), FAPU measured on
 // the neutral (modelFapu). Measuring realism (face_realism_bench): pose the neutral with these
 // values and compare with the posed face.
