@@ -5,8 +5,8 @@
 namespace mien::face {
 namespace {
 
-// The FAP table of ISO/IEC 14496-2 Annex C (docs/mpeg4.md §3). Columns: number, name, unit, motion, axis, sign,
-// unidirectional, fdp, fdp2, group, quant_step, iframe_max, pframe_max.
+// The FAP table of ISO/IEC 14496-2 Annex C (docs/mpeg4.md §3). Columns: number, name, unit,
+// motion, axis, sign, unidirectional, fdp, fdp2, group, quant_step, iframe_max, pframe_max.
 constexpr std::array<FapInfo, kFapCount> kFaps{{
     {1, "viseme", FapUnit::kNone, Motion::kHighLevel, 0, 0, false, {}, {}, 1, 1, 0, 0},
     {2, "expression", FapUnit::kNone, Motion::kHighLevel, 0, 0, false, {}, {}, 1, 1, 0, 0},
