@@ -25,20 +25,38 @@ function(mien_test name label)
   set_tests_properties(${name} PROPERTIES LABELS ${label} ENVIRONMENT "${mien_test_environment}")
 endfunction()
 
-# mien_benchmark(NAME LABEL SOURCES... LIBS ...): a Google Benchmark program. CTest runs each
-# benchmark once (label bench) so that none can rot; run the binary itself for real figures.
+# mien_benchmark(NAME LABEL SOURCES... LIBS ... [OWN_MAIN]): a Google Benchmark program. CTest runs
+# each benchmark once (label bench) so that none can rot; run the binary itself for real figures.
+# The program exits non-zero when a benchmark's check calls SkipWithError (tests/support/
+# benchmark_main.h); OWN_MAIN programs call mien::test::runBenchmarks themselves.
+if(MIEN_BUILD_BENCHMARKS)
+  find_package(benchmark CONFIG REQUIRED)
+  add_library(mien_benchmark_support STATIC support/benchmark_main.cpp)
+  target_link_libraries(mien_benchmark_support PUBLIC mien_options benchmark::benchmark)
+  add_library(mien_benchmark_main STATIC support/benchmark_main_default.cpp)
+  target_link_libraries(mien_benchmark_main PUBLIC mien_benchmark_support)
+endif()
+
 function(mien_benchmark name label)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "OWN_MAIN" "" "SOURCES;LIBS" ${ARGN})
   if(NOT MIEN_BUILD_BENCHMARKS)
     return()
   endif()
-  find_package(benchmark CONFIG REQUIRED)
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE mien_options benchmark::benchmark ${ARG_LIBS})
+  target_link_libraries(${name} PRIVATE mien_benchmark_support ${ARG_LIBS})
+  if(NOT ARG_OWN_MAIN)
+    target_link_libraries(${name} PRIVATE mien_benchmark_main)
+  endif()
   target_compile_definitions(${name} PRIVATE MIEN_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data" MIEN_BINARY_DIR="${PROJECT_BINARY_DIR}")
   add_test(NAME ${name} COMMAND ${name} --benchmark_min_time=0.01)
   set_tests_properties(${name} PROPERTIES LABELS "bench;${label}" ENVIRONMENT "${mien_test_environment}")
 endfunction()
+
+# A benchmark whose check fails must fail its run: CTest passes this one only when it exits non-zero.
+mien_benchmark(benchmark_must_fail support SOURCES support/benchmark_must_fail.cpp)
+if(MIEN_BUILD_BENCHMARKS)
+  set_tests_properties(benchmark_must_fail PROPERTIES LABELS "bench;support" WILL_FAIL TRUE)
+endif()
 
 # Each module's tests and benchmarks are declared in tests/<module>/CMakeLists.txt.
 foreach(module config face emotion speech render agent)

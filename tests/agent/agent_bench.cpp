@@ -159,5 +159,3 @@ void BM_BehaviourAndMixPerFrame(benchmark::State& state) {
 BENCHMARK(BM_BehaviourAndMixPerFrame)->Unit(benchmark::kNanosecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();

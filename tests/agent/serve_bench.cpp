@@ -369,5 +369,3 @@ void BM_ConcurrentSessions(benchmark::State& state) {
 BENCHMARK(BM_ConcurrentSessions)->Arg(500)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -140,5 +140,3 @@ void BM_AppraiseAndUpdate(benchmark::State& state) {
 BENCHMARK(BM_AppraiseAndUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -7,6 +7,7 @@
 
 #include "face/offline/default_head.h"
 #include "face/offline/face_loader.h"
+#include "tests/support/benchmark_main.h"
 
 namespace {
 
@@ -68,7 +69,6 @@ BENCHMARK(BM_BuildDefaultHead)->Unit(benchmark::kMillisecond);
 
 // The ratio to the baseline is printed by tests/face/face_loader_bench's main below.
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
   struct Ratio : benchmark::ConsoleReporter {
     double baseline = 0, baseline_cpu = 0;
     void ReportRuns(const std::vector<Run>& runs) override {
@@ -84,6 +84,5 @@ int main(int argc, char** argv) {
       }
     }
   } reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
+  return mien::test::runBenchmarks(argc, argv, &reporter);
 }

@@ -71,5 +71,3 @@ void BM_ParseFap(benchmark::State& state) {
 BENCHMARK(BM_ParseFap)->Arg(250)->Arg(2500)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -241,5 +241,3 @@ void BM_DeformProcedural100kNoFold(benchmark::State& state) {
 BENCHMARK(BM_DeformProcedural100kNoFold)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(kDeformSeconds);
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -130,9 +130,7 @@ TEST(RealFaces, ASmileKeepsMostOfItsMotion) {
   EXPECT_GT(deformer.featurePoint({2, 4}).y - head.fdpPosition({2, 4})->y, 0.7f * 330 * deformer.fapu().mns);
   EXPECT_EQ(test::flippedTriangles(head, deformer, smile), 0);
 
-  const char* root = std::getenv("MIEN_SHARED_DATA");
-  const std::filesystem::path song = std::filesystem::path(root ? root : "") / "crystal-ttvs/Song/song.fdp";
-  if (!root || !std::filesystem::exists(song)) GTEST_SKIP() << "MIEN_SHARED_DATA lacks crystal-ttvs/Song/song.fdp";
+  MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
   const FaceModel song_model = loadFaceModel(song.string());
   FaceDeformer on_song(song_model, offline::buildInfluence(song_model));
   on_song.apply(smile);

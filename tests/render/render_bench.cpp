@@ -265,5 +265,3 @@ void BM_SayToMp4(benchmark::State& state) {
 BENCHMARK(BM_SayToMp4)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -153,5 +153,3 @@ void BM_SpeakIncludingEspeak(benchmark::State& state) {
 BENCHMARK(BM_SpeakIncludingEspeak)->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();
