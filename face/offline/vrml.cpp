@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -64,6 +65,10 @@ class Lexer {
     if (*first == '+') ++first;
     const auto result = std::from_chars(first, last, token.number);
     token.kind = result.ec == std::errc() && result.ptr == last ? Token::kNumber : Token::kWord;
+    if (result.ec == std::errc::result_out_of_range ||
+        (token.kind == Token::kNumber && !std::isfinite(token.number))) {
+      fail(token.line, "number", "a finite number", quote(token.text));
+    }
     return token;
   }
 
@@ -132,6 +137,16 @@ class Parser {
   }
 
   std::shared_ptr<Node> parseNode() {
+    if (++depth_ > kMaxVrmlNesting) {
+      lexer_.fail(token_.line, "nesting", "nodes at most " + std::to_string(kMaxVrmlNesting) + " deep",
+                  "a deeper node " + quote(token_.text));
+    }
+    auto node = parseNodeBody();
+    --depth_;
+    return node;
+  }
+
+  std::shared_ptr<Node> parseNodeBody() {
     if (token_.kind != Token::kWord) {
       lexer_.fail(token_.line, "syntax", "a node (e.g. Transform, Shape)",
                   token_.kind == Token::kEnd ? "the end of the file" : quote(token_.text));
@@ -142,6 +157,10 @@ class Parser {
       if (token_.kind != Token::kWord) lexer_.fail(token_.line, "USE", "a DEF name", quote(token_.text));
       const auto it = defs_.find(std::string(token_.text));
       if (it == defs_.end()) lexer_.fail(token_.line, "USE " + std::string(token_.text), "a name DEF'd before", "none");
+      if (open_defs_.contains(it->first)) {
+        lexer_.fail(token_.line, "USE " + it->first, "a node DEF'd outside the one being defined",
+                    "a USE inside its own DEF (a cycle)");
+      }
       advance();
       return it->second;
     }
@@ -157,7 +176,10 @@ class Parser {
     node->line = token_.line;
     advance();
     expect(Token::kOpen, "{ after the node type " + node->type);
-    if (!def.empty()) defs_[def] = node;
+    if (!def.empty()) {
+      defs_[def] = node;
+      open_defs_.insert(def);
+    }
     while (token_.kind != Token::kClose) {
       if (token_.kind != Token::kWord) {
         lexer_.fail(token_.line, "field of " + node->type, "a field name or }",
@@ -170,6 +192,7 @@ class Parser {
       parseValue(value);
       node->fields[name] = std::move(value);
     }
+    if (!def.empty()) open_defs_.erase(open_defs_.find(def));
     advance();
     return node;
   }
@@ -219,6 +242,8 @@ class Parser {
   Lexer lexer_;
   Token token_;
   std::map<std::string, std::shared_ptr<Node>> defs_;
+  std::multiset<std::string> open_defs_;  // DEF names whose node is being parsed
+  int depth_ = 0;
 };
 
 const Value* field(const Node& node, std::string_view name) {
@@ -248,8 +273,24 @@ struct Walker {
   std::string file_name;
   std::vector<std::string>& warnings;
   std::vector<VrmlMesh> meshes;
+  std::size_t walked_nodes = 0;
+  std::size_t instanced_points = 0;
 
-  void walk(const Node& node, const glm::mat4& parent, const std::string& owner, const glm::vec3* color) {
+  void walk(const Node& node, const glm::mat4& parent, const std::string& owner, const glm::vec3* color,
+            int depth = 1) {
+    if (depth > kMaxVrmlNesting) {
+      throw InputError(
+          placeText(source, node.line, 0,
+                    errorText(kReader, "nesting of " + node.type + " through USE",
+                              "nodes at most " + std::to_string(kMaxVrmlNesting) + " deep", "deeper")));
+    }
+    if (++walked_nodes > kMaxVrmlWalkedNodes) {
+      throw InputError(placeText(source, node.line, 0,
+                                 errorText(kReader, "scene size",
+                                           "at most " + std::to_string(kMaxVrmlWalkedNodes) +
+                                               " nodes visited (each USE counts again)",
+                                           "more")));
+    }
     glm::mat4 m = parent;
     std::string name = node.def.empty() ? owner : node.def;
     if (node.type == "Transform") m = parent * transformOf(node);
@@ -265,7 +306,7 @@ struct Walker {
         }
       }
       if (const Value* geometry = field(node, "geometry")) {
-        for (const auto& child : geometry->nodes) walk(*child, m, name, shape_color);
+        for (const auto& child : geometry->nodes) walk(*child, m, name, shape_color, depth + 1);
       }
       return;
     }
@@ -275,7 +316,7 @@ struct Walker {
     }
     for (const char* children : {"children", "choice", "level"}) {
       if (const Value* v = field(node, children)) {
-        for (const auto& child : v->nodes) walk(*child, m, name, color);
+        for (const auto& child : v->nodes) walk(*child, m, name, color, depth + 1);
       }
     }
   }
@@ -300,8 +341,22 @@ struct Walker {
                                  errorText(kReader, "point list of " + mesh.name, "x y z triples",
                                            std::to_string(points->numbers.size()) + " numbers")));
     }
+    instanced_points += points->numbers.size() / 3;
+    if (instanced_points > kMaxVrmlPoints) {
+      throw InputError(placeText(source, node.line, 0,
+                                 errorText(kReader, "scene size",
+                                           "at most " + std::to_string(kMaxVrmlPoints) +
+                                               " points in all IndexedFaceSets (each USE counts again)",
+                                           std::to_string(instanced_points) + " so far")));
+    }
     for (std::size_t i = 0; i + 2 < points->numbers.size(); i += 3) {
       const glm::vec4 p = m * glm::vec4(points->numbers[i], points->numbers[i + 1], points->numbers[i + 2], 1);
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+        throw InputError(placeText(
+            source, points->line, 0,
+            errorText(kReader, "point " + std::to_string(i / 3) + " of " + mesh.name,
+                      "finite coordinates after the transforms", "an overflow to infinity or NaN")));
+      }
       mesh.positions.emplace_back(p);
     }
     const Value* index = field(node, "coordIndex");

@@ -2,6 +2,7 @@
 #include "face/offline/face_loader.h"
 
 #include <gtest/gtest.h>
+#include <gmock/gmock.h>
 #include <tiny_gltf.h>
 
 #include <algorithm>
@@ -166,6 +167,40 @@ TEST(Vrml, ErrorsCarryLineNumbers) {
             "t.wrl", warnings);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_EQ(warnings[0], "t.wrl:3: mesh t.wrl_0: 1 polygons of fewer than 3 vertices skipped");
+}
+
+TEST(Vrml, HostileFilesAreRejectedWithTheirLine) {
+  std::vector<std::string> warnings;
+  const auto error = [&](const std::string& text) {
+    return inputError([&] { parseVrml(text, "t.wrl", warnings); });
+  };
+  const std::string face_set = "Shape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0, 1 0 0, 0 1 0] }"
+                               " coordIndex [0 1 2 -1] } }";
+  std::string nested = "#VRML V2.0 utf8\n";
+  for (int i = 0; i < 100000; ++i) nested += "Transform { children [\n";
+  EXPECT_EQ(error(nested), "t.wrl:258: face::offline::readVrml(): nesting, expected nodes at most 256 deep but got a deeper node \"Transform\"");
+  EXPECT_EQ(error("#VRML V2.0 utf8\nDEF A Transform { children [\n USE A ] }\n"),
+            "t.wrl:3: face::offline::readVrml(): USE A, expected a node DEF'd outside the one being defined but got a USE "
+            "inside its own DEF (a cycle)");
+  // Each DEF uses the last one twice: 2^40 visits when walked.
+  std::string doubling = "#VRML V2.0 utf8\nDEF N0 Group { }\n";
+  for (int i = 1; i <= 40; ++i) {
+    doubling += "DEF N" + std::to_string(i) + " Group { children [USE N" + std::to_string(i - 1) + " USE N" +
+                std::to_string(i - 1) + "] }\n";
+  }
+  EXPECT_THAT(error(doubling), testing::HasSubstr("readVrml(): scene size, expected at most 1000000 nodes visited"));
+  EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [0 nan 0, 1 0 0, 0 1 0] }"
+                  " coordIndex [0 1 2 -1] } }"),
+            "t.wrl:2: face::offline::readVrml(): number, expected a finite number but got \"nan\"");
+  EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [0 -inf 0] } coordIndex [] } }"),
+            "t.wrl:2: face::offline::readVrml(): number, expected a finite number but got \"-inf\"");
+  EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [1e999 0 0] } coordIndex [] } }"),
+            "t.wrl:2: face::offline::readVrml(): number, expected a finite number but got \"1e999\"");
+  EXPECT_EQ(error("#VRML V2.0 utf8\nTransform { scale 1e39 1e39 1e39 children [\n" + face_set + " ] }"),
+            "t.wrl:3: face::offline::readVrml(): point 0 of t.wrl_0, expected finite coordinates after the transforms but got "
+            "an overflow to infinity or NaN");
+  // A DEF used after it closes is fine, and so is the same name redefined inside itself.
+  EXPECT_EQ(parseVrml("#VRML V2.0 utf8\nDEF S " + face_set + "\nTransform { children [USE S] }", "t.wrl", warnings).size(), 2u);
 }
 
 TEST(XfaceLoader, TinyPackageByHand) {
