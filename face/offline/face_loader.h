@@ -5,9 +5,13 @@
 //   "default"        the built-in head (face/offline/default_head.h)
 //   *.gltf, *.glb    glTF 2.0 through tinygltf: every triangle primitive of every mesh node becomes a
 //                    sub-mesh (named after the node, or the mesh, then "_<primitive>" if it has several),
-//                    node transforms applied. FDPs from a sidecar (below).
+//                    node transforms applied. FDPs from a sidecar (below). Rejected: JSON nested deeper
+//                    than kMaxGltfJsonNesting, GLB versions other than 2, a default scene that does not
+//                    exist, accessors or buffer views past the end of their view or buffer, a node
+//                    reached twice, and non-finite node transforms or positions.
 //   *.obj            Wavefront OBJ: each `o` (or `g`) starts a sub-mesh; polygons are triangulated as
-//                    fans; v/vt/vn indices (also negative) accepted, only positions kept. FDPs from a sidecar.
+//                    fans; v/vt/vn indices (also negative) accepted, only positions kept. FDPs from a
+//                    sidecar.
 //   *.fdp            an Xface face package: the XML FDP file (version 0.2) plus the VRML 2.0 mesh its
 //                    <source><entity alias="Rest"><mesh file=...> names (one sub-mesh per IndexedFaceSet,
 //                    named after its DEF). See xface.h for the conventions.
@@ -51,6 +55,10 @@
 #include "face/face_model.h"
 
 namespace mien::face::offline {
+
+// The deepest nesting of JSON arrays and objects a glTF file may have (checked before tinygltf,
+// which converts `extras` and `extensions` recursively, parses it).
+inline constexpr int kMaxGltfJsonNesting = 64;
 
 struct FaceLoadOptions {
   std::filesystem::path fdp_sidecar;  // glTF/OBJ sidecar (empty: <stem>.fdp.json beside the model); .wfm FDP table

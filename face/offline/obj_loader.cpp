@@ -1,6 +1,7 @@
 // Wavefront OBJ: positions and faces; `o` or `g` starts a sub-mesh. Everything else (vt, vn,
 // materials, smoothing groups) is skipped: the face rig needs only the surface.
 #include <charconv>
+#include <cmath>
 #include <fstream>
 
 #include "config/error.h"
@@ -62,6 +63,7 @@ FaceModel readObj(const std::filesystem::path& file) {
         const std::string_view t = tokens[k + 1];
         const auto result = std::from_chars(t.data(), t.data() + t.size(), p[k]);
         if (result.ec != std::errc() || result.ptr != t.data() + t.size()) fail(file, number, "vertex coordinate", "a number", quote(t));
+        if (!std::isfinite(p[k])) fail(file, number, "vertex coordinate", "a finite number", quote(t));
       }
       positions.push_back(p);
     } else if (kind == "o" || kind == "g") {

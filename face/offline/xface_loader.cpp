@@ -16,6 +16,7 @@
 #include <tinyxml2.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include <cstdlib>
 
@@ -68,6 +69,10 @@ FaceModel readXfacePackage(const std::filesystem::path& fdp_file, std::vector<st
     char* end = nullptr;
     const double value = std::strtod(text.c_str(), &end);
     if (text.empty() || *end != '\0') fail(e->GetLineNum(), std::string("<") + e->Name() + "> attribute " + name, "a number", quote(text));
+    if (!std::isfinite(static_cast<float>(value))) {
+      fail(e->GetLineNum(), std::string("<") + e->Name() + "> attribute " + name, "a finite number",
+           quote(text));
+    }
     return value;
   };
   const auto whole = [&](const tinyxml2::XMLElement* e, const char* name) {

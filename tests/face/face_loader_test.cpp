@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "config/error.h"
 #include "face/offline/vrml.h"
@@ -78,6 +79,17 @@ TEST(ObjLoader, ErrorsNameFileAndLine) {
   EXPECT_EQ(inputError([&] { loadFaceModel(odd.string()); }),
             "face::offline::loadFaceModel(): model format of " + odd.string() +
                 ", expected \"default\" or one of .gltf, .glb, .obj, .fdp, .wrl, .wfm but got \".stl\"");
+}
+
+TEST(ObjLoader, NonFiniteVerticesAreRejected) {
+  const fs::path bad = scratch("nonfinite.obj");
+  for (const char* coordinate : {"nan", "inf", "-inf", "1e39"}) {
+    writeText(bad, std::string("v 0 0 0\nv 1 ") + coordinate + " 0\nv 0 1 0\nf 1 2 3\n");
+    const std::string expected = std::string(coordinate) == "1e39" ? "a number" : "a finite number";
+    EXPECT_EQ(inputError([&] { readObj(bad); }),
+              bad.string() + ":2: face::offline::readObj(): vertex coordinate, expected " + expected +
+                  " but got \"" + coordinate + "\"");
+  }
 }
 
 TEST(ObjLoader, DegenerateAndNonManifoldGeometryIsSurvived) {
@@ -254,6 +266,14 @@ TEST(XfaceLoader, ErrorsNameFileAndLine) {
             where + ":3: face::offline::readXfacePackage(): XML, expected well-formed XML but got XML_ERROR_MISMATCHED_ELEMENT");
   EXPECT_EQ(error("MNS0=\"2.048\"", "MNS0=\"two\""),
             where + ":6: face::offline::readXfacePackage(): <fapu> attribute MNS0, expected a number but got \"two\"");
+  EXPECT_EQ(error("MNS0=\"2.048\"", "MNS0=\"inf\""),
+            where +
+                ":6: face::offline::readXfacePackage(): <fapu> attribute MNS0, expected a finite number but "
+                "got \"inf\"");
+  EXPECT_EQ(error("MNS0=\"2.048\"", "MNS0=\"1e39\""),
+            where +
+                ":6: face::offline::readXfacePackage(): <fapu> attribute MNS0, expected a finite number but "
+                "got \"1e39\"");
   EXPECT_EQ(inputError([] { loadFaceModel("/nonexistent/face.fdp"); }),
             "face::offline::loadFaceModel(): cannot read model /nonexistent/face.fdp, expected \"default\" or a readable .gltf, "
             ".glb, .obj, .fdp, .wrl or .wfm file but got no such file");
@@ -319,6 +339,92 @@ TEST(GltfLoader, NodeTransformAndPlainIndexSidecar) {
   EXPECT_TRUE(broken.starts_with(scratch("broken.glb").string() +
                                  ": face::offline::readGltf(): glTF, expected a valid glTF 2.0 file but got "))
       << broken;
+}
+
+// The InputError text of reading a one-triangle glTF (h.gltf + h.bin, 36 bytes of positions) whose
+// JSON text has `from` replaced by `to`, or "" when it loads.
+std::string hostileGltfError(std::string_view from, std::string_view to,
+                             const std::vector<float>& xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0}) {
+  std::ofstream(scratch("h.bin"), std::ios::binary).write(reinterpret_cast<const char*>(xyz.data()), 36);
+  std::string json =
+      R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}], "buffers": [{"uri": "h.bin", "byteLength": 36}],
+ "bufferViews": [{"buffer": 0, "byteLength": 36}],
+ "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}]})";
+  const std::size_t at = json.find(from);
+  if (at == std::string::npos) return "no " + std::string(from) + " in the test file";
+  writeText(scratch("h.gltf"), json.replace(at, from.size(), to));
+  return inputError([] { readGltf(scratch("h.gltf")); });
+}
+
+TEST(GltfLoader, HostileFilesAreRejected) {
+  const std::string where = scratch("h.gltf").string() + ": face::offline::readGltf(): ";
+  EXPECT_EQ(hostileGltfError("", ""), "");
+  EXPECT_EQ(
+      hostileGltfError(R"("count": 3)", R"("count": 6148914691236517206)"),
+      where +
+          "meshes[0].primitives[0].POSITION, expected count 6148914691236517206 elements from byteOffset 0 "
+          "within the 36 bytes of bufferViews[0] but got an accessor past the end");
+  EXPECT_EQ(
+      hostileGltfError(R"("count": 3)", R"("count": 3, "byteOffset": 18446744073709551600)"),
+      where +
+          "meshes[0].primitives[0].POSITION, expected count 3 elements from byteOffset 18446744073709551600 "
+          "within the 36 bytes of bufferViews[0] but got an accessor past the end");
+  EXPECT_EQ(
+      hostileGltfError(R"("count": 3)", R"("count": 4)"),
+      where +
+          "meshes[0].primitives[0].POSITION, expected count 4 elements from byteOffset 0 within the 36 bytes "
+          "of bufferViews[0] but got an accessor past the end");
+  EXPECT_EQ(hostileGltfError(R"("buffer": 0, "byteLength": 36)", R"("buffer": 0, "byteLength": 48)"),
+            where +
+                "bufferViews[0], expected byteOffset + byteLength within the 36 bytes of its buffer but got "
+                "0 + 48");
+  EXPECT_EQ(hostileGltfError(R"("scene": 0)", R"("scene": 3)"),
+            where + "scene, expected a scene index below 1 but got 3");
+  EXPECT_EQ(hostileGltfError(
+                R"("nodes": [{"mesh": 0}])",
+                R"("nodes": [{"mesh": 0, "matrix": [1e39, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}])"),
+            where +
+                "nodes[0].matrix, expected finite single-precision numbers but got a number beyond 3.4e38, "
+                "NaN or infinity");
+  EXPECT_EQ(hostileGltfError(R"("nodes": [{"mesh": 0}])",
+                             R"("nodes": [{"mesh": 0, "children": [1, 1]}, {"mesh": 0}])"),
+            where + "nodes, expected a node tree (each node with one parent) but got node 1 reached twice");
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  EXPECT_EQ(hostileGltfError("", "", {0, 0, 0, 1, nan, 0, 0, 1, 0}),
+            where +
+                "meshes[0].primitives[0].POSITION[1], expected finite coordinates (after the node "
+                "transforms) but got NaN or infinity");
+  EXPECT_EQ(hostileGltfError("", "", {0, 0, 0, 1, 0, 0, 0, -inf, 0}),
+            where +
+                "meshes[0].primitives[0].POSITION[2], expected finite coordinates (after the node "
+                "transforms) but got NaN or infinity");
+  std::string deep = R"("extras": )";
+  for (int i = 0; i < 100000; ++i) deep += '[';
+  for (int i = 0; i < 100000; ++i) deep += ']';
+  EXPECT_EQ(hostileGltfError(R"("mesh": 0)", R"("mesh": 0, )" + deep),
+            where + "JSON nesting, expected arrays and objects at most 64 deep but got deeper");
+  // Brackets inside strings do not count.
+  EXPECT_EQ(
+      hostileGltfError(
+          R"("mesh": 0)",
+          R"("mesh": 0, "name": "[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[")"),
+      "");
+
+  // GLB: version 1, and a JSON chunk whose length runs past the file.
+  const auto glb = [](std::uint32_t version, std::uint32_t json_length) {
+    std::string bytes = "glTF";
+    for (std::uint32_t word : {version, 28u, json_length, 0x4E4F534Au}) {
+      for (int k = 0; k < 4; ++k) bytes += static_cast<char>(word >> (8 * k) & 0xff);
+    }
+    writeText(scratch("h.glb"), bytes + "{}      ");
+    return inputError([] { readGltf(scratch("h.glb")); });
+  };
+  const std::string glb_where = scratch("h.glb").string() + ": face::offline::readGltf(): ";
+  EXPECT_EQ(glb(1, 8), glb_where + "GLB header version, expected 2 but got 1");
+  EXPECT_EQ(
+      glb(2, 4000000000u),
+      glb_where + "GLB JSON chunk length, expected at most the 8 bytes after the header but got 4000000000");
 }
 
 TEST(RoleGuess, FromNames) {
