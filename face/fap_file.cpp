@@ -1,5 +1,6 @@
 #include "face/fap_file.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -102,27 +103,46 @@ class Parser {
     if (sequence.fps <= 0 || sequence.fps > 1000) {
       fail(header.number, "header frame rate", "a number in (0, 1000]", quote(fps_token));
     }
-    const long count = integer(header, header.tokens.back(), "header frame count", 0, 10'000'000);
-    sequence.frames.resize(static_cast<std::size_t>(count));
+    const long count = integer(header, header.tokens.back(), "header frame count", 0, kMaxFapFrames);
 
+    // Frames are added as their lines are read: the header's count allocates nothing.
+    const bool ends_with_newline = text.ends_with('\n');
     long previous = -1;
+    int cut_line = 0;  // the line of a last frame cut short, dropped
     for (std::size_t i = 1; i < lines.size(); i += 2) {
       const Line& mask_line = lines[i];
       if (i + 1 >= lines.size()) {
-        fail(mask_line.number, "frame after mask line", "a value line", "the end of the file");
+        cut_line = mask_line.number;
+        break;
       }
       const Line& value_line = lines[i + 1];
       FapFrame frame;
       int expected = 0;  // value tokens after the frame number, 4/6-integer form of FAPs 1 and 2
       readMask(mask_line, frame.mask, expected);
-      const long index = integer(value_line, value_line.tokens.front(), "frame number", 0, count - 1);
+      const long highest = std::min<long>(kMaxFapFrames - 1, previous + 1 + kMaxFapFrameGap);
+      const long index = integer(value_line, value_line.tokens.front(), "frame number", 0, highest);
       if (index <= previous) {
         fail(value_line.number, "frame number", "a number above " + std::to_string(previous),
              quote(value_line.tokens.front()));
       }
+      // A last value line cut short without its newline: the file ends inside that frame.
+      if (i + 2 >= lines.size() && !ends_with_newline &&
+          valueCount(value_line) < shortForm(frame.mask, expected)) {
+        cut_line = value_line.number;
+        break;
+      }
       previous = index;
       readValues(value_line, frame, expected);
-      sequence.frames[static_cast<std::size_t>(index)] = frame;
+      sequence.frames.resize(static_cast<std::size_t>(index));
+      sequence.frames.push_back(frame);
+    }
+    const long read = static_cast<long>(sequence.frames.size());
+    if (read != count || cut_line != 0) {
+      std::string note = "header declares " + std::to_string(count) + " frames but the file has " +
+                         std::to_string(read) + "; " + std::to_string(read) + " read";
+      if (cut_line != 0)
+        note += " (the frame at line " + std::to_string(cut_line) + " is cut short: dropped)";
+      sequence.warnings.push_back(placeText(source_, header.number, 0, note));
     }
     return sequence;
   }
@@ -144,10 +164,15 @@ class Parser {
     }
   }
 
+  static int valueCount(const Line& line) { return static_cast<int>(line.tokens.size()) - 1; }
+  // Greta writes FAPs 1 and 2 as one value each: the value count of that form.
+  static int shortForm(const std::bitset<kFapCount>& mask, int expected) {
+    return expected - (mask[0] ? 3 : 0) - (mask[1] ? 5 : 0);
+  }
+
   void readValues(const Line& line, FapFrame& frame, int expected) const {
-    const int got = static_cast<int>(line.tokens.size()) - 1;
-    // Greta writes FAPs 1 and 2 as one value each: accept that count too.
-    const int short_form = expected - (frame.mask[0] ? 3 : 0) - (frame.mask[1] ? 5 : 0);
+    const int got = valueCount(line);
+    const int short_form = shortForm(frame.mask, expected);
     const bool compact = got == short_form && got != expected;
     if (got != expected && !compact) {
       fail(line.number, "values of frame " + std::string(line.tokens.front()),

@@ -6,8 +6,15 @@
 //   <frame> <value of each masked FAP ...>         FAP 1 takes 4 integers, FAP 2 takes 6
 //
 // The reader accepts comments (`#` to the end of a line) anywhere, CRLF, tabs, versions 2.0-2.2,
-// decimal values, Greta's one-value form of FAPs 1 and 2, and gaps in frame numbers (missing
-// frames stay all zero). Anything else is an InputError with `file:line`.
+// decimal values, Greta's one-value form of FAPs 1 and 2, and gaps in frame numbers of up to
+// kMaxFapFrameGap frames (missing frames stay all zero). Anything else is an InputError with
+// `file:line`.
+//
+// The header's frame count allocates nothing: frames are stored as their lines are read. A file
+// with more frames than its header declares (VREng's eyes.fap has one more), fewer, or whose last
+// frame is cut short (a mask line without values, or values without their newline at the end of
+// the file: that frame is dropped) is read as it is, with one warning in
+// FapSequence::warnings; the `mien` commands print it on stderr, and `mien fap info` in its JSON.
 // The writer writes version 2.1 with integer values, as the reference encoder reads them.
 #pragma once
 
@@ -21,6 +28,9 @@
 #include "face/fap_table.h"
 
 namespace mien::face {
+
+inline constexpr long kMaxFapFrames = 10'000'000;  // frames in one file (over 4 days at 25 fps)
+inline constexpr long kMaxFapFrameGap = 1000;      // frame numbers skipped between two frames
 
 // FAP 1: a mouth shape blended from two visemes, viseme1 * blend/63 + viseme2 * (1 - blend/63).
 struct VisemeFap {
@@ -55,6 +65,9 @@ struct FapSequence {
   std::string name = "mien";
   double fps = 25.0;  // frames per second
   std::vector<FapFrame> frames;
+  // What the reader tolerated, one line each ("file:line: ..."): a frame count other than the
+  // header's, a last frame cut short. Empty for sequences not read from a file.
+  std::vector<std::string> warnings;
 
   double duration() const { return fps > 0 ? static_cast<double>(frames.size()) / fps : 0.0; }
   // FAP numbers masked in at least one frame, ascending.

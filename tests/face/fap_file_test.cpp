@@ -79,12 +79,15 @@ TEST(FapRead, RejectsBadFilesWithFileAndLine) {
             "t.fap:1: face::readFap(): header frame rate, expected a number but got \"fast\"");
   EXPECT_EQ(parseError("2.1 x 25 1\n1 0 1\n0 1\n"),
             "t.fap:2: face::readFap(): mask line, expected 68 flags (or Greta's 69) but got 3 tokens");
-  EXPECT_EQ(parseError("2.1 x 25 1\n" + mask({3}) + "\n"),
-            "t.fap:2: face::readFap(): frame after mask line, expected a value line but got the end of the file");
   EXPECT_EQ(parseError("2.1 x 25 1\n" + mask({3, 4}) + "\n0 1\n"),
             "t.fap:3: face::readFap(): values of frame 0, expected 2 numbers for 2 masked FAPs but got 1");
-  EXPECT_EQ(parseError("2.1 x 25 1\n" + mask({3}) + "\n1 5\n"),
-            "t.fap:3: face::readFap(): frame number, expected an integer in [0, 0] but got \"1\"");
+  EXPECT_EQ(parseError("2.1 x 25 1\n" + mask({3}) + "\n1001 5\n"),
+            "t.fap:3: face::readFap(): frame number, expected an integer in [0, 1000] but got \"1001\"");
+  EXPECT_EQ(parseError("2.1 x 25 10000000\n" + mask({3}) + "\n9999999 5\n"),
+            "t.fap:3: face::readFap(): frame number, expected an integer in [0, 1000] but got \"9999999\"");
+  EXPECT_EQ(parseError("2.1 x 25 10000001\n"),
+            "t.fap:1: face::readFap(): header frame count, expected an integer in [0, 10000000] but got "
+            "\"10000001\"");
   EXPECT_EQ(parseError("2.1 x 25 2\n" + mask({3}) + "\n1 5\n" + mask({3}) + "\n0 5\n"),
             "t.fap:5: face::readFap(): frame number, expected a number above 1 but got \"0\"");
   EXPECT_EQ(parseError("2.1 x 25 1\n" + mask({3}) + "\n0 5x\n"),
@@ -93,6 +96,34 @@ TEST(FapRead, RejectsBadFilesWithFileAndLine) {
             "t.fap:3: face::readFap(): viseme_select1, expected an integer in [0, 14] but got \"15\"");
   EXPECT_EQ(parseError("2.1 x 25 1\n" + mask({}).replace(0, 1, "2") + "\n0\n"),
             "t.fap:2: face::readFap(): mask flag of FAP 1, expected 0 or 1 but got \"2\"");
+}
+
+TEST(FapRead, FrameCountsOtherThanTheHeadersAreReadWithOneWarning) {
+  // A header claiming 10,000,000 frames over one frame of data allocates one frame.
+  const FapSequence huge = parseFap("2.1 x 25 10000000\n" + mask({3}) + "\n0 5\n", "t.fap");
+  ASSERT_EQ(huge.frames.size(), 1u);
+  EXPECT_LT(huge.frames.capacity(), 16u);
+  EXPECT_EQ(huge.warnings,
+            std::vector<std::string>{"t.fap:1: header declares 10000000 frames but the file has 1; 1 read"});
+  // VREng's eyes.fap: one frame past the header's count.
+  const FapSequence past = parseFap("2.1 x 25 1\n" + mask({3}) + "\n0 5\n" + mask({3}) + "\n1 7\n", "t.fap");
+  ASSERT_EQ(past.frames.size(), 2u);
+  EXPECT_EQ(past.frames[1].values[2], 7.0f);  // FAP 3
+  EXPECT_EQ(past.warnings,
+            std::vector<std::string>{"t.fap:1: header declares 1 frames but the file has 2; 2 read"});
+  // A file that ends inside its last frame: a mask line alone, or values without their newline.
+  const FapSequence cut = parseFap("2.1 x 25 3\n" + mask({3}) + "\n0 5\n" + mask({3}) + "\n", "t.fap");
+  EXPECT_EQ(cut.frames.size(), 1u);
+  EXPECT_EQ(cut.warnings,
+            std::vector<std::string>{"t.fap:1: header declares 3 frames but the file has 1; 1 read (the "
+                                     "frame at line 4 is cut short: dropped)"});
+  const FapSequence cut_values =
+      parseFap("2.1 x 25 2\n" + mask({3}) + "\n0 5\n" + mask({3, 4}) + "\n1 5", "t.fap");
+  EXPECT_EQ(cut_values.frames.size(), 1u);
+  EXPECT_EQ(cut_values.warnings,
+            std::vector<std::string>{"t.fap:1: header declares 2 frames but the file has 1; 1 "
+                                     "read (the frame at line 5 is cut short: dropped)"});
+  EXPECT_TRUE(parseFap("2.1 x 25 1\n" + mask({3}) + "\n0 5\n", "t.fap").warnings.empty());
 }
 
 TEST(FapRead, TruncatedFilesNeverCrash) {
