@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace mien::config {
@@ -199,14 +200,60 @@ void Schema::checkChoice(const YAML::Node& node, const std::string& path, const 
   fail(node, path, expected, quote(value));
 }
 
+namespace {
+
+// Rejects a mapping that repeats a key (YAML 1.2 section 3.2.1.1: keys are unique; yaml-cpp keeps
+// both and finds the first). Walks with its own stack, so that deep documents do not recurse.
+void rejectDuplicateKeys(const YAML::Node& root, std::string_view source) {
+  std::vector<std::pair<YAML::Node, std::string>> pending{{root, ""}};
+  while (!pending.empty()) {
+    const auto [node, path] = pending.back();
+    pending.pop_back();
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i)
+        pending.emplace_back(node[i], path + "[" + std::to_string(i) + "]");
+    } else if (node.IsMap()) {
+      std::map<std::string, YAML::Mark> seen;
+      for (const auto& pair : node) {
+        const std::string key = pair.first.IsScalar() ? pair.first.Scalar() : "";
+        const std::string key_path = path.empty() ? key : path + "." + key;
+        if (pair.first.IsScalar()) {
+          const auto [first, inserted] = seen.emplace(key, pair.first.Mark());
+          if (!inserted) {
+            const YAML::Mark mark = pair.first.Mark();
+            throw InputError(placeText(source, mark.line + 1, mark.column + 1,
+                                       errorText(kWhere, path.empty() ? "the document" : path, "unique keys",
+                                                 "a second " + quote(key) + " (the first at line " +
+                                                     std::to_string(first->second.line + 1) + ")")));
+          }
+        }
+        pending.emplace_back(pair.second, key_path);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 YAML::Node parseYaml(std::string_view text, std::string_view source) {
+  std::vector<YAML::Node> documents;
   try {
-    return YAML::Load(std::string(text));
+    documents = YAML::LoadAll(std::string(text));
   } catch (const YAML::Exception& error) {
     const std::string message = errorText(kWhere, "invalid YAML", "well-formed YAML", error.msg);
     if (error.mark.is_null()) throw InputError(std::string(source) + ": " + message);
     throw InputError(placeText(source, error.mark.line + 1, error.mark.column + 1, message));
   }
+  if (documents.size() > 1) {
+    const YAML::Mark mark = documents[1].Mark();
+    const std::string message =
+        errorText(kWhere, "a second YAML document", "one document", "another after ---");
+    throw InputError(mark.is_null() ? std::string(source) + ": " + message
+                                    : placeText(source, mark.line + 1, mark.column + 1, message));
+  }
+  if (documents.empty()) return YAML::Node();
+  rejectDuplicateKeys(documents[0], source);
+  return documents[0];
 }
 
 std::string readFile(const std::filesystem::path& file, std::string_view where) {

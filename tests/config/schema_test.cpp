@@ -127,7 +127,23 @@ TEST(SchemaErrors, RangeChoiceRequiredAndCrossFieldChecks) {
   EXPECT_EQ(loadError("dimensions:\n  - {name: a, low: 2, high: 1}\n"),
             "model.yaml:2:5: config::load(): dimensions[0]: range, expected low < high but got 2.000000 >= 1.000000");
   EXPECT_EQ(loadError("gains: {a: 1, a: 2}\n"),
-            "model.yaml:1:15: config::load(): gains, expected unique keys but got a second \"a\"");
+            "model.yaml:1:15: config::load(): gains, expected unique keys but got a second \"a\" (the first "
+            "at line 1)");
+  EXPECT_EQ(loadError("title: x\ndecay:\n  half_life: 1\n  steps: 2\n  half_life: 3\n"),
+            "model.yaml:5:3: config::load(): decay, expected unique keys but got a second \"half_life\" (the "
+            "first at "
+            "line 3)");
+  EXPECT_EQ(loadError("title: x\ntitle: y\n"),
+            "model.yaml:2:1: config::load(): the document, expected unique keys but got a second \"title\" "
+            "(the first "
+            "at line 1)");
+  EXPECT_EQ(loadError("dimensions:\n  - {name: a, name: b}\n"),
+            "model.yaml:2:15: config::load(): dimensions[0], expected unique keys but got a second \"name\" "
+            "(the first "
+            "at line 2)");
+  EXPECT_EQ(loadError("title: x\n---\ntitle: y\n"),
+            "model.yaml:3:1: config::load(): a second YAML document, expected one document but got another "
+            "after ---");
 }
 
 TEST(SchemaErrors, SyntaxErrorsAndUnreadableFiles) {
