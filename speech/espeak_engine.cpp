@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "config/error.h"
+#include "speech/ssml.h"
 
 namespace mien::speech {
 namespace {
@@ -175,6 +176,7 @@ int EspeakEngine::sampleRate() const {
 Utterance EspeakEngine::synthesize(const TtsRequest& request) {
   constexpr std::string_view where = "speech::EspeakEngine::synthesize";
   requireUtf8(request.text, where);
+  if (request.ssml) checkSsml(request.text, where);
   if (request.rate < 80 || request.rate > 450) {
     throw InputError(errorText(where, "rate", "words per minute in [80, 450]", std::to_string(request.rate)));
   }

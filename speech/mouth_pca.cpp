@@ -79,10 +79,10 @@ MouthPca MouthPca::fromJson(std::string_view text, std::string_view source) {
   const auto kind = [](const nlohmann::json& j) -> std::string { return j.type_name(); };
   if (!json.is_object()) throw fail("the document", "an object", kind(json));
   if (!json.contains("format") || json["format"] != "mien-mouth-pca") {
-    throw fail("format", "\"mien-mouth-pca\"", json.contains("format") ? json["format"].dump() : "nothing");
+    throw fail("format", "\"mien-mouth-pca\"", json.contains("format") ? shown(json["format"]) : "nothing");
   }
   if (!json.contains("version") || json["version"] != 1) {
-    throw fail("version", "1", json.contains("version") ? json["version"].dump() : "nothing");
+    throw fail("version", "1", json.contains("version") ? shown(json["version"]) : "nothing");
   }
   const auto numbers = [&](const nlohmann::json& j, const std::string& path, std::size_t size) {
     if (!j.is_array()) throw fail(path, "an array of numbers", kind(j));
@@ -104,7 +104,7 @@ MouthPca MouthPca::fromJson(std::string_view text, std::string_view source) {
     if (v != std::floor(v) || !isSpeechFap(static_cast<int>(v)) ||
         (i > 0 && static_cast<int>(v) <= faps.back())) {
       throw fail("faps[" + std::to_string(i) + "]", "ascending speech FAP numbers (3-18, 43-47, 51-60)",
-                 json["faps"][i].dump());
+                 shown(json["faps"][i]));
     }
     faps.push_back(static_cast<int>(v));
     ++i;

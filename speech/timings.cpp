@@ -81,26 +81,26 @@ Utterance utteranceFromTimings(std::string_view text, std::string_view source, s
       }
     }
     if (!item.contains(label) || !item[label].is_string()) {
-      throw fail(path + "." + label, "a string", item.contains(label) ? item[label].dump() : "nothing");
+      throw fail(path + "." + label, "a string", item.contains(label) ? shown(item[label]) : "nothing");
     }
     name = item[label].get<std::string>();
     requireUtf8(name, input.where);
     for (const char* key : {"start", "end"}) {
       if (!item.contains(key) || !item[key].is_number()) {
         throw fail(path + "." + key, "a number of seconds",
-                   item.contains(key) ? item[key].dump() : "nothing");
+                   item.contains(key) ? shown(item[key]) : "nothing");
       }
     }
     start = item["start"].get<double>();
     end = item["end"].get<double>();
     if (start < previous_end - 1e-6) {
       throw fail(path + ".start", "seconds >= the previous end " + std::to_string(previous_end),
-                 item["start"].dump());
+                 shown(item["start"]));
     }
     if (end < start)
-      throw fail(path + ".end", "seconds >= start " + item["start"].dump(), item["end"].dump());
+      throw fail(path + ".end", "seconds >= start " + shown(item["start"]), shown(item["end"]));
     if (end > audio + 0.01) {
-      throw fail(path + ".end", "seconds within the audio's " + std::to_string(audio), item["end"].dump());
+      throw fail(path + ".end", "seconds within the audio's " + std::to_string(audio), shown(item["end"]));
     }
     previous_end = end;
   };
@@ -108,7 +108,7 @@ Utterance utteranceFromTimings(std::string_view text, std::string_view source, s
   const bool has_words = json.contains("words");
   if (!has_phonemes && !has_words) throw fail("phonemes", "phoneme or word timings", "neither");
   if (json.contains("duration") && !json["duration"].is_number()) {
-    throw fail("duration", "a number of seconds", json["duration"].dump());
+    throw fail("duration", "a number of seconds", shown(json["duration"]));
   }
   // Gaps between timed items become pauses, so that phonemes cover the speech contiguously.
   const auto pushPhoneme = [&](const std::string& name, double start, double end) {
@@ -142,8 +142,12 @@ Utterance utteranceFromTimings(std::string_view text, std::string_view source, s
       double start = 0, end = 0;
       const std::string path = "phonemes[" + std::to_string(i) + "]";
       readItem(phonemes[i], path, "phoneme", name, start, end);
-      if (phonemes[i].contains("viseme") && !phonemes[i]["viseme"].is_number_integer()) {
-        throw fail(path + ".viseme", "an integer 0-14", phonemes[i]["viseme"].dump());
+      if (phonemes[i].contains("viseme")) {
+        const nlohmann::json& viseme = phonemes[i]["viseme"];
+        if (!viseme.is_number_integer() || viseme.get<std::int64_t>() < 0 ||
+            viseme.get<std::int64_t>() > 14) {
+          throw fail(path + ".viseme", "an integer 0-14", shown(viseme));
+        }
       }
       pushPhoneme(name, start, end);
     }

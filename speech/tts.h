@@ -14,7 +14,7 @@ namespace mien::speech {
 
 struct TtsRequest {
   std::string text;          // UTF-8 text, or SSML when `ssml` is set
-  bool ssml = false;         // `text` is SSML (<speak>, <break>, <prosody>, <mark> ...)
+  bool ssml = false;         // `text` is SSML, of the subset speech/ssml.h lists
   std::string voice = "en";  // engine voice or language: "en", "en-us", "fr", "de", "es", "en-us+f3"
   int rate = 175;            // words per minute, 80..450
   int pitch = 50;            // 0..100 (espeak-ng's scale: 50 is the voice's own base pitch)

@@ -141,6 +141,32 @@ TEST(Timings, BadTimingsNameTheField) {
             "byte 26");
 }
 
+TEST(Timings, HostileTimingsAreRejectedByField) {
+  std::string deep = R"({"duration": )";
+  for (int i = 0; i < 100000; ++i) deep += '[';
+  std::string path = "duration";  // the object is the first level, then 63 arrays
+  for (int i = 0; i < 63; ++i) path += "[0]";
+  EXPECT_EQ(timingsError(deep), "t.json: speech::readTimings(): " + path +
+                                    ", expected arrays and objects at most 64 deep but got deeper");
+  std::string deep_value = R"({"duration": )";
+  for (int i = 0; i < 60; ++i) deep_value += '[';
+  for (int i = 0; i < 60; ++i) deep_value += ']';
+  EXPECT_EQ(timingsError(deep_value + R"(, "phonemes": []})"),
+            "t.json: speech::readTimings(): duration, expected a number of seconds but got an array");
+  EXPECT_EQ(timingsError(R"({"phonemes": [{"phoneme": "b", "start": 0.1, "end": 0.2, "viseme": 99}]})"),
+            "t.json: speech::readTimings(): phonemes[0].viseme, expected an integer 0-14 but got 99");
+  EXPECT_EQ(timingsError(R"({"phonemes": [{"phoneme": "b", "start": 0.1, "end": 0.2, "viseme": -1}]})"),
+            "t.json: speech::readTimings(): phonemes[0].viseme, expected an integer 0-14 but got -1");
+  EXPECT_EQ(
+      timingsError(
+          R"({"phonemes": [{"phoneme": "b", "start": 0.1, "end": 0.2}, {"phoneme": "a", "start": 1e999}]})"),
+      "t.json: speech::readTimings(): phonemes[1].start, expected a number within the range of a double but "
+      "got "
+      "\"1e999\"");
+  EXPECT_EQ(timingsError(R"({"phonemes": [{"phoneme": ")" + std::string(5000, 'a') + R"(", "start": "x"}]})"),
+            "t.json: speech::readTimings(): phonemes[0].start, expected a number of seconds but got \"x\"");
+}
+
 TEST(Wav, RoundTripAndErrors) {
   const auto file = std::filesystem::temp_directory_path() / "mien_speech_wav_test.wav";
   speech::writeWav(file, {22050, {0, 1000, -1000, 32767, -32768}});

@@ -70,6 +70,39 @@ TEST(Espeak, SsmlBreaksAndTagsAreNotRead) {
   EXPECT_LT(extra, 1.0);  // read aloud, the tags would add seconds
 }
 
+TEST(Espeak, OnlyTheDocumentedSsmlIsAccepted) {
+  const auto message = [](std::string text) {
+    try {
+      espeak().synthesize({.text = std::move(text), .ssml = true, .voice = "en"});
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  const std::string where = "speech::EspeakEngine::synthesize(): ";
+  EXPECT_EQ(message("<speak>Hi <audio src=\"x.wav\"/> there</speak>"),
+            where +
+                "SSML element <audio>, expected <speak>, <break>, <prosody>, <emphasis> or <mark> but got "
+                "\"audio\"");
+  EXPECT_EQ(message("<speak><break time=\"200ms\" src=\"x\"/>Hi</speak>"),
+            where +
+                "SSML attribute src of <break>, expected one of: time, strength, as NAME=\"VALUE\" but got "
+                "\"src=\"x\"\"");
+  EXPECT_EQ(
+      message("<!DOCTYPE speak [<!ENTITY a \"b\">]><speak>&a;</speak>"),
+      where +
+          "SSML markup, expected elements only (<speak>, <break>, <prosody>, <emphasis> or <mark>) but got "
+          "\"<!DOCTYPE speak [<!ENTITY a \"b\">\"");
+  EXPECT_EQ(message("<speak>Tom &amp; Jerry &copy;</speak>"),
+            where + "SSML entity, expected &amp; &lt; &gt; &quot; &apos; or &#NUMBER; but got \"&copy;\"");
+  EXPECT_EQ(message("<speak>Hi <break time=\"200ms\""),
+            where + "SSML tag, expected a tag closed by > but got \"<break time=\"200ms\"\"");
+  EXPECT_EQ(message("<speak xml:lang=\"en\"><prosody rate=\"slow\" pitch=\"+10%\">Hello</prosody> "
+                    "<emphasis>there</emphasis>"
+                    "<mark name=\"m1\"/> &lt;3 &#233;</speak>"),
+            "no error");
+}
+
 TEST(Espeak, PhonemizeGivesMnemonicsWithoutStress) {
   EXPECT_EQ(espeak().phonemize("hello", "en-us"), "h @ l oU");
 }
