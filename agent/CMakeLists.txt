@@ -4,11 +4,10 @@
 mien_module(agent SOURCES behaviour.cpp layers.cpp timeline.cpp fap_stream.cpp marks.cpp script.cpp
             emotion_port.cpp live_agent.cpp
             LIBS mien::config mien::face mien::emotion mien::speech)
-# GCC 12 with -fsanitize=address reports -Wmaybe-uninitialized falsely inside std::regex's
-# std::function members (GCC documents that sanitizers can cause such false positives); script.h uses std::regex.
-if(MIEN_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(mien_agent PUBLIC -Wno-maybe-uninitialized)
-endif()
+# Dialogue-script triggers: RE2 (Debian's libre2-dev), linear-time matching that does not recurse.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(RE2 REQUIRED IMPORTED_TARGET re2)
+target_link_libraries(mien_agent PRIVATE PkgConfig::RE2)
 
 add_subdirectory(serve)
 add_subdirectory(cli)

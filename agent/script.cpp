@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <re2/re2.h>
+
 #include "config/error.h"
 
 namespace mien::agent {
@@ -136,10 +138,48 @@ class Compiler {
             trigger(spec.triggers[t], path + ".triggers[" + std::to_string(t) + "]", owner));
       }
     }
+    rejectGotoCycles();
     return std::move(script_);
   }
 
  private:
+  // Each scene's on_enter reaches at most one goto before anything that takes time (a say, a
+  // wait of more than 0 s): follow those, and reject a chain that comes back to a scene.
+  void rejectGotoCycles() const {
+    std::vector<const Reaction*> instant_goto(script_.scenes.size(), nullptr);
+    for (std::size_t s = 0; s < script_.scenes.size(); ++s) {
+      for (const Reaction& reaction : script_.scenes[s].on_enter) {
+        if (reaction.kind == Reaction::Kind::kSay ||
+            (reaction.kind == Reaction::Kind::kWait && reaction.seconds > 0))
+          break;
+        if (reaction.kind == Reaction::Kind::kGoto) {
+          instant_goto[s] = &reaction;
+          break;
+        }
+      }
+    }
+    std::vector<int> state(script_.scenes.size(), 0);  // 0 not seen, 1 on the current chain, 2 done
+    for (std::size_t first = 0; first < script_.scenes.size(); ++first) {
+      std::vector<std::size_t> chain;
+      std::size_t s = first;
+      while (state[s] == 0 && instant_goto[s]) {
+        state[s] = 1;
+        chain.push_back(s);
+        s = instant_goto[s]->scene;
+      }
+      if (state[s] == 1) {
+        std::string cycle;
+        const auto from = std::find(chain.begin(), chain.end(), s);
+        for (auto it = from; it != chain.end(); ++it) cycle += script_.scenes[*it].name + " -> ";
+        cycle += script_.scenes[s].name;
+        const std::size_t last = chain.back();
+        fail(instant_goto[last]->place, "scenes." + script_.scenes[last].name + ".on_enter goto",
+             "a say or a wait before each goto of a cycle of scenes", "scenes entered forever: " + cycle);
+      }
+      for (std::size_t visited : chain) state[visited] = 2;
+    }
+  }
+
   [[noreturn]] void fail(const config::Place& place, const std::string& what, std::string_view expected,
                          std::string_view got) const {
     throw InputError(place.text(errorText(kLoad, what, expected, got)));
@@ -283,11 +323,19 @@ class Compiler {
     if (spec.input) {
       out.kind = Trigger::Kind::kInput;
       out.pattern_text = *spec.input;
-      try {
-        out.pattern = std::regex(*spec.input, std::regex::ECMAScript | std::regex::icase);
-      } catch (const std::regex_error&) {
-        fail(spec.place, path + ".input", "a valid regular expression", quote(*spec.input));
+      if (spec.input->size() > kMaxPatternLength) {
+        fail(spec.place, path + ".input",
+             "a pattern of at most " + std::to_string(kMaxPatternLength) + " bytes",
+             std::to_string(spec.input->size()) + " bytes");
       }
+      RE2::Options options;
+      options.set_case_sensitive(false);
+      options.set_log_errors(false);
+      auto pattern = std::make_shared<const RE2>(*spec.input, options);
+      if (!pattern->ok()) {
+        fail(spec.place, path + ".input", "a valid regular expression (RE2 syntax)", quote(*spec.input));
+      }
+      out.pattern = std::move(pattern);
     } else if (spec.event) {
       out.kind = Trigger::Kind::kEvent;
       out.event = *spec.event;
@@ -381,9 +429,8 @@ bool ScriptRunner::fire(const Trigger& trigger) {
 }
 
 bool ScriptRunner::input(std::string_view text) {
-  const std::string owned(text);
   for (const Trigger& trigger : script_->scenes[scene_].triggers) {
-    if (trigger.kind != Trigger::Kind::kInput || !std::regex_search(owned, trigger.pattern)) continue;
+    if (trigger.kind != Trigger::Kind::kInput || !RE2::PartialMatch(text, *trigger.pattern)) continue;
     if (trigger.guard && !holds(*trigger.guard)) continue;
     idle_ = 0.0;
     std::fill(timer_fired_.begin(), timer_fired_.end(), false);
@@ -423,7 +470,11 @@ void ScriptRunner::advance(double dt) {
 }
 
 void ScriptRunner::run() {
-  while (blocked_ <= 0.0 && next_ < queue_.size()) {
+  for (std::size_t budget = kMaxReactionsPerStep; blocked_ <= 0.0 && next_ < queue_.size(); --budget) {
+    if (budget == 0) {
+      ++overruns_;
+      return;
+    }
     const Reaction& reaction = *queue_[next_++];
     switch (reaction.kind) {
       case Reaction::Kind::kSay: {

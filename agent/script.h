@@ -7,7 +7,7 @@
 //     lobby:
 //       on_enter: [{say: "Hello {name}! [joy 0.6] [nod]"}]
 //       triggers:
-//         - input: "hello|hi"         # case-insensitive regular expression on the user's text
+//         - input: "hello|hi"         # case-insensitive regular expression (RE2) on the user's text
 //           if: "visits < 3"          # optional guard on a variable
 //           do: [{add: {var: visits, by: 1}}, {say: "Hi again."}]
 //         - event: user_left          # a named event from the application
@@ -20,6 +20,12 @@
 // set, add, goto. Everything is checked at load: YAML shape and types, unknown keys, regular
 // expressions, marks, guards, variables and scene names, each error with file:line:column.
 //
+// Hostile scripts: patterns are RE2 (github.com/google/re2/wiki/Syntax), which matches in time
+// linear in the text and never recurses, at most kMaxPatternLength bytes each; a chain of scenes
+// whose on_enter reaches a goto before any say or wait (A enters B enters A ...) is rejected at
+// load; and one call into a ScriptRunner runs at most kMaxReactionsPerStep reactions (the rest
+// wait for the next call), so that a script never hangs its caller.
+//
 // The interpreter calls out through ScriptHost (say, event, expression, gesture), which the
 // lead connects to speech/ and emotion/. ScriptWatcher reloads a changed file while it runs.
 #pragma once
@@ -29,7 +35,6 @@
 #include <limits>
 #include <memory>
 #include <optional>
-#include <regex>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -39,7 +44,14 @@
 #include "agent/marks.h"
 #include "config/schema.h"
 
+namespace re2 {
+class RE2;
+}
+
 namespace mien::agent {
+
+inline constexpr std::size_t kMaxPatternLength = 1000;     // bytes of one input trigger's pattern
+inline constexpr std::size_t kMaxReactionsPerStep = 1000;  // reactions one runner call may run
 
 // --- the file format, as config records ---------------------------------------------------------
 
@@ -82,7 +94,7 @@ struct ReactionSpec {
 };
 
 struct TriggerSpec {
-  std::optional<std::string> input;   // regular expression (ECMAScript, case-insensitive, searched)
+  std::optional<std::string> input;   // regular expression (RE2, case-insensitive, searched)
   std::optional<std::string> event;   // event name
   std::optional<double> after;        // seconds idle in the scene
   std::optional<std::string> guard;   // key "if": "VARIABLE OP VALUE", OP one of == != < <= > >=
@@ -138,7 +150,7 @@ struct Reaction {
 struct Trigger {
   enum class Kind : std::uint8_t { kInput, kEvent, kTimer } kind;
   std::string pattern_text;  // kInput: the expression as written
-  std::regex pattern;        // kInput
+  std::shared_ptr<const re2::RE2> pattern;  // kInput
   std::string event;         // kEvent
   double after = 0.0;        // kTimer
   std::optional<Condition> guard;
@@ -224,6 +236,9 @@ class ScriptRunner {
   void restore(const State& state, std::string_view source);
 
   bool busy() const { return next_ < queue_.size() || blocked_ > 0.0; }
+  // How many calls stopped at kMaxReactionsPerStep with reactions left (a script that loops
+  // without waiting); 0 for a well-behaved script.
+  std::size_t overruns() const { return overruns_; }
   const std::string& scene() const;
   // The current value of a variable, as text ("" for an unknown name).
   std::string variable(std::string_view name) const;
@@ -244,6 +259,7 @@ class ScriptRunner {
   double blocked_ = 0.0;  // seconds left of a wait or an utterance
   double idle_ = 0.0;     // seconds idle in the scene since it was entered or a trigger fired
   std::vector<bool> timer_fired_;
+  std::size_t overruns_ = 0;
 };
 
 // Watches a script file and reloads it when its modification time changes.

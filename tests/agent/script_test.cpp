@@ -181,6 +181,64 @@ TEST(Script, GotoDropsTheRestOfTheList) {
   EXPECT_EQ(runner.scene(), "b");
 }
 
+TEST(Script, HostilePatternsAreBoundedAndMatchInLinearTime) {
+  std::string nested = "start: a\nscenes:\n  a:\n    triggers:\n      - input: \"";
+  nested += std::string(50000, '(') + "a" + std::string(50000, ')') + "\"\n        do: [{say: x}]\n";
+  EXPECT_EQ(loadError(nested),
+            "s.yaml:5:9: agent::loadScript(): scenes.a.triggers[0].input, expected a pattern of at most 1000 "
+            "bytes but "
+            "got 100001 bytes");
+  auto script = scriptOf(
+      "start: a\nscenes:\n  a:\n    triggers:\n      - input: \"(a|aa)*c\"\n        do: [{say: "
+      "exponential}]\n"
+      "      - input: \".+\"\n        do: [{say: anything}]\n");
+  RecordingHost host;
+  ScriptRunner runner(script, host);
+  runner.start();
+  const auto begin = std::chrono::steady_clock::now();
+  EXPECT_TRUE(runner.input(std::string(40, 'a')));  // (a|aa)*c fails in linear time, then .+ matches
+  runner.advance(5.0);
+  EXPECT_TRUE(runner.input(std::string(30000, 'x')));
+  EXPECT_LT(std::chrono::steady_clock::now() - begin, std::chrono::seconds(2));
+  EXPECT_EQ(host.log, (std::vector<std::string>{"say anything", "say anything"}));
+}
+
+TEST(Script, GotoCyclesWithoutAPauseAreRejectedAtLoad) {
+  EXPECT_EQ(
+      loadError("start: a\nvariables: {n: 0}\nscenes:\n  a:\n    on_enter: [{add: {var: n}}, {goto: b}]\n"
+                "  b:\n    on_enter:\n      - gesture: nod\n      - goto: a\n"),
+      "s.yaml:9:9: agent::loadScript(): scenes.b.on_enter goto, expected a say or a wait before each goto of "
+      "a "
+      "cycle of scenes but got scenes entered forever: a -> b -> a");
+  EXPECT_EQ(loadError("start: a\nscenes:\n  a:\n    on_enter: [{goto: a}]\n"),
+            "s.yaml:4:16: agent::loadScript(): scenes.a.on_enter goto, expected a say or a wait before each "
+            "goto of a "
+            "cycle of scenes but got scenes entered forever: a -> a");
+  // A wait of 0 s is no pause; a wait, or a say, before the goto is.
+  EXPECT_NE(loadError("start: a\nscenes:\n  a:\n    on_enter: [{wait: 0}, {goto: a}]\n"), "");
+  EXPECT_EQ(loadError("start: a\nscenes:\n  a:\n    on_enter: [{wait: 1}, {goto: a}]\n"), "");
+  EXPECT_EQ(
+      loadError(
+          "start: a\nscenes:\n  a:\n    on_enter: [{say: hi}, {goto: b}]\n  b:\n    on_enter: [{goto: a}]\n"),
+      "");
+}
+
+TEST(Script, ARunnerCallRunsAtMostItsBudgetOfReactions) {
+  // Says that take no time (a host that cannot time them) loop a -> b -> a: each call stops at the budget.
+  auto script = scriptOf(
+      "start: a\nscenes:\n  a:\n    on_enter: [{say: one}, {goto: b}]\n"
+      "  b:\n    on_enter: [{say: two}, {goto: a}]\n");
+  RecordingHost host;
+  host.say_seconds = 0.0;
+  ScriptRunner runner(script, host);
+  runner.start();
+  EXPECT_EQ(runner.overruns(), 1u);
+  EXPECT_EQ(host.log.size(), kMaxReactionsPerStep / 2);
+  runner.advance(0.04);
+  EXPECT_EQ(runner.overruns(), 2u);
+  EXPECT_EQ(host.log.size(), kMaxReactionsPerStep);
+}
+
 TEST(Script, StructuralErrorsNameFileLineColumn) {
   EXPECT_EQ(loadError("scenes: {a: {}}\n"),
             "s.yaml:1:1: config::load(): missing key start, expected a value for it but got nothing");
@@ -224,9 +282,8 @@ TEST(Script, CrossReferenceErrorsNameFileLineColumn) {
   EXPECT_EQ(
       loadError(
           "start: a\nscenes:\n  a:\n    triggers:\n      - input: \"(unclosed\"\n        do: [{say: x}]\n"),
-      "s.yaml:5:9: agent::loadScript(): scenes.a.triggers[0].input, expected a valid regular expression but "
-      "got "
-      "\"(unclosed\"");
+      "s.yaml:5:9: agent::loadScript(): scenes.a.triggers[0].input, expected a valid regular expression (RE2 "
+      "syntax) but got \"(unclosed\"");
   EXPECT_EQ(loadError("start: a\nvariables: {n: 0}\nscenes:\n  a:\n    triggers:\n      - input: x\n"
                       "        if: \"m > 2\"\n        do: [{say: x}]\n"),
             "s.yaml:6:9: agent::loadScript(): scenes.a.triggers[0].if, expected a declared variable (n) but "
