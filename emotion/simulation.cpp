@@ -67,6 +67,10 @@ Trajectory simulate(Engine& engine, const EventLog& log, const SimulationOptions
     throw InputError(errorText("emotion::simulate", "rate", "a number of Hz > 0", fixed(options.rate, 3)));
   }
   double duration = options.duration;
+  if (!std::isfinite(duration)) {
+    throw InputError(errorText("emotion::simulate", "duration", "a number of seconds (negative: the default)",
+                               fixed(duration, 3)));
+  }
   if (duration < 0)
     duration = std::max(0.0, (log.events.empty() ? 0.0 : log.events.back().time) + 10.0 - start);
   const double samples = std::floor(duration * options.rate + 1e-9) + 1;

@@ -28,11 +28,11 @@ void addBehaveCommand(CLI::App& app, ConfigKinds& kinds) {
   auto* behave =
       app.add_subcommand("behave", "Run non-verbal behaviour (blinks, gaze, head) and write the FAP frames");
   behave->add_option("-o,--output", options->out, ".fap file to write")->required();
-  behave->add_option("--seconds", options->seconds, "Seconds to simulate")->check(CLI::Range(0.0, 86400.0));
+  behave->add_option("--seconds", options->seconds, "Seconds to simulate")->check(finiteNumber(0.0, 86400.0));
   behave->add_option("--fps", options->fps, "Frame rate: 25, 30 or 60");
   behave->add_option("--config", options->config, "Behaviour config (`mien config dump behaviour`)");
   behave->add_option("--liveliness", options->liveliness, "Overrides liveliness.overall, 0..1")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(finiteNumber(0.0, 1.0));
   behave->add_option("--seed", options->seed, "Overrides the config's seed");
   behave->add_option("--speech", options->speech, ".fap file whose mouth FAPs play as speech from t = 0");
   behave->callback([options] {
@@ -44,7 +44,7 @@ void addBehaveCommand(CLI::App& app, ConfigKinds& kinds) {
     std::unique_ptr<FapSequenceSpeech> speech;
     if (!options->speech.empty()) {
       // No audio here: the mouth plays, and the speaking state raises the blink rate.
-      speech = std::make_unique<FapSequenceSpeech>(face::readFapFile(options->speech),
+      speech = std::make_unique<FapSequenceSpeech>(readFapFileWarning(options->speech),
                                                    std::span<const float>(), 0);
       timeline.attachSpeech(speech.get());
     }

@@ -1,8 +1,54 @@
 #include "agent/cli/commands.h"
 
+#include <charconv>
+#include <cmath>
 #include <iostream>
 
+#include "config/error.h"
+
 namespace mien::agent::cli {
+namespace {
+
+std::string numberText(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+}  // namespace
+
+CLI::Validator finiteNumber(double lo, double hi, bool above_lo) {
+  const std::string range = (above_lo ? "(" : "[") + numberText(lo) + ", " + numberText(hi) + "]";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double value = 0;
+        const char* begin = text.data() + (text.starts_with('+') ? 1 : 0);
+        const auto result = std::from_chars(begin, text.data() + text.size(), value);
+        const bool number =
+            !text.empty() && result.ec == std::errc() && result.ptr == text.data() + text.size();
+        if (!number || !std::isfinite(value) || value < lo || value > hi || (above_lo && value == lo)) {
+          return "expected a number in " + range + " but got " + quote(text);
+        }
+        return "";
+      },
+      "NUMBER in " + range);
+}
+
+CLI::Validator wholeNumber(long long lo, long long hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        long long value = 0;
+        const char* begin = text.data() + (text.starts_with('+') ? 1 : 0);
+        const auto result = std::from_chars(begin, text.data() + text.size(), value);
+        const bool number =
+            !text.empty() && result.ec == std::errc() && result.ptr == text.data() + text.size();
+        if (!number || value < lo || value > hi)
+          return "expected an integer in " + range + " but got " + quote(text);
+        return "";
+      },
+      "INT in " + range);
+}
 
 void buildCli(CLI::App& app, ConfigKinds& kinds) {
   addFaceConfigKinds(kinds);

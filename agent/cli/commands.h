@@ -5,7 +5,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
+
 #include "agent/cli/config_kinds.h"
+#include "face/fap_file.h"
 
 namespace mien::agent::cli {
 
@@ -34,6 +37,16 @@ void addEmotionConfigKinds(ConfigKinds& kinds);
 // `mien speech say|animate|train-pca`, and the speech config kinds (speech.cpp).
 void addSpeechCommands(CLI::App& app);
 void addSpeechConfigKinds(ConfigKinds& kinds);
+
+// Option checks that CLI::Range lacks: NaN and infinity are rejected (NaN passes every comparison),
+// and so is an empty value. finiteNumber accepts [lo, hi], or (lo, hi] when `above_lo`;
+// wholeNumber accepts the integers in [lo, hi].
+CLI::Validator finiteNumber(double lo, double hi, bool above_lo = false);
+CLI::Validator wholeNumber(long long lo, long long hi);
+
+// face::readFapFile, with the reader's warnings (a frame count other than the header's, a cut
+// last frame) printed on stderr, one line each: "mien: warning: FILE:LINE: ...".
+face::FapSequence readFapFileWarning(const std::filesystem::path& file);
 
 // Builds the whole CLI. `kinds` must outlive `app`.
 void buildCli(CLI::App& app, ConfigKinds& kinds);

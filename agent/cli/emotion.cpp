@@ -106,7 +106,8 @@ void addEmotionCommands(CLI::App& app) {
       ->capture_default_str();
   simulate->add_option("--events", options->events, "Event log (YAML, kind emotion-events)")->required();
   simulate->add_option("--rate", options->rate, "Samples per second (Hz)")->capture_default_str();
-  simulate->add_option("--duration", options->duration, "Seconds to simulate (default: last event + 10 s)");
+  simulate->add_option("--duration", options->duration, "Seconds to simulate (default: last event + 10 s)")
+      ->check(finiteNumber(0.0, 86400.0 * 365, true));
   simulate->add_option("--csv", options->csv, "CSV output: time, emotions, mood, expression weights")
       ->required();
   simulate->add_option("--plot", options->plot, "Plot output, .svg or .png");

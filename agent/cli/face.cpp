@@ -193,7 +193,9 @@ void addFacePose(CLI::App& face) {
                  "Pose the rig as built, without the deformer's fold guard (face/deformer.h)");
   auto* fap = pose->add_option("--fap", options->faps, "A low-level FAP value N=VALUE (FAPU; AU for angles), repeatable");
   auto* file = pose->add_option("--fap-file", options->fap_file, "Take the FAP values from a .fap file ...");
-  pose->add_option("--frame", options->frame, "... at this frame (0-based; default 0)")->needs(file);
+  pose->add_option("--frame", options->frame, "... at this frame (0-based; default 0)")
+      ->needs(file)
+      ->check(wholeNumber(0, face::kMaxFapFrames - 1));
   fap->excludes(file);
   pose->add_option("--obj", options->obj, "Write the posed geometry as OBJ (one object per sub-mesh, original order)");
   pose->add_option("--fdp-json", options->fdp_json, "Write the posed feature points as JSON {\"2.1\": [x, y, z], ...}");
@@ -207,7 +209,7 @@ void addFacePose(CLI::App& face) {
       values[static_cast<std::size_t>(number - 1)] = value;
     }
     if (!options->fap_file.empty()) {
-      const face::FapSequence sequence = face::readFapFile(options->fap_file);
+      const face::FapSequence sequence = readFapFileWarning(options->fap_file);
       const int frames = static_cast<int>(sequence.frames.size());
       if (options->frame < 0 || options->frame >= frames) {
         throw InputError(errorText("agent::face pose", "--frame of " + options->fap_file,

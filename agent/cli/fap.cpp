@@ -44,7 +44,7 @@ void addFapStreamCommands(CLI::App* fap) {
   encode->add_option("--intra", options->intra_period, "Frames between I frames");
   encode->footer("Prints {\"frames\", \"bytes\", \"bytes_per_frame\", \"kbps\", \"fap_bytes\"} as JSON.");
   encode->callback([options] {
-    const face::FapSequence sequence = face::readFapFile(options->in);
+    const face::FapSequence sequence = readFapFileWarning(options->in);
     const auto bytes =
         encodeFapStream(sequence, {.fap_quant = options->fap_quant, .intra_period = options->intra_period});
     writeBytes(options->out, bytes, "agent::fapEncode");
@@ -73,6 +73,12 @@ void addFapStreamCommands(CLI::App* fap) {
 
 }  // namespace
 
+face::FapSequence readFapFileWarning(const std::filesystem::path& file) {
+  face::FapSequence sequence = face::readFapFile(file);
+  for (const std::string& warning : sequence.warnings) std::cerr << "mien: warning: " << warning << "\n";
+  return sequence;
+}
+
 // `mien fap info|encode|decode`.
 void addFapCommands(CLI::App& app) {
   auto* fap = app.add_subcommand("fap", "Inspect MPEG-4 FAP files");
@@ -81,14 +87,19 @@ void addFapCommands(CLI::App& app) {
   auto file = std::make_shared<std::string>();
   auto* info = fap->add_subcommand("info", "Print a FAP file's header and the FAPs it uses, as JSON");
   info->add_option("FILE", *file, ".fap file (versions 2.0-2.2)")->required();
+  info->footer(
+      "Prints {\"version\", \"name\", \"fps\", \"frames\", \"faps_used\"} as JSON, and \"warnings\" when "
+      "the\n"
+      "reader tolerated something (a frame count other than the header's, a cut last frame).");
   info->callback([file] {
-    const face::FapSequence sequence = face::readFapFile(*file);
+    const face::FapSequence sequence = readFapFileWarning(*file);
     nlohmann::ordered_json out;
     out["version"] = sequence.version;
     out["name"] = sequence.name;
     out["fps"] = sequence.fps;
     out["frames"] = sequence.frames.size();
     out["faps_used"] = sequence.fapsUsed();
+    if (!sequence.warnings.empty()) out["warnings"] = sequence.warnings;
     std::cout << out.dump() << "\n";
   });
   addFapStreamCommands(fap);

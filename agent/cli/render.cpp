@@ -72,7 +72,7 @@ void addRender(CLI::App& app) {
     std::vector<std::string> warnings;
     const face::FaceModel model = face::offline::loadFaceModel(options->model, &warnings);
     for (const std::string& warning : warnings) std::cerr << "warning: " << warning << "\n";
-    const face::FapSequence sequence = face::readFapFile(options->fap);
+    const face::FapSequence sequence = readFapFileWarning(options->fap);
 
     render::VideoOptions video;
     video.width = options->width;

@@ -133,8 +133,9 @@ void addScriptCommands(CLI::App& app, ConfigKinds& kinds) {
       ->take_all();
   run->add_option("--event", options->events, "Named event, raised after the inputs")->take_all();
   run->add_option("--seconds", options->seconds, "Seconds to run at least (default: until done)")
-      ->check(CLI::Range(0.0, 3600.0));
-  run->add_option("--gap", options->gap, "Seconds of quiet before each input")->check(CLI::Range(0.0, 60.0));
+      ->check(finiteNumber(0.0, 3600.0));
+  run->add_option("--gap", options->gap, "Seconds of quiet before each input")
+      ->check(finiteNumber(0.0, 60.0));
   run->add_option("-o,--output", options->out,
                   "OUT.fap (FAP track, OUT.wav beside it) or OUT.mp4 (video, with OUT.fap and OUT.wav beside it)");
   run->add_option("--model", options->model, "Face model for the video: \"default\" or a model file")

@@ -40,7 +40,8 @@ void addOutputOptions(CLI::App* command, SpeechOutputs& out, bool wav) {
                       "Expression while speaking: expressions of the emotion model, NAME=INTENSITY[,...]");
   command->add_option("--emotion-model", out.emotion_model, "Emotion model whose expressions --emotion names")
       ->capture_default_str();
-  command->add_option("--fps", out.fps, "Frames per second of the FAP track")->check(CLI::Range(1.0, 1000.0));
+  command->add_option("--fps", out.fps, "Frames per second of the FAP track")
+      ->check(finiteNumber(1.0, 1000.0));
 }
 
 void writeOutputs(const speech::Speech& spoken, const SpeechOutputs& out, bool wav) {
@@ -135,7 +136,8 @@ void addSpeechCommands(CLI::App& app) {
   animate_command->add_option("--emotion-model", animate->out.emotion_model,
                               "Emotion model whose expressions --emotion names")
       ->capture_default_str();
-  animate_command->add_option("--fps", animate->out.fps, "Frames per second")->check(CLI::Range(1.0, 1000.0));
+  animate_command->add_option("--fps", animate->out.fps, "Frames per second")
+      ->check(finiteNumber(1.0, 1000.0));
   animate_command->callback([animate] {
     const speech::SpeechAssets assets = speech::loadShippedSpeechAssets();
     const speech::ExpressionInput expression =
@@ -173,18 +175,18 @@ void addSpeechCommands(CLI::App& app) {
       ->required();
   train_command->add_option("-o,--output", train->output, "Output model JSON")->required();
   train_command->add_option("--variance", train->variance, "Keep the fewest components explaining this share")
-      ->check(CLI::Range(0.5, 1.0));
+      ->check(finiteNumber(0.5, 1.0));
   train_command->add_option("--max-components", train->max_components, "At most this many components")
       ->check(CLI::Range(1, speech::kMaxComponents));
   train_command->add_option("--fps", train->fps, "Sampling rate of text corpora, frames per second")
-      ->check(CLI::Range(1.0, 1000.0));
+      ->check(finiteNumber(1.0, 1000.0));
   train_command->callback([train] {
     std::vector<double> rows;
     std::vector<std::string> sources;
     std::unique_ptr<speech::EspeakEngine> espeak;
     for (const std::filesystem::path file : train->files) {
       if (file.extension() == ".fap") {
-        const face::FapSequence sequence = face::readFapFile(file);
+        const face::FapSequence sequence = readFapFileWarning(file);
         std::vector<face::FapValues> frames;
         for (const auto& frame : sequence.frames) frames.push_back(frame.values);
         speech::appendFapFrames(frames, rows);

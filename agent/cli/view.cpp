@@ -394,7 +394,7 @@ void addViewCommand(CLI::App& app) {
       "{up} {down} press keys; {wait:S} waits S seconds; {{ is a {");
   view->add_option("--max-seconds", options->max_seconds,
                    "Quit after this many seconds on the playback clock (0: never)")
-      ->check(CLI::Range(0.0, 86400.0));
+      ->check(finiteNumber(0.0, 86400.0));
   view->add_option("--screenshot", options->screenshot,
                    "Write the last frame drawn to this PNG when quitting");
   view->footer(
