@@ -33,7 +33,10 @@ scenes:
           - goto: result
       - input: ".+"
         do:
-          - say: "It is four. [sadness 0.3]"
+          # An appraisal event rather than an emotion mark: every emotion model appraises it (OCC
+          # as distress, Ekman as sadness), where a mark must name an emotion of the model in use.
+          - event: {name: user_wrong, values: {desirability: -0.3}}
+          - say: "It is four."
           - goto: result
   result:
     on_enter:

@@ -45,7 +45,9 @@ scenes:
   farewell:
     on_enter:
       - event: {name: goodbye, values: {desirability: -0.2}}
-      - expression: {name: sadness, intensity: 0.3, duration: 2}
+      # A parting smile: expressions and marks name an emotion of both default models (OCC for
+      # mien serve, Ekman for mien script run): joy, anger or fear.
+      - expression: {name: joy, intensity: 0.3, duration: 2}
       - say: "Goodbye, {visitor}! [nod] Have a lovely day."
       - wait: 1.5
       - goto: lobby

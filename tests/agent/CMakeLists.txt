@@ -16,6 +16,11 @@ if(TARGET agent_say_test)
   set_tests_properties(agent_say_test PROPERTIES ENVIRONMENT "${mien_test_environment};ASAN_OPTIONS=detect_leaks=0")
 endif()
 mien_test(agent_session_test agent SOURCES session_test.cpp LIBS mien::agent_serve)
+# Every shipped config loads (through `mien config check`), scripts with the default emotion models.
+mien_test(agent_shipped_configs_test agent SOURCES shipped_configs_test.cpp LIBS mien::agent_serve)
+if(TARGET agent_shipped_configs_test)
+  add_dependencies(agent_shipped_configs_test mien)
+endif()
 # End to end over loopback with websocketpp clients; C++17 like agent/serve/ws_transport.cpp.
 find_package(websocketpp CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)

@@ -143,7 +143,7 @@ TEST(Script, ReceptionistRunsAsDocumented) {
   EXPECT_EQ(runner.scene(), "farewell");
   ASSERT_EQ(host.log.size(), 3u);
   EXPECT_EQ(host.log[0], "event goodbye desirability=-0.2");
-  EXPECT_EQ(host.log[1], "expression sadness 0.3");
+  EXPECT_EQ(host.log[1], "expression joy 0.3");
   EXPECT_EQ(host.log[2], "say Goodbye, friend! Have a lovely day.");
   runner.advance(2.0);  // the utterance
   EXPECT_EQ(runner.scene(), "farewell");
