@@ -1,5 +1,7 @@
 #include "config/schema.h"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -233,12 +235,60 @@ void rejectDuplicateKeys(const YAML::Node& root, std::string_view source) {
   }
 }
 
+// Counts yaml-cpp's parse events and stops a parse that emits more than a text of its size can
+// hold: yaml-cpp 0.7 loops forever, emitting nulls, on a ',' outside [ ] and { } (",", "- a\n,").
+class EventBudget : public YAML::EventHandler {
+ public:
+  struct Exhausted {
+    YAML::Mark mark;
+  };
+  explicit EventBudget(std::size_t text_size) : left_(4 * text_size + 16) {}
+
+  void OnDocumentStart(const YAML::Mark& mark) override { spend(mark); }
+  void OnDocumentEnd() override { spend(last_); }
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { spend(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { spend(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override {
+    spend(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    spend(mark);
+  }
+  void OnSequenceEnd() override { spend(last_); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    spend(mark);
+  }
+  void OnMapEnd() override { spend(last_); }
+
+ private:
+  void spend(const YAML::Mark& mark) {
+    last_ = mark;
+    if (left_-- == 0) throw Exhausted{mark};
+  }
+  std::size_t left_;
+  YAML::Mark last_ = YAML::Mark::null_mark();
+};
+
 }  // namespace
 
 YAML::Node parseYaml(std::string_view text, std::string_view source) {
   std::vector<YAML::Node> documents;
   try {
+    {
+      std::istringstream stream{std::string(text)};
+      YAML::Parser parser(stream);
+      EventBudget budget(text.size());
+      while (parser.HandleNextDocument(budget)) {
+      }
+    }
     documents = YAML::LoadAll(std::string(text));
+  } catch (const EventBudget::Exhausted& exhausted) {
+    const std::string message = errorText(kWhere, "invalid YAML", "well-formed YAML",
+                                          "a parse that does not end (a ',' outside [ ] and { }?)");
+    if (exhausted.mark.is_null()) throw InputError(std::string(source) + ": " + message);
+    throw InputError(placeText(source, exhausted.mark.line + 1, exhausted.mark.column + 1, message));
   } catch (const YAML::Exception& error) {
     const std::string message = errorText(kWhere, "invalid YAML", "well-formed YAML", error.msg);
     if (error.mark.is_null()) throw InputError(std::string(source) + ": " + message);

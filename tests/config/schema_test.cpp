@@ -141,6 +141,14 @@ TEST(SchemaErrors, RangeChoiceRequiredAndCrossFieldChecks) {
             "model.yaml:2:15: config::load(): dimensions[0], expected unique keys but got a second \"name\" "
             "(the first "
             "at line 2)");
+  // yaml-cpp 0.7 parses these forever; the fuzzer found the first.
+  for (const char* endless : {",", "\"a\",", "- a\n,"}) {
+    EXPECT_NE(loadError(endless).find(
+                  "config::load(): invalid YAML, expected well-formed YAML but got a parse that "
+                  "does not end (a ',' outside [ ] and { }?)"),
+              std::string::npos)
+        << endless << ": " << loadError(endless);
+  }
   EXPECT_EQ(loadError("title: x\n---\ntitle: y\n"),
             "model.yaml:3:1: config::load(): a second YAML document, expected one document but got another "
             "after ---");
