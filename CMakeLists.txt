@@ -23,6 +23,7 @@ option(MIEN_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(MIEN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MIEN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MIEN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MIEN_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; docs/fuzzing.md)" OFF)
 set(MIEN_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Third-party test data (crystal-ttvs, xface, candide3 ...); tests that need it skip when it is absent")
 
@@ -43,6 +44,13 @@ if(MIEN_SANITIZE)
   target_compile_options(mien_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                 -fno-sanitize-recover=undefined)
   target_link_options(mien_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(MIEN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MIEN_FUZZ needs clang (libFuzzer): use the fuzz preset")
+  endif()
+  # Coverage for libFuzzer in every library; the targets link -fsanitize=fuzzer themselves.
+  target_compile_options(mien_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
 # mien_module(NAME SOURCES... [LIBS ...]): one static library per module, aliased mien::NAME.
@@ -65,4 +73,7 @@ add_subdirectory(agent)
 if(MIEN_BUILD_TESTS OR MIEN_BUILD_BENCHMARKS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(MIEN_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
