@@ -1,8 +1,11 @@
 #include "config/schema.h"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace mien::config {
@@ -187,14 +190,108 @@ void Schema::checkChoice(const YAML::Node& node, const std::string& path, const 
   fail(node, path, "one of " + joinNames(options.choices), quote(value));
 }
 
+namespace {
+
+// Rejects a mapping that repeats a key (YAML 1.2 section 3.2.1.1: keys are unique; yaml-cpp keeps
+// both and finds the first). Walks with its own stack, so that deep documents do not recurse.
+void rejectDuplicateKeys(const YAML::Node& root, std::string_view source) {
+  std::vector<std::pair<YAML::Node, std::string>> pending{{root, ""}};
+  while (!pending.empty()) {
+    const auto [node, path] = pending.back();
+    pending.pop_back();
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i)
+        pending.emplace_back(node[i], path + "[" + std::to_string(i) + "]");
+    } else if (node.IsMap()) {
+      std::map<std::string, YAML::Mark> seen;
+      for (const auto& pair : node) {
+        const std::string key = pair.first.IsScalar() ? pair.first.Scalar() : "";
+        const std::string key_path = path.empty() ? key : path + "." + key;
+        if (pair.first.IsScalar()) {
+          const auto [first, inserted] = seen.emplace(key, pair.first.Mark());
+          if (!inserted) {
+            const YAML::Mark mark = pair.first.Mark();
+            throw InputError(placeText(source, mark.line + 1, mark.column + 1,
+                                       errorText(kWhere, path.empty() ? "the document" : path, "unique keys",
+                                                 "a second " + quote(key) + " (the first at line " +
+                                                     std::to_string(first->second.line + 1) + ")")));
+          }
+        }
+        pending.emplace_back(pair.second, key_path);
+      }
+    }
+  }
+}
+
+// Counts yaml-cpp's parse events and stops a parse that emits more than a text of its size can
+// hold: yaml-cpp 0.7 loops forever, emitting nulls, on a ',' outside [ ] and { } (",", "- a\n,").
+class EventBudget : public YAML::EventHandler {
+ public:
+  struct Exhausted {
+    YAML::Mark mark;
+  };
+  explicit EventBudget(std::size_t text_size) : left_(4 * text_size + 16) {}
+
+  void OnDocumentStart(const YAML::Mark& mark) override { spend(mark); }
+  void OnDocumentEnd() override { spend(last_); }
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { spend(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { spend(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override {
+    spend(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    spend(mark);
+  }
+  void OnSequenceEnd() override { spend(last_); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    spend(mark);
+  }
+  void OnMapEnd() override { spend(last_); }
+
+ private:
+  void spend(const YAML::Mark& mark) {
+    last_ = mark;
+    if (left_-- == 0) throw Exhausted{mark};
+  }
+  std::size_t left_;
+  YAML::Mark last_ = YAML::Mark::null_mark();
+};
+
+}  // namespace
+
 YAML::Node parseYaml(std::string_view text, std::string_view source) {
+  std::vector<YAML::Node> documents;
   try {
-    return YAML::Load(std::string(text));
+    {
+      std::istringstream stream{std::string(text)};
+      YAML::Parser parser(stream);
+      EventBudget budget(text.size());
+      while (parser.HandleNextDocument(budget)) {
+      }
+    }
+    documents = YAML::LoadAll(std::string(text));
+  } catch (const EventBudget::Exhausted& exhausted) {
+    const std::string message = errorText(kWhere, "invalid YAML", "well-formed YAML",
+                                          "a parse that does not end (a ',' outside [ ] and { }?)");
+    if (exhausted.mark.is_null()) throw InputError(std::string(source) + ": " + message);
+    throw InputError(placeText(source, exhausted.mark.line + 1, exhausted.mark.column + 1, message));
   } catch (const YAML::Exception& error) {
     const std::string message = errorText(kWhere, "invalid YAML", "well-formed YAML", error.msg);
     if (error.mark.is_null()) throw InputError(std::string(source) + ": " + message);
     throw InputError(placeText(source, error.mark.line + 1, error.mark.column + 1, message));
   }
+  if (documents.size() > 1) {
+    const YAML::Mark mark = documents[1].Mark();
+    const std::string message =
+        errorText(kWhere, "a second YAML document", "one document", "another after ---");
+    throw InputError(mark.is_null() ? std::string(source) + ": " + message
+                                    : placeText(source, mark.line + 1, mark.column + 1, message));
+  }
+  if (documents.empty()) return YAML::Node();
+  rejectDuplicateKeys(documents[0], source);
+  return documents[0];
 }
 
 std::string readFile(const std::filesystem::path& file, std::string_view where) {

@@ -198,7 +198,7 @@ void addFacePose(CLI::App& face) {
   auto* frame_option = pose->add_option("--frame", options->frame,
                                         "... at this frame (0-based; default 0; without it, "
                                         "motion_kept_frames gives every frame's motion kept)");
-  frame_option->needs(file);
+  frame_option->needs(file)->check(wholeNumber(0, face::kMaxFapFrames - 1));
   fap->excludes(file);
   pose->add_option("--obj", options->obj, "Write the posed geometry as OBJ (one object per sub-mesh, original order)");
   pose->add_option("--fdp-json", options->fdp_json, "Write the posed feature points as JSON {\"2.1\": [x, y, z], ...}");
@@ -213,7 +213,7 @@ void addFacePose(CLI::App& face) {
       values[static_cast<std::size_t>(number - 1)] = value;
     }
     if (!options->fap_file.empty()) {
-      sequence = face::readFapFile(options->fap_file);
+      sequence = readFapFileWarning(options->fap_file);
       const int frames = static_cast<int>(sequence.frames.size());
       if (options->frame < 0 || options->frame >= frames) {
         throw InputError(errorText("agent::face pose", "--frame of " + options->fap_file,

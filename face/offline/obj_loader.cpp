@@ -3,6 +3,7 @@
 // needs only the surface.
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <fstream>
 
 #include "config/error.h"
@@ -82,6 +83,7 @@ FaceModel parseObj(const std::filesystem::path& file, std::vector<glm::vec3>& al
         const std::string_view t = tokens[k + 1];
         const auto result = std::from_chars(t.data(), t.data() + t.size(), p[k]);
         if (result.ec != std::errc() || result.ptr != t.data() + t.size()) fail(file, number, "vertex coordinate", "a number", quote(t));
+        if (!std::isfinite(p[k])) fail(file, number, "vertex coordinate", "a finite number", quote(t));
       }
       positions.push_back(p);
     } else if (kind == "o" || kind == "g") {

@@ -18,6 +18,11 @@ if(TARGET agent_say_test)
 endif()
 mien_test(agent_session_test agent SOURCES session_test.cpp LIBS mien::agent_serve)
 mien_test(agent_static_site_test agent SOURCES static_site_test.cpp LIBS mien::agent_serve)
+# Every shipped config loads (through `mien config check`), scripts with the default emotion models.
+mien_test(agent_shipped_configs_test agent SOURCES shipped_configs_test.cpp LIBS mien::agent_serve)
+if(TARGET agent_shipped_configs_test)
+  add_dependencies(agent_shipped_configs_test mien)
+endif()
 # End to end over loopback with websocketpp clients; C++17 like agent/serve/ws_transport.cpp.
 find_package(websocketpp CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)

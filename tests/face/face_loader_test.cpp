@@ -3,11 +3,13 @@
 #include "face/offline/face_loader.h"
 
 #include <gtest/gtest.h>
+#include <gmock/gmock.h>
 #include <tiny_gltf.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "config/error.h"
 #include "face/offline/vrml.h"
@@ -146,6 +148,15 @@ TEST(ObjLoader, PositionOnlyFileIsAnotherPose) {
       "face::offline::readObjPose(): pose " + pose.string() +
           " of model pose_base, expected a model read from an OBJ file (its vertex order) but got a model of "
           "another format");
+TEST(ObjLoader, NonFiniteVerticesAreRejected) {
+  const fs::path bad = scratch("nonfinite.obj");
+  for (const char* coordinate : {"nan", "inf", "-inf", "1e39"}) {
+    writeText(bad, std::string("v 0 0 0\nv 1 ") + coordinate + " 0\nv 0 1 0\nf 1 2 3\n");
+    const std::string expected = std::string(coordinate) == "1e39" ? "a number" : "a finite number";
+    EXPECT_EQ(inputError([&] { readObj(bad); }),
+              bad.string() + ":2: face::offline::readObj(): vertex coordinate, expected " + expected +
+                  " but got \"" + coordinate + "\"");
+  }
 }
 
 TEST(ObjLoader, DegenerateAndNonManifoldGeometryIsSurvived) {
@@ -237,6 +248,40 @@ TEST(Vrml, ErrorsCarryLineNumbers) {
   EXPECT_EQ(warnings[0], "t.wrl:3: mesh t.wrl_0: 1 polygons of fewer than 3 vertices skipped");
 }
 
+TEST(Vrml, HostileFilesAreRejectedWithTheirLine) {
+  std::vector<std::string> warnings;
+  const auto error = [&](const std::string& text) {
+    return inputError([&] { parseVrml(text, "t.wrl", warnings); });
+  };
+  const std::string face_set = "Shape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0, 1 0 0, 0 1 0] }"
+                               " coordIndex [0 1 2 -1] } }";
+  std::string nested = "#VRML V2.0 utf8\n";
+  for (int i = 0; i < 100000; ++i) nested += "Transform { children [\n";
+  EXPECT_EQ(error(nested), "t.wrl:258: face::offline::readVrml(): nesting, expected nodes at most 256 deep but got a deeper node \"Transform\"");
+  EXPECT_EQ(error("#VRML V2.0 utf8\nDEF A Transform { children [\n USE A ] }\n"),
+            "t.wrl:3: face::offline::readVrml(): USE A, expected a node DEF'd outside the one being defined but got a USE "
+            "inside its own DEF (a cycle)");
+  // Each DEF uses the last one twice: 2^40 visits when walked.
+  std::string doubling = "#VRML V2.0 utf8\nDEF N0 Group { }\n";
+  for (int i = 1; i <= 40; ++i) {
+    doubling += "DEF N" + std::to_string(i) + " Group { children [USE N" + std::to_string(i - 1) + " USE N" +
+                std::to_string(i - 1) + "] }\n";
+  }
+  EXPECT_THAT(error(doubling), testing::HasSubstr("readVrml(): scene size, expected at most 1000000 nodes visited"));
+  EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [0 nan 0, 1 0 0, 0 1 0] }"
+                  " coordIndex [0 1 2 -1] } }"),
+            "t.wrl:2: face::offline::readVrml(): number, expected a finite number but got \"nan\"");
+  EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [0 -inf 0] } coordIndex [] } }"),
+            "t.wrl:2: face::offline::readVrml(): number, expected a finite number but got \"-inf\"");
+  EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [1e999 0 0] } coordIndex [] } }"),
+            "t.wrl:2: face::offline::readVrml(): number, expected a finite number but got \"1e999\"");
+  EXPECT_EQ(error("#VRML V2.0 utf8\nTransform { scale 1e39 1e39 1e39 children [\n" + face_set + " ] }"),
+            "t.wrl:3: face::offline::readVrml(): point 0 of t.wrl_0, expected finite coordinates after the transforms but got "
+            "an overflow to infinity or NaN");
+  // A DEF used after it closes is fine, and so is the same name redefined inside itself.
+  EXPECT_EQ(parseVrml("#VRML V2.0 utf8\nDEF S " + face_set + "\nTransform { children [USE S] }", "t.wrl", warnings).size(), 2u);
+}
+
 TEST(XfaceLoader, TinyPackageByHand) {
   std::vector<std::string> warnings;
   const FaceModel model = loadFaceModel(testData("face/tiny.fdp").string(), &warnings);
@@ -288,6 +333,14 @@ TEST(XfaceLoader, ErrorsNameFileAndLine) {
             where + ":3: face::offline::readXfacePackage(): XML, expected well-formed XML but got XML_ERROR_MISMATCHED_ELEMENT");
   EXPECT_EQ(error("MNS0=\"2.048\"", "MNS0=\"two\""),
             where + ":6: face::offline::readXfacePackage(): <fapu> attribute MNS0, expected a number but got \"two\"");
+  EXPECT_EQ(error("MNS0=\"2.048\"", "MNS0=\"inf\""),
+            where +
+                ":6: face::offline::readXfacePackage(): <fapu> attribute MNS0, expected a finite number but "
+                "got \"inf\"");
+  EXPECT_EQ(error("MNS0=\"2.048\"", "MNS0=\"1e39\""),
+            where +
+                ":6: face::offline::readXfacePackage(): <fapu> attribute MNS0, expected a finite number but "
+                "got \"1e39\"");
   EXPECT_EQ(inputError([] { loadFaceModel("/nonexistent/face.fdp"); }),
             "face::offline::loadFaceModel(): cannot read model /nonexistent/face.fdp, expected \"default\" or a readable .gltf, "
             ".glb, .obj, .fdp, .wrl or .wfm file but got no such file");
@@ -353,6 +406,92 @@ TEST(GltfLoader, NodeTransformAndPlainIndexSidecar) {
   EXPECT_TRUE(broken.starts_with(scratch("broken.glb").string() +
                                  ": face::offline::readGltf(): glTF, expected a valid glTF 2.0 file but got "))
       << broken;
+}
+
+// The InputError text of reading a one-triangle glTF (h.gltf + h.bin, 36 bytes of positions) whose
+// JSON text has `from` replaced by `to`, or "" when it loads.
+std::string hostileGltfError(std::string_view from, std::string_view to,
+                             const std::vector<float>& xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0}) {
+  std::ofstream(scratch("h.bin"), std::ios::binary).write(reinterpret_cast<const char*>(xyz.data()), 36);
+  std::string json =
+      R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}], "buffers": [{"uri": "h.bin", "byteLength": 36}],
+ "bufferViews": [{"buffer": 0, "byteLength": 36}],
+ "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}]})";
+  const std::size_t at = json.find(from);
+  if (at == std::string::npos) return "no " + std::string(from) + " in the test file";
+  writeText(scratch("h.gltf"), json.replace(at, from.size(), to));
+  return inputError([] { readGltf(scratch("h.gltf")); });
+}
+
+TEST(GltfLoader, HostileFilesAreRejected) {
+  const std::string where = scratch("h.gltf").string() + ": face::offline::readGltf(): ";
+  EXPECT_EQ(hostileGltfError("", ""), "");
+  EXPECT_EQ(
+      hostileGltfError(R"("count": 3)", R"("count": 6148914691236517206)"),
+      where +
+          "meshes[0].primitives[0].POSITION, expected count 6148914691236517206 elements from byteOffset 0 "
+          "within the 36 bytes of bufferViews[0] but got an accessor past the end");
+  EXPECT_EQ(
+      hostileGltfError(R"("count": 3)", R"("count": 3, "byteOffset": 18446744073709551600)"),
+      where +
+          "meshes[0].primitives[0].POSITION, expected count 3 elements from byteOffset 18446744073709551600 "
+          "within the 36 bytes of bufferViews[0] but got an accessor past the end");
+  EXPECT_EQ(
+      hostileGltfError(R"("count": 3)", R"("count": 4)"),
+      where +
+          "meshes[0].primitives[0].POSITION, expected count 4 elements from byteOffset 0 within the 36 bytes "
+          "of bufferViews[0] but got an accessor past the end");
+  EXPECT_EQ(hostileGltfError(R"("buffer": 0, "byteLength": 36)", R"("buffer": 0, "byteLength": 48)"),
+            where +
+                "bufferViews[0], expected byteOffset + byteLength within the 36 bytes of its buffer but got "
+                "0 + 48");
+  EXPECT_EQ(hostileGltfError(R"("scene": 0)", R"("scene": 3)"),
+            where + "scene, expected a scene index below 1 but got 3");
+  EXPECT_EQ(hostileGltfError(
+                R"("nodes": [{"mesh": 0}])",
+                R"("nodes": [{"mesh": 0, "matrix": [1e39, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}])"),
+            where +
+                "nodes[0].matrix, expected finite single-precision numbers but got a number beyond 3.4e38, "
+                "NaN or infinity");
+  EXPECT_EQ(hostileGltfError(R"("nodes": [{"mesh": 0}])",
+                             R"("nodes": [{"mesh": 0, "children": [1, 1]}, {"mesh": 0}])"),
+            where + "nodes, expected a node tree (each node with one parent) but got node 1 reached twice");
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  EXPECT_EQ(hostileGltfError("", "", {0, 0, 0, 1, nan, 0, 0, 1, 0}),
+            where +
+                "meshes[0].primitives[0].POSITION[1], expected finite coordinates (after the node "
+                "transforms) but got NaN or infinity");
+  EXPECT_EQ(hostileGltfError("", "", {0, 0, 0, 1, 0, 0, 0, -inf, 0}),
+            where +
+                "meshes[0].primitives[0].POSITION[2], expected finite coordinates (after the node "
+                "transforms) but got NaN or infinity");
+  std::string deep = R"("extras": )";
+  for (int i = 0; i < 100000; ++i) deep += '[';
+  for (int i = 0; i < 100000; ++i) deep += ']';
+  EXPECT_EQ(hostileGltfError(R"("mesh": 0)", R"("mesh": 0, )" + deep),
+            where + "JSON nesting, expected arrays and objects at most 64 deep but got deeper");
+  // Brackets inside strings do not count.
+  EXPECT_EQ(
+      hostileGltfError(
+          R"("mesh": 0)",
+          R"("mesh": 0, "name": "[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[")"),
+      "");
+
+  // GLB: version 1, and a JSON chunk whose length runs past the file.
+  const auto glb = [](std::uint32_t version, std::uint32_t json_length) {
+    std::string bytes = "glTF";
+    for (std::uint32_t word : {version, 28u, json_length, 0x4E4F534Au}) {
+      for (int k = 0; k < 4; ++k) bytes += static_cast<char>(word >> (8 * k) & 0xff);
+    }
+    writeText(scratch("h.glb"), bytes + "{}      ");
+    return inputError([] { readGltf(scratch("h.glb")); });
+  };
+  const std::string glb_where = scratch("h.glb").string() + ": face::offline::readGltf(): ";
+  EXPECT_EQ(glb(1, 8), glb_where + "GLB header version, expected 2 but got 1");
+  EXPECT_EQ(
+      glb(2, 4000000000u),
+      glb_where + "GLB JSON chunk length, expected at most the 8 bytes after the header but got 4000000000");
 }
 
 TEST(RoleGuess, FromNames) {
