@@ -1,6 +1,5 @@
 // `mien serve`: the WebSocket / JSON-lines server for chatbot front-ends (agent/docs/protocol.md);
 // registers the serve config kind.
-#include <csignal>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -72,15 +71,8 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
     Server server(config, &services);
     const std::uint16_t port = server.listen();
     std::cout << nlohmann::json{{"listening", config.host + ":" + std::to_string(port)}}.dump() << std::endl;
-    static Server* running = nullptr;
-    running = &server;
-    const auto stop = [](int) {
-      if (running) running->stop();
-    };
-    std::signal(SIGINT, stop);
-    std::signal(SIGTERM, stop);
+    const serve::StopOnSignals signals(server);
     server.run();
-    running = nullptr;
   });
 }
 

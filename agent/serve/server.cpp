@@ -3,7 +3,10 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <condition_variable>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <filesystem>
@@ -14,6 +17,10 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+
+#include <fcntl.h>
+#include <time.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -41,7 +48,27 @@ struct Client {
   bool dropped = false;  // missed a frame: send an I frame when it catches up
   int ahead = 0;         // frames sent early (speech start): skip that many ticks
   std::int64_t ticks = 0;
+  bool closing = false;  // closed for a call over max_step_cpu: no more calls into it
 };
+
+std::int64_t steadyNanoseconds() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// CPU time of the calling thread (seconds): what a call costs, whatever else the machine runs.
+double threadCpuSeconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+std::string millisecondsText(double seconds) {
+  char buffer[32];
+  const int n = std::snprintf(buffer, sizeof buffer, "%.1f ms", 1e3 * seconds);
+  return std::string(buffer, static_cast<std::size_t>(std::max(n, 0)));
+}
 
 // Where a worker thread's speech results go: the transport's loop, while the server lives.
 struct Mailbox {
@@ -110,6 +137,37 @@ struct Server::Impl {
   std::shared_ptr<const Script> running;  // the last script that also fits the emotion model
   std::int64_t ticks = 0;
   std::string script_error;  // the last reload error reported
+  // For run()'s watchdog thread: the session a call on the loop is in and since when (steady
+  // clock, ns; 0: no call), and when stop() was first asked for (0: not yet).
+  std::atomic<std::uint64_t> busy_session{0};
+  std::atomic<std::int64_t> busy_since{0};
+  std::atomic<std::int64_t> stop_asked{0};
+  std::atomic<std::uint64_t> slow_closed{0};
+
+  // Runs one call into `client`'s session on the loop thread, timed on the thread's CPU clock.
+  // A call over max_step_cpu closes the session (an error message, then 1011): each session
+  // delays the others' frames by at most one such call. Returns false when it closed it.
+  template <class Call>
+  bool guarded(WsTransport::Id id, Client& client, Call&& call) {
+    busy_session = client.session->id();
+    busy_since = steadyNanoseconds();
+    const double cpu_begin = threadCpuSeconds();
+    call();
+    const double cpu = threadCpuSeconds() - cpu_begin;
+    busy_since = 0;
+    if (cpu <= config.max_step_cpu) return true;
+    client.closing = true;
+    ++slow_closed;
+    const std::string text =
+        errorText("agent::Server", "session " + std::to_string(client.session->id()) + " call",
+                  "at most " + millisecondsText(config.max_step_cpu) + " of CPU",
+                  millisecondsText(cpu) + "; session closed");
+    std::cerr << "mien serve: " << text << "\n";
+    client.session->outbox().clear();
+    transport->sendText(id, nlohmann::ordered_json{{"type", "error"}, {"error", text}}.dump());
+    transport->close(id, 1011, "session too slow");
+    return false;
+  }
 
   // Four times a second: a changed script goes to every session; a bad edit is reported once
   // and the running script carries on.
@@ -193,11 +251,15 @@ struct Server::Impl {
     if (found_session == by_session.end()) return;  // gone
     const WsTransport::Id id = found_session->second;
     Client& client = clients.at(id);
-    if (client.session->startSpeech(std::move(result))) {
-      // The first speech frame and audio leave now, not at the next tick: one frame early.
-      step(id, client);
-      ++client.ahead;
-    }
+    if (client.closing) return;
+    bool started = false;
+    if (!guarded(id, client, [&] {
+          started = client.session->startSpeech(std::move(result));
+          // The first speech frame and audio leave now, not at the next tick: one frame early.
+          if (started) step(id, client);
+        }))
+      return;
+    if (started) ++client.ahead;
     flush(id, client);
   }
 
@@ -250,7 +312,7 @@ struct Server::Impl {
 
   void message(WsTransport::Id id, const std::string& payload, bool binary) {
     const auto found = clients.find(id);
-    if (found == clients.end()) return;
+    if (found == clients.end() || found->second.closing) return;
     Client& client = found->second;
     const auto now = std::chrono::steady_clock::now();
     const double rate = config.max_messages_per_second;
@@ -272,7 +334,7 @@ struct Server::Impl {
                   .dump();
     } else {
       client.tokens -= 1.0;
-      reply = client.session->handle(payload);
+      if (!guarded(id, client, [&] { reply = client.session->handle(payload); })) return;
     }
     transport->sendText(id, reply);
     flush(id, client);
@@ -290,6 +352,7 @@ struct Server::Impl {
   void tick() {
     pollScript();
     for (auto& [id, client] : clients) {
+      if (client.closing) continue;
       ++client.ticks;
       if (snapshot_frames > 0 &&
           (client.ticks + static_cast<std::int64_t>(client.session->id())) % snapshot_frames == 0)
@@ -298,8 +361,34 @@ struct Server::Impl {
         --client.ahead;
         continue;
       }
-      step(id, client);
-      flush(id, client);
+      if (guarded(id, client, [&] { step(id, client); })) flush(id, client);
+    }
+  }
+
+  // run()'s watchdog: the process exits (code 1) when stop() has waited stop_grace seconds
+  // for the loop, or one call into a session has held the loop for stall_limit seconds.
+  void watch(const std::int64_t now) const {
+    const std::int64_t since = busy_since;
+    const std::string busy = since == 0
+                                 ? "no session call running"
+                                 : "session " + std::to_string(busy_session.load()) + " in one call for " +
+                                       millisecondsText(1e-9 * static_cast<double>(now - since));
+    const std::int64_t asked = stop_asked;
+    if (asked != 0 && now - asked > static_cast<std::int64_t>(1e9 * config.stop_grace)) {
+      std::cerr << "mien serve: "
+                << errorText("agent::Server::stop", "server loop",
+                             "it to stop within " + millisecondsText(config.stop_grace), busy + "; exiting")
+                << std::endl;
+      std::_Exit(1);
+    }
+    if (config.stall_limit > 0.0 && since != 0 &&
+        now - since > static_cast<std::int64_t>(1e9 * config.stall_limit)) {
+      std::cerr << "mien serve: "
+                << errorText("agent::Server::run", "server loop",
+                             "no session call longer than " + millisecondsText(config.stall_limit),
+                             busy + "; exiting")
+                << std::endl;
+      std::_Exit(1);
     }
   }
 };
@@ -374,9 +463,28 @@ std::uint16_t Server::listen() {
 }
 
 void Server::run() {
+  struct Watchdog {
+    std::mutex mutex;
+    std::condition_variable wake;
+    bool done = false;
+  } watchdog;
+  const Impl& impl = *impl_;
+  std::thread watcher([&watchdog, &impl] {
+    std::unique_lock lock(watchdog.mutex);
+    while (!watchdog.wake.wait_for(lock, std::chrono::milliseconds(50), [&] { return watchdog.done; }))
+      impl.watch(steadyNanoseconds());
+  });
   impl_->transport->run();
+  {
+    const std::lock_guard lock(watchdog.mutex);
+    watchdog.done = true;
+  }
+  watchdog.wake.notify_one();
+  watcher.join();
 }
 void Server::stop() {
+  std::int64_t none = 0;
+  impl_->stop_asked.compare_exchange_strong(none, steadyNanoseconds());
   impl_->transport->stop();
 }
 std::size_t Server::sessionCount() const {
@@ -384,6 +492,56 @@ std::size_t Server::sessionCount() const {
 }
 std::uint64_t Server::framesDropped() const {
   return impl_->dropped;
+}
+std::uint64_t Server::sessionsClosedSlow() const {
+  return impl_->slow_closed;
+}
+
+// --- signals ------------------------------------------------------------------------------------
+
+namespace {
+int signal_pipe[2] = {-1, -1};  // written by the handler, read by StopOnSignals' thread
+
+extern "C" void writeSignalByte(int signal_number) {
+  const int saved = errno;
+  const char byte = static_cast<char>(signal_number);
+  [[maybe_unused]] const ssize_t written = ::write(signal_pipe[1], &byte, 1);
+  errno = saved;
+}
+}  // namespace
+
+StopOnSignals::StopOnSignals(Server& server) {
+  if (::pipe(signal_pipe) != 0) {
+    throw RuntimeError(
+        errorText("agent::StopOnSignals", "cannot create a pipe", "a free descriptor", std::strerror(errno)));
+  }
+  ::fcntl(signal_pipe[1], F_SETFL, O_NONBLOCK);  // a full pipe drops a byte, never blocks a handler
+  reader_ = std::thread([&server] {
+    char byte = 0;
+    while (true) {
+      const ssize_t got = ::read(signal_pipe[0], &byte, 1);
+      if (got < 0 && errno == EINTR) continue;
+      if (got != 1 || byte == 0) return;  // closed, or the destructor's 0
+      server.stop();
+    }
+  });
+  struct sigaction action {};
+  action.sa_handler = writeSignalByte;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &action, &previous_[0]);
+  sigaction(SIGTERM, &action, &previous_[1]);
+}
+
+StopOnSignals::~StopOnSignals() {
+  sigaction(SIGINT, &previous_[0], nullptr);
+  sigaction(SIGTERM, &previous_[1], nullptr);
+  const char stop = 0;
+  [[maybe_unused]] const ssize_t written = ::write(signal_pipe[1], &stop, 1);
+  reader_.join();
+  ::close(signal_pipe[0]);
+  ::close(signal_pipe[1]);
+  signal_pipe[0] = signal_pipe[1] = -1;
 }
 
 // --- stdin/stdout -------------------------------------------------------------------------------

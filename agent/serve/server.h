@@ -17,13 +17,23 @@
 // without a snapshot, 409 while it is connected).
 // With config.script, every session runs that dialogue script; the file is checked four times a
 // second and a changed one that loads and fits the emotion model replaces it in every session.
+//
+// No client can freeze the server: every call into a session (a message, a frame, a speech
+// start) runs on the loop thread timed by that thread's CPU clock, and a session whose call takes
+// more than max_step_cpu is sent an error and closed (1011), so each session delays the others'
+// frames by at most one such call. The script runner bounds a call's work on its side
+// (agent/script.h). Should one call still never return, run()'s watchdog ends the process (code 1,
+// a message naming the session) after stall_limit seconds, or stop_grace seconds after stop():
+// SIGINT and SIGTERM always stop `mien serve` (StopOnSignals).
 #pragma once
 
+#include <csignal>
 #include <cstdint>
 #include <filesystem>
-#include <string>
 #include <iosfwd>
 #include <memory>
+#include <string>
+#include <thread>
 
 #include "agent/serve/session.h"
 
@@ -39,16 +49,33 @@ class Server {
 
   // Binds and listens. Returns the port (useful with port 0). Throws RuntimeError when it cannot bind.
   std::uint16_t listen();
-  // Serves until stop(). Call from one thread.
+  // Serves until stop(). Call from one thread. Ends the process with code 1 (a message on stderr)
+  // when a call into a session holds the loop past stall_limit, or the loop is still busy
+  // stop_grace seconds after stop().
   void run();
-  // Thread-safe: makes run() return soon.
+  // Thread-safe (not from a signal handler: see StopOnSignals): makes run() return soon.
   void stop();
   std::size_t sessionCount() const;
-  std::uint64_t framesDropped() const;  // frames skipped for slow clients, in total
+  std::uint64_t framesDropped() const;       // frames skipped for slow clients, in total
+  std::uint64_t sessionsClosedSlow() const;  // sessions closed for a call over max_step_cpu
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+// While it lives, SIGINT and SIGTERM call server.stop(). The handler only writes one byte to a
+// pipe (async-signal-safe); a thread of its own reads it and stops the server. One at a time.
+class StopOnSignals {
+ public:
+  explicit StopOnSignals(Server& server);  // throws RuntimeError without a pipe
+  ~StopOnSignals();
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+
+ private:
+  std::thread reader_;
+  struct sigaction previous_[2]{};
 };
 
 // True for 127.0.0.0/8, ::1 and "localhost".

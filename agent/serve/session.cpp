@@ -161,6 +161,18 @@ void ServeConfig::describe(config::Schema& s) {
   s.field("script", script,
           "Dialogue script every session runs (agent/docs/dialogue-scripts.md), reloaded when it changes; "
           "empty: none.");
+  s.field("max_step_cpu", max_step_cpu,
+          "CPU seconds one call into a session (a message, a frame) may take; a session over it is told so "
+          "and closed (1011), so that it cannot delay the other sessions' frames again.",
+          {.min = 0.001, .max = 60.0});
+  s.field(
+      "stop_grace", stop_grace,
+      "Seconds a stop (SIGINT, SIGTERM) waits for the server loop; past them the process exits with code 1.",
+      {.min = 0.1, .max = 60.0});
+  s.field("stall_limit", stall_limit,
+          "Seconds one call into a session may hold the server loop; past them the process exits with code 1 "
+          "(a restarted server resumes the sessions from their snapshots); 0: wait forever.",
+          {.min = 0.0, .max = 3600.0});
   s.field("behaviour", behaviour, "Non-verbal behaviour of every session (seed + session id).");
 }
 

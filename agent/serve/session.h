@@ -56,6 +56,9 @@ struct ServeConfig {
   std::string state_dir;                // where sessions snapshot their state; empty: nowhere
   double snapshot_period = 5.0;         // seconds between snapshots of a session (also on change)
   std::string script;                   // dialogue script every session runs; empty: none
+  double max_step_cpu = 0.05;           // CPU seconds of one call into a session; over it: closed
+  double stop_grace = 1.0;              // seconds stop() waits for the loop, then exit code 1
+  double stall_limit = 10.0;            // seconds one call may hold the loop, then exit code 1; 0: never
   BehaviourConfig behaviour;
   void describe(config::Schema& s);
 };

@@ -74,6 +74,7 @@ struct Recorder {
   std::recursive_mutex mutex;
   std::vector<std::string> texts;
   std::vector<std::string> binaries;
+  std::vector<std::chrono::steady_clock::time_point> binary_times;  // when each binary came
   std::vector<std::pair<bool, std::string>> all;  // (binary, payload) in arrival order
   bool opened = false, failed = false, closed = false;
   int http_status = 0;
@@ -98,6 +99,7 @@ struct Recorder {
       all.emplace_back(binary, message->get_payload());
       if (binary) {
         binaries.push_back(message->get_payload());
+        binary_times.push_back(std::chrono::steady_clock::now());
       } else {
         texts.push_back(message->get_payload());
       }
@@ -600,6 +602,103 @@ TEST(Serve, InputWithoutAScriptGetsAnErrorAndTheConnectionSurvives) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_GE(client.binaryCount(), before + 4);
   EXPECT_FALSE(client.closed);
+}
+
+// A script whose input trigger backtracks for a long time in a backtracking engine (about 0.3 s
+// for 22 letters with std::regex, for ever with 40), and a client in a scene whose on_enter goes
+// round a cycle of gotos: the two ways a session's script could hold the server loop.
+std::string hostileScript(const std::string& dir, bool goto_cycle) {
+  std::system(("mkdir -p " + dir).c_str());
+  const std::string path = dir + (goto_cycle ? "/cycle.yaml" : "/backtrack.yaml");
+  std::ofstream out(path, std::ios::trunc);
+  if (goto_cycle) {
+    out << "start: a\n"
+           "scenes:\n"
+           "  a:\n"
+           "    on_enter: [{goto: b}]\n"
+           "  b:\n"
+           "    on_enter: [{goto: a}]\n";
+  } else {
+    out << "start: desk\n"
+           "scenes:\n"
+           "  desk:\n"
+           "    triggers:\n"
+           "      - {input: \"(a|aa)*c\", do: [{gesture: nod}]}\n";
+  }
+  return path;
+}
+
+// SIGTERM stops the server within 2 s, whatever its sessions do: exit 0 when the loop returns,
+// or 1 with a message naming the stuck session when the stop watchdog has to end it.
+TEST(Serve, SigtermStopsTheServerWithinTwoSecondsEvenWithAStuckSession) {
+  for (const bool goto_cycle : {false, true}) {
+    SCOPED_TRACE(goto_cycle ? "goto cycle" : "backtracking input");
+    const std::string script = hostileScript(freshDir("hostile"), goto_cycle);
+    ServeProcess server("--script " + script);
+    if (server.port == 0) {
+      // A script runner that rejects the cycle at load: refused at startup, as bad input.
+      EXPECT_TRUE(goto_cycle);
+      EXPECT_EQ(server.stop(), 2);
+      continue;
+    }
+    Recorder quiet(server.port);
+    ASSERT_TRUE(quiet.waitFor([&] { return quiet.texts.size() >= 1; }));
+    Recorder hostile(server.port);
+    ASSERT_TRUE(hostile.waitFor([&] { return hostile.opened; }));
+    if (!goto_cycle) hostile.send(R"({"type":"input","text":")" + std::string(40, 'a') + R"("})");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    const auto begin = std::chrono::steady_clock::now();
+    const int status = server.stop();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    std::printf("SIGTERM to exit: %.3f s, exit code %d\n", seconds, status);
+    EXPECT_LT(seconds, 2.0);
+    EXPECT_TRUE(status == 0 || status == 1) << status;
+  }
+}
+
+// One session whose call costs more than max_step_cpu is closed with an error, at its first
+// such call: the other sessions' frames are held up once (by that call), then stream on.
+TEST(Serve, ASessionOverItsCpuBudgetIsClosedAndTheOthersStream) {
+  const std::string script = hostileScript(freshDir("slow"), false);
+  ServeProcess server("--script " + script);
+  ASSERT_GT(server.port, 0);
+  Recorder quiet(server.port);
+  ASSERT_TRUE(quiet.waitFor([&] { return quiet.binaries.size() >= 5; }));
+  Recorder hostile(server.port);
+  ASSERT_TRUE(hostile.waitFor([&] { return hostile.texts.size() >= 1; }));
+  const std::size_t from = quiet.binaryCount();
+  // 30 letters: about 0.5 s of backtracking for std::regex; microseconds for a linear-time engine.
+  const std::string slow = R"({"type":"input","text":")" + std::string(30, 'a') + R"("})";
+  for (int i = 0; i < 3; ++i) hostile.send(slow);
+  ASSERT_TRUE(hostile.waitFor([&] { return hostile.closed || hostile.textsOfType("ok").size() == 3; }));
+  const std::size_t after = quiet.binaryCount();
+  ASSERT_TRUE(quiet.waitFor([&] { return quiet.binaries.size() >= after + 10; }));
+  double worst_gap = 0.0;
+  int long_gaps = 0;
+  {
+    std::lock_guard<std::recursive_mutex> lock(quiet.mutex);
+    for (std::size_t i = from; i < quiet.binary_times.size(); ++i) {
+      const double gap =
+          std::chrono::duration<double>(quiet.binary_times[i] - quiet.binary_times[i - 1]).count();
+      worst_gap = std::max(worst_gap, gap);
+      if (gap > 0.3) ++long_gaps;
+    }
+  }
+  const bool closed = hostile.closed;
+  std::printf("the other session's longest gap between frames: %.1f ms (hostile session %s)\n",
+              1e3 * worst_gap, closed ? "closed" : "answered in time");
+  if (closed) {
+    const auto errors = hostile.textsOfType("error");
+    ASSERT_EQ(errors.size(), 1u);
+    EXPECT_EQ(errors[0]["error"].get<std::string>().rfind(
+                  "agent::Server(): session 2 call, expected at most 50.0 ms of CPU but got ", 0),
+              0u)
+        << errors[0]["error"];
+    EXPECT_LE(long_gaps, 1);  // its first slow call only
+  } else {
+    EXPECT_EQ(long_gaps, 0);  // every call short
+  }
+  EXPECT_FALSE(quiet.closed);
 }
 
 }  // namespace
