@@ -6,6 +6,15 @@
 //     thread; frames per second per session (min and mean), the server's CPU (cores) and its
 //     memory per session (RSS delta / sessions), the live stream's bytes per frame; baseline: the
 //     frame rate of one lone session in the same run.
+//   * BM_SpeakingSessions: N sessions that all speak, each a new sentence every 2-5 s (real
+//     espeak-ng), for S seconds: the slowest session's fps, p99 frame lateness, dropped frames,
+//     utterances without their speech_end, the server's CPU and its memory growth, and where the
+//     time goes (synthesis per utterance, say to speech_start). 100 x 20 s by default; the long
+//     run is MIEN_SERVE_BENCH_SPEAKING=500x600 (agent/docs/protocol.md "Performance").
+//     Correctness, which fails the program: every session at 25 fps less one frame at each end of
+//     the window, no frame missing, every utterance ended; these depend on the server alone. The
+//     timing goals (p99 lateness <= 10 ms, growth < 5 %) are reported as ratios to them
+//     (x_lateness_goal, x_growth_goal; <= 1 meets them): they depend on what else the machine runs.
 // Compiled as C++17 (websocketpp 0.8.2 is not C++20), like serve_test.cpp.
 #define ASIO_STANDALONE
 #define _WEBSOCKETPP_CPP11_STL_
@@ -14,17 +23,22 @@
 
 #include <benchmark/benchmark.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -37,6 +51,14 @@ namespace {
 using WsClient = mien::test::WsTestClient::Client;
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
+
+// Checks that fail the program (Debian's BENCHMARK_MAIN returns 0 after SkipWithError).
+std::atomic<int> failed_checks{0};
+void fail(benchmark::State& state, const std::string& why) {
+  ++failed_checks;
+  std::fprintf(stderr, "check failed: %s\n", why.c_str());
+  state.SkipWithError(why.c_str());
+}
 
 const char* const kTwentyWords =
     "The quick brown fox jumps over the lazy dog while a curious cat watches quietly from an old wooden "
@@ -194,9 +216,9 @@ double ms(Clock::time_point from, Clock::time_point to) {
 
 void BM_SayToFirstFrameAndAudio(benchmark::State& state) {
   ServeProcess server;
-  if (server.port == 0) return state.SkipWithError("mien serve did not start");
+  if (server.port == 0) return fail(state, "mien serve did not start");
   Probe probe(server.port);
-  if (!probe.wait([&] { return probe.opened; })) return state.SkipWithError("no connection");
+  if (!probe.wait([&] { return probe.opened; })) return fail(state, "no connection");
   const std::string say = std::string(R"({"type":"say","text":")") + kTwentyWords + "\"}";
   std::vector<double> to_frame, to_audio, to_state, synthesis, to_start;
   for (auto _ : state) {
@@ -204,28 +226,28 @@ void BM_SayToFirstFrameAndAudio(benchmark::State& state) {
     probe.reset();
     auto sent = Clock::now();
     probe.send(R"({"type":"get_state"})");
-    if (!probe.wait([&] { return probe.got_reply; })) return state.SkipWithError("no state reply");
+    if (!probe.wait([&] { return probe.got_reply; })) return fail(state, "no state reply");
     to_state.push_back(ms(sent, probe.reply_at));
 
     probe.reset();
     sent = Clock::now();
     probe.send(say);
     if (!probe.wait([&] { return probe.got_frame && probe.got_audio; }))
-      return state.SkipWithError("no speech frame or audio");
+      return fail(state, "no speech frame or audio");
     to_frame.push_back(ms(sent, probe.frame_at));
     to_audio.push_back(ms(sent, probe.audio_at));
     synthesis.push_back(probe.synthesis_ms);
     to_start.push_back(ms(sent, probe.start_at));
     state.PauseTiming();
     probe.send(R"({"type":"interrupt"})");
-    if (!probe.wait([&] { return probe.got_end; })) return state.SkipWithError("interrupt did not end speech");
+    if (!probe.wait([&] { return probe.got_end; })) return fail(state, "interrupt did not end speech");
     state.ResumeTiming();
   }
   // The first chunk is audio of utterance N from sample 0 at 22050 Hz.
   const std::string& header = probe.audio_header;
   if (header.size() != 16 || header[8] != 0 || header[9] != 0 || header[10] != 0 || header[11] != 0 ||
       static_cast<unsigned char>(header[12]) != (22050 & 0xFF))
-    return state.SkipWithError("the first audio chunk does not start the utterance");
+    return fail(state, "the first audio chunk does not start the utterance");
   const double frame_p50 = percentile(to_frame, 0.5), frame_p99 = percentile(to_frame, 0.99);
   const double audio_p50 = percentile(to_audio, 0.5), audio_p99 = percentile(to_audio, 0.99);
   const double state_p50 = percentile(to_state, 0.5);
@@ -324,12 +346,12 @@ void BM_ConcurrentSessions(benchmark::State& state) {
   const int sessions = static_cast<int>(state.range(0));
   for (auto _ : state) {
     ServeProcess server;
-    if (server.port == 0) return state.SkipWithError("mien serve did not start");
+    if (server.port == 0) return fail(state, "mien serve did not start");
     // Baseline: one lone session.
     Rates lone;
     {
       Crowd one(server.port, 1);
-      if (!one.waitOpen(1, 10)) return state.SkipWithError("the lone session did not connect");
+      if (!one.waitOpen(1, 10)) return fail(state, "the lone session did not connect");
       std::this_thread::sleep_for(std::chrono::milliseconds(300));
       lone = measure(one, 2.0);
     }
@@ -337,9 +359,9 @@ void BM_ConcurrentSessions(benchmark::State& state) {
     const double rss_before = server.rssKb();
     Crowd crowd(server.port, sessions);
     if (!crowd.waitOpen(sessions, 60)) {
-      return state.SkipWithError(("only " + std::to_string(crowd.opened.load()) + " of " +
-                                  std::to_string(sessions) + " sessions connected")
-                                     .c_str());
+      return fail(state, ("only " + std::to_string(crowd.opened.load()) + " of " + std::to_string(sessions) +
+                          " sessions connected")
+                             .c_str());
     }
     std::this_thread::sleep_for(std::chrono::seconds(1));
     const double cpu_before = server.cpuSeconds();
@@ -355,7 +377,7 @@ void BM_ConcurrentSessions(benchmark::State& state) {
     for (std::size_t i = 0; i < frames_after.size(); ++i) frames += frames_after[i] - frames_before[i];
     const double bytes_per_frame =
         frames > 0 ? static_cast<double>(crowd.bytes() - bytes_before) / static_cast<double>(frames) : 0;
-    if (rates.mean < 20.0) state.SkipWithError("sessions stream below 20 fps on average");
+    if (rates.mean < 20.0) fail(state, "sessions stream below 20 fps on average");
     state.counters["sessions"] = sessions;
     state.counters["fps_mean"] = rates.mean;
     state.counters["fps_min"] = rates.min;
@@ -368,6 +390,266 @@ void BM_ConcurrentSessions(benchmark::State& state) {
 }
 BENCHMARK(BM_ConcurrentSessions)->Arg(500)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
+// Sessions that speak: a client thread holds every connection and timestamps each frame; a sender
+// thread gives each session a new sentence every 2-5 s.
+struct SpeakingCrowd {
+  static constexpr double kPeriod = 0.04;  // 25 fps
+  struct Member {
+    websocketpp::connection_hdl handle;
+    bool opened = false;
+    bool early = false;          // speech_start came: its frame is sent one period early
+    std::uint64_t frames = 0;    // frames in the window
+    Clock::time_point first;     // arrival of the first frame in the window
+    std::vector<float> offsets;  // arrival - (first + k * period), s, ordinary frames
+    std::uint64_t says = 0, starts = 0, errors = 0;
+    std::uint64_t unended = 0;  // utterances of the window followed by another start, not an end
+    bool playing = false;       // an utterance of the window started and has not ended
+    Clock::time_point said;     // when the last say left
+  };
+  WsClient client;
+  std::thread thread;
+  std::vector<Member> members;
+  std::atomic<int> opened{0}, failed{0};
+  std::mutex mutex;
+  bool counting = false;
+  std::vector<double> synthesis_ms, say_to_start_ms;
+
+  SpeakingCrowd(int port, int count) : members(static_cast<std::size_t>(count)) {
+    client.clear_access_channels(websocketpp::log::alevel::all);
+    client.clear_error_channels(websocketpp::log::elevel::all);
+    client.init_asio();
+    for (std::size_t slot = 0; slot < members.size(); ++slot) {
+      std::error_code ec;
+      auto connection = client.get_connection("ws://127.0.0.1:" + std::to_string(port) + "/", ec);
+      connection->set_open_handler([this, slot](websocketpp::connection_hdl handle) {
+        std::error_code no_delay;
+        client.get_con_from_hdl(handle)->get_raw_socket().set_option(asio::ip::tcp::no_delay(true), no_delay);
+        std::lock_guard<std::mutex> lock(mutex);
+        members[slot].opened = true;
+        ++opened;
+      });
+      connection->set_fail_handler([this](websocketpp::connection_hdl) { ++failed; });
+      connection->set_message_handler(
+          [this, slot](websocketpp::connection_hdl, WsClient::message_ptr message) {
+            const auto now = Clock::now();
+            const std::string& payload = message->get_payload();
+            std::lock_guard<std::mutex> lock(mutex);
+            Member& member = members[slot];
+            if (message->get_opcode() == websocketpp::frame::opcode::text) {
+              if (payload.find("\"speech_start\"") != std::string::npos) {
+                member.early = true;
+                if (member.playing) ++member.unended;
+                member.playing = counting;
+                if (!counting) return;
+                ++member.starts;
+                synthesis_ms.push_back(json::parse(payload).value("synthesis_ms", 0.0));
+                say_to_start_ms.push_back(ms(member.said, now));
+              } else if (payload.find("\"speech_end\"") != std::string::npos) {
+                member.playing = false;
+              } else if (payload.find("\"speech_error\"") != std::string::npos) {
+                member.playing = false;
+                if (counting) ++member.errors;
+              }
+              return;
+            }
+            if (payload.empty() || static_cast<unsigned char>(payload[0]) == 0xFF) return;  // header, audio
+            const bool early = member.early;
+            member.early = false;
+            if (!counting) return;
+            if (member.frames == 0) member.first = now;
+            const double offset = std::chrono::duration<double>(now - member.first).count() -
+                                  kPeriod * static_cast<double>(member.frames);
+            ++member.frames;
+            if (!early) member.offsets.push_back(static_cast<float>(offset));
+          });
+      members[slot].handle = connection->get_handle();
+      client.connect(connection);
+    }
+    thread = std::thread([this] { client.run(); });
+  }
+  ~SpeakingCrowd() {
+    for (Member& member : members) {
+      std::error_code ec;
+      client.close(member.handle, websocketpp::close::status::normal, "", ec);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    client.stop();
+    thread.join();
+  }
+  bool waitOpen(double seconds) {
+    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+    const int count = static_cast<int>(members.size());
+    while (Clock::now() < end && opened + failed < count)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return opened == count;
+  }
+  void say(std::size_t slot, const std::string& text) {
+    asio::post(client.get_io_service(), [this, slot, text] {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        members[slot].said = Clock::now();
+        if (counting) ++members[slot].says;
+      }
+      std::error_code ec;
+      client.send(members[slot].handle, json{{"type", "say"}, {"text", text}}.dump(),
+                  websocketpp::frame::opcode::text, ec);
+    });
+  }
+};
+
+// "SESSIONSxSECONDS" from MIEN_SERVE_BENCH_SPEAKING, else the short run.
+std::pair<int, double> speakingLoad() {
+  int sessions = 100;
+  double seconds = 20.0;
+  if (const char* text = std::getenv("MIEN_SERVE_BENCH_SPEAKING")) {
+    int n = 0;
+    double s = 0;
+    if (std::sscanf(text, "%dx%lf", &n, &s) == 2 && n > 0 && s > 0) {
+      sessions = n;
+      seconds = s;
+    } else {
+      std::fprintf(stderr,
+                   "MIEN_SERVE_BENCH_SPEAKING: expected SESSIONSxSECONDS (e.g. 500x600) but got \"%s\"\n",
+                   text);
+      std::exit(2);
+    }
+  }
+  return {sessions, seconds};
+}
+
+void BM_SpeakingSessions(benchmark::State& state) {
+  const auto [sessions, seconds] = speakingLoad();
+  const char* const sentences[] = {
+      "Hello, I am glad to meet you today.",
+      "The weather looks fine [joy 0.6] this afternoon.",
+      "Could you tell me a little more about that?",
+      "I see. [nod] That makes a lot of sense to me.",
+      "Let me think about it for a moment. [pause 0.3] Yes.",
+      "We could meet again next week, if you like.",
+      "That is a pity, [sadness 0.4] but we will manage.",
+      "Thank you for your patience with all my questions.",
+  };
+  for (auto _ : state) {
+    ServeProcess server;
+    if (server.port == 0) return fail(state, "mien serve did not start");
+    SpeakingCrowd crowd(server.port, sessions);
+    if (!crowd.waitOpen(60)) {
+      return fail(state, "only " + std::to_string(crowd.opened.load()) + " of " + std::to_string(sessions) +
+                             " sessions connected");
+    }
+    // The sender: every session speaks, a new sentence every 2-5 s, from the start of the warm-up.
+    std::atomic<bool> sending{true};
+    std::thread sender([&] {
+      std::mt19937 random(7);
+      std::uniform_real_distribution<double> gap(2.0, 5.0), first(0.0, 2.0);
+      std::multimap<Clock::time_point, std::size_t> due;
+      const auto now = Clock::now();
+      for (std::size_t slot = 0; slot < crowd.members.size(); ++slot)
+        due.emplace(
+            now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(first(random))),
+            slot);
+      std::size_t said = 0;
+      while (sending) {
+        const auto next = due.begin();
+        if (next->first > Clock::now()) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(5));
+          continue;
+        }
+        const std::size_t slot = next->second;
+        due.erase(next);
+        crowd.say(slot, sentences[(slot + said++) % std::size(sentences)]);
+        due.emplace(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>(gap(random))),
+                    slot);
+      }
+    });
+    std::this_thread::sleep_for(std::chrono::seconds(3));  // warm-up: speech under way everywhere
+    const double rss_before = server.rssKb();
+    const double cpu_before = server.cpuSeconds();
+    const auto wall_before = Clock::now();
+    {
+      std::lock_guard<std::mutex> lock(crowd.mutex);
+      crowd.counting = true;
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+    {
+      std::lock_guard<std::mutex> lock(crowd.mutex);
+      crowd.counting = false;
+    }
+    const double wall = std::chrono::duration<double>(Clock::now() - wall_before).count();
+    const double cpu = server.cpuSeconds() - cpu_before;
+    const double rss_after = server.rssKb();
+    sending = false;
+    sender.join();
+    std::this_thread::sleep_for(std::chrono::seconds(6));  // the last utterances end (at most ~4 s each)
+
+    std::lock_guard<std::mutex> lock(crowd.mutex);
+    double fps_min = 1e9, fps_sum = 0;
+    std::uint64_t missing = 0, says = 0, starts = 0, unended = 0, errors = 0;
+    std::vector<double> lateness;
+    for (const SpeakingCrowd::Member& member : crowd.members) {
+      const double fps = static_cast<double>(member.frames) / wall;
+      fps_min = std::min(fps_min, fps);
+      fps_sum += fps;
+      // Frames the window should hold (one lost at each end at most), against those that came.
+      const auto expected = static_cast<std::uint64_t>(std::floor(wall / SpeakingCrowd::kPeriod)) - 1;
+      if (member.frames < expected) missing += expected - member.frames;
+      // Lateness: each frame's offset from the session's schedule, against its least delayed frame.
+      if (!member.offsets.empty()) {
+        const float base = *std::min_element(member.offsets.begin(), member.offsets.end());
+        for (const float offset : member.offsets)
+          lateness.push_back(1e3 * static_cast<double>(offset - base));
+      }
+      says += member.says;
+      starts += member.starts;
+      unended += member.unended + (member.playing ? 1 : 0);
+      errors += member.errors;
+    }
+    const double p99 = percentile(lateness, 0.99);
+    const double growth = rss_before > 0 ? (rss_after - rss_before) / rss_before : 0;
+    state.counters["sessions"] = sessions;
+    state.counters["seconds"] = wall;
+    state.counters["fps_min"] = fps_min;
+    state.counters["fps_mean"] = fps_sum / sessions;
+    state.counters["lateness_p50_ms"] = percentile(lateness, 0.5);
+    state.counters["lateness_p99_ms"] = p99;
+    state.counters["lateness_max_ms"] =
+        lateness.empty() ? 0 : *std::max_element(lateness.begin(), lateness.end());
+    state.counters["frames_missing"] = static_cast<double>(missing);
+    state.counters["utterances"] = static_cast<double>(starts);
+    state.counters["server_cores"] = cpu / wall;
+    state.counters["rss_mb"] = rss_after / 1024.0;
+    state.counters["rss_growth_pct"] = 100.0 * growth;
+    state.counters["synthesis_p50_ms"] = percentile(crowd.synthesis_ms, 0.5);
+    state.counters["synthesis_p99_ms"] = percentile(crowd.synthesis_ms, 0.99);
+    double synthesis_total = 0;
+    for (const double value : crowd.synthesis_ms) synthesis_total += value;
+    state.counters["synthesis_cores"] = 1e-3 * synthesis_total / wall;  // espeak-ng is serialised: <= 1
+    state.counters["say_to_start_p50_ms"] = percentile(crowd.say_to_start_ms, 0.5);
+    state.counters["say_to_start_p99_ms"] = percentile(crowd.say_to_start_ms, 0.99);
+    state.counters["x_lateness_goal"] = p99 / 10.0;
+    state.counters["x_growth_goal"] = growth / 0.05;
+    if (fps_min < 25.0 - 2.0 / wall) {
+      char text[96];
+      std::snprintf(text, sizeof text, "the slowest session streamed %.2f fps, expected 25", fps_min);
+      return fail(state, text);
+    }
+    if (missing > 0) return fail(state, std::to_string(missing) + " frames missing");
+    if (errors > 0) return fail(state, std::to_string(errors) + " utterances failed (speech_error)");
+    if (starts == 0) return fail(state, "no utterance started");
+    if (says < starts) return fail(state, "more speech_start than say");
+    // Each utterance of the window ends, in it or in the wait after it, before the next starts.
+    if (unended > 0) return fail(state, std::to_string(unended) + " utterances without speech_end");
+  }
+}
+BENCHMARK(BM_SpeakingSessions)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return failed_checks > 0 ? 1 : 0;
+}
