@@ -26,7 +26,7 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
        [](const std::filesystem::path& file) { (void)config::load<ServeConfig>(file); }});
 
   struct Options {
-    std::string config, host, token, state_dir, emotion_model, voice, script;
+    std::string config, host, token, state_dir, state_store, emotion_model, voice, script;
     std::optional<int> port, fps;
     bool stdio = false;
     std::int64_t frames = 0;
@@ -43,6 +43,8 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
   command->add_flag("--stdio", options->stdio, "JSON lines on stdin/stdout instead of WebSocket");
   command->add_option("--state-dir", options->state_dir,
                     "Snapshot sessions here; a client reconnecting with ?session=ID resumes its session");
+  command->add_option("--state-store", options->state_store,
+                      "Snapshot sessions in Redis (redis://HOST:PORT), shared by several instances");
   command->add_option("--emotion-model", options->emotion_model, "Emotion model of the sessions (none: arousal/valence)");
   command->add_option("--voice", options->voice, "espeak-ng voice of `say`");
   command->add_option("--script", options->script,
@@ -58,6 +60,7 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
     if (options->port) config.port = *options->port;
     if (options->fps) config.fps = *options->fps;
     if (!options->state_dir.empty()) config.state_dir = options->state_dir;
+    if (!options->state_store.empty()) config.state_store = options->state_store;
     if (!options->emotion_model.empty()) config.emotion_model = options->emotion_model;
     if (!options->voice.empty()) config.voice = options->voice;
     if (!options->script.empty()) config.script = options->script;

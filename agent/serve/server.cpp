@@ -96,31 +96,6 @@ std::optional<std::uint64_t> sessionNumber(const std::string& text) {
 
 }  // namespace
 
-std::filesystem::path snapshotPath(const std::filesystem::path& dir, std::uint64_t session) {
-  return dir / ("session-" + std::to_string(session) + ".json");
-}
-
-void writeSnapshot(const std::filesystem::path& dir, std::uint64_t session, const std::string& json) {
-  const std::filesystem::path target = snapshotPath(dir, session);
-  std::filesystem::path temporary = target;
-  temporary += ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << json << "\n";
-    out.flush();
-    if (!out) {
-      throw RuntimeError(errorText("agent::writeSnapshot", "cannot write " + temporary.string(),
-                                   "a writable state directory", std::strerror(errno)));
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, target, error);  // atomic: a reader sees the old or the new file
-  if (error) {
-    throw RuntimeError(errorText("agent::writeSnapshot", "cannot rename " + temporary.string(),
-                                 "a writable state directory", error.message()));
-  }
-}
-
 struct Server::Impl {
   ServeConfig config;
   SessionHooks* hooks = nullptr;
@@ -128,7 +103,8 @@ struct Server::Impl {
   std::shared_ptr<Mailbox> mailbox = std::make_shared<Mailbox>();
   std::map<WsTransport::Id, Client> clients;
   std::map<std::uint64_t, WsTransport::Id> by_session;
-  std::uint64_t next_id = 1;
+  std::uint64_t next_id = 1;          // without a store
+  std::unique_ptr<StateStore> store;  // with state_dir or state_store
   std::atomic<std::uint64_t> dropped{0};
   std::atomic<std::size_t> session_count{0};
   std::int64_t snapshot_frames = 0;
@@ -200,18 +176,22 @@ struct Server::Impl {
     const std::string resume = queryValue(resource, "session");
     if (!resume.empty()) {
       const auto number = sessionNumber(resume);
-      if (!number || config.state_dir.empty()) return 404;
-      if (by_session.count(*number)) return 409;  // connected elsewhere
-      std::error_code error;
-      if (!std::filesystem::is_regular_file(snapshotPath(config.state_dir, *number), error)) return 404;
+      if (!number || !store) return 404;
+      if (by_session.count(*number)) return 409;  // connected here
+      try {
+        if (!store->contains(*number)) return 404;
+      } catch (const RuntimeError& error) {
+        std::cerr << "mien serve: " << error.what() << "\n";
+        return 503;
+      }
     }
     return 0;
   }
 
   void save(Session& session) {
-    if (config.state_dir.empty()) return;
+    if (!store) return;
     try {
-      writeSnapshot(config.state_dir, session.id(), session.snapshot());
+      store->save(session.id(), session.snapshot());
       session.clearDirty();
     } catch (const std::exception& error) {
       if (!snapshot_warned) std::cerr << "mien serve: " << error.what() << "\n";
@@ -266,13 +246,23 @@ struct Server::Impl {
   void open(WsTransport::Id id, const std::string& resource) {
     Client client;
     const auto resume = sessionNumber(queryValue(resource, "session"));
-    const std::uint64_t number = resume ? *resume : next_id++;
+    std::uint64_t number = 0;
+    try {
+      number = resume ? *resume : store ? store->newSession() : next_id++;
+    } catch (const RuntimeError& error) {
+      transport->sendText(id, nlohmann::ordered_json{{"type", "error"}, {"error", error.what()}}.dump());
+      transport->close(id, 1011, "no session number");
+      return;
+    }
     client.session = std::make_unique<Session>(config, number, hooks, running);
     if (resume) {
       try {
-        std::ifstream in(snapshotPath(config.state_dir, number), std::ios::binary);
-        const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        client.session->restore(text, snapshotPath(config.state_dir, number).string());
+        const std::optional<std::string> text = store->load(number);
+        if (!text) {
+          throw RuntimeError(errorText("agent::Server", "session " + std::to_string(number),
+                                       "a snapshot in " + store->source(number), "none"));
+        }
+        client.session->restore(*text, store->source(number));
       } catch (const std::exception& error) {
         transport->sendText(id, nlohmann::ordered_json{{"type", "error"}, {"error", error.what()}}.dump());
         transport->close(id, 1011, "cannot resume session");
@@ -408,20 +398,12 @@ Server::Server(const ServeConfig& config, SessionHooks* hooks) : impl_(std::make
     checkScriptForModel(*impl_->script->current(), hooks ? hooks->emotionModel() : nullptr);
     impl_->running = impl_->script->current();
   }
-  if (!config.state_dir.empty()) {
-    std::error_code error;
-    std::filesystem::create_directories(config.state_dir, error);
-    if (!std::filesystem::is_directory(config.state_dir, error)) {
-      throw RuntimeError(
-          errorText("agent::Server", "state_dir", "a directory it can create or use", config.state_dir));
-    }
-    // New sessions never reuse the number of one that may still resume.
-    for (const auto& entry : std::filesystem::directory_iterator(config.state_dir, error)) {
-      const std::string name = entry.path().filename().string();
-      if (name.rfind("session-", 0) != 0 || entry.path().extension() != ".json") continue;
-      if (const auto number = sessionNumber(name.substr(8, name.size() - 8 - 5)))
-        impl_->next_id = std::max(impl_->next_id, *number + 1);
-    }
+  if (!config.state_dir.empty() && !config.state_store.empty()) {
+    throw InputError(errorText("agent::Server", "state_store", "either state_dir or state_store", "both"));
+  }
+  if (!config.state_store.empty()) impl_->store = redisStore(config.state_store);
+  if (!config.state_dir.empty()) impl_->store = directoryStore(config.state_dir);
+  if (impl_->store) {
     impl_->snapshot_frames = std::max<std::int64_t>(1, std::llround(config.snapshot_period * config.fps));
   }
   Impl* impl = impl_.get();

@@ -12,9 +12,10 @@
 //
 // Speech results arrive from the hooks' worker thread and are posted to the loop; the first frame
 // of an utterance is sent at once (not at the next tick), and that session skips its next tick.
-// With state_dir set, each session snapshots itself after each change, every snapshot_period
-// seconds and on close; a client connecting with ?session=ID resumes that session (HTTP 404
-// without a snapshot, 409 while it is connected).
+// With state_dir or state_store set (state_store.h: a directory, or Redis shared by several
+// instances), each session snapshots itself after each change, every snapshot_period seconds and
+// on close; a client connecting with ?session=ID resumes that session (HTTP 404 without a
+// snapshot, 409 while it is connected to this instance, 503 when the store does not answer).
 // With config.script, every session runs that dialogue script; the file is checked four times a
 // second and a changed one that loads and fits the emotion model replaces it in every session.
 //
@@ -36,12 +37,14 @@
 #include <thread>
 
 #include "agent/serve/session.h"
+#include "agent/serve/state_store.h"
 
 namespace mien::agent::serve {
 
 class Server {
  public:
-  // Throws InputError for a bad config (e.g. a non-loopback host without a token).
+  // Throws InputError for a bad config (e.g. a non-loopback host without a token, a malformed
+  // state_store URL), RuntimeError when the state store cannot be used (Redis unreachable).
   explicit Server(const ServeConfig& config, SessionHooks* hooks = nullptr);
   ~Server();
   Server(const Server&) = delete;
@@ -87,10 +90,5 @@ bool isLoopback(std::string_view host);
 // should synthesise synchronously (AgentServices(config, true)).
 void serveJsonLines(const ServeConfig& config, std::istream& in, std::ostream& out, std::int64_t frames = 0,
                     SessionHooks* hooks = nullptr);
-
-// Persistence: the snapshot file of `session` in `dir` (DIR/session-ID.json), and its atomic
-// write (DIR/session-ID.json.tmp, then rename). Throws RuntimeError when it cannot write.
-std::filesystem::path snapshotPath(const std::filesystem::path& dir, std::uint64_t session);
-void writeSnapshot(const std::filesystem::path& dir, std::uint64_t session, const std::string& json);
 
 }  // namespace mien::agent::serve

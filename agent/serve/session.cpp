@@ -156,6 +156,9 @@ void ServeConfig::describe(config::Schema& s) {
   s.field("state_period", state_period, "Seconds between pushed state messages; 0: none.",
           {.min = 0.0, .max = 3600.0});
   s.field("state_dir", state_dir, "Directory where sessions snapshot their state; empty: no persistence.");
+  s.field("state_store", state_store,
+          "redis://HOST:PORT: sessions snapshot their state in that Redis server, shared by every instance "
+          "that names it, instead of state_dir; empty: none.");
   s.field("snapshot_period", snapshot_period,
           "Seconds between snapshots of a session (and after each change).", {.min = 0.1, .max = 3600.0});
   s.field("script", script,

@@ -54,6 +54,7 @@ struct ServeConfig {
   double audio_lead = 0.2;              // seconds of audio sent ahead of the frames
   double state_period = 1.0;            // seconds between pushed `state` messages; 0: none
   std::string state_dir;                // where sessions snapshot their state; empty: nowhere
+  std::string state_store;              // redis://HOST:PORT: snapshots in Redis (not with state_dir)
   double snapshot_period = 5.0;         // seconds between snapshots of a session (also on change)
   std::string script;                   // dialogue script every session runs; empty: none
   double max_step_cpu = 0.05;           // CPU seconds of one call into a session; over it: closed

@@ -5,8 +5,12 @@
 #include <websocketpp/client.hpp>
 #include <websocketpp/config/asio_no_tls_client.hpp>
 
+#include <arpa/inet.h>
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -56,6 +60,14 @@ struct ServeProcess {
     }
   }
   ~ServeProcess() { stop(); }
+  // SIGKILL: the process dies at once, saving nothing.
+  void kill9() {
+    if (pid <= 0) return;
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    pid = -1;
+  }
   // SIGTERM and wait; returns the exit status.
   int stop() {
     if (pid <= 0) return -1;
@@ -699,6 +711,153 @@ TEST(Serve, ASessionOverItsCpuBudgetIsClosedAndTheOthersStream) {
     EXPECT_EQ(long_gaps, 0);  // every call short
   }
   EXPECT_FALSE(quiet.closed);
+}
+
+// A free TCP port on loopback (bound, read, released).
+int freePort() {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t size = sizeof address;
+  int port = 0;
+  if (bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0 &&
+      getsockname(fd, reinterpret_cast<sockaddr*>(&address), &size) == 0)
+    port = ntohs(address.sin_port);
+  close(fd);
+  return port;
+}
+
+// A real redis-server (Debian's) on a free loopback port, no persistence, for as long as it lives.
+struct RedisProcess {
+  pid_t pid = -1;
+  int port = 0;
+  RedisProcess() {
+    if (std::system("command -v redis-server >/dev/null 2>&1") != 0) return;
+    port = freePort();
+    pid = fork();
+    if (pid == 0) {
+      const int null = open("/dev/null", O_WRONLY);
+      dup2(null, 1);
+      const std::string port_text = std::to_string(port);
+      execlp("redis-server", "redis-server", "--port", port_text.c_str(), "--bind", "127.0.0.1", "--save", "",
+             "--appendonly", "no", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // Ready when it accepts a connection.
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      const int fd = socket(AF_INET, SOCK_STREAM, 0);
+      sockaddr_in address{};
+      address.sin_family = AF_INET;
+      address.sin_port = htons(static_cast<std::uint16_t>(port));
+      address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+      const bool up = connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0;
+      close(fd);
+      if (up) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    }
+    stop();
+  }
+  ~RedisProcess() { stop(); }
+  void stop() {
+    if (pid <= 0) return;
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    pid = -1;
+  }
+  std::string url() const { return "redis://127.0.0.1:" + std::to_string(port); }
+};
+
+// Two instances on one Redis: a client speaks and appraises on A, A is killed (-9) mid-session,
+// and the session resumes on B with its emotion state and its pending prospect.
+TEST(Serve, ASessionResumesOnAnotherInstanceThroughRedisAfterItsOwnIsKilled) {
+  RedisProcess redis;
+  if (redis.pid <= 0) GTEST_SKIP() << "redis-server is not installed (.ci/setup installs it)";
+  const std::string args = "--state-store " + redis.url();
+  ServeProcess a(args);
+  ServeProcess b(args);
+  ASSERT_GT(a.port, 0);
+  ASSERT_GT(b.port, 0);
+  std::uint64_t id = 0;
+  json before;
+  {
+    Recorder client(a.port);
+    ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
+    id = json::parse(client.texts[0])["session"];
+    client.send(
+        R"({"type":"say","text":"I really hope the exam goes well tomorrow, it matters a lot to me.","id":1})");
+    client.send(
+        R"({"type":"event","name":"exam","goal":"exam","prospect":"pending","values":{"desirability":0.8,"likelihood":0.6,"importance":0.9},"id":2})");
+    client.send(R"({"type":"event","name":"gift","values":{"desirability":0.7},"id":3})");
+    client.send(R"({"type":"set_liveliness","overall":0.3,"id":4})");
+    ASSERT_TRUE(client.waitFor([&] { return client.textsOfType("ok").size() >= 4; }));
+    ASSERT_TRUE(client.waitFor([&] { return !client.textsOfType("speech_start").empty(); }));
+    client.send(R"({"type":"get_state"})");
+    ASSERT_TRUE(client.waitFor([&] { return !client.textsOfType("state").empty(); }));
+    before = client.textsOfType("state").back();
+    EXPECT_EQ(before["speaking"], true);  // mid-utterance
+    EXPECT_GT(before["emotion"]["hope"].get<double>(), 0.05);
+    a.kill9();
+    EXPECT_TRUE(client.waitFor([&] { return client.closed || client.failed; }));
+  }
+  {
+    Recorder fresh(b.port);  // numbers come from Redis: B never gives A's number again
+    ASSERT_TRUE(fresh.waitFor([&] { return fresh.texts.size() >= 1; }));
+    EXPECT_GT(json::parse(fresh.texts[0])["session"].get<std::uint64_t>(), id);
+  }
+  Recorder resumed(b.port, "?session=" + std::to_string(id));
+  ASSERT_TRUE(resumed.waitFor([&] { return resumed.texts.size() >= 1; }));
+  const json welcome = json::parse(resumed.texts[0]);
+  EXPECT_EQ(welcome["session"], id);
+  EXPECT_EQ(welcome["resumed"], true);
+  resumed.send(R"({"type":"get_state"})");
+  ASSERT_TRUE(resumed.waitFor([&] { return !resumed.textsOfType("state").empty(); }));
+  const json after = resumed.textsOfType("state").back();
+  // The snapshot is the state after the last change (the set_liveliness), a few frames before
+  // `before`; both have decayed little since.
+  EXPECT_LE(after["frame"].get<double>(), before["frame"].get<double>() + 25);
+  EXPECT_GE(after["frame"].get<double>(), before["frame"].get<double>() - 25);
+  EXPECT_EQ(after["speaking"], false);  // an utterance in progress is not resumed
+  EXPECT_EQ(after["liveliness"], before["liveliness"]);
+  for (const char* group : {"emotion", "mood"}) {
+    for (const auto& [name, value] : before[group].items()) {
+      const double was = value.get<double>();
+      EXPECT_NEAR(after[group][name].get<double>(), was, 0.05 * std::abs(was) + 1e-3) << group << "." << name;
+    }
+  }
+  // The pending prospect came along: confirming it without values takes the desirability and
+  // likelihood it was given on A, and hope gives way to satisfaction.
+  const double hope = after["emotion"]["hope"];
+  resumed.send(R"({"type":"event","name":"exam","goal":"exam","prospect":"confirmed","values":{}})");
+  resumed.send(R"({"type":"get_state"})");
+  ASSERT_TRUE(resumed.waitFor([&] { return resumed.textsOfType("state").size() >= 2; }));
+  const json confirmed = resumed.textsOfType("state").back();
+  EXPECT_GT(confirmed["emotion"]["satisfaction"].get<double>(), 0.05);
+  EXPECT_LT(confirmed["emotion"]["hope"].get<double>(), 0.5 * hope);
+  EXPECT_EQ(b.stop(), 0);
+}
+
+TEST(Serve, StateStoreErrorsAreClear) {
+  using mien::test::runMien;
+  auto result = runMien("serve --port 0 --state-store http://localhost:6379");
+  EXPECT_EQ(result.code, 2);
+  EXPECT_EQ(result.out,
+            "mien: agent::redisStore(): state_store, expected redis://HOST:PORT but got "
+            "\"http://localhost:6379\"\n");
+  result = runMien("serve --port 0 --state-store redis://localhost:99999");
+  EXPECT_EQ(result.code, 2);
+  result = runMien("serve --port 0 --state-store redis://127.0.0.1:1 --state-dir /tmp/x");
+  EXPECT_EQ(result.code, 2);
+  EXPECT_EQ(result.out,
+            "mien: agent::Server(): state_store, expected either state_dir or state_store but got both\n");
+  result = runMien("serve --port 0 --state-store redis://127.0.0.1:" + std::to_string(freePort()));
+  EXPECT_EQ(result.code, 1);
+  EXPECT_EQ(result.out.rfind("mien: agent::RedisStore(): cannot connect to redis://127.0.0.1:", 0), 0u)
+      << result.out;
+  EXPECT_NE(result.out.find(", expected a Redis server that answers but got Connection refused"),
+            std::string::npos)
+      << result.out;
 }
 
 }  // namespace
