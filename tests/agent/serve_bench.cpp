@@ -497,6 +497,14 @@ struct SpeakingCrowd {
   }
 };
 
+// CPU seconds of this process (the clients, the sender): whether the load generator kept up.
+double ownCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
 // "SESSIONSxSECONDS" from MIEN_SERVE_BENCH_SPEAKING, else the short run.
 std::pair<int, double> speakingLoad() {
   int sessions = 100;
@@ -566,6 +574,7 @@ void BM_SpeakingSessions(benchmark::State& state) {
     std::this_thread::sleep_for(std::chrono::seconds(3));  // warm-up: speech under way everywhere
     const double rss_before = server.rssKb();
     const double cpu_before = server.cpuSeconds();
+    const double client_before = ownCpuSeconds();
     const auto wall_before = Clock::now();
     {
       std::lock_guard<std::mutex> lock(crowd.mutex);
@@ -578,6 +587,7 @@ void BM_SpeakingSessions(benchmark::State& state) {
     }
     const double wall = std::chrono::duration<double>(Clock::now() - wall_before).count();
     const double cpu = server.cpuSeconds() - cpu_before;
+    const double client_cpu = ownCpuSeconds() - client_before;
     const double rss_after = server.rssKb();
     sending = false;
     sender.join();
@@ -618,17 +628,24 @@ void BM_SpeakingSessions(benchmark::State& state) {
     state.counters["frames_missing"] = static_cast<double>(missing);
     state.counters["utterances"] = static_cast<double>(starts);
     state.counters["server_cores"] = cpu / wall;
+    state.counters["client_cores"] = client_cpu / wall;  // near 1: the one client thread is the limit
     state.counters["rss_mb"] = rss_after / 1024.0;
     state.counters["rss_growth_pct"] = 100.0 * growth;
     state.counters["synthesis_p50_ms"] = percentile(crowd.synthesis_ms, 0.5);
     state.counters["synthesis_p99_ms"] = percentile(crowd.synthesis_ms, 0.99);
     double synthesis_total = 0;
     for (const double value : crowd.synthesis_ms) synthesis_total += value;
-    state.counters["synthesis_cores"] = 1e-3 * synthesis_total / wall;  // espeak-ng is serialised: <= 1
+    // The share of the window espeak-ng was synthesising (wall time; it is serialised: 1 = saturated).
+    state.counters["synthesis_busy"] = 1e-3 * synthesis_total / wall;
     state.counters["say_to_start_p50_ms"] = percentile(crowd.say_to_start_ms, 0.5);
     state.counters["say_to_start_p99_ms"] = percentile(crowd.say_to_start_ms, 0.99);
     state.counters["x_lateness_goal"] = p99 / 10.0;
     state.counters["x_growth_goal"] = growth / 0.05;
+    std::fprintf(stderr,
+                 "%d sessions x %.0f s: fps_min %.2f, frames missing %llu, lateness p99 %.1f ms, server %.2f "
+                 "cores, espeak-ng busy %.2f of the time, clients %.2f cores, RSS %+.1f %%\n",
+                 sessions, wall, fps_min, static_cast<unsigned long long>(missing), p99, cpu / wall,
+                 1e-3 * synthesis_total / wall, client_cpu / wall, 100.0 * growth);
     if (fps_min < 25.0 - 2.0 / wall) {
       char text[96];
       std::snprintf(text, sizeof text, "the slowest session streamed %.2f fps, expected 25", fps_min);
