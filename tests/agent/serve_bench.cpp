@@ -663,6 +663,9 @@ BENCHMARK(BM_SpeakingSessions)->Iterations(1)->Unit(benchmark::kSecond)->UseReal
 
 }  // namespace
 
+// Where mien_benchmark links tests/support's main (benchmark_main.h), that main's exit status
+// counts every SkipWithError; otherwise this one fails the run when a check failed.
+#if !__has_include("tests/support/benchmark_main.h")
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
@@ -670,3 +673,4 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   return failed_checks > 0 ? 1 : 0;
 }
+#endif
