@@ -60,6 +60,19 @@ struct ServeProcess {
     }
   }
   ~ServeProcess() { stop(); }
+  // Waits up to `seconds` for the process to end by itself; its exit status, or -1 (still running).
+  int waitExit(double seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (pid > 0 && std::chrono::steady_clock::now() < end) {
+      int status = 0;
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        pid = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return -1;
+  }
   // SIGKILL: the process dies at once, saving nothing.
   void kill9() {
     if (pid <= 0) return;
@@ -666,6 +679,26 @@ TEST(Serve, SigtermStopsTheServerWithinTwoSecondsEvenWithAStuckSession) {
     EXPECT_LT(seconds, 2.0);
     EXPECT_TRUE(status == 0 || status == 1) << status;
   }
+}
+
+// A call into a session that never returns ends the process after stall_limit seconds (exit 1),
+// so that a supervisor can restart it and its clients resume from their snapshots.
+TEST(Serve, AStalledLoopEndsTheProcessAfterStallLimit) {
+  const std::string dir = freshDir("stall");
+  const std::string script = hostileScript(dir, true);
+  const std::string config = dir + "/serve.yaml";
+  std::ofstream(config) << "stall_limit: 0.5\n";
+  ServeProcess server("--config " + config + " --script " + script);
+  if (server.port == 0) {  // a script runner that rejects the cycle at load
+    EXPECT_EQ(server.stop(), 2);
+    return;
+  }
+  Recorder client(server.port);  // its first frame enters the cycle
+  ASSERT_TRUE(client.waitFor([&] { return client.opened; }));
+  const auto begin = std::chrono::steady_clock::now();
+  EXPECT_EQ(server.waitExit(3.0), 1);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  EXPECT_LT(seconds, 2.0);
 }
 
 // One session whose call costs more than max_step_cpu is closed with an error, at its first
