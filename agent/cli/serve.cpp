@@ -1,6 +1,5 @@
 // `mien serve`: the WebSocket / JSON-lines server for chatbot front-ends (agent/docs/protocol.md);
 // registers the serve config kind.
-#include <csignal>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -27,7 +26,7 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
        [](const std::filesystem::path& file) { (void)config::load<ServeConfig>(file); }});
 
   struct Options {
-    std::string config, host, token, state_dir, emotion_model, voice, script, web;
+    std::string config, host, token, state_dir, state_store, emotion_model, voice, script, web;
     std::optional<int> port, fps;
     bool stdio = false;
     std::int64_t frames = 0;
@@ -44,6 +43,8 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
   command->add_flag("--stdio", options->stdio, "JSON lines on stdin/stdout instead of WebSocket");
   command->add_option("--state-dir", options->state_dir,
                     "Snapshot sessions here; a client reconnecting with ?session=ID resumes its session");
+  command->add_option("--state-store", options->state_store,
+                      "Snapshot sessions in Redis (redis://HOST:PORT), shared by several instances");
   command->add_option("--emotion-model", options->emotion_model, "Emotion model of the sessions (none: arousal/valence)");
   command->add_option("--voice", options->voice, "espeak-ng voice of `say`");
   command->add_option("--script", options->script,
@@ -62,6 +63,7 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
     if (options->port) config.port = *options->port;
     if (options->fps) config.fps = *options->fps;
     if (!options->state_dir.empty()) config.state_dir = options->state_dir;
+    if (!options->state_store.empty()) config.state_store = options->state_store;
     if (!options->emotion_model.empty()) config.emotion_model = options->emotion_model;
     if (!options->voice.empty()) config.voice = options->voice;
     if (!options->script.empty()) config.script = options->script;
@@ -76,15 +78,8 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
     if (!options->web.empty()) server.serveSite(serve::StaticSite(options->web));
     const std::uint16_t port = server.listen();
     std::cout << nlohmann::json{{"listening", config.host + ":" + std::to_string(port)}}.dump() << std::endl;
-    static Server* running = nullptr;
-    running = &server;
-    const auto stop = [](int) {
-      if (running) running->stop();
-    };
-    std::signal(SIGINT, stop);
-    std::signal(SIGTERM, stop);
+    const serve::StopOnSignals signals(server);
     server.run();
-    running = nullptr;
   });
 }
 

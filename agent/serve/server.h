@@ -12,27 +12,40 @@
 //
 // Speech results arrive from the hooks' worker thread and are posted to the loop; the first frame
 // of an utterance is sent at once (not at the next tick), and that session skips its next tick.
-// With state_dir set, each session snapshots itself after each change, every snapshot_period
-// seconds and on close; a client connecting with ?session=ID resumes that session (HTTP 404
-// without a snapshot, 409 while it is connected).
+// With state_dir or state_store set (state_store.h: a directory, or Redis shared by several
+// instances), each session snapshots itself after each change, every snapshot_period seconds and
+// on close; a client connecting with ?session=ID resumes that session (HTTP 404 without a
+// snapshot, 409 while it is connected to this instance, 503 when the store does not answer).
 // With config.script, every session runs that dialogue script; the file is checked four times a
 // second and a changed one that loads and fits the emotion model replaces it in every session.
+//
+// No client can freeze the server: every call into a session (a message, a frame, a speech
+// start) runs on the loop thread timed by that thread's CPU clock, and a session whose call takes
+// more than max_step_cpu is sent an error and closed (1011), so each session delays the others'
+// frames by at most one such call. The script runner bounds a call's work on its side
+// (agent/script.h). Should one call still never return, run()'s watchdog ends the process (code 1,
+// a message naming the session) after stall_limit seconds, or stop_grace seconds after stop():
+// SIGINT and SIGTERM always stop `mien serve` (StopOnSignals).
 #pragma once
 
+#include <csignal>
 #include <cstdint>
 #include <filesystem>
-#include <string>
 #include <iosfwd>
 #include <memory>
+#include <string>
+#include <thread>
 
 #include "agent/serve/session.h"
 #include "agent/serve/static_site.h"
+#include "agent/serve/state_store.h"
 
 namespace mien::agent::serve {
 
 class Server {
  public:
-  // Throws InputError for a bad config (e.g. a non-loopback host without a token).
+  // Throws InputError for a bad config (e.g. a non-loopback host without a token, a malformed
+  // state_store URL), RuntimeError when the state store cannot be used (Redis unreachable).
   explicit Server(const ServeConfig& config, SessionHooks* hooks = nullptr);
   ~Server();
   Server(const Server&) = delete;
@@ -43,16 +56,33 @@ class Server {
   // Also answers plain HTTP GET on the port with the files of `site` (agent/serve/static_site.h);
   // the WebSocket endpoint stays where it is. Call before run().
   void serveSite(StaticSite site);
-  // Serves until stop(). Call from one thread.
+  // Serves until stop(). Call from one thread. Ends the process with code 1 (a message on stderr)
+  // when a call into a session holds the loop past stall_limit, or the loop is still busy
+  // stop_grace seconds after stop().
   void run();
-  // Thread-safe: makes run() return soon.
+  // Thread-safe (not from a signal handler: see StopOnSignals): makes run() return soon.
   void stop();
   std::size_t sessionCount() const;
-  std::uint64_t framesDropped() const;  // frames skipped for slow clients, in total
+  std::uint64_t framesDropped() const;       // frames skipped for slow clients, in total
+  std::uint64_t sessionsClosedSlow() const;  // sessions closed for a call over max_step_cpu
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+// While it lives, SIGINT and SIGTERM call server.stop(). The handler only writes one byte to a
+// pipe (async-signal-safe); a thread of its own reads it and stops the server. One at a time.
+class StopOnSignals {
+ public:
+  explicit StopOnSignals(Server& server);  // throws RuntimeError without a pipe
+  ~StopOnSignals();
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+
+ private:
+  std::thread reader_;
+  struct sigaction previous_[2]{};
 };
 
 // True for 127.0.0.0/8, ::1 and "localhost".
@@ -64,10 +94,5 @@ bool isLoopback(std::string_view host);
 // should synthesise synchronously (AgentServices(config, true)).
 void serveJsonLines(const ServeConfig& config, std::istream& in, std::ostream& out, std::int64_t frames = 0,
                     SessionHooks* hooks = nullptr);
-
-// Persistence: the snapshot file of `session` in `dir` (DIR/session-ID.json), and its atomic
-// write (DIR/session-ID.json.tmp, then rename). Throws RuntimeError when it cannot write.
-std::filesystem::path snapshotPath(const std::filesystem::path& dir, std::uint64_t session);
-void writeSnapshot(const std::filesystem::path& dir, std::uint64_t session, const std::string& json);
 
 }  // namespace mien::agent::serve
