@@ -133,6 +133,17 @@ void DeformPlan::addRegions(const FaceModel& model, const InfluenceTable& table,
     mesh.normal_vertex_begin = mesh.normal_vertex_end = static_cast<std::uint32_t>(normal_vertices_.size());
     mesh.moving_tri_begin = mesh.moving_tri_end = static_cast<std::uint32_t>(moving_tris_.size());
     mesh.face_begin = static_cast<std::uint32_t>(rest_faces_.size());
+    mesh.probe_begin = static_cast<std::uint32_t>(motion_probes_.size());
+    for (const RegionRef& ref : by_mesh[m]) {
+      const FeaturePoint* point = model.find(ref.fdp);
+      if (!point || point->mesh != m) continue;
+      const MotionProbe probe{static_cast<std::uint32_t>(mesh.offset + point->vertex), ref.axis};
+      const bool seen =
+          std::any_of(motion_probes_.begin() + mesh.probe_begin, motion_probes_.end(),
+                      [&](const MotionProbe& p) { return p.vertex == probe.vertex && p.axis == probe.axis; });
+      if (!seen) motion_probes_.push_back(probe);
+    }
+    mesh.probe_end = static_cast<std::uint32_t>(motion_probes_.size());
     if (!mesh.deformable) continue;
     std::vector<char> touched(mesh.size, 0), affected(mesh.size, 0);
     for (const RegionRef& ref : by_mesh[m]) {

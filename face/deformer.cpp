@@ -258,6 +258,7 @@ bool FaceDeformer::apply(const FapValues& faps) {
       amounts_[slot] /= static_cast<float>(std::max<std::uint8_t>(movers_[slot], 1));
   }
   guard_ = {};
+  motion_requested_ = motion_delivered_ = 0;
 
   // Jaw: FAP 3 opens (a turn about x through the pivot), 14 thrusts (+z), 15 shifts (x, sign -1).
   glm::mat3 jaw_rotation(1.0f);
@@ -313,6 +314,7 @@ bool FaceDeformer::apply(const FapValues& faps) {
         }
       }
       moved_last_frame_[m] = moved;
+      if (moved) measureMotion(mesh);
       if (tongue && plan.rigid_.has_jaw &&
           (jaw_rotation != glm::mat3(1.0f) || jaw_shift != glm::vec3(0.0f))) {
         for (std::size_t i = mesh.offset; i < mesh.offset + mesh.size; ++i) {
@@ -349,6 +351,32 @@ bool FaceDeformer::apply(const FapValues& faps) {
   head_rotation_ = head_turned_ ? rotationY(yaw) * rotationX(pitch) * rotationZ(roll) : glm::mat3(1.0f);
   if (head_turned_) run(Pass::kHeadTurn, nullptr);
   return non_finite_faps_ == 0;
+}
+
+// Each FDP's request along each axis it has a slot on (what its vertex's regions ask: its own slot,
+// and the jaw's on the lower lip) against what the vertex did, before the jaw turns the tongue and
+// the head turns (rigid motions that scale nothing down).
+void FaceDeformer::measureMotion(const Mesh& mesh) {
+  const DeformPlan& plan = *plan_;
+  for (std::uint32_t i = mesh.probe_begin; i < mesh.probe_end; ++i) {
+    const DeformPlan::MotionProbe& probe = plan.motion_probes_[i];
+    float requested = 0;
+    for (std::uint32_t k = plan.vertex_region_offsets_[probe.vertex];
+         k < plan.vertex_region_offsets_[probe.vertex + 1]; ++k) {
+      const VertexRegion& region = plan.vertex_regions_[k];
+      if (region.axis == probe.axis) requested += region.weight * amounts_[region.slot];
+    }
+    if (requested == 0.0f) continue;
+    const float moved =
+        local_positions_[probe.vertex][probe.axis] - plan.rest_positions_[probe.vertex][probe.axis];
+    const float along = std::clamp(requested > 0 ? moved : -moved, 0.0f, std::abs(requested));
+    motion_requested_ += std::abs(requested);
+    motion_delivered_ += along;
+  }
+}
+
+float FaceDeformer::lastMotionKept() const {
+  return motion_requested_ > 0 ? static_cast<float>(motion_delivered_ / motion_requested_) : 1.0f;
 }
 
 std::span<const glm::vec3> FaceDeformer::positions(std::size_t mesh) const {

@@ -157,6 +157,17 @@ class FaceDeformer {
   // The FAPU this deformer animates with (modelFapu of the model).
   const Fapu& fapu() const { return plan_->fapu(); }
   const FoldGuardReport& lastFoldGuard() const { return guard_; }
+  // Motion kept by the last apply(), in [0, 1]: the share of the requested FDP motion that the
+  // posed mesh delivers. For each FDP vertex and each axis some FAP moves it along, the request r
+  // (model units) is what its regions ask, sum of weight * (v * FAPU * sign of the region's FAPs):
+  // its own FAP (the mean for FDPs on one vertex), plus the jaw's field on the lower lip. The
+  // delivered motion d is read from the posed positions, in the head's frame before the jaw turns
+  // the tongue: motion kept = sum of clamp(d * sign(r), 0, |r|) / sum of |r| over those with r != 0;
+  // 1 when nothing was asked. Under 1 when the fold guard scaled a region down or a lid was held
+  // off its eyeball short of its request. Rigid parts (eyeballs, teeth, head turn) do not count.
+  float lastMotionKept() const;
+  // The sum of |r| of the last apply() (model units): what lastMotionKept() weighs.
+  double lastMotionRequested() const { return motion_requested_; }
   // Non-finite values among FAPs 3-68 of the last apply() (each treated as 0).
   std::uint32_t lastNonFiniteFaps() const { return non_finite_faps_; }
   // The head's turn in the last apply() (FAPs 48-50, identity when still) and its pivot, model
@@ -206,6 +217,8 @@ class FaceDeformer {
   // by the difference, marking the vertices it moves in vertex_dirty_. False when it changed nothing.
   bool limitFolds(const Mesh& mesh, bool last_round);
   void headTurn(std::uint32_t chunk);
+  // Adds the mesh's slots to motion_requested_ and motion_delivered_ (lastMotionKept).
+  void measureMotion(const Mesh& mesh);
   // Keeps the chunk's lid vertices outside their eyeballs; `only_dirty`: those in vertex_dirty_.
   void pushLidsOut(const Mesh& mesh, std::uint32_t chunk, bool only_dirty);
 
@@ -222,6 +235,7 @@ class FaceDeformer {
   bool fold_guard_ = true;
   FoldGuardReport guard_;
   std::uint32_t non_finite_faps_ = 0;
+  double motion_requested_ = 0, motion_delivered_ = 0;  // model units, summed over slots
   // The fold guard's scratch.
   std::vector<float> region_scale_;                    // per region, this frame's guard scale
   std::vector<glm::vec3> lid_sums_;                    // per lid sum slot (DeformPlan)

@@ -283,10 +283,12 @@ void addFacePose(CLI::App& face) {
                          {"limited_regions", guard.limited_regions},
                          {"smallest_scale", guard.smallest_scale}};
     if (!options->fap_file.empty() && frame_option->count() == 0) {
-      // Every frame posed in turn (the outputs above are frame 0's): the mean and the worst.
+      // Every frame posed in turn (the outputs above are frame 0's): the mean and the worst, and
+      // every frame in which the fold guard acted.
       double sum = 0;
       float worst = 1;
       std::size_t worst_frame = 0;
+      nlohmann::ordered_json guarded = nlohmann::ordered_json::array();
       for (std::size_t k = 0; k < sequence.frames.size(); ++k) {
         const face::FapValues frame_values =
             face::expandHighLevel(sequence.frames[k], face::HighLevelTables{});
@@ -294,11 +296,19 @@ void addFacePose(CLI::App& face) {
         const float share = face::offline::motionKept(model, frame_values, deformer).share;
         sum += share;
         if (share < worst) worst = share, worst_frame = k;
+        const face::FoldGuardReport& report = deformer.lastFoldGuard();
+        if (report.rounds > 0) {
+          guarded.push_back({{"frame", k},
+                             {"motion_kept", share},
+                             {"limited_regions", report.limited_regions},
+                             {"smallest_scale", report.smallest_scale}});
+        }
       }
       out["motion_kept_frames"] = {{"frames", sequence.frames.size()},
                                    {"mean", sum / static_cast<double>(sequence.frames.size())},
                                    {"worst", worst},
-                                   {"worst_frame", worst_frame}};
+                                   {"worst_frame", worst_frame},
+                                   {"guarded_frames", guarded}};
     }
     std::cout << out.dump() << "\n";
   });

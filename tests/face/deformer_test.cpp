@@ -59,6 +59,28 @@ TEST(Deformer, AFapMovesItsFdpExactly) {
   EXPECT_EQ(deformer.featurePoint({4, 2}), *face.fdpPosition({4, 2}));  // another FDP of the y pass stays
 }
 
+// Motion kept is read from the posed positions: 1 for a pose the rig delivers whole, under 1 when
+// the fold guard holds a region back, and 1 again with the guard off.
+TEST(Deformer, MotionKept) {
+  const FaceModel face = proceduralFace({.columns = 31});
+  FaceDeformer deformer(face, buildInfluence(face));
+  deformer.apply(FapValues{});
+  EXPECT_EQ(deformer.lastMotionKept(), 1.0f);
+  EXPECT_EQ(deformer.lastMotionRequested(), 0.0);
+  deformer.apply(faps({{5, 100}, {6, -50}, {31, 200}, {3, 200}}));
+  EXPECT_GT(deformer.lastMotionRequested(), 0.0);
+  EXPECT_NEAR(deformer.lastMotionKept(), 1.0f, 1e-5f);
+  // Inner brows squeezed past each other: the guard must scale them down.
+  const FapValues squeeze = faps({{37, 2000}, {38, 2000}});
+  deformer.apply(squeeze);
+  ASSERT_GT(deformer.lastFoldGuard().rounds, 0);
+  EXPECT_LT(deformer.lastMotionKept(), 0.9f);
+  EXPECT_GT(deformer.lastMotionKept(), 0.0f);
+  deformer.setFoldGuard(false);
+  deformer.apply(squeeze);
+  EXPECT_NEAR(deformer.lastMotionKept(), 1.0f, 1e-5f);
+}
+
 TEST(Deformer, AcrossTheMouthTheOtherLipStaysStill) {
   const FaceModel face = proceduralFace({.columns = 61});
   const InfluenceTable table = buildInfluence(face);
