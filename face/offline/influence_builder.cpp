@@ -385,14 +385,15 @@ class MeshBuilder {
   }
 
   // Umbrella smoothing of every region, `passes` times: w(v) <- mean of w over v and its
-  // neighbours, within the region as built (outside it w stays 0, so no region grows: a lower-lip
-  // region never reaches round the mouth corner onto the upper lip). The FDP's own vertex stays 1
-  // and the other FDPs of the pass stay 0. A linear operator applied to all regions of a pass
-  // alike keeps each vertex's sum at most 1.
+  // neighbours, over a support that never crosses the mouth (a lower-lip region never reaches
+  // round the mouth corner onto the upper lip): kPaper the region as built (outside it w stays 0),
+  // kNearestFellow the pass's support on the region's side of the mouth (below). The FDP's own
+  // vertex stays 1 and the other FDPs of the pass stay 0. A linear operator applied to all regions
+  // of a pass alike keeps each vertex's sum at most 1.
   void smooth(int passes, float length) {
     if (passes <= 0) return;
     const std::size_t n = mesh_.positions.size();
-    std::vector<float> w(n, 0.0f), next(n, 0.0f);
+    std::vector<float> w(n, 0.0f), next(n, 0.0f), built(n, 0.0f);
     std::vector<char> pinned(n, 0), in_support(n, 0);
     std::vector<std::uint32_t> support;
     // Per axis, each vertex's path length to the nearest FDP of that pass (within the radius).
@@ -407,6 +408,36 @@ class MeshBuilder {
         }
       }
     }
+    // kNearestFellow: a region is smoothed over the whole support of its pass (every vertex some
+    // region of the pass reaches, the jaw's field apart), on its own side of the mouth: the
+    // regions of the FDPs the jaw carries (lower lip, chin) where the jaw's field is positive, the
+    // others where it is 0, so that no lower-lip region reaches the upper lip nor the reverse.
+    // Weight then flows across the seams between regions, and one linear operator over one
+    // support keeps each vertex's sum: 1 between the FDPs, where the built weights partition
+    // unity. Smoothed within its own support alone, each region would average with the other's
+    // side of a seam, where it is 0: the sum would dip there, and between FDPs that move together
+    // (the default head's inner and outer lip corners, a few mm apart) the skin would lag behind
+    // both (0.8 of their motion round the corner) and fold; between FDPs that move apart (the
+    // inner and middle brows in sadness) the shares would still jump at the seam.
+    std::array<std::vector<std::uint32_t>, 3> pass_support;
+    std::vector<char> jaw_side(n, 0);  // the jaw's field is positive there
+    if (!paper_) {
+      for (std::size_t f = 0; f < fdps_.size(); ++f) {
+        if (fdps_[f].id != FdpId{2, 1}) continue;
+        for (const InfluenceEntry& e : rows_[f * 3 + 1]) jaw_side[e.vertex] = 1;
+      }
+      std::vector<char> reached(n, 0);
+      for (int a = 0; a < 3; ++a) {
+        std::fill(reached.begin(), reached.end(), 0);
+        for (std::size_t f = 0; f < fdps_.size(); ++f) {
+          if (fdps_[f].id == FdpId{2, 1}) continue;
+          for (const InfluenceEntry& e : rows_[f * 3 + a]) reached[e.vertex] = 1;
+        }
+        for (std::uint32_t v = 0; v < n; ++v) {
+          if (reached[v]) pass_support[a].push_back(v);
+        }
+      }
+    }
     for (std::size_t f = 0; f < fdps_.size(); ++f) {
       for (int a = 0; a < 3; ++a) {
         auto& row = rows_[f * 3 + a];
@@ -416,6 +447,12 @@ class MeshBuilder {
           w[e.vertex] = e.weight;
           in_support[e.vertex] = 1;
           support.push_back(e.vertex);
+        }
+        if (!paper_ && fdps_[f].id != FdpId{2, 1}) {
+          const char side = jawCarries(fdps_[f].id) ? 1 : 0;
+          for (std::uint32_t v : pass_support[a]) {
+            if (!in_support[v] && jaw_side[v] == side) in_support[v] = 1, support.push_back(v);
+          }
         }
         // The jaw's carried FDPs stay at 1 on every axis, and so does all the skin the jaw carries
         // whole (field 1): smoothing only its edges keeps the chin rigid (pinning 2.1 alone left
@@ -450,9 +487,11 @@ class MeshBuilder {
           // region round its pinned FDP into a cusp, to 0.4 at 1.6 mm from the default head's mouth
           // corner, whose FAPs move it 8 mm. The fade is the same for every region of the pass, so
           // sums stay at most 1.
-          for (const InfluenceEntry& e : row) {
-            const float t = std::clamp(nearest_fdp[a][e.vertex] / length, 0.0f, 1.0f);
-            w[e.vertex] = e.weight + (w[e.vertex] - e.weight) * (t * t * (3 - 2 * t));
+          for (const InfluenceEntry& e : row) built[e.vertex] = e.weight;
+          for (std::uint32_t v : support) {
+            const float t = std::clamp(nearest_fdp[a][v] / length, 0.0f, 1.0f);
+            w[v] = built[v] + (w[v] - built[v]) * (t * t * (3 - 2 * t));
+            built[v] = 0;
           }
         }
         row.clear();

@@ -88,7 +88,13 @@
 // Then the umbrella smoothing (smoothing_es, see InfluenceOptions); with kNearestFellow it fades
 // out towards the FDPs of the pass (smoothstep of the path to the nearest, over the smoothing
 // length), where the built weights are smooth already and the pinned FDP vertex turned smoothing
-// into a cusp. Weights under kMinWeight are dropped.
+// into a cusp, and each region is smoothed over the whole support of its pass on its side of the
+// mouth (the jaw's field positive for the FDPs the jaw carries, 0 for the others), not only where
+// its own weight is positive: weight flows across the seams between neighbouring regions and each
+// vertex keeps the sum of the pass, so between FDPs that move together (the inner and outer lip
+// corners 2.4 and 8.3, a few mm apart on the default head) the skin follows them whole instead of
+// lagging behind both and folding (FaceDeformer::lastMotionKept measures what the fold guard then
+// still takes back). Weights under kMinWeight are dropped.
 //
 // kNearestFellow against kPaper, on the default head and Song: the six Ekman expressions at full
 // weight leave the fold guard less to do (a larger smallest region scale), and fewer frames of the

@@ -73,6 +73,7 @@ TEST(CliFace, PoseFromAFapFile) {
   EXPECT_LE(frames["worst"].get<double>(), frames["mean"].get<double>());
   EXPECT_GT(frames["worst"].get<double>(), 0.0);
   EXPECT_LE(frames["mean"].get<double>(), 1.0);
+  EXPECT_TRUE(frames["guarded_frames"].is_array());
   const auto late = runMien("face pose default --fap-file " + joy.string() + " --frame 5000");
   EXPECT_EQ(late.code, 2);
   EXPECT_EQ(lastLine(late.out), "mien: agent::face pose(): --frame of " + joy.string() +
@@ -80,8 +81,8 @@ TEST(CliFace, PoseFromAFapFile) {
 }
 
 // --weights picks the rig the table is built with; --no-fold-guard poses it as built, and the
-// report says what the guard did. A lip-corner raise of 330 MNS folds the default head's corners
-// a little with the default weights and more with the paper's.
+// report says what the guard did. A lip-corner raise of 330 MNS needs no guard with the default
+// weights and folds the default head's corners with the paper's.
 TEST(CliFace, WeightsAndFoldGuard) {
   const std::string smile = " --fap 12=330 --fap 13=330 --fap 59=330 --fap 60=330";
   const auto ours = runMien("face pose default" + smile), paper = runMien("face pose default --weights paper" + smile);
@@ -95,8 +96,9 @@ TEST(CliFace, WeightsAndFoldGuard) {
   EXPECT_FALSE(guard(raw)["on"].get<bool>());
   EXPECT_EQ(guard(raw)["rounds"].get<int>(), 0);
   EXPECT_EQ(guard(raw)["smallest_scale"].get<double>(), 1.0);
-  // Unguarded, the corners go all the way: the largest displacement is the corner's full rise.
-  EXPECT_GT(nlohmann::json::parse(lastLine(raw.out))["max_displacement"].get<double>(),
+  // The default weights deliver the whole smile: guarded or not, the same pose.
+  EXPECT_EQ(guard(ours)["rounds"].get<int>(), 0);
+  EXPECT_EQ(nlohmann::json::parse(lastLine(raw.out))["max_displacement"].get<double>(),
             nlohmann::json::parse(lastLine(ours.out))["max_displacement"].get<double>());
 
   // Motion kept (face/offline/fap_fit.h motionKept): all of it unguarded, less where the guard acts,

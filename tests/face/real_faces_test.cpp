@@ -7,13 +7,15 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <string>
 
-#include "face/offline/face_loader.h"
-#include "face/offline/geodesic.h"
-#include "face/offline/influence_builder.h"
 #include "face/deformer.h"
 #include "face/fap_file.h"
 #include "face/high_level.h"
+#include "face/offline/face_loader.h"
+#include "face/offline/geodesic.h"
+#include "face/offline/influence_builder.h"
+#include "face/offline/procedural_face.h"
 #include "tests/face/face_fixtures.h"
 #include "tests/support/shared_data.h"
 
@@ -98,6 +100,78 @@ int playAll(const FaceModel& model, const std::filesystem::path& root, bool* fin
               "in %d frames (smallest region scale %.3f)\n",
               model.name.c_str(), frames, flipped, guarded, smallest);
   return flipped;
+}
+
+// Motion kept (FaceDeformer::lastMotionKept) over every frame of every shared .fap file: its mean
+// and worst frame, the frames in which the fold guard acted, and the flipped (triangle, frame) pairs.
+struct MotionKept {
+  int frames = 0, guarded = 0, flipped = 0;
+  double mean = 0;
+  float worst = 1;
+};
+
+MotionKept motionKept(const FaceModel& model, const std::filesystem::path& root) {
+  FaceDeformer deformer(model, offline::buildInfluence(model));
+  MotionKept kept;
+  double total = 0;
+  std::string worst_frame;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    if (entry.path().extension() != ".fap") continue;
+    int index = 0;
+    for (const FapFrame& frame : readFapFile(entry.path()).frames) {
+      const FapValues values = expandHighLevel(frame, HighLevelTables{});
+      deformer.apply(values);
+      ++kept.frames;
+      kept.guarded += deformer.lastFoldGuard().rounds > 0;
+      kept.flipped += test::flippedTriangles(model, deformer, values);
+      const float share = deformer.lastMotionKept();
+      total += share;
+      if (share < kept.worst)
+        kept.worst = share, worst_frame = entry.path().filename().string() + ":" + std::to_string(index);
+      ++index;
+    }
+  }
+  kept.mean = kept.frames ? total / kept.frames : 1.0;
+  std::printf(
+      "%s: motion kept over %d frames of the shared .fap files: mean %.4f, worst %.4f (%s); the fold guard "
+      "acted in %d frames; %d flipped (triangle, frame) pairs\n",
+      model.name.c_str(), kept.frames, kept.mean, kept.worst, worst_frame.c_str(), kept.guarded,
+      kept.flipped);
+  return kept;
+}
+
+// What the rig keeps today, as a floor: a change that throws more motion away fails here.
+TEST(RealFaces, MotionKeptOverTheSharedFapFiles) {
+  MIEN_REQUIRE_SHARED_DATA(root, "");
+  MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
+  const struct {
+    FaceModel model;
+    double mean;
+    float worst;
+  } heads[] = {{proceduralFace({}), 0.955, 0.55f},
+               {loadFaceModel("default"), 0.94, 0.55f},
+               {loadFaceModel(song.string()), 0.89, 0.45f}};
+  for (const auto& head : heads) {
+    const MotionKept kept = motionKept(head.model, root);
+    EXPECT_EQ(kept.flipped, 0) << head.model.name;
+    EXPECT_GE(kept.mean, head.mean) << head.model.name;
+    EXPECT_GE(kept.worst, head.worst) << head.model.name;
+  }
+}
+
+// The goal: no flipped triangle, mean motion kept >= 0.97 and worst frame >= 0.85 on every head.
+// Not met yet (MotionKeptOverTheSharedFapFiles prints where each head stands): run it with
+// --gtest_also_run_disabled_tests.
+TEST(RealFaces, DISABLED_MotionKeptGoal) {
+  MIEN_REQUIRE_SHARED_DATA(root, "");
+  MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
+  for (const FaceModel& model :
+       {proceduralFace({}), loadFaceModel("default"), loadFaceModel(song.string())}) {
+    const MotionKept kept = motionKept(model, root);
+    EXPECT_EQ(kept.flipped, 0) << model.name;
+    EXPECT_GE(kept.mean, 0.97) << model.name;
+    EXPECT_GE(kept.worst, 0.85f) << model.name;
+  }
 }
 
 TEST(RealFaces, DefaultHeadMouth) { checkMouth(loadFaceModel("default")); }
