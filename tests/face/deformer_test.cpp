@@ -108,9 +108,9 @@ TEST(Deformer, AcrossTheMouthTheOtherLipStaysStill) {
 TEST(Deformer, DensityIndependence) {
   // The same surface at 41 and 81 columns (the fine grid holds every coarse vertex): a mixed
   // expression displaces matching vertices alike. Tolerance, relative to the largest displacement:
-  // mean difference under 2 %, 95th percentile under 9 % (measured: 1.34 % and 7.69 %). The worst
-  // single vertex differs more (42 %, between the inner brows), where a region's set of FDPs
-  // changes between neighbouring vertices; see MostlyContinuous.
+  // mean difference under 2 %, 95th percentile under 8 % (measured: 1.31 % and 6.61 %). The worst
+  // single vertex differs more (17.8 %), where a region's set of FDPs changes between neighbouring
+  // vertices; see MostlyContinuous.
   const FapValues expression = faps({{3, 300}, {5, -150}, {12, 200}, {13, 200}, {31, 150}, {32, 150}, {19, 300},
                                      {39, 100}, {53, 80}, {54, 80}});
   const FaceModel coarse = proceduralFace({.columns = 41, .eyes = false, .teeth = false, .tongue = false});
@@ -143,7 +143,7 @@ TEST(Deformer, DensityIndependence) {
               "95th percentile %.2f %%, worst %.1f %%\n",
               largest, 100 * mean / largest, 100 * p95 / largest, 100 * differences.back() / largest);
   EXPECT_LT(mean, 0.02 * largest);
-  EXPECT_LT(p95, 0.09f * largest);
+  EXPECT_LT(p95, 0.08f * largest);
 }
 
 TEST(Deformer, RigidParts) {
