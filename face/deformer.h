@@ -165,6 +165,9 @@ class FaceDeformer {
   // the tongue: motion kept = sum of clamp(d * sign(r), 0, |r|) / sum of |r| over those with r != 0;
   // 1 when nothing was asked. Under 1 when the fold guard scaled a region down or a lid was held
   // off its eyeball short of its request. Rigid parts (eyeballs, teeth, head turn) do not count.
+  // face/offline/fap_fit.h motionKept (what `mien face pose` reports) measures from outside, against
+  // the MPEG-4 request alone: the jaw's motion there counts toward a lower-lip FDP's request, here
+  // it is part of it, so a lower lip held back while the jaw opens lowers this figure more.
   float lastMotionKept() const;
   // The sum of |r| of the last apply() (model units): what lastMotionKept() weighs.
   double lastMotionRequested() const { return motion_requested_; }
