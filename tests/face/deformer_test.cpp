@@ -59,6 +59,28 @@ TEST(Deformer, AFapMovesItsFdpExactly) {
   EXPECT_EQ(deformer.featurePoint({4, 2}), *face.fdpPosition({4, 2}));  // another FDP of the y pass stays
 }
 
+// Motion kept is read from the posed positions: 1 for a pose the rig delivers whole, under 1 when
+// the fold guard holds a region back, and 1 again with the guard off.
+TEST(Deformer, MotionKept) {
+  const FaceModel face = proceduralFace({.columns = 31});
+  FaceDeformer deformer(face, buildInfluence(face));
+  deformer.apply(FapValues{});
+  EXPECT_EQ(deformer.lastMotionKept(), 1.0f);
+  EXPECT_EQ(deformer.lastMotionRequested(), 0.0);
+  deformer.apply(faps({{5, 100}, {6, -50}, {31, 200}, {3, 200}}));
+  EXPECT_GT(deformer.lastMotionRequested(), 0.0);
+  EXPECT_NEAR(deformer.lastMotionKept(), 1.0f, 1e-5f);
+  // Inner brows squeezed past each other: the guard must scale them down.
+  const FapValues squeeze = faps({{37, 2000}, {38, 2000}});
+  deformer.apply(squeeze);
+  ASSERT_GT(deformer.lastFoldGuard().rounds, 0);
+  EXPECT_LT(deformer.lastMotionKept(), 0.9f);
+  EXPECT_GT(deformer.lastMotionKept(), 0.0f);
+  deformer.setFoldGuard(false);
+  deformer.apply(squeeze);
+  EXPECT_NEAR(deformer.lastMotionKept(), 1.0f, 1e-5f);
+}
+
 TEST(Deformer, AcrossTheMouthTheOtherLipStaysStill) {
   const FaceModel face = proceduralFace({.columns = 61});
   const InfluenceTable table = buildInfluence(face);
@@ -86,9 +108,9 @@ TEST(Deformer, AcrossTheMouthTheOtherLipStaysStill) {
 TEST(Deformer, DensityIndependence) {
   // The same surface at 41 and 81 columns (the fine grid holds every coarse vertex): a mixed
   // expression displaces matching vertices alike. Tolerance, relative to the largest displacement:
-  // mean difference under 2 %, 95th percentile under 9 % (measured: 1.34 % and 7.69 %). The worst
-  // single vertex differs more (42 %, between the inner brows), where a region's set of FDPs
-  // changes between neighbouring vertices; see MostlyContinuous.
+  // mean difference under 2 %, 95th percentile under 8 % (measured: 1.31 % and 6.61 %). The worst
+  // single vertex differs more (17.8 %), where a region's set of FDPs changes between neighbouring
+  // vertices; see MostlyContinuous.
   const FapValues expression = faps({{3, 300}, {5, -150}, {12, 200}, {13, 200}, {31, 150}, {32, 150}, {19, 300},
                                      {39, 100}, {53, 80}, {54, 80}});
   const FaceModel coarse = proceduralFace({.columns = 41, .eyes = false, .teeth = false, .tongue = false});
@@ -121,7 +143,7 @@ TEST(Deformer, DensityIndependence) {
               "95th percentile %.2f %%, worst %.1f %%\n",
               largest, 100 * mean / largest, 100 * p95 / largest, 100 * differences.back() / largest);
   EXPECT_LT(mean, 0.02 * largest);
-  EXPECT_LT(p95, 0.09f * largest);
+  EXPECT_LT(p95, 0.08f * largest);
 }
 
 TEST(Deformer, RigidParts) {
