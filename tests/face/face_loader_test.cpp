@@ -148,6 +148,8 @@ TEST(ObjLoader, PositionOnlyFileIsAnotherPose) {
       "face::offline::readObjPose(): pose " + pose.string() +
           " of model pose_base, expected a model read from an OBJ file (its vertex order) but got a model of "
           "another format");
+}
+
 TEST(ObjLoader, NonFiniteVerticesAreRejected) {
   const fs::path bad = scratch("nonfinite.obj");
   for (const char* coordinate : {"nan", "inf", "-inf", "1e39"}) {
