@@ -82,6 +82,28 @@ Speech speak(TtsEngine& engine, const TtsRequest& request, const SpeechAssets& a
   return animateUtterance(engine.synthesize(request), assets, expression, fps);
 }
 
+void forEachCorpusUtterance(TtsEngine& engine, std::string_view corpus,
+                            const std::vector<PhonemeTable>& tables, std::string_view where,
+                            const std::function<void(const Utterance&, const PhonemeTable&)>& use) {
+  std::string voice = "en";
+  std::istringstream lines{std::string(corpus)};
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line.rfind("voice:", 0) == 0) {
+      voice = line.substr(6);
+      voice.erase(0, voice.find_first_not_of(' '));
+      continue;
+    }
+    const Utterance utterance = engine.synthesize({.text = line, .voice = voice});
+    const PhonemeTable* table = nullptr;
+    for (const auto& t : tables) {
+      if (t.language == utterance.language) table = &t;
+    }
+    if (!table) throw InputError(errorText(where, "voice", "a language with a phoneme table", quote(voice)));
+    use(utterance, *table);
+  }
+}
+
 std::vector<double> corpusTrainingFrames(TtsEngine& engine, std::string_view corpus,
                                          const VisemeConfig& visemes, const std::vector<PhonemeTable>& tables,
                                          double fps) {
@@ -99,45 +121,30 @@ std::vector<double> corpusTrainingFrames(TtsEngine& engine, std::string_view cor
                           std::vector<double>(static_cast<std::size_t>(count), 0.0)));
   }
   std::vector<double> rows;
-  std::string voice = "en";
-  std::istringstream lines{std::string(corpus)};
-  for (std::string line; std::getline(lines, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    if (line.rfind("voice:", 0) == 0) {
-      voice = line.substr(6);
-      voice.erase(0, voice.find_first_not_of(' '));
-      continue;
-    }
-    const Utterance utterance = engine.synthesize({.text = line, .voice = voice});
-    const PhonemeTable* table = nullptr;
-    for (const auto& t : tables) {
-      if (t.language == utterance.language) table = &t;
-    }
-    if (!table) {
-      throw InputError(errorText("speech::corpusTrainingFrames", "voice", "a language with a phoneme table",
-                                 quote(voice)));
-    }
-    std::vector<SpeechPlan> plans;
-    for (const auto& half : halves) plans.push_back(half.plan(utterance, *table));
-    const auto frames = static_cast<std::size_t>(std::ceil(utterance.duration() * fps));
-    std::array<double, kMaxComponents> coordinates{};
-    for (std::size_t f = 0; f < frames; ++f) {
-      const double t = static_cast<double>(f) / fps;
-      face::FapValues values{};
-      for (std::size_t h = 0; h < halves.size(); ++h) {
-        halves[h].evaluate(plans[h], t, coordinates);
-        face::FapValues part{};
-        halves[h].model().backProject(coordinates, part);
-        const Eigen::Index begin = static_cast<Eigen::Index>(h) * kMaxComponents;
-        const Eigen::Index count = halves[h].model().components();
-        for (Eigen::Index k = 0; k < count; ++k) {
-          const auto fap = static_cast<std::size_t>(spec[static_cast<std::size_t>(begin + k)] - 1);
-          values[fap] = part[fap];
+  forEachCorpusUtterance(
+      engine, corpus, tables, "speech::corpusTrainingFrames",
+      [&](const Utterance& utterance, const PhonemeTable& table) {
+        std::vector<SpeechPlan> plans;
+        for (const auto& half : halves) plans.push_back(half.plan(utterance, table));
+        const auto frames = static_cast<std::size_t>(std::ceil(utterance.duration() * fps));
+        std::array<double, kMaxComponents> coordinates{};
+        for (std::size_t f = 0; f < frames; ++f) {
+          const double t = static_cast<double>(f) / fps;
+          face::FapValues values{};
+          for (std::size_t h = 0; h < halves.size(); ++h) {
+            halves[h].evaluate(plans[h], t, coordinates);
+            face::FapValues part{};
+            halves[h].model().backProject(coordinates, part);
+            const Eigen::Index begin = static_cast<Eigen::Index>(h) * kMaxComponents;
+            const Eigen::Index count = halves[h].model().components();
+            for (Eigen::Index k = 0; k < count; ++k) {
+              const auto fap = static_cast<std::size_t>(spec[static_cast<std::size_t>(begin + k)] - 1);
+              values[fap] = part[fap];
+            }
+          }
+          for (int fap : spec) rows.push_back(values[static_cast<std::size_t>(fap - 1)]);
         }
-      }
-      for (int fap : spec) rows.push_back(values[static_cast<std::size_t>(fap - 1)]);
-    }
-  }
+      });
   return rows;
 }
 

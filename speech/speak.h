@@ -9,6 +9,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <span>
 #include <string>
@@ -60,6 +61,13 @@ Speech speak(TtsEngine& engine, const TtsRequest& request, const SpeechAssets& a
 // Animates an utterance that already has audio and timings (external engines).
 Speech animateUtterance(Utterance utterance, const SpeechAssets& assets, const ExpressionInput& expression,
                         double fps);
+
+// Walks a training corpus: each non-empty line not starting with '#' is synthesised in the voice of
+// the last "voice: NAME" line before it (en before any) and handed to `use` with the phoneme table
+// of its language. Throws InputError naming `where` when a voice's language has no table.
+void forEachCorpusUtterance(TtsEngine& engine, std::string_view corpus, const std::vector<PhonemeTable>& tables,
+                            std::string_view where,
+                            const std::function<void(const Utterance&, const PhonemeTable&)>& use);
 
 // Training frames for the PCA from text: each non-empty line of `corpus` (lines starting with
 // '#' are comments; "voice: XX" switches the voice) is synthesised and co-articulated in FAP

@@ -10,6 +10,7 @@
 #include "config/error.h"
 #include "config/schema.h"
 #include "speech/json_input.h"
+#include "speech/speak.h"
 
 namespace mien::speech {
 namespace {
@@ -116,41 +117,26 @@ VisemeModel trainVisemeModel(TtsEngine& engine, std::string_view corpus,
                              const std::vector<PhonemeTable>& tables) {
   VisemeModel model;
   std::array<std::array<double, kMfccWidth>, kVisemeCount> sum{}, square{};
-  std::string voice = "en";
-  std::istringstream lines{std::string(corpus)};
-  for (std::string line; std::getline(lines, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    if (line.rfind("voice:", 0) == 0) {
-      voice = line.substr(6);
-      voice.erase(0, voice.find_first_not_of(' '));
-      continue;
-    }
-    const Utterance utterance = engine.synthesize({.text = line, .voice = voice});
-    const PhonemeTable* table = nullptr;
-    for (const auto& t : tables) {
-      if (t.language == utterance.language) table = &t;
-    }
-    if (!table) {
-      throw InputError(
-          errorText("speech::trainVisemeModel", "voice", "a language with a phoneme table", quote(voice)));
-    }
-    const MfccFrames features = computeMfcc(utterance.pcm, utterance.sample_rate, model.step);
-    const std::vector<float> energy = frameLogEnergy(utterance.pcm, utterance.sample_rate, model.step);
-    const float loudest = *std::max_element(energy.begin(), energy.end());
-    for (std::size_t k = 0; k < features.count(); ++k) {
-      // Silence is decided by energy.
-      if (energy[k] < std::max(loudest - kSilenceRange, kSilenceFloor)) continue;
-      const auto at = static_cast<std::int64_t>(
-          std::llround(static_cast<double>(k) * model.step * utterance.sample_rate));
-      const auto v = static_cast<std::size_t>(visemeAt(utterance, *table, at));
-      const auto x = features.frame(k);
-      for (std::size_t c = 0; c < kMfccWidth; ++c) {
-        sum[v][c] += x[c];
-        square[v][c] += double(x[c]) * x[c];
-      }
-      ++model.frames[v];
-    }
-  }
+  forEachCorpusUtterance(
+      engine, corpus, tables, "speech::trainVisemeModel",
+      [&](const Utterance& utterance, const PhonemeTable& table) {
+        const MfccFrames features = computeMfcc(utterance.pcm, utterance.sample_rate, model.step);
+        const std::vector<float> energy = frameLogEnergy(utterance.pcm, utterance.sample_rate, model.step);
+        const float loudest = *std::max_element(energy.begin(), energy.end());
+        for (std::size_t k = 0; k < features.count(); ++k) {
+          // Silence is decided by energy.
+          if (energy[k] < std::max(loudest - kSilenceRange, kSilenceFloor)) continue;
+          const auto at = static_cast<std::int64_t>(
+              std::llround(static_cast<double>(k) * model.step * utterance.sample_rate));
+          const auto v = static_cast<std::size_t>(visemeAt(utterance, table, at));
+          const auto x = features.frame(k);
+          for (std::size_t c = 0; c < kMfccWidth; ++c) {
+            sum[v][c] += x[c];
+            square[v][c] += double(x[c]) * x[c];
+          }
+          ++model.frames[v];
+        }
+      });
   int total = 0;
   for (int n : model.frames) total += n;
   for (std::size_t v = 0; v < kVisemeCount; ++v) {
