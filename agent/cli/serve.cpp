@@ -16,14 +16,16 @@ namespace mien::agent::cli {
 
 using serve::AgentServices;
 using serve::ServeConfig;
-using serve::Server;
 using serve::serveJsonLines;
+using serve::Server;
 
 void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
-  kinds.add(
-      {"serve", "The `mien serve` WebSocket server: address, token, limits (agent/serve/session.h)",
-       [] { return config::dump(ServeConfig{}, "mien serve config (agent/serve/session.h, agent/docs/protocol.md)."); },
-       [](const std::filesystem::path& file) { (void)config::load<ServeConfig>(file); }});
+  kinds.add({"serve", "The `mien serve` WebSocket server: address, token, limits (agent/serve/session.h)",
+             [] {
+               return config::dump(ServeConfig{},
+                                   "mien serve config (agent/serve/session.h, agent/docs/protocol.md).");
+             },
+             [](const std::filesystem::path& file) { (void)config::load<ServeConfig>(file); }});
 
   struct Options {
     std::string config, host, token, state_dir, state_store, emotion_model, voice, script, web;
@@ -32,28 +34,31 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
     std::int64_t frames = 0;
   };
   auto options = std::make_shared<Options>();
-  auto* command = app.add_subcommand("serve", "Serve chatbot front-ends over WebSocket (agent/docs/protocol.md)");
+  auto* command =
+      app.add_subcommand("serve", "Serve chatbot front-ends over WebSocket (agent/docs/protocol.md)");
   command->add_option("--config", options->config, "Server config (`mien config dump serve`)");
   command->add_option("--host", options->host, "Bind address (default 127.0.0.1; others need --token)");
   command->add_option("--port", options->port, "TCP port (default 8765; 0 = any free port)")
       ->check(CLI::Range(0, 65535));
   command->add_option("--token", options->token,
-                    "Token clients must send (Authorization: Bearer TOKEN or ?token=)");
+                      "Token clients must send (Authorization: Bearer TOKEN or ?token=)");
   command->add_option("--fps", options->fps, "Frame rate: 25, 30 or 60");
   command->add_flag("--stdio", options->stdio, "JSON lines on stdin/stdout instead of WebSocket");
   command->add_option("--state-dir", options->state_dir,
-                    "Snapshot sessions here; a client reconnecting with ?session=ID resumes its session");
+                      "Snapshot sessions here; a client reconnecting with ?session=ID resumes its session");
   command->add_option("--state-store", options->state_store,
                       "Snapshot sessions in Redis (redis://HOST:PORT), shared by several instances");
-  command->add_option("--emotion-model", options->emotion_model, "Emotion model of the sessions (none: arousal/valence)");
+  command->add_option("--emotion-model", options->emotion_model,
+                      "Emotion model of the sessions (none: arousal/valence)");
   command->add_option("--voice", options->voice, "espeak-ng voice of `say`");
-  command->add_option("--script", options->script,
-                    "Dialogue script every session runs (reloaded when it changes; `input` messages feed it)");
+  command->add_option(
+      "--script", options->script,
+      "Dialogue script every session runs (reloaded when it changes; `input` messages feed it)");
   command->add_option("--web", options->web,
-                    "Also answer plain HTTP GET on the port with this folder's files (`/` = index.html): "
-                    "the page, the client library, the wasm module, faces (web/stage-site)");
+                      "Also answer plain HTTP GET on the port with this folder's files (`/` = index.html): "
+                      "the page, the client library, the wasm module, faces (web/stage-site)");
   command->add_option("--frames", options->frames,
-                    "Stop after this many frames (stdio mode; 0 = until end of input)");
+                      "Stop after this many frames (stdio mode; 0 = until end of input)");
   command->footer("Prints {\"listening\": \"HOST:PORT\"} once bound. Stop with SIGINT or SIGTERM.");
   command->callback([options] {
     ServeConfig config;
