@@ -1,7 +1,7 @@
 // The face runtime in WebAssembly against the native build, in Node.js and in headless Chromium.
 //
 //   node web/test/face_parity.mjs --mien MIEN --tool MIEN_WEB_TOOL --wasm-dir build/wasm/web
-//        --data SHARED_DATA --work DIR [--chromium /usr/bin/chromium] [--passes N]
+//        --data SHARED_DATA --work DIR [--chromium /usr/bin/chromium] [--passes N] [--rounds R]
 //
 // 1. Natively: `mien face influence default -o head.table`, `mien_web_tool pack default -o
 //    head.mesh`, `mien fap encode` (the C++ encoder) of Crystal TTVS's interpolation_emot.fap and
@@ -13,9 +13,10 @@
 //    (printed to 6 digits: the same text when formatted alike, else within 1e-4 of the smallest
 //    FAPU) and with mien_web_tool's float32 dump of the same code built natively (bit for bit
 //    expected; the figure reports how many coordinates differ and by how much).
-// 3. Time decode + pose per frame (best pass) natively on one thread (mien_web_tool bench, before
-//    and after the wasm runs, the faster counting), in Node.js and in Chromium, in this one run;
-//    the browser must stay within 2x native.
+// 3. Time decode + pose per frame (best of N passes) natively on one thread (mien_web_tool bench)
+//    and in Chromium, in R rounds that alternate the two, so a busy machine slows both alike: the
+//    browser's median ratio over the rounds must stay within 2x native (issue 14 §1). Node.js is
+//    timed once and reported.
 // Prints one JSON summary; exits 1 on any failure.
 import { execFileSync } from "node:child_process";
 import { mkdirSync, readFileSync, existsSync } from "node:fs";
@@ -33,7 +34,8 @@ for (const key of ["mien", "tool", "wasm-dir", "data", "work"]) {
   if (!args[key]) fail(`web test: --${key}, expected a path but got nothing`);
 }
 const passes = Number(args.passes ?? 5);
-const kMaxSlowdown = 2;  // the goal for the browser against native, reported as meets_goal
+const rounds = Number(args.rounds ?? 7);
+const kMaxSlowdown = 2;  // the browser against native, the median of the rounds' ratios
 
 function fail(message) {
   console.error(message);
@@ -102,9 +104,7 @@ for (const c of cases) {
   }
 }
 const stream = cases[0].stream;
-// Native timing before and after the wasm runs, the faster counting (a busy host slows either).
 const benchNative = () => JSON.parse(run(args.tool, ["bench", mesh, table, stream, "--passes", String(passes)]));
-const nativeBench = benchNative();
 
 // `mien face info` gives FAPU0 (IRISD0 ...) in model units; a FAPU is FAPU0 / 1024. The tolerance
 // is 1e-4 of the smallest FAPU.
@@ -196,10 +196,17 @@ if (args.chromium) {
     await page.waitForFunction("window.pageReady === true", { timeout: 30000 });
     const results = [];
     for (const [i, c] of cases.entries()) {
-      const result = await page.evaluate((p, n, s) => window.runParityInPage(p, n, s), c.poses, i === 0 ? passes : 1, `${c.name}.mfs`);
+      const result = await page.evaluate((p, n, s) => window.runParityInPage(p, n, s), c.poses, 1, `${c.name}.mfs`);
       results.push(compare(`chromium ${c.name}`, c, result));
     }
-    chromiumResult = { version: await browser.version(), ...results[0], behave: results[1] };
+    // The rounds: native, then the browser, each the best of `passes` passes over the stream.
+    const timing = [];
+    for (let r = 0; r < rounds; ++r) {
+      const native = benchNative().ms_per_frame;
+      const wasmMs = (await page.evaluate((n, s) => window.runParityInPage([], n, s), passes, `${cases[0].name}.mfs`)).msPerFrame;
+      timing.push({ native, chromium: wasmMs, ratio: wasmMs / native });
+    }
+    chromiumResult = { version: await browser.version(), ...results[0], behave: results[1], rounds: timing };
   } finally {
     await browser.close();
     server.close();
@@ -207,15 +214,20 @@ if (args.chromium) {
   check(consoleErrors.length === 0, `chromium: console, expected no error but got ${JSON.stringify(consoleErrors)}`);
 }
 
-const nativeAfter = benchNative();
-nativeBench.ms_per_frame_before = nativeBench.ms_per_frame;
-nativeBench.ms_per_frame_after = nativeAfter.ms_per_frame;
-nativeBench.ms_per_frame = Math.min(nativeBench.ms_per_frame, nativeAfter.ms_per_frame);
-for (const result of [nodeResult, chromiumResult]) {
-  if (result) result.slowdown = result.ms_per_frame / nativeBench.ms_per_frame;
+const nativeBench = benchNative();
+nodeResult.slowdown = nodeResult.ms_per_frame / nativeBench.ms_per_frame;
+const median = (values) => {
+  const sorted = [...values].sort((a, b) => a - b);
+  return sorted.length % 2 ? sorted[(sorted.length - 1) / 2] : (sorted[sorted.length / 2 - 1] + sorted[sorted.length / 2]) / 2;
+};
+if (chromiumResult) {
+  Object.assign(chromiumResult, { ms_per_frame: median(chromiumResult.rounds.map((r) => r.chromium)),
+                                  native_ms_per_frame: median(chromiumResult.rounds.map((r) => r.native)),
+                                  slowdown: median(chromiumResult.rounds.map((r) => r.ratio)) });
+  // Issue 14 §1's requirement, gated: rounds alternate the two, so load on the machine slows both.
+  check(chromiumResult.slowdown <= kMaxSlowdown,
+        `chromium: deform time, expected at most ${kMaxSlowdown}x native (median of ${rounds} rounds) but got ${chromiumResult.slowdown.toFixed(2)}x`);
 }
-// A timing figure: reported as a ratio beside its goal, never a gate (a busy machine alone can miss it).
-if (chromiumResult) chromiumResult.meets_goal = chromiumResult.slowdown <= kMaxSlowdown;
 console.log(JSON.stringify({ vertices: info.vertices ?? null, frames: cases.map((c) => c.expected.length), poses: cases.map((c) => c.poses),
                              tolerance, native: nativeBench, node: { ...nodeResult, behave: nodeResults[1] }, chromium: chromiumResult, failures }, null, 1));
 if (failures.length) {
