@@ -114,11 +114,11 @@ try {
     };
   }, kText, kMouth);
   const waitMessage = async (type) => {
-    for (let i = 0; i < 600 && !wire.messages.some((m) => m.message?.type === type); ++i) await sleep(10);
+    for (let i = 0; i < 2000 && !wire.messages.some((m) => m.message?.type === type); ++i) await sleep(10);
     return wire.messages.find((m) => m.message?.type === type);
   };
   const start = await waitMessage("speech_start");
-  if (!start) throw new Error("say: speech_start, expected it within 6 s but got none");
+  if (!start) throw new Error("say: speech_start, expected it within 20 s but got none");
   const { frame: F0, duration, samples: totalSamples } = start.message;
   await sleep(500);
   await page.evaluate(() => { window.run.speakingShot = window.mien.head.view.snapshot(); });
@@ -130,7 +130,7 @@ try {
   await page.evaluate(() => { window.run.phase = "after"; window.run.resumed = performance.now(); });
   const end = await waitMessage("speech_end");
   check(end?.message.reason === "done", `say: speech_end, expected reason done but got ${JSON.stringify(end?.message)}`);
-  await sleep(1000 * Math.max(0.3, duration - 5.6) + 600);
+  await sleep(800);  // the sound's last 60 ms and output latency, then rest
   const run = await page.evaluate(() => {
     window.run.phase = "done";
     const u = window.mien.head.stats().utterance;

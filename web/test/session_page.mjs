@@ -8,8 +8,9 @@
 // 1. Errors: a garbage FAP packet and a text message that is not JSON, put into the stream by the
 //    proxy, and the server stopped mid-session each show the error element with its reason; the
 //    Reconnect button (the server restarted on the same --state-dir for the last) resumes the
-//    same session ("resumed": true, the page URL's ?session=ID), its emotion intact (joy, set
-//    with the page's button, still there and the strongest); loading the page's URL resumes it too.
+//    same session ("resumed": true, the page URL's ?session=ID), its state intact (joy, set with
+//    the page's button, still the strongest; gaze liveliness as its slider set it); loading the
+//    page's URL resumes it too.
 // 2. Controls: one button per emotion of the server's model (from get_state), a button sets that
 //    emotion, the liveliness sliders set the server's liveliness, the state (emotions, mood) shown.
 // 3. Viewports: 1280x800 and a phone's 390x844 (touch, 2x pixels): no console error, the canvas as
@@ -83,6 +84,8 @@ try {
   // 1. Errors and resumption.
   const session = (await pageState(page)).session;
   const breakAndResume = async (name, breakIt, expected, resume) => {
+    await page.click("#emotions button[data-emotion=joy]");
+    await sleep(100);
     const before = await serverState(page);
     await breakIt();
     await page.waitForFunction("window.mien.head.status === 'failed'", { timeout: 10000 }).catch(() => {});
@@ -91,14 +94,18 @@ try {
     await page.waitForFunction("window.mien.head?.status === 'open'", { timeout: 20000 }).catch(() => {});
     await sleep(200);
     const after = await pageState(page), state = after.status === "open" ? await serverState(page) : null;
-    const report = { name, broken, after, joy_before: before.emotion.joy, joy_after: state?.emotion.joy, strongest_after: state && strongest(state)[0] };
+    const report = { name, broken, after, joy_before: before.emotion.joy, joy_after: state?.emotion.joy, strongest_after: state && strongest(state)[0],
+                     gaze_after: state?.liveliness.gaze };
     summary.errors.push(report);
     check(broken.status === "failed" && broken.errorShown && expected.test(broken.error ?? "") && broken.reconnectShown,
           `${name}: expected the error shown with a reason matching ${expected} and a Reconnect button but got ${JSON.stringify(broken)}`);
     check(after.status === "open" && after.session === session && after.resumed && !after.errorShown && after.url === `?session=${session}`,
           `${name}: reconnect, expected session ${session} resumed (?session=${session}) with no error shown but got ${JSON.stringify(after)}`);
-    check(state && report.strongest_after === "joy" && state.emotion.joy > 0.5 * before.emotion.joy,
-          `${name}: emotion after resuming, expected joy strongest and above half its ${before.emotion.joy} but got ${JSON.stringify(state && strongest(state))}`);
+    // A new session starts with every emotion at 0 and gaze liveliness at its default: joy still the
+    // strongest (decaying from where it was) and the gaze slider's 0.25 show the session's own state.
+    check(state && report.strongest_after === "joy" && state.emotion.joy > 0.02 && state.emotion.joy < before.emotion.joy,
+          `${name}: emotion after resuming, expected joy strongest, decaying from its ${before.emotion.joy} but got ${JSON.stringify(state && strongest(state))}`);
+    check(state?.liveliness.gaze === 0.25, `${name}: liveliness after resuming, expected gaze 0.25 (the slider's) but got ${state?.liveliness.gaze}`);
   };
   const clickReconnect = () => page.click("#reconnect");
   await breakAndResume("garbage FAP packet", () => proxy.inject(2, [0xc3, 0x12]), /^web::MienHead: FAP stream: agent::FapStreamDecoder::decode\(\): packet \d+ \(reserved type 3\) type, expected 0 \(P\), 1 \(I\) or 2 \(repeat\) but got 3$/, clickReconnect);
