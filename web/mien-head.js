@@ -289,7 +289,7 @@ export class MienHead {
 
   // Resumes the same session after a failure; resolves at the welcome.
   reconnect() {
-    if (this.status === "open" || this.status === "connecting") throw new Error(`web::MienHead.reconnect(): status, expected failed but got ${this.status}`);
+    if (this.status !== "failed") throw new Error(`web::MienHead.reconnect(): status, expected failed but got ${this.status}`);
     this.open();
     return this.opened;
   }
@@ -444,7 +444,8 @@ export class MienHead {
       if (u.start === null) return Math.min(pageFrame, u.frame - 1);  // its sound is not playing yet
       const t = this.audio.currentTime - latency - u.start;
       if (t <= u.duration || !u.ended) {
-        Object.assign(this, { clock: "audio", audioTime: t });
+        this.clock = "audio";
+        this.audioTime = t;
         return u.frame + Math.round(t * this.fps);
       }
       this.utterance = null;

@@ -154,6 +154,7 @@ function compare(where, c, result) {
 }
 
 // ---- Node.js ----
+const nativeBench = benchNative();  // beside Node.js's timing, for its ratio
 const wasmDir = resolve(args["wasm-dir"]);
 const { default: createMienFaceModule } = await import(pathToFileURL(join(wasmDir, "mien_face.mjs")).href);
 const wasm = await createMienFaceModule({ wasmBinary: readFileSync(join(wasmDir, "mien_face.wasm")) });
@@ -214,7 +215,6 @@ if (args.chromium) {
   check(consoleErrors.length === 0, `chromium: console, expected no error but got ${JSON.stringify(consoleErrors)}`);
 }
 
-const nativeBench = benchNative();
 nodeResult.slowdown = nodeResult.ms_per_frame / nativeBench.ms_per_frame;
 const median = (values) => {
   const sorted = [...values].sort((a, b) => a - b);
