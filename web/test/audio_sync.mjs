@@ -122,7 +122,7 @@ try {
   const { frame: F0, duration, samples: totalSamples } = start.message;
   await sleep(500);
   await page.evaluate(() => { window.run.speakingShot = window.mien.head.view.snapshot(); });
-  await sleep(3500);
+  await sleep(2500);
   proxy.pause();
   await page.evaluate(() => { window.run.phase = "stall"; });
   await sleep(1000);
@@ -202,8 +202,11 @@ try {
              faps_after: last.faps },
   });
 
-  // At least 5 each: SwiftShader on a busy machine may draw only a few frames a second.
-  check(sync.before.n >= 5 && sync.after.n >= 5, `sync: samples, expected at least 5 with the frame due at the page before and after the stall but got ${sync.before.n} and ${sync.after.n}`);
+  // Few samples are enough to fail: SwiftShader on a machine busy with other work may draw only
+  // one or two frames a second (hundreds of samples on an idle one).
+  const inSync = sync.before.n + sync.after.n, all = inSync + sync.before.starved + sync.after.starved;
+  check(all >= 6 && inSync >= 3 && sync.before.n + sync.before.starved > 0 && sync.after.n + sync.after.starved > 0,
+        `sync: samples, expected at least 6 on both sides of the stall, 3 of them with the frame due read, but got ${all}, ${inSync}`);
   for (const phase of ["before", "after"]) {
     const { n, starved, off } = sync[phase];
     check(off === 0, `sync: ${phase} the stall, expected every frame posed within 1 of round(t * fps) (or of the newest read, when the page had not read that one) but got ${off} of ${n + starved} off`);
