@@ -347,7 +347,7 @@ export class MienHead {
       return;
     }
     const number = (field, lowest) => Number.isFinite(message[field]) && message[field] >= lowest;
-    const expect = (ok, field, what) => ok || this.fail(`web::MienHead: ${message.type}.${field}, expected ${what} but got ${quote(JSON.stringify(message[field]) ?? "nothing")}`);
+    const expect = (ok, field, what) => ok || this.fail(`web::MienHead: ${message.type}.${field}, expected ${what} but got ${JSON.stringify(message[field])?.slice(0, 80) ?? "nothing"}`);
     switch (message.type) {
       case "welcome":
         if (!expect(number("fps", 0.01), "fps", "a frame rate") || !expect(Number.isInteger(message.session), "session", "a session number")) return;

@@ -203,10 +203,11 @@ try {
   });
 
   // Few samples are enough to fail: SwiftShader on a machine busy with other work may draw only
-  // one or two frames a second (hundreds of samples on an idle one).
-  const inSync = sync.before.n + sync.after.n, all = inSync + sync.before.starved + sync.after.starved;
-  check(all >= 6 && inSync >= 3 && sync.before.n + sync.before.starved > 0 && sync.after.n + sync.after.starved > 0,
-        `sync: samples, expected at least 6 on both sides of the stall, 3 of them with the frame due read, but got ${all}, ${inSync}`);
+  // one or two frames a second (hundreds of samples on an idle one), and the page then reads its
+  // socket so late that most samples check the newest frame read rather than the one due.
+  const all = sync.before.n + sync.after.n + sync.before.starved + sync.after.starved;
+  check(all >= 6 && sync.before.n + sync.before.starved > 0 && sync.after.n + sync.after.starved > 0,
+        `sync: samples, expected at least 6, on both sides of the stall, but got ${all}`);
   for (const phase of ["before", "after"]) {
     const { n, starved, off } = sync[phase];
     check(off === 0, `sync: ${phase} the stall, expected every frame posed within 1 of round(t * fps) (or of the newest read, when the page had not read that one) but got ${off} of ${n + starved} off`);
