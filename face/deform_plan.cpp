@@ -137,11 +137,10 @@ void DeformPlan::addRegions(const FaceModel& model, const InfluenceTable& table,
     for (const RegionRef& ref : by_mesh[m]) {
       const FeaturePoint* point = model.find(ref.fdp);
       if (!point || point->mesh != m) continue;
-      const MotionProbe probe{static_cast<std::uint32_t>(mesh.offset + point->vertex), ref.axis};
-      const bool seen =
-          std::any_of(motion_probes_.begin() + mesh.probe_begin, motion_probes_.end(),
-                      [&](const MotionProbe& p) { return p.vertex == probe.vertex && p.axis == probe.axis; });
-      if (!seen) motion_probes_.push_back(probe);
+      const auto vertex = static_cast<std::uint32_t>(mesh.offset + point->vertex);
+      const bool seen = std::any_of(motion_probes_.begin() + mesh.probe_begin, motion_probes_.end(),
+                                    [&](const MotionProbe& p) { return p.vertex == vertex; });
+      if (!seen) motion_probes_.push_back({vertex, ref.fdp});  // regions ascend by FDP: the lowest id
     }
     mesh.probe_end = static_cast<std::uint32_t>(motion_probes_.size());
     if (!mesh.deformable) continue;
@@ -328,7 +327,8 @@ void DeformPlan::addLids(const FaceModel& model) {
     const std::uint32_t* cuts = vertex_cuts_.data() + mesh.cut_begin;
     const auto chunk_of = [&](const LidVertex& lid) {
       return static_cast<std::uint32_t>(
-          std::upper_bound(cuts + 1, cuts + mesh.chunks, lid.vertex - static_cast<std::uint32_t>(mesh.offset)) -
+          std::upper_bound(cuts + 1, cuts + mesh.chunks,
+                           lid.vertex - static_cast<std::uint32_t>(mesh.offset)) -
           (cuts + 1));
     };
     const auto first = lid_vertices_.begin() + mesh.lid_begin, last = lid_vertices_.begin() + mesh.lid_end;

@@ -59,7 +59,7 @@ class DeformPlan {
     std::uint32_t normal_vertex_begin = 0, normal_vertex_end = 0;
     std::uint32_t moving_tri_begin = 0, moving_tri_end = 0;  // into moving_tris_
     std::uint32_t face_begin = 0;  // into rest_faces_: the moving triangles first, then the still ones
-    std::uint32_t lid_begin = 0, lid_end = 0;  // into lid_vertices_
+    std::uint32_t lid_begin = 0, lid_end = 0;      // into lid_vertices_
     std::uint32_t probe_begin = 0, probe_end = 0;  // into motion_probes_
     // Its passes run in `chunks` chunks (kChunks for a mesh of kSplitVertices or more, else 1):
     // chunk c owns mesh-local vertices [vertex_cuts_[cut_begin + c], vertex_cuts_[cut_begin + c + 1]),
@@ -77,9 +77,9 @@ class DeformPlan {
     std::uint32_t begin, end;  // into entries_
     FdpId fdp;
   };
-  struct MotionProbe {     // an FDP's vertex and an axis it has a slot on (FaceDeformer::lastMotionKept)
+  struct MotionProbe {     // an FDP's vertex (FaceDeformer::lastMotionKept)
     std::uint32_t vertex;  // flat index
-    std::uint8_t axis;
+    FdpId fdp;             // the lowest id on that vertex
   };
   struct LidVertex {       // a skin vertex that the eyelid FAPs move, kept outside its eyeball
     std::uint32_t vertex;  // flat index
@@ -119,7 +119,7 @@ class DeformPlan {
   std::vector<Term> terms_;
   std::vector<std::uint32_t> shared_slots_;  // slots moved by several FDPs on one vertex
   std::vector<RegionRef> regions_;
-  std::vector<MotionProbe> motion_probes_;  // per deformable mesh, one per (FDP vertex, axis) of its regions
+  std::vector<MotionProbe> motion_probes_;      // per deformable mesh, one per FDP vertex with regions
   std::vector<std::uint32_t> touched_;          // per deformable mesh, ascending mesh-local vertices
   std::vector<std::uint32_t> normal_vertices_;  // per deformable mesh, the vertices whose normal moves
   std::vector<MovingTri> moving_tris_;

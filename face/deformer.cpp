@@ -258,7 +258,8 @@ bool FaceDeformer::apply(const FapValues& faps) {
       amounts_[slot] /= static_cast<float>(std::max<std::uint8_t>(movers_[slot], 1));
   }
   guard_ = {};
-  motion_requested_ = motion_delivered_ = 0;
+  motion_kept_ = {};
+  motion_delivered_ = 0;
 
   // Jaw: FAP 3 opens (a turn about x through the pivot), 14 thrusts (+z), 15 shifts (x, sign -1).
   glm::mat3 jaw_rotation(1.0f);
@@ -353,30 +354,40 @@ bool FaceDeformer::apply(const FapValues& faps) {
   return non_finite_faps_ == 0;
 }
 
-// Each FDP's request along each axis it has a slot on (what its vertex's regions ask: its own slot,
-// and the jaw's on the lower lip) against what the vertex did, before the jaw turns the tongue and
-// the head turns (rigid motions that scale nothing down).
+// Each FDP's request (what its own regions and the jaw's ask of its vertex, along its own axes) against
+// what its vertex did, before the jaw turns the tongue and the head turns (MotionKept).
 void FaceDeformer::measureMotion(const Mesh& mesh) {
   const DeformPlan& plan = *plan_;
   for (std::uint32_t i = mesh.probe_begin; i < mesh.probe_end; ++i) {
     const DeformPlan::MotionProbe& probe = plan.motion_probes_[i];
-    float requested = 0;
-    for (std::uint32_t k = plan.vertex_region_offsets_[probe.vertex];
-         k < plan.vertex_region_offsets_[probe.vertex + 1]; ++k) {
+    const std::uint32_t first = plan.vertex_region_offsets_[probe.vertex],
+                        last = plan.vertex_region_offsets_[probe.vertex + 1];
+    unsigned own_axes = 0;  // the axes its own FAPs move it along
+    for (std::uint32_t k = first; k < last; ++k) {
       const VertexRegion& region = plan.vertex_regions_[k];
-      if (region.axis == probe.axis) requested += region.weight * amounts_[region.slot];
+      if (plan.regions_[region.region].fdp == probe.fdp) own_axes |= 1u << region.axis;
     }
-    if (requested == 0.0f) continue;
-    const float moved =
-        local_positions_[probe.vertex][probe.axis] - plan.rest_positions_[probe.vertex][probe.axis];
-    const float along = std::clamp(requested > 0 ? moved : -moved, 0.0f, std::abs(requested));
-    motion_requested_ += std::abs(requested);
-    motion_delivered_ += along;
+    glm::vec3 requested(0.0f);
+    for (std::uint32_t k = first; k < last; ++k) {
+      const VertexRegion& region = plan.vertex_regions_[k];
+      const FdpId owner = plan.regions_[region.region].fdp;
+      if ((own_axes & (1u << region.axis)) && (owner == probe.fdp || owner == FdpId{2, 1}))
+        requested[region.axis] += region.weight * amounts_[region.slot];
+    }
+    const float length = glm::length(requested);
+    if (!(length > 0)) continue;
+    const glm::vec3 moved = local_positions_[probe.vertex] - plan.rest_positions_[probe.vertex];
+    const float kept = std::clamp(glm::dot(moved, requested) / length, 0.0f, length);
+    motion_kept_.requested += length;
+    motion_delivered_ += kept;
+    ++motion_kept_.fdps;
+    if (kept / length < motion_kept_.worst_fdp_share || !motion_kept_.worst_fdp.valid()) {
+      motion_kept_.worst_fdp_share = kept / length;
+      motion_kept_.worst_fdp = probe.fdp;
+    }
   }
-}
-
-float FaceDeformer::lastMotionKept() const {
-  return motion_requested_ > 0 ? static_cast<float>(motion_delivered_ / motion_requested_) : 1.0f;
+  motion_kept_.share =
+      motion_kept_.requested > 0 ? static_cast<float>(motion_delivered_ / motion_kept_.requested) : 1.0f;
 }
 
 std::span<const glm::vec3> FaceDeformer::positions(std::size_t mesh) const {

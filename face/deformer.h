@@ -20,7 +20,10 @@
 //     low-level motion being in the head's own frame;
 //   * upper teeth and "other" parts move with the head only.
 // The jaw carries the lower lip: the builder gives 2.1's regions (moved by FAPs 3, 14, 15) weight
-// 1 on the lower lip and chin (face/offline/influence_builder.h), so the lips part as the jaw opens.
+// 1 on the lower lip and chin (face/offline/influence_builder.h), so the lips part as the jaw opens,
+// and the lower-lip FAPs move the lip relative to the jaw (mien's speech writes them so, and
+// face/offline/fap_fit.h reads them so from a posed face). A stream authored for a jaw that does not
+// carry the lip (Xface's .fap files: open_jaw 707 with raise_b_midlip -852) drops the lip twice.
 //
 // The lids slide on the eyeballs (not in the paper): FAPs 19-22 move the lids straight down or up,
 // which takes them through the front of a round eyeball, out of sight. A skin vertex in a lid
@@ -100,6 +103,27 @@ struct DisplaceJob {
   bool run() const;
 };
 
+// Motion kept: the share of the requested feature-point motion that a posed frame delivers (1 when
+// nothing is scaled down). Per FDP f of a deformable mesh (FDPs on one vertex count once, under the
+// lowest id) the request r_f (model units, in the head's own frame) is, along each axis its own FAPs
+// move it along, what its own regions and the jaw's (2.1's) ask of its vertex: sum of weight * (v *
+// FAPU * sign) over them, i.e. its own FAPs (their mean for FDPs on one vertex) plus the jaw's motion
+// where the jaw carries it (weight 1 on the lower lip and chin, 0 on the upper lip and the corners:
+// influence_builder.h). Along those axes no other FDP's region reaches its vertex (the builder gives an
+// FDP's vertex to that FDP alone in each pass it is in). The delivered motion d_f is its posed vertex
+// minus its rest position, read before the head turns and the jaw turns the tongue (rigid motions that
+// scale nothing down); kept_f = clamp(d_f . r_f / |r_f|, 0, |r_f|). share = sum kept_f / sum |r_f|
+// over the FDPs with r_f != 0, 1 when nothing was asked. So it is 1 unless the fold guard scaled a
+// region down or a lid was held off its eyeball short of its request. Rigid parts (eyeballs, teeth,
+// head turn) do not count.
+struct MotionKept {
+  float share = 1;
+  float worst_fdp_share = 1;  // the FDP with the least kept_f / |r_f|
+  FdpId worst_fdp;            // invalid when nothing was asked
+  std::uint32_t fdps = 0;     // FDPs with a request
+  double requested = 0;       // sum of |r_f|, model units
+};
+
 class FaceDeformer {
  public:
   static constexpr float kFoldLimit = FoldGuard::kFoldLimit;
@@ -157,20 +181,9 @@ class FaceDeformer {
   // The FAPU this deformer animates with (modelFapu of the model).
   const Fapu& fapu() const { return plan_->fapu(); }
   const FoldGuardReport& lastFoldGuard() const { return guard_; }
-  // Motion kept by the last apply(), in [0, 1]: the share of the requested FDP motion that the
-  // posed mesh delivers. For each FDP vertex and each axis some FAP moves it along, the request r
-  // (model units) is what its regions ask, sum of weight * (v * FAPU * sign of the region's FAPs):
-  // its own FAP (the mean for FDPs on one vertex), plus the jaw's field on the lower lip. The
-  // delivered motion d is read from the posed positions, in the head's frame before the jaw turns
-  // the tongue: motion kept = sum of clamp(d * sign(r), 0, |r|) / sum of |r| over those with r != 0;
-  // 1 when nothing was asked. Under 1 when the fold guard scaled a region down or a lid was held
-  // off its eyeball short of its request. Rigid parts (eyeballs, teeth, head turn) do not count.
-  // face/offline/fap_fit.h motionKept (what `mien face pose` reports) measures from outside, against
-  // the MPEG-4 request alone: the jaw's motion there counts toward a lower-lip FDP's request, here
-  // it is part of it, so a lower lip held back while the jaw opens lowers this figure more.
-  float lastMotionKept() const;
-  // The sum of |r| of the last apply() (model units): what lastMotionKept() weighs.
-  double lastMotionRequested() const { return motion_requested_; }
+  // Motion kept by the last apply() (MotionKept above): the one definition, which `mien face pose`,
+  // the benchmarks and the tests report.
+  const MotionKept& lastMotionKept() const { return motion_kept_; }
   // Non-finite values among FAPs 3-68 of the last apply() (each treated as 0).
   std::uint32_t lastNonFiniteFaps() const { return non_finite_faps_; }
   // The head's turn in the last apply() (FAPs 48-50, identity when still) and its pivot, model
@@ -220,7 +233,7 @@ class FaceDeformer {
   // by the difference, marking the vertices it moves in vertex_dirty_. False when it changed nothing.
   bool limitFolds(const Mesh& mesh, bool last_round);
   void headTurn(std::uint32_t chunk);
-  // Adds the mesh's slots to motion_requested_ and motion_delivered_ (lastMotionKept).
+  // Adds the mesh's FDPs to motion_kept_ and motion_delivered_ (lastMotionKept).
   void measureMotion(const Mesh& mesh);
   // Keeps the chunk's lid vertices outside their eyeballs; `only_dirty`: those in vertex_dirty_.
   void pushLidsOut(const Mesh& mesh, std::uint32_t chunk, bool only_dirty);
@@ -238,7 +251,8 @@ class FaceDeformer {
   bool fold_guard_ = true;
   FoldGuardReport guard_;
   std::uint32_t non_finite_faps_ = 0;
-  double motion_requested_ = 0, motion_delivered_ = 0;  // model units, summed over slots
+  MotionKept motion_kept_;
+  double motion_delivered_ = 0;  // sum of kept_f, model units (MotionKept)
   // The fold guard's scratch.
   std::vector<float> region_scale_;                    // per region, this frame's guard scale
   std::vector<glm::vec3> lid_sums_;                    // per lid sum slot (DeformPlan)

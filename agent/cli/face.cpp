@@ -274,7 +274,7 @@ void addFacePose(CLI::App& face) {
     out["moved_vertices"] = moved;
     out["max_displacement"] = largest;
     const face::FoldGuardReport& guard = deformer.lastFoldGuard();
-    const face::offline::MotionKept kept = face::offline::motionKept(model, values, deformer);
+    const mien::face::MotionKept& kept = deformer.lastMotionKept();
     out["motion_kept"] = kept.share;
     out["motion_kept_worst_fdp"] = {{"fdp", kept.worst_fdp.valid() ? kept.worst_fdp.text() : std::string()},
                                     {"share", kept.worst_fdp_share}};
@@ -293,7 +293,7 @@ void addFacePose(CLI::App& face) {
         const face::FapValues frame_values =
             face::expandHighLevel(sequence.frames[k], face::HighLevelTables{});
         deformer.apply(frame_values);
-        const float share = face::offline::motionKept(model, frame_values, deformer).share;
+        const float share = deformer.lastMotionKept().share;
         sum += share;
         if (share < worst) worst = share, worst_frame = k;
         const face::FoldGuardReport& report = deformer.lastFoldGuard();

@@ -1,10 +1,10 @@
 // FAPs from FDP displacements; the definition is in fap_fit.h.
 #include "face/offline/fap_fit.h"
 
-#include <algorithm>
-#include <map>
+#include <string>
 
 #include "config/error.h"
+#include "face/offline/influence_builder.h"
 
 namespace mien::face::offline {
 
@@ -22,53 +22,25 @@ FapValues fitFaps(const FaceModel& neutral, const FaceModel& posed) {
   }
   const Fapu fapu = modelFapu(neutral);
   FapValues values{};
-  for (const FapInfo& info : fapTable()) {
-    if (info.motion != Motion::kTranslate || !info.fdp.valid()) continue;
-    const FeaturePoint* point = neutral.find(info.fdp);
-    const float unit = fapu.of(info.unit);
-    if (!point || !(unit > 0)) continue;
-    const glm::vec3 moved = posed.meshes[point->mesh].positions[point->vertex] -
-                            neutral.meshes[point->mesh].positions[point->vertex];
-    float value = static_cast<float>(info.sign) * moved[info.axis] / unit;
-    if (info.unidirectional && value < 0) value = 0;
-    values[static_cast<std::size_t>(info.number - 1)] = value;
+  // The jaw's FAPs first (their FDP is 2.1): the FDPs the jaw carries are read relative to them.
+  glm::vec3 jaw(0.0f);
+  for (const bool jaw_pass : {true, false}) {
+    for (const FapInfo& info : fapTable()) {
+      if (info.motion != Motion::kTranslate || !info.fdp.valid()) continue;
+      if ((info.fdp == FdpId{2, 1}) != jaw_pass) continue;
+      const FeaturePoint* point = neutral.find(info.fdp);
+      const float unit = fapu.of(info.unit);
+      if (!point || !(unit > 0)) continue;
+      glm::vec3 moved = posed.meshes[point->mesh].positions[point->vertex] -
+                        neutral.meshes[point->mesh].positions[point->vertex];
+      if (!jaw_pass && jawCarries(info.fdp)) moved -= jaw;
+      float value = static_cast<float>(info.sign) * moved[info.axis] / unit;
+      if (info.unidirectional && value < 0) value = 0;
+      values[static_cast<std::size_t>(info.number - 1)] = value;
+      if (jaw_pass) jaw[info.axis] = value * unit * static_cast<float>(info.sign);
+    }
   }
   return values;
-}
-
-std::vector<std::pair<FdpId, glm::vec3>> requestedFdpMotion(const FaceModel& model, const FapValues& values) {
-  const Fapu fapu = modelFapu(model);
-  std::map<FdpId, glm::vec3> request;
-  for (const FapInfo& info : fapTable()) {
-    const float value = values[static_cast<std::size_t>(info.number - 1)];
-    if (info.motion != Motion::kTranslate || !info.fdp.valid() || value == 0 || !model.find(info.fdp))
-      continue;
-    glm::vec3 motion(0.0f);
-    motion[info.axis] = value * fapu.of(info.unit) * static_cast<float>(info.sign);
-    request[info.fdp] += motion;
-  }
-  return {request.begin(), request.end()};
-}
-
-MotionKept motionKept(const FaceModel& model, const FapValues& values, const FaceDeformer& deformer) {
-  MotionKept out;
-  double kept = 0, asked = 0;
-  const glm::mat3 unturn = glm::transpose(deformer.headRotation());
-  const glm::vec3 pivot = deformer.neckPivot();
-  for (const auto& [id, request] : requestedFdpMotion(model, values)) {
-    const float length = glm::length(request);
-    if (!(length > 0)) continue;
-    const glm::vec3 posed = pivot + unturn * (deformer.featurePoint(id) - pivot);
-    const float along = glm::dot(posed - *model.fdpPosition(id), request / length);
-    const float delivered = std::clamp(along, 0.0f, length);
-    kept += delivered;
-    asked += length;
-    ++out.fdps;
-    if (delivered / length < out.worst_fdp_share)
-      out.worst_fdp_share = delivered / length, out.worst_fdp = id;
-  }
-  out.share = asked > 0 ? static_cast<float>(kept / asked) : 1.0f;
-  return out;
 }
 
 }  // namespace mien::face::offline

@@ -46,12 +46,6 @@ std::array<std::uint8_t, 256> axisMasks() {
   return masks;
 }
 
-// The FDPs that the jaw carries (2.1's regions, see influence_builder.h).
-bool jawCarries(FdpId id) {
-  static constexpr FdpId kJaw[] = {{2, 1}, {2, 3}, {2, 8}, {2, 9}, {2, 10}, {8, 2}, {8, 7}, {8, 8}};
-  return std::find(std::begin(kJaw), std::end(kJaw), id) != std::end(kJaw);
-}
-
 std::uint8_t axisMask(FdpId id) {
   static const std::array<std::uint8_t, 256> kMasks = axisMasks();
   return id.group < 16 && id.index < 16 ? kMasks[static_cast<std::size_t>(id.group) * 16 + id.index] : 0;
@@ -61,7 +55,8 @@ std::uint8_t axisMask(FdpId id) {
 // pass, as fellows that stay still (see influence_builder.h): in the y pass the eye corners and
 // the hairline.
 std::uint8_t anchorMask(FdpId id) {
-  const bool eye_corner = id.group == 3 && (id.index == 7 || id.index == 8 || id.index == 11 || id.index == 12);
+  const bool eye_corner =
+      id.group == 3 && (id.index == 7 || id.index == 8 || id.index == 11 || id.index == 12);
   const bool hairline = id.group == 11 && id.index >= 1 && id.index <= 3;
   const bool outer_brow = id.group == 4 && id.index >= 3 && id.index <= 6;
   std::uint8_t mask = eye_corner || hairline ? 2 : 0;
@@ -69,7 +64,9 @@ std::uint8_t anchorMask(FdpId id) {
   return mask;
 }
 // The FDPs that take part in a pass: moved along its axis, or anchoring it.
-std::uint8_t passMask(FdpId id) { return static_cast<std::uint8_t>(axisMask(id) | anchorMask(id)); }
+std::uint8_t passMask(FdpId id) {
+  return static_cast<std::uint8_t>(axisMask(id) | anchorMask(id));
+}
 
 // FDPs on one vertex that play the same part in every pass (Song's 2.4 and 8.3) are one point:
 // the lowest id is its site and gets the regions (see the header).
@@ -97,13 +94,15 @@ std::vector<ResolvedOverride> resolveOverrides(const FaceModel& model, const Inf
     r.reach = static_cast<float>(o.reach);
     r.mesh = o.mesh;
     if (o.mesh >= model.meshes.size()) {
-      fail("mesh", "a sub-mesh index less than " + std::to_string(model.meshes.size()), std::to_string(o.mesh));
+      fail("mesh", "a sub-mesh index less than " + std::to_string(model.meshes.size()),
+           std::to_string(o.mesh));
     }
     const auto id = parseFdpId(o.fdp);
     const FeaturePoint* point = id ? model.find(*id) : nullptr;
     if (!point || point->mesh != o.mesh || axisMask(*id) == 0) {
-      fail("fdp", "a feature point of model " + quote(model.name) + " on mesh " + std::to_string(o.mesh) +
-                      " that a FAP moves",
+      fail("fdp",
+           "a feature point of model " + quote(model.name) + " on mesh " + std::to_string(o.mesh) +
+               " that a FAP moves",
            quote(o.fdp));
     }
     r.fdp = siteOf(model, *point).id;  // an edit of 8.3 on Song edits the region it shares with 2.4
@@ -121,7 +120,8 @@ std::vector<ResolvedOverride> resolveOverrides(const FaceModel& model, const Inf
     const std::string range = "a vertex index less than " + std::to_string(vertices) + " (vertices of " +
                               model.meshes[o.mesh].name + ")";
     for (std::size_t j = 0; j < o.exclude.size(); ++j) {
-      if (o.exclude[j] >= vertices) fail("exclude[" + std::to_string(j) + "]", range, std::to_string(o.exclude[j]));
+      if (o.exclude[j] >= vertices)
+        fail("exclude[" + std::to_string(j) + "]", range, std::to_string(o.exclude[j]));
     }
     for (std::size_t j = 0; j < o.weights.size(); ++j) {
       if (o.weights[j].vertex >= vertices) {
@@ -190,8 +190,9 @@ RigidParts rigidParts(const FaceModel& model, float es0, std::vector<std::string
     for (const FeaturePoint& point : model.feature_points) {
       has = has || (point.id.group == 6 && static_cast<int>(point.mesh) == rigid.tongue_mesh);
     }
-    if (!has) warnings.push_back("tongue mesh " + model.meshes[rigid.tongue_mesh].name +
-                                 " has no feature point 6.1 to 6.4: FAPs 43 to 47 do nothing");
+    if (!has)
+      warnings.push_back("tongue mesh " + model.meshes[rigid.tongue_mesh].name +
+                         " has no feature point 6.1 to 6.4: FAPs 43 to 47 do nothing");
   }
   return rigid;
 }
@@ -206,7 +207,10 @@ class MeshBuilder {
  public:
   MeshBuilder(const SubMesh& mesh, std::uint32_t mesh_index, std::vector<FeaturePoint> fdps, float radius,
               InfluenceOptions::Weights weights, std::span<const ResolvedOverride> overrides)
-      : mesh_(mesh), mesh_index_(mesh_index), fdps_(std::move(fdps)), solver_(mesh.positions, mesh.triangles),
+      : mesh_(mesh),
+        mesh_index_(mesh_index),
+        fdps_(std::move(fdps)),
+        solver_(mesh.positions, mesh.triangles),
         paper_(weights == InfluenceOptions::Weights::kPaper) {
     outward_reach_ = radius * kOutwardReach;
     const std::size_t n = mesh.positions.size();
@@ -282,7 +286,8 @@ class MeshBuilder {
         // The FDP's own vertex: weight 1, the FDP alone (FDPs sharing a vertex all get 1); an
         // anchor's vertex stays still.
         for (const Candidate& c : cands) {
-          if (c.distance == 0.0f && (axisMask(fdps_[c.fdp].id) & bit)) rows_[c.fdp * 3 + axis].push_back({v, 1.0f});
+          if (c.distance == 0.0f && (axisMask(fdps_[c.fdp].id) & bit))
+            rows_[c.fdp * 3 + axis].push_back({v, 1.0f});
         }
         continue;
       }
@@ -336,7 +341,8 @@ class MeshBuilder {
         // kNearestFellow: the reach is where P's direction meets the nearest fellow's plane (through
         // F_i, normal F_k -> F_i), so W_k is 0 at every fellow and the nearest one bounds it alone.
         const float outward = std::max(reach_[c.fdp * 3 + axis], outward_reach_);
-        const float reach = paper_ ? (den >= 1 ? num / den : num + outward * (1 - den)) : std::min(outward, nearest);
+        const float reach =
+            paper_ ? (den >= 1 ? num / den : num + outward * (1 - den)) : std::min(outward, nearest);
         const float scale = scale_[c.fdp * 3 + axis];
         weight[k] = std::clamp(std::sin(kHalfPi * (1.0f - c.distance / (scale * reach))), 0.0f, 1.0f);
         sum += weight[k];
@@ -459,14 +465,16 @@ class MeshBuilder {
         // it a cusp, the skin round it lagging).
         const bool jaw = fdps_[f].id == FdpId{2, 1};
         for (std::size_t g = 0; g < fdps_.size(); ++g) {
-          if ((passMask(fdps_[g].id) & (1 << a)) || (jaw && jawCarries(fdps_[g].id))) pinned[fdps_[g].vertex] = 1;
+          if ((passMask(fdps_[g].id) & (1 << a)) || (jaw && jawCarries(fdps_[g].id)))
+            pinned[fdps_[g].vertex] = 1;
         }
         if (jaw) {
           for (std::uint32_t v : support) pinned[v] = pinned[v] || w[v] >= 1.0f;
         }
         // The jaw's field spans the lower face and its share jumps where the paper's selection drops
         // a lower-lip FDP: smoothed twice as far (4 x the passes).
-        const int region_passes = jaw ? std::min(kJawSmoothing * passes, 2 * InfluenceOptions::kMaxSmoothingPasses) : passes;
+        const int region_passes =
+            jaw ? std::min(kJawSmoothing * passes, 2 * InfluenceOptions::kMaxSmoothingPasses) : passes;
         for (int pass = 0; pass < region_passes; ++pass) {
           for (std::uint32_t v : support) {
             if (pinned[v]) {
@@ -506,6 +514,32 @@ class MeshBuilder {
     }
   }
 
+  // kNearestFellow: the jaw's field and the regions of the FDPs it does not carry (the upper lip, the
+  // lip corners) partition unity: w_jaw <= 1 - (their y weights' sum) at every vertex. The jaw's
+  // motion stands for the carried FDPs' (w_jaw is their share of the y pass), so on a vertex shared
+  // with the corners the two together must not pass 1; smoothed four times as far as the lip regions,
+  // the field reached past that near the corners (0.05 beside the ICT head's inner corner, where
+  // corner and jaw drop together in jawOpen: its triangles there folded and the guard stopped the
+  // jaw). A min of continuous fields: the field stays continuous.
+  void partitionJaw() {
+    if (paper_) return;
+    std::int32_t chin = -1;
+    for (std::size_t f = 0; f < fdps_.size(); ++f) {
+      if (fdps_[f].id == FdpId{2, 1}) chin = static_cast<std::int32_t>(f);
+    }
+    if (chin < 0) return;
+    std::vector<float> others(mesh_.positions.size(), 0.0f);
+    for (std::size_t f = 0; f < fdps_.size(); ++f) {
+      if (jawCarries(fdps_[f].id)) continue;
+      for (const InfluenceEntry& e : rows_[f * 3 + 1]) others[e.vertex] += e.weight;
+    }
+    for (int a = 0; a < 3; ++a) {
+      auto& row = rows_[static_cast<std::size_t>(chin) * 3 + a];
+      for (InfluenceEntry& e : row) e.weight = std::min(e.weight, std::max(0.0f, 1.0f - others[e.vertex]));
+      std::erase_if(row, [](const InfluenceEntry& e) { return e.weight < InfluenceOptions::kMinWeight; });
+    }
+  }
+
   void applyEdits(std::span<const ResolvedOverride> overrides) {
     for (const ResolvedOverride& o : overrides) {
       if (o.mesh != mesh_index_) continue;
@@ -515,15 +549,19 @@ class MeshBuilder {
           if (!(o.axis < 0 || o.axis == a) || !(axisMask(o.fdp) & (1 << a))) continue;
           auto& row = rows_[f * 3 + a];
           std::erase_if(row, [&](const InfluenceEntry& e) {
-            return std::find(o.source->exclude.begin(), o.source->exclude.end(), e.vertex) != o.source->exclude.end();
+            return std::find(o.source->exclude.begin(), o.source->exclude.end(), e.vertex) !=
+                   o.source->exclude.end();
           });
           for (const WeightOverride& set : o.source->weights) {
-            const auto it = std::lower_bound(row.begin(), row.end(), set.vertex,
-                                             [](const InfluenceEntry& e, std::uint32_t v) { return e.vertex < v; });
+            const auto it =
+                std::lower_bound(row.begin(), row.end(), set.vertex,
+                                 [](const InfluenceEntry& e, std::uint32_t v) { return e.vertex < v; });
             const float w = static_cast<float>(set.weight);
             if (it != row.end() && it->vertex == set.vertex) {
-              if (w > 0) it->weight = w;
-              else row.erase(it);
+              if (w > 0)
+                it->weight = w;
+              else
+                row.erase(it);
             } else if (w > 0) {
               row.insert(it, {set.vertex, w});
             }
@@ -549,10 +587,10 @@ class MeshBuilder {
   std::uint32_t mesh_index_;
   std::vector<FeaturePoint> fdps_;
   GeodesicSolver solver_;
-  std::vector<float> scale_;  // per (fdp, axis): override reach
-  bool paper_ = false;        // InfluenceOptions::Weights::kPaper
-  std::vector<float> reach_;  // per (fdp, axis): distance to the nearest other FDP of the pass
-  float outward_reach_ = 0;   // how far a region reaches beyond the FDPs' hull
+  std::vector<float> scale_;    // per (fdp, axis): override reach
+  bool paper_ = false;          // InfluenceOptions::Weights::kPaper
+  std::vector<float> reach_;    // per (fdp, axis): distance to the nearest other FDP of the pass
+  float outward_reach_ = 0;     // how far a region reaches beyond the FDPs' hull
   std::vector<float> between_;  // per (fdp, fdp): path length, infinity beyond the radius
   std::vector<std::uint32_t> offsets_;
   std::vector<Candidate> candidates_;
@@ -574,6 +612,11 @@ int smoothingPasses(const SubMesh& mesh, float length) {
 }
 
 }  // namespace
+
+bool jawCarries(FdpId id) {
+  static constexpr FdpId kJaw[] = {{2, 1}, {2, 3}, {2, 8}, {2, 9}, {2, 10}, {8, 2}, {8, 7}, {8, 8}};
+  return std::find(std::begin(kJaw), std::end(kJaw), id) != std::end(kJaw);
+}
 
 InfluenceTable buildInfluence(const FaceModel& model, const InfluenceOptions& options) {
   const Fapu fapu = computeFapu(model);
@@ -597,25 +640,29 @@ InfluenceTable buildInfluence(const FaceModel& model, const InfluenceOptions& op
     for (int axis = 0; axis < 3; ++axis) builder.pass(axis);
     builder.jawRegions();
     builder.smooth(smoothingPasses(mesh, options.smoothing_es * es0), options.smoothing_es * es0);
+    builder.partitionJaw();
     builder.applyEdits(overrides);
     builder.emit(rows);
   }
   attachToSkin(model, options.attach_es * es0, rows);
   std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
-    return std::tie(std::get<0>(a), std::get<1>(a), std::get<2>(a)) < std::tie(std::get<0>(b), std::get<1>(b), std::get<2>(b));
+    return std::tie(std::get<0>(a), std::get<1>(a), std::get<2>(a)) <
+           std::tie(std::get<0>(b), std::get<1>(b), std::get<2>(b));
   });
   std::vector<InfluenceRegion> regions;
   std::vector<InfluenceEntry> entries;
   for (auto& [fdp, axis, mesh, row] : rows) {
-    InfluenceRegion region{fdp, static_cast<std::uint8_t>(axis), mesh, static_cast<std::uint32_t>(entries.size()), 0};
+    InfluenceRegion region{fdp, static_cast<std::uint8_t>(axis), mesh,
+                           static_cast<std::uint32_t>(entries.size()), 0};
     entries.insert(entries.end(), row.begin(), row.end());
     region.end = static_cast<std::uint32_t>(entries.size());
     regions.push_back(region);
   }
   std::vector<std::uint32_t> counts;
-  for (const SubMesh& mesh : model.meshes) counts.push_back(static_cast<std::uint32_t>(mesh.positions.size()));
-  return InfluenceTableWriter::make(std::move(regions), std::move(entries), rigid, meshHash(model), std::move(counts),
-                                    std::move(warnings));
+  for (const SubMesh& mesh : model.meshes)
+    counts.push_back(static_cast<std::uint32_t>(mesh.positions.size()));
+  return InfluenceTableWriter::make(std::move(regions), std::move(entries), rigid, meshHash(model),
+                                    std::move(counts), std::move(warnings));
 }
 
 InfluenceStats influenceStats(const InfluenceTable& table) {
@@ -636,9 +683,11 @@ InfluenceStats influenceStats(const InfluenceTable& table) {
     }
   }
   if (stats.influenced_vertices) {
-    stats.influences_per_vertex = static_cast<double>(stats.entries) / static_cast<double>(stats.influenced_vertices);
+    stats.influences_per_vertex =
+        static_cast<double>(stats.entries) / static_cast<double>(stats.influenced_vertices);
   }
-  if (stats.regions) stats.vertices_per_region = static_cast<double>(stats.entries) / static_cast<double>(stats.regions);
+  if (stats.regions)
+    stats.vertices_per_region = static_cast<double>(stats.entries) / static_cast<double>(stats.regions);
   return stats;
 }
 

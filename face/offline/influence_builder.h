@@ -94,7 +94,11 @@
 // vertex keeps the sum of the pass, so between FDPs that move together (the inner and outer lip
 // corners 2.4 and 8.3, a few mm apart on the default head) the skin follows them whole instead of
 // lagging behind both and folding (FaceDeformer::lastMotionKept measures what the fold guard then
-// still takes back). Weights under kMinWeight are dropped.
+// still takes back). Then (kNearestFellow) the jaw's field is cut to partition unity with the regions
+// of the FDPs it does not carry: w_jaw <= 1 - their y weights' sum at every vertex (the jaw stands for
+// the carried FDPs' share; smoothed four times as far as the lip regions it passed 1 with the corners
+// beside them, and where corner and jaw drop together, the ICT head's inner mouth corners folded).
+// Weights under kMinWeight are dropped.
 //
 // kNearestFellow against kPaper, on the default head and Song: the six Ekman expressions at full
 // weight leave the fold guard less to do (a larger smallest region scale), and fewer frames of the
@@ -142,6 +146,11 @@ struct InfluenceOptions {
   float attach_es = 0.2f;
   InfluenceOverrides overrides;     // designer edits, applied after the automatic build
 };
+
+// The FDPs the jaw carries: 2.1 itself, the lower lip (2.3, 2.8, 2.9, 8.2, 8.7, 8.8) and 2.10. Their
+// vertices have weight 1 in the jaw's regions, so FAPs 3, 14 and 15 move them as they move 2.1 and
+// their own FAPs move them relative to the jaw (see the header).
+bool jawCarries(FdpId id);
 
 // Builds the influence table of `model`. Throws InputError when FAPU cannot be measured
 // (computeFapu), or an override names an FDP the model lacks, an axis, mesh or vertex out of range.

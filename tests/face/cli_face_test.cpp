@@ -101,7 +101,7 @@ TEST(CliFace, WeightsAndFoldGuard) {
   EXPECT_EQ(nlohmann::json::parse(lastLine(raw.out))["max_displacement"].get<double>(),
             nlohmann::json::parse(lastLine(ours.out))["max_displacement"].get<double>());
 
-  // Motion kept (face/offline/fap_fit.h motionKept): all of it unguarded, less where the guard acts,
+  // Motion kept (FaceDeformer::lastMotionKept, face/deformer.h): all of it unguarded, less where the guard acts,
   // and all of a small frame the guard leaves alone.
   const auto kept = [](const test::CommandResult& run) {
     return nlohmann::json::parse(lastLine(run.out))["motion_kept"].get<double>();

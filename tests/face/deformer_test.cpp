@@ -52,33 +52,52 @@ TEST(Deformer, AFapMovesItsFdpExactly) {
   const Fapu fapu = computeFapu(face);
   FaceDeformer deformer(face, buildInfluence(face));
   deformer.apply(faps({{5, 100}, {6, -50}, {31, 200}}));
-  const glm::vec3 lip = *face.fdpPosition({2, 3}), corner = *face.fdpPosition({2, 4}), brow = *face.fdpPosition({4, 1});
-  EXPECT_NEAR(deformer.featurePoint({2, 3}).y - lip.y, 100 * fapu.mns, 1e-6f);  // raise_b_midlip: +y
+  const glm::vec3 lip = *face.fdpPosition({2, 3}), corner = *face.fdpPosition({2, 4}),
+                  brow = *face.fdpPosition({4, 1});
+  EXPECT_NEAR(deformer.featurePoint({2, 3}).y - lip.y, 100 * fapu.mns, 1e-6f);    // raise_b_midlip: +y
   EXPECT_NEAR(deformer.featurePoint({2, 4}).x - corner.x, -50 * fapu.mw, 1e-6f);  // stretch_l_cornerlip: +x
   EXPECT_NEAR(deformer.featurePoint({4, 1}).y - brow.y, 200 * fapu.ens, 1e-6f);
   EXPECT_EQ(deformer.featurePoint({4, 2}), *face.fdpPosition({4, 2}));  // another FDP of the y pass stays
 }
 
 // Motion kept is read from the posed positions: 1 for a pose the rig delivers whole, under 1 when
-// the fold guard holds a region back, and 1 again with the guard off.
+// the fold guard holds a region back, and 1 again with the guard off. By hand: FAP 5 at 100 asks 2.3
+// for 100 MNS up, FAP 3 at 200 drops the jaw, which carries 2.3, by 200 MNS: 2.3's request is 100
+// MNS down; 6 at -50 asks 2.4 for 50 MW along -x and 31 at 200 asks 4.1 for 200 ENS up.
 TEST(Deformer, MotionKept) {
   const FaceModel face = proceduralFace({.columns = 31});
   FaceDeformer deformer(face, buildInfluence(face));
   deformer.apply(FapValues{});
-  EXPECT_EQ(deformer.lastMotionKept(), 1.0f);
-  EXPECT_EQ(deformer.lastMotionRequested(), 0.0);
-  deformer.apply(faps({{5, 100}, {6, -50}, {31, 200}, {3, 200}}));
-  EXPECT_GT(deformer.lastMotionRequested(), 0.0);
-  EXPECT_NEAR(deformer.lastMotionKept(), 1.0f, 1e-5f);
+  EXPECT_EQ(deformer.lastMotionKept().share, 1.0f);
+  EXPECT_EQ(deformer.lastMotionKept().requested, 0.0);
+  EXPECT_EQ(deformer.lastMotionKept().fdps, 0u);
+  EXPECT_FALSE(deformer.lastMotionKept().worst_fdp.valid());
+  deformer.apply(faps({{5, 100}, {6, -50}, {31, 200}}));
+  const Fapu& fapu = deformer.fapu();
+  EXPECT_EQ(deformer.lastMotionKept().fdps, 3u);
+  EXPECT_NEAR(deformer.lastMotionKept().requested, 100 * fapu.mns + 50 * fapu.mw + 200 * fapu.ens, 1e-5);
+  EXPECT_NEAR(deformer.lastMotionKept().share, 1.0f, 1e-5f);
+  // The jaw at 200 and 2.3 raised by 100: 2.1 and the other FDPs the jaw carries are asked for
+  // 200 MNS down each, 2.3 for 100.
+  deformer.apply(faps({{5, 100}, {3, 200}}));
+  int carried = 0;
+  for (const FdpId id : {FdpId{2, 8}, FdpId{2, 9}, FdpId{2, 10}, FdpId{8, 2}, FdpId{8, 7}, FdpId{8, 8}})
+    carried += face.find(id) != nullptr;
+  EXPECT_EQ(deformer.lastMotionKept().fdps, 2u + carried);
+  EXPECT_NEAR(deformer.lastMotionKept().requested, (200.0 + 100 + 200.0 * carried) * fapu.mns, 1e-4);
+  EXPECT_NEAR(deformer.featurePoint({2, 3}).y - face.fdpPosition({2, 3})->y, -100 * fapu.mns, 1e-6f);
   // Inner brows squeezed past each other: the guard must scale them down.
   const FapValues squeeze = faps({{37, 2000}, {38, 2000}});
   deformer.apply(squeeze);
   ASSERT_GT(deformer.lastFoldGuard().rounds, 0);
-  EXPECT_LT(deformer.lastMotionKept(), 0.9f);
-  EXPECT_GT(deformer.lastMotionKept(), 0.0f);
+  EXPECT_LT(deformer.lastMotionKept().share, 0.9f);
+  EXPECT_GT(deformer.lastMotionKept().share, 0.0f);
+  const FdpId worst = deformer.lastMotionKept().worst_fdp;
+  EXPECT_TRUE(worst == (FdpId{4, 1}) || worst == (FdpId{4, 2})) << worst.text();
+  EXPECT_LE(deformer.lastMotionKept().worst_fdp_share, deformer.lastMotionKept().share);
   deformer.setFoldGuard(false);
   deformer.apply(squeeze);
-  EXPECT_NEAR(deformer.lastMotionKept(), 1.0f, 1e-5f);
+  EXPECT_NEAR(deformer.lastMotionKept().share, 1.0f, 1e-5f);
 }
 
 TEST(Deformer, AcrossTheMouthTheOtherLipStaysStill) {
@@ -94,7 +113,8 @@ TEST(Deformer, AcrossTheMouthTheOtherLipStaysStill) {
       const glm::vec3 p = skin.positions[v];
       if (std::abs(p.x) >= 0.3f || std::abs(p.y - mouth_y) > 0.25f) continue;  // the lips
       const float d = glm::distance(deformer.positions(0)[v], p);
-      ((p.y > mouth_y) == upper_still ? still : moved) = std::max((p.y > mouth_y) == upper_still ? still : moved, d);
+      ((p.y > mouth_y) == upper_still ? still : moved) =
+          std::max((p.y > mouth_y) == upper_still ? still : moved, d);
     }
     EXPECT_GT(moved, 0.01f);
     EXPECT_EQ(still, 0.0f) << (upper_still ? "upper" : "lower") << " lip moved";
@@ -111,8 +131,16 @@ TEST(Deformer, DensityIndependence) {
   // mean difference under 2 %, 95th percentile under 8 % (measured: 1.31 % and 6.61 %). The worst
   // single vertex differs more (17.8 %), where a region's set of FDPs changes between neighbouring
   // vertices; see MostlyContinuous.
-  const FapValues expression = faps({{3, 300}, {5, -150}, {12, 200}, {13, 200}, {31, 150}, {32, 150}, {19, 300},
-                                     {39, 100}, {53, 80}, {54, 80}});
+  const FapValues expression = faps({{3, 300},
+                                     {5, -150},
+                                     {12, 200},
+                                     {13, 200},
+                                     {31, 150},
+                                     {32, 150},
+                                     {19, 300},
+                                     {39, 100},
+                                     {53, 80},
+                                     {54, 80}});
   const FaceModel coarse = proceduralFace({.columns = 41, .eyes = false, .teeth = false, .tongue = false});
   const FaceModel fine = proceduralFace({.columns = 81, .eyes = false, .teeth = false, .tongue = false});
   FaceDeformer a(coarse, buildInfluence(coarse)), b(fine, buildInfluence(fine));
@@ -139,9 +167,10 @@ TEST(Deformer, DensityIndependence) {
   for (float d : differences) total += d;
   const double mean = total / static_cast<double>(differences.size());
   const float p95 = differences[differences.size() * 95 / 100];
-  std::printf("density independence (41 vs 81 columns): largest displacement %.4f; difference mean %.2f %%, "
-              "95th percentile %.2f %%, worst %.1f %%\n",
-              largest, 100 * mean / largest, 100 * p95 / largest, 100 * differences.back() / largest);
+  std::printf(
+      "density independence (41 vs 81 columns): largest displacement %.4f; difference mean %.2f %%, "
+      "95th percentile %.2f %%, worst %.1f %%\n",
+      largest, 100 * mean / largest, 100 * p95 / largest, 100 * differences.back() / largest);
   EXPECT_LT(mean, 0.02 * largest);
   EXPECT_LT(p95, 0.08f * largest);
 }
@@ -163,7 +192,8 @@ TEST(Deformer, RigidParts) {
   const glm::vec3 expected = c + glm::vec3(front.z * std::sin(0.1f) + front.x * std::cos(0.1f), front.y,
                                            front.z * std::cos(0.1f) - front.x * std::sin(0.1f));
   EXPECT_NEAR(glm::distance(deformer.positions(eye)[0], expected), 0, 1e-5f);
-  EXPECT_EQ(deformer.positions(mesh_of(PartRole::kRightEye))[0], face.meshes[mesh_of(PartRole::kRightEye)].positions[0]);
+  EXPECT_EQ(deformer.positions(mesh_of(PartRole::kRightEye))[0],
+            face.meshes[mesh_of(PartRole::kRightEye)].positions[0]);
   // Open jaw: lower teeth and tongue go down, upper teeth stay.
   deformer.apply(faps({{3, 500}}));
   const std::size_t lower = mesh_of(PartRole::kLowerTeeth), upper = mesh_of(PartRole::kUpperTeeth),
@@ -173,8 +203,8 @@ TEST(Deformer, RigidParts) {
   EXPECT_EQ(deformer.positions(upper)[0], face.meshes[upper].positions[0]);
   // The jaw turns so that its arc at 2.1 equals 2.1's drop: distance to the pivot is kept.
   const glm::vec3 pivot = table.rigid().jaw_pivot;
-  EXPECT_NEAR(glm::distance(deformer.positions(lower)[3], pivot), glm::distance(face.meshes[lower].positions[3], pivot),
-              1e-5f);
+  EXPECT_NEAR(glm::distance(deformer.positions(lower)[3], pivot),
+              glm::distance(face.meshes[lower].positions[3], pivot), 1e-5f);
   // Tongue tip raise: 6.1 moves up by v * MNS before the jaw (here closed).
   const Fapu fapu = computeFapu(face);
   deformer.apply(faps({{44, 100}}));
@@ -199,7 +229,8 @@ TEST(Deformer, MissingPartsMakeTheirFapsDoNothing) {
 TEST(Deformer, NonFiniteValuesCountAsZero) {
   const FaceModel face = proceduralFace({.columns = 21});
   FaceDeformer deformer(face, buildInfluence(face));
-  FapValues values = faps({{3, std::numeric_limits<float>::quiet_NaN()}, {49, std::numeric_limits<float>::infinity()}});
+  FapValues values =
+      faps({{3, std::numeric_limits<float>::quiet_NaN()}, {49, std::numeric_limits<float>::infinity()}});
   deformer.apply(values);
   for (std::size_t m = 0; m < deformer.meshCount(); ++m) {
     for (const glm::vec3& p : deformer.positions(m)) EXPECT_TRUE(std::isfinite(p.x + p.y + p.z));
@@ -212,7 +243,8 @@ TEST(Deformer, ApplyAllocatesNothing) {
   FapValues values{};
   const std::size_t before = mien::test::allocationCount();
   for (int frame = 0; frame < 100; ++frame) {
-    for (int k = 3; k <= 68; ++k) values[static_cast<std::size_t>(k - 1)] = 200.0f * std::sin(0.1f * static_cast<float>(frame + k));
+    for (int k = 3; k <= 68; ++k)
+      values[static_cast<std::size_t>(k - 1)] = 200.0f * std::sin(0.1f * static_cast<float>(frame + k));
     deformer.apply(values);
   }
   EXPECT_EQ(mien::test::allocationCount() - before, 0u);
@@ -293,7 +325,9 @@ void expectTwoThreadsMatchOne(const FaceModel& face) {
   expectSameBits(one, moved, "after setThreads(1)");
 }
 
-TEST(Deformer, TwoThreadsGiveTheSameBitsAsOne) { expectTwoThreadsMatchOne(splitSizedFace()); }
+TEST(Deformer, TwoThreadsGiveTheSameBitsAsOne) {
+  expectTwoThreadsMatchOne(splitSizedFace());
+}
 
 TEST(Deformer, TwoThreadsGiveTheSameBitsAsOneOnTheDefaultHead) {
   expectTwoThreadsMatchOne(loadFaceModel("default"));
@@ -320,8 +354,9 @@ TEST(Deformer, RejectsAThreadCountOtherThanOneOrTwo) {
       deformer.setThreads(count);
       FAIL() << count;
     } catch (const InputError& error) {
-      EXPECT_EQ(std::string(error.what()),
-                "face::FaceDeformer::setThreads(): thread count, expected 1 or 2 but got " + std::to_string(count));
+      EXPECT_EQ(
+          std::string(error.what()),
+          "face::FaceDeformer::setThreads(): thread count, expected 1 or 2 but got " + std::to_string(count));
     }
   }
   EXPECT_EQ(deformer.threads(), 1);
@@ -332,11 +367,13 @@ TEST(Deformer, RejectsAThreadCountOtherThanOneOrTwo) {
 TEST(Deformer, FoldLimitGivesASliverItsThinnessAsAllowance) {
   const glm::vec3 a(0, 0, 0), b(1, 0, 0);
   EXPECT_FLOAT_EQ(FaceDeformer::foldLimit(a, b, glm::vec3(0, 1, 0)), 0.05f);  // |n0|^2 = 1
-  const glm::vec3 tip(0.5f, 0.01f, 0);                                       // |n0| = 0.01, L = 1
+  const glm::vec3 tip(0.5f, 0.01f, 0);                                        // |n0| = 0.01, L = 1
   const float limit = FaceDeformer::foldLimit(a, b, tip);
   EXPECT_FLOAT_EQ(limit, -0.05f * 1.0f * 0.01f);
   const glm::vec3 n0 = glm::cross(b - a, tip - a);
-  const auto dot_when_tip_at = [&](float y) { return glm::dot(glm::cross(b - a, glm::vec3(0.5f, y, 0) - a), n0); };
+  const auto dot_when_tip_at = [&](float y) {
+    return glm::dot(glm::cross(b - a, glm::vec3(0.5f, y, 0) - a), n0);
+  };
   EXPECT_GT(dot_when_tip_at(-0.04f), limit);  // turned over, 4 % high: within the allowance
   EXPECT_LT(dot_when_tip_at(-0.06f), limit);  // 6 %: folded
   EXPECT_EQ(FaceDeformer::foldLimit(a, b, glm::vec3(2, 0, 0)), -std::numeric_limits<float>::infinity());
@@ -350,7 +387,8 @@ TEST(Deformer, RejectsATableOfAnotherModel) {
     FAIL();
   } catch (const InputError& error) {
     EXPECT_STREQ(error.what(),
-                 "face::FaceDeformer: face::checkTableMatches(): influence table for model \"procedural:23\", expected "
+                 "face::FaceDeformer: face::checkTableMatches(): influence table for model "
+                 "\"procedural:23\", expected "
                  "vertex counts [649 108 108 27 27 42] but got vertex counts [530 108 108 27 27 42]");
   }
 }
@@ -499,13 +537,14 @@ int playSharedFapFiles(const std::filesystem::path& root, bool* all_finite) {
       deformer.apply(values);
       ++frames;
       for (std::size_t m = 0; m < deformer.meshCount(); ++m) {
-        for (const glm::vec3& p : deformer.positions(m)) *all_finite = *all_finite && std::isfinite(p.x + p.y + p.z);
+        for (const glm::vec3& p : deformer.positions(m))
+          *all_finite = *all_finite && std::isfinite(p.x + p.y + p.z);
       }
       flipped += test::flippedTriangles(face, deformer, values);
     }
   }
-  std::printf("played %d .fap files, %d frames on the procedural face: %d flipped (triangle, frame) pairs\n", files,
-              frames, flipped);
+  std::printf("played %d .fap files, %d frames on the procedural face: %d flipped (triangle, frame) pairs\n",
+              files, frames, flipped);
   EXPECT_GE(files, 10);
   return flipped;
 }
@@ -611,7 +650,8 @@ TEST(Deformer, FoldGuardCanBeTurnedOffToMeasureTheRig) {
   deformer.apply(squeezed);
   EXPECT_GT(test::flippedTriangles(face, deformer, squeezed), 0);
   EXPECT_EQ(deformer.lastFoldGuard().rounds, 0);
-  EXPECT_NEAR(deformer.featurePoint({4, 1}).x, face.fdpPosition({4, 1})->x - 4000 * deformer.fapu().es, 1e-3f);
+  EXPECT_NEAR(deformer.featurePoint({4, 1}).x, face.fdpPosition({4, 1})->x - 4000 * deformer.fapu().es,
+              1e-3f);
 }
 
 // The deformer animates with the FAPU the model declares, else with the measured ones.

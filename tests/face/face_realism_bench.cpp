@@ -10,7 +10,7 @@
 // Printed per shape: the error under the paper's weights and under the current rig (kPaper,
 // kNearestFellow: face/offline/influence_builder.h), each with the fold guard on and off, and how
 // far the guard scaled down (FoldGuardReport::smallest_scale, limited regions) and the motion kept
-// (face/offline/fap_fit.h motionKept, guard on and off); then the means.
+// (FaceDeformer::lastMotionKept, face/deformer.h, guard on and off); then the means.
 // BM_RealismIdentities does the same on identities 000-009 with the expression deltas added
 // (identity + S - neutral: another face, the same expression), FDPs placed on each identity.
 // Counters: the four mean errors, the current rig's mean motion kept and the number of shapes. Run time: a

@@ -226,12 +226,42 @@ TEST(FapFit, ValuesFromFdpMotionAndBack) {
   int nonzero = 0;
   for (float v : values) nonzero += v != 0;
   EXPECT_EQ(nonzero, 3);  // 17, 54 and 59 read the same points along axes they did not move on
-  const auto request = offline::requestedFdpMotion(neutral, values);
-  ASSERT_EQ(request.size(), 3u);
-  EXPECT_EQ(request[0].first, (FdpId{2, 2}));
-  EXPECT_NEAR(request[0].second.y, -0.3f, 1e-5);
-  EXPECT_NEAR(request[1].second.x, 0.5f, 1e-5);
-  EXPECT_NEAR(request[2].second.y, -0.1f, 1e-5);
+}
+
+// The jaw carries the lower lip (fap_fit.h): 2.1 down by 0.3 (= MNS0: open_jaw 1024) and 2.3 down by
+// 0.45 fit 2.3's FAP 5 (raise_b_midlip, +y) from the 0.15 beyond the jaw, -512; 2.2 (the upper lip,
+// not carried) down by 0.3 is FAP 4 = 1024 whatever the jaw does; thrust 2.1 forward by 0.03 (FAP 14
+// = 102.4) and 2.3 by as much: push_b_lip (16) 0.
+TEST(FapFit, TheLowerLipIsReadRelativeToTheJaw) {
+  FaceModel neutral;
+  neutral.name = "points";
+  neutral.feature_points = {{{2, 1}, 0, 0}, {{2, 3}, 0, 1}};
+  SubMesh jaw;
+  jaw.name = "jaw_points";
+  jaw.positions = {{0, -0.6f, 0}, {0, 0.1f, 0}};
+  neutral.meshes.push_back(jaw);
+  test::addFapuPoints(neutral);
+  FaceModel posed = neutral;
+  const auto move = [&](FdpId id, glm::vec3 by) {
+    const FeaturePoint* p = posed.find(id);
+    posed.meshes[p->mesh].positions[p->vertex] += by;
+  };
+  move({2, 1}, {0, -0.3f, 0.03f});
+  move({2, 3}, {0, -0.45f, 0.03f});
+  move({2, 2}, {0, -0.3f, 0});
+  const FapValues values = offline::fitFaps(neutral, posed);
+  EXPECT_NEAR(values[3 - 1], 1024, 1e-2);
+  EXPECT_NEAR(values[14 - 1], 102.4, 1e-2);
+  EXPECT_NEAR(values[5 - 1], -512, 1e-2);
+  EXPECT_NEAR(values[16 - 1], 0, 1e-2);
+  EXPECT_NEAR(values[4 - 1], 1024, 1e-2);
+  // The chin raised (open_jaw is unidirectional: 0): 2.3 is then read whole.
+  FaceModel raised = neutral;
+  raised.meshes[0].positions[0].y += 0.3f;
+  raised.meshes[0].positions[1].y += 0.3f;
+  const FapValues up = offline::fitFaps(neutral, raised);
+  EXPECT_EQ(up[3 - 1], 0);
+  EXPECT_NEAR(up[5 - 1], 1024, 1e-2);
 }
 
 }  // namespace

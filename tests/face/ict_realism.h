@@ -28,7 +28,7 @@ struct ShapeResult {
   double error[2][2] = {};  // [weights: 0 paper, 1 nearest-fellow][guard: 0 on, 1 off]
   float smallest_scale[2] = {1, 1};
   std::uint32_t limited_regions[2] = {};
-  float motion_kept[2][2] = {};  // motionKept().share, [weights][guard]
+  float motion_kept[2][2] = {};  // FaceDeformer::lastMotionKept().share, [weights][guard]
 };
 
 struct HeadResult {
@@ -101,7 +101,7 @@ inline HeadResult measureHead(const std::string& name, const FaceModel& head, co
         deformers[w]->setFoldGuard(g == 0);
         deformers[w]->apply(faps);
         row.error[w][g] = relativeError(head, target, *deformers[w]);
-        row.motion_kept[w][g] = motionKept(head, faps, *deformers[w]).share;
+        row.motion_kept[w][g] = deformers[w]->lastMotionKept().share;
         if (g == 0) {
           row.smallest_scale[w] = deformers[w]->lastFoldGuard().smallest_scale;
           row.limited_regions[w] = deformers[w]->lastFoldGuard().limited_regions;

@@ -195,7 +195,7 @@ void deformBenchmark(benchmark::State& state, const Rig& rig, float amplitude = 
   // The fold guard's re-displacements in this frame (0: the frame folds nothing; see deformer.h).
   state.counters["guard_rounds"] = deformer.lastFoldGuard().rounds;
   // The share of the requested FDP motion the frame delivers (FaceDeformer::lastMotionKept).
-  state.counters["motion_kept"] = deformer.lastMotionKept();
+  state.counters["motion_kept"] = deformer.lastMotionKept().share;
   state.counters["flipped"] = flipped;  // skin triangles turned over (test::flippedTriangles): 0
   state.counters["threads"] = threads;
   if (one) {  // and the same bits

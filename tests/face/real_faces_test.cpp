@@ -1,5 +1,5 @@
-// Invariants of the influence rig on real assets: the built-in default head and Crystal TTVS's
-// Song (shared data).
+// Invariants of the influence rig on real assets: the built-in default head, Crystal TTVS's Song and
+// the ICT FaceKit's neutral head rigged from its landmarks (shared data).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "face/deformer.h"
@@ -17,6 +18,7 @@
 #include "face/offline/influence_builder.h"
 #include "face/offline/procedural_face.h"
 #include "tests/face/face_fixtures.h"
+#include "tests/face/ict_realism.h"
 #include "tests/support/shared_data.h"
 
 namespace mien::face {
@@ -28,8 +30,8 @@ using test::faps;
 
 // Lower-lip FAPs leave the upper lip still, and the reverse. The lips: skin vertices between the
 // mouth corners (8.3, 8.4), within the lips' height (8.1 to 8.2) and depth; a vertex belongs to the
-// upper lip when it is clearly nearer 2.2 than 2.3 along the mesh (by 10 %: the corners belong to both) (the lips' inner sides curl past the lip
-// line inside the mouth, so height alone cannot tell them apart).
+// upper lip when it is clearly nearer 2.2 than 2.3 along the mesh (by 10 %: the corners belong to both) (the
+// lips' inner sides curl past the lip line inside the mouth, so height alone cannot tell them apart).
 void checkMouth(const FaceModel& model) {
   const InfluenceTable table = offline::buildInfluence(model);
   FaceDeformer deformer(model, table);
@@ -66,8 +68,9 @@ void checkMouth(const FaceModel& model) {
   const FapValues upper = faps({{4, 300}, {8, 300}, {9, 300}, {51, 300}, {55, 300}, {56, 300}});
   const float lower_moves = lipMotion(lower, false), upper_still = lipMotion(lower, true);
   const float upper_moves = lipMotion(upper, true), lower_still = lipMotion(upper, false);
-  std::printf("%s: lower-lip FAPs move the lower lip up to %.4g, the upper lip %.4g; upper-lip FAPs %.4g and %.4g\n",
-              model.name.c_str(), lower_moves, upper_still, upper_moves, lower_still);
+  std::printf(
+      "%s: lower-lip FAPs move the lower lip up to %.4g, the upper lip %.4g; upper-lip FAPs %.4g and %.4g\n",
+      model.name.c_str(), lower_moves, upper_still, upper_moves, lower_still);
   EXPECT_GT(lower_moves, 0);
   EXPECT_GT(upper_moves, 0);
   EXPECT_LE(upper_still, 0.01f * lower_moves) << model.name;
@@ -96,23 +99,24 @@ int playAll(const FaceModel& model, const std::filesystem::path& root, bool* fin
       flipped += test::flippedTriangles(model, deformer, values);
     }
   }
-  std::printf("%s: %d frames of the shared .fap files, %d flipped (triangle, frame) pairs; the fold guard acted "
-              "in %d frames (smallest region scale %.3f)\n",
-              model.name.c_str(), frames, flipped, guarded, smallest);
+  std::printf(
+      "%s: %d frames of the shared .fap files, %d flipped (triangle, frame) pairs; the fold guard acted "
+      "in %d frames (smallest region scale %.3f)\n",
+      model.name.c_str(), frames, flipped, guarded, smallest);
   return flipped;
 }
 
 // Motion kept (FaceDeformer::lastMotionKept) over every frame of every shared .fap file: its mean
 // and worst frame, the frames in which the fold guard acted, and the flipped (triangle, frame) pairs.
-struct MotionKept {
+struct FapFilesMotion {
   int frames = 0, guarded = 0, flipped = 0;
   double mean = 0;
   float worst = 1;
 };
 
-MotionKept motionKept(const FaceModel& model, const std::filesystem::path& root) {
+FapFilesMotion motionKept(const FaceModel& model, const std::filesystem::path& root) {
   FaceDeformer deformer(model, offline::buildInfluence(model));
-  MotionKept kept;
+  FapFilesMotion kept;
   double total = 0;
   std::string worst_frame;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
@@ -124,7 +128,7 @@ MotionKept motionKept(const FaceModel& model, const std::filesystem::path& root)
       ++kept.frames;
       kept.guarded += deformer.lastFoldGuard().rounds > 0;
       kept.flipped += test::flippedTriangles(model, deformer, values);
-      const float share = deformer.lastMotionKept();
+      const float share = deformer.lastMotionKept().share;
       total += share;
       if (share < kept.worst)
         kept.worst = share, worst_frame = entry.path().filename().string() + ":" + std::to_string(index);
@@ -140,19 +144,36 @@ MotionKept motionKept(const FaceModel& model, const std::filesystem::path& root)
   return kept;
 }
 
-// What the rig keeps today, as a floor: a change that throws more motion away fails here.
+// The ICT FaceKit's neutral head rigged from its 68 landmarks (tests/face/ict_realism.h), or nullopt
+// when the shared data lacks it.
+std::optional<FaceModel> ictHead() {
+  const auto root = mien::test::sharedData("ict-facekit");
+  if (!root || !std::filesystem::exists(*root / "generic_neutral_mesh.obj")) return std::nullopt;
+  FaceModel head = test::rigged(loadFaceModel((*root / "generic_neutral_mesh.obj").string(), {}, nullptr),
+                                readLandmarks(*root / "vertex_indices.json"));
+  head.name = "ict-neutral";
+  return head;
+}
+
+// What the rig keeps today, as a floor: a change that throws more motion away fails here. Measured
+// (FaceDeformer::lastMotionKept): procedural 0.962 / 0.586, ICT neutral 0.944 / 0.537, Song 0.893 /
+// 0.452 (mean / worst frame); each floor lies about 0.01 below. the worst frames ask for the impossible
+// (interpolation_emot.fap squeezes the inner brows past each other) or drop the lower lip with the jaw and
+// again by its own FAPs (xface fear.fap: open_jaw 707 and raise_b_midlip -852, authored for a jaw that does
+// not carry the lip).
 TEST(RealFaces, MotionKeptOverTheSharedFapFiles) {
   MIEN_REQUIRE_SHARED_DATA(root, "");
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
+  MIEN_REQUIRE_SHARED_DATA(ict, "ict-facekit/generic_neutral_mesh.obj");
   const struct {
     FaceModel model;
     double mean;
     float worst;
-  } heads[] = {{proceduralFace({}), 0.955, 0.55f},
-               {loadFaceModel("default"), 0.94, 0.55f},
-               {loadFaceModel(song.string()), 0.89, 0.45f}};
+  } heads[] = {{proceduralFace({}), 0.955, 0.575f},
+               {*ictHead(), 0.935, 0.52f},
+               {loadFaceModel(song.string()), 0.885, 0.44f}};
   for (const auto& head : heads) {
-    const MotionKept kept = motionKept(head.model, root);
+    const FapFilesMotion kept = motionKept(head.model, root);
     EXPECT_EQ(kept.flipped, 0) << head.model.name;
     EXPECT_GE(kept.mean, head.mean) << head.model.name;
     EXPECT_GE(kept.worst, head.worst) << head.model.name;
@@ -160,21 +181,23 @@ TEST(RealFaces, MotionKeptOverTheSharedFapFiles) {
 }
 
 // The goal: no flipped triangle, mean motion kept >= 0.97 and worst frame >= 0.85 on every head.
-// Not met yet (MotionKeptOverTheSharedFapFiles prints where each head stands): run it with
-// --gtest_also_run_disabled_tests.
+// Not met (MotionKeptOverTheSharedFapFiles prints where each head stands, docs/performance.md
+// "Motion kept" why): run it with --gtest_also_run_disabled_tests.
 TEST(RealFaces, DISABLED_MotionKeptGoal) {
   MIEN_REQUIRE_SHARED_DATA(root, "");
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
-  for (const FaceModel& model :
-       {proceduralFace({}), loadFaceModel("default"), loadFaceModel(song.string())}) {
-    const MotionKept kept = motionKept(model, root);
+  MIEN_REQUIRE_SHARED_DATA(ict, "ict-facekit/generic_neutral_mesh.obj");
+  for (const FaceModel& model : {proceduralFace({}), *ictHead(), loadFaceModel(song.string())}) {
+    const FapFilesMotion kept = motionKept(model, root);
     EXPECT_EQ(kept.flipped, 0) << model.name;
     EXPECT_GE(kept.mean, 0.97) << model.name;
     EXPECT_GE(kept.worst, 0.85f) << model.name;
   }
 }
 
-TEST(RealFaces, DefaultHeadMouth) { checkMouth(loadFaceModel("default")); }
+TEST(RealFaces, DefaultHeadMouth) {
+  checkMouth(loadFaceModel("default"));
+}
 
 // open_jaw parts the lips of the default head: the lower lip goes down with the chin, the upper lip
 // stays, and an ordinary opening needs no fold guard.
@@ -209,7 +232,8 @@ TEST(RealFaces, ASmileKeepsMostOfItsMotion) {
   FaceDeformer on_song(song_model, offline::buildInfluence(song_model));
   on_song.apply(smile);
   EXPECT_EQ(on_song.lastFoldGuard().rounds, 0);
-  EXPECT_NEAR(on_song.featurePoint({2, 4}).y - song_model.fdpPosition({2, 4})->y, 330 * on_song.fapu().mns, 1e-4f);
+  EXPECT_NEAR(on_song.featurePoint({2, 4}).y - song_model.fdpPosition({2, 4})->y, 330 * on_song.fapu().mns,
+              1e-4f);
 }
 
 // Song's outer eye corners each have a sliver (rest height 3 % of its longest edge) that the brows
@@ -220,9 +244,10 @@ TEST(RealFaces, SongsAngerIsNotHeldBackByItsSlivers) {
   MIEN_REQUIRE_SHARED_DATA(path, "crystal-ttvs/Song/song.fdp");
   const FaceModel song = loadFaceModel(path.string());
   FaceDeformer deformer(song, offline::buildInfluence(song));
-  const FapValues anger = faps({{6, -80}, {7, -80}, {12, -80}, {13, -80}, {19, -150}, {20, -150}, {21, 150},
-                                {22, 150}, {31, -200}, {32, -200}, {33, -150}, {34, -150}, {35, -60}, {36, -60},
-                                {37, 120}, {38, 120}, {53, -80}, {54, -80}, {59, -80}, {60, -80}});
+  const FapValues anger =
+      faps({{6, -80},  {7, -80},   {12, -80},  {13, -80},  {19, -150}, {20, -150}, {21, 150},
+            {22, 150}, {31, -200}, {32, -200}, {33, -150}, {34, -150}, {35, -60},  {36, -60},
+            {37, 120}, {38, 120},  {53, -80},  {54, -80},  {59, -80},  {60, -80}});
   deformer.apply(anger);
   EXPECT_GE(deformer.lastFoldGuard().smallest_scale, 0.5f);  // was 0.14
   // The middle of the left brow (4.3, FAP 33 at -150 ENS) comes down by over half of what it asks.
