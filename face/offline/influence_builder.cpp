@@ -53,7 +53,7 @@ std::uint8_t axisMask(FdpId id) {
 
 // Anchors: FDPs that no FAP moves along an axis but that still bound the regions of that axis's
 // pass, as fellows that stay still (see influence_builder.h): in the y pass the eye corners and
-// the hairline.
+// the hairline, in the x pass the eye corners and the outer brows, in the z pass the lip corners.
 std::uint8_t anchorMask(FdpId id) {
   const bool eye_corner =
       id.group == 3 && (id.index == 7 || id.index == 8 || id.index == 11 || id.index == 12);
@@ -61,6 +61,9 @@ std::uint8_t anchorMask(FdpId id) {
   const bool outer_brow = id.group == 4 && id.index >= 3 && id.index <= 6;
   std::uint8_t mask = eye_corner || hairline ? 2 : 0;
   if (eye_corner || outer_brow) mask |= 1;
+  const bool lip_corner = (id.group == 2 && (id.index == 4 || id.index == 5)) ||
+                          (id.group == 8 && (id.index == 3 || id.index == 4));
+  if (lip_corner) mask |= 4;
   return mask;
 }
 // The FDPs that take part in a pass: moved along its axis, or anchoring it.

@@ -8,10 +8,14 @@
 //     along the axis but that bound its regions as fellows that stay still (their share of a
 //     vertex's weight moves nothing, their own vertex stays put): in the y pass the eye corners
 //     3.7, 3.8, 3.11, 3.12 and the hairline 11.1-11.3, in the x pass the eye corners and the
-//     middle and outer brows 4.3-4.6. Without them a closing lid dragged the eye's corners down
-//     (folding the lower lid there), raised brows dragged the whole forehead up to the scalp in
-//     ripples, and squeezed brows (FAPs 37, 38 move 4.1, 4.2 along x, the only x FDPs up there)
-//     dragged the outer eye corners along.
+//     middle and outer brows 4.3-4.6, in the z pass the inner and outer lip corners 2.4, 2.5, 8.3,
+//     8.4. Without them a closing lid dragged the eye's corners down (folding the lower lid there),
+//     raised brows dragged the whole forehead up to the scalp in ripples, squeezed brows (FAPs 37,
+//     38 move 4.1, 4.2 along x, the only x FDPs up there) dragged the outer eye corners along, and
+//     the lips pushed forward (FAPs 16, 17 move 2.3, 2.2 along z, the only z FDPs of the mouth)
+//     reached round the corners into the mouth, each lip's region from its own side, so the two
+//     met unequal across the corner's crease: on the ICT head its sub-millimetre triangles folded in
+//     most frames of speech and the fold guard held the whole mouth back.
 //   * Influencing FDPs of a vertex P: from the candidates, take the closest F; drop every
 //     candidate G beyond the plane through F perpendicular to P->F, i.e. (G - F)·(F - P) > 0;
 //     take the next closest of those left; repeat until none remain.

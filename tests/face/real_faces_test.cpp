@@ -156,11 +156,11 @@ std::optional<FaceModel> ictHead() {
 }
 
 // What the rig keeps today, as a floor: a change that throws more motion away fails here. Measured
-// (FaceDeformer::lastMotionKept): procedural 0.962 / 0.586, ICT neutral 0.944 / 0.537, Song 0.893 /
-// 0.452 (mean / worst frame); each floor lies about 0.01 below. the worst frames ask for the impossible
-// (interpolation_emot.fap squeezes the inner brows past each other) or drop the lower lip with the jaw and
-// again by its own FAPs (xface fear.fap: open_jaw 707 and raise_b_midlip -852, authored for a jaw that does
-// not carry the lip).
+// (FaceDeformer::lastMotionKept, mean / worst frame): procedural 0.962 / 0.586, ICT neutral 0.958 /
+// 0.537, Song 0.909 / 0.477; each floor lies about 0.01 below. The worst frames ask for the impossible
+// (interpolation_emot.fap squeezes the inner brows past each other) or drop the lower lip with the jaw
+// and again by its own FAPs (xface fear.fap: open_jaw 707 and raise_b_midlip -852, authored for a jaw
+// that does not carry the lip).
 TEST(RealFaces, MotionKeptOverTheSharedFapFiles) {
   MIEN_REQUIRE_SHARED_DATA(root, "");
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
@@ -170,8 +170,8 @@ TEST(RealFaces, MotionKeptOverTheSharedFapFiles) {
     double mean;
     float worst;
   } heads[] = {{proceduralFace({}), 0.955, 0.575f},
-               {*ictHead(), 0.935, 0.52f},
-               {loadFaceModel(song.string()), 0.885, 0.44f}};
+               {*ictHead(), 0.948, 0.525f},
+               {loadFaceModel(song.string()), 0.899, 0.465f}};
   for (const auto& head : heads) {
     const FapFilesMotion kept = motionKept(head.model, root);
     EXPECT_EQ(kept.flipped, 0) << head.model.name;
