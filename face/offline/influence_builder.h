@@ -120,9 +120,9 @@
 // FDP, then excluded vertices are removed and set weights replace the automatic ones.
 #pragma once
 
-#include "face/offline/influence_overrides.h"
 #include "face/face_model.h"
 #include "face/influence_table.h"
+#include "face/offline/influence_overrides.h"
 
 namespace mien::face::offline {
 
@@ -134,7 +134,7 @@ struct InfluenceOptions {
   //   smoothing faded near the FDPs. It folds far less (numbers in the header).
   enum class Weights { kPaper, kNearestFellow };
   Weights weights = Weights::kNearestFellow;
-  float radius_es = 1.0f;           // candidate search radius, in ES0 (= 1024 ES) along edges
+  float radius_es = 1.0f;  // candidate search radius, in ES0 (= 1024 ES) along edges
   // Umbrella smoothing of each region after the build: not in the paper. Its set selection is
   // discrete, so weights jump between some neighbouring vertices (Influence.MostlyContinuous...)
   // and large FAPs fold the skin there. The umbrella operator diffuses over about
@@ -148,7 +148,7 @@ struct InfluenceOptions {
   // Parts on the skin (face/offline/skin_attachment.h): a connected piece of an `other` mesh lying
   // wholly within this many ES0 of the skin follows the skin under it. 0 = every `other` part rigid.
   float attach_es = 0.2f;
-  InfluenceOverrides overrides;     // designer edits, applied after the automatic build
+  InfluenceOverrides overrides;  // designer edits, applied after the automatic build
 };
 
 // The FDPs the jaw carries: 2.1 itself, the lower lip (2.3, 2.8, 2.9, 8.2, 8.7, 8.8) and 2.10. Their
@@ -163,11 +163,11 @@ InfluenceTable buildInfluence(const FaceModel& model, const InfluenceOptions& op
 // Statistics for `mien face influence` and the benchmarks.
 struct InfluenceStats {
   std::size_t regions = 0, entries = 0;
-  std::size_t influenced_vertices = 0;   // vertices in at least one region
-  double influences_per_vertex = 0;      // mean (FDP, axis) regions per influenced vertex
-  std::size_t max_influences = 0;        // most regions on one vertex
-  double vertices_per_region = 0;        // mean entries per region
-  std::size_t max_region = 0;            // largest region
+  std::size_t influenced_vertices = 0;  // vertices in at least one region
+  double influences_per_vertex = 0;     // mean (FDP, axis) regions per influenced vertex
+  std::size_t max_influences = 0;       // most regions on one vertex
+  double vertices_per_region = 0;       // mean entries per region
+  std::size_t max_region = 0;           // largest region
 };
 InfluenceStats influenceStats(const InfluenceTable& table);
 
