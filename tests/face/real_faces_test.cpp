@@ -195,6 +195,27 @@ TEST(RealFaces, DISABLED_MotionKeptGoal) {
   }
 }
 
+// A rounded, smiling "o" of mien's speech (joy at full intensity): the lips pushed forward (FAPs 16,
+// 17 move 2.3 and 2.2 along z) while the corners rise. The lip corners anchor the z pass
+// (influence_builder.h), so the two lips' z regions meet at 0 across each corner's crease and the
+// ICT head's sub-millimetre triangles there stay unfolded with the guard off, and the guard has
+// nothing to do.
+TEST(RealFaces, LipsPushedForwardFoldNothingRoundTheCorners) {
+  MIEN_REQUIRE_SHARED_DATA(ict, "ict-facekit/generic_neutral_mesh.obj");
+  const FaceModel head = *ictHead();
+  FaceDeformer deformer(head, offline::buildInfluence(head));
+  const FapValues rounded =
+      faps({{3, 105},  {4, -135},  {5, -111},  {6, -48},  {7, -48},  {8, -147},  {9, -147},  {10, -64},
+            {11, -64}, {12, 329},  {13, 329},  {16, 178}, {17, 176}, {51, -129}, {52, -104}, {53, -48},
+            {54, -48}, {55, -144}, {56, -144}, {57, -60}, {58, -60}, {59, 329},  {60, 329}});
+  deformer.apply(rounded);
+  EXPECT_EQ(deformer.lastFoldGuard().rounds, 0);
+  EXPECT_NEAR(deformer.lastMotionKept().share, 1.0f, 1e-5f);
+  deformer.setFoldGuard(false);
+  deformer.apply(rounded);
+  EXPECT_EQ(test::flippedTriangles(head, deformer, rounded), 0);
+}
+
 TEST(RealFaces, DefaultHeadMouth) {
   checkMouth(loadFaceModel("default"));
 }
