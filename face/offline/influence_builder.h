@@ -8,10 +8,14 @@
 //     along the axis but that bound its regions as fellows that stay still (their share of a
 //     vertex's weight moves nothing, their own vertex stays put): in the y pass the eye corners
 //     3.7, 3.8, 3.11, 3.12 and the hairline 11.1-11.3, in the x pass the eye corners and the
-//     middle and outer brows 4.3-4.6. Without them a closing lid dragged the eye's corners down
-//     (folding the lower lid there), raised brows dragged the whole forehead up to the scalp in
-//     ripples, and squeezed brows (FAPs 37, 38 move 4.1, 4.2 along x, the only x FDPs up there)
-//     dragged the outer eye corners along.
+//     middle and outer brows 4.3-4.6, in the z pass the inner and outer lip corners 2.4, 2.5, 8.3,
+//     8.4. Without them a closing lid dragged the eye's corners down (folding the lower lid there),
+//     raised brows dragged the whole forehead up to the scalp in ripples, squeezed brows (FAPs 37,
+//     38 move 4.1, 4.2 along x, the only x FDPs up there) dragged the outer eye corners along, and
+//     the lips pushed forward (FAPs 16, 17 move 2.3, 2.2 along z, the only z FDPs of the mouth)
+//     reached round the corners into the mouth, each lip's region from its own side, so the two
+//     met unequal across the corner's crease: on the ICT head its sub-millimetre triangles folded in
+//     most frames of speech and the fold guard held the whole mouth back.
 //   * Influencing FDPs of a vertex P: from the candidates, take the closest F; drop every
 //     candidate G beyond the plane through F perpendicular to P->F, i.e. (G - F)·(F - P) > 0;
 //     take the next closest of those left; repeat until none remain.
@@ -94,7 +98,11 @@
 // vertex keeps the sum of the pass, so between FDPs that move together (the inner and outer lip
 // corners 2.4 and 8.3, a few mm apart on the default head) the skin follows them whole instead of
 // lagging behind both and folding (FaceDeformer::lastMotionKept measures what the fold guard then
-// still takes back). Weights under kMinWeight are dropped.
+// still takes back). Then (kNearestFellow) the jaw's field is cut to partition unity with the regions
+// of the FDPs it does not carry: w_jaw <= 1 - their y weights' sum at every vertex (the jaw stands for
+// the carried FDPs' share; smoothed four times as far as the lip regions it passed 1 with the corners
+// beside them, and where corner and jaw drop together, the ICT head's inner mouth corners folded).
+// Weights under kMinWeight are dropped.
 //
 // kNearestFellow against kPaper, on the default head and Song: the six Ekman expressions at full
 // weight leave the fold guard less to do (a larger smallest region scale), and fewer frames of the
@@ -112,9 +120,9 @@
 // FDP, then excluded vertices are removed and set weights replace the automatic ones.
 #pragma once
 
-#include "face/offline/influence_overrides.h"
 #include "face/face_model.h"
 #include "face/influence_table.h"
+#include "face/offline/influence_overrides.h"
 
 namespace mien::face::offline {
 
@@ -126,7 +134,7 @@ struct InfluenceOptions {
   //   smoothing faded near the FDPs. It folds far less (numbers in the header).
   enum class Weights { kPaper, kNearestFellow };
   Weights weights = Weights::kNearestFellow;
-  float radius_es = 1.0f;           // candidate search radius, in ES0 (= 1024 ES) along edges
+  float radius_es = 1.0f;  // candidate search radius, in ES0 (= 1024 ES) along edges
   // Umbrella smoothing of each region after the build: not in the paper. Its set selection is
   // discrete, so weights jump between some neighbouring vertices (Influence.MostlyContinuous...)
   // and large FAPs fold the skin there. The umbrella operator diffuses over about
@@ -140,8 +148,13 @@ struct InfluenceOptions {
   // Parts on the skin (face/offline/skin_attachment.h): a connected piece of an `other` mesh lying
   // wholly within this many ES0 of the skin follows the skin under it. 0 = every `other` part rigid.
   float attach_es = 0.2f;
-  InfluenceOverrides overrides;     // designer edits, applied after the automatic build
+  InfluenceOverrides overrides;  // designer edits, applied after the automatic build
 };
+
+// The FDPs the jaw carries: 2.1 itself, the lower lip (2.3, 2.8, 2.9, 8.2, 8.7, 8.8) and 2.10. Their
+// vertices have weight 1 in the jaw's regions, so FAPs 3, 14 and 15 move them as they move 2.1 and
+// their own FAPs move them relative to the jaw (see the header).
+bool jawCarries(FdpId id);
 
 // Builds the influence table of `model`. Throws InputError when FAPU cannot be measured
 // (computeFapu), or an override names an FDP the model lacks, an axis, mesh or vertex out of range.
@@ -150,11 +163,11 @@ InfluenceTable buildInfluence(const FaceModel& model, const InfluenceOptions& op
 // Statistics for `mien face influence` and the benchmarks.
 struct InfluenceStats {
   std::size_t regions = 0, entries = 0;
-  std::size_t influenced_vertices = 0;   // vertices in at least one region
-  double influences_per_vertex = 0;      // mean (FDP, axis) regions per influenced vertex
-  std::size_t max_influences = 0;        // most regions on one vertex
-  double vertices_per_region = 0;        // mean entries per region
-  std::size_t max_region = 0;            // largest region
+  std::size_t influenced_vertices = 0;  // vertices in at least one region
+  double influences_per_vertex = 0;     // mean (FDP, axis) regions per influenced vertex
+  std::size_t max_influences = 0;       // most regions on one vertex
+  double vertices_per_region = 0;       // mean entries per region
+  std::size_t max_region = 0;           // largest region
 };
 InfluenceStats influenceStats(const InfluenceTable& table);
 
