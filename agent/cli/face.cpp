@@ -1,5 +1,5 @@
-// `mien face ...`: inspect face models (face-assets: `info`) and build / pose their rigs
-// (face-influence: `influence`, `pose`). Each subcommand keeps to its own block below.
+// `mien face ...`: inspect face models (face-assets: `info`, `make-default`) and build / pose their
+// rigs (face-influence: `influence`, `pose`). Each subcommand keeps to its own block below.
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -18,6 +18,7 @@
 #include "face/offline/face_loader.h"
 #include "face/offline/fap_fit.h"
 #include "face/offline/fdp_placement.h"
+#include "face/offline/ict_head.h"
 #include "face/offline/influence_builder.h"
 
 namespace mien::agent::cli {
@@ -357,6 +358,48 @@ void addFacePlaceFdp(CLI::App& face) {
 }
 // ---- end face place-fdp ----
 
+// ---- face make-default ----
+void addFaceMakeDefault(CLI::App& face) {
+  struct Options {
+    std::string kit, output;
+  };
+  auto options = std::make_shared<Options>();
+  auto* make = face.add_subcommand(
+      "make-default",
+      "Make the default head from the ICT FaceKit: OBJ with vertex colours, and its FDP sidecar");
+  make->add_option("--ict", options->kit,
+                   "The kit's folder (generic_neutral_mesh.obj, vertex_indices.json), e.g. "
+                   "$MIEN_SHARED_DATA/ict-facekit")
+      ->required();
+  make->add_option("-o,--output", options->output, "The OBJ to write; its sidecar goes beside it (.fdp.json)")
+      ->required();
+  make->footer(
+      "What is kept, how the FDPs are placed and how the colours are made: face/offline/ict_head.h.\n"
+      "The shipped head is config/faces/ict_head.obj; this command rewrites it byte for byte.");
+  make->callback([options] {
+    const face::offline::IctHead head = face::offline::makeIctHead(options->kit);
+    face::offline::writeHeadAsset(head, options->output);
+    for (const std::string& warning : head.placement.warnings)
+      std::cerr << "mien: warning: " << warning << "\n";
+    nlohmann::ordered_json out;
+    nlohmann::ordered_json meshes = nlohmann::ordered_json::array();
+    for (const face::SubMesh& mesh : head.model.meshes) {
+      meshes.push_back({{"name", mesh.name},
+                        {"role", std::string(face::roleName(mesh.role))},
+                        {"vertices", mesh.positions.size()},
+                        {"triangles", mesh.triangles.size()}});
+    }
+    nlohmann::ordered_json missing = nlohmann::ordered_json::object();
+    for (const auto& [id, why] : head.placement.missing) missing[id.text()] = why;
+    out["meshes"] = meshes;
+    out["feature_points"] = head.placement.placed.size();
+    out["missing"] = missing;
+    out["obj"] = options->output;
+    std::cout << out.dump() << "\n";
+  });
+}
+// ---- end face make-default ----
+
 // ---- face fit-faps ----
 void addFaceFitFaps(CLI::App& face) {
   struct Options {
@@ -426,6 +469,7 @@ void addFaceCommands(CLI::App& app) {
   addFacePose(*face);
   addFacePlaceFdp(*face);
   addFaceFitFaps(*face);
+  addFaceMakeDefault(*face);
 }
 
 }  // namespace mien::agent::cli

@@ -8,7 +8,7 @@ find_package(nlohmann_json CONFIG REQUIRED)
 # Loaders and the default head (face-assets).
 set(mien_face_offline_sources
   candide_loader.cpp
-  default_head.cpp
+  procedural_head.cpp
   face_loader.cpp
   mesh_check.cpp
   obj_loader.cpp
@@ -18,7 +18,8 @@ set(mien_face_offline_sources
 # Geodesics, the influence builder and its overrides (face-influence).
 list(APPEND mien_face_offline_sources geodesic.cpp influence_builder.cpp influence_overrides.cpp procedural_face.cpp
      skin_attachment.cpp)
-# Feature points from 68 landmarks and geometry; FAPs fitted to a posed face.
-list(APPEND mien_face_offline_sources fap_fit.cpp fdp_placement.cpp)
+# Feature points from 68 landmarks and geometry; FAPs fitted to a posed face; the default head made
+# from the ICT FaceKit, with baked ambient occlusion.
+list(APPEND mien_face_offline_sources ambient_occlusion.cpp fap_fit.cpp fdp_placement.cpp ict_head.cpp)
 mien_module(face_offline SOURCES ${mien_face_offline_sources}
             LIBS mien::face mien::config TinyGLTF::TinyGLTF tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)

@@ -8,7 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "config/error.h"
-#include "face/offline/default_head.h"
+#include "face/offline/ict_head.h"
+#include "face/offline/procedural_head.h"
 #include "face/offline/mesh_check.h"
 
 namespace mien::face::offline {
@@ -237,12 +238,17 @@ FaceModel loadFaceModel(const std::string& spec, std::vector<std::string>* warni
 FaceModel loadFaceModel(const std::string& spec, const FaceLoadOptions& options, std::vector<std::string>* warnings) {
   std::vector<std::string> local;
   std::vector<std::string>& out = warnings ? *warnings : local;
-  if (spec == "default") return makeDefaultHead();
+  if (spec == "procedural") return makeProceduralHead();
+  if (spec == "default") {
+    FaceModel model = loadFaceModel(defaultHeadFile().string(), options, &out);
+    model.name = "default";
+    return model;
+  }
   const std::filesystem::path file(spec);
   std::error_code error;
   if (!std::filesystem::is_regular_file(file, error)) {
     throw InputError(errorText("face::offline::loadFaceModel", "cannot read model " + spec,
-                               "\"default\" or a readable .gltf, .glb, .obj, .fdp, .wrl or .wfm file",
+                               "\"default\", \"procedural\" or a readable .gltf, .glb, .obj, .fdp, .wrl or .wfm file",
                                std::filesystem::exists(file, error) ? "not a regular file" : "no such file"));
   }
   const std::string extension = lower(file.extension().string());
@@ -286,7 +292,7 @@ FaceModel loadFaceModel(const std::string& spec, const FaceLoadOptions& options,
     fixed.assign(model.meshes.size(), true);
   } else {
     throw InputError(errorText("face::offline::loadFaceModel", "model format of " + spec,
-                               "\"default\" or one of .gltf, .glb, .obj, .fdp, .wrl, .wfm", quote(file.extension().string())));
+                               "\"default\", \"procedural\" or one of .gltf, .glb, .obj, .fdp, .wrl, .wfm", quote(file.extension().string())));
   }
   if (model.name.empty()) model.name = file.stem().string();
   finish(model, fixed, spec, out);

@@ -2,7 +2,9 @@
 // with its feature points (FDPs) placed on vertices and its sub-meshes given roles.
 //
 // loadFaceModel(spec):
-//   "default"        the built-in head (face/offline/default_head.h)
+//   "default"        the default head, a scanned head shipped as config/faces/ict_head.obj with its
+//                    sidecar (face/offline/ict_head.h), named "default"
+//   "procedural"     the procedural head built by code (face/offline/procedural_head.h)
 //   *.gltf, *.glb    glTF 2.0 through tinygltf: every triangle primitive of every mesh node becomes a
 //                    sub-mesh (named after the node, or the mesh, then "_<primitive>" if it has several),
 //                    node transforms applied. FDPs from a sidecar (below). Rejected: JSON nested deeper
@@ -13,8 +15,9 @@
 //                    material (`usemtl`, the sub-mesh named after it) does, as in the ICT FaceKit head.
 //                    Vertices are renumbered per sub-mesh in order of first use (SubMesh::source_vertices
 //                    keeps the file's numbers); quads and n-gons are triangulated as fans from their first
-//                    corner; v/vt/vn indices (also negative) accepted, only positions kept. FDPs from a
-//                    sidecar.
+//                    corner; v/vt/vn indices (also negative) accepted, only positions kept, and vertex
+//                    colours `v x y z r g b` (linear RGB, each 0 to 1) when every vertex of a sub-mesh
+//                    has one (SubMesh::colors). FDPs from a sidecar.
 //   *.fdp            an Xface face package: the XML FDP file (version 0.2) plus the VRML 2.0 mesh its
 //                    <source><entity alias="Rest"><mesh file=...> names (one sub-mesh per IndexedFaceSet,
 //                    named after its DEF). See xface.h for the conventions.

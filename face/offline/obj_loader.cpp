@@ -1,6 +1,6 @@
-// Wavefront OBJ: positions and faces; `o` or `g` starts a sub-mesh, or, in a file without either,
-// `usemtl`. Everything else (vt, vn, material libraries, smoothing groups) is skipped: the face rig
-// needs only the surface.
+// Wavefront OBJ: positions (with the common `v x y z r g b` vertex colours) and faces; `o` or `g`
+// starts a sub-mesh, or, in a file without either, `usemtl`. Everything else (vt, vn, material
+// libraries, smoothing groups) is skipped: the face rig needs only the surface.
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -49,6 +49,8 @@ bool hasGroupLines(std::ifstream& stream) {
 // file of `v` lines only is accepted (and gives a model without meshes).
 FaceModel parseObj(const std::filesystem::path& file, std::vector<glm::vec3>& all_positions,
                    bool faces_required) {
+  std::vector<glm::vec3> colors;  // per `v` line, its colour (when it has one)
+  std::vector<char> colored;      // per `v` line, whether it has one
   std::ifstream stream(file, std::ios::binary);
   if (!stream) {
     throw InputError(errorText(kReader, "cannot read file " + file.string(), "a readable .obj file", "no such file"));
@@ -86,6 +88,17 @@ FaceModel parseObj(const std::filesystem::path& file, std::vector<glm::vec3>& al
         if (!std::isfinite(p[k])) fail(file, number, "vertex coordinate", "a finite number", quote(t));
       }
       positions.push_back(p);
+      glm::vec3 c(0.0f);
+      if (tokens.size() == 7) {
+        for (int k = 0; k < 3; ++k) {
+          const std::string_view t = tokens[k + 4];
+          const auto result = std::from_chars(t.data(), t.data() + t.size(), c[k]);
+          if (result.ec != std::errc() || result.ptr != t.data() + t.size() || !(c[k] >= 0.0f && c[k] <= 1.0f))
+            fail(file, number, "vertex colour", "a number from 0 to 1 (linear RGB)", quote(t));
+        }
+      }
+      colors.push_back(c);
+      colored.push_back(tokens.size() == 7);
     } else if (kind == "o" || kind == "g") {
       std::string name = tokens.size() > 1 ? std::string(tokens[1]) : "mesh" + std::to_string(model.meshes.size());
       // A `g` right after an `o` (or a repeated name) continues the same sub-mesh.
@@ -137,6 +150,14 @@ FaceModel parseObj(const std::filesystem::path& file, std::vector<glm::vec3>& al
     }
   }
   std::erase_if(model.meshes, [](const SubMesh& mesh) { return mesh.positions.empty(); });
+  // A sub-mesh keeps vertex colours when every one of its vertices has one.
+  for (SubMesh& mesh : model.meshes) {
+    const bool all = std::all_of(mesh.source_vertices.begin(), mesh.source_vertices.end(),
+                                 [&](std::uint32_t v) { return colored[v] != 0; });
+    if (!all) continue;
+    mesh.colors.reserve(mesh.source_vertices.size());
+    for (std::uint32_t v : mesh.source_vertices) mesh.colors.push_back(colors[v]);
+  }
   if (model.meshes.empty() && faces_required)
     fail(file, number, "geometry", "at least one face (f line)", "none");
   model.source_vertex_count = static_cast<std::uint32_t>(positions.size());

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "face/offline/default_head.h"
+#include "face/offline/procedural_head.h"
 #include "face/offline/face_loader.h"
 #include "tests/support/benchmark_main.h"
 
@@ -51,10 +51,10 @@ void BM_LoadSong(benchmark::State& state) {
 }
 BENCHMARK(BM_LoadSong)->Unit(benchmark::kMillisecond);
 
-void BM_BuildDefaultHead(benchmark::State& state) {
+void BM_BuildProceduralHead(benchmark::State& state) {
   std::size_t vertices = 0, fdps = 0;
   for (auto _ : state) {
-    const mien::face::FaceModel model = mien::face::offline::makeDefaultHead();
+    const mien::face::FaceModel model = mien::face::offline::makeProceduralHead();
     vertices = model.vertexCount();
     fdps = model.feature_points.size();
     benchmark::DoNotOptimize(vertices);
@@ -63,7 +63,7 @@ void BM_BuildDefaultHead(benchmark::State& state) {
   state.counters["vertices"] = static_cast<double>(vertices);
   state.counters["fdps"] = static_cast<double>(fdps);
 }
-BENCHMARK(BM_BuildDefaultHead)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BuildProceduralHead)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

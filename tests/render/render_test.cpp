@@ -15,7 +15,7 @@
 #include <type_traits>
 
 #include "config/error.h"
-#include "face/offline/default_head.h"
+#include "face/offline/procedural_head.h"
 #include "face/offline/influence_builder.h"
 #include "face/deformer.h"
 #include "render/camera.h"
@@ -428,7 +428,7 @@ TEST_F(RenderTest, PupilsFollowFaps29And30OnAProceduralEye) {
 // The default head paints its pupils; dilation darkens (constriction re-paints in the iris colour)
 // the ring between the painted and the new pupil, and a third of IRISD0 is the neutral diameter.
 TEST_F(RenderTest, PaintedPupilsOfTheDefaultHeadDilate) {
-  const face::FaceModel model = face::offline::makeDefaultHead();
+  const face::FaceModel model = face::offline::makeProceduralHead();
   FaceRenderer renderer(model);
   const std::size_t left = meshWithRole(model, face::PartRole::kLeftEye);
   const float rest = renderer.pupilRadius(left);
@@ -453,7 +453,7 @@ TEST_F(RenderTest, PaintedPupilsOfTheDefaultHeadDilate) {
 // closed, no dark cavity shows through the cheeks (before, the unturned bowl drew a dark arc
 // beside the jaw beyond about 25 degrees of yaw).
 TEST_F(RenderTest, TheMouthBowlTurnsWithTheHead) {
-  const face::FaceModel model = face::offline::makeDefaultHead();
+  const face::FaceModel model = face::offline::makeProceduralHead();
   FaceRenderer renderer(model);
   face::FaceDeformer deformer(model, face::offline::buildInfluence(model));
   const int size = 512;
@@ -575,7 +575,7 @@ class DefaultHeadGolden : public RenderTest, public ::testing::WithParamInterfac
  protected:
   static void SetUpTestSuite() {
     RenderTest::SetUpTestSuite();
-    model_ = new face::FaceModel(face::offline::makeDefaultHead());
+    model_ = new face::FaceModel(face::offline::makeProceduralHead());
     table_ = new face::InfluenceTable(face::offline::buildInfluence(*model_));
   }
   static void TearDownTestSuite() {

@@ -1,4 +1,4 @@
-#include "face/offline/default_head.h"
+#include "face/offline/procedural_head.h"
 
 #include <algorithm>
 #include <array>
@@ -417,9 +417,9 @@ SubMesh makeTeeth(std::string name, PartRole role, float front_z, float edge_y, 
 
 }  // namespace
 
-FaceModel makeDefaultHead() {
+FaceModel makeProceduralHead() {
   FaceModel model;
-  model.name = "default";
+  model.name = "procedural";
   HeadShape shape;
 
   // Slits. The eye columns are chosen first; the eyeball then sits where the mid column's ray
@@ -740,7 +740,7 @@ FaceModel makeDefaultHead() {
   add(11, 6, kSkinMesh, back);
 
   for (SubMesh& mesh : model.meshes) mesh.normals = computeNormals(mesh.positions, mesh.triangles);
-  model.validateFeaturePoints("default head");
+  model.validateFeaturePoints("procedural head");
   return model;
 }
 

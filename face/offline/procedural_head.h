@@ -1,5 +1,6 @@
-// mien's own face: a procedural human head, built by deterministic code (no data file), so that it
-// is reproducible from the repository. `default` names it wherever a model is asked for.
+// mien's procedural head: a human head built by deterministic code (no data file), so that it is
+// reproducible from the repository. `procedural` names it wherever a model is asked for; tests that
+// rely on its synthetic properties (slit lips, eyelids tangent to the iris) use it.
 //
 // Geometry (model units are millimetres; MPEG-4 frame: +y up, +z out of the face, +x the face's own left):
 // - skin: one sheet over a (azimuth, height) grid. Its shape is an implicit surface (smooth unions of
@@ -34,8 +35,8 @@
 
 namespace mien::face::offline {
 
-// Builds the head (24,559 vertices, 48,728 triangles; face_loader_bench BM_BuildDefaultHead times it).
+// Builds the head (24,559 vertices, 48,728 triangles; face_loader_bench BM_BuildProceduralHead times it).
 // Deterministic: the same on every call.
-FaceModel makeDefaultHead();
+FaceModel makeProceduralHead();
 
 }  // namespace mien::face::offline

@@ -1,5 +1,5 @@
 // The default head's invariants: every FDP, plausible FAPU, the neutral pose, symmetry, clean mesh.
-#include "face/offline/default_head.h"
+#include "face/offline/procedural_head.h"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@ namespace {
 using namespace offline;
 
 const FaceModel& head() {
-  static const FaceModel model = makeDefaultHead();
+  static const FaceModel model = makeProceduralHead();
   return model;
 }
 glm::vec3 at(std::uint8_t g, std::uint8_t k) { return *head().fdpPosition({g, k}); }
@@ -129,7 +129,7 @@ TEST(DefaultHead, EyesPaintPupilIrisAndSclera) {
 }
 
 TEST(DefaultHead, Deterministic) {
-  const FaceModel again = makeDefaultHead();
+  const FaceModel again = makeProceduralHead();
   ASSERT_EQ(again.meshes.size(), head().meshes.size());
   for (std::size_t m = 0; m < again.meshes.size(); ++m) {
     EXPECT_EQ(again.meshes[m].positions, head().meshes[m].positions);
