@@ -43,7 +43,7 @@ void addFaceInfo(CLI::App& face) {
   };
   auto options = std::make_shared<Options>();
   auto* info = face.add_subcommand("info", "Print a face model's sub-meshes, feature points and FAPU, as JSON");
-  info->add_option("MODEL", options->model, "\"default\" (the built-in head) or a .gltf, .glb, .obj, .fdp, .wrl or .wfm file")
+  info->add_option("MODEL", options->model, "\"default\" (the shipped scanned head), \"procedural\" or a .gltf, .glb, .obj, .fdp, .wrl or .wfm file")
       ->required();
   info->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of a glTF/OBJ model (default: MODEL's stem + .fdp.json), or the FDP table CSV of a .wfm");
   info->footer("Warnings about the model go to stderr, one line each.");
@@ -127,7 +127,7 @@ void addFaceInfluence(CLI::App& face) {
   auto options = std::make_shared<Options>();
   auto* influence = face.add_subcommand(
       "influence", "Build a model's influence table (Garchery et al. 2005 §2.2) and print its statistics as JSON");
-  influence->add_option("MODEL", options->model, "\"default\" or a .gltf, .glb, .obj, .fdp or .wrl file")->required();
+  influence->add_option("MODEL", options->model, "\"default\", \"procedural\" or a .gltf, .glb, .obj, .fdp or .wrl file")->required();
   influence->add_option("-o,--output", options->output, "Write the table (versioned text, face/influence_table.h)");
   influence->add_option("--overrides", options->overrides, "Designer edits (YAML, face/offline/influence_overrides.h)");
   influence->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of a glTF/OBJ model");
@@ -186,7 +186,7 @@ void addFacePose(CLI::App& face) {
   };
   auto options = std::make_shared<Options>();
   auto* pose = face.add_subcommand("pose", "Pose a model with FAP values; write the posed mesh and feature points");
-  pose->add_option("MODEL", options->model, "\"default\" or a .gltf, .glb, .obj, .fdp or .wrl file")->required();
+  pose->add_option("MODEL", options->model, "\"default\", \"procedural\" or a .gltf, .glb, .obj, .fdp or .wrl file")->required();
   pose->add_option("--table", options->table, "Influence table written by `mien face influence -o` (else built now)");
   pose->add_option("--overrides", options->overrides, "Designer edits for the table built now (YAML)");
   pose->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of a glTF/OBJ model");

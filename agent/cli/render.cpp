@@ -53,7 +53,7 @@ void addRender(CLI::App& app) {
   render->add_option("FAP", options->fap, "MPEG-4 .fap file that animates the face")->required();
   render->add_option("--wav", options->wav, "Sound to mux as AAC, aligned with frame 0 (the video covers all of it)");
   render->add_option("-o,--output", options->output, "MP4 to write (H.264 + AAC)");
-  render->add_option("--model", options->model, "\"default\" (the built-in head) or a .gltf, .glb, .obj, .fdp or .wrl file")
+  render->add_option("--model", options->model, "\"default\" (the shipped scanned head), \"procedural\" or a .gltf, .glb, .obj, .fdp or .wrl file")
       ->capture_default_str();
   render->add_option("--width", options->width, "Frame width in pixels (even)")->capture_default_str()->check(CLI::Range(2, 4096));
   render->add_option("--height", options->height, "Frame height in pixels (even)")->capture_default_str()->check(CLI::Range(2, 4096));

@@ -64,7 +64,7 @@ void addSayCommand(CLI::App& app) {
   say->add_option("TEXT", options->text, "What the agent says (UTF-8)")->required();
   say->add_option("-o,--output", options->output, "MP4 to write; the .fap and .wav go beside it")->required();
   say->add_option("--emotion", options->emotions, "Emotion impulses at the start, e.g. joy=0.7 (repeat or join with commas)");
-  say->add_option("--model", options->model, "\"default\" (the built-in head) or a face model file")->capture_default_str();
+  say->add_option("--model", options->model, "\"default\" (the shipped scanned head), \"procedural\" or a face model file")->capture_default_str();
   say->add_option("--emotion-model", options->emotion_model, "Emotion model: shipped name or YAML file")->capture_default_str();
   say->add_option("--personality", options->personality, "Personality: shipped name or YAML file")->capture_default_str();
   say->add_option("--voice", options->voice, "espeak-ng voice or language")->capture_default_str();

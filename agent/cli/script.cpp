@@ -138,7 +138,7 @@ void addScriptCommands(CLI::App& app, ConfigKinds& kinds) {
       ->check(finiteNumber(0.0, 60.0));
   run->add_option("-o,--output", options->out,
                   "OUT.fap (FAP track, OUT.wav beside it) or OUT.mp4 (video, with OUT.fap and OUT.wav beside it)");
-  run->add_option("--model", options->model, "Face model for the video: \"default\" or a model file")
+  run->add_option("--model", options->model, "Face model for the video: \"default\", \"procedural\" or a model file")
       ->capture_default_str();
   run->add_option("--emotion-model", options->emotion_model, "Emotion model: shipped name or YAML file")
       ->capture_default_str();

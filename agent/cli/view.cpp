@@ -370,7 +370,7 @@ void addViewCommand(CLI::App& app) {
   auto options = std::make_shared<ViewOptions>();
   auto* view = app.add_subcommand(
       "view", "The agent live in a window: emotions on keys, typed lines spoken, sound in sync");
-  view->add_option("MODEL", options->model, "\"default\" (the built-in head) or a face model file")
+  view->add_option("MODEL", options->model, "\"default\" (the shipped scanned head), \"procedural\" or a face model file")
       ->capture_default_str();
   view->add_option("--emotion-model", options->emotion_model, "Emotion model: shipped name or YAML file")
       ->capture_default_str();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <map>
 
@@ -151,7 +152,8 @@ void applyFdpSidecar(FaceModel& model, const std::filesystem::path& sidecar) {
   }
   if (!doc.is_object()) sidecarError(sidecar, "(top level)", "an object", doc.type_name());
   for (const auto& [key, value] : doc.items()) {
-    if (key != "feature_points" && key != "roles") sidecarError(sidecar, key, "one of: feature_points, roles", quote(key));
+    if (key != "feature_points" && key != "roles" && key != "pivots")
+      sidecarError(sidecar, key, "one of: feature_points, roles, pivots", quote(key));
   }
   const auto meshIndex = [&](const nlohmann::json& ref, const std::string& field) -> std::uint32_t {
     if (ref.is_number_unsigned()) {
@@ -185,6 +187,20 @@ void applyFdpSidecar(FaceModel& model, const std::filesystem::path& sidecar) {
       }
       model.meshes[m].role = *parsed;
       model.meshes[m].name = model.meshes[m].name;  // role fixed; see fixed_roles in loadFaceModel
+    }
+  }
+  if (doc.contains("pivots")) {
+    const nlohmann::json& pivots = doc["pivots"];
+    if (!pivots.is_object()) sidecarError(sidecar, "pivots", "an object of mesh name: [x, y, z]", pivots.type_name());
+    for (const auto& [name, value] : pivots.items()) {
+      const std::string field = "pivots." + name;
+      const std::uint32_t m = meshIndex(nlohmann::json(name), field);
+      const bool numbers = value.is_array() && value.size() == 3 &&
+                           std::all_of(value.begin(), value.end(), [](const nlohmann::json& v) {
+                             return v.is_number() && std::isfinite(v.get<double>());
+                           });
+      if (!numbers) sidecarError(sidecar, field, "[x, y, z], three finite numbers (model units)", value.dump());
+      model.meshes[m].pivot = glm::vec3(value[0].get<float>(), value[1].get<float>(), value[2].get<float>());
     }
   }
   if (!doc.contains("feature_points")) return;

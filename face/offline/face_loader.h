@@ -34,7 +34,8 @@
 //       "3.5": {"mesh": 1, "vertex": 0},           // ... or by index (load order, see `mien face info`)
 //       "9.3": 5120                                // a plain vertex index: only for one-mesh models
 //     },
-//     "roles": {"eye.L": "left_eye", "Teeth_low": "lower_teeth"}   // optional, by sub-mesh name
+//     "roles": {"eye.L": "left_eye", "Teeth_low": "lower_teeth"},  // optional, by sub-mesh name
+//     "pivots": {"eye.L": [31.0, 36.0, 78.6]}                       // optional: SubMesh::pivot, model units
 //   }
 //
 // Every key is checked: an id that is not one of the 84 MPEG-4 FDPs, a mesh that does not exist, a

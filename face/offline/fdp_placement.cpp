@@ -706,9 +706,14 @@ void writeFdpSidecar(const FaceModel& model, const FdpPlacement& placement,
   }
   nlohmann::ordered_json roles = nlohmann::ordered_json::object();
   for (const auto& [m, role] : placement.roles) roles[model.meshes[m].name] = std::string(roleName(role));
+  nlohmann::ordered_json pivots = nlohmann::ordered_json::object();
+  for (const SubMesh& mesh : model.meshes) {
+    if (mesh.pivot) pivots[mesh.name] = {mesh.pivot->x, mesh.pivot->y, mesh.pivot->z};
+  }
   nlohmann::ordered_json doc;
   doc["feature_points"] = points;
   doc["roles"] = roles;
+  if (!pivots.empty()) doc["pivots"] = pivots;
   std::ofstream out(file, std::ios::binary);
   out << doc.dump(2) << "\n";
   out.close();

@@ -109,7 +109,8 @@ struct FdpPlacement {
 // InputError when a landmark index is out of range or the landmarks are mirrored.
 FdpPlacement placeFdps(const FaceModel& model, const Landmarks& landmarks);
 
-// Writes `placement` as an FDP sidecar (face_loader.h): meshes by name, the roles decided. Throws
+// Writes `placement` as an FDP sidecar (face_loader.h): meshes by name, the roles decided, and the
+// model's eye pivots (SubMesh::pivot) when it has any. Throws
 // RuntimeError when the file cannot be written.
 void writeFdpSidecar(const FaceModel& model, const FdpPlacement& placement,
                      const std::filesystem::path& file);

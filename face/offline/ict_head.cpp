@@ -205,11 +205,30 @@ class Painter {
   float es_, mw_;  // ES0, MW0 in mm
 };
 
-// Pupil, iris and sclera about the eye's gaze axis.
-void paintEye(SubMesh& eye) {
+// The eyeball's centre: the sphere fitted (least squares, |p|^2 = 2 c.p + d) to the vertices behind
+// its bounding-box centre, where no cornea bulges. Rounded to 0.001 like the positions.
+vec3 eyeCentre(const SubMesh& eye) {
   glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
   for (const vec3& p : eye.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-  const vec3 centre = 0.5f * (lo + hi);
+  const glm::dvec3 box = 0.5 * glm::dvec3(lo + hi);
+  glm::dmat4 normal(0.0);
+  glm::dvec4 right(0.0);
+  for (const vec3& q : eye.positions) {
+    const glm::dvec3 p = glm::dvec3(q) - box;
+    if (p.z >= 0) continue;
+    const glm::dvec4 row(2 * p.x, 2 * p.y, 2 * p.z, 1.0);
+    normal += glm::outerProduct(row, row);
+    right += row * glm::dot(p, p);
+  }
+  const glm::dvec4 fit = glm::inverse(normal) * right;
+  const glm::dvec3 c = box + glm::dvec3(fit);
+  return {quantize(static_cast<float>(c.x)), quantize(static_cast<float>(c.y)),
+          quantize(static_cast<float>(c.z))};
+}
+
+// Pupil, iris and sclera about the eye's gaze axis, from its pivot to its foremost vertex.
+void paintEye(SubMesh& eye) {
+  const vec3 centre = *eye.pivot;
   std::uint32_t apex = 0;
   for (std::uint32_t v = 0; v < eye.positions.size(); ++v) {
     if (glm::distance(eye.positions[v], centre) > glm::distance(eye.positions[apex], centre)) apex = v;
@@ -227,7 +246,7 @@ void paintEye(SubMesh& eye) {
   for (const vec3& p : eye.positions) {
     const vec3 d = p - centre;
     const float along = glm::dot(d, axis);
-    if (along > 0 && glm::length(d) > sclera + 0.2f * bulge)
+    if (along > 0 && glm::length(d) > sclera + 0.5f * bulge)
       limbus = std::max(limbus, glm::length(d - along * axis));
   }
   eye.colors.resize(eye.positions.size());
@@ -384,6 +403,9 @@ IctHead makeIctHead(const std::filesystem::path& kit_dir) {
   for (const Part* part :
        {&skin, &eye_left, &eye_right, &upper_teeth, &lower_teeth, &upper_gum, &lower_gum, &tongue, &lashes})
     model.meshes.push_back(buildMesh(*part, kit));
+  for (SubMesh& mesh : model.meshes) {
+    if (mesh.role == PartRole::kLeftEye || mesh.role == PartRole::kRightEye) mesh.pivot = eyeCentre(mesh);
+  }
   // Split mesh m -> model mesh: face and head are skin (0), the rest one on.
   const auto target = [](std::uint32_t m) { return m <= 1 ? 0u : m - 1; };
   std::vector<std::map<std::uint32_t, std::uint32_t>> local(model.meshes.size());

@@ -10,7 +10,9 @@
 // - skin: the face (M_Face, vertices 0-9408) and the head, neck, mouth socket and eye sockets
 //   (M_BackHead, 9409-14061) as one sub-mesh, so influence regions run from the lips into the mouth
 //   socket and from the jaw down the neck (regions never cross sub-meshes);
-// - eye_left, eye_right: the scleras (M_ScleraLeft/Right), the side taken from their centres. The
+// - eye_left, eye_right: the scleras (M_ScleraLeft/Right), the side taken from their centres, each
+//   with its pivot (SubMesh::pivot, in the sidecar): the centre of the sphere fitted to its rear
+//   half (the bounding box's centre lies 1.3 mm in front of it, pulled by the cornea). The
 //   sclera is the whole outer eyeball including the cornea, which covers the kit's iris meshes; drawn
 //   opaque it would hide them, so the irises are left out and the sclera's cornea is painted instead;
 // - upper_teeth, lower_teeth: M_Teeth split by the README's index ranges (17039-19246 the 16 upper
@@ -37,13 +39,19 @@
 //   end and 0.05 ES0 at the outer; a lash line within 0.012 ES0 of the upper lid line 3.12-3.2-3.8
 //   (3.7-3.1-3.11); a blush about the cheek points 5.1/5.2; the mouth socket kMouthSocket and the eye
 //   sockets kEyeSocket (by the kit's vertex ranges);
-// - eyes: about the gaze axis (the eyeball's box centre to its foremost vertex) the pupil within
-//   0.33 of the iris radius, the iris (darker at its rim) out to the limbus, where the cornea's
-//   bulge ends, then the sclera;
-// - gums, tongue, teeth and lashes one colour each;
+// - eyes: about the gaze axis (the pivot to the eyeball's foremost vertex) the pupil within 0.33 of
+//   the iris radius, the iris (darker at its rim) out to the limbus, taken where the cornea's bulge
+//   over the sclera's radius (the median distance of the rear half) has fallen to half its height,
+//   then the sclera;
+// - gums, tongue and teeth one colour each;
+// - hair, cropped: above a line through the hairline FDPs 11.1-11.3, the tops of the ears and below
+//   the lobes at the nape, the ears kept clear;
+// - lashes dark at the root, fading toward the skin's colour at the tip (cards made for an alpha
+//   texture, drawn opaque), the lower lashes fainter;
 // - ambient occlusion (ambient_occlusion.h): 64 rays reaching 0.5 ES0, against every triangle of the
 //   head; for the teeth, gums and tongue against all but the face part, whose closed lips would
-//   otherwise leave the front teeth dark in every open-mouthed frame.
+//   otherwise leave the front teeth dark in every open-mouthed frame; the eye sockets (filling the
+//   corners where the left-out blend meshes lay) at half strength.
 #pragma once
 
 #include <filesystem>

@@ -153,8 +153,8 @@ RigidParts rigidParts(const FaceModel& model, float es0, std::vector<std::string
   const int left = index(PartRole::kLeftEye), right = index(PartRole::kRightEye);
   rigid.has_left_eye = left >= 0;
   rigid.has_right_eye = right >= 0;
-  if (left >= 0) rigid.left_eye_centre = boxCentre(model.meshes[left].positions);
-  if (right >= 0) rigid.right_eye_centre = boxCentre(model.meshes[right].positions);
+  if (left >= 0) rigid.left_eye_centre = model.meshes[left].pivot.value_or(boxCentre(model.meshes[left].positions));
+  if (right >= 0) rigid.right_eye_centre = model.meshes[right].pivot.value_or(boxCentre(model.meshes[right].positions));
   if (left < 0) warnings.push_back("no left_eye mesh: FAPs 23, 25 and 27 do nothing");
   if (right < 0) warnings.push_back("no right_eye mesh: FAPs 24, 26 and 28 do nothing");
 

@@ -102,8 +102,8 @@
 // can follow, the sharper regions turn more triangles at once. The figures are in
 // docs/performance.md ("Influence weights"), with how to reproduce them.
 //
-// Rigid parts (RigidParts in face/influence_table.h): eye centres are their meshes' bounding-box
-// centres; the jaw pivot is the midpoint of 10.9 and 10.10 (where the ears meet the face, near the
+// Rigid parts (RigidParts in face/influence_table.h): eye centres are their meshes' pivots
+// (SubMesh::pivot) where the source gives them, else their bounding-box centres; the jaw pivot is the midpoint of 10.9 and 10.10 (where the ears meet the face, near the
 // jaw joint) when both exist, else 2.1 + (0, 1, -1.2) * ES0; the neck pivot is 7.1, else the bottom
 // centre of the skin's bounding box. A missing eye, lower teeth or tongue mesh (or FDP 2.1) adds one
 // warning to InfluenceTable::warnings() and its FAPs do nothing.

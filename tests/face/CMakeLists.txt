@@ -12,8 +12,11 @@ if(TARGET face_cli_test)
   add_dependencies(face_cli_test mien)
 endif()
 # face-assets: loaders and the default head (mien::face_offline).
-mien_test(face_build_test face SOURCES face_loader_test.cpp procedural_head_test.cpp face_cli_test.cpp
+mien_test(face_build_test face SOURCES face_loader_test.cpp procedural_head_test.cpp default_head_test.cpp face_cli_test.cpp
           LIBS mien::face_offline)
+if(TARGET face_build_test)
+  add_dependencies(face_build_test mien)
+endif()
 mien_benchmark(face_loader_bench face OWN_MAIN SOURCES face_loader_bench.cpp LIBS mien::face_offline)
 # Parts that ride on the skin (eyelashes ...).
 mien_test(face_attachment_test face SOURCES skin_attachment_test.cpp LIBS mien::face_offline)

@@ -15,6 +15,21 @@ TEST(FaceCli, InfoOnTheDefaultHead) {
   ASSERT_EQ(run.code, 0) << run.out;
   const auto info = nlohmann::json::parse(run.out);
   EXPECT_EQ(info["name"], "default");
+  // The scanned head has no hair mesh, so the top of the hair (11.5) is the one FDP missing.
+  EXPECT_EQ(info["fdps_found"], 83);
+  EXPECT_EQ(info["fdps_missing"], nlohmann::json::array({"11.5"}));
+  EXPECT_EQ(info["fapu_source"], "measured");
+  EXPECT_NEAR(info["fapu"]["ES0"].get<double>(), 63.85, 0.01);  // millimetres
+  EXPECT_NEAR(info["fapu"]["MW0"].get<double>(), 50.70, 0.01);
+  EXPECT_EQ(info["meshes"][0]["role"], "skin");
+  EXPECT_EQ(info["meshes"].size(), 9u);
+}
+
+TEST(FaceCli, InfoOnTheProceduralHead) {
+  const auto run = runMien("face info procedural");
+  ASSERT_EQ(run.code, 0) << run.out;
+  const auto info = nlohmann::json::parse(run.out);
+  EXPECT_EQ(info["name"], "procedural");
   EXPECT_EQ(info["fdps_found"], 84);
   EXPECT_TRUE(info["fdps_missing"].empty());
   EXPECT_EQ(info["fapu_source"], "measured");
@@ -42,7 +57,7 @@ TEST(FaceCli, BadModelExitsWithTwo) {
   const auto run = runMien("face info /nonexistent/head.glb");
   EXPECT_EQ(run.code, 2);
   EXPECT_EQ(run.out,
-            "mien: face::offline::loadFaceModel(): cannot read model /nonexistent/head.glb, expected \"default\" or a readable "
+            "mien: face::offline::loadFaceModel(): cannot read model /nonexistent/head.glb, expected \"default\", \"procedural\" or a readable "
             ".gltf, .glb, .obj, .fdp, .wrl or .wfm file but got no such file\n");
   EXPECT_EQ(runMien("face info").code, 2);
   EXPECT_EQ(runMien("face").code, 2);

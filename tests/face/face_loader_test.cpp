@@ -73,13 +73,13 @@ TEST(ObjLoader, ErrorsNameFileAndLine) {
   EXPECT_EQ(inputError([&] { readObj(bad); }),
             bad.string() + ":1: face::offline::readObj(): vertex coordinate, expected a number but got \"zero\"");
   EXPECT_EQ(inputError([] { loadFaceModel("/nonexistent/head.obj"); }),
-            "face::offline::loadFaceModel(): cannot read model /nonexistent/head.obj, expected \"default\" or a readable .gltf, "
+            "face::offline::loadFaceModel(): cannot read model /nonexistent/head.obj, expected \"default\", \"procedural\" or a readable .gltf, "
             ".glb, .obj, .fdp, .wrl or .wfm file but got no such file");
   const fs::path odd = scratch("head.stl");
   writeText(odd, "solid\n");
   EXPECT_EQ(inputError([&] { loadFaceModel(odd.string()); }),
             "face::offline::loadFaceModel(): model format of " + odd.string() +
-                ", expected \"default\" or one of .gltf, .glb, .obj, .fdp, .wrl, .wfm but got \".stl\"");
+                ", expected \"default\", \"procedural\" or one of .gltf, .glb, .obj, .fdp, .wrl, .wfm but got \".stl\"");
 }
 
 TEST(ObjLoader, MaterialsSplitAFileWithoutGroups) {
@@ -200,7 +200,7 @@ TEST(Sidecar, ErrorsNameTheField) {
             where + "feature_points.2.1.mesh, expected a mesh of the model (skin, eye_left) but got \"nose\"");
   EXPECT_EQ(error(R"({"feature_points": {"2.1": {"mesh": 2, "vertex": 0}}})"),
             where + "feature_points.2.1.mesh, expected a mesh index below 2 but got 2");
-  EXPECT_EQ(error(R"({"points": {}})"), where + "points, expected one of: feature_points, roles but got \"points\"");
+  EXPECT_EQ(error(R"({"points": {}})"), where + "points, expected one of: feature_points, roles, pivots but got \"points\"");
   EXPECT_EQ(error(R"({"roles": {"skin": "face"}})"),
             where + "roles.skin, expected one of: skin, left_eye, right_eye, upper_teeth, lower_teeth, tongue, other but "
                     "got \"face\"");
@@ -344,7 +344,7 @@ TEST(XfaceLoader, ErrorsNameFileAndLine) {
                 ":6: face::offline::readXfacePackage(): <fapu> attribute MNS0, expected a finite number but "
                 "got \"1e39\"");
   EXPECT_EQ(inputError([] { loadFaceModel("/nonexistent/face.fdp"); }),
-            "face::offline::loadFaceModel(): cannot read model /nonexistent/face.fdp, expected \"default\" or a readable .gltf, "
+            "face::offline::loadFaceModel(): cannot read model /nonexistent/face.fdp, expected \"default\", \"procedural\" or a readable .gltf, "
             ".glb, .obj, .fdp, .wrl or .wfm file but got no such file");
 }
 

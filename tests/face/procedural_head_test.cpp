@@ -1,4 +1,4 @@
-// The default head's invariants: every FDP, plausible FAPU, the neutral pose, symmetry, clean mesh.
+// The procedural head's invariants: every FDP, plausible FAPU, the neutral pose, symmetry, clean mesh.
 #include "face/offline/procedural_head.h"
 
 #include <gtest/gtest.h>
@@ -18,7 +18,7 @@ const FaceModel& head() {
 }
 glm::vec3 at(std::uint8_t g, std::uint8_t k) { return *head().fdpPosition({g, k}); }
 
-TEST(DefaultHead, HasEveryFeaturePointAndEveryPart) {
+TEST(ProceduralHead, HasEveryFeaturePointAndEveryPart) {
   EXPECT_EQ(head().feature_points.size(), 84u);
   for (const FdpInfo& fdp : fdpTable()) EXPECT_TRUE(head().find(fdp.id)) << fdp.id.text();
   for (PartRole role : {PartRole::kSkin, PartRole::kLeftEye, PartRole::kRightEye, PartRole::kUpperTeeth,
@@ -29,7 +29,7 @@ TEST(DefaultHead, HasEveryFeaturePointAndEveryPart) {
   EXPECT_LT(head().vertexCount(), 25000u);
 }
 
-TEST(DefaultHead, FapuArePositiveAndAdultSized) {
+TEST(ProceduralHead, FapuArePositiveAndAdultSized) {
   const Fapu fapu = computeFapu(head());  // millimetres
   EXPECT_NEAR(fapu.irisd * 1024, 11.8, 0.05);  // eyelids tangent to an 11.8 mm iris
   EXPECT_NEAR(fapu.es * 1024, 64, 3);
@@ -41,7 +41,7 @@ TEST(DefaultHead, FapuArePositiveAndAdultSized) {
   EXPECT_FALSE(head().declared_fapu);
 }
 
-TEST(DefaultHead, NeutralPose) {
+TEST(ProceduralHead, NeutralPose) {
   // Lips touch: 2.2 and 2.3 are two vertices at one place (the mouth slit); so are 2.6/2.8, 2.7/2.9.
   EXPECT_NE(head().find({2, 2})->vertex, head().find({2, 3})->vertex);
   EXPECT_LT(glm::distance(at(2, 2), at(2, 3)), 0.01f);
@@ -62,7 +62,7 @@ TEST(DefaultHead, NeutralPose) {
   EXPECT_NEAR(at(6, 1).y, at(9, 11).y, 7.0f);
 }
 
-TEST(DefaultHead, FeaturePointPairsMirror) {
+TEST(ProceduralHead, FeaturePointPairsMirror) {
   const std::vector<std::pair<FdpId, FdpId>> pairs = {
       {{2, 4}, {2, 5}},   {{2, 6}, {2, 7}},   {{2, 8}, {2, 9}},   {{2, 11}, {2, 12}}, {{2, 13}, {2, 14}},
       {{3, 1}, {3, 2}},   {{3, 3}, {3, 4}},   {{3, 5}, {3, 6}},   {{3, 7}, {3, 12}},  {{3, 9}, {3, 10}},
@@ -81,11 +81,11 @@ TEST(DefaultHead, FeaturePointPairsMirror) {
   }
 }
 
-TEST(DefaultHead, CleanMeshesFacingOutward) {
+TEST(ProceduralHead, CleanMeshesFacingOutward) {
   for (const SubMesh& mesh : head().meshes) {
     SubMesh copy = mesh;
     std::vector<std::string> warnings;
-    checkMesh(copy, "default", warnings);
+    checkMesh(copy, "procedural", warnings);
     EXPECT_TRUE(warnings.empty()) << mesh.name << ": " << (warnings.empty() ? "" : warnings[0]);
     for (const glm::uvec3& t : mesh.triangles) {
       const float area = 0.5f * glm::length(glm::cross(mesh.positions[t.y] - mesh.positions[t.x],
@@ -117,7 +117,7 @@ TEST(DefaultHead, CleanMeshesFacingOutward) {
   EXPECT_GT(normal(10, 1).x, 0.3f);
 }
 
-TEST(DefaultHead, EyesPaintPupilIrisAndSclera) {
+TEST(ProceduralHead, EyesPaintPupilIrisAndSclera) {
   const SubMesh& eye = *head().part(PartRole::kLeftEye);
   std::set<std::tuple<float, float, float>> colors;
   for (const glm::vec3& c : eye.colors) colors.insert({c.r, c.g, c.b});
@@ -128,7 +128,7 @@ TEST(DefaultHead, EyesPaintPupilIrisAndSclera) {
   for (const glm::vec3& p : eye.positions) EXPECT_NEAR(glm::distance(p, *eye.pivot), 12.0f, 1e-3f);
 }
 
-TEST(DefaultHead, Deterministic) {
+TEST(ProceduralHead, Deterministic) {
   const FaceModel again = makeProceduralHead();
   ASSERT_EQ(again.meshes.size(), head().meshes.size());
   for (std::size_t m = 0; m < again.meshes.size(); ++m) {
