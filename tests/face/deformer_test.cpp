@@ -295,8 +295,10 @@ void expectTwoThreadsMatchOne(const FaceModel& face) {
 
 TEST(Deformer, TwoThreadsGiveTheSameBitsAsOne) { expectTwoThreadsMatchOne(splitSizedFace()); }
 
-TEST(Deformer, TwoThreadsGiveTheSameBitsAsOneOnTheDefaultHead) {
-  expectTwoThreadsMatchOne(loadFaceModel("default"));
+// The procedural head's skin is large enough for two threads to split (the default head's 14,062
+// skin vertices are not: FaceDeformer::kSplitVertices).
+TEST(Deformer, TwoThreadsGiveTheSameBitsAsOneOnTheProceduralHead) {
+  expectTwoThreadsMatchOne(loadFaceModel("procedural"));
 }
 
 TEST(Deformer, ApplyOnTwoThreadsAllocatesNothing) {

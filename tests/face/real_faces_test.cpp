@@ -149,7 +149,8 @@ TEST(RealFaces, MotionKeptOverTheSharedFapFiles) {
     double mean;
     float worst;
   } heads[] = {{proceduralFace({}), 0.955, 0.55f},
-               {loadFaceModel("default"), 0.94, 0.55f},
+               {loadFaceModel("procedural"), 0.94, 0.55f},
+               {loadFaceModel("default"), 0.925, 0.50f},
                {loadFaceModel(song.string()), 0.89, 0.45f}};
   for (const auto& head : heads) {
     const MotionKept kept = motionKept(head.model, root);
@@ -166,7 +167,7 @@ TEST(RealFaces, DISABLED_MotionKeptGoal) {
   MIEN_REQUIRE_SHARED_DATA(root, "");
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
   for (const FaceModel& model :
-       {proceduralFace({}), loadFaceModel("default"), loadFaceModel(song.string())}) {
+       {proceduralFace({}), loadFaceModel("procedural"), loadFaceModel("default"), loadFaceModel(song.string())}) {
     const MotionKept kept = motionKept(model, root);
     EXPECT_EQ(kept.flipped, 0) << model.name;
     EXPECT_GE(kept.mean, 0.97) << model.name;
@@ -176,10 +177,28 @@ TEST(RealFaces, DISABLED_MotionKeptGoal) {
 
 TEST(RealFaces, DefaultHeadMouth) { checkMouth(loadFaceModel("default")); }
 
-// open_jaw parts the lips of the default head: the lower lip goes down with the chin, the upper lip
-// stays, and an ordinary opening needs no fold guard.
+// open_jaw parts the lips: the lower lip goes down with the chin, the upper lip stays, and an
+// ordinary opening needs no fold guard. On the default head a wide one (550 MNS) the guard holds
+// back by about a tenth (a figure, checked below).
 TEST(RealFaces, DefaultHeadLipsPartWhenTheJawOpens) {
   const FaceModel model = loadFaceModel("default");
+  FaceDeformer deformer(model, offline::buildInfluence(model));
+  for (const float open : {150.0f, 400.0f}) {
+    deformer.apply(faps({{3, open}}));
+    const float drop = open * deformer.fapu().mns;
+    EXPECT_NEAR(deformer.featurePoint({2, 1}).y, model.fdpPosition({2, 1})->y - drop, 1e-3f) << open;
+    EXPECT_NEAR(deformer.featurePoint({2, 3}).y, model.fdpPosition({2, 3})->y - drop, 1e-3f) << open;
+    EXPECT_EQ(deformer.featurePoint({2, 2}), *model.fdpPosition({2, 2})) << open;
+    EXPECT_EQ(deformer.lastFoldGuard().rounds, 0) << open;
+  }
+  deformer.apply(faps({{3, 550}}));
+  const float drop = 550 * deformer.fapu().mns;
+  EXPECT_GT(model.fdpPosition({2, 3})->y - deformer.featurePoint({2, 3}).y, 0.85f * drop);
+  EXPECT_EQ(deformer.featurePoint({2, 2}), *model.fdpPosition({2, 2}));
+}
+
+TEST(RealFaces, ProceduralHeadLipsPartWhenTheJawOpens) {
+  const FaceModel model = loadFaceModel("procedural");
   FaceDeformer deformer(model, offline::buildInfluence(model));
   for (const float open : {150.0f, 400.0f, 550.0f}) {
     deformer.apply(faps({{3, open}}));
