@@ -6,7 +6,7 @@
 //     linearly in the vertex count past the paper's largest size), us_per_vertex (how time grows),
 //     influences_per_vertex (quality). Goals: <= 20 ms at 5781, <= 0.5 s at 100k, one core.
 //   BM_Deform/...: one frame with every low-level FAP set (head turned too: the worst case) on
-//     Song's head, the default head and the 100k procedural face. Counters: ms per frame,
+//     Song's head, the default head, the procedural head and the 100k procedural face. Counters: ms per frame,
 //     x_memcpy (our time / a plain memcpy of the posed positions' bytes, timed in the same run),
 //     moved_share (quality: share of vertices the frame moves), guard_rounds (the fold guard's
 //     re-displacements: at 150 FAPU on every FAP each head folds somewhere), flipped (skin triangles
@@ -231,6 +231,12 @@ void BM_DeformDefaultHead(benchmark::State& state) {
   deformBenchmark(state, rig);
 }
 BENCHMARK(BM_DeformDefaultHead)->Unit(benchmark::kMicrosecond)->MinTime(kDeformSeconds);
+
+void BM_DeformProceduralHead(benchmark::State& state) {
+  static const Rig rig = rigOf(loadFaceModel("procedural"));
+  deformBenchmark(state, rig);
+}
+BENCHMARK(BM_DeformProceduralHead)->Unit(benchmark::kMicrosecond)->MinTime(kDeformSeconds);
 
 void BM_DeformProcedural100k(benchmark::State& state) {
   deformBenchmark(state, procedural100k(), 150.0f, static_cast<int>(state.range(0)));

@@ -18,8 +18,8 @@
 //     of the same text (TTS and lip-sync only). Checks: the MP4 holds ceil(audio * 25) frames and
 //     all of the audio. Quality figure: seconds of speech.
 //
-// The head is the built-in default head (face/offline/default_head.h), posed by the influence deformer
-// with a talking jaw (open_jaw at 4 Hz, about a syllable rate) and lip corners.
+// The head is the default head (config/faces/ict_head.obj, face/offline/ict_head.h), posed by the
+// influence deformer with a talking jaw (open_jaw at 4 Hz, about a syllable rate) and lip corners.
 #include <benchmark/benchmark.h>
 
 #include <time.h>
@@ -29,7 +29,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "face/offline/default_head.h"
+#include "face/offline/face_loader.h"
 #include "face/offline/influence_builder.h"
 #include "face/deformer.h"
 #include "render/face_renderer.h"
@@ -66,7 +66,7 @@ std::filesystem::path outputDir() {
 }
 
 struct Head {
-  mien::face::FaceModel model = mien::face::offline::makeDefaultHead();
+  mien::face::FaceModel model = mien::face::offline::loadFaceModel("default");
   mien::face::InfluenceTable table = mien::face::offline::buildInfluence(model);
 };
 const Head& head() {
