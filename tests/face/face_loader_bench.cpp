@@ -59,11 +59,26 @@ void BM_BuildProceduralHead(benchmark::State& state) {
     fdps = model.feature_points.size();
     benchmark::DoNotOptimize(vertices);
   }
-  if (fdps != 84) state.SkipWithError("the default head lacks feature points");
+  if (fdps != 84) state.SkipWithError("the procedural head lacks feature points");
   state.counters["vertices"] = static_cast<double>(vertices);
   state.counters["fdps"] = static_cast<double>(fdps);
 }
 BENCHMARK(BM_BuildProceduralHead)->Unit(benchmark::kMillisecond);
+
+// The default head from its shipped OBJ and sidecar (config/faces/ict_head.obj).
+void BM_LoadDefaultHead(benchmark::State& state) {
+  std::size_t vertices = 0, fdps = 0;
+  for (auto _ : state) {
+    const mien::face::FaceModel model = mien::face::offline::loadFaceModel("default");
+    vertices = model.vertexCount();
+    fdps = model.feature_points.size();
+    benchmark::DoNotOptimize(vertices);
+  }
+  if (vertices != 24865 || fdps != 83) state.SkipWithError("the default head loaded with the wrong counts");
+  state.counters["vertices"] = static_cast<double>(vertices);
+  state.counters["fdps"] = static_cast<double>(fdps);
+}
+BENCHMARK(BM_LoadDefaultHead)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
