@@ -18,7 +18,7 @@
 // - upper_teeth, lower_teeth: M_Teeth split by the README's index ranges (17039-19246 the 16 upper
 //   teeth, 19247-21450 the 16 lower);
 // - upper_gum (role upper_teeth), lower_gum (lower_teeth) and tongue: M_GumsTongue split per vertex:
-//   within kGumReachMw MW0 of a tooth it is that tooth row's gum, else tongue; a triangle goes to
+//   within 3 mm of a tooth it is that tooth row's gum, else tongue; a triangle goes to
 //   the part most of its corners belong to (the tongue on a tie);
 // - eyelashes (role other): M_EyeLashes, strips lying on the lids, which ride on the skin
 //   (skin_attachment.h);
@@ -35,8 +35,8 @@
 // baked ambient occlusion:
 // - skin kSkin; the lips inside the outer lip contour 8.4-8.6-8.9-8.1-8.10-8.5-8.3-8.7-8.2-8.8 seen
 //   from the front (within 0.1 ES0 behind the mouth corners), faded over 0.03 MW0 at the border;
-//   the brows in a band below the brow line 4.6-4.4-4.2 (4.1-4.3-4.5), 0.11 ES0 deep at the inner
-//   end and 0.05 ES0 at the outer; a lash line within 0.012 ES0 of the upper lid line 3.12-3.2-3.8
+//   the brows in a band below the brow line 4.6-4.4-4.2 (4.1-4.3-4.5), 0.16 ES0 deep at the inner
+//   end and 0.07 ES0 at the outer; a lash line within 0.012 ES0 of the upper lid line 3.12-3.2-3.8
 //   (3.7-3.1-3.11); a blush about the cheek points 5.1/5.2; the mouth socket kMouthSocket and the eye
 //   sockets kEyeSocket (by the kit's vertex ranges);
 // - eyes: about the gaze axis (the pivot to the eyeball's foremost vertex) the pupil within 0.33 of

@@ -320,6 +320,27 @@ TEST(DefaultHead, LipsAndPupilsAreTheKitsLandmarksInMillimetres) {
   }
 }
 
+TEST(DefaultHead, MakingItFromSomethingElseIsRefused) {
+  const fs::path dir = scratch("not_a_kit");
+  fs::create_directories(dir);
+  std::ofstream(dir / "generic_neutral_mesh.obj", std::ios::binary) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  try {
+    makeIctHead(dir);
+    FAIL() << "accepted";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              (dir / "generic_neutral_mesh.obj").string() +
+                  ": face::offline::makeIctHead(): vertex count, expected 26719 (ICT "
+                  "Face Model Light) but got 3");
+  }
+  const auto run = test::runMien("face make-default --ict " + (dir / "missing").string() + " -o " +
+                                 scratch("never.obj").string());
+  EXPECT_EQ(run.code, 2);
+  EXPECT_EQ(run.out, "mien: face::offline::readObj(): cannot read file " +
+                         (dir / "missing" / "generic_neutral_mesh.obj").string() +
+                         ", expected a readable .obj file but got no such file\n");
+}
+
 TEST(ObjColours, PerVertexWhenEveryVertexHasOne) {
   const fs::path file = scratch("coloured.obj");
   std::ofstream(file, std::ios::binary)
