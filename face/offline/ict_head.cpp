@@ -4,7 +4,10 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "config/error.h"
 #include "config/paths.h"
