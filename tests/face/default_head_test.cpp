@@ -101,6 +101,13 @@ TEST(DefaultHead, LoadsWithItsPartsAndRoles) {
   for (FdpId id : {FdpId{9, 9}, FdpId{9, 11}}) EXPECT_EQ(model.find(id)->mesh, 4u) << id.text();
 }
 
+TEST(DefaultHead, LoadsWithoutSharedData) {
+  const auto run = test::runCommand("env -u MIEN_SHARED_DATA " + std::string(MIEN_BINARY_DIR) +
+                                    "/mien face info default 2>&1");
+  ASSERT_EQ(run.code, 0) << run.out;
+  EXPECT_EQ(run.out.rfind("{\"name\":\"default\",\"vertices\":24865,", 0), 0u) << run.out;
+}
+
 TEST(DefaultHead, FapuAreAnAdultsInMillimetres) {
   const Fapu fapu = computeFapu(head());
   EXPECT_NEAR(fapu.es * 1024, 63.85, 0.01);
