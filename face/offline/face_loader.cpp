@@ -2,13 +2,15 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <map>
 
 #include <nlohmann/json.hpp>
 
 #include "config/error.h"
-#include "face/offline/default_head.h"
+#include "face/offline/ict_head.h"
+#include "face/offline/procedural_head.h"
 #include "face/offline/mesh_check.h"
 
 namespace mien::face::offline {
@@ -150,7 +152,8 @@ void applyFdpSidecar(FaceModel& model, const std::filesystem::path& sidecar) {
   }
   if (!doc.is_object()) sidecarError(sidecar, "(top level)", "an object", doc.type_name());
   for (const auto& [key, value] : doc.items()) {
-    if (key != "feature_points" && key != "roles") sidecarError(sidecar, key, "one of: feature_points, roles", quote(key));
+    if (key != "feature_points" && key != "roles" && key != "pivots")
+      sidecarError(sidecar, key, "one of: feature_points, roles, pivots", quote(key));
   }
   const auto meshIndex = [&](const nlohmann::json& ref, const std::string& field) -> std::uint32_t {
     if (ref.is_number_unsigned()) {
@@ -184,6 +187,20 @@ void applyFdpSidecar(FaceModel& model, const std::filesystem::path& sidecar) {
       }
       model.meshes[m].role = *parsed;
       model.meshes[m].name = model.meshes[m].name;  // role fixed; see fixed_roles in loadFaceModel
+    }
+  }
+  if (doc.contains("pivots")) {
+    const nlohmann::json& pivots = doc["pivots"];
+    if (!pivots.is_object()) sidecarError(sidecar, "pivots", "an object of mesh name: [x, y, z]", pivots.type_name());
+    for (const auto& [name, value] : pivots.items()) {
+      const std::string field = "pivots." + name;
+      const std::uint32_t m = meshIndex(nlohmann::json(name), field);
+      const bool numbers = value.is_array() && value.size() == 3 &&
+                           std::all_of(value.begin(), value.end(), [](const nlohmann::json& v) {
+                             return v.is_number() && std::isfinite(v.get<double>());
+                           });
+      if (!numbers) sidecarError(sidecar, field, "[x, y, z], three finite numbers (model units)", value.dump());
+      model.meshes[m].pivot = glm::vec3(value[0].get<float>(), value[1].get<float>(), value[2].get<float>());
     }
   }
   if (!doc.contains("feature_points")) return;
@@ -237,12 +254,17 @@ FaceModel loadFaceModel(const std::string& spec, std::vector<std::string>* warni
 FaceModel loadFaceModel(const std::string& spec, const FaceLoadOptions& options, std::vector<std::string>* warnings) {
   std::vector<std::string> local;
   std::vector<std::string>& out = warnings ? *warnings : local;
-  if (spec == "default") return makeDefaultHead();
+  if (spec == "procedural") return makeProceduralHead();
+  if (spec == "default") {
+    FaceModel model = loadFaceModel(defaultHeadFile().string(), options, &out);
+    model.name = "default";
+    return model;
+  }
   const std::filesystem::path file(spec);
   std::error_code error;
   if (!std::filesystem::is_regular_file(file, error)) {
     throw InputError(errorText("face::offline::loadFaceModel", "cannot read model " + spec,
-                               "\"default\" or a readable .gltf, .glb, .obj, .fdp, .wrl or .wfm file",
+                               "\"default\", \"procedural\" or a readable .gltf, .glb, .obj, .fdp, .wrl or .wfm file",
                                std::filesystem::exists(file, error) ? "not a regular file" : "no such file"));
   }
   const std::string extension = lower(file.extension().string());
@@ -286,7 +308,7 @@ FaceModel loadFaceModel(const std::string& spec, const FaceLoadOptions& options,
     fixed.assign(model.meshes.size(), true);
   } else {
     throw InputError(errorText("face::offline::loadFaceModel", "model format of " + spec,
-                               "\"default\" or one of .gltf, .glb, .obj, .fdp, .wrl, .wfm", quote(file.extension().string())));
+                               "\"default\", \"procedural\" or one of .gltf, .glb, .obj, .fdp, .wrl, .wfm", quote(file.extension().string())));
   }
   if (model.name.empty()) model.name = file.stem().string();
   finish(model, fixed, spec, out);
