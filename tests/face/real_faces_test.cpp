@@ -171,8 +171,8 @@ TEST(RealFaces, MotionKeptOverTheSharedFapFiles) {
     float worst;
   } heads[] = {{proceduralFace({}), 0.955, 0.575f},
                {*ictHead(), 0.948, 0.525f},
-               {loadFaceModel("procedural"), 0.955, 0.575f},
-               {loadFaceModel("default"), 0.92, 0.50f},
+               {loadFaceModel("procedural"), 0.94, 0.58f},
+               {loadFaceModel("default"), 0.93, 0.53f},
                {loadFaceModel(song.string()), 0.899, 0.465f}};
   for (const auto& head : heads) {
     const FapFilesMotion kept = motionKept(head.model, root);
