@@ -11,10 +11,12 @@
 
 #include "agent/cli/commands.h"
 #include "config/error.h"
+#include "face/arkit.h"
 #include "face/deformer.h"
 #include "face/fap_file.h"
 #include "face/high_level.h"
 #include "face/influence_table.h"
+#include "face/offline/arkit_fit.h"
 #include "face/offline/face_loader.h"
 #include "face/offline/fap_fit.h"
 #include "face/offline/fdp_placement.h"
@@ -399,6 +401,39 @@ void addFaceFitFaps(CLI::App& face) {
 }
 // ---- end face fit-faps ----
 
+// ---- face fit-arkit ----
+void addFaceFitArkit(CLI::App& face) {
+  struct Options {
+    std::string ict, output;
+  };
+  auto options = std::make_shared<Options>();
+  auto* fit = face.add_subcommand(
+      "fit-arkit", "The ARKit-52 -> FAP map measured on the ICT FaceKit's scans (face/offline/arkit_fit.h)");
+  fit->add_option("--ict", options->ict,
+                  "The ICT FaceKit folder (generic_neutral_mesh.obj, expressions/ ...)")
+      ->required();
+  fit->add_option("-o,--output", options->output,
+                  "The map to write (the shipped one: config/faces/arkit_faps.yaml)")
+      ->required();
+  fit->callback([options] {
+    const face::offline::ArkitFit fit_result = face::offline::fitArkitFaps(options->ict);
+    std::ofstream stream(options->output, std::ios::binary);
+    stream << face::offline::arkitFapMapText(fit_result);
+    stream.close();
+    if (!stream)
+      throw RuntimeError(errorText("agent::face fit-arkit", "cannot write file " + quote(options->output)));
+    nlohmann::ordered_json out;
+    nlohmann::ordered_json scans = nlohmann::ordered_json::object();
+    for (std::size_t b = 0; b < face::kArkitBlendshapeCount; ++b)
+      scans[std::string(face::kArkitBlendshapeNames[b])] = fit_result.scans[b];
+    out["scans"] = scans;
+    out["skipped"] = fit_result.skipped;
+    out["map"] = options->output;
+    std::cout << out.dump() << "\n";
+  });
+}
+// ---- end face fit-arkit ----
+
 }  // namespace
 
 void addFaceConfigKinds(ConfigKinds& kinds) {
@@ -426,6 +461,7 @@ void addFaceCommands(CLI::App& app) {
   addFacePose(*face);
   addFacePlaceFdp(*face);
   addFaceFitFaps(*face);
+  addFaceFitArkit(*face);
 }
 
 }  // namespace mien::agent::cli

@@ -18,7 +18,7 @@ set(mien_face_offline_sources
 # Geodesics, the influence builder and its overrides (face-influence).
 list(APPEND mien_face_offline_sources geodesic.cpp influence_builder.cpp influence_overrides.cpp procedural_face.cpp
      skin_attachment.cpp)
-# Feature points from 68 landmarks and geometry; FAPs fitted to a posed face.
-list(APPEND mien_face_offline_sources fap_fit.cpp fdp_placement.cpp)
+# Feature points from 68 landmarks and geometry; FAPs fitted to a posed face; the ARKit map from the ICT scans.
+list(APPEND mien_face_offline_sources fap_fit.cpp fdp_placement.cpp arkit_fit.cpp)
 mien_module(face_offline SOURCES ${mien_face_offline_sources}
             LIBS mien::face mien::config TinyGLTF::TinyGLTF tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)

@@ -1,0 +1,123 @@
+// ARKit's 52 blendshape weights and Oculus's 15 visemes, to and from MPEG-4 FAPs.
+//
+// ARKit (Apple, ARFaceAnchor.BlendShapeLocation): 52 weights in [0, 1], named e.g. "jawOpen",
+// "mouthSmileLeft"; Left and Right are the face's own sides (MPEG-4's: +x is the face's left).
+// The order of kArkitBlendshapeNames is the one Live Link Face writes and Unreal's ARKit face
+// enumeration uses (eyes, jaw, mouth, brows, cheeks, nose, tongue).
+//
+// The mapping is linear: blendshape b at weight 1 is a FAP vector (a row of the map, FAPU of the
+// face it was measured on), and weights w give faps = sum_b w_b row_b. The rows shipped in
+// config/faces/arkit_faps.yaml are measured, not written by hand: each is the MPEG-4 FAP vector of
+// the ICT FaceKit's scan of that blendshape (face/offline/arkit_fit.h, `mien face fit-arkit`).
+//
+// The way back, FAPs -> weights, is a bounded least-squares solve per frame:
+//   minimise |A w - f|^2 + ridge * d |w|^2 + temporal * d |w - w_prev|^2,  0 <= w_b <= 1,
+// A the 68 x 52 matrix of rows, f the frame's FAPs 3-68 (high-level FAPs 1 and 2 are ignored),
+// d the mean diagonal of A^T A (so the two weights are free of the FAP units), w_prev the previous
+// frame's solution (temporal smoothing; 0 turns it off). It is solved by projected Gauss-Seidel on
+// the 52 x 52 normal equations (cyclic coordinate descent, each weight clamped to [0, 1]), which
+// converges for this convex problem (Luo and Tseng 1992); a fixed number of sweeps, warm-started
+// from w_prev, no allocation. A blendshape whose row is zero and undamped (ridge and temporal 0)
+// takes weight 0.
+//
+// Oculus's 15 visemes (the Oculus Lipsync / Meta "viseme" set: sil, PP, FF, TH, DD, kk, CH, SS,
+// nn, RR, aa, E, ih, oh, ou) are MPEG-4's visemes 0-14 (ISO/IEC 14496-2 Annex C; visemes.csv) by
+// name and number: Oculus viseme i is MPEG-4 viseme i, 0 the silence ("none") viseme.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string_view>
+
+#include "face/fap_table.h"
+
+namespace mien::face {
+
+inline constexpr std::size_t kArkitBlendshapeCount = 52;
+
+inline constexpr std::array<std::string_view, kArkitBlendshapeCount> kArkitBlendshapeNames = {
+    "eyeBlinkLeft",      "eyeLookDownLeft",    "eyeLookInLeft",
+    "eyeLookOutLeft",    "eyeLookUpLeft",      "eyeSquintLeft",
+    "eyeWideLeft",       "eyeBlinkRight",      "eyeLookDownRight",
+    "eyeLookInRight",    "eyeLookOutRight",    "eyeLookUpRight",
+    "eyeSquintRight",    "eyeWideRight",       "jawForward",
+    "jawLeft",           "jawRight",           "jawOpen",
+    "mouthClose",        "mouthFunnel",        "mouthPucker",
+    "mouthLeft",         "mouthRight",         "mouthSmileLeft",
+    "mouthSmileRight",   "mouthFrownLeft",     "mouthFrownRight",
+    "mouthDimpleLeft",   "mouthDimpleRight",   "mouthStretchLeft",
+    "mouthStretchRight", "mouthRollLower",     "mouthRollUpper",
+    "mouthShrugLower",   "mouthShrugUpper",    "mouthPressLeft",
+    "mouthPressRight",   "mouthLowerDownLeft", "mouthLowerDownRight",
+    "mouthUpperUpLeft",  "mouthUpperUpRight",  "browDownLeft",
+    "browDownRight",     "browInnerUp",        "browOuterUpLeft",
+    "browOuterUpRight",  "cheekPuff",          "cheekSquintLeft",
+    "cheekSquintRight",  "noseSneerLeft",      "noseSneerRight",
+    "tongueOut"};
+
+// The index of an ARKit name, matched without regard to the first letter's case ("JawOpen", as
+// Live Link Face writes it, is "jawOpen"), or nullopt.
+std::optional<std::size_t> findArkitBlendshape(std::string_view name);
+
+inline constexpr std::size_t kOculusVisemeCount = 15;
+
+// Index i is MPEG-4 viseme number i (visemes.csv).
+inline constexpr std::array<std::string_view, kOculusVisemeCount> kOculusVisemeNames = {
+    "sil", "PP", "FF", "TH", "DD", "kk", "CH", "SS", "nn", "RR", "aa", "E", "ih", "oh", "ou"};
+
+// Row b: the FAP values (index k-1 for FAP k, FAPU) of blendshape b at weight 1.
+using ArkitFapRows = std::array<FapValues, kArkitBlendshapeCount>;
+
+using ArkitWeights = std::array<float, kArkitBlendshapeCount>;
+
+struct ArkitSolveOptions {
+  int sweeps = 256;       // Gauss-Seidel sweeps per frame
+  float ridge = 1e-4f;    // weight of |w|^2, times the mean diagonal of A^T A; > 0 makes the solution unique
+  float temporal = 0.0f;  // weight of |w - w_prev|^2, likewise; 0: no temporal smoothing
+};
+
+// The caller's state for fapsToWeights: the previous frame's weights (the warm start, and what
+// temporal smoothing pulls toward). Start from zeros; reset() between unrelated sequences.
+struct ArkitSolveState {
+  ArkitWeights previous{};
+  void reset() { previous.fill(0.0f); }
+};
+
+// The ARKit <-> FAP map: immutable, built once from its rows (loadArkitFapMap in
+// face/offline/arkit_fit.h reads the shipped file), then used per frame without allocation.
+class ArkitFapMap {
+ public:
+  explicit ArkitFapMap(const ArkitFapRows& rows, const ArkitSolveOptions& options = {});
+
+  const ArkitFapRows& rows() const { return rows_; }
+  const ArkitSolveOptions& options() const { return options_; }
+
+  // faps[k-1] = sum_b weights[b] * rows[b][k-1] for FAPs 3-68; faps[0] and faps[1] (high-level)
+  // are set to 0. False (nothing written) unless weights has 52 entries and faps 68.
+  bool weightsToFaps(std::span<const float> weights, std::span<float> faps) const;
+
+  // The bounded least-squares weights (above) for one frame of FAPs; `state` carries the previous
+  // frame and is updated to this one. False (nothing written) unless faps has 68 entries and weights 52.
+  bool fapsToWeights(std::span<const float> faps, std::span<float> weights, ArkitSolveState& state) const;
+
+ private:
+  ArkitFapRows rows_;
+  ArkitSolveOptions options_;
+  std::array<std::array<float, kArkitBlendshapeCount>, kArkitBlendshapeCount>
+      gram_{};       // A^T A + (ridge + temporal) d I
+  float scale_ = 0;  // d, the mean diagonal of A^T A
+};
+
+using OculusVisemeWeights = std::array<ArkitWeights, kOculusVisemeCount>;
+
+// The ARKit weights of each Oculus viseme: viseme i's MPEG-4 target (mpeg4_targets[i], FAPU, e.g.
+// speech's VisemeConfig::targets()) solved through `map` over the FAPs that target sets (non-zero;
+// a viseme says nothing of the others: the tongue the scans move with the jaw, the brows), from a
+// zero state, no temporal smoothing. sil (no FAPs) gets all zeros. Builds a map per viseme: call
+// it once, not per frame.
+OculusVisemeWeights oculusVisemeWeights(const ArkitFapMap& map,
+                                        std::span<const FapValues, kOculusVisemeCount> mpeg4_targets);
+
+}  // namespace mien::face

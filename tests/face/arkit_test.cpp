@@ -1,0 +1,317 @@
+// ARKit <-> FAP (face/arkit.h) and the shipped map measured on the ICT scans (face/offline/arkit_fit.h).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <sstream>
+
+#include "config/error.h"
+#include "config/paths.h"
+#include "face/arkit.h"
+#include "face/offline/arkit_fit.h"
+#include "speech/speech_config.h"
+#include "tests/support/allocation_counter.h"
+#include "tests/support/shared_data.h"
+
+namespace mien::face {
+namespace {
+
+using offline::arkitFapRowsFromText;
+
+std::size_t fapIndex(std::string_view name) {
+  return static_cast<std::size_t>(*findFap(name) - 1);
+}
+
+// Two blendshapes on orthogonal FAPs: jawOpen on open_jaw (100 FAPU), mouthSmileLeft on
+// stretch_l_cornerlip (40) and raise_l_cornerlip_o (30); the rest zero.
+ArkitFapRows tinyRows() {
+  ArkitFapRows rows{};
+  rows[17][fapIndex("open_jaw")] = 100;
+  rows[23][fapIndex("stretch_l_cornerlip")] = 40;
+  rows[23][fapIndex("raise_l_cornerlip_o")] = 30;
+  return rows;
+}
+
+TEST(ArkitNames, FiftyTwoDistinctInLiveLinkOrder) {
+  const std::set<std::string_view> names(kArkitBlendshapeNames.begin(), kArkitBlendshapeNames.end());
+  EXPECT_EQ(names.size(), 52u);
+  EXPECT_EQ(kArkitBlendshapeNames[0], "eyeBlinkLeft");
+  EXPECT_EQ(kArkitBlendshapeNames[17], "jawOpen");
+  EXPECT_EQ(kArkitBlendshapeNames[51], "tongueOut");
+  EXPECT_EQ(findArkitBlendshape("jawOpen"), 17u);
+  EXPECT_EQ(findArkitBlendshape("JawOpen"), 17u);  // Live Link Face's spelling
+  EXPECT_EQ(findArkitBlendshape("jawopen"), std::nullopt);
+  EXPECT_EQ(findArkitBlendshape("J"), std::nullopt);
+  EXPECT_EQ(findArkitBlendshape(""), std::nullopt);
+  EXPECT_EQ(kOculusVisemeNames[0], "sil");
+  EXPECT_EQ(kOculusVisemeNames[14], "ou");
+}
+
+TEST(ArkitNames, IctScansOfEachName) {
+  using offline::ictScansOf;
+  EXPECT_EQ(ictScansOf("mouthSmileLeft"), std::vector<std::string>{"mouthSmile_L"});
+  EXPECT_EQ(ictScansOf("eyeBlinkRight"), std::vector<std::string>{"eyeBlink_R"});
+  EXPECT_EQ(ictScansOf("jawLeft"), std::vector<std::string>{"jawLeft"});
+  EXPECT_EQ(ictScansOf("mouthRight"), std::vector<std::string>{"mouthRight"});
+  EXPECT_EQ(ictScansOf("browInnerUp"), (std::vector<std::string>{"browInnerUp_L", "browInnerUp_R"}));
+  EXPECT_EQ(ictScansOf("cheekPuff"), (std::vector<std::string>{"cheekPuff_L", "cheekPuff_R"}));
+  EXPECT_TRUE(ictScansOf("tongueOut").empty());
+}
+
+TEST(ArkitFapMap, WeightsToFapsByHand) {
+  const ArkitFapMap map(tinyRows());
+  ArkitWeights weights{};
+  weights[17] = 0.5f;
+  weights[23] = 0.2f;
+  FapValues faps;
+  faps.fill(7);
+  ASSERT_TRUE(map.weightsToFaps(weights, faps));
+  EXPECT_FLOAT_EQ(faps[fapIndex("open_jaw")], 50);
+  EXPECT_FLOAT_EQ(faps[fapIndex("stretch_l_cornerlip")], 8);
+  EXPECT_FLOAT_EQ(faps[fapIndex("raise_l_cornerlip_o")], 6);
+  float others = 0;
+  for (float v : faps) others += std::abs(v);
+  EXPECT_FLOAT_EQ(others, 64);  // everything else (high-level slots included) set to 0
+  const std::array<float, 51> short_weights{};
+  EXPECT_FALSE(map.weightsToFaps(short_weights, faps));
+  std::array<float, 67> short_faps{};
+  EXPECT_FALSE(map.weightsToFaps(weights, short_faps));
+}
+
+TEST(ArkitFapMap, FapsToWeightsByHandAndInBounds) {
+  // No ridge: the solve is exact on these orthogonal rows. open_jaw 50 -> jawOpen 0.5; the smile's
+  // FAPs (8, 6) = 0.2 of its row.
+  const ArkitFapMap map(tinyRows(), {.sweeps = 8, .ridge = 0, .temporal = 0});
+  FapValues faps{};
+  faps[fapIndex("open_jaw")] = 50;
+  faps[fapIndex("stretch_l_cornerlip")] = 8;
+  faps[fapIndex("raise_l_cornerlip_o")] = 6;
+  ArkitWeights weights{};
+  ArkitSolveState state;
+  ASSERT_TRUE(map.fapsToWeights(faps, weights, state));
+  EXPECT_NEAR(weights[17], 0.5f, 1e-6);
+  EXPECT_NEAR(weights[23], 0.2f, 1e-6);
+  EXPECT_EQ(state.previous, weights);
+  // Beyond the box: 300 wants jawOpen 3, held at 1; a negative opening wants -1, held at 0. A FAP
+  // no row moves (head_yaw) takes no weight.
+  faps = {};
+  faps[fapIndex("open_jaw")] = 300;
+  faps[fapIndex("stretch_l_cornerlip")] = -40;
+  faps[fapIndex("head_yaw")] = 5000;
+  state.reset();
+  ASSERT_TRUE(map.fapsToWeights(faps, weights, state));
+  EXPECT_EQ(weights[17], 1.0f);
+  EXPECT_EQ(weights[23], 0.0f);
+  for (std::size_t b = 0; b < kArkitBlendshapeCount; ++b) {
+    if (b != 17) {
+      EXPECT_EQ(weights[b], 0.0f) << kArkitBlendshapeNames[b];
+    }
+  }
+  EXPECT_FALSE(map.fapsToWeights(std::span<const float>(faps).first(60), weights, state));
+  EXPECT_FALSE(map.fapsToWeights(faps, std::span<float>(weights).first(51), state));
+}
+
+TEST(ArkitFapMap, TemporalSmoothingByHand) {
+  // One row, open_jaw 100: a = 100, A^T A = 10^4, d = 10^4 / 52. With temporal t the weight after a
+  // step from 0 to open_jaw 100 (target 1) is w1 = 10^4 / (10^4 + t d); each next frame closes the
+  // same share of the remaining gap.
+  ArkitFapRows rows{};
+  rows[17][fapIndex("open_jaw")] = 100;
+  const float t = 5.2f;  // t d = 1000
+  const ArkitFapMap map(rows, {.sweeps = 4, .ridge = 0, .temporal = t});
+  FapValues faps{};
+  faps[fapIndex("open_jaw")] = 100;
+  ArkitWeights weights{};
+  ArkitSolveState state;
+  ASSERT_TRUE(map.fapsToWeights(faps, weights, state));
+  EXPECT_NEAR(weights[17], 1e4f / 1.1e4f, 1e-5);
+  ASSERT_TRUE(map.fapsToWeights(faps, weights, state));
+  EXPECT_NEAR(weights[17], (1e4f + 1000 * (1e4f / 1.1e4f)) / 1.1e4f, 1e-5);
+}
+
+TEST(ArkitFapMap, SolveAllocatesNothing) {
+  const ArkitFapMap map(offline::loadArkitFapRows(offline::shippedArkitFapFile()), {.temporal = 0.1f});
+  FapValues faps{};
+  ArkitWeights weights{}, solved{};
+  ArkitSolveState state;
+  weights[17] = 0.6f;
+  weights[23] = 0.4f;
+  const std::size_t before = test::allocationCount();
+  map.weightsToFaps(weights, faps);
+  map.fapsToWeights(faps, solved, state);
+  EXPECT_EQ(test::allocationCount() - before, 0u);
+}
+
+// A valid file of the 52 names, `entry` replacing entry 17's line (jawOpen) when given.
+std::string mapText(
+    const std::string& entry17 = "  - {name: jawOpen, scans: [jawOpen], faps: {open_jaw: 100}}\n") {
+  std::string text = "blendshapes:\n";
+  for (std::size_t b = 0; b < kArkitBlendshapeCount; ++b) {
+    if (b == 17) {
+      text += entry17;
+      continue;
+    }
+    text += "  - {name: " + std::string(kArkitBlendshapeNames[b]) + "}\n";
+  }
+  return text;
+}
+
+std::string loadError(const std::string& text) {
+  try {
+    arkitFapRowsFromText(text, "map.yaml");
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+TEST(ArkitFapFile, ReadsNamesAndValues) {
+  const ArkitFapRows rows = arkitFapRowsFromText(mapText(), "map.yaml");
+  EXPECT_EQ(rows[17][fapIndex("open_jaw")], 100);
+  float sum = 0;
+  for (const FapValues& row : rows)
+    for (float v : row) sum += std::abs(v);
+  EXPECT_EQ(sum, 100);
+}
+
+TEST(ArkitFapFile, BadFilesNameTheField) {
+  EXPECT_EQ(loadError("blendshapes:\n  - {name: eyeBlinkLeft}\n"),
+            "map.yaml:1:1: config::load(): blendshapes, expected 52 entries but got 1");
+  EXPECT_EQ(loadError(mapText("  - {name: jawOpened}\n")),
+            "map.yaml:1:1: config::load(): blendshapes[17].name, expected \"jawOpen\" (canonical order, "
+            "face/arkit.h) but got \"jawOpened\"");
+  EXPECT_EQ(loadError(mapText("  - {name: jawOpen, faps: {open_mouth: 3}}\n")),
+            "map.yaml:19:5: config::load(): blendshapes[17]: faps.open_mouth, expected a low-level FAP name "
+            "such as open_jaw but got \"open_mouth\"");
+  EXPECT_EQ(loadError(mapText("  - {name: jawOpen, faps: {viseme: 3}}\n")),
+            "map.yaml:19:5: config::load(): blendshapes[17]: faps.viseme, expected a low-level FAP name such "
+            "as open_jaw but got \"viseme\"");
+  EXPECT_EQ(
+      loadError(mapText("  - {name: jawOpen, faps: {open_jaw: .nan}}\n")),
+      "map.yaml:19:38: config::load(): blendshapes[17].faps.open_jaw, expected a number but got \".nan\"");
+  EXPECT_EQ(
+      loadError(mapText("  - {name: jawOpen, faps: {open_jaw: .inf}}\n")),
+      "map.yaml:19:38: config::load(): blendshapes[17].faps.open_jaw, expected a number but got \".inf\"");
+  EXPECT_EQ(
+      loadError(mapText("  - {name: jawOpen, weight: 1}\n")),
+      "map.yaml:19:21: config::load(): unknown key blendshapes[17].weight, expected one of: name, scans, "
+      "faps but got \"weight\"");
+  EXPECT_EQ(loadError("blendshapes: 3\n"),
+            "map.yaml:1:14: config::load(): blendshapes, expected a sequence but got \"3\"");
+  EXPECT_EQ(loadError(""),
+            "map.yaml: face::offline::arkitFapRowsFromText(): blendshapes, expected 52 entries but got 0");
+}
+
+// The round trips on the shipped map, whose rows are the ICT scans' FAPs. ARKit -> FAP -> ARKit:
+// blendshape b alone at weight 1 -> its FAPs -> the solve; error = |w - e_b| (Euclidean over the
+// 52). FAP -> ARKit -> FAP: row b -> weights -> FAPs again; error = |f' - f| / |f|. Printed per shape.
+struct RoundTrip {
+  std::array<float, kArkitBlendshapeCount> weights_error{}, faps_error{};
+};
+
+RoundTrip roundTrips(const ArkitFapMap& map) {
+  RoundTrip out;
+  for (std::size_t b = 0; b < kArkitBlendshapeCount; ++b) {
+    ArkitWeights unit{}, solved{};
+    unit[b] = 1;
+    FapValues faps{}, again{};
+    ArkitSolveState state;
+    map.weightsToFaps(unit, faps);
+    map.fapsToWeights(faps, solved, state);
+    double off = 0;
+    for (std::size_t c = 0; c < kArkitBlendshapeCount; ++c)
+      off += (solved[c] - unit[c]) * (solved[c] - unit[c]);
+    out.weights_error[b] = static_cast<float>(std::sqrt(off));
+    map.weightsToFaps(solved, again);
+    double residual = 0, norm = 0;
+    for (std::size_t k = 0; k < kFapCount; ++k) {
+      residual += (again[k] - faps[k]) * (again[k] - faps[k]);
+      norm += faps[k] * faps[k];
+    }
+    out.faps_error[b] = norm > 0 ? static_cast<float>(std::sqrt(residual / norm)) : 0.0f;
+  }
+  return out;
+}
+
+TEST(ArkitShippedMap, RoundTripsOnTheIctShapes) {
+  const ArkitFapMap map(offline::loadArkitFapRows(offline::shippedArkitFapFile()));
+  const RoundTrip trip = roundTrips(map);
+  double weights_mean = 0, faps_mean = 0, faps_worst = 0;
+  std::size_t exact = 0;
+  std::printf("%-20s %14s %14s\n", "blendshape", "ARKit->FAP->AR", "FAP->AR->FAP");
+  for (std::size_t b = 0; b + 1 < kArkitBlendshapeCount; ++b) {  // tongueOut has no scan
+    std::printf("%-20s %14.3f %14.4f\n", std::string(kArkitBlendshapeNames[b]).c_str(), trip.weights_error[b],
+                trip.faps_error[b]);
+    weights_mean += trip.weights_error[b] / 51.0;
+    faps_mean += trip.faps_error[b] / 51.0;
+    faps_worst = std::max(faps_worst, static_cast<double>(trip.faps_error[b]));
+    exact += trip.weights_error[b] < 0.05f;
+  }
+  std::printf("mean %.3f (%zu of 51 within 0.05), FAP residual mean %.4f worst %.4f\n", weights_mean, exact,
+              faps_mean, faps_worst);
+  // Floors a little above the measured figures (mean 0.161, 31 of 51, residual worst 0.045): the
+  // shapes ICT's FAPs cannot tell apart (eyeLookIn/Out without eyeball motion, noseSneer) dominate.
+  EXPECT_LT(weights_mean, 0.2);
+  EXPECT_GE(exact, 28u);
+  EXPECT_LT(faps_worst, 0.06);
+  EXPECT_LT(faps_mean, 0.01);
+}
+
+TEST(OculusVisemes, WeightsThroughMpeg4VisemesByHand) {
+  // Viseme aa (10) asks open_jaw 50: jawOpen 0.5; sil (0) asks nothing: all 0.
+  const ArkitFapMap map(tinyRows(), {.ridge = 0});
+  std::array<FapValues, kOculusVisemeCount> targets{};
+  targets[10][fapIndex("open_jaw")] = 50;
+  const OculusVisemeWeights weights = oculusVisemeWeights(map, targets);
+  EXPECT_NEAR(weights[10][17], 0.5f, 1e-6);
+  for (float w : weights[0]) EXPECT_EQ(w, 0.0f);
+}
+
+TEST(OculusVisemes, ShippedMapOnSpeechVisemes) {
+  // mien's own viseme targets (config/speech/visemes.yaml) through the shipped map: the open vowel
+  // opens the jaw more than the closed lips, and the rounded ou puckers more than the spread E.
+  const ArkitFapMap map(offline::loadArkitFapRows(offline::shippedArkitFapFile()));
+  const auto targets =
+      speech::loadVisemeConfig(config::shippedConfigDir() / "speech" / "visemes.yaml").targets();
+  const OculusVisemeWeights weights = oculusVisemeWeights(map, targets);
+  const std::size_t jaw = *findArkitBlendshape("jawOpen"), pucker = *findArkitBlendshape("mouthPucker");
+  for (float w : weights[0]) EXPECT_EQ(w, 0.0f);
+  EXPECT_GT(weights[10][jaw], weights[1][jaw] + 0.1f);
+  EXPECT_GT(weights[14][pucker], weights[11][pucker] + 0.1f);
+  for (const ArkitWeights& viseme : weights)
+    for (float w : viseme) EXPECT_TRUE(w >= 0 && w <= 1);
+}
+
+TEST(ArkitShippedMap, MatchesAFitOfTheIctScans) {
+  MIEN_REQUIRE_SHARED_DATA(ict, "ict-facekit");
+  const offline::ArkitFit fit = offline::fitArkitFaps(ict);
+  EXPECT_EQ(fit.skipped,
+            (std::vector<std::string>{"PupilDilate_L", "PupilDilate_R", "cheekRaiser_L", "cheekRaiser_R"}));
+  // ICT's _L is the face's own left (+x): its left blink closes the left upper lid (FAP 19).
+  EXPECT_GT(fit.rows[0][fapIndex("close_t_l_eyelid")], 100);
+  EXPECT_LT(std::abs(fit.rows[0][fapIndex("close_t_r_eyelid")]), 1);
+  const ArkitFapRows shipped = offline::loadArkitFapRows(offline::shippedArkitFapFile());
+  for (std::size_t b = 0; b < kArkitBlendshapeCount; ++b) {
+    for (std::size_t k = 2; k < kFapCount; ++k) {
+      // The file rounds to 0.01 FAPU.
+      EXPECT_NEAR(shipped[b][k], fit.rows[b][k], 0.0051 + 1e-5 * std::abs(fit.rows[b][k]))
+          << kArkitBlendshapeNames[b] << " FAP " << k + 1;
+    }
+  }
+  // The whole text (comments included), compared line by line to keep a failure short.
+  std::istringstream fitted(offline::arkitFapMapText(fit)),
+      file(test::readText(offline::shippedArkitFapFile()));
+  std::string a, b;
+  for (int line = 1; fitted || file; ++line) {
+    a.clear(), b.clear();
+    std::getline(fitted, a);
+    std::getline(file, b);
+    ASSERT_EQ(a.substr(0, 200), b.substr(0, 200)) << "line " << line;
+    ASSERT_EQ(a, b) << "line " << line;
+  }
+}
+
+}  // namespace
+}  // namespace mien::face
