@@ -61,6 +61,7 @@ void buildCli(CLI::App& app, ConfigKinds& kinds) {
   addScriptCommands(app, kinds);
   addServeCommand(app, kinds);
   addFaceCommands(app);
+  addCaptureCommands(app);
   addRenderCommands(app);
   addEmotionConfigKinds(kinds);
   addEmotionCommands(app);

@@ -4,6 +4,7 @@
 find_package(TinyGLTF CONFIG REQUIRED)
 find_package(tinyxml2 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
+find_package(Eigen3 CONFIG REQUIRED)
 
 # Loaders and the default head (face-assets).
 set(mien_face_offline_sources
@@ -18,7 +19,8 @@ set(mien_face_offline_sources
 # Geodesics, the influence builder and its overrides (face-influence).
 list(APPEND mien_face_offline_sources geodesic.cpp influence_builder.cpp influence_overrides.cpp procedural_face.cpp
      skin_attachment.cpp)
-# Feature points from 68 landmarks and geometry; FAPs fitted to a posed face; the ARKit map from the ICT scans.
-list(APPEND mien_face_offline_sources fap_fit.cpp fdp_placement.cpp arkit_fit.cpp)
+# Feature points from 68 landmarks and geometry; FAPs fitted to a posed face; the ARKit map from the ICT
+# scans; captured performances (Live Link Face CSV, marker trajectories: Eigen for the rigid fits).
+list(APPEND mien_face_offline_sources fap_fit.cpp fdp_placement.cpp arkit_fit.cpp live_link.cpp marker_capture.cpp)
 mien_module(face_offline SOURCES ${mien_face_offline_sources}
-            LIBS mien::face mien::config TinyGLTF::TinyGLTF tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
+            LIBS mien::face mien::config Eigen3::Eigen TinyGLTF::TinyGLTF tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)

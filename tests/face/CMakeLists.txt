@@ -23,4 +23,4 @@ mien_test(face_fdp_test face SOURCES fdp_placement_test.cpp LIBS mien::face_offl
 mien_benchmark(face_realism_bench face SOURCES face_realism_bench.cpp LIBS mien::face_offline)
 mien_test(face_realism_test face SOURCES face_realism_test.cpp LIBS mien::face_offline)
 # ARKit's 52 weights and Oculus's visemes <-> FAPs, the map measured on the ICT scans.
-mien_test(face_arkit_test face SOURCES arkit_test.cpp ../support/allocation_counter.cpp LIBS mien::face_offline mien::speech)
+mien_test(face_arkit_test face SOURCES arkit_test.cpp live_link_test.cpp ../support/allocation_counter.cpp LIBS mien::face_offline mien::speech)
