@@ -1,16 +1,20 @@
 // `mien capture import`: performances captured elsewhere as MPEG-4 FAP files: ARKit weights from a
-// Live Link Face CSV (face/offline/live_link.h).
+// Live Link Face CSV (face/offline/live_link.h), or optical marker trajectories (TRC or CSV) mapped
+// to a model's feature points (face/offline/marker_capture.h).
 #include <iostream>
 #include <memory>
 
 #include <nlohmann/json.hpp>
 
 #include "agent/cli/commands.h"
+#include "agent/cli/config_kinds.h"
 #include "config/error.h"
 #include "face/arkit.h"
 #include "face/fap_file.h"
 #include "face/offline/arkit_fit.h"
+#include "face/offline/face_loader.h"
 #include "face/offline/live_link.h"
+#include "face/offline/marker_capture.h"
 
 namespace mien::agent::cli {
 
@@ -18,12 +22,18 @@ void addCaptureCommands(CLI::App& app) {
   auto* capture = app.add_subcommand("capture", "Import captured performances as MPEG-4 FAP files");
   capture->require_subcommand(1);
   struct Options {
-    std::string input, output, map;
+    std::string input, output, map, model, sidecar, markers;
     double fps = 60;
+    std::size_t neutral_frame = 0;
   };
   auto options = std::make_shared<Options>();
-  auto* import = capture->add_subcommand("import", "A Live Link Face CSV (ARKit weights) as a .fap file");
-  import->add_option("INPUT", options->input, "The Live Link Face CSV (columns: face/offline/live_link.h)")
+  auto* import = capture->add_subcommand(
+      "import",
+      "A Live Link Face CSV (ARKit weights), or marker trajectories with --markers, as a .fap file");
+  import
+      ->add_option(
+          "INPUT", options->input,
+          "A Live Link Face CSV (face/offline/live_link.h), or with --markers a .trc or .csv of markers")
       ->required();
   import->add_option("-o,--output", options->output, "The .fap file to write")->required();
   import->add_option("--arkit-map", options->map,
@@ -31,27 +41,77 @@ void addCaptureCommands(CLI::App& app) {
   import->add_option("--fps", options->fps, "Frame rate of the take (Live Link Face records at 60)")
       ->check(CLI::Range(1.0, 1000.0))
       ->capture_default_str();
+  import->add_option(
+      "--markers", options->markers,
+      "MAP.yaml: marker -> FDP and the stable markers (config/examples/capture/markers-27.yaml)");
+  import->add_option("--model", options->model,
+                     "With --markers: the model whose FDPs and FAPU the FAPs are in");
+  import->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of the model");
+  import
+      ->add_option("--neutral-frame", options->neutral_frame, "With --markers: the frame of the neutral face")
+      ->capture_default_str();
   import->footer(
       "Weights become FAPs through the map measured on the ICT FaceKit (face/arkit.h); HeadYaw/Pitch/Roll\n"
-      "become FAPs 49, 48, 50 and the eye angles FAPs 23-26. Prints frames and FAPs used as JSON.");
+      "become FAPs 49, 48, 50 and the eye angles FAPs 23-26. Markers: the head's rigid motion (Kabsch on\n"
+      "the stable markers) becomes FAPs 48-50, the rest the FAPs of each marker's FDP in the model's FAPU.\n"
+      "Prints frames, FAPs used, gaps filled and markers left out as JSON.");
   import->callback([options] {
-    const face::ArkitFapMap map(face::offline::loadArkitFapRows(
-        options->map.empty() ? face::offline::shippedArkitFapFile() : std::filesystem::path(options->map)));
-  const face::offline::LiveLinkTake take = face::offline::readLiveLinkCsv(options->input);
-  face::FapSequence sequence = face::offline::liveLinkToFaps(take, map, options->fps);
-  sequence.name = std::filesystem::path(options->input).stem().string();
-  face::writeFapFile(options->output, sequence);
-  nlohmann::ordered_json out;
-  out["input"] = options->input;
-  out["format"] = "live-link-face";
-  out["frames"] = sequence.frames.size();
-  out["fps"] = sequence.fps;
-  out["head"] = take.has_head;
-  out["eyes"] = take.has_eyes;
-  out["faps"] = sequence.fapsUsed();
-  out["fap_file"] = options->output;
-  std::cout << out.dump() << "\n";
-});
+    if (!options->markers.empty()) {
+      if (options->model.empty()) {
+        throw InputError(errorText("agent::capture import", "--markers", "--model MODEL too", "no --model"));
+}
+const face::offline::MarkerMap map = face::offline::loadMarkerMap(options->markers);
+face::offline::FaceLoadOptions load;
+load.fdp_sidecar = options->sidecar;
+const face::FaceModel model = face::offline::loadFaceModel(options->model, load, nullptr);
+const face::offline::MarkerTake take = face::offline::readMarkerFile(options->input);
+face::offline::MarkerImport result = face::offline::importMarkers(take, map, model, options->neutral_frame);
+result.faps.name = std::filesystem::path(options->input).stem().string();
+face::writeFapFile(options->output, result.faps);
+nlohmann::ordered_json out;
+out["input"] = options->input;
+out["format"] = "markers";
+out["frames"] = result.faps.frames.size();
+out["fps"] = result.faps.fps;
+out["faps"] = result.faps.fapsUsed();
+out["stable_fit_rms_mm"] = result.fit_rms_mm;
+nlohmann::ordered_json filled = nlohmann::ordered_json::object();
+for (const auto& [name, count] : result.filled) filled[name] = count;
+out["gaps_filled"] = filled;
+out["unmapped"] = result.unmapped;
+out["fap_file"] = options->output;
+std::cout << out.dump() << "\n";
+return;
 }  // namespace mien::agent::cli
+const face::ArkitFapMap map(face::offline::loadArkitFapRows(options->map.empty()
+                                                                ? face::offline::shippedArkitFapFile()
+                                                                : std::filesystem::path(options->map)));
+const face::offline::LiveLinkTake take = face::offline::readLiveLinkCsv(options->input);
+face::FapSequence sequence = face::offline::liveLinkToFaps(take, map, options->fps);
+sequence.name = std::filesystem::path(options->input).stem().string();
+face::writeFapFile(options->output, sequence);
+nlohmann::ordered_json out;
+out["input"] = options->input;
+out["format"] = "live-link-face";
+out["frames"] = sequence.frames.size();
+out["fps"] = sequence.fps;
+out["head"] = take.has_head;
+out["eyes"] = take.has_eyes;
+out["faps"] = sequence.fapsUsed();
+out["fap_file"] = options->output;
+std::cout << out.dump() << "\n";
+});
+}
+
+void addCaptureConfigKinds(ConfigKinds& kinds) {
+  kinds.add({"capture-markers", "marker -> FDP map of an optical capture (mien capture import --markers)",
+             [] {
+               return config::dump(
+                   face::offline::MarkerMap{},
+                   "mien capture markers: which FDP each marker sits on, which move with the head.\n"
+                   "Example: config/examples/capture/markers-27.yaml");
+             },
+             [](const std::filesystem::path& file) { face::offline::loadMarkerMap(file); }});
+}
 
 }  // namespace mien::agent::cli

@@ -42,6 +42,7 @@ CLI::Validator wholeNumber(long long lo, long long hi) {
 
 void buildCli(CLI::App& app, ConfigKinds& kinds) {
   addFaceConfigKinds(kinds);
+  addCaptureConfigKinds(kinds);
   app.set_version_flag("--version", std::string("mien ") + MIEN_VERSION);
   app.require_subcommand(1);
   app.footer(

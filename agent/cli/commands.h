@@ -29,8 +29,10 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds);
 // `mien face info|influence|pose`, and the influence-overrides config kind (face.cpp).
 void addFaceCommands(CLI::App& app);
 void addFaceConfigKinds(ConfigKinds& kinds);
-// `mien capture import`: captured performances as .fap files (capture.cpp).
+// `mien capture import`: captured performances as .fap files, and the capture-markers config kind
+// (capture.cpp).
 void addCaptureCommands(CLI::App& app);
+void addCaptureConfigKinds(ConfigKinds& kinds);
 // `mien render`: headless video of a face from a FAP file and a WAV (render.cpp).
 void addRenderCommands(CLI::App& app);
 // `mien emotion models|simulate`, and the emotion config kinds (emotion.cpp).

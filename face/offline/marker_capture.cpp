@@ -62,13 +62,6 @@ float coordinate(std::string_view cell, bool& ok) {
   return static_cast<float>(value);
 }
 
-Eigen::Matrix3Xd columns(const std::vector<glm::vec3>& points) {
-  Eigen::Matrix3Xd out(3, static_cast<Eigen::Index>(points.size()));
-  for (std::size_t i = 0; i < points.size(); ++i)
-    out.col(static_cast<Eigen::Index>(i)) << points[i].x, points[i].y, points[i].z;
-  return out;
-}
-
 }  // namespace
 
 void MarkerMap::describe(config::Schema& s) {
@@ -289,80 +282,117 @@ MarkerImport importMarkers(const MarkerTake& take, const MarkerMap& map, const F
     if (std::none_of(map.markers.begin(), map.markers.end(), [&](const auto& m) { return m.first == name; }))
       out.unmapped.push_back(name);
   }
-  // Gaps filled per marker (linear between the nearest samples, held at the ends).
   const std::size_t frames = take.frames.size();
-  std::vector<std::vector<glm::vec3>> track(mapped.size(), std::vector<glm::vec3>(frames));
+  const auto present = [&](std::size_t f, std::size_t m) {
+    const glm::vec3 p = take.frames[f][mapped[m].column];
+    return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+  };
+  const auto toEigen = [](const glm::vec3& p) { return Eigen::Vector3d(p.x, p.y, p.z); };
+  std::vector<Eigen::Vector3d> neutral(mapped.size());
   for (std::size_t m = 0; m < mapped.size(); ++m) {
-    std::vector<std::size_t> known;
-    for (std::size_t f = 0; f < frames; ++f) {
-      const glm::vec3 p = take.frames[f][mapped[m].column];
-      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) known.push_back(f);
+    if (!present(neutral_frame, m)) {
+      throw InputError(errorText(kWhere, "marker " + quote(take.names[mapped[m].column]),
+                                 "a sample in the neutral frame " + std::to_string(neutral_frame), "a gap"));
     }
-    const std::string& name = take.names[mapped[m].column];
-    if (known.empty())
-      throw InputError(errorText(kWhere, "marker " + quote(name), "at least one sample", "none"));
-    std::size_t next = 0;
-    for (std::size_t f = 0; f < frames; ++f) {
-      while (next < known.size() && known[next] < f) ++next;
-      if (next < known.size() && known[next] == f) {
-        track[m][f] = take.frames[f][mapped[m].column];
-        continue;
-      }
-      const std::size_t after = next < known.size() ? known[next] : known.back();
-      const std::size_t before = next > 0 ? known[next - 1] : known.front();
-      const float t =
-          after == before ? 0.0f : static_cast<float>(f - before) / static_cast<float>(after - before);
-      track[m][f] = glm::mix(take.frames[before][mapped[m].column], take.frames[after][mapped[m].column], t);
-    }
-    if (known.size() < frames) out.filled.emplace_back(name, frames - known.size());
+    neutral[m] = toEigen(take.frames[neutral_frame][mapped[m].column]);
   }
-  // The neutral frame onto the model: similarity with scale.
-  std::vector<glm::vec3> neutral(mapped.size()), on_model(mapped.size());
-  for (std::size_t m = 0; m < mapped.size(); ++m)
-    neutral[m] = track[m][neutral_frame], on_model[m] = mapped[m].model;
-  const Eigen::Matrix4d similarity = Eigen::umeyama(columns(neutral), columns(on_model), true);
-  const Eigen::Matrix3d scaled = similarity.topLeftCorner<3, 3>();
-  const double scale = std::cbrt(scaled.determinant());
-  const Eigen::Matrix3d align = scaled / scale;  // A
   std::vector<std::size_t> stable;
   for (const std::string& name : map.stable) {
     for (std::size_t m = 0; m < mapped.size(); ++m) {
       if (take.names[mapped[m].column] == name) stable.push_back(m);
     }
   }
-  std::vector<glm::vec3> stable_neutral;
-  for (std::size_t m : stable) stable_neutral.push_back(neutral[m]);
-  const Eigen::Matrix3Xd from = columns(stable_neutral);
+  // 1. The head per frame from the stable markers present (at least 3); frames with fewer take the
+  // rotation (slerp) and translation interpolated between the nearest fitted frames.
+  std::vector<Eigen::Quaterniond> rotations(frames);
+  std::vector<Eigen::Vector3d> translations(frames);
+  std::vector<std::size_t> fitted;
+  double residual = 0;
+  std::size_t residual_count = 0;
+  for (std::size_t f = 0; f < frames; ++f) {
+    std::vector<std::size_t> here;
+    for (std::size_t m : stable) {
+      if (present(f, m)) here.push_back(m);
+    }
+    if (here.size() < 3) continue;
+    Eigen::Matrix3Xd from(3, static_cast<Eigen::Index>(here.size())),
+        to(3, static_cast<Eigen::Index>(here.size()));
+    for (std::size_t i = 0; i < here.size(); ++i) {
+      from.col(static_cast<Eigen::Index>(i)) = neutral[here[i]];
+      to.col(static_cast<Eigen::Index>(i)) = toEigen(take.frames[f][mapped[here[i]].column]);
+    }
+    const Eigen::Matrix4d rigid = Eigen::umeyama(from, to, false);
+    const Eigen::Matrix3d rotation = rigid.topLeftCorner<3, 3>();
+    rotations[f] = Eigen::Quaterniond(rotation);
+    translations[f] = rigid.topRightCorner<3, 1>();
+    for (Eigen::Index i = 0; i < from.cols(); ++i) {
+      residual += (rotation * from.col(i) + translations[f] - to.col(i)).squaredNorm();
+      ++residual_count;
+    }
+    fitted.push_back(f);
+  }
+  if (fitted.empty()) {
+    throw InputError(
+        errorText(kWhere, "stable markers", "at least 3 present in some frame", "fewer in every frame"));
+  }
+  out.head_interpolated = frames - fitted.size();
+  for (std::size_t f = 0, next = 0; f < frames; ++f) {
+    while (next < fitted.size() && fitted[next] < f) ++next;
+    if (next < fitted.size() && fitted[next] == f) continue;
+    const std::size_t after = next < fitted.size() ? fitted[next] : fitted.back();
+    const std::size_t before = next > 0 ? fitted[next - 1] : fitted.front();
+    const double t =
+        after == before ? 0.0 : static_cast<double>(f - before) / static_cast<double>(after - before);
+    rotations[f] = rotations[before].slerp(t, rotations[after]);
+    translations[f] = (1 - t) * translations[before] + t * translations[after];
+  }
+  // 2. Local positions (the head's motion undone); a marker's gaps filled linearly between its
+  // nearest samples in that head-fixed frame (held at the ends).
+  std::vector<std::vector<Eigen::Vector3d>> local(mapped.size(), std::vector<Eigen::Vector3d>(frames));
+  for (std::size_t m = 0; m < mapped.size(); ++m) {
+    std::vector<std::size_t> known;
+    for (std::size_t f = 0; f < frames; ++f) {
+      if (!present(f, m)) continue;
+      known.push_back(f);
+      local[m][f] = rotations[f].conjugate() * (toEigen(take.frames[f][mapped[m].column]) - translations[f]);
+    }
+    for (std::size_t f = 0, next = 0; f < frames; ++f) {
+      while (next < known.size() && known[next] < f) ++next;
+      if (next < known.size() && known[next] == f) continue;
+      const std::size_t after = next < known.size() ? known[next] : known.back();
+      const std::size_t before = next > 0 ? known[next - 1] : known.front();
+      const double t =
+          after == before ? 0.0 : static_cast<double>(f - before) / static_cast<double>(after - before);
+      local[m][f] = (1 - t) * local[m][before] + t * local[m][after];
+    }
+    if (known.size() < frames) out.filled.emplace_back(take.names[mapped[m].column], frames - known.size());
+  }
+  // 3. The neutral frame onto the model: a similarity with scale.
+  Eigen::Matrix3Xd neutral_columns(3, static_cast<Eigen::Index>(mapped.size())),
+      model_columns(3, static_cast<Eigen::Index>(mapped.size()));
+  for (std::size_t m = 0; m < mapped.size(); ++m) {
+    neutral_columns.col(static_cast<Eigen::Index>(m)) = neutral[m];
+    model_columns.col(static_cast<Eigen::Index>(m)) = toEigen(mapped[m].model);
+  }
+  const Eigen::Matrix4d similarity = Eigen::umeyama(neutral_columns, model_columns, true);
+  const Eigen::Matrix3d scaled = similarity.topLeftCorner<3, 3>();
+  const double scale = std::cbrt(scaled.determinant());
+  const Eigen::Matrix3d align = scaled / scale;  // A
+  // 4. FAPs.
   const Fapu fapu = modelFapu(model);
   out.faps.fps = take.rate;
   std::bitset<kFapCount> mask;
   for (const FapInfo& info : fapTable()) {
-    if (info.motion != Motion::kTranslate || !info.fdp.valid()) continue;
-    if (!(fapu.of(info.unit) > 0)) continue;
+    if (info.motion != Motion::kTranslate || !info.fdp.valid() || !(fapu.of(info.unit) > 0)) continue;
     if (std::any_of(mapped.begin(), mapped.end(), [&](const Mapped& m) { return m.fdp == info.fdp; }))
       mask.set(static_cast<std::size_t>(info.number - 1));
   }
   mask.set(47), mask.set(48), mask.set(49);
-  double residual = 0;
-  std::size_t residual_count = 0;
   for (std::size_t f = 0; f < frames; ++f) {
-    std::vector<glm::vec3> stable_now;
-    for (std::size_t m : stable) stable_now.push_back(track[m][f]);
-    const Eigen::Matrix3Xd to = columns(stable_now);
-    const Eigen::Matrix4d rigid = Eigen::umeyama(from, to, false);
-    const Eigen::Matrix3d rotation = rigid.topLeftCorner<3, 3>();
-    const Eigen::Vector3d translation = rigid.topRightCorner<3, 1>();
-    for (Eigen::Index i = 0; i < from.cols(); ++i) {
-      residual += (rotation * from.col(i) + translation - to.col(i)).squaredNorm();
-      ++residual_count;
-    }
     FapFrame frame;
     frame.mask = mask;
     for (std::size_t m = 0; m < mapped.size(); ++m) {
-      const Eigen::Vector3d p(track[m][f].x, track[m][f].y, track[m][f].z);
-      const Eigen::Vector3d p0(neutral[m].x, neutral[m].y, neutral[m].z);
-      const Eigen::Vector3d local = rotation.transpose() * (p - translation) - p0;
-      const Eigen::Vector3d moved = scale * (align * local);
+      const Eigen::Vector3d moved = scale * (align * (local[m][f] - neutral[m]));
       for (const FapInfo& info : fapTable()) {
         if (info.motion != Motion::kTranslate || info.fdp != mapped[m].fdp) continue;
         const float unit = fapu.of(info.unit);
@@ -372,7 +402,7 @@ MarkerImport importMarkers(const MarkerTake& take, const MarkerMap& map, const F
         frame.values[static_cast<std::size_t>(info.number - 1)] = value;
       }
     }
-    const Eigen::Matrix3d head = align * rotation * align.transpose();
+    const Eigen::Matrix3d head = align * rotations[f].toRotationMatrix() * align.transpose();
     const double pitch = std::asin(std::clamp(-head(1, 2), -1.0, 1.0));
     const double yaw = std::atan2(head(0, 2), head(2, 2));
     const double roll = std::atan2(head(1, 0), head(1, 1));

@@ -15,8 +15,11 @@
 //     nose bridge, ears; at least 3, not in a line). Markers in the file but not in the map are
 //     reported and left out.
 //
-// Per marker, gaps are filled by linear interpolation between the nearest frames that have it
-// (held at the ends) and counted; a marker with no sample at all is an error.
+// Gaps: every mapped marker must be present in the neutral frame. The head's motion of a frame is
+// fitted to the stable markers present in it (at least 3; a frame with fewer takes the rotation and
+// translation interpolated, slerp and linear, between the nearest fitted frames, and is counted).
+// A marker's gaps are filled by linear interpolation between its nearest samples in the head-fixed
+// frame (step 2's coordinates; held at the ends) and counted.
 //
 // Per frame t, with P0 the markers in the neutral frame (--neutral-frame, default 0):
 //   1. Head motion: the rotation R_t and translation T_t that best carry the stable markers from P0
@@ -70,11 +73,13 @@ struct MarkerImport {
   std::vector<std::string> unmapped;                        // markers in the file, not in the map
   std::vector<std::pair<std::string, std::size_t>> filled;  // marker, gap samples interpolated
   std::vector<glm::vec3> head;                              // per frame: pitch, yaw, roll (rad)
-  float fit_rms_mm = 0;  // RMS of the stable markers about their rigid fit, over all frames (mm)
+  std::size_t head_interpolated = 0;  // frames with fewer than 3 stable markers: head interpolated
+  float fit_rms_mm = 0;               // RMS of the stable markers about their rigid fit, over all frames (mm)
 };
 
-// Steps 1-4 above. Throws InputError when a mapped marker is not in the take, a marker has no
-// sample, the neutral frame is out of range, the model lacks a mapped FDP or its FAPU.
+// Steps 1-4 above. Throws InputError when a mapped marker is not in the take or has a gap in the
+// neutral frame, the neutral frame is out of range, no frame has 3 stable markers, or the model
+// lacks a mapped FDP.
 MarkerImport importMarkers(const MarkerTake& take, const MarkerMap& map, const FaceModel& model,
                            std::size_t neutral_frame);
 
