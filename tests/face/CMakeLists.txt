@@ -26,3 +26,7 @@ mien_test(face_realism_test face SOURCES face_realism_test.cpp LIBS mien::face_o
 mien_test(face_arkit_test face SOURCES arkit_test.cpp live_link_test.cpp ../support/allocation_counter.cpp LIBS mien::face_offline mien::speech)
 # Optical capture to FAPs: file readers, and the import on synthetic truth from the ICT scans.
 mien_test(face_capture_test face SOURCES marker_capture_test.cpp LIBS mien::face_offline)
+mien_test(face_capture_cli_test face SOURCES cli_capture_test.cpp LIBS mien::face)
+if(TARGET face_capture_cli_test)
+  add_dependencies(face_capture_cli_test mien)
+endif()
