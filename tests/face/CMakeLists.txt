@@ -23,6 +23,7 @@ mien_test(face_fdp_test face SOURCES fdp_placement_test.cpp LIBS mien::face_offl
 mien_benchmark(face_realism_bench face SOURCES face_realism_bench.cpp LIBS mien::face_offline)
 mien_test(face_realism_test face SOURCES face_realism_test.cpp LIBS mien::face_offline)
 # ARKit's 52 weights and Oculus's visemes <-> FAPs, the map measured on the ICT scans.
+mien_benchmark(face_arkit_bench face SOURCES arkit_bench.cpp LIBS mien::face_offline)
 mien_test(face_arkit_test face SOURCES arkit_test.cpp live_link_test.cpp ../support/allocation_counter.cpp LIBS mien::face_offline mien::speech)
 # Optical capture to FAPs: file readers, and the import on synthetic truth from the ICT scans.
 mien_test(face_capture_test face SOURCES marker_capture_test.cpp LIBS mien::face_offline)
