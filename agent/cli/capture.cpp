@@ -9,6 +9,7 @@
 #include "agent/cli/commands.h"
 #include "agent/cli/config_kinds.h"
 #include "config/error.h"
+#include "config/paths.h"
 #include "face/arkit.h"
 #include "face/fap_file.h"
 #include "face/offline/arkit_fit.h"
@@ -104,14 +105,17 @@ std::cout << out.dump() << "\n";
 }
 
 void addCaptureConfigKinds(ConfigKinds& kinds) {
-  kinds.add({"capture-markers", "marker -> FDP map of an optical capture (mien capture import --markers)",
-             [] {
-               return config::dump(
-                   face::offline::MarkerMap{},
-                   "mien capture markers: which FDP each marker sits on, which move with the head.\n"
-                   "Example: config/examples/capture/markers-27.yaml");
-             },
-             [](const std::filesystem::path& file) { face::offline::loadMarkerMap(file); }});
+  kinds.add(
+      {"capture-markers", "marker -> FDP map of an optical capture (mien capture import --markers)",
+       [] {
+         // An empty map is not a valid one (3 stable markers at least): the dump is the example.
+         return config::dump(
+             face::offline::loadMarkerMap(config::shippedConfigDir() / "examples" / "capture" /
+                                          "markers-27.yaml"),
+             "mien capture markers: which FDP each marker sits on, which move with the head.\n"
+             "This is config/examples/capture/markers-27.yaml; rename the markers to your take's labels.");
+       },
+       [](const std::filesystem::path& file) { face::offline::loadMarkerMap(file); }});
 }
 
 }  // namespace mien::agent::cli
