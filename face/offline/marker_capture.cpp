@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 
 #include "face/fap_table.h"
 #include "face/feature_points.h"
@@ -300,6 +301,19 @@ MarkerImport importMarkers(const MarkerTake& take, const MarkerMap& map, const F
   for (const std::string& name : map.stable) {
     for (std::size_t m = 0; m < mapped.size(); ++m) {
       if (take.names[mapped[m].column] == name) stable.push_back(m);
+    }
+  }
+  // A rigid fit needs the stable markers to span a plane: the second singular value of their
+  // centred neutral positions at least 1 % of the first.
+  {
+    Eigen::Matrix3Xd spread(3, static_cast<Eigen::Index>(stable.size()));
+    for (std::size_t i = 0; i < stable.size(); ++i)
+      spread.col(static_cast<Eigen::Index>(i)) = neutral[stable[i]];
+    spread.colwise() -= spread.rowwise().mean();
+    const Eigen::Vector3d singular = Eigen::JacobiSVD<Eigen::Matrix3Xd>(spread).singularValues();
+    if (!(singular(1) >= 0.01 * singular(0)) || !(singular(0) > 0)) {
+      throw InputError(errorText(kWhere, "stable markers " + joinNames(map.stable) + " in the neutral frame",
+                                 "points that span a plane", "points in a line or in one place"));
     }
   }
   // 1. The head per frame from the stable markers present (at least 3); frames with fewer take the

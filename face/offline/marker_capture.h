@@ -78,8 +78,9 @@ struct MarkerImport {
 };
 
 // Steps 1-4 above. Throws InputError when a mapped marker is not in the take or has a gap in the
-// neutral frame, the neutral frame is out of range, no frame has 3 stable markers, or the model
-// lacks a mapped FDP.
+// neutral frame, the neutral frame is out of range, the stable markers do not span a plane there
+// (second singular value under 1 % of the first), no frame has 3 stable markers, or the model lacks
+// a mapped FDP.
 MarkerImport importMarkers(const MarkerTake& take, const MarkerMap& map, const FaceModel& model,
                            std::size_t neutral_frame);
 

@@ -114,6 +114,46 @@ TEST(MarkerMap, BadMapsNameTheField) {
   EXPECT_EQ(shipped.markers.size() - shipped.stable.size(), 27u);
 }
 
+// A model of four feature points and nothing else: enough for the checks made before the FAPU.
+FaceModel fourPoints() {
+  FaceModel model;
+  model.name = "four";
+  model.meshes.resize(1);
+  model.meshes[0].positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const char* ids[] = {"2.1", "9.3", "10.1", "10.2"};
+  for (std::uint32_t v = 0; v < 4; ++v) model.feature_points.push_back({*parseFdpId(ids[v]), 0, v});
+  std::sort(model.feature_points.begin(), model.feature_points.end(),
+            [](const FeaturePoint& a, const FeaturePoint& b) { return a.id < b.id; });
+  return model;
+}
+
+TEST(MarkerImport, BadTakesAndMapsNameTheMarker) {
+  const auto map = config::loadText<offline::MarkerMap>(
+      "markers: {chin: \"2.1\", nose: \"9.3\", ear_l: \"10.1\", ear_r: \"10.2\"}\nstable: [nose, ear_l, "
+      "ear_r]\n",
+      "map.yaml");
+  offline::MarkerTake take;
+  take.names = {"chin", "nose", "ear_l", "ear_r"};
+  take.rate = 100;
+  take.frames = {{{0, 0, 0}, {10, 0, 0}, {20, 0, 0}, {30, 0, 0}}};  // the stable three in a line
+  const FaceModel model = fourPoints();
+  EXPECT_EQ(error([&] { offline::importMarkers(take, map, model, 0); }),
+            "face::offline::importMarkers(): stable markers nose, ear_l, ear_r in the neutral frame, "
+            "expected points "
+            "that span a plane but got points in a line or in one place");
+  EXPECT_EQ(error([&] { offline::importMarkers(take, map, model, 1); }),
+            "face::offline::importMarkers(): neutral frame, expected one of 0-0 but got 1");
+  take.frames[0][0] = glm::vec3(std::nanf(""));
+  EXPECT_EQ(error([&] { offline::importMarkers(take, map, model, 0); }),
+            "face::offline::importMarkers(): marker \"chin\", expected a sample in the neutral frame 0 but "
+            "got a gap");
+  take.names[0] = "jaw";
+  EXPECT_EQ(error([&] { offline::importMarkers(take, map, model, 0); }),
+            "face::offline::importMarkers(): marker \"chin\" of the map, expected a marker of the take but "
+            "got none "
+            "of that name (the take has jaw, nose, ear_l, ear_r)");
+}
+
 // A rotation R = Ry(yaw) Rx(pitch) Rz(roll), the deformer's order.
 glm::mat3 headRotation(float pitch, float yaw, float roll) {
   const float cp = std::cos(pitch), sp = std::sin(pitch), cy = std::cos(yaw), sy = std::sin(yaw);
