@@ -1,4 +1,5 @@
-# mien::face: the run-time half of the face (FAP and FDP tables, FAP files, the rig, the deformer).
+# mien::face: the run-time half of the face (FAP and FDP tables, FAP files, the rig, the deformer,
+# the ARKit <-> FAP map).
 # It needs GLM (and threads: FaceDeformer::setThreads) and nothing else of mien's but the shared
 # error wording (mien::errors).
 find_package(glm CONFIG REQUIRED)
