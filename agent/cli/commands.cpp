@@ -42,6 +42,7 @@ CLI::Validator wholeNumber(long long lo, long long hi) {
 
 void buildCli(CLI::App& app, ConfigKinds& kinds) {
   addFaceConfigKinds(kinds);
+  addCaptureConfigKinds(kinds);
   app.set_version_flag("--version", std::string("mien ") + MIEN_VERSION);
   app.require_subcommand(1);
   app.footer(
@@ -61,6 +62,7 @@ void buildCli(CLI::App& app, ConfigKinds& kinds) {
   addScriptCommands(app, kinds);
   addServeCommand(app, kinds);
   addFaceCommands(app);
+  addCaptureCommands(app);
   addRenderCommands(app);
   addEmotionConfigKinds(kinds);
   addEmotionCommands(app);
