@@ -13,6 +13,7 @@ set(mien_face_offline_sources
   mesh_check.cpp
   obj_loader.cpp
   gltf_loader.cpp
+  morph_loader.cpp
   vrml.cpp
   xface_loader.cpp)
 # Geodesics, the influence builder and its overrides (face-influence).

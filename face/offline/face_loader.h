@@ -5,7 +5,9 @@
 //   "default"        the built-in head (face/offline/default_head.h)
 //   *.gltf, *.glb    glTF 2.0 through tinygltf: every triangle primitive of every mesh node becomes a
 //                    sub-mesh (named after the node, or the mesh, then "_<primitive>" if it has several),
-//                    node transforms applied. FDPs from a sidecar (below). Rejected: JSON nested deeper
+//                    node transforms applied, vertex colours (COLOR_0) kept. FDPs from a sidecar (below);
+//                    without one, a head with ARKit or Oculus morph targets is a morph-target face
+//                    (morph_loader.h). Rejected: JSON nested deeper
 //                    than kMaxGltfJsonNesting, GLB versions other than 2, a default scene that does not
 //                    exist, accessors or buffer views past the end of their view or buffer, a node
 //                    reached twice, and non-finite node transforms or positions.
