@@ -18,7 +18,8 @@ void addSayCommand(CLI::App& app);
 void addViewCommand(CLI::App& app);
 // `mien config kinds|dump|check` (config.cpp).
 void addConfigCommands(CLI::App& app, const ConfigKinds& kinds);
-// `mien fap info|encode|decode`: MPEG-4 FAP files and the compact FAP stream (fap.cpp).
+// `mien fap info|encode|decode|export-gltf`: MPEG-4 FAP files, the compact FAP stream, glTF weights
+// (fap.cpp).
 void addFapCommands(CLI::App& app);
 // `mien behave`, and the behaviour config kind (behave.cpp).
 void addBehaveCommand(CLI::App& app, ConfigKinds& kinds);

@@ -1,5 +1,5 @@
-// `mien fap info|encode|decode`: inspect MPEG-4 FAP files and convert them to and from the compact
-// FAP stream (agent/docs/fap-stream.md).
+// `mien fap info|encode|decode|export-gltf`: inspect MPEG-4 FAP files, convert them to and from the
+// compact FAP stream (agent/docs/fap-stream.md), and bake them into a glTF of morph-target weights.
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "agent/cli/commands.h"
+#include "agent/cli/played_face.h"
 #include "agent/fap_stream.h"
 #include "config/error.h"
 #include "face/fap_file.h"
@@ -71,6 +72,29 @@ void addFapStreamCommands(CLI::App* fap) {
   });
 }
 
+void addFapExportGltf(CLI::App* fap) {
+  struct Options {
+    std::string in, out, model = "default";
+  };
+  auto options = std::make_shared<Options>();
+  auto* command = fap->add_subcommand(
+      "export-gltf",
+      "Bake a .fap file into a GLB: the face with ARKit-named morph targets and their weights animation");
+  command->add_option("FILE", options->in, ".fap file")->required();
+  command->add_option("-o,--output", options->out, "GLB to write")->required();
+  command
+      ->add_option(
+          "--model", options->model,
+          "\"default\" (the built-in head), an FDP face file, or a glTF with ARKit morph targets (its own "
+          "targets are kept)")
+      ->capture_default_str();
+  command->footer("Prints {\"file\", \"face\", \"targets\", \"frames\", \"max_weight\"} as JSON.");
+  command->callback([options] {
+    const face::FapSequence sequence = readFapFileWarning(options->in);
+    std::cout << exportMorphGltf(options->model, sequence, options->out).json(options->out).dump() << "\n";
+  });
+}
+
 }  // namespace
 
 face::FapSequence readFapFileWarning(const std::filesystem::path& file) {
@@ -79,7 +103,7 @@ face::FapSequence readFapFileWarning(const std::filesystem::path& file) {
   return sequence;
 }
 
-// `mien fap info|encode|decode`.
+// `mien fap info|encode|decode|export-gltf`.
 void addFapCommands(CLI::App& app) {
   auto* fap = app.add_subcommand("fap", "Inspect MPEG-4 FAP files");
   fap->require_subcommand(1);
@@ -103,6 +127,7 @@ void addFapCommands(CLI::App& app) {
     std::cout << out.dump() << "\n";
   });
   addFapStreamCommands(fap);
+  addFapExportGltf(fap);
 }
 
 }  // namespace mien::agent::cli

@@ -9,10 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "agent/cli/commands.h"
+#include "agent/cli/played_face.h"
 #include "config/error.h"
-#include "face/offline/face_loader.h"
-#include "face/offline/influence_builder.h"
 #include "face/fap_file.h"
+#include "face/offline/morph_loader.h"
 #include "render/video.h"
 
 namespace mien::agent::cli {
@@ -46,15 +46,29 @@ class ProgressBar {
 void addRender(CLI::App& app) {
   struct Options {
     std::string fap, wav, output, model = "default", png_dir, progress = "auto";
-    int width = 512, height = 512, msaa = 0, crf = 20;
+    int width = 512, height = 512, msaa = 0, crf = 20, fps = 30;
   };
   auto options = std::make_shared<Options>();
   auto* render = app.add_subcommand("render", "Render a FAP file (and its WAV) to an MP4 of the face, headless");
-  render->add_option("FAP", options->fap, "MPEG-4 .fap file that animates the face")->required();
+  render
+      ->add_option(
+          "FAP", options->fap,
+          "MPEG-4 .fap file that animates the face, or a .glb/.gltf whose weights animation (ARKit-named "
+          "morph targets) does")
+      ->required();
   render->add_option("--wav", options->wav, "Sound to mux as AAC, aligned with frame 0 (the video covers all of it)");
   render->add_option("-o,--output", options->output, "MP4 to write (H.264 + AAC)");
-  render->add_option("--model", options->model, "\"default\" (the built-in head) or a .gltf, .glb, .obj, .fdp or .wrl file")
+  render
+      ->add_option(
+          "--model", options->model,
+          "\"default\" (the built-in head) or a .gltf, .glb, .obj, .fdp or .wrl file; a glTF with ARKit or "
+          "Oculus morph targets and no FDP sidecar plays by weights")
       ->capture_default_str();
+  render
+      ->add_option("--fps", options->fps,
+                   "Frames per second of a weights animation (FAP files give their own)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 240));
   render->add_option("--width", options->width, "Frame width in pixels (even)")->capture_default_str()->check(CLI::Range(2, 4096));
   render->add_option("--height", options->height, "Frame height in pixels (even)")->capture_default_str()->check(CLI::Range(2, 4096));
   render->add_option("--msaa", options->msaa, "Multisampling: 0 (off) or up to 4 (about 3x slower on llvmpipe)")
@@ -69,10 +83,16 @@ void addRender(CLI::App& app) {
   render->callback([options] {
     if (options->output.empty() && options->png_dir.empty())
       throw InputError(errorText("agent::render", "destination", "-o OUT.mp4 or --png-dir DIR", "neither"));
-    std::vector<std::string> warnings;
-    const face::FaceModel model = face::offline::loadFaceModel(options->model, &warnings);
-    for (const std::string& warning : warnings) std::cerr << "warning: " << warning << "\n";
-    const face::FapSequence sequence = readFapFileWarning(options->fap);
+    PlayedFace played(options->model);
+    const std::string extension = std::filesystem::path(options->fap).extension().string();
+    const bool weights =
+        extension == ".glb" || extension == ".gltf" || extension == ".GLB" || extension == ".GLTF";
+    face::FapSequence sequence;
+    face::offline::GltfWeightsTrack track;
+    if (weights)
+      track = face::offline::readGltfWeightsAnimation(options->fap);
+    else
+      sequence = readFapFileWarning(options->fap);
 
     render::VideoOptions video;
     video.width = options->width;
@@ -82,13 +102,15 @@ void addRender(CLI::App& app) {
     video.png_dir = options->png_dir;
     const bool show = options->progress == "always" || (options->progress == "auto" && isatty(STDERR_FILENO));
     video.progress = ProgressBar(show);
-    const face::InfluenceTable table = face::offline::buildInfluence(model);
-    const render::VideoStats stats = render::renderVideo(model, table, sequence, options->wav, options->output, video);
+    const render::VideoStats stats =
+        weights ? renderArkitTrackVideo(played, track, options->fps, options->wav, options->output, video)
+                : renderPlayedVideo(played, sequence, options->wav, options->output, video);
 
     nlohmann::ordered_json out;
     out["output"] = options->output;
     out["frames"] = stats.frames;
-    out["fps"] = sequence.fps;
+    out["fps"] = weights ? static_cast<double>(options->fps) : sequence.fps;
+    out["face"] = played.morphFace() ? "morph" : "fdp";
     out["duration"] = stats.duration;
     out["audio_duration"] = stats.audio_duration;
     out["seconds"] = stats.total_seconds;

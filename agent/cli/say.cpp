@@ -11,12 +11,11 @@
 #include <nlohmann/json.hpp>
 
 #include "agent/cli/commands.h"
+#include "agent/cli/played_face.h"
 #include "agent/cli/video_output.h"
 #include "agent/live_agent.h"
 #include "config/error.h"
 #include "emotion/engine.h"
-#include "face/offline/face_loader.h"
-#include "face/offline/influence_builder.h"
 #include "render/video.h"
 #include "speech/speak.h"
 #include "speech/wav.h"
@@ -35,11 +34,8 @@ std::filesystem::path besideVideo(const std::filesystem::path& video, std::strin
 
 render::VideoStats renderFaceVideo(const FaceVideoRequest& request, const face::FapSequence& sequence,
                                    const std::filesystem::path& wav, const std::filesystem::path& video) {
-  // The face: influence regions from its feature points, then one deformation per frame.
-  std::vector<std::string> warnings;
-  const face::FaceModel face_model = face::offline::loadFaceModel(request.model, &warnings);
-  for (const std::string& warning : warnings) std::cerr << "warning: " << warning << "\n";
-  const face::InfluenceTable table = face::offline::buildInfluence(face_model);
+  // The face: an FDP face posed by its influence regions, or a morph-target face by weights.
+  PlayedFace played(request.model);
 
   render::VideoOptions options;
   options.width = options.height = request.size;
@@ -49,12 +45,13 @@ render::VideoStats renderFaceVideo(const FaceVideoRequest& request, const face::
       if (done == total) std::fprintf(stderr, "\n");
     };
   }
-  return render::renderVideo(face_model, table, sequence, wav, video, options);
+  return renderPlayedVideo(played, sequence, wav, video, options);
 }
 
 void addSayCommand(CLI::App& app) {
   struct Options {
     std::string text, output, model = "default", emotion_model = "ekman", personality = "average", voice = "en";
+    std::string gltf;
     std::vector<std::string> emotions;
     int fps = 25, size = 512;
     bool progress = false;
@@ -71,6 +68,9 @@ void addSayCommand(CLI::App& app) {
   say->add_option("--fps", options->fps, "Frames per second: 25, 30 or 60")->capture_default_str()->check(CLI::IsMember({25, 30, 60}));
   say->add_option("--size", options->size, "Frame width and height in pixels (even)")->capture_default_str()->check(CLI::Range(64, 2048));
   say->add_flag("--progress", options->progress, "Show a progress bar on stderr");
+  say->add_option(
+      "--gltf", options->gltf,
+      "Also write the face as a GLB with ARKit-named morph targets and the animation as their weights");
   say->footer("Prints a JSON summary on stdout.");
   say->callback([options] {
     // Emotion: the impulse at t = 0, then the engine decays it frame by frame on the timeline.
@@ -103,10 +103,14 @@ void addSayCommand(CLI::App& app) {
         {.model = options->model, .size = options->size, .progress = options->progress, .label = "mien say"},
         sequence, wav_file, video);
 
+    GltfExportStats exported;
+    if (!options->gltf.empty()) exported = exportMorphGltf(options->model, sequence, options->gltf);
+
     nlohmann::ordered_json out;
     out["video"] = video.string();
     out["fap"] = fap_file.string();
     out["wav"] = wav_file.string();
+    if (!options->gltf.empty()) out["gltf"] = exported.json(options->gltf);
     out["frames"] = stats.frames;
     out["fps"] = options->fps;
     out["duration"] = stats.duration;

@@ -18,12 +18,10 @@
 #include <nlohmann/json.hpp>
 
 #include "agent/cli/commands.h"
+#include "agent/cli/played_face.h"
 #include "agent/live_agent.h"
 #include "config/error.h"
 #include "emotion/personality.h"
-#include "face/offline/face_loader.h"
-#include "face/offline/influence_builder.h"
-#include "face/deformer.h"
 #include "face/high_level.h"
 #include "render/audio_output.h"
 #include "render/face_renderer.h"
@@ -165,15 +163,12 @@ void runView(const ViewOptions& options) {
   start_event.impulses = start_impulses;
   agent.emotion().appraise(start_event);
 
-  std::vector<std::string> warnings;
-  const face::FaceModel face_model = face::offline::loadFaceModel(options.model, &warnings);
-  for (const std::string& warning : warnings) std::cerr << "warning: " << warning << "\n";
-  const face::InfluenceTable table = face::offline::buildInfluence(face_model);
-  face::FaceDeformer deformer(face_model, table);
+  // An FDP face posed by its influence regions, or a morph-target face by weights.
+  PlayedFace played(options.model);
 
   render::GlfwWindow window(
       render::WindowOptions{.width = options.size, .height = options.size, .title = "mien"});
-  render::FaceRenderer renderer(face_model);
+  render::FaceRenderer renderer(played.model());
   const render::Camera home = renderer.defaultCamera();
   // The clock starts with the face on screen, so that --say lines are seen from their start.
   render::AudioPlayer player(kSpeechRate, options.audio_device);
@@ -291,8 +286,7 @@ void runView(const ViewOptions& options) {
   const auto draw = [&] {
     const glm::ivec2 size = window.framebufferSize();
     const face::FapValues faps = face::expandHighLevel(shown, no_high_level);
-    deformer.apply(faps);
-    render::uploadPose(renderer, deformer, faps);
+    played.pose(faps, renderer);
     window.bindFramebuffer();
     renderer.draw(home.orbited(yaw, pitch).zoomed(zoom), size);
   };

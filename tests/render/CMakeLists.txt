@@ -22,6 +22,13 @@ if(TARGET render_cli_test)
   add_dependencies(render_cli_test mien)
   set_tests_properties(render_cli_test PROPERTIES ENVIRONMENT "${mien_test_environment};ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0")
 endif()
+# Morph-target faces through the executable: export, render, say (tinygltf edits one GLB).
+find_package(TinyGLTF CONFIG REQUIRED)
+mien_test(render_morph_cli_test render SOURCES cli_morph_test.cpp LIBS nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
+if(TARGET render_morph_cli_test)
+  add_dependencies(render_morph_cli_test mien)
+  set_tests_properties(render_morph_cli_test PROPERTIES ENVIRONMENT "${mien_test_environment};ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0")
+endif()
 # The window test needs an X server: xvfb-run -a picks a free display number (docs/platform.md §2.3).
 find_program(MIEN_XVFB_RUN xvfb-run)
 if(MIEN_BUILD_TESTS)

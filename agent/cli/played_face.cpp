@@ -1,0 +1,208 @@
+#include "agent/cli/played_face.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+
+#include "config/error.h"
+#include "face/high_level.h"
+
+#include "face/offline/arkit_fit.h"
+#include "face/offline/face_loader.h"
+#include "face/offline/influence_builder.h"
+#include "face/offline/morph_loader.h"
+#include "render/video.h"
+#include "speech/speech_config.h"
+
+namespace mien::agent::cli {
+namespace {
+
+constexpr int kOculusSweeps = 32;
+constexpr float kOculusRidge = 1e-3f;  // times the mean diagonal of the normal equations
+// Temporal smoothing of the exported weights (ArkitSolveOptions::temporal): a baked animation
+// is played back as it is, so it is smoothed once here.
+constexpr float kExportTemporal = 0.05f;
+
+}  // namespace
+
+PlayedFace::PlayedFace(const std::string& spec) {
+  std::vector<std::string> warnings;
+  morph_ = face::offline::loadMorphFace(spec, &warnings);
+  if (!morph_) {
+    fdp_model_ = std::make_unique<face::FaceModel>(face::offline::loadFaceModel(spec, &warnings));
+  }
+  for (const std::string& warning : warnings) std::cerr << "warning: " << warning << "\n";
+  map_.emplace(face::offline::loadArkitFapRows(face::offline::shippedArkitFapFile()));
+  if (!morph_) {
+    deformer_ = std::make_unique<face::FaceDeformer>(*fdp_model_, face::offline::buildInfluence(*fdp_model_));
+    return;
+  }
+  poser_ = std::make_unique<face::MorphPoser>(morph_);
+  face_weights_.assign(morph_->targetCount(), 0.0f);
+  arkit_binding_ = face::offline::bindArkitBlendshapes(*morph_);
+  oculus_binding_ = face::offline::bindOculusVisemes(*morph_);
+  if (arkit_binding_.bound() == 0 && oculus_binding_.bound() > 0) {
+    const auto targets = speech::loadVisemeConfig(speech::shippedSpeechDir() / "visemes.yaml").targets();
+    oculus_arkit_ = face::oculusVisemeWeights(*map_, targets);
+    double diagonal = 0;
+    for (std::size_t a = 0; a < face::kOculusVisemeCount; ++a) {
+      for (std::size_t b = 0; b < face::kOculusVisemeCount; ++b) {
+        double sum = 0;
+        for (std::size_t k = 0; k < face::kArkitBlendshapeCount; ++k)
+          sum += static_cast<double>(oculus_arkit_[a][k]) * oculus_arkit_[b][k];
+        oculus_gram_[a][b] = static_cast<float>(sum);
+      }
+      diagonal += oculus_gram_[a][a];
+    }
+    const float ridge = kOculusRidge * static_cast<float>(diagonal / face::kOculusVisemeCount);
+    for (std::size_t a = 0; a < face::kOculusVisemeCount; ++a) oculus_gram_[a][a] += ridge;
+  }
+}
+
+PlayedFace::~PlayedFace() = default;
+
+const face::FaceModel& PlayedFace::model() const {
+  return morph_ ? morph_->model() : *fdp_model_;
+}
+
+void PlayedFace::pose(const face::FapValues& faps, render::FaceRenderer& renderer) {
+  if (!morph_) {
+    deformer_->apply(faps);
+    render::uploadPose(renderer, *deformer_, faps);
+    return;
+  }
+  map_->fapsToWeights(faps, arkit_, solve_);
+  uploadMorph(renderer);
+}
+
+void PlayedFace::poseArkit(std::span<const float, face::kArkitBlendshapeCount> weights,
+                           render::FaceRenderer& renderer) {
+  std::copy(weights.begin(), weights.end(), arkit_.begin());
+  if (!morph_) {
+    map_->weightsToFaps(weights, faps_);
+    deformer_->apply(faps_);
+    render::uploadPose(renderer, *deformer_, faps_);
+    return;
+  }
+  uploadMorph(renderer);
+}
+
+void PlayedFace::uploadMorph(render::FaceRenderer& renderer) {
+  if (arkit_binding_.bound() > 0) {
+    arkit_binding_.scatter(arkit_, face_weights_);
+  } else if (oculus_binding_.bound() > 0) {
+    // The viseme weights o in [0, 1] whose ARKit weights come closest to these: min |V o - w|^2,
+    // by projected Gauss-Seidel on the normal equations, warm-started from the last frame.
+    std::array<float, face::kOculusVisemeCount> rhs{};
+    for (std::size_t a = 0; a < face::kOculusVisemeCount; ++a) {
+      float sum = 0;
+      for (std::size_t k = 0; k < face::kArkitBlendshapeCount; ++k) sum += oculus_arkit_[a][k] * arkit_[k];
+      rhs[a] = sum;
+    }
+    for (int sweep = 0; sweep < kOculusSweeps; ++sweep) {
+      for (std::size_t a = 0; a < face::kOculusVisemeCount; ++a) {
+        if (!(oculus_gram_[a][a] > 0)) continue;
+        float residual = rhs[a];
+        for (std::size_t b = 0; b < face::kOculusVisemeCount; ++b)
+          if (b != a) residual -= oculus_gram_[a][b] * oculus_[b];
+        oculus_[a] = std::clamp(residual / oculus_gram_[a][a], 0.0f, 1.0f);
+      }
+    }
+    oculus_binding_.scatter(oculus_, face_weights_);
+  }
+  poser_->apply(face_weights_);
+  for (std::size_t m = 0; m < poser_->meshCount(); ++m)
+    renderer.upload(m, poser_->positions(m), poser_->normals(m));
+}
+
+nlohmann::ordered_json GltfExportStats::json(const std::string& file) const {
+  nlohmann::ordered_json out;
+  out["file"] = file;
+  out["face"] = face;
+  out["targets"] = targets;
+  out["frames"] = frames;
+  out["max_weight"] = max_weight;
+  return out;
+}
+
+GltfExportStats exportMorphGltf(const std::string& model_spec, const face::FapSequence& sequence,
+                                const std::filesystem::path& output) {
+  std::vector<std::string> warnings;
+  std::shared_ptr<const face::MorphFace> morph = face::offline::loadMorphFace(model_spec, &warnings);
+  for (const std::string& warning : warnings) std::cerr << "warning: " << warning << "\n";
+  const face::ArkitFapMap map(face::offline::loadArkitFapRows(face::offline::shippedArkitFapFile()),
+                              {.temporal = kExportTemporal});
+  GltfExportStats stats;
+  if (!morph) {
+    const face::FaceModel model = face::offline::loadFaceModel(model_spec);
+    morph = std::make_shared<const face::MorphFace>(
+        face::offline::poseArkitTargets(model, face::offline::buildInfluence(model), map.rows()));
+  } else {
+    stats.face = "morph";
+  }
+  const face::MorphBinding binding = face::offline::bindArkitBlendshapes(*morph);
+  face::offline::MorphAnimation animation{.fps = sequence.fps};
+  animation.weights.assign(std::max<std::size_t>(sequence.frames.size(), 1) * morph->targetCount(), 0.0f);
+  face::ArkitSolveState state;
+  face::ArkitWeights weights{};
+  const face::HighLevelTables no_high_level{};
+  for (std::size_t k = 0; k < sequence.frames.size(); ++k) {
+    map.fapsToWeights(face::expandHighLevel(sequence.frames[k], no_high_level), weights, state);
+    binding.scatter(weights,
+                    std::span(animation.weights).subspan(k * morph->targetCount(), morph->targetCount()));
+  }
+  for (float w : animation.weights) stats.max_weight = std::max<double>(stats.max_weight, w);
+  if (output.has_parent_path()) std::filesystem::create_directories(output.parent_path());
+  face::offline::writeMorphGltf(output, *morph, &animation);
+  stats.targets = morph->targetCount();
+  stats.frames = animation.weights.size() / std::max<std::size_t>(morph->targetCount(), 1);
+  return stats;
+}
+
+render::VideoStats renderPlayedVideo(PlayedFace& face, const face::FapSequence& sequence,
+                                     const std::filesystem::path& wav, const std::filesystem::path& output,
+                                     const render::VideoOptions& options) {
+  const face::HighLevelTables no_high_level{};
+  const render::VideoJob job{.frame_count = sequence.frames.size(),
+                             .fps = sequence.fps,
+                             .wav = wav,
+                             .output = output,
+                             .pose = [&](std::size_t frame, render::FaceRenderer& renderer) {
+                               face.pose(face::expandHighLevel(sequence.frames[frame], no_high_level),
+                                         renderer);
+                             }};
+  return render::renderVideo(face.model(), job, options);
+}
+
+render::VideoStats renderArkitTrackVideo(PlayedFace& face, const face::offline::GltfWeightsTrack& track,
+                                         double fps, const std::filesystem::path& wav,
+                                         const std::filesystem::path& output,
+                                         const render::VideoOptions& options) {
+  std::vector<int> canonical;  // per track weight: its ARKit index, or -1
+  std::vector<std::string> ignored;
+  for (const std::string& name : track.names) {
+    const auto b = face::findArkitBlendshape(name);
+    canonical.push_back(b ? static_cast<int>(*b) : -1);
+    if (!b) ignored.push_back(name.empty() ? "(unnamed)" : name);
+  }
+  if (!ignored.empty())
+    std::cerr << "warning: weights of " << joinNames(ignored) << " are not ARKit blendshapes: ignored\n";
+  std::vector<float> sample(track.names.size());
+  face::ArkitWeights weights{};
+  const auto frames = static_cast<std::size_t>(std::floor(track.times.back() * fps + 1e-6)) + 1;
+  const render::VideoJob job{.frame_count = frames,
+                             .fps = fps,
+                             .wav = wav,
+                             .output = output,
+                             .pose = [&](std::size_t frame, render::FaceRenderer& renderer) {
+                               track.sample(static_cast<double>(frame) / fps, sample);
+                               weights.fill(0.0f);
+                               for (std::size_t k = 0; k < sample.size(); ++k)
+                                 if (canonical[k] >= 0)
+                                   weights[static_cast<std::size_t>(canonical[k])] = sample[k];
+                               face.poseArkit(weights, renderer);
+                             }};
+  return render::renderVideo(face.model(), job, options);
+}
+
+}  // namespace mien::agent::cli
