@@ -341,6 +341,7 @@ void runView(const ViewOptions& options) {
     render::writePng(options.screenshot, render::readWindowImage(window.framebufferSize()));
   }
   nlohmann::ordered_json out;
+  out["face"] = played.morphFace() ? "morph" : "fdp";
   out["frames_drawn"] = frames_drawn;
   out["animation_frames"] = agent.timeline().frameIndex();
   out["seconds"] = seconds;
@@ -364,7 +365,9 @@ void addViewCommand(CLI::App& app) {
   auto options = std::make_shared<ViewOptions>();
   auto* view = app.add_subcommand(
       "view", "The agent live in a window: emotions on keys, typed lines spoken, sound in sync");
-  view->add_option("MODEL", options->model, "\"default\" (the built-in head) or a face model file")
+  view->add_option("MODEL", options->model,
+                   "\"default\" (the built-in head) or a face model file (a glTF with ARKit or Oculus morph "
+                   "targets and no FDP sidecar plays by weights)")
       ->capture_default_str();
   view->add_option("--emotion-model", options->emotion_model, "Emotion model: shipped name or YAML file")
       ->capture_default_str();

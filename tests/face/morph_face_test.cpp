@@ -10,7 +10,10 @@
 #include <fstream>
 
 #include "config/error.h"
+#include "face/deformer.h"
+#include "face/offline/arkit_fit.h"
 #include "face/offline/face_loader.h"
+#include "face/offline/influence_builder.h"
 #include "face/offline/morph_loader.h"
 #include "tests/support/allocation_counter.h"
 
@@ -524,6 +527,41 @@ TEST(MorphExport, WrittenGlbValidatesAndReadsBackTheSameWeights) {
       still.string() +
           ": face::offline::readGltf(): animations, expected an animation channel of morph target weights "
           "(target.path \"weights\") but got none");
+}
+
+// The exporter's targets on the default head: target b at weight 1 is the deformer's pose of the
+// shipped map's row b, vertex for vertex; tongueOut (a row of zeros) moves nothing.
+TEST(MorphExport, ArkitTargetsAreTheDeformerPosedByEachRow) {
+  const FaceModel model = loadFaceModel("default");
+  const InfluenceTable table = buildInfluence(model);
+  const ArkitFapRows rows = loadArkitFapRows(shippedArkitFapFile());
+  auto face = std::make_shared<const MorphFace>(poseArkitTargets(model, table, rows));
+  ASSERT_EQ(face->targetCount(), kArkitBlendshapeCount);
+  EXPECT_EQ(face->targetNames()[17], "jawOpen");
+  FaceDeformer deformer(model, table);
+  MorphPoser poser(face);
+  for (const std::size_t b : {std::size_t{0}, std::size_t{17}, std::size_t{23}}) {
+    deformer.apply(rows[b]);
+    std::vector<float> weights(kArkitBlendshapeCount, 0.0f);
+    weights[b] = 1.0f;
+    ASSERT_TRUE(poser.apply(weights));
+    float worst = 0, moved = 0;
+    for (std::size_t m = 0; m < model.meshes.size(); ++m) {
+      for (std::size_t v = 0; v < model.meshes[m].positions.size(); ++v) {
+        worst = std::max(worst, glm::distance(poser.positions(m)[v], deformer.positions(m)[v]));
+        moved = std::max(moved, glm::distance(poser.positions(m)[v], model.meshes[m].positions[v]));
+      }
+    }
+    EXPECT_GT(moved, 0.0f) << kArkitBlendshapeNames[b];
+    EXPECT_LT(worst, 1e-5f * moved) << kArkitBlendshapeNames[b];
+  }
+  for (std::size_t m = 0; m < model.meshes.size(); ++m) {
+    for (const MeshMorphTarget& target : face->meshTargets(m)) {
+      if (target.target == 51) {
+        EXPECT_TRUE(target.deltas.empty()) << model.meshes[m].name;
+      }
+    }
+  }
 }
 
 }  // namespace

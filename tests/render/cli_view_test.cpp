@@ -154,6 +154,35 @@ TEST(CliView, OpensDrawsReactsToKeysAndATypedLineThenQuitsOnEscape) {
   expectFace(mien::render::readPng(shot));
 }
 
+// A morph-target face (the default head baked into ARKit targets by `mien fap export-gltf`, no
+// FDP sidecar) plays by weights: it speaks, and the screenshot shows it.
+TEST(CliView, PlaysAMorphTargetFace) {
+  if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display: run under xvfb-run -a (ctest does)";
+  const auto avatar = outputDir() / "view_avatar.glb", shot = outputDir() / "view_avatar.png";
+  std::filesystem::remove(shot);
+  const std::string mien = "'" + std::string(MIEN_BINARY_DIR) + "/mien'";
+  ASSERT_EQ(std::system((mien + " fap export-gltf '" + std::string(MIEN_SOURCE_DIR) +
+                         "/tests/data/fap/example.fap' -o '" + avatar.string() + "' >/dev/null")
+                            .c_str()),
+            0);
+  const ViewRun run = runView("'" + avatar.string() + "' --size 256 --audio-device none --say 'Open wide' " +
+                              "--max-seconds 2 --screenshot '" + shot.string() + "'");
+  ASSERT_EQ(run.code, 0) << run.err;
+  const json summary = json::parse(run.out);
+  EXPECT_EQ(summary["face"], "morph");
+  EXPECT_GT(summary["max_open_jaw"].get<double>(), 50.0);
+  EXPECT_GE(summary["frames_drawn"].get<int>(), 10);
+  const mien::render::RgbaImage image = mien::render::readPng(shot);
+  ASSERT_EQ(image.width, 256);
+  const glm::ivec3 backdrop = glm::ivec3(glm::round(glm::sqrt(mien::render::Look{}.background) * 255.0f));
+  int face = 0;
+  for (std::size_t i = 0; i + 3 < image.pixels.size(); i += 4)
+    face += glm::ivec3(image.pixels[i], image.pixels[i + 1], image.pixels[i + 2]) != backdrop;
+  EXPECT_GT(face / (256.0 * 256.0), 0.1);
+  const std::uint8_t* centre = &image.pixels[(128u * 256u + 128u) * 4u];
+  EXPECT_GT(centre[0], centre[2]);  // skin, not the backdrop's blue-grey
+}
+
 // ALSA's null device has no sound card behind it but is a real ALSA device: the audio clock path.
 TEST(CliView, TheAudioDeviceClockDrivesTheAnimation) {
   if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display: run under xvfb-run -a (ctest does)";
