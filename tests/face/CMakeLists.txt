@@ -26,3 +26,4 @@ mien_test(face_realism_test face SOURCES face_realism_test.cpp LIBS mien::face_o
 mien_test(face_arkit_test face SOURCES arkit_test.cpp ../support/allocation_counter.cpp LIBS mien::face_offline mien::speech)
 # Morph-target faces: the poser, glTF morph targets in (a tiny head built in the test) and out.
 mien_test(face_morph_test face SOURCES morph_face_test.cpp ../support/allocation_counter.cpp LIBS mien::face_offline)
+mien_benchmark(face_morph_bench face SOURCES morph_bench.cpp LIBS mien::face_offline)
