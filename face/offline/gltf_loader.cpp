@@ -23,7 +23,7 @@ namespace {
 constexpr const char* kReader = "face::offline::readGltf";
 // Elements of an accessor whose values are all sparse (no bufferView): it allocates count elements
 // that the file does not pay for, so it is bounded.
-constexpr std::size_t kMaxSparseOnlyElements = 1u << 24;
+constexpr std::size_t kMaxSparseOnlyElements = 1u << 22;
 
 // The deepest nesting of JSON arrays and objects in `json` (strings skipped), or kMaxGltfJsonNesting + 1
 // as soon as it is deeper: tinygltf converts `extras` and `extensions` recursively.
@@ -282,6 +282,12 @@ struct Reader {
         fail(target_field, "a name of its own within the primitive", quote(names[t]) + " again");
       const auto position = primitive.targets[t].find("POSITION");
       if (position == primitive.targets[t].end()) continue;  // normals or tangents only: no motion
+      // The count first: a sparse accessor's elements cost the file nothing.
+      if (position->second >= 0 && position->second < static_cast<int>(gltf.accessors.size()) &&
+          gltf.accessors[position->second].count != vertices) {
+        fail(target_field + ".POSITION", std::to_string(vertices) + " elements (as the primitive's POSITION)",
+             std::to_string(gltf.accessors[position->second].count));
+      }
       const auto xyz = read<float>(position->second, 3, target_field + ".POSITION");
       if (xyz.size() != vertices * 3) {
         fail(target_field + ".POSITION", std::to_string(vertices) + " elements (as the primitive's POSITION)",

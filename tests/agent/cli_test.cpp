@@ -65,9 +65,10 @@ TEST(Cli, HostileArgumentsExitWithTwoAndSayWhy) {
   EXPECT_TRUE(unknown.out.ends_with(" but got an unknown command\n")) << unknown.out;
   const CommandResult nested = mien("fap frobnicate x.fap");
   EXPECT_EQ(nested.code, 2);
-  EXPECT_EQ(nested.out,
-            "mien: agent::cli(): command \"frobnicate\" of `mien fap`, expected one of: info, encode, decode "
-            "but got an unknown command\n");
+  EXPECT_EQ(
+      nested.out,
+      "mien: agent::cli(): command \"frobnicate\" of `mien fap`, expected one of: info, encode, decode, "
+      "export-gltf but got an unknown command\n");
   const std::string scratch = std::string(MIEN_BINARY_DIR) + "/tests/cli_hostile";
   const std::string events = mien::test::testData("emotion/scene.yaml").string();
   std::filesystem::create_directories(scratch);

@@ -350,6 +350,14 @@ TEST(MorphLoader, HostileTargetsAreRejectedWithTheirField) {
       where +
           "meshes[0].primitives[1].targets[2].POSITION, expected 3 elements (as the primitive's POSITION) "
           "but got 4");
+  EXPECT_EQ(error([](TinyHead& h) {
+              const int sparse = h.gltf.meshes[0].primitives[0].targets[1].at("POSITION");
+              h.gltf.accessors[sparse].count = 5'000'000;
+              h.gltf.meshes[0].primitives[0].attributes["POSITION"] = sparse;
+            }),
+            where +
+                "meshes[0].primitives[0].POSITION, expected a sparse-only accessor of at most 4194304 "
+                "elements but got 5000000");
   EXPECT_EQ(error([](TinyHead& h) { h.gltf.meshes[0].primitives[1].attributes["COLOR_0"] = 0; }),
             where + "meshes[0].primitives[1].COLOR_0, expected 3 elements (as POSITION) but got 4");
   EXPECT_EQ(error([](TinyHead& h) { h.gltf.meshes[0].primitives[0].targets[0]["POSITION"] = 99; }),
