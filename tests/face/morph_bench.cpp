@@ -63,15 +63,15 @@ void BM_MorphPoseDefaultHead(benchmark::State& state) {
   for (int pass = 0; pass < 3; ++pass) {
     const auto start = std::chrono::steady_clock::now();
     for (int f = 0; f < kFrames; ++f) deformer.apply(faps[f]);
-    deformer_seconds =
-        std::min(deformer_seconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    deformer_seconds = std::min(
+        deformer_seconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   double morph_seconds = 1e9;
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
     for (int f = 0; f < kFrames; ++f) poser.apply(weights[f]);
-    morph_seconds =
-        std::min(morph_seconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    morph_seconds = std::min(morph_seconds,
+                             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     benchmark::DoNotOptimize(poser.positions(0).data());
   }
   std::size_t deltas = 0;
