@@ -34,3 +34,6 @@ mien_test(face_capture_cli_test face SOURCES cli_capture_test.cpp LIBS mien::fac
 if(TARGET face_capture_cli_test)
   add_dependencies(face_capture_cli_test mien)
 endif()
+# Morph-target faces: the poser, glTF morph targets in (a tiny head built in the test) and out.
+mien_test(face_morph_test face SOURCES morph_face_test.cpp ../support/allocation_counter.cpp LIBS mien::face_offline)
+mien_benchmark(face_morph_bench face SOURCES morph_bench.cpp LIBS mien::face_offline)
