@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
 #include <glm/gtc/type_ptr.hpp>
 
 #include "config/error.h"
+#include "render/face_shaders.h"
 
 namespace mien::render {
 namespace {
@@ -43,168 +45,17 @@ int materialOf(face::PartRole role) {
   return kOther;
 }
 
-// The studio light, shared by the vertex and fragment stages (prepended to both).
-// Three-point studio light in linear RGB, gamma-encoded at the end (2.0, see encode()).
-// Skin gets wrapped diffuse (a cheap stand-in for subsurface scattering: light bleeds past the
-// terminator, reddest there); eyes and teeth get a tight wet highlight.
-constexpr const char* kLighting = R"(
-uniform vec3 u_camera;
-const vec3 kKeyDir = normalize(vec3(-0.45, 0.55, 0.75));
-const vec3 kKeyColour = vec3(1.00, 0.97, 0.92) * 1.05;
-const vec3 kFillDir = normalize(vec3(0.65, 0.10, 0.70));
-const vec3 kFillColour = vec3(0.80, 0.86, 1.00) * 0.38;
-const vec3 kRimDir = normalize(vec3(0.20, 0.60, -0.80));
-const vec3 kRimColour = vec3(1.0) * 0.35;
-const vec3 kSky = vec3(0.32, 0.34, 0.38);
-const vec3 kGround = vec3(0.16, 0.14, 0.13);
+// The shaders are render/shaders/ (face_shaders.h holds their text): lighting.glsl, then face.vert
+// or face.frag, behind the version line and MATERIAL. One program per material: llvmpipe runs both
+// sides of a branch under a mask, so a single shader with a material switch would cost every pixel
+// the eye's iris maths. kShadowPass is the key light's depth pass.
+constexpr int kShadowPass = 8;
+constexpr int kMaterialCount = 9;
+constexpr const char* kMaterialNames[kMaterialCount] = {
+    "skin", "eye", "teeth", "tongue", "cavity", "other", "painted eye", "per-pixel skin", "shadow"};
 
-vec3 diffuse(vec3 dir, vec3 colour, vec3 albedo, vec3 n, float wrap) {
-  float ndl = dot(n, dir);
-  float lit = max((ndl + wrap) / (1.0 + wrap), 0.0);
-  // Scattered light near the terminator is redder in skin.
-  vec3 tint = mix(vec3(1.0), vec3(1.0, 0.55, 0.45), wrap * (1.0 - clamp(ndl * 2.0, 0.0, 1.0)) * 0.8);
-  return colour * albedo * lit * tint;
-}
-
-// Ambient (sky/ground hemisphere) and the three diffuse lights.
-vec3 diffuseLight(vec3 albedo, vec3 n, float wrap) {
-  return mix(kGround, kSky, 0.5 + 0.5 * n.y) * albedo + diffuse(kKeyDir, kKeyColour, albedo, n, wrap) +
-         diffuse(kFillDir, kFillColour, albedo, n, wrap) + diffuse(kRimDir, kRimColour, albedo, n, wrap);
-}
-
-// Only the key light makes a highlight: the fill and rim are broad sources (and a pow per light
-// per pixel is what llvmpipe pays most for). `h` is the key light's half vector.
-vec3 keyHighlight(vec3 n, vec3 h, float specular, float shininess) {
-  return kKeyColour * (pow(max(dot(n, h), 0.0), shininess) * specular * step(0.0, dot(n, kKeyDir)));
-}
-
-vec3 shade(vec3 albedo, vec3 n, vec3 v, float wrap, float specular, float shininess) {
-  return diffuseLight(albedo, n, wrap) + keyHighlight(n, normalize(kKeyDir + v), specular, shininess);
-}
-)";
-
-// Skin (MATERIAL 0) is lit per vertex, Gouraud style: the default head has 23k vertices for ~90k
-// skin pixels at 512x512 and its lighting varies far more slowly than the vertex spacing, so the
-// fragment shader only interpolates and gamma-encodes, which costs llvmpipe much less CPU per frame
-// than per-pixel lighting (MATERIAL 7 = Look::per_pixel_skin). render_bench BM_HeadlessFrame times
-// both and reports their mean difference as its quality figure (docs/performance.md).
-// Varyings cost llvmpipe per triangle and per pixel: only the procedural eye gets the eye frame.
-constexpr const char* kVertexShader = R"(
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec3 a_eye_local;
-layout(location = 3) in vec3 a_colour;
-uniform mat4 u_view_projection;
-#if MATERIAL != 0
-out vec3 v_normal;
-#endif
-#if MATERIAL == 0
-out vec3 v_lit;
-#else
-out vec3 v_position;
-out vec3 v_colour;
-#endif
-#if MATERIAL == 1 || MATERIAL == 6
-out vec3 v_eye_local;
-#endif
-void main() {
-#if MATERIAL == 0
-  vec3 n = normalize(a_normal);
-  v_lit = diffuseLight(a_colour, n, 0.45) + keyHighlight(n, normalize(kKeyDir + normalize(u_camera - a_position)), 0.12, 18.0);
-#else
-  v_normal = a_normal;
-  v_position = a_position;
-  v_colour = a_colour;
-#endif
-#if MATERIAL == 1 || MATERIAL == 6
-  v_eye_local = a_eye_local;
-#endif
-  gl_Position = u_view_projection * vec4(a_position, 1.0);
-}
-)";
-
-// One program per material (MATERIAL is defined in front of this text): llvmpipe runs both sides
-// of a branch under a mask, so a single shader with a material switch costs every pixel the eye's
-// iris maths.
-//
-// Pupils (MATERIAL 1 and 6) follow FAPs 29/30 (dilate_l/r_pupil, IRISD): u_pupil is the pupil's
-// radius now and u_pupil_rest its neutral radius, both in the eye frame's units (sine of the
-// angle from the eye's axis). A procedural eye draws its pupil at u_pupil; a painted eye keeps
-// its paint and only the ring between the two radii changes: dark when the pupil dilates, the
-// iris colour u_iris when it constricts (nothing changes at u_pupil == u_pupil_rest).
-constexpr const char* kFragmentShader = R"(
-#if MATERIAL == 0
-in vec3 v_lit;
-#else
-in vec3 v_normal;
-in vec3 v_position;
-in vec3 v_colour;
-#endif
-#if MATERIAL == 1 || MATERIAL == 6
-in vec3 v_eye_local;
-#endif
-uniform vec3 u_iris;
-uniform vec3 u_cavity;
-uniform float u_lip_z;
-uniform float u_mouth_depth;
-uniform float u_pupil;
-uniform float u_pupil_rest;
-out vec4 o_colour;
-
-// Gamma 2.0 (sqrt) rather than sRGB's ~2.2: pow() is what llvmpipe pays most for per pixel
-// (docs/performance.md), and the colours are chosen under this curve.
-vec4 encode(vec3 colour) { return vec4(sqrt(max(colour, vec3(0.0))), 1.0); }
-
-const vec3 kPupilColour = vec3(0.012);
-
-void main() {
-#if MATERIAL == 0
-  o_colour = encode(v_lit);
-#else
-  vec3 n = normalize(v_normal);
-  vec3 v = normalize(u_camera - v_position);
-  vec3 albedo = v_colour;
-#if MATERIAL == 4
-  // Inner mouth: nearly black, with a faint red sheen so it reads as flesh in shadow.
-  o_colour = encode(u_cavity * (0.5 + 0.5 * abs(dot(n, v))));
-#elif MATERIAL == 1 || MATERIAL == 6
-  float r = length(v_eye_local.xy);
-  float front = step(0.0, v_eye_local.z);
-  float aa = fwidth(r) * 1.5 + 1e-4;
-  float pupil = front * (1.0 - smoothstep(u_pupil - aa, u_pupil + aa, r));
-#if MATERIAL == 1
-  // Iris and pupil around the eye's axis (v_eye_local.z); fibres vary with the angle about it.
-  float iris = front * (1.0 - smoothstep(0.48 - aa, 0.48 + aa, r));
-  float angle = atan(v_eye_local.y, v_eye_local.x);
-  float fibres = 0.75 + 0.25 * sin(angle * 37.0) * sin(angle * 11.0 + r * 40.0);
-  float limbus = smoothstep(0.30, 0.48, r);
-  vec3 iris_colour = u_iris * fibres * mix(1.25, 0.45, limbus);
-  albedo = mix(albedo, iris_colour, iris);
-  albedo = mix(albedo, kPupilColour, pupil);
-#else
-  float rest = front * (1.0 - smoothstep(u_pupil_rest - aa, u_pupil_rest + aa, r));
-  albedo = mix(albedo, kPupilColour, max(pupil - rest, 0.0));
-  albedo = mix(albedo, u_iris, max(rest - pupil, 0.0));
-#endif
-  o_colour = encode(shade(albedo, gl_FrontFacing ? n : -n, v, 0.1, 0.9, 90.0));
-#elif MATERIAL == 2 || MATERIAL == 3
-  // Teeth and tongue sit in the shadow of the lips: darker the deeper behind them.
-  float depth = clamp((u_lip_z - v_position.z) / u_mouth_depth, 0.0, 1.0);
-  float occlusion = mix(0.85, 0.22, depth);
-  o_colour = encode(shade(albedo, gl_FrontFacing ? n : -n, v, 0.2, MATERIAL == 2 ? 0.35 : 0.25,
-                          MATERIAL == 2 ? 40.0 : 20.0) * occlusion);
-#elif MATERIAL == 7
-  o_colour = encode(shade(albedo, n, v, 0.45, 0.12, 18.0));
-#else
-  o_colour = encode(shade(albedo, gl_FrontFacing ? n : -n, v, 0.15, 0.06, 12.0));
-#endif
-#endif
-}
-)";
-
-constexpr int kMaterialCount = 8;
-constexpr const char* kMaterialNames[kMaterialCount] = {"skin",   "eye",   "teeth",       "tongue",
-                                                        "cavity", "other", "painted eye", "per-pixel skin"};
+// The key light's shadow map: square, its texels over the model's bounding sphere (see the header).
+constexpr int kShadowMapSize = 512;
 
 void validateMesh(const face::FaceModel& model, std::size_t index) {
   const face::SubMesh& mesh = model.meshes[index];
@@ -351,14 +202,16 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
   for (std::size_t i = 0; i < model.meshes.size(); ++i) validateMesh(model, i);
   for (int material = 0; material < kMaterialCount; ++material) {
     const std::string prelude = "#version 330 core\n#define MATERIAL " + std::to_string(material) + "\n";
-    Program program(std::string("face ") + kMaterialNames[material], prelude + kLighting + kVertexShader,
-                    prelude + kLighting + kFragmentShader);
+    Program program(std::string("face ") + kMaterialNames[material],
+                    prelude + shaders::lighting_glsl + shaders::face_vert,
+                    prelude + shaders::lighting_glsl + shaders::face_frag);
     // Each variant keeps only the uniforms it uses; GL ignores location -1.
     const GLuint id = program.id();
-    const Uniforms uniforms{program.uniform("u_view_projection"), program.uniform("u_camera"),
-                            glGetUniformLocation(id, "u_iris"),   glGetUniformLocation(id, "u_cavity"),
-                            glGetUniformLocation(id, "u_lip_z"),  glGetUniformLocation(id, "u_mouth_depth"),
-                            glGetUniformLocation(id, "u_pupil"),  glGetUniformLocation(id, "u_pupil_rest")};
+    const auto at = [id](const char* name) { return glGetUniformLocation(id, name); };
+    const Uniforms uniforms{at("u_view_projection"), at("u_camera"),       at("u_iris"),
+                            at("u_cavity"),          at("u_mouth"),        at("u_mouth_depth"),
+                            at("u_pupil"),           at("u_pupil_rest"),   at("u_shadow_sphere"),
+                            at("u_shadow_map"),      at("u_shadow_texel"), at("u_shadow_offset")};
     programs_.push_back({std::move(program), uniforms});
   }
   default_camera_ = frameFace(model, 1.0f);
@@ -428,10 +281,10 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
     const float mouth_width = std::abs(corner_left->x - corner_right->x);
     glm::vec3 mouth = 0.5f * (*corner_left + *corner_right);
     const auto upper = model.fdpPosition({8, 1}), lower = model.fdpPosition({8, 2});
-    lip_z_ = mouth.z;
-    if (upper && lower) lip_z_ = std::max(upper->z, lower->z);
+    if (upper && lower) mouth.z = std::max(upper->z, lower->z);
+    mouth_ = mouth;
     mouth_depth_ = std::max(0.6f * mouth_width, 1e-4f);
-    const glm::vec3 centre(mouth.x, mouth.y - 0.1f * mouth_width, lip_z_ - 0.5f * mouth_width);
+    const glm::vec3 centre(mouth.x, mouth.y - 0.1f * mouth_width, mouth.z - 0.5f * mouth_width);
     std::vector<glm::vec3> positions, normals;
     std::vector<glm::uvec3> triangles;
     makeBowl(centre, glm::vec3(0.4f, 0.4f, 0.5f) * mouth_width, positions, normals, triangles);
@@ -440,6 +293,65 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
     bowl_rest_normals_ = bowl_normals_ = normals;
   }
   glBindVertexArray(0);
+
+  // The shadow map covers the bounding sphere of every part at rest, with a margin of 2 %.
+  glm::vec3 low(std::numeric_limits<float>::max()), high(std::numeric_limits<float>::lowest());
+  for (const face::SubMesh& mesh : model.meshes)
+    for (const glm::vec3& p : mesh.positions) {
+      low = glm::min(low, p);
+      high = glm::max(high, p);
+    }
+  if (low.x <= high.x) {
+    const float radius = std::max(0.5f * glm::length(high - low) * 1.02f, 1e-6f);
+    shadow_sphere_ = glm::vec4(0.5f * (low + high), radius);
+  }
+  // Three texels out along the normal: no surface shadows itself at grazing light.
+  shadow_offset_ = 3.0f * 2.0f * shadow_sphere_.w / kShadowMapSize;
+  glBindTexture(GL_TEXTURE_2D, shadow_depth_.id());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, kShadowMapSize, kShadowMapSize, 0, GL_DEPTH_COMPONENT,
+               GL_UNSIGNED_INT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  GLint previous = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
+  glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo_.id());
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow_depth_.id(), 0);
+  glDrawBuffer(GL_NONE);
+  glReadBuffer(GL_NONE);
+  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE) {
+    glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(previous));
+    throw RuntimeError(errorText("render::FaceRenderer", "shadow map framebuffer", "GL_FRAMEBUFFER_COMPLETE",
+                                 std::to_string(status)));
+  }
+  // The key light's depth pass, once, of the rest pose: every part but the mouth bowl (which only
+  // darkens what is behind the lips), two-sided, offset back by its slope so that lit surfaces do
+  // not shadow themselves.
+  GLint previous_viewport[4] = {0, 0, 0, 0};
+  glGetIntegerv(GL_VIEWPORT, previous_viewport);
+  glViewport(0, 0, kShadowMapSize, kShadowMapSize);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.5f, 2.0f);
+  const MaterialProgram& shadow = programs_[kShadowPass];
+  glUseProgram(shadow.program.id());
+  glUniform4fv(shadow.uniforms.shadow_sphere, 1, glm::value_ptr(shadow_sphere_));
+  for (const GpuMesh& mesh : meshes_) {
+    glBindVertexArray(mesh.vao.id());
+    glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
+  }
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glBindVertexArray(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(previous));
+  glViewport(previous_viewport[0], previous_viewport[1], previous_viewport[2], previous_viewport[3]);
   checkGl("FaceRenderer");
 }
 
@@ -468,6 +380,11 @@ FaceRenderer::GpuMesh FaceRenderer::makeMesh(std::span<const glm::vec3> position
   };
   attribute(mesh.positions, 0, positions);
   attribute(mesh.normals, 1, normals);
+  glBindBuffer(GL_ARRAY_BUFFER, mesh.rest.id());
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(positions.size_bytes()), positions.data(),
+               GL_STATIC_DRAW);
+  glEnableVertexAttribArray(4);
+  glVertexAttribPointer(4, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
   if (!eye_local.empty()) {
     attribute(mesh.eye_local, 2, eye_local);
   } else {
@@ -544,9 +461,12 @@ void FaceRenderer::draw(const Camera& camera, glm::ivec2 viewport) const {
   glDepthFunc(GL_LESS);
   glCullFace(GL_BACK);
   glFrontFace(GL_CCW);
-  const glm::vec3 background = glm::sqrt(look_.background);  // the shaders' gamma 2.0
+
+  const glm::vec3 background = srgbEncode(look_.background);
   glClearColor(background.r, background.g, background.b, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, shadow_depth_.id());
 
   const float aspect =
       viewport.y > 0 ? static_cast<float>(viewport.x) / static_cast<float>(viewport.y) : 1.0f;
@@ -562,8 +482,12 @@ void FaceRenderer::draw(const Camera& camera, glm::ivec2 viewport) const {
       glUniform3fv(u.camera, 1, glm::value_ptr(camera.eye));
       glUniform3fv(u.iris, 1, glm::value_ptr(look_.iris));
       glUniform3fv(u.cavity, 1, glm::value_ptr(look_.cavity));
-      glUniform1f(u.lip_z, lip_z_);
+      glUniform3fv(u.mouth, 1, glm::value_ptr(mouth_));
       glUniform1f(u.mouth_depth, mouth_depth_);
+      glUniform4fv(u.shadow_sphere, 1, glm::value_ptr(shadow_sphere_));
+      glUniform1i(u.shadow_map, 0);
+      glUniform1f(u.shadow_texel, 1.0f / kShadowMapSize);
+      glUniform1f(u.shadow_offset, shadow_offset_);
     }
     if (mesh.material == kEye || mesh.material == kPaintedEye) {
       const Uniforms& u = material.uniforms;
@@ -582,6 +506,16 @@ void FaceRenderer::draw(const Camera& camera, glm::ivec2 viewport) const {
   for (const GpuMesh& mesh : meshes_) drawMesh(mesh);
   for (const GpuMesh& mesh : extra_meshes_) drawMesh(mesh);
   glBindVertexArray(0);
+  glBindTexture(GL_TEXTURE_2D, 0);
+}
+
+glm::vec3 srgbEncode(glm::vec3 linear) {
+  glm::vec3 out;
+  for (int c = 0; c < 3; ++c) {
+    const float v = std::clamp(linear[c], 0.0f, 1.0f);
+    out[c] = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+  }
+  return out;
 }
 
 }  // namespace mien::render

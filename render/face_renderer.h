@@ -1,14 +1,19 @@
-// Draws a face::FaceModel with OpenGL 3.3 core: smooth-shaded skin, eyes with iris and pupil,
-// teeth and tongue darkened inside the mouth, and a dark mouth cavity behind the lips, under a
-// neutral three-point studio light. Skin is lit per vertex (Look::per_pixel_skin for per pixel),
-// the other parts per pixel; the pupils follow FAPs 29/30 (setPupilDilation()).
+// Draws a face::FaceModel with OpenGL 3.3 core under a portrait studio light: skin with a wrapped
+// (subsurface-style) diffuse and a two-lobe specular under Fresnel, eyes with iris, pupil and a
+// corneal highlight, teeth, tongue and the mouth's inside darkened behind the lips, a dark mouth
+// cavity, and a soft shadow of the key light (a 512x512 shadow map of the rest pose, made once
+// at construction, percentage-closer filtered per pixel). Linear light, sRGB-encoded output. The GLSL is
+// render/shaders/ (the browser's renderer, web/mien-renderer.js, runs the same files); skin is lit per vertex
+// (Look::per_pixel_skin for per pixel), the other parts per pixel; the pupils follow FAPs 29/30
+// (setPupilDilation()).
 //
 // The GPU buffers are allocated once, at construction, with each sub-mesh's vertex count. Each
 // frame the caller uploads deformed positions and normals (e.g. face::FaceDeformer's spans) with
-// upload(); draw() then renders into the bound framebuffer. Neither allocates nor throws.
+// upload(); draw() then renders the shadow map and the face into the bound framebuffer. Neither
+// allocates nor throws.
 //
-// Materials follow PartRole (face/face_model.h); SubMesh::colors (per vertex) or else
-// SubMesh::base_color gives the albedo (linear RGB).
+// Materials follow PartRole (face/face_model.h); SubMesh::colors (per vertex: albedo with any baked
+// ambient occlusion multiplied in) or else SubMesh::base_color gives the albedo (linear RGB).
 // Eyes without vertex colours: the iris and pupil are drawn procedurally on the eyeball, around the axis from
 // the eyeball's centre through its pupil feature point (3.5 / 3.6; +z without one), so any sphere-like eye
 // mesh works. Radii are fractions of the eyeball radius: iris 0.48, pupil 0.2 (a 24 mm eyeball with a 12 mm
@@ -16,6 +21,13 @@
 // (an open-fronted half-ellipsoid sized from MW, two-sided) is placed behind the lips so that an open mouth
 // never shows the background, the far side of the head or of a mask-like mesh. Back faces of the skin, the
 // eyes and every closed, outward-wound part are culled (counter-clockwise is the front).
+//
+// The shadow is baked to the rest pose: each point looks itself up by its rest position, so a
+// shadow moves with the skin it falls on (the nose's shadow stays on the same cheek as the face
+// speaks) instead of following the light as the face deforms or the head turns. That trade keeps
+// the frame at its budget on llvmpipe: a depth pass of the posed head every frame costs about as
+// much CPU again as the whole frame (docs/rendering.md). The map covers the bounding sphere of
+// every part at rest.
 #pragma once
 
 #include <cstdint>
@@ -38,6 +50,9 @@ struct Look {
   // pixel: the reference the fast path is measured against (render_bench), or for coarse meshes.
   bool per_pixel_skin = false;
 };
+
+// sRGB's encoding (IEC 61966-2-1) of a linear colour, clamped to 0..1: what the shaders' srgb() does.
+glm::vec3 srgbEncode(glm::vec3 linear);
 
 class FaceRenderer {
  public:
@@ -81,7 +96,7 @@ class FaceRenderer {
  private:
   struct GpuMesh {
     VertexArray vao;
-    Buffer positions, normals, eye_local, colours, indices;
+    Buffer positions, normals, rest, eye_local, colours, indices;  // rest: the rest pose, for the shadow
     std::size_t vertices = 0;
     GLsizei index_count = 0;
     int material = 0;
@@ -97,13 +112,14 @@ class FaceRenderer {
                    std::span<const glm::vec3> colours, int material, glm::vec3 colour, bool dynamic);
 
   struct Uniforms {
-    GLint view_projection, camera, iris, cavity, lip_z, mouth_depth, pupil, pupil_rest;
+    GLint view_projection, camera, iris, cavity, mouth, mouth_depth, pupil, pupil_rest, shadow_sphere,
+        shadow_map, shadow_texel, shadow_offset;
   };
   struct MaterialProgram {
     Program program;
     Uniforms uniforms;
   };
-  std::vector<MaterialProgram> programs_;  // indexed by material: skin, eye, teeth, tongue, cavity, other
+  std::vector<MaterialProgram> programs_;  // by material (face_renderer.cpp's Material), then the shadow pass
   std::vector<GpuMesh> meshes_;            // one per model sub-mesh, same order
   std::vector<GpuMesh> extra_meshes_;      // the mouth cavity
   std::vector<glm::vec3> bowl_rest_positions_, bowl_rest_normals_;  // its unturned shape
@@ -111,7 +127,15 @@ class FaceRenderer {
   glm::mat3 bowl_rotation_{1.0f};
   Camera default_camera_;
   Look look_;
-  float lip_z_ = 0.0f, mouth_depth_ = 1.0f;  // model units: where the inner-mouth shadow starts, its depth
+  // Model units: the lips' front midpoint, where the inner-mouth shadow starts, and its depth (0: no mouth).
+  glm::vec3 mouth_{0.0f};
+  float mouth_depth_ = 0.0f;
+  // The key light's shadow map (a depth texture), what it covers (centre, radius; model units) and the
+  // normal offset of its lookups (model units).
+  Texture shadow_depth_;
+  Framebuffer shadow_fbo_;
+  glm::vec4 shadow_sphere_{0.0f, 0.0f, 0.0f, 1.0f};
+  float shadow_offset_ = 0.0f;
 };
 
 }  // namespace mien::render

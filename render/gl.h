@@ -41,20 +41,43 @@ class GlName {
 };
 
 namespace detail {
-inline void createBuffer(GLuint* id) { glGenBuffers(1, id); }
-inline void deleteBuffer(GLuint id) { glDeleteBuffers(1, &id); }
-inline void createVertexArray(GLuint* id) { glGenVertexArrays(1, id); }
-inline void deleteVertexArray(GLuint id) { glDeleteVertexArrays(1, &id); }
-inline void createFramebuffer(GLuint* id) { glGenFramebuffers(1, id); }
-inline void deleteFramebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
-inline void createRenderbuffer(GLuint* id) { glGenRenderbuffers(1, id); }
-inline void deleteRenderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
+inline void createBuffer(GLuint* id) {
+  glGenBuffers(1, id);
+}
+inline void deleteBuffer(GLuint id) {
+  glDeleteBuffers(1, &id);
+}
+inline void createVertexArray(GLuint* id) {
+  glGenVertexArrays(1, id);
+}
+inline void deleteVertexArray(GLuint id) {
+  glDeleteVertexArrays(1, &id);
+}
+inline void createFramebuffer(GLuint* id) {
+  glGenFramebuffers(1, id);
+}
+inline void deleteFramebuffer(GLuint id) {
+  glDeleteFramebuffers(1, &id);
+}
+inline void createRenderbuffer(GLuint* id) {
+  glGenRenderbuffers(1, id);
+}
+inline void deleteRenderbuffer(GLuint id) {
+  glDeleteRenderbuffers(1, &id);
+}
+inline void createTexture(GLuint* id) {
+  glGenTextures(1, id);
+}
+inline void deleteTexture(GLuint id) {
+  glDeleteTextures(1, &id);
+}
 }  // namespace detail
 
 using Buffer = GlName<detail::createBuffer, detail::deleteBuffer>;
 using VertexArray = GlName<detail::createVertexArray, detail::deleteVertexArray>;
 using Framebuffer = GlName<detail::createFramebuffer, detail::deleteFramebuffer>;
 using Renderbuffer = GlName<detail::createRenderbuffer, detail::deleteRenderbuffer>;
+using Texture = GlName<detail::createTexture, detail::deleteTexture>;
 
 // A linked GLSL program, move-only.
 class Program {
@@ -83,8 +106,9 @@ void checkGl(std::string_view where);
 // Tunes glibc's malloc for llvmpipe, once per process: llvmpipe's draw module mallocs and frees
 // vertex buffers of a few hundred KB on every draw call, and with glibc's defaults each becomes an
 // mmap/munmap pair or a heap trim whose page faults cost more main-thread CPU than the frame's
-// drawing (docs/performance.md). Raising the mmap and trim thresholds keeps that memory in the heap. Also sets LP_NUM_THREADS, unless the user has,
-// to twice the cores (see gl.cpp). Called by both contexts before Mesa starts.
+// drawing (docs/performance.md). Raising the mmap and trim thresholds keeps that memory in the heap. Also
+// sets LP_NUM_THREADS, unless the user has, to twice the cores (see gl.cpp). Called by both contexts before
+// Mesa starts.
 void tuneAllocatorForSoftwareGl();
 
 // "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6" for the current context.

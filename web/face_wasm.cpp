@@ -118,6 +118,33 @@ MIEN_EXPORT void mien_face_set_fold_guard(MienFace* face, int on) {
 MIEN_EXPORT int mien_face_fold_rounds(const MienFace* face) {
   return face->deformer->lastFoldGuard().rounds;
 }
+MIEN_EXPORT int mien_face_fdp(const MienFace* face, int group, int index, float* out) {
+  if (group < 0 || group > 255 || index < 0 || index > 255) return 0;
+  const auto position =
+      face->model.fdpPosition({static_cast<std::uint8_t>(group), static_cast<std::uint8_t>(index)});
+  if (!position) return 0;
+  out[0] = position->x;
+  out[1] = position->y;
+  out[2] = position->z;
+  return 1;
+}
+MIEN_EXPORT void mien_face_fapu(const MienFace* face, float* out) {
+  const face::Fapu& fapu = face->deformer->fapu();
+  out[0] = fapu.irisd;
+  out[1] = fapu.es;
+  out[2] = fapu.ens;
+  out[3] = fapu.mns;
+  out[4] = fapu.mw;
+}
+MIEN_EXPORT void mien_face_head_pose(const MienFace* face, float* out) {
+  const glm::mat3& rotation = face->deformer->headRotation();
+  for (int column = 0; column < 3; ++column)
+    for (int row = 0; row < 3; ++row) out[3 * column + row] = rotation[column][row];
+  const glm::vec3 pivot = face->deformer->neckPivot();
+  out[9] = pivot.x;
+  out[10] = pivot.y;
+  out[11] = pivot.z;
+}
 
 MIEN_EXPORT MienFapDecoder* mien_fap_decoder_create() {
   return new MienFapDecoder;

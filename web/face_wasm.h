@@ -61,6 +61,15 @@ void mien_face_apply_frame(MienFace* face, const MienFapDecoder* decoder);
 void mien_face_set_fold_guard(MienFace* face, int on);
 // The last apply's fold-guard rounds (0 = nothing folded).
 int mien_face_fold_rounds(const MienFace* face);
+// Feature point `group`.`index` of the rest pose (model units) into out[0..2]: 1, or 0 (out
+// untouched) when the model lacks it. For the renderer's framing and eye and mouth geometry.
+int mien_face_fdp(const MienFace* face, int group, int index, float* out);
+// The last apply's head turn, p' = pivot + R (p - pivot) (face::FaceDeformer::headRotation() and
+// neckPivot()): R column-major into out[0..8], the pivot into out[9..11].
+void mien_face_head_pose(const MienFace* face, float* out);
+// The FAPU the deformer animates with (face::modelFapu), model units per unit: IRISD, ES, ENS, MNS,
+// MW into out[0..4].
+void mien_face_fapu(const MienFace* face, float* out);
 
 // A decoder of the compact FAP stream (agent/fap_stream.h, agent/docs/fap-stream.md).
 MienFapDecoder* mien_fap_decoder_create();

@@ -90,6 +90,8 @@ export class MienFace {
       });
     }
     this.fapView = new View(wasm, Float32Array, wasm._mien_face_faps(handle), kFapCount);
+    this.scratch = wasm._malloc(12 * 4);  // fdp() and headPose() write here
+    this.scratchView = new View(wasm, Float32Array, this.scratch, 12);
   }
 
   // The 68 FAP values the next apply() uses: index k-1 = FAP k, FAPU (AU for angles).
@@ -103,10 +105,29 @@ export class MienFace {
   applyFrame(decoder) { this.wasm._mien_face_apply_frame(this.handle, decoder.handle); }
   setFoldGuard(on) { this.wasm._mien_face_set_fold_guard(this.handle, on ? 1 : 0); }
   get foldRounds() { return this.wasm._mien_face_fold_rounds(this.handle); }
+  // Feature point group.index of the rest pose as [x, y, z] (model units), or null when absent.
+  fdp(group, index) {
+    if (!this.wasm._mien_face_fdp(this.handle, group, index, this.scratch)) return null;
+    return Array.from(this.scratchView.get().subarray(0, 3));
+  }
+  // The FAPU (model units per unit) the deformer animates with: {irisd, es, ens, mns, mw}.
+  fapu() {
+    this.wasm._mien_face_fapu(this.handle, this.scratch);
+    const [irisd, es, ens, mns, mw] = this.scratchView.get();
+    return { irisd, es, ens, mns, mw };
+  }
+  // The last apply's head turn: {rotation (9 numbers, column-major), pivot [x, y, z]}; p' = pivot +
+  // rotation (p - pivot). Writes into a buffer made once (no allocation but the returned arrays).
+  headPose() {
+    this.wasm._mien_face_head_pose(this.handle, this.scratch);
+    const out = this.scratchView.get();
+    return { rotation: out.subarray(0, 9), pivot: out.subarray(9, 12) };
+  }
   // Posed positions and unit normals of sub-mesh m: views, 3 floats per vertex.
   positions(m) { return this.meshes[m].positions.get(); }
   normals(m) { return this.meshes[m].normals.get(); }
   destroy() {
+    this.wasm._free(this.scratch);
     this.wasm._mien_face_destroy(this.handle);
     this.handle = 0;
   }

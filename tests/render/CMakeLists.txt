@@ -5,6 +5,7 @@
 # alloc/dealloc pairing check is off for that reason, not for mien's code.
 mien_test(render_test render SOURCES render_test.cpp ../support/allocation_counter.cpp LIBS mien::render mien::face_offline)
 if(TARGET render_test)
+  target_compile_definitions(render_test PRIVATE MIEN_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
   set_tests_properties(render_test PROPERTIES ENVIRONMENT "${mien_test_environment};ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0")
 endif()
 mien_test(render_video_test render SOURCES video_test.cpp LIBS mien::render)

@@ -8,6 +8,10 @@
 //     of the last frame against the same pose with per-pixel skin lighting (Look::per_pixel_skin).
 //     fps is wall time and suffers when other jobs share the 2 cores; cpu_ms (all threads) and
 //     main_ms (the serial part) do not.
+//   BM_HeadlessFrameIct/<samples>: the same frame of the ICT-FaceKit neutral head (26,719 vertices,
+//     shared data: ict-facekit/generic_neutral_mesh.obj), its rest pose uploaded every frame (no
+//     deformer: the renderer's cost on a scanned head's vertex count). Goal: >= 150 fps. Same
+//     baseline and fps, cpu_ms and main_ms figures; quality figure: the face's share of the image.
 //   BM_UtteranceToMp4/<fps>: 10 s of sound and a moving jaw to an H.264 + AAC MP4, wall time.
 //     Goal: <= 4 s. Baseline in the same run: ffmpeg encoding the same number of blank frames with the
 //     same WAV. Quality figure: mean |decoded - rendered| of one frame, in 8-bit levels.
@@ -29,15 +33,17 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "face/offline/default_head.h"
-#include "face/offline/influence_builder.h"
 #include "face/deformer.h"
+#include "face/offline/default_head.h"
+#include "face/offline/face_loader.h"
+#include "face/offline/influence_builder.h"
 #include "render/face_renderer.h"
 #include "render/gl_context.h"
 #include "render/image.h"
 #include "render/offscreen.h"
 #include "render/video.h"
 #include "tests/render/video_support.h"
+#include "tests/support/shared_data.h"
 
 namespace {
 
@@ -159,6 +165,60 @@ BENCHMARK(BM_HeadlessFrame)
     ->Args({4, 0})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
+
+void BM_HeadlessFrameIct(benchmark::State& state) {
+  const auto obj = mien::test::sharedData("ict-facekit/generic_neutral_mesh.obj");
+  if (!obj) {
+    // Skipped without the shared data; under CI that fails the run (tests/support's main).
+    state.SkipWithError("MIEN_SHARED_DATA lacks ict-facekit/generic_neutral_mesh.obj");
+    return;
+  }
+  static const mien::face::FaceModel model = mien::face::offline::loadFaceModel(obj->string());
+  HeadlessContext context;
+  FaceRenderer renderer(model);
+  OffscreenTarget target(512, 512, static_cast<int>(state.range(0)));
+  std::vector<std::uint8_t> pixels(target.byteSize());
+  const Camera camera = renderer.defaultCamera();
+  std::size_t vertices = 0;
+  for (const auto& mesh : model.meshes) vertices += mesh.positions.size();
+  const auto frame = [&] {
+    for (std::size_t m = 0; m < model.meshes.size(); ++m)
+      renderer.upload(m, model.meshes[m].positions, model.meshes[m].normals);
+    target.bind();
+    renderer.draw(camera, {512, 512});
+    target.readRgba(pixels);
+  };
+  frame();  // shader JIT
+  const auto baseline_start = Clock::now();
+  constexpr int kBaselineFrames = 30;
+  for (int i = 0; i < kBaselineFrames; ++i) {
+    target.bind();
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    target.readRgba(pixels);
+  }
+  const double baseline =
+      std::chrono::duration<double>(Clock::now() - baseline_start).count() / kBaselineFrames;
+  const auto start = Clock::now();
+  const double cpu_start = processCpuSeconds();
+  const double thread_start = threadCpuSeconds();
+  for (auto _ : state) {
+    frame();
+    benchmark::DoNotOptimize(pixels.data());
+  }
+  const double per_frame = std::chrono::duration<double>(Clock::now() - start).count() / state.iterations();
+  const std::uint8_t background[3] = {pixels[0], pixels[1], pixels[2]};
+  const double face_share = coverage(pixels, background);
+  if (face_share < 0.2 || face_share > 0.9) state.SkipWithError("the face is not in the picture");
+  state.counters["fps"] = 1.0 / per_frame;
+  state.counters["cpu_ms"] = 1e3 * (processCpuSeconds() - cpu_start) / state.iterations();
+  state.counters["main_ms"] = 1e3 * (threadCpuSeconds() - thread_start) / state.iterations();
+  state.counters["face_share"] = face_share;
+  state.counters["vertices"] = static_cast<double>(vertices);
+  state.counters["triangles"] = static_cast<double>(renderer.triangleCount());
+  state.counters["x_clear_readback"] = per_frame / baseline;
+  state.counters["meets_150fps"] = per_frame <= 1.0 / 150.0 ? 1 : 0;
+}
+BENCHMARK(BM_HeadlessFrameIct)->ArgNames({"msaa"})->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 void BM_UtteranceToMp4(benchmark::State& state) {
   const double fps = static_cast<double>(state.range(0));

@@ -15,17 +15,17 @@
 #include <type_traits>
 
 #include "config/error.h"
+#include "face/deformer.h"
 #include "face/offline/default_head.h"
 #include "face/offline/influence_builder.h"
-#include "face/deformer.h"
 #include "render/camera.h"
 #include "render/face_renderer.h"
 #include "render/gl_context.h"
 #include "render/image.h"
 #include "render/offscreen.h"
 #include "render/video.h"
-#include "tests/support/allocation_counter.h"
 #include "tests/render/test_head.h"
+#include "tests/support/allocation_counter.h"
 #include "tests/support/shared_data.h"
 
 namespace {
@@ -282,9 +282,9 @@ TEST_F(RenderTest, MaterialsShowInThePixels) {
   const RgbaImage neutral = renderPose(model, {}, size);
   const RgbaImage open = renderPose(model, {.jaw = 1}, size);
   const Camera camera = frameFace(model, 1.0f);
-  // The backdrop is the Look's background, gamma-encoded (gamma 2.0).
+  // The backdrop is the Look's background, sRGB-encoded.
   const Look look;
-  const glm::vec3 backdrop = glm::round(glm::sqrt(look.background) * 255.0f);
+  const glm::vec3 backdrop = glm::round(srgbEncode(look.background) * 255.0f);
   EXPECT_EQ(pixelAt(neutral, {2, 2}), backdrop);
   // Pupils are near black; the iris beside them is blue; skin is warm (red > green > blue).
   for (const face::FdpId pupil : {face::FdpId{3, 5}, face::FdpId{3, 6}}) {
@@ -338,7 +338,8 @@ RgbaImage drawWithPupils(const face::FaceModel& model, FaceRenderer& renderer, f
 // FAPs 29/30 (dilate_l/r_pupil, IRISD): the pupil diameter grows by value * IRISD.
 // Closed, outward-wound parts are drawn with their back faces culled (llvmpipe then skips half of
 // their triangles), other parts two-sided: culling must change no pixel. An octahedron, once closed
-// and once with a stray triangle (off the picture) that keeps it from being closed, looks the same
+// and once with a stray triangle (inside it, hidden, and inside the bounds the shadow map covers)
+// that keeps it from being closed, looks the same
 // from every side, the right way out and inside out (which must not be culled: its far faces would
 // show); a lone triangle seen from behind still shows.
 TEST_F(RenderTest, CullingClosedPartsChangesNoPixel) {
@@ -360,7 +361,7 @@ TEST_F(RenderTest, CullingClosedPartsChangesNoPixel) {
     if (inside_out)
       for (glm::uvec3& t : triangles) std::swap(t.y, t.z);
     if (stray) {
-      positions.insert(positions.end(), {{50, 50, 50}, {51, 50, 50}, {50, 51, 50}});
+      positions.insert(positions.end(), {{0.0f, 0.0f, 0.0f}, {0.1f, 0.0f, 0.0f}, {0.0f, 0.1f, 0.0f}});
       triangles.push_back({6, 7, 8});
     }
     return part(positions, triangles);
@@ -471,7 +472,8 @@ TEST_F(RenderTest, TheMouthBowlTurnsWithTheHead) {
     const glm::ivec2 nose = project(camera, deformer.featurePoint({9, 3}), size);
     const glm::ivec2 chin = project(camera, deformer.featurePoint({2, 1}), size);
     glm::ivec2 low(size), high(0);
-    for (const face::FdpId id : {face::FdpId{8, 1}, face::FdpId{8, 2}, face::FdpId{8, 3}, face::FdpId{8, 4}}) {
+    for (const face::FdpId id :
+         {face::FdpId{8, 1}, face::FdpId{8, 2}, face::FdpId{8, 3}, face::FdpId{8, 4}}) {
       const glm::ivec2 at = project(camera, deformer.featurePoint(id), size);
       low = glm::min(low, at - 6);
       high = glm::max(high, at + 6);
@@ -564,8 +566,11 @@ TEST(GoldenSet, PosesAreDistinguishable) {
   }
 }
 
-// Golden images of the default head (face/offline) posed by the deformer: neutral, jaw open, joy,
-// a blink. Same tolerances and regeneration as the stand-in's.
+// Golden frames of the default head (issue 18 §4): neutral, joy, surprise, speech with the jaw open
+// and a blink, 512x512 with 4x MSAA, posed by the deformer, in tests/render/golden/. The same
+// tolerances as the stand-in's. Regenerate them (after a change of the look or of the default
+// head) with one command, docs/rendering.md:
+//   MIEN_UPDATE_GOLDEN=1 ctest --test-dir build/ci -R '^render_test$'
 struct DefaultHeadCase {
   const char* name;
   std::vector<std::pair<int, float>> faps;  // FAP number, value (FAPU)
@@ -589,21 +594,28 @@ class DefaultHeadGolden : public RenderTest, public ::testing::WithParamInterfac
 face::FaceModel* DefaultHeadGolden::model_ = nullptr;
 face::InfluenceTable* DefaultHeadGolden::table_ = nullptr;
 
+constexpr int kGoldenFrameSize = 512;
+
+std::filesystem::path goldenFrame(const std::string& name) {
+  return std::filesystem::path(MIEN_GOLDEN_DIR) / ("default_head_" + name + ".png");
+}
+
 TEST_P(DefaultHeadGolden, MatchesWithinTolerance) {
   face::FaceDeformer deformer(*model_, *table_);
   face::FapValues values{};
   for (const auto& [number, value] : GetParam().faps) values[static_cast<std::size_t>(number - 1)] = value;
   deformer.apply(values);
   FaceRenderer renderer(*model_);
-  ASSERT_TRUE(uploadPose(renderer, deformer));
-  OffscreenTarget target(256, 256, 4);
+  ASSERT_TRUE(uploadPose(renderer, deformer, values));
+  OffscreenTarget target(kGoldenFrameSize, kGoldenFrameSize, 4);
   target.bind();
-  renderer.draw(renderer.defaultCamera(), {256, 256});
+  renderer.draw(renderer.defaultCamera(), {kGoldenFrameSize, kGoldenFrameSize});
   const RgbaImage image = target.readImage();
   const std::string file = std::string("default_head_") + GetParam().name + ".png";
   writePng(outputDir() / file, image);
-  const auto golden = mien::test::testData("render/" + file);
+  const auto golden = goldenFrame(GetParam().name);
   if (const char* update = std::getenv("MIEN_UPDATE_GOLDEN"); update && std::string(update) == "1") {
+    std::filesystem::create_directories(golden.parent_path());
     writePng(golden, image);
     GTEST_SKIP() << "wrote " << golden;
   }
@@ -615,34 +627,45 @@ TEST_P(DefaultHeadGolden, MatchesWithinTolerance) {
 }
 
 // Values in FAPU: open_jaw 3 moves the chin down by MNS units (1024 MNS = the mouth-nose distance);
-// joy after EMFACS AU6+12 (expressions_fap.csv gives signs only: magnitudes chosen to read clearly);
-// close_t_*_eyelid 19, 20 lower the upper lids by IRISD units (1024 = the lid opening at the pupil).
-INSTANTIATE_TEST_SUITE_P(DefaultHead, DefaultHeadGolden,
-                         ::testing::Values(DefaultHeadCase{"neutral", {}},
-                                           DefaultHeadCase{"jaw_open", {{3, 900.0f}}},
-                                           DefaultHeadCase{"joy",
-                                                           {{6, 150.0f},
-                                                            {7, 150.0f},
-                                                            {53, 150.0f},
-                                                            {54, 150.0f},
-                                                            {12, 250.0f},
-                                                            {13, 250.0f},
-                                                            {59, 250.0f},
-                                                            {60, 250.0f},
-                                                            {41, 300.0f},
-                                                            {42, 300.0f},
-                                                            {21, 200.0f},
-                                                            {22, 200.0f},
-                                                            {3, 150.0f}}},
-                                           DefaultHeadCase{"blink", {{19, 1024.0f}, {20, 1024.0f}}}),
-                         [](const auto& test_info) { return std::string(test_info.param.name); });
+// joy after EMFACS AU6+12 and surprise after AU1+2+5+26 (expressions_fap.csv gives signs only:
+// magnitudes chosen to read clearly); speech is an open vowel, the jaw down and the upper lip up
+// (FAP 4 lower_t_midlip, negative raises it), the corners stretched; close_t_*_eyelid 19, 20 lower
+// the upper lids by IRISD units (1024 = the lid opening at the pupil).
+INSTANTIATE_TEST_SUITE_P(
+    DefaultHead, DefaultHeadGolden,
+    ::testing::Values(DefaultHeadCase{"neutral", {}},
+                      DefaultHeadCase{"joy",
+                                      {{6, 150.0f},
+                                       {7, 150.0f},
+                                       {53, 150.0f},
+                                       {54, 150.0f},
+                                       {12, 250.0f},
+                                       {13, 250.0f},
+                                       {59, 250.0f},
+                                       {60, 250.0f},
+                                       {41, 300.0f},
+                                       {42, 300.0f},
+                                       {21, 200.0f},
+                                       {22, 200.0f},
+                                       {3, 150.0f}}},
+                      DefaultHeadCase{"surprise",
+                                      {{31, 250.0f},
+                                       {32, 250.0f},
+                                       {33, 300.0f},
+                                       {34, 300.0f},
+                                       {35, 250.0f},
+                                       {36, 250.0f},
+                                       {19, -250.0f},
+                                       {20, -250.0f},
+                                       {3, 500.0f}}},
+                      DefaultHeadCase{"speech_jaw_open", {{3, 650.0f}, {4, -80.0f}, {6, 60.0f}, {7, 60.0f}}},
+                      DefaultHeadCase{"blink", {{19, 1024.0f}, {20, 1024.0f}}}),
+    [](const auto& test_info) { return std::string(test_info.param.name); });
 
 TEST(GoldenSet, DefaultHeadPosesAreDistinguishable) {
-  const auto load = [](const char* name) {
-    return readPng(mien::test::testData(std::string("render/default_head_") + name + ".png"));
-  };
+  const auto load = [](const char* name) { return readPng(goldenFrame(name)); };
   const RgbaImage neutral = load("neutral");
-  for (const char* name : {"jaw_open", "joy", "blink"}) {
+  for (const char* name : {"joy", "surprise", "speech_jaw_open", "blink"}) {
     const ImageDiff diff = compareImages(neutral, load(name), kGoldenPixelThreshold);
     EXPECT_GT(diff.fraction_over, 3 * kGoldenPixelFraction) << name;
   }
