@@ -24,8 +24,9 @@ target_link_libraries(mien_web_tool PRIVATE mien::face mien::face_offline)
 mien_test(web_face_mesh_test web SOURCES test/face_mesh_file_test.cpp face_mesh_file.cpp LIBS mien::face_offline)
 
 # The browser tests: web/test/face_parity.mjs (the wasm build, the wasm preset's build/wasm/web/,
-# against this build, in Node.js and headless Chromium) and web/test/serve_site.mjs (`mien serve
-# --web` and the demo page in Chromium). Registered when the tools are here; under
+# against this build, in Node.js and headless Chromium), web/test/serve_site.mjs (`mien serve
+# --web` and the demo page in Chromium) and web/test/render_parity.mjs (the page's renderer against
+# `mien render`, pixel by pixel). Registered when the tools are here; under
 # CI (the CI environment variable) a missing tool registers a test that fails and says which.
 if(MIEN_BUILD_TESTS)
   set(MIEN_WASM_DIR "${PROJECT_SOURCE_DIR}/build/wasm/web" CACHE PATH "The wasm preset's web/ output, for the web tests")
@@ -53,6 +54,11 @@ if(MIEN_BUILD_TESTS)
                      --tool $<TARGET_FILE:mien_web_tool> --wasm-dir ${MIEN_WASM_DIR}
                      --work ${CMAKE_CURRENT_BINARY_DIR}/serve_site --chromium ${MIEN_CHROMIUM})
     set_tests_properties(web_serve_site PROPERTIES LABELS web TIMEOUT 300 RUN_SERIAL ON)
+    add_test(NAME web_render_parity
+             COMMAND ${MIEN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test/render_parity.mjs --mien $<TARGET_FILE:mien>
+                     --tool $<TARGET_FILE:mien_web_tool> --wasm-dir ${MIEN_WASM_DIR}
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/render_parity --chromium ${MIEN_CHROMIUM})
+    set_tests_properties(web_render_parity PROPERTIES LABELS web TIMEOUT 300 RUN_SERIAL ON)
   elseif(DEFINED ENV{CI})
     string(JOIN ", " missing_text ${missing})
     add_test(NAME web_tools COMMAND sh -c "echo 'web tests: tools, expected node, chromium and puppeteer-core but got ${missing_text} missing' >&2; exit 1")

@@ -93,7 +93,8 @@ try {
     const shot = window.mien.head.view.snapshot();
     window.mien.rest = shot;
     let face = 0;
-    for (let i = 0; i < shot.pixels.length; i += 4) face += Math.abs(shot.pixels[i] - 23) + Math.abs(shot.pixels[i + 1] - 26) > 12;
+    const [r0, g0] = shot.pixels;  // a corner: the backdrop
+    for (let i = 0; i < shot.pixels.length; i += 4) face += Math.abs(shot.pixels[i] - r0) + Math.abs(shot.pixels[i + 1] - g0) > 12;
     return { width: shot.width, height: shot.height, coverage: face / (shot.width * shot.height) };
   });
   const speaking = await page.evaluate(async () => {
