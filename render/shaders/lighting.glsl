@@ -20,7 +20,7 @@ uniform highp sampler2DShadow u_shadow_map;
 uniform float u_shadow_texel;  // the shadow map's texel size in its 0..1 coordinates
 uniform float u_shadow_offset;
 
-const vec3 kKeyDir = normalize(vec3(-0.50, 0.60, 0.62));
+const vec3 kKeyDir = normalize(vec3(-0.42, 0.52, 0.74));
 const vec3 kKeyColour = vec3(1.00, 0.95, 0.88) * 1.55;
 const vec3 kFillDir = normalize(vec3(0.75, 0.05, 0.66));
 const vec3 kFillColour = vec3(0.78, 0.86, 1.00) * 0.32;
@@ -52,10 +52,13 @@ vec3 shadowCoordinates(vec3 position) {
   return 0.5 + 0.5 * vec3(dot(d, side), dot(d, up), -dot(d, kKeyDir));
 }
 
-// Where a point with unit normal `n` is looked up in the shadow map: moved out along its normal and
-// towards the light by two texels, so that no lit surface shadows itself (acne).
+// Where a point with unit normal `n` is looked up in the shadow map: moved out along its normal,
+// further the more it turns from the light (up to 2.5 times), and towards the light by two texels,
+// so that no surface shadows itself (acne) where the light grazes it.
 vec3 shadowLookup(vec3 position, vec3 n) {
-  return shadowCoordinates(position + n * u_shadow_offset) - vec3(0.0, 0.0, 2.0 * u_shadow_texel);
+  float grazing = 1.0 - clamp(dot(n, kKeyDir), 0.0, 1.0);
+  return shadowCoordinates(position + n * (u_shadow_offset * (1.0 + 1.5 * grazing))) -
+         vec3(0.0, 0.0, 2.0 * u_shadow_texel);
 }
 
 // The key light's visibility at shadow-map point `at`: two bilinear comparisons (each a 2x2
