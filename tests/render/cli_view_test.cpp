@@ -104,7 +104,8 @@ void expectFace(const mien::render::RgbaImage& image) {
     const std::uint8_t* p = &image.pixels[(static_cast<std::size_t>(y) * 256 + x) * 4];
     return glm::ivec3(p[0], p[1], p[2]);
   };
-  const glm::ivec3 backdrop = glm::ivec3(glm::round(glm::sqrt(mien::render::Look{}.background) * 255.0f));
+  const glm::ivec3 backdrop =
+      glm::ivec3(glm::round(mien::render::srgbEncode(mien::render::Look{}.background) * 255.0f));
   EXPECT_EQ(at(2, 2), backdrop);
   int face = 0;
   for (int y = 0; y < 256; ++y)

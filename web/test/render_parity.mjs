@@ -19,7 +19,7 @@ import { dirname, extname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 
 // Measured on this machine (Mesa 22.3.6 llvmpipe, Chromium 156 with SwiftShader, 512x512): mean
-// 0.023 levels, 0.010 % of the pixels (27) over 32 levels, all on silhouettes and the lip line,
+// 0.025 levels, 0.011 % of the pixels (30) over 32 levels, all on silhouettes and the lip line,
 // where a pixel's centre falls on the other side of an edge. The bounds allow ten times that, for
 // another CPU, Mesa or Chromium build, and stay far under what a real difference of look gives: a
 // missing shadow map alone gave 2.9 levels and 4.9 %.
