@@ -43,6 +43,7 @@
 #include "render/offscreen.h"
 #include "render/video.h"
 #include "tests/render/video_support.h"
+#include "tests/support/benchmark_main.h"
 #include "tests/support/shared_data.h"
 
 namespace {
@@ -170,7 +171,8 @@ void BM_HeadlessFrameIct(benchmark::State& state) {
   const auto obj = mien::test::sharedData("ict-facekit/generic_neutral_mesh.obj");
   if (!obj) {
     // Skipped without the shared data; under CI that fails the run (tests/support's main).
-    state.SkipWithError("MIEN_SHARED_DATA lacks ict-facekit/generic_neutral_mesh.obj");
+    state.SkipWithError(
+        (std::string(mien::test::kMissingSharedData) + " ict-facekit/generic_neutral_mesh.obj").c_str());
     return;
   }
   static const mien::face::FaceModel model = mien::face::offline::loadFaceModel(obj->string());
