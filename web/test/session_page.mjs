@@ -130,7 +130,8 @@ try {
       const canvas = document.getElementById("head"), stage = document.getElementById("stage");
       const shot = window.mien.head.view.snapshot();
       let face = 0;
-      for (let i = 0; i < shot.pixels.length; i += 4) face += Math.abs(shot.pixels[i] - 23) + Math.abs(shot.pixels[i + 1] - 26) > 12;
+      const [r0, g0] = shot.pixels;  // a corner: the backdrop
+      for (let i = 0; i < shot.pixels.length; i += 4) face += Math.abs(shot.pixels[i] - r0) + Math.abs(shot.pixels[i + 1] - g0) > 12;
       const c = canvas.getBoundingClientRect(), s = stage.getBoundingClientRect();
       return { canvas: [c.width, c.height], area: [s.width, s.height], buffer: [shot.width, shot.height], coverage: face / (shot.width * shot.height),
                scrollWidth: document.scrollingElement.scrollWidth, viewport: innerWidth, say: document.getElementById("say").getBoundingClientRect().width };
