@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "config/error.h"
+#include "speech/loudness.h"
 
 namespace mien::speech {
 namespace {
@@ -54,34 +55,59 @@ std::span<const double> LipSync::visemePoint(int v) const {
       .first(static_cast<std::size_t>(model_.components()));
 }
 
+Segment LipSync::segment(double start, double end, int viseme, int phoneme, double amplitude,
+                         double dominance) const {
+  const Viseme& v = visemes_.visemes[static_cast<std::size_t>(viseme)];
+  Segment s;
+  s.start = start;
+  s.end = end;
+  s.centre = 0.5 * (start + end);
+  if (end - start < visemes_.min_duration) {
+    s.start = s.centre - 0.5 * visemes_.min_duration;
+    s.end = s.centre + 0.5 * visemes_.min_duration;
+  }
+  s.viseme = viseme;
+  s.phoneme = phoneme;
+  s.alpha = v.dominance * dominance;
+  s.theta_before = v.anticipation;
+  s.theta_after = v.carryover;
+  s.constraint = v.constraintKind();
+  if (viseme == 0) s.hold = std::max(0.0, 0.5 * (end - start) - visemes_.pause_edge);
+  const auto& point = points_[static_cast<std::size_t>(viseme)];
+  for (int k = 0; k < model_.components(); ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    s.target[i] = neutral_[i] + amplitude * (point[i] - neutral_[i]);
+  }
+  return s;
+}
+
+double LipSync::reachOf(std::span<const Segment> segments) const {
+  // Where the slowest-decaying function falls below 1e-4 of its magnitude; a pause's plateau
+  // widens its reach by its hold.
+  double theta_min = 1e9;
+  double hold_max = 0;
+  for (const Segment& s : segments) {
+    theta_min = std::min({theta_min, s.theta_before, s.theta_after});
+    hold_max = std::max(hold_max, s.hold);
+  }
+  return segments.empty() ? 0 : std::pow(std::log(1e4) / theta_min, 1.0 / visemes_.exponent) + hold_max;
+}
+
+double SpeechPlan::loudnessAt(double t) const {
+  const double x = (t - loudness_start) / kLoudnessStep;
+  if (loudness.empty() || !(x >= 0) || x > static_cast<double>(loudness.size() - 1)) return 0.0;
+  const auto k = static_cast<std::size_t>(x);
+  if (k + 1 >= loudness.size()) return loudness.back();
+  const double f = x - static_cast<double>(k);
+  return loudness[k] + f * (loudness[k + 1] - loudness[k]);
+}
+
 SpeechPlan LipSync::plan(const Utterance& utterance, const PhonemeTable& table) const {
   SpeechPlan plan;
   plan.duration = utterance.duration();
-  const int k_count = model_.components();
   const auto make = [&](double start, double end, int viseme, int phoneme, double amplitude,
                         double dominance) {
-    const Viseme& v = visemes_.visemes[static_cast<std::size_t>(viseme)];
-    Segment s;
-    s.start = start;
-    s.end = end;
-    s.centre = 0.5 * (start + end);
-    if (end - start < visemes_.min_duration) {
-      s.start = s.centre - 0.5 * visemes_.min_duration;
-      s.end = s.centre + 0.5 * visemes_.min_duration;
-    }
-    s.viseme = viseme;
-    s.phoneme = phoneme;
-    s.alpha = v.dominance * dominance;
-    s.theta_before = v.anticipation;
-    s.theta_after = v.carryover;
-    s.constraint = v.constraintKind();
-    if (viseme == 0) s.hold = std::max(0.0, 0.5 * (end - start) - visemes_.pause_edge);
-    const auto& point = points_[static_cast<std::size_t>(viseme)];
-    for (int k = 0; k < k_count; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      s.target[i] = neutral_[i] + amplitude * (point[i] - neutral_[i]);
-    }
-    plan.segments.push_back(s);
+    plan.segments.push_back(segment(start, end, viseme, phoneme, amplitude, dominance));
   };
   const auto& phonemes = utterance.phonemes;
   const double first = phonemes.empty() ? plan.duration : utterance.seconds(phonemes.front().start);
@@ -112,16 +138,9 @@ SpeechPlan LipSync::plan(const Utterance& utterance, const PhonemeTable& table) 
   if (!phonemes.empty()) make(last, std::max(plan.duration, last + kRest), 0, -1, 1, 1);
   std::stable_sort(plan.segments.begin(), plan.segments.end(),
                    [](const Segment& a, const Segment& b) { return a.centre < b.centre; });
-  // Reach: where the slowest-decaying function falls below 1e-4 of its magnitude.
-  // A pause's plateau widens its reach by its hold.
-  double theta_min = 1e9;
-  double hold_max = 0;
-  for (const Segment& s : plan.segments) {
-    theta_min = std::min({theta_min, s.theta_before, s.theta_after});
-    hold_max = std::max(hold_max, s.hold);
-  }
-  plan.reach =
-      plan.segments.empty() ? 0 : std::pow(std::log(1e4) / theta_min, 1.0 / visemes_.exponent) + hold_max;
+  plan.reach = reachOf(plan.segments);
+  if (!utterance.pcm.empty() && visemes_.jaw_loudness.weight > 0)
+    plan.loudness = loudnessEnvelope(utterance.pcm, utterance.sample_rate, visemes_.jaw_loudness);
   return plan;
 }
 
@@ -198,6 +217,11 @@ bool LipSync::frame(const SpeechPlan& plan, double t, const ExpressionInput& exp
   f = expression.faps;
   face::FapValues speech{};
   model_.backProject(coordinates, speech);
+  if (!plan.loudness.empty()) {
+    const JawLoudnessConfig& jaw = visemes_.jaw_loudness;
+    speech[idx(3)] = static_cast<float>((1 - jaw.weight) * speech[idx(3)] +
+                                        jaw.weight * jaw.open_jaw_loud * plan.loudnessAt(t));
+  }
   // Emotion shapes articulation: a wider jaw with arousal, tighter lips in anger.
   speech[idx(3)] *= static_cast<float>(1 + expression.jaw_scale);
   for (int fap : kLipOpening) speech[idx(fap)] *= static_cast<float>(1 - expression.lip_tension);

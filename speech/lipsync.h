@@ -16,6 +16,12 @@
 // of visemes, so every frame stays inside the space of plausible mouth shapes, and it is cheap:
 // K numbers per segment within reach of the frame.
 //
+// Jaw and loudness (JawLoudnessConfig, speech/loudness.h): when the plan carries its audio's
+// loudness envelope e(t), the back-projected open_jaw becomes (1 − w) · open_jaw + w · J · e(t)
+// before the expression and the constraints, so a loud vowel opens the jaw more than a quiet
+// one of the same viseme and a stop's silent closure less; the other FAPs keep the co-articulated
+// PC point. Plans without audio (timings alone) keep the visemes' jaw.
+//
 // Legibility (docs/speech-and-affect.md §6): after the expression is added, the constraints
 // of the visemes at time t are re-imposed with an activity a(t) in [0, 1] that is 1 over the
 // phoneme and fades over `closure_ramp` seconds around it:
@@ -81,6 +87,12 @@ struct SpeechPlan {
   std::vector<int> phoneme_visemes;  // per Utterance phoneme: its (first) viseme
   double duration = 0;               // seconds of audio
   double reach = 0.5;  // seconds from a centre beyond which a dominance function is negligible (< 1e-4 α)
+  // Loudness envelope in [0, 1] (speech/loudness.h): value k at loudness_start + k · kLoudnessStep
+  // seconds; empty: no audio, the jaw follows the visemes alone.
+  std::vector<float> loudness;
+  double loudness_start = 0;
+  // e(t), linearly interpolated; 0 outside the envelope. Per frame.
+  double loudnessAt(double t) const;
 };
 
 class LipSync {
@@ -96,6 +108,14 @@ class LipSync {
   // Segments of `utterance`, its phonemes mapped through `table`. Throws InputError
   // `speech::LipSync::plan(): phoneme of language en, expected a mnemonic listed in its table but got "xx"`.
   SpeechPlan plan(const Utterance& utterance, const PhonemeTable& table) const;
+
+  // One segment over [start, end] seconds showing `viseme` as `rule` says (amplitude, dominance);
+  // `phoneme` is its index in the utterance (-1: silence). What plan() makes of each phoneme, for
+  // callers that build a plan as audio arrives (speech/streaming_lipsync.h).
+  Segment segment(double start, double end, int viseme, int phoneme, double amplitude,
+                  double dominance) const;
+  // The reach of `segments` (SpeechPlan::reach) as plan() computes it.
+  double reachOf(std::span<const Segment> segments) const;
 
   // The co-articulated PC point at `t` seconds. Per frame.
   void evaluate(const SpeechPlan& plan, double t, std::span<double> coordinates) const;

@@ -121,6 +121,16 @@ void LegibilityConfig::describe(config::Schema& s) {
           "Share of the expression's mouth FAPs added to speech", {.min = 0, .max = 1});
 }
 
+void JawLoudnessConfig::describe(config::Schema& s) {
+  s.field("weight", weight, "Share of open_jaw that follows the audio's loudness envelope; 0: visemes alone",
+          {.min = 0, .max = 1});
+  s.field("open_jaw_loud", open_jaw_loud, "open_jaw at full loudness, MNS FAPU", {.min = 0, .max = 1000});
+  s.field("range_db", range_db, "dB below the reference level at which the envelope reaches 0",
+          {.min = 1, .max = 120});
+  s.field("smoothing", smoothing, "Seconds: sigma of the Gaussian that smooths the envelope",
+          {.min = 0, .max = 0.2});
+}
+
 void VisemeConfig::describe(config::Schema& s) {
   s.field("visemes", visemes, "The 15 MPEG-4 visemes 0-14 in order (visemes.csv), each a target FAP vector",
           {.required = true});
@@ -133,6 +143,7 @@ void VisemeConfig::describe(config::Schema& s) {
           "neutral",
           {.min = 0, .max = 1});
   s.field("legibility", legibility, "Constraints that keep speech legible under any expression");
+  s.field("jaw_loudness", jaw_loudness, "The jaw partly driven by the audio's loudness envelope");
   s.check(!s.loading() || visemes.size() == kVisemeCount, "visemes", "15 visemes (0-14)",
           std::to_string(visemes.size()));
 }
@@ -149,7 +160,8 @@ std::array<face::FapValues, kVisemeCount> VisemeConfig::targets() const {
 }
 
 void ArticulationStyle::describe(config::Schema& s) {
-  s.field("jaw_scale", jaw_scale, "Speech open_jaw *= 1 + jaw_scale * weight (arousal)", {.min = -1, .max = 2});
+  s.field("jaw_scale", jaw_scale, "Speech open_jaw *= 1 + jaw_scale * weight (arousal)",
+          {.min = -1, .max = 2});
   s.field("lip_tension", lip_tension, "Lip opening and protrusion of speech *= 1 - lip_tension * weight",
           {.min = 0, .max = 1});
 }

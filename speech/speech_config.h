@@ -68,6 +68,19 @@ struct LegibilityConfig {
   void describe(config::Schema& s);
 };
 
+// The jaw partly driven by the audio's own loudness (speech/loudness.h): after co-articulation,
+// open_jaw = (1 − weight) · open_jaw + weight · open_jaw_loud · e(t), e the loudness envelope in
+// [0, 1]. After JALI (Edwards, Landreth, Fiume and Singh 2016, "JALI: an animator-centric viseme
+// model for expressive lip synchronization", ACM TOG 35(4) §4-5), whose jaw follows the audio's
+// intensity: visemes alone give a stop's silent closure more jaw than a loud high vowel.
+struct JawLoudnessConfig {
+  double weight = 0.5;         // share of open_jaw that follows the loudness; 0: visemes alone
+  double open_jaw_loud = 250;  // open_jaw at full loudness (e = 1), MNS FAPU
+  double range_db = 24;        // e = 1 + dB re the reference level / range_db, clipped to [0, 1]
+  double smoothing = 0.02;     // seconds: σ of the Gaussian that smooths e (the jaw's inertia)
+  void describe(config::Schema& s);
+};
+
 // kind "speech-visemes": config/speech/visemes.yaml
 struct VisemeConfig {
   std::vector<Viseme> visemes;  // exactly 15, in MPEG-4 order 0..14
@@ -75,6 +88,7 @@ struct VisemeConfig {
   double min_duration = 0.04;   // seconds: shorter segments are widened around their centre
   double pause_edge = 0.08;     // seconds at each end of a pause where it gives way to its neighbours
   LegibilityConfig legibility;
+  JawLoudnessConfig jaw_loudness;
   void describe(config::Schema& s);
   // Targets as FAP vectors, index k-1 for FAP k.
   std::array<face::FapValues, kVisemeCount> targets() const;

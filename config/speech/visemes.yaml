@@ -139,3 +139,16 @@ legibility:
   rounding_protrusion_min: 80
   # Share of the expression's mouth FAPs added to speech.
   expression_mouth_weight: 1
+# The jaw partly follows the audio's loudness (speech/loudness.h): after co-articulation,
+# open_jaw = (1 - weight) * open_jaw + weight * open_jaw_loud * e(t), e in [0, 1] the loudness
+# envelope (RMS over 30 ms every 10 ms, in dB re the utterance's 95th percentile, mapped linearly
+# from -range_db to 0 dB onto 0..1, smoothed). Bilabial and labiodental limits apply after it.
+jaw_loudness:
+  # Share of open_jaw that follows the loudness; 0: the visemes alone.
+  weight: 0.5
+  # open_jaw at full loudness, MNS FAPU (between E's 210 and aa's 330).
+  open_jaw_loud: 250
+  # dB below the reference level at which the envelope reaches 0.
+  range_db: 24
+  # Seconds: sigma of the Gaussian that smooths the envelope (the jaw cannot follow faster).
+  smoothing: 0.02

@@ -79,6 +79,28 @@ TEST(LipSync, DominanceBlendByHand) {
   EXPECT_FALSE(frame.mask[47]);  // head pitch: neither speech nor expression
 }
 
+// The jaw and the loudness (JawLoudnessConfig's defaults: weight 0.5, open_jaw_loud 250): a square wave of
+// ±1000 over the "a" is its own reference level, so e = 1 there (the Gaussian's 3σ stays inside it) and 0 in
+// the digital silence after it.
+TEST(LipSync, JawFollowsLoudnessByHand) {
+  const auto lipsync = tinyLipSync();
+  speech::Utterance u = tinyUtterance();
+  for (std::size_t i = 0; i < 200; ++i) u.pcm[i] = i % 2 ? 1000 : -1000;
+  const auto plan = lipsync.plan(u, tinyTable());
+  const auto silent = lipsync.plan(tinyUtterance(), tinyTable());
+  EXPECT_TRUE(silent.loudness.empty());  // no loudness to follow
+  ASSERT_EQ(plan.loudness.size(), 41u);  // 0.4 s every 10 ms
+  EXPECT_NEAR(plan.loudnessAt(0.1), 1.0, 1e-6);
+  EXPECT_NEAR(plan.loudnessAt(0.35), 0.0, 1e-6);
+  face::FapFrame visemes_only, loud;
+  lipsync.frame(silent, 0.1, {}, visemes_only);
+  lipsync.frame(plan, 0.1, {}, loud);
+  const auto& jaw = lipsync.visemes().jaw_loudness;
+  ASSERT_EQ(jaw.weight, 0.5);
+  EXPECT_NEAR(loud.values[2], 0.5 * visemes_only.values[2] + 0.5 * 250, 1e-3);
+  EXPECT_NEAR(loud.values[3], visemes_only.values[3], 1e-4);  // the lips keep their co-articulation
+}
+
 TEST(LipSync, ArticulationShapedByEmotion) {
   const auto lipsync = tinyLipSync();
   const auto plan = lipsync.plan(tinyUtterance(), tinyTable());
@@ -103,7 +125,8 @@ TEST(LipSync, BilabialClosesAgainstAnOpenExpression) {
   face::FapFrame frame;
   lipsync.frame(plan, 0.15, surprise, frame);
   EXPECT_LE(frame.values[2], 30.0f);  // closure_jaw_max
-  const double coupling = lipsync.visemes().legibility.jaw_lip_coupling;  // 1 by default: mien's jaw carries the lip
+  const double coupling =
+      lipsync.visemes().legibility.jaw_lip_coupling;  // 1 by default: mien's jaw carries the lip
   EXPECT_EQ(coupling, 1.0);
   EXPECT_NEAR(speech::innerLipGap(frame.values, 0, coupling), 0.0, 1e-3);
   // Outside the p and its 30 ms ramp, surprise keeps its open mouth.

@@ -212,12 +212,13 @@ TEST(SpeechQuality, JawFollowsLoudness) {
   const double r = jaw.r();
   std::cout << "[ figure ] jaw opening vs RMS loudness (25 fps, 40 ms windows, " << jaw.frames()
             << " frames): Pearson r = " << r << " (Xface's own files: 0.41-0.59)\n";
-  EXPECT_GE(r, 0.41);
+  EXPECT_GE(r, 0.6);
 }
 
 // The same measure (speech::JawLoudness) in every language, pooled over its sentences and per
-// sentence (mean), with each language's plain voice and en-us. Floor: the lowest pooled figure of
-// the pipeline as it is (es, 0.40) less 0.05; the goal is 0.6 everywhere.
+// sentence (mean), with each language's plain voice and en-us. Floor: the goal, 0.6, for both in
+// every language (the jaw follows the loudness envelope in part, speech/lipsync.h; with the
+// visemes alone the figures were 0.40-0.52 pooled).
 TEST(SpeechQuality, JawFollowsLoudnessInEveryLanguage) {
   for (const std::string voice : {"en-us", "en", "fr", "de", "es"}) {
     const std::string language = speech::languageOfVoice(voice);
@@ -233,7 +234,8 @@ TEST(SpeechQuality, JawFollowsLoudnessInEveryLanguage) {
     }
     std::cout << "[ figure ] jaw-loudness r, " << voice << ": pooled " << pooled.r() << ", per sentence "
               << sum / count << "\n";
-    EXPECT_GE(pooled.r(), 0.35) << voice;
+    EXPECT_GE(pooled.r(), 0.6) << voice;
+    EXPECT_GE(sum / count, 0.6) << voice << " per sentence";
   }
 }
 

@@ -9,8 +9,10 @@
 //                        (x_realtime) and the wall clock (x_realtime_wall, lower on a loaded machine).
 //                        Quality: frames agreeing with the true visemes on en-us+f3 (goal 70 %), jaw-loudness
 //                        r of the track.
-//   BM_JawLoudness       speech::JawLoudness of espeak-ng speech per language (goal r >= 0.6);
-//                        baseline: r of a track that ignores the audio (a constant jaw: 0).
+//   BM_JawLoudness       speech::JawLoudness of espeak-ng speech per language, pooled (r_VOICE) and
+//                        per sentence (r_VOICE_sentence, the mean); fails below 0.6 (the goal);
+//                        baseline: r of the same tracks with the jaw of the visemes alone
+//                        (jaw_loudness.weight 0: r_VOICE_visemes_only).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -126,23 +128,36 @@ BENCHMARK(BM_RecognizeVisemes)->Unit(benchmark::kMillisecond);
 
 void BM_JawLoudness(benchmark::State& state) {
   const std::vector<std::string> voices = {"en-us", "en", "fr", "de", "es"};
-  std::vector<double> r(voices.size());
+  speech::SpeechAssets visemes_only = test::speechAssets();
+  speech::VisemeConfig config = visemes_only.lipsync.visemes();
+  config.jaw_loudness.weight = 0;
+  visemes_only.lipsync = speech::LipSync(config, visemes_only.lipsync.model());
+  std::vector<double> pooled_r(voices.size()), sentence_r(voices.size()), baseline_r(voices.size());
   for (auto _ : state) {
     for (std::size_t v = 0; v < voices.size(); ++v) {
-      speech::JawLoudness pooled;
+      speech::JawLoudness pooled, baseline;
+      double sum = 0;
+      int count = 0;
       for (const auto& sentence : test::sentences(speech::languageOfVoice(voices[v]))) {
         const auto spoken = speech::speak(test::espeak(), {.text = sentence, .voice = voices[v]},
                                           test::speechAssets(), {}, 25.0);
-        pooled.add(spoken.faps, spoken.utterance.pcm, spoken.utterance.sample_rate);
+        const auto& u = spoken.utterance;
+        pooled.add(spoken.faps, u.pcm, u.sample_rate);
+        sum += speech::jawLoudnessCorrelation(spoken.faps, u.pcm, u.sample_rate);
+        ++count;
+        baseline.add(speech::animateUtterance(u, visemes_only, {}, 25.0).faps, u.pcm, u.sample_rate);
       }
-      r[v] = pooled.r();
+      pooled_r[v] = pooled.r();
+      sentence_r[v] = sum / count;
+      baseline_r[v] = baseline.r();
     }
   }
   for (std::size_t v = 0; v < voices.size(); ++v) {
-    state.counters["r_" + voices[v]] = r[v];
-    if (r[v] < 0.35) state.SkipWithError("jaw-loudness r below its floor");
+    state.counters["r_" + voices[v]] = pooled_r[v];
+    state.counters["r_" + voices[v] + "_sentence"] = sentence_r[v];
+    state.counters["r_" + voices[v] + "_visemes_only"] = baseline_r[v];
+    if (pooled_r[v] < 0.6 || sentence_r[v] < 0.6) state.SkipWithError("jaw-loudness r below 0.6");
   }
-  state.counters["r_constant_jaw"] = 0;
 }
 BENCHMARK(BM_JawLoudness)->Unit(benchmark::kMillisecond)->Iterations(1);
 
