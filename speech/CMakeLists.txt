@@ -9,6 +9,6 @@ find_package(Eigen3 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 mien_module(speech SOURCES tts.cpp espeak_engine.cpp speech_config.cpp mouth_pca.cpp lipsync.cpp wav.cpp audio_file.cpp
             timings.cpp speak.cpp mfcc.cpp align.cpp
-            viseme_recognizer.cpp lip_metrics.cpp ssml.cpp loudness.cpp
+            viseme_recognizer.cpp lip_metrics.cpp ssml.cpp loudness.cpp streaming_lipsync.cpp
             LIBS mien::config mien::face Eigen3::Eigen nlohmann_json::nlohmann_json PkgConfig::ESPEAK
                  PkgConfig::SNDFILE PkgConfig::SAMPLERATE)

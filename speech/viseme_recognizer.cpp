@@ -15,8 +15,8 @@
 namespace mien::speech {
 namespace {
 
-constexpr double kSilenceRange = 35;   // dB below the loudest frame: silence
-constexpr double kSilenceFloor = -60;  // dB re full scale: silence however quiet the loudest frame
+constexpr double kSilenceRange = kVisemeSilenceRange;
+constexpr double kSilenceFloor = kVisemeSilenceFloor;
 constexpr float kVarianceFloor = 0.01f;
 
 // The viseme at sample `at` of `utterance`, by its phoneme in `table` (0 outside phonemes, pauses
@@ -152,18 +152,15 @@ VisemeModel trainVisemeModel(TtsEngine& engine, std::string_view corpus,
   return model;
 }
 
-std::vector<int> recognizeVisemeFrames(const VisemeModel& model, const Audio& audio) {
-  if (audio.pcm.empty()) return {};
-  const MfccFrames features = computeMfcc(audio.pcm, audio.sample_rate, model.step);
-  const std::vector<float> energy = frameLogEnergy(audio.pcm, audio.sample_rate, model.step);
-  const float loudest = *std::max_element(energy.begin(), energy.end());
-  const std::size_t count = features.count();
+void decodeVisemeFrames(const VisemeModel& model, std::span<const float> features,
+                        std::span<const float> energy, double silence_db,
+                        std::span<std::array<std::uint8_t, kVisemeCount>> back, std::span<int> classes) {
+  const std::size_t count = energy.size();
   // Viterbi: score[v] is the best path ending in class v; back[k][v] the class before it.
-  std::vector<std::array<std::uint8_t, kVisemeCount>> back(count);
   std::array<double, kVisemeCount> score{}, next{};
   constexpr double kForbidden = -std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < count; ++k) {
-    const bool silent = energy[k] < std::max(loudest - kSilenceRange, kSilenceFloor);
+    const bool silent = energy[k] < silence_db;
     std::size_t best_previous = 0;
     for (std::size_t v = 1; v < kVisemeCount; ++v) {
       if (score[v] > score[best_previous]) best_previous = v;
@@ -173,7 +170,7 @@ std::vector<int> recognizeVisemeFrames(const VisemeModel& model, const Audio& au
       if (silent) {
         emission = v == 0 ? 0.0 : kForbidden;
       } else if (model.frames[v] > 0) {
-        emission = logLikelihood(model, static_cast<int>(v), features.frame(k));
+        emission = logLikelihood(model, static_cast<int>(v), features.subspan(k * kMfccWidth, kMfccWidth));
       }
       const double stay = score[v], change = score[best_previous] - model.switch_penalty;
       const bool from_other = k > 0 && change > stay;
@@ -182,12 +179,25 @@ std::vector<int> recognizeVisemeFrames(const VisemeModel& model, const Audio& au
     }
     score = next;
   }
-  std::vector<int> classes(count);
+  if (count == 0) return;
   std::size_t v = static_cast<std::size_t>(std::max_element(score.begin(), score.end()) - score.begin());
   for (std::size_t k = count; k-- > 0;) {
     classes[k] = static_cast<int>(v);
     v = back[k][v];
   }
+}
+
+std::vector<int> recognizeVisemeFrames(const VisemeModel& model, const Audio& audio) {
+  if (audio.pcm.empty()) return {};
+  const MfccFrames features = computeMfcc(audio.pcm, audio.sample_rate, model.step);
+  const std::vector<float> energy = frameLogEnergy(audio.pcm, audio.sample_rate, model.step);
+  const float loudest = *std::max_element(energy.begin(), energy.end());
+  const std::size_t count = std::min(features.count(), energy.size());
+  std::vector<std::array<std::uint8_t, kVisemeCount>> back(count);
+  std::vector<int> classes(count);
+  decodeVisemeFrames(model, std::span<const float>(features.rows).first(count * kMfccWidth),
+                     std::span<const float>(energy).first(count),
+                     std::max(loudest - kSilenceRange, kSilenceFloor), back, classes);
   return classes;
 }
 

@@ -64,6 +64,20 @@ std::vector<int> timedVisemeFrames(const Utterance& utterance, const PhonemeTabl
 // The viseme class of each frame of `audio` (frame k centred at k · model.step).
 std::vector<int> recognizeVisemeFrames(const VisemeModel& model, const Audio& audio);
 
+// Frames more than this many dB below the loudest, or below kVisemeSilenceFloor dB re full scale,
+// are silence.
+inline constexpr double kVisemeSilenceRange = 35;
+inline constexpr double kVisemeSilenceFloor = -60;
+
+// The Viterbi path of the recogniser over frames already measured: `features` (frames ×
+// kMfccWidth, normalised), `energy` (dB re full scale per frame), frames below `silence_db`
+// silent. `back` is scratch of at least as many entries as frames; writes `classes` (one per
+// frame). No allocation: what recognizeVisemeFrames runs and what a live stream
+// (speech/streaming_lipsync.h) runs over its recent frames.
+void decodeVisemeFrames(const VisemeModel& model, std::span<const float> features,
+                        std::span<const float> energy, double silence_db,
+                        std::span<std::array<std::uint8_t, kVisemeCount>> back, std::span<int> classes);
+
 // An utterance of `audio` whose phonemes are the recognised runs (kVisemeMnemonics, language "en").
 Utterance recognizeVisemes(const VisemeModel& model, const Audio& audio);
 

@@ -1,0 +1,162 @@
+#include "speech/streaming_lipsync.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+#include "config/error.h"
+#include "speech/loudness.h"
+#include "speech/mfcc.h"
+
+namespace mien::speech {
+
+StreamingLipSync::StreamingLipSync(const VisemeModel& model, const LipSync& lipsync,
+                                   const PhonemeTable& table, int sample_rate, StreamingOptions options)
+    : model_(model), lipsync_(lipsync), table_(table), sample_rate_(sample_rate), options_(options) {
+  if (sample_rate < 8000 || sample_rate > 192000) {
+    throw InputError(errorText("speech::StreamingLipSync", "sample rate", "8000 to 192000 Hz",
+                               std::to_string(sample_rate)));
+  }
+  // A slice of the audio must start exactly on a frame centre: n frames of step seconds span a
+  // whole number of samples.
+  for (int n = 1; n <= 1000; ++n) {
+    const double samples = n * model_.step * sample_rate_;
+    if (std::abs(samples - std::round(samples)) < 1e-9) {
+      frame_grain_ = n;
+      break;
+    }
+  }
+  const auto max_samples = static_cast<std::size_t>(std::ceil(options_.max_seconds * sample_rate_));
+  const auto max_frames = static_cast<std::size_t>(std::ceil(options_.max_seconds / model_.step)) + 2;
+  const auto window = static_cast<std::size_t>(std::ceil(options_.window / model_.step)) + 1;
+  pcm_.reserve(max_samples);
+  raw_.reserve(max_frames * kMfccWidth);
+  energy_.reserve(max_frames);
+  rms_.reserve(max_frames);
+  normalised_.resize(window * kMfccWidth);
+  back_.resize(window);
+  classes_.reserve(window);
+  levels_.resize(window);
+  plan_.segments.reserve(2 * window + 2);
+  plan_.loudness.reserve(window);
+}
+
+bool StreamingLipSync::push(std::span<const std::int16_t> samples) {
+  if (finished_ || pcm_.size() + samples.size() > pcm_.capacity()) return false;
+  pcm_.insert(pcm_.end(), samples.begin(), samples.end());
+  measure(false);
+  return true;
+}
+
+void StreamingLipSync::finish() {
+  if (finished_) return;
+  finished_ = true;
+  measure(true);
+}
+
+void StreamingLipSync::measure(bool all) {
+  const double step = model_.step;
+  const double duration = received();
+  // Frames 0 .. last-1 are complete: their audio reaches kFeatureReach past them (or it all came).
+  const auto last =
+      all ? static_cast<std::size_t>(std::floor(duration / step)) + 1
+          : static_cast<std::size_t>(std::max(0.0, std::floor((duration - kFeatureReach) / step) + 1));
+  const std::size_t have = energy_.size();
+  if (last <= have || pcm_.empty()) return;
+  // Recompute from kFeatureMargin before the first new frame, on a frame whose start is a whole sample.
+  const auto margin = static_cast<std::size_t>(std::ceil(kFeatureMargin / step));
+  std::size_t first = have > margin ? have - margin : 0;
+  first -= first % static_cast<std::size_t>(frame_grain_);
+  const auto begin = static_cast<std::size_t>(std::llround(static_cast<double>(first) * step * sample_rate_));
+  const std::span<const std::int16_t> slice = std::span<const std::int16_t>(pcm_).subspan(begin);
+  const MfccFrames features = computeMfcc(slice, sample_rate_, step, false);
+  const std::vector<float> energy = frameLogEnergy(slice, sample_rate_, step);
+  for (std::size_t k = have; k < last; ++k) {
+    const std::size_t j = k - first;
+    if (j >= features.count() || j >= energy.size()) break;
+    const auto row = features.frame(j);
+    raw_.insert(raw_.end(), row.begin(), row.end());
+    for (std::size_t c = 0; c < kMfccWidth; ++c) {
+      sum_[c] += row[c];
+      square_[c] += double(row[c]) * row[c];
+    }
+    energy_.push_back(energy[j]);
+    loudest_ = std::max(loudest_, energy[j]);
+    const auto rms = static_cast<float>(windowRms(pcm_, sample_rate_, static_cast<double>(k) * step));
+    rms_.push_back(rms);
+    loudest_rms_ = std::max(loudest_rms_, rms);
+  }
+}
+
+void StreamingLipSync::decode() {
+  decoded_upto_ = energy_.size();
+  const std::size_t count = std::min(energy_.size(), back_.size());
+  const std::size_t first = energy_.size() - count;
+  decoded_first_ = first;
+  classes_.resize(count);
+  plan_.segments.clear();
+  plan_.loudness.clear();
+  if (count == 0) return;
+  // Normalise with the statistics of every frame so far.
+  const auto n = static_cast<double>(energy_.size());
+  std::array<double, kMfccWidth> mean{}, deviation{};
+  for (std::size_t c = 0; c < kMfccWidth; ++c) {
+    mean[c] = sum_[c] / n;
+    deviation[c] = std::sqrt(std::max(0.0, square_[c] / n - mean[c] * mean[c])) + 1e-6;
+  }
+  for (std::size_t k = 0; k < count; ++k)
+    for (std::size_t c = 0; c < kMfccWidth; ++c)
+      normalised_[k * kMfccWidth + c] =
+          static_cast<float>((raw_[(first + k) * kMfccWidth + c] - mean[c]) / deviation[c]);
+  const double silence = std::max(static_cast<double>(loudest_) - kVisemeSilenceRange, kVisemeSilenceFloor);
+  decodeVisemeFrames(model_, std::span<const float>(normalised_).first(count * kMfccWidth),
+                     std::span<const float>(energy_).subspan(first, count), silence,
+                     std::span(back_).first(count), classes_);
+  // Runs of one class: frame k covers [k − ½, k + ½) · step, the last run open at the newest frame.
+  const double step = model_.step;
+  const auto edge = [&](std::size_t k) { return std::max(0.0, (static_cast<double>(k) - 0.5) * step); };
+  if (first == 0) plan_.segments.push_back(lipsync_.segment(-0.3, 0.0, 0, -1, 1, 1));  // rest before
+  for (std::size_t k = 0; k < count;) {
+    std::size_t end = k;
+    while (end < count && classes_[end] == classes_[k]) ++end;
+    const double start = edge(first + k);
+    const double stop = end == count ? (static_cast<double>(first + count) - 0.5) * step : edge(first + end);
+    const PhonemeRule* rule = table_.find(kVisemeMnemonics[static_cast<std::size_t>(classes_[k])]);
+    if (rule && stop > start) {
+      const auto index = static_cast<int>(first + k);
+      if (rule->end_viseme >= 0) {
+        const double middle = 0.5 * (start + stop);
+        plan_.segments.push_back(
+            lipsync_.segment(start, middle, rule->viseme, index, rule->amplitude, rule->dominance));
+        plan_.segments.push_back(
+            lipsync_.segment(middle, stop, rule->end_viseme, index, rule->amplitude, rule->dominance));
+      } else {
+        plan_.segments.push_back(
+            lipsync_.segment(start, stop, rule->viseme, index, rule->amplitude, rule->dominance));
+      }
+    }
+    k = end;
+  }
+  std::sort(plan_.segments.begin(), plan_.segments.end(),
+            [](const Segment& a, const Segment& b) { return a.centre < b.centre; });
+  plan_.reach = lipsync_.reachOf(plan_.segments);
+  plan_.duration = finished_ ? received() : static_cast<double>(first + count) * step;
+  // The envelope over the window, against the loudest frame so far.
+  const JawLoudnessConfig& jaw = lipsync_.visemes().jaw_loudness;
+  if (jaw.weight > 0 && loudest_rms_ > 0) {
+    for (std::size_t k = 0; k < count; ++k)
+      levels_[k] = static_cast<float>(loudnessLevel(rms_[first + k], loudest_rms_, jaw.range_db));
+    plan_.loudness.resize(count);
+    smoothLoudness(std::span<const float>(levels_).first(count), jaw.smoothing, plan_.loudness);
+    plan_.loudness_start = static_cast<double>(first) * step;
+  }
+}
+
+bool StreamingLipSync::frame(double t, const ExpressionInput& expression, face::FapFrame& out) {
+  if (decoded_upto_ != energy_.size() || classes_.empty()) decode();
+  // Past the newest frame the plan's last shape holds (LipSync::frame refuses times past its reach).
+  const double at = std::clamp(t, 0.0, std::max(0.0, plan_.duration));
+  return lipsync_.frame(plan_, at, expression, out);
+}
+
+}  // namespace mien::speech

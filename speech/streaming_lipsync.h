@@ -1,0 +1,105 @@
+// Lip-sync of audio as it arrives (a live stream, `say_audio` of `mien serve`): the audio-only
+// recogniser (speech/viseme_recognizer.h) and the ordinary co-articulation, legibility and
+// expression of speech/lipsync.h, decoded over a sliding window.
+//
+// Per pushed chunk (push(): the MFCC of the new audio allocates; the stream's own buffers are
+// reserved for `max_seconds` at construction):
+//   * MFCC rows (speech/mfcc.h, unnormalised) and log energies of each new 10 ms frame once the
+//     audio reaches kFeatureReach seconds past its centre (its window, its deltas' ±2 frames and
+//     the resampler's margin), computed over the new audio plus kFeatureMargin seconds before it;
+//   * rms(k) of the loudness envelope (speech/loudness.h), and the running loudest frame.
+// Per mouth frame at audio time t (frame()):
+//   * windowed decoding: the Viterbi path of the recogniser over the last `window` seconds of
+//     frames, normalised with the mean and variance of every frame so far (the offline recogniser
+//     normalises over the whole utterance, which a stream does not have yet), silence below the
+//     loudest frame so far less 35 dB (or −60 dB re full scale);
+//   * its runs of one class become segments (LipSync::segment, through `table` and
+//     kVisemeMnemonics as recognizeVisemes does; a segment's `phoneme` is its run's first frame),
+//     the last one open at the newest frame; the
+//     envelope over the window (reference: the loudest rms so far) is smoothed;
+//   * LipSync::frame of that plan at t, with the expression of the moment: bilabials close and
+//     the other legibility constraints hold whatever the expression.
+// The lookahead is bounded: frame t sees the audio up to t + lag (ready() is the latest t that
+// has it), so the mouth trails the audio by `lag`; co-articulation anticipates only what that
+// lookahead holds. Past the newest decoded frame the last class holds and the jaw's loudness share
+// falls to 0.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "speech/lipsync.h"
+#include "speech/viseme_recognizer.h"
+
+namespace mien::speech {
+
+struct StreamingOptions {
+  double lag = 0.12;         // seconds of audio a frame waits for past its own time
+  double window = 1.2;       // seconds of recent frames decoded for each mouth frame
+  double max_seconds = 600;  // longest stream; push() refuses audio beyond it
+};
+
+inline constexpr double kFeatureReach = 0.05;  // seconds of audio past a frame's centre it needs
+inline constexpr double kFeatureMargin = 0.1;  // seconds before new audio recomputed with it
+
+class StreamingLipSync {
+ public:
+  // `model`, `lipsync` and `table` outlive this. `sample_rate`: Hz of the pushed mono audio,
+  // 8000 to 192000. Allocates for options.max_seconds.
+  StreamingLipSync(const VisemeModel& model, const LipSync& lipsync, const PhonemeTable& table,
+                   int sample_rate, StreamingOptions options = {});
+
+  // Appends mono 16-bit samples and measures the frames they complete. False, and nothing
+  // appended, when the stream would pass max_seconds.
+  bool push(std::span<const std::int16_t> samples);
+  // No more audio: the last frames are measured without waiting for audio past them.
+  void finish();
+  bool finished() const { return finished_; }
+
+  int sampleRate() const { return sample_rate_; }
+  std::int64_t samples() const { return static_cast<std::int64_t>(pcm_.size()); }
+  double received() const { return static_cast<double>(pcm_.size()) / sample_rate_; }
+  // The latest audio time whose frame has its whole lookahead: received − lag, all once finished.
+  double ready() const { return finished_ ? received() : received() - options_.lag; }
+  const StreamingOptions& options() const { return options_; }
+
+  // The mouth at audio time `t` seconds (the latest decode of the window ending at the newest
+  // frame), as LipSync::frame makes it; false on the bad data LipSync::frame rejects. No allocation.
+  bool frame(double t, const ExpressionInput& expression, face::FapFrame& out);
+  // The loudness envelope e(t) of the last decode (0..1; 0 outside it).
+  double loudness(double t) const { return plan_.loudnessAt(t); }
+  // Viseme classes of the last decode and the frame index of the first (for tests and events).
+  std::span<const int> decodedClasses() const { return classes_; }
+  std::size_t decodedFirstFrame() const { return decoded_first_; }
+
+ private:
+  void measure(bool all);  // features of the frames the audio now completes
+  void decode();           // Viterbi over the window, then the plan
+
+  const VisemeModel& model_;
+  const LipSync& lipsync_;
+  const PhonemeTable& table_;
+  int sample_rate_;
+  StreamingOptions options_;
+  int frame_grain_ = 1;  // frames per whole number of samples (a slice starts on such a frame)
+  std::vector<std::int16_t> pcm_;
+  std::vector<float> raw_;     // frames × kMfccWidth, unnormalised
+  std::vector<float> energy_;  // dB per frame
+  std::vector<float> rms_;     // loudness rms(k) per frame (16-bit units)
+  std::array<double, kMfccWidth> sum_{}, square_{};
+  float loudest_ = -1e30f;
+  float loudest_rms_ = 0;
+  bool finished_ = false;
+  std::size_t decoded_upto_ = 0;  // frames measured when the plan was last decoded
+  // The decode (reused buffers).
+  std::vector<float> normalised_;
+  std::vector<std::array<std::uint8_t, kVisemeCount>> back_;
+  std::vector<int> classes_;
+  std::size_t decoded_first_ = 0;
+  std::vector<float> levels_;
+  SpeechPlan plan_;
+};
+
+}  // namespace mien::speech

@@ -1,0 +1,140 @@
+// Lip-sync of audio as it arrives (speech/streaming_lipsync.h): espeak-ng speech pushed in 100 ms
+// chunks, each mouth frame made as soon as its lookahead has come, against the espeak-ng timings.
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "config/error.h"
+#include "speech/lip_metrics.h"
+#include "speech/streaming_lipsync.h"
+#include "tests/speech/speech_fixtures.h"
+
+namespace {
+
+using namespace mien;
+
+const speech::VisemeModel& model() {
+  static const speech::VisemeModel value = speech::loadShippedVisemeModel();
+  return value;
+}
+
+// Streams `utterance` in `chunk`-second pieces; frame i (at i / 25 s) is made as soon as the
+// stream is ready for it, as a live session makes it.
+face::FapSequence streamed(const speech::Utterance& utterance, double chunk,
+                           const speech::ExpressionInput& expression = {}) {
+  speech::StreamingLipSync stream(model(), test::speechAssets().lipsync, test::speechAssets().table("en"),
+                                  utterance.sample_rate);
+  face::FapSequence track;
+  track.fps = 25;
+  const auto step = static_cast<std::size_t>(chunk * utterance.sample_rate);
+  const auto frames = static_cast<std::size_t>(std::ceil(utterance.duration() * 25 - 1e-9));
+  for (std::size_t at = 0; at < utterance.pcm.size(); at += step) {
+    const std::size_t count = std::min(step, utterance.pcm.size() - at);
+    EXPECT_TRUE(stream.push(std::span(utterance.pcm).subspan(at, count)));
+    if (at + count == utterance.pcm.size()) stream.finish();
+    while (track.frames.size() < frames && static_cast<double>(track.frames.size()) / 25 <= stream.ready()) {
+      face::FapFrame frame;
+      EXPECT_TRUE(stream.frame(static_cast<double>(track.frames.size()) / 25, expression, frame));
+      track.frames.push_back(frame);
+    }
+  }
+  EXPECT_EQ(track.frames.size(), frames);
+  return track;
+}
+
+TEST(StreamingLipSync, BadRateIsRefused) {
+  try {
+    speech::StreamingLipSync stream(model(), test::speechAssets().lipsync, test::speechAssets().table("en"),
+                                    4000);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "speech::StreamingLipSync(): sample rate, expected 8000 to 192000 Hz but got 4000");
+  }
+}
+
+TEST(StreamingLipSync, RefusesAudioPastItsLength) {
+  speech::StreamingLipSync stream(model(), test::speechAssets().lipsync, test::speechAssets().table("en"),
+                                  16000, {.max_seconds = 1});
+  const std::vector<std::int16_t> half(8000, 100);
+  EXPECT_TRUE(stream.push(half));
+  EXPECT_TRUE(stream.push(half));
+  EXPECT_FALSE(stream.push(std::vector<std::int16_t>(1, 0)));
+  EXPECT_EQ(stream.samples(), 16000);
+  EXPECT_NEAR(stream.ready(), 1.0 - stream.options().lag, 1e-12);
+  stream.finish();
+  EXPECT_FALSE(stream.push(std::vector<std::int16_t>(1, 0)));
+  EXPECT_NEAR(stream.ready(), 1.0, 1e-12);
+}
+
+TEST(StreamingLipSync, SilenceGivesARestingMouth) {
+  speech::StreamingLipSync stream(model(), test::speechAssets().lipsync, test::speechAssets().table("en"),
+                                  16000);
+  stream.push(std::vector<std::int16_t>(16000, 0));
+  face::FapFrame frame;
+  ASSERT_TRUE(stream.frame(0.5, {}, frame));
+  for (int fap : speech::speechFaps())
+    EXPECT_NEAR(frame.values[static_cast<std::size_t>(fap - 1)], 0.0f, 1.0f) << fap;
+}
+
+// The lips close on the bilabials of the truth (espeak-ng's p, b, m): within the phoneme (±20 ms)
+// some frame has its inner lips together and the jaw within the closure limit. The recogniser
+// finds about half of them (the offline one, recognizeVisemes over the whole utterance, as many:
+// its frame agreement is 53-58 %, recognition_test.cpp); the floors are that the stream closes the
+// lips on all but 4 of the bilabials the offline recogniser closes them on, on at least 40 % of
+// them, and on as many under surprise (jaw wide open) as with no expression, less 2 (legibility:
+// bilabials close whatever the emotion). The jaw follows the loudness: r >= 0.6, the goal.
+TEST(StreamingLipSync, LipsCloseOnBilabialsAndTheJawFollowsLoudness) {
+  const auto& rules = test::speechAssets().lipsync.visemes().legibility;
+  int bilabials = 0, closed = 0, closed_offline = 0, closed_surprised = 0;
+  const speech::ExpressionInput surprise = test::ekmanExpression("surprise");
+  const auto shutWithin = [&](const face::FapSequence& track, double start, double end) {
+    bool shut = false;
+    for (std::size_t i = 0; i < track.frames.size(); ++i) {
+      const double t = static_cast<double>(i) / 25;
+      if (t < start || t > end) continue;
+      const auto& f = track.frames[i].values;
+      shut = shut || (std::abs(speech::innerLipGap(f, rules.neutral_lip_gap, rules.jaw_lip_coupling)) < 2.0 &&
+                      f[2] <= rules.closure_jaw_max + 1e-3);
+    }
+    return shut;
+  };
+  speech::JawLoudness streamed_r, offline_r;
+  double difference = 0;
+  std::size_t compared = 0;
+  for (const std::string voice : {"en-us", "en+m3"}) {
+    for (const auto& sentence : test::sentences("en")) {
+      const speech::Utterance truth = test::espeak().synthesize({.text = sentence, .voice = voice});
+      const face::FapSequence track = streamed(truth, 0.1);
+      const face::FapSequence surprised = streamed(truth, 0.1, surprise);
+      streamed_r.add(track, truth.pcm, truth.sample_rate);
+      const speech::Audio audio{truth.sample_rate, truth.pcm};
+      const auto offline =
+          speech::animateUtterance(speech::recognizeVisemes(model(), audio), test::speechAssets(), {}, 25.0)
+              .faps;
+      offline_r.add(offline, truth.pcm, truth.sample_rate);
+      for (std::size_t i = 0; i < std::min(track.frames.size(), offline.frames.size()); ++i, ++compared)
+        difference += std::abs(track.frames[i].values[2] - offline.frames[i].values[2]);
+      for (const auto& p : truth.phonemes) {
+        if (!test::isBilabial(p.phoneme)) continue;
+        ++bilabials;
+        const double start = truth.seconds(p.start) - 0.02, end = truth.seconds(p.start + p.duration) + 0.02;
+        closed += shutWithin(track, start, end);
+        closed_offline += shutWithin(offline, start, end);
+        closed_surprised += shutWithin(surprised, start, end);
+      }
+    }
+  }
+  const double share = static_cast<double>(closed) / bilabials;
+  std::cout << "[ figure ] streamed audio (100 ms chunks, lag " << speech::StreamingOptions{}.lag
+            << " s): lips closed on " << closed << " of " << bilabials << " bilabials (" << share * 100
+            << " %; offline recogniser " << closed_offline << ", under surprise " << closed_surprised
+            << "); jaw-loudness r " << streamed_r.r() << " (offline recogniser " << offline_r.r()
+            << "); mean |jaw - offline jaw| " << difference / static_cast<double>(compared) << " MNS\n";
+  EXPECT_GE(closed, closed_offline - 4);
+  EXPECT_GE(share, 0.4);
+  EXPECT_GE(closed_surprised, closed - 2);
+  EXPECT_GE(streamed_r.r(), 0.6);
+}
+
+}  // namespace
