@@ -7,7 +7,9 @@
 namespace mien::agent::serve {
 
 AgentServices::AgentServices(const ServeConfig& config, bool synchronous)
-    : assets_(speech::loadShippedSpeechAssets()), synchronous_(synchronous) {
+    : assets_(speech::loadShippedSpeechAssets()),
+      visemes_(speech::loadShippedVisemeModel()),
+      synchronous_(synchronous) {
   if (config.emotion_model != "none") {
     model_.emplace(emotion::findModel(config.emotion_model));
     personality_ = emotion::findPersonality(config.personality, *model_);
@@ -34,7 +36,8 @@ SpeechResult AgentServices::synthesize(const SpeechRequest& request) {
   result.utterance = request.utterance;
   const auto start = std::chrono::steady_clock::now();
   try {
-    result.speech = std::make_shared<const speech::Speech>(speech::speak(espeak_, request.tts, assets_, request.expression, request.fps));
+    result.speech = std::make_shared<const speech::Speech>(
+        speech::speak(espeak_, request.tts, assets_, request.expression, request.fps));
   } catch (const std::exception& error) {
     result.error = error.what();
   }

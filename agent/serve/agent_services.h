@@ -1,8 +1,8 @@
 // The real speech and emotion behind `mien serve` sessions: SessionHooks with espeak-ng
-// (speech::EspeakEngine, through speech::speak) and an emotion model and personality from
-// emotion/. Synthesis runs on one worker thread (espeak-ng is one mutex-guarded engine per process
-// anyway), so the server's loop never waits for it; results come back through each request's
-// SpeechDone. The stdin/stdout mode uses it synchronously.
+// (speech::EspeakEngine, through speech::speak), the assets and viseme model of live audio, and an emotion
+// model and personality from emotion/. Synthesis runs on one worker thread (espeak-ng is one mutex-guarded
+// engine per process anyway), so the server's loop never waits for it; results come back through each
+// request's SpeechDone. The stdin/stdout mode uses it synchronously.
 #pragma once
 
 #include <condition_variable>
@@ -32,6 +32,8 @@ class AgentServices final : public SessionHooks {
   bool say(const SpeechRequest& request, SpeechDone done) override;
   const emotion::Model* emotionModel() const override { return model_ ? &*model_ : nullptr; }
   std::span<const double> personality() const override { return personality_; }
+  const speech::SpeechAssets* speechAssets() const override { return &assets_; }
+  const speech::VisemeModel* visemeModel() const override { return &visemes_; }
   speech::ExpressionInput speakingExpression(const emotion::Engine& engine) const override {
     return speakingExpressionOf(engine, assets_.articulation);
   }
@@ -44,6 +46,7 @@ class AgentServices final : public SessionHooks {
   void work();
 
   speech::SpeechAssets assets_;
+  speech::VisemeModel visemes_;  // the audio-only recogniser of say_audio
   speech::EspeakEngine espeak_;
   std::optional<emotion::Model> model_;
   std::vector<double> personality_;

@@ -312,12 +312,13 @@ struct Server::Impl {
                                                      "at most " + numberText(rate) + " messages per second",
                                                      "more; message dropped")}}
               .dump();
-    } else if (binary) {
+    } else if (binary) {  // a live audio chunk: no reply when taken
       client.tokens -= 1.0;
-      reply = nlohmann::ordered_json{{"type", "error"},
-                                     {"error", errorText("agent::Session::handle", "message",
-                                                         "a JSON text message", "a binary one")}}
-                  .dump();
+      if (!guarded(id, client, [&] { reply = client.session->handleBinary(payload); })) return;
+      if (reply.empty()) {
+        flush(id, client);
+        return;
+      }
     } else {
       client.tokens -= 1.0;
       if (!guarded(id, client, [&] { reply = client.session->handle(payload); })) return;
@@ -576,7 +577,8 @@ void serveJsonLines(const ServeConfig& config, std::istream& in, std::ostream& o
       out << session.handle(line) << "\n";
       drain();
     }
-    if (done && frames <= 0 && !session.timeline().speaking() &&
+    if (done) session.endLiveAudio();  // no more chunks can come
+    if (done && frames <= 0 && !session.timeline().speaking() && !session.liveAudioOpen() &&
         !(session.script() && session.script()->busy()))
       break;  // input over, speech and script reactions finished
     if (script && frame % std::max(1, config.fps / 4) == 0) {

@@ -278,7 +278,9 @@ std::string Session::state() const {
            {"frame", timeline_.frameIndex()},
            {"time", std::round(timeline_.time() * 1000) / 1000},
            {"speaking", timeline_.speaking()},
-           {"utterance", playback_ ? Json(playback_->utterance) : Json(nullptr)},
+           {"utterance", live_       ? Json(live_->utterance())
+                         : playback_ ? Json(playback_->utterance)
+                                     : Json(nullptr)},
            {"arousal", std::round(port.arousal() * 10000.0) / 10000.0},
            {"valence", std::round(port.valence() * 10000.0) / 10000.0}};
   if (engine_) {
@@ -307,6 +309,7 @@ bool Session::startSpeech(SpeechResult result) {
     return false;
   }
   if (playback_) stopSpeech("replaced");
+  stopLive("replaced");
   auto playback = std::make_unique<Playback>();
   playback->utterance = result.utterance;
   playback->speech = std::move(result.speech);
@@ -334,6 +337,7 @@ bool Session::startSpeech(SpeechResult result) {
 }
 
 std::uint32_t Session::currentUtterance() const {
+  if (live_) return live_->utterance();
   return playback_ ? playback_->utterance : pending_utterance_;
 }
 
@@ -389,6 +393,7 @@ void Session::endPending(std::string_view reason) {
 
 void Session::stopSpeech(std::string_view reason) {
   endPending(reason);
+  stopLive(reason);
   if (!playback_) return;
   const double end =
       reason == "done" ? playback_->start_time + playback_->play->duration() : timeline_.time();
@@ -419,7 +424,9 @@ const face::FapFrame& Session::tick() {
     playback_->play->fireDue(index,
                              [this](std::size_t emotion, float intensity) { impulse(emotion, intensity); });
   }
+  liveBeforeFrame();
   const face::FapFrame& frame = timeline_.step();
+  liveAfterFrame();
   if (compact_) {
     const auto packet = encoder_.encode(frame);
     outbox_.push_back({true, std::string(packet.begin(), packet.end()), true});

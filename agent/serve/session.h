@@ -32,10 +32,12 @@
 #include "agent/fap_stream.h"
 #include "agent/live_agent.h"
 #include "agent/script.h"
+#include "agent/serve/live_audio.h"
 #include "agent/speech_playback.h"
 #include "agent/timeline.h"
 #include "emotion/engine.h"
 #include "speech/speak.h"
+#include "speech/viseme_recognizer.h"
 
 namespace mien::agent::serve {
 
@@ -111,6 +113,10 @@ class SessionHooks {
   // nullptr for no engine.
   virtual const emotion::Model* emotionModel() const { return nullptr; }
   virtual std::span<const double> personality() const { return {}; }
+  // What live audio (`say_audio`) is lip-synced with: the speech assets and the audio-only viseme
+  // model (speech/viseme_recognizer.h); nullptr for either when the server has none.
+  virtual const speech::SpeechAssets* speechAssets() const { return nullptr; }
+  virtual const speech::VisemeModel* visemeModel() const { return nullptr; }
   // The expression `engine` shows now, as speech takes it (articulation styles of speech/).
   virtual speech::ExpressionInput speakingExpression(const emotion::Engine& engine) const {
     return speech::expressionFromFaps(engine.expressionFaps());
@@ -134,6 +140,15 @@ class Session {
 
   // Handles one client message (JSON text) and returns the one JSON reply. Never throws.
   std::string handle(std::string_view message);
+  // A say_audio stream is open (its audio coming or still playing).
+  bool liveAudioOpen() const { return live_ != nullptr; }
+  // Ends the open stream's audio as say_audio_end does (the input is over); its mouth plays out.
+  void endLiveAudio() {
+    if (live_) live_->end();
+  }
+  // Handles one binary client message (a live audio chunk, protocol.md "Live audio"): an empty
+  // string when it was taken, else the JSON error reply. Never throws.
+  std::string handleBinary(std::string_view message);
   // Advances one frame; queues the frame (compact or JSON), due audio, viseme, word, speech_end
   // and state messages in the outbox, in that order. Returns the frame.
   const face::FapFrame& tick();
@@ -175,7 +190,8 @@ class Session {
  private:
   struct Playback;
   class ScriptBridge;
-  struct Messages;  // one handler per client message type (session_messages.cpp)
+  struct Messages;   // one handler per client message type (session_messages.cpp)
+  struct LiveAudio;  // the live audio messages (session_live_audio.cpp)
   enum class AudioFormat : std::uint8_t { kBinary, kBase64, kOff };
   static AudioFormat audioFormat(std::string_view name);  // "binary", "base64" or "off"
   void startScript();  // enters the script's start scene unless it has started
@@ -209,6 +225,12 @@ class Session {
   std::string pending_text_;
   std::vector<EmotionCue> pending_marks_;  // emotion marks of the pending utterance
   std::unique_ptr<Playback> playback_;
+  std::unique_ptr<LiveAudioSpeech> live_;  // a say_audio stream; plays once startable
+  bool live_playing_ = false;
+  double live_start_time_ = 0.0;  // seconds, session clock: the frame that shows sample 0
+  void liveBeforeFrame();         // starts the live stream once it has its lookahead; its expression
+  void liveAfterFrame();          // ends it once played out
+  void stopLive(std::string_view reason);
   SpeechDone speech_done_;
   std::vector<Outgoing> outbox_;
   std::int64_t state_every_ = 0;  // frames between pushed states; 0: none

@@ -7,6 +7,7 @@
 #include "agent/serve/json_fields.h"
 #include "agent/serve/session.h"
 #include "agent/serve/session_internal.h"
+#include "agent/serve/session_live_audio.h"
 
 namespace mien::agent::serve {
 
@@ -215,8 +216,11 @@ struct Session::Messages {
 
   static void getState(Session& s, const JsonReader&, Json& reply) { reply = Json::parse(s.state()); }
 
-  static constexpr std::array<Type, 9> kTypes{{
+  static constexpr std::array<Type, 12> kTypes{{
       {"say", kSay, say},
+      {"say_audio", kSayAudio, LiveAudio::sayAudio},
+      {"say_audio_chunk", kSayAudioChunk, LiveAudio::sayAudioChunk},
+      {"say_audio_end", kSayAudioEnd, LiveAudio::sayAudioEnd},
       {"event", kEvent, event},
       {"input", kInput, input},
       {"set_emotion", kSetEmotion, setEmotion},

@@ -2,6 +2,11 @@
 //   * BM_SayToFirstFrameAndAudio: a 20-word `say` to the first FAP frame of the utterance and to
 //     its first audio chunk, p50 and p99 (goals: p50 <= 30 ms, p99 <= 60 ms); baseline: the
 //     round trip of a `get_state` on the same connection, measured in the same run.
+//   * BM_SayAudioToFirstFrame: live audio (`say_audio`, protocol.md "Live audio"): espeak-ng speech
+//     streamed in real time in 100 ms chunks; the first chunk to the first FAP frame that reflects
+//     it (p50, p99), and the mouth lag: for each chunk, the arrival of the frame that shows its first
+//     sample against the chunk's sending (p50, p99, max). Fails when the p99 mouth lag passes 200 ms
+//     (the goal of issue 15 §3); baseline: the get_state round trip.
 //   * BM_ConcurrentSessions: 500 sessions streaming at 25 fps from one server, held by one client
 //     thread; frames per second per session (min and mean), the server's CPU (cores) and its
 //     memory per session (RSS delta / sessions), the live stream's bytes per frame; baseline: the
@@ -44,6 +49,7 @@
 #include <thread>
 #include <vector>
 
+#include "tests/agent/live_audio_client.h"
 #include "tests/agent/ws_test_client.h"
 
 namespace {
@@ -262,6 +268,133 @@ void BM_SayToFirstFrameAndAudio(benchmark::State& state) {
       std::max(frame_p50, audio_p50) <= 30.0 && std::max(frame_p99, audio_p99) <= 60.0 ? 1 : 0;
 }
 BENCHMARK(BM_SayToFirstFrameAndAudio)->Iterations(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A live-audio client (JSON frames): when speech_start, each frame and each reply arrived.
+struct LiveProbe {
+  mien::test::WsTestClient socket;
+  WsClient& client = socket.client;
+  std::mutex mutex;
+  std::condition_variable changed;
+  bool opened = false;
+  std::vector<json> replies;
+  std::int64_t start_frame = -1;
+  bool ended = false;
+  std::map<std::int64_t, Clock::time_point> frame_at;  // frame index -> arrival
+
+  explicit LiveProbe(int port) {
+    client.set_open_handler([this](websocketpp::connection_hdl opened_handle) {
+      std::error_code ec;
+      client.get_con_from_hdl(opened_handle)->get_raw_socket().set_option(asio::ip::tcp::no_delay(true), ec);
+      std::lock_guard<std::mutex> lock(mutex);
+      opened = true;
+      changed.notify_all();
+    });
+    client.set_message_handler([this](websocketpp::connection_hdl, WsClient::message_ptr message) {
+      const auto now = Clock::now();
+      if (message->get_opcode() == websocketpp::frame::opcode::binary) return;
+      const json parsed = json::parse(message->get_payload(), nullptr, false);
+      std::lock_guard<std::mutex> lock(mutex);
+      const std::string type = parsed.value("type", "");
+      if (type == "fap") {
+        frame_at.emplace(parsed["frame"].get<std::int64_t>(), now);
+      } else if (type == "speech_start") {
+        start_frame = parsed["frame"];
+      } else if (type == "speech_end") {
+        ended = true;
+      } else if (type == "ok" || type == "error" || type == "state") {
+        replies.push_back(parsed);
+      }
+      changed.notify_all();
+    });
+    socket.connect(port);
+  }
+  ~LiveProbe() { socket.stop(); }
+  template <class Predicate>
+  bool wait(Predicate predicate, double seconds = 10.0) {
+    std::unique_lock<std::mutex> lock(mutex);
+    return changed.wait_for(lock, std::chrono::duration<double>(seconds), predicate);
+  }
+  void sendBinary(const std::string& bytes) {
+    std::error_code ec;
+    client.send(socket.handle, bytes, websocketpp::frame::opcode::binary, ec);
+  }
+};
+
+void BM_SayAudioToFirstFrame(benchmark::State& state) {
+  const std::string wav_path = "/tmp/mien-serve-bench-live-" + std::to_string(getpid()) + ".wav";
+  const std::string say = std::string(MIEN_BINARY_DIR) + "/mien speech say \"" + kTwentyWords +
+                          "\" --voice en-us --wav " + wav_path + " --fap " + wav_path +
+                          ".fap > /dev/null 2>&1";
+  if (std::system(say.c_str()) != 0) return fail(state, "mien speech say failed");
+  const mien::test::Wav16 wav = mien::test::readWav16(wav_path);
+  std::remove(wav_path.c_str());
+  std::remove((wav_path + ".fap").c_str());
+  if (wav.rate != 22050 || wav.pcm.size() < 22050) return fail(state, "no espeak-ng audio");
+  ServeProcess server;
+  if (server.port == 0) return fail(state, "mien serve did not start");
+  LiveProbe probe(server.port);
+  if (!probe.wait([&] { return probe.opened; })) return fail(state, "no connection");
+  probe.socket.send(R"({"type":"set_format","format":"json"})");
+  if (!probe.wait([&] { return probe.replies.size() >= 1; })) return fail(state, "no set_format reply");
+  const std::size_t chunk = 2205;           // 100 ms
+  const std::size_t streamed = 10 * chunk;  // 1 s of each utterance
+  const int fps = 25;
+  std::vector<double> first_frame, lag, round_trip;
+  for (auto _ : state) {
+    std::size_t replied = probe.replies.size();
+    auto sent = Clock::now();
+    probe.socket.send(R"({"type":"get_state"})");
+    if (!probe.wait([&] { return probe.replies.size() > replied; })) return fail(state, "no state reply");
+    round_trip.push_back(ms(sent, Clock::now()));
+    replied = probe.replies.size();
+    {
+      std::lock_guard<std::mutex> lock(probe.mutex);
+      probe.frame_at.clear();
+      probe.start_frame = -1;
+      probe.ended = false;
+    }
+    probe.socket.send(R"({"type":"say_audio","sample_rate":22050})");
+    if (!probe.wait([&] { return probe.replies.size() > replied; })) return fail(state, "no say_audio reply");
+    const json ok = probe.replies.back();
+    if (ok.value("to", "") != "say_audio") return fail(state, "say_audio refused: " + ok.dump());
+    const std::uint32_t utterance = ok["utterance"];
+    std::vector<Clock::time_point> chunk_sent;
+    auto next = Clock::now();
+    for (std::size_t at = 0; at < streamed; at += chunk) {
+      chunk_sent.push_back(Clock::now());
+      probe.sendBinary(mien::test::liveAudioChunk(utterance, static_cast<std::uint32_t>(at), 22050,
+                                                  wav.pcm.data() + at, chunk));
+      next += std::chrono::milliseconds(100);
+      std::this_thread::sleep_until(next);
+    }
+    probe.socket.send(R"({"type":"say_audio_end","utterance":)" + std::to_string(utterance) + "}");
+    if (!probe.wait([&] { return probe.ended; })) return fail(state, "no speech_end");
+    std::lock_guard<std::mutex> lock(probe.mutex);
+    if (probe.start_frame < 0) return fail(state, "no speech_start");
+    const auto first = probe.frame_at.find(probe.start_frame);
+    if (first == probe.frame_at.end()) return fail(state, "no first frame");
+    first_frame.push_back(ms(chunk_sent[0], first->second));
+    // The frame that shows sample s: the first at or after start + s / rate.
+    for (std::size_t j = 0; j < chunk_sent.size(); ++j) {
+      const auto frame =
+          probe.start_frame +
+          static_cast<std::int64_t>(std::ceil(static_cast<double>(j * chunk) * fps / 22050.0 - 1e-9));
+      const auto shown = probe.frame_at.find(frame);
+      if (shown == probe.frame_at.end()) return fail(state, "a frame of the stream is missing");
+      lag.push_back(ms(chunk_sent[j], shown->second));
+    }
+  }
+  const double lag_p99 = percentile(lag, 0.99);
+  state.counters["first_frame_p50_ms"] = percentile(first_frame, 0.5);
+  state.counters["first_frame_p99_ms"] = percentile(first_frame, 0.99);
+  state.counters["mouth_lag_p50_ms"] = percentile(lag, 0.5);
+  state.counters["mouth_lag_p99_ms"] = lag_p99;
+  state.counters["mouth_lag_max_ms"] = percentile(lag, 1.0);
+  state.counters["get_state_p50_ms"] = percentile(round_trip, 0.5);
+  state.counters["x_get_state"] = percentile(first_frame, 0.5) / std::max(percentile(round_trip, 0.5), 1e-3);
+  if (lag_p99 > 200.0) fail(state, "mouth lag p99 above 200 ms");
+}
+BENCHMARK(BM_SayAudioToFirstFrame)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Many connections on one client thread, counting what each receives.
 struct Crowd {

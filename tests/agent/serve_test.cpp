@@ -17,13 +17,18 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
 #include <sstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "tests/agent/live_audio_client.h"
 #include "tests/agent/ws_test_client.h"
 #include "tests/support/run_mien.h"
 
@@ -422,7 +427,9 @@ TEST(Serve, StdioModeStreamsBase64AudioAndEvents) {
   }
   ASSERT_GT(start, 0u);
   ASSERT_GT(error, 0u);
-  EXPECT_EQ(messages[error].dump(), R"({"error":"agent::Session::handle(): type, expected one of say, event, input, set_emotion, set_liveliness, gesture, interrupt, set_format, get_state but got \"dance\"","type":"error"})");
+  EXPECT_EQ(
+      messages[error].dump(),
+      R"({"error":"agent::Session::handle(): type, expected one of say, say_audio, say_audio_chunk, say_audio_end, event, input, set_emotion, set_liveliness, gesture, interrupt, set_format, get_state but got \"dance\"","type":"error"})");
   const std::size_t samples = messages[start]["samples"];
   std::size_t total = 0, words = 0;
   for (const json& message : messages) {
@@ -891,6 +898,208 @@ TEST(Serve, StateStoreErrorsAreClear) {
   EXPECT_NE(result.out.find(", expected a Redis server that answers but got Connection refused"),
             std::string::npos)
       << result.out;
+}
+
+// ---- live audio (say_audio) ---------------------------------------------------------------------
+
+using mien::test::liveAudioChunk;
+using mien::test::readWav16;
+using mien::test::Wav16;
+
+void sendBinary(Recorder& client, const std::string& bytes) {
+  std::error_code ec;
+  client.client.send(client.socket.handle, bytes, websocketpp::frame::opcode::binary, ec);
+}
+
+// espeak-ng audio of a sentence full of p, b and m, streamed in real time in 100 ms chunks: frames
+// reflecting it arrive while it streams, and the lips close on the bilabials (espeak-ng's own
+// phoneme times are the truth) about as often as the audio-only recogniser finds them (about
+// half, speech/streaming_lipsync_test.cpp); the open vowels open the jaw wider than the bilabials.
+TEST(Serve, SayAudioLipSyncsStreamedAudioAndClosesTheLipsOnBilabials) {
+  const std::string dir = "/tmp/mien_serve_live_test_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const auto said =
+      mien::test::runMien("speech say \"Bob met my mum by the big pub, maybe, Pam.\" --voice en-us --wav " +
+                          dir + "/a.wav --timings " + dir + "/a.json --fap " + dir + "/a.fap");
+  ASSERT_EQ(said.code, 0) << said.out;
+  const Wav16 wav = readWav16(dir + "/a.wav");
+  ASSERT_EQ(wav.rate, 22050u);
+  ASSERT_GT(wav.pcm.size(), 22050u);
+  std::ifstream timings_file(dir + "/a.json");
+  const json timings = json::parse(timings_file);
+  std::filesystem::remove_all(dir);
+
+  ServeProcess server("");
+  ASSERT_GT(server.port, 0);
+  Recorder client(server.port);
+  ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
+  client.send(R"({"type":"set_format","format":"json"})");
+  client.send(R"({"type":"say_audio","sample_rate":22050,"id":"l"})");
+  ASSERT_TRUE(client.waitFor([&] { return client.textsOfType("ok").size() >= 2; }));
+  const json ok = client.textsOfType("ok")[1];
+  ASSERT_EQ(ok["to"], "say_audio");
+  EXPECT_EQ(ok["id"], "l");
+  const std::uint32_t utterance = ok["utterance"];
+  const double lag = ok["lag"];
+  EXPECT_GT(lag, 0.0);
+  EXPECT_LE(lag, 0.2);
+
+  const std::size_t step = 2205;  // 100 ms
+  std::size_t frames_while_streaming = 0;
+  auto next = std::chrono::steady_clock::now();
+  for (std::size_t at = 0; at < wav.pcm.size(); at += step) {
+    const std::size_t count = std::min(step, wav.pcm.size() - at);
+    sendBinary(client,
+               liveAudioChunk(utterance, static_cast<std::uint32_t>(at), 22050, wav.pcm.data() + at, count));
+    next += std::chrono::milliseconds(100);
+    std::this_thread::sleep_until(next);
+  }
+  {
+    std::lock_guard<std::recursive_mutex> lock(client.mutex);
+    const auto starts = client.textsOfType("speech_start");
+    ASSERT_EQ(starts.size(), 1u) << "speech_start while streaming";
+    for (const json& frame : client.textsOfType("fap"))
+      if (frame["frame"].get<std::int64_t>() >= starts[0]["frame"].get<std::int64_t>())
+        ++frames_while_streaming;
+  }
+  EXPECT_GE(frames_while_streaming, static_cast<std::size_t>(wav.pcm.size() / 22050.0 * 25 * 0.6));
+  client.send(R"({"type":"say_audio_end","utterance":)" + std::to_string(utterance) + "}");
+  ASSERT_TRUE(client.waitFor([&] { return client.hasText("\"speech_end\""); }, 5.0));
+  const json start = client.textsOfType("speech_start").at(0);
+  EXPECT_EQ(start["utterance"], utterance);
+  EXPECT_EQ(start["live"], true);
+  EXPECT_EQ(start["sample_rate"], 22050);
+  const json end = client.textsOfType("speech_end").at(0);
+  EXPECT_EQ(end["reason"], "done");
+  const double duration = static_cast<double>(wav.pcm.size()) / 22050.0;
+  EXPECT_NEAR(end["time"].get<double>(), start["time"].get<double>() + duration, 0.041);
+  const json ended = client.textsOfType("ok").at(2);
+  EXPECT_EQ(ended["to"], "say_audio_end");
+  EXPECT_EQ(ended["samples"], wav.pcm.size());
+
+  // The mouth of each audio time t: frame start.frame + t * 25 (FAPs 3, 4, 5: jaw, inner lips).
+  std::map<std::int64_t, std::array<double, 3>> mouth;
+  for (const json& frame : client.textsOfType("fap")) {
+    std::array<double, 3> m{0, 0, 0};
+    for (std::size_t i = 0; i < frame["faps"].size(); ++i) {
+      const int fap = frame["faps"][i];
+      if (fap >= 3 && fap <= 5) m[static_cast<std::size_t>(fap - 3)] = frame["values"][i];
+    }
+    mouth[frame["frame"].get<std::int64_t>() - start["frame"].get<std::int64_t>()] = m;
+  }
+  int bilabials = 0, closed = 0;
+  double bilabial_jaw = 0, vowel_jaw = 0;
+  int bilabial_frames = 0, vowel_frames = 0;
+  for (const json& p : timings["phonemes"]) {
+    const std::string phoneme = p["phoneme"];
+    const double from = p["start"].get<double>(), to = p["end"].get<double>();
+    const int viseme = p["viseme"];
+    bool shut = false;
+    for (const auto& [k, m] : mouth) {
+      const double t = static_cast<double>(k) / 25;
+      if (t < from - 0.02 || t > to + 0.02) continue;
+      const double gap = m[0] - m[1] - m[2];  // neutral gap 0, the lower lip follows the jaw
+      if (viseme == 1) {
+        shut = shut || (std::abs(gap) < 2.0 && m[0] <= 30.01);
+        bilabial_jaw += m[0];
+        ++bilabial_frames;
+      } else if (viseme == 10 || viseme == 11 || viseme == 13) {  // aa, E, oh: open vowels
+        vowel_jaw += m[0];
+        ++vowel_frames;
+      }
+    }
+    if (viseme == 1) {
+      ++bilabials;
+      closed += shut;
+    }
+  }
+  std::cout << "[ figure ] say_audio: lips closed on " << closed << " of " << bilabials
+            << " bilabials; mean jaw " << bilabial_jaw / std::max(1, bilabial_frames) << " on them, "
+            << vowel_jaw / std::max(1, vowel_frames) << " on open vowels (MNS)\n";
+  EXPECT_GE(bilabials, 10);
+  // 30 %: the recogniser finds about half (40 % is the floor over 84 bilabials in
+  // streaming_lipsync_test.cpp; one sentence of 14, decoded as the chunks happen to arrive, varies more).
+  EXPECT_GE(closed * 10, bilabials * 3);
+  EXPECT_LT(bilabial_jaw / std::max(1, bilabial_frames), 0.75 * vowel_jaw / std::max(1, vowel_frames));
+}
+
+// Bad live audio gets the documented error, naming the field; the connection and the utterance go on.
+TEST(Serve, SayAudioRejectsBadChunksWithExactErrors) {
+  ServeProcess server("");
+  ASSERT_GT(server.port, 0);
+  Recorder client(server.port);
+  ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
+  const std::vector<std::int16_t> tone(1600, 1000);
+  // The replies (ok and error) in order; pushed state messages are not replies.
+  std::size_t replies = 0;
+  const auto repliesSoFar = [&] {
+    std::vector<json> out;
+    for (const std::string& text : client.texts) {
+      const json parsed = json::parse(text);
+      if (parsed["type"] == "ok" || parsed["type"] == "error") out.push_back(parsed);
+    }
+    return out;
+  };
+  const auto reply = [&](const std::function<void()>& send) {
+    send();
+    EXPECT_TRUE(client.waitFor([&] { return repliesSoFar().size() > replies; }));
+    std::lock_guard<std::recursive_mutex> lock(client.mutex);
+    const auto all = repliesSoFar();
+    return all.size() > replies ? all[replies++] : json();
+  };
+  const auto error = [&](const json& message) { return message.value("error", std::string()); };
+  const std::string prefix = "agent::Session::handle(): ";
+  EXPECT_EQ(error(reply([&] { sendBinary(client, liveAudioChunk(1, 0, 16000, tone.data(), 10)); })),
+            prefix + "audio chunk utterance, expected an open say_audio but got none");
+  EXPECT_EQ(error(reply([&] { client.send(R"({"type":"say_audio","sample_rate":100})"); })),
+            prefix + "sample_rate, expected an integer in [8000, 192000] (Hz) but got 100");
+  EXPECT_EQ(error(reply([&] { client.send(R"({"type":"say_audio","sample_rate":16000,"channels":6})"); })),
+            prefix + "channels, expected 1 or 2 but got 6");
+  EXPECT_EQ(error(reply([&] { client.send(R"({"type":"say_audio","sample_rate":16000,"format":"mp3"})"); })),
+            prefix + "format, expected s16le or f32le but got \"mp3\"");
+  EXPECT_EQ(
+      error(reply([&] { client.send(R"({"type":"say_audio","sample_rate":16000,"text":"hi"})"); })),
+      prefix + "unknown key text, expected one of: type, id, sample_rate, channels, format but got \"text\"");
+  const json ok = reply([&] { client.send(R"({"type":"say_audio","sample_rate":16000})"); });
+  ASSERT_EQ(ok["to"], "say_audio");
+  const std::uint32_t u = ok["utterance"];
+  EXPECT_EQ(
+      error(reply([&] { sendBinary(client, liveAudioChunk(u, 0, 16000, tone.data(), 10, "\xFFMAU")); })),
+      prefix + "audio chunk bytes 0-3, expected FF 4D 41 49 (\"MAI\") but got FF 4D 41 55");
+  EXPECT_EQ(error(reply([&] { sendBinary(client, std::string("\xFFMA", 3)); })),
+            prefix + "audio chunk, expected a 16-byte header then samples but got 3 bytes");
+  EXPECT_EQ(error(reply([&] { sendBinary(client, liveAudioChunk(u + 1, 0, 16000, tone.data(), 10)); })),
+            prefix + "audio chunk utterance, expected " + std::to_string(u) +
+                " (the open say_audio) but got " + std::to_string(u + 1));
+  EXPECT_EQ(error(reply([&] { sendBinary(client, liveAudioChunk(u, 0, 22050, tone.data(), 10)); })),
+            prefix + "audio chunk sample_rate, expected 16000 (say_audio's) but got 22050");
+  EXPECT_EQ(error(reply([&] { sendBinary(client, liveAudioChunk(u, 0, 16000, tone.data(), 10) + "x"); })),
+            prefix +
+                "audio chunk samples, expected a positive multiple of 2 bytes (1 channel of s16le) but got "
+                "21 bytes");
+  // A good chunk is taken without a reply; the next must start where it ended.
+  sendBinary(client, liveAudioChunk(u, 0, 16000, tone.data(), 1600));
+  EXPECT_EQ(error(reply([&] { sendBinary(client, liveAudioChunk(u, 0, 16000, tone.data(), 10)); })),
+            prefix + "audio chunk sample, expected 1600 (the samples received so far) but got 0");
+  EXPECT_EQ(error(reply([&] {
+              client.send(R"({"type":"say_audio_chunk","utterance":)" + std::to_string(u) +
+                          R"(,"sample":1600,"pcm":"AAA!"})");
+            })),
+            prefix + "say_audio_chunk pcm, expected base64 (RFC 4648, padded) but got character \"!\" at 3");
+  const json chunk_ok = reply([&] {
+    client.send(R"({"type":"say_audio_chunk","utterance":)" + std::to_string(u) +
+                R"(,"sample":1600,"pcm":"6AM="})");
+  });
+  EXPECT_EQ(chunk_ok["to"], "say_audio_chunk") << chunk_ok.dump();  // 1000 as s16le: E8 03
+  EXPECT_EQ(error(reply([&] {
+              client.send(R"({"type":"say_audio_end","utterance":)" + std::to_string(u + 5) + "}");
+            })),
+            prefix + "say_audio_end utterance, expected " + std::to_string(u) +
+                " (the open say_audio) but got " + std::to_string(u + 5));
+  const json end_ok =
+      reply([&] { client.send(R"({"type":"say_audio_end","utterance":)" + std::to_string(u) + "}"); });
+  EXPECT_EQ(end_ok["samples"], 1601);
+  ASSERT_TRUE(client.waitFor([&] { return client.hasText("\"speech_end\""); }, 5.0));
 }
 
 }  // namespace

@@ -97,6 +97,23 @@ TEST(Session, FramesInBothFormats) {
   EXPECT_EQ(text.at("faps").size(), text.at("values").size());
 }
 
+// Live audio needs the server's speech (SessionHooks::speechAssets and visemeModel); a binary
+// message without an open say_audio is refused (protocol.md "Live audio").
+TEST(Session, LiveAudioWithoutSpeechIsRefused) {
+  Session session({}, 1);
+  const std::string prefix = "agent::Session::handle(): ";
+  EXPECT_EQ(error(session, R"({"type":"say_audio","sample_rate":16000})"),
+            prefix + "say_audio, expected a server with speech (its assets and viseme model) but got none");
+  EXPECT_EQ(error(session, R"({"type":"say_audio_end","utterance":1})"),
+            prefix + "say_audio_end utterance, expected an open say_audio but got 1");
+  EXPECT_EQ(
+      json::parse(session.handleBinary("abc")).at("error"),
+      prefix +
+          "message, expected a JSON text message or an audio chunk of say_audio but got a binary message");
+  EXPECT_EQ(json::parse(session.handleBinary(std::string("\xFFMAI", 4) + std::string(12, '\0'))).at("error"),
+            prefix + "audio chunk utterance, expected an open say_audio but got none");
+}
+
 TEST(Session, BadMessagesGetExactErrorsAndTheSessionGoesOn) {
   Session session({}, 1);
   const std::string prefix = "agent::Session::handle(): ";
@@ -108,8 +125,8 @@ TEST(Session, BadMessagesGetExactErrorsAndTheSessionGoesOn) {
   EXPECT_EQ(
       error(session, R"({"type":"dance"})"),
       prefix +
-          "type, expected one of say, event, input, set_emotion, set_liveliness, gesture, interrupt, set_format, "
-          "get_state but got \"dance\"");
+          "type, expected one of say, say_audio, say_audio_chunk, say_audio_end, event, input, set_emotion, "
+          "set_liveliness, gesture, interrupt, set_format, get_state but got \"dance\"");
   EXPECT_EQ(error(session, R"({"type":"say"})"), prefix + "text, expected a string but got nothing");
   EXPECT_EQ(
       error(session, R"({"type":"say","text":"hi [wave]"})"),
@@ -143,9 +160,8 @@ TEST(Session, ErrorsComeInTheOrderOfTheChecks) {
   // The type first, then unknown keys (in key order), then the fields as the handler reads them.
   EXPECT_EQ(error(session, R"({"type":"dance","zzz":1})"),
             prefix +
-                "type, expected one of say, event, input, set_emotion, set_liveliness, gesture, interrupt, "
-                "set_format, "
-                "get_state but got \"dance\"");
+                "type, expected one of say, say_audio, say_audio_chunk, say_audio_end, event, input, "
+                "set_emotion, set_liveliness, gesture, interrupt, set_format, get_state but got \"dance\"");
   EXPECT_EQ(error(session, R"({"type":"say","text":5,"speed":2,"alpha":1})"),
             prefix + "unknown key alpha, expected one of: type, id, text, voice but got \"alpha\"");
   EXPECT_EQ(error(session, R"({"type":"event","name":"x","values":{"a":"b"},"prospect":5})"),
