@@ -16,8 +16,12 @@
 // Everything a session sends besides replies goes through its outbox (outbox()), filled by
 // tick(), startSpeech() and handle(); the owner drains it after each call, in order.
 //
+// Live audio (`say_audio`): the client streams its own speech, lip-synced as it arrives
+// (live_audio.h) and played through the timeline like synthesised speech.
+//
 // Files: session.cpp (construction, speech playback, the frame), session_messages.cpp (handle():
-// one handler per message type over the field descriptions of json_fields.h) and
+// one handler per message type over the field descriptions of json_fields.h),
+// session_live_audio.cpp (live audio: its messages, handleBinary(), its playback) and
 // session_snapshot.cpp (snapshot() and restore()).
 #pragma once
 
