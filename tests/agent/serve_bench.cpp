@@ -5,8 +5,8 @@
 //   * BM_SayAudioToFirstFrame: live audio (`say_audio`, protocol.md "Live audio"): espeak-ng speech
 //     streamed in real time in 100 ms chunks; the first chunk to the first FAP frame that reflects
 //     it (p50, p99), and the mouth lag: for each chunk, the arrival of the frame that shows its first
-//     sample against the chunk's sending (p50, p99, max). Fails when the p99 mouth lag passes 200 ms
-//     (the goal of issue 15 §3); baseline: the get_state round trip.
+//     sample against the chunk's sending (p50, p99, max). Fails when the p99 mouth lag passes 200 ms;
+//     baseline: the get_state round trip.
 //   * BM_ConcurrentSessions: 500 sessions streaming at 25 fps from one server, held by one client
 //     thread; frames per second per session (min and mean), the server's CPU (cores) and its
 //     memory per session (RSS delta / sessions), the live stream's bytes per frame; baseline: the

@@ -15,7 +15,7 @@
 //    expected; the figure reports how many coordinates differ and by how much).
 // 3. Time decode + pose per frame (best of N passes) natively on one thread (mien_web_tool bench)
 //    and in Chromium, in R rounds that alternate the two, so a busy machine slows both alike: the
-//    browser's median ratio over the rounds must stay within 2x native (issue 14 §1). Node.js is
+//    browser's median ratio over the rounds must stay within 2x native. Node.js is
 //    timed once and reported.
 // Prints one JSON summary; exits 1 on any failure.
 import { execFileSync } from "node:child_process";
@@ -224,7 +224,7 @@ if (chromiumResult) {
   Object.assign(chromiumResult, { ms_per_frame: median(chromiumResult.rounds.map((r) => r.chromium)),
                                   native_ms_per_frame: median(chromiumResult.rounds.map((r) => r.native)),
                                   slowdown: median(chromiumResult.rounds.map((r) => r.ratio)) });
-  // Issue 14 §1's requirement, gated: rounds alternate the two, so load on the machine slows both.
+  // The 2x bound, gated: rounds alternate the two, so load on the machine slows both.
   check(chromiumResult.slowdown <= kMaxSlowdown,
         `chromium: deform time, expected at most ${kMaxSlowdown}x native (median of ${rounds} rounds) but got ${chromiumResult.slowdown.toFixed(2)}x`);
 }
