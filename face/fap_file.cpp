@@ -137,6 +137,11 @@ class Parser {
       sequence.frames.push_back(frame);
     }
     const long read = static_cast<long>(sequence.frames.size());
+    if (read == 0 && count > 0) {  // nothing to go on with: not a short file but no FAP data at all
+      fail(header.number, "frames",
+           "at least one whole frame (the header declares " + std::to_string(count) + ")",
+           cut_line != 0 ? "none (the frame at line " + std::to_string(cut_line) + " is cut short)" : "none");
+    }
     if (read != count || cut_line != 0) {
       std::string note = "header declares " + std::to_string(count) + " frames but the file has " +
                          std::to_string(read) + "; " + std::to_string(read) + " read";
@@ -150,7 +155,8 @@ class Parser {
  private:
   void readMask(const Line& line, std::bitset<kFapCount>& mask, int& expected) const {
     if (line.tokens.size() != 68 && line.tokens.size() != 69) {
-      fail(line.number, "mask line", "68 flags (or Greta's 69)", std::to_string(line.tokens.size()) + " tokens");
+      fail(line.number, "mask line", "68 flags (or Greta's 69)",
+           std::to_string(line.tokens.size()) + " tokens");
     }
     for (int k = 0; k < kFapCount; ++k) {
       const std::string_view token = line.tokens[static_cast<std::size_t>(k)];
@@ -183,25 +189,35 @@ class Parser {
     for (int k = 0; k < kFapCount; ++k) {
       if (!frame.mask[static_cast<std::size_t>(k)]) continue;
       if (k == 0 && !compact) {
-        frame.viseme.select1 = static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme_select1", 0, 14));
-        frame.viseme.select2 = static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme_select2", 0, 14));
-        frame.viseme.blend = static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme_blend", 0, 63));
+        frame.viseme.select1 =
+            static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme_select1", 0, 14));
+        frame.viseme.select2 =
+            static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme_select2", 0, 14));
+        frame.viseme.blend =
+            static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme_blend", 0, 63));
         frame.viseme.def = integer(line, line.tokens[t++], "viseme_def", 0, 1) != 0;
       } else if (k == 1 && !compact) {
         auto& e = frame.expression;
         e.select1 = static_cast<std::uint8_t>(integer(line, line.tokens[t++], "expression_select1", 0, 6));
-        e.intensity1 = static_cast<std::uint8_t>(integer(line, line.tokens[t++], "expression_intensity1", 0, 63));
+        e.intensity1 =
+            static_cast<std::uint8_t>(integer(line, line.tokens[t++], "expression_intensity1", 0, 63));
         e.select2 = static_cast<std::uint8_t>(integer(line, line.tokens[t++], "expression_select2", 0, 6));
-        e.intensity2 = static_cast<std::uint8_t>(integer(line, line.tokens[t++], "expression_intensity2", 0, 63));
+        e.intensity2 =
+            static_cast<std::uint8_t>(integer(line, line.tokens[t++], "expression_intensity2", 0, 63));
         e.init_face = integer(line, line.tokens[t++], "init_face", 0, 1) != 0;
         e.def = integer(line, line.tokens[t++], "expression_def", 0, 1) != 0;
       } else if (k <= 1) {
         // One-value form: the value is the viseme (FAP 1) or expression (FAP 2) number at full weight.
         if (k == 0) {
-          frame.viseme = {static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme", 0, 14)), 0, 63, false};
+          frame.viseme = {static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme", 0, 14)), 0, 63,
+                          false};
         } else {
           frame.expression = {static_cast<std::uint8_t>(integer(line, line.tokens[t++], "expression", 0, 6)),
-                              63, 0, 0, false, false};
+                              63,
+                              0,
+                              0,
+                              false,
+                              false};
         }
       } else {
         frame.values[static_cast<std::size_t>(k)] = static_cast<float>(
@@ -231,7 +247,9 @@ std::vector<int> FapSequence::fapsUsed() const {
   return numbers;
 }
 
-FapSequence parseFap(std::string_view text, std::string_view source) { return Parser(source).parse(text); }
+FapSequence parseFap(std::string_view text, std::string_view source) {
+  return Parser(source).parse(text);
+}
 
 FapSequence readFapFile(const std::filesystem::path& file) {
   std::ifstream stream(file, std::ios::binary);

@@ -10,11 +10,11 @@
 // kMaxFapFrameGap frames (missing frames stay all zero). Anything else is an InputError with
 // `file:line`.
 //
-// The header's frame count allocates nothing: frames are stored as their lines are read. A file
-// with more frames than its header declares (VREng's eyes.fap has one more), fewer, or whose last
-// frame is cut short (a mask line without values, or values without their newline at the end of
-// the file: that frame is dropped) is read as it is, with one warning in
-// FapSequence::warnings; the `mien` commands print it on stderr, and `mien fap info` in its JSON.
+// The header's frame count allocates nothing: frames are stored as their lines are read. A file with more
+// frames than its header declares (VREng's eyes.fap has one more), fewer (but one at least), or whose last
+// frame is cut short (a mask line without values, or values without their newline at the end of the file:
+// that frame is dropped) is read as it is, with one warning in FapSequence::warnings (printed by the `mien`
+// commands on stderr, by `mien fap info` in its JSON); declared frames and not one whole: an InputError.
 // The writer writes version 2.1 with integer values, as the reference encoder reads them.
 #pragma once
 

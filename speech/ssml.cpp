@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <string>
+#include <vector>
 
 #include "config/error.h"
 
@@ -36,6 +37,7 @@ bool isNameChar(char c) {
 }  // namespace
 
 void checkSsml(std::string_view ssml, std::string_view where) {
+  std::vector<std::string_view> open;  // elements opened and not yet closed, outermost first
   const auto fail = [&](const std::string& what, std::string_view expected, std::string_view got) {
     throw InputError(errorText(where, what, expected, got));
   };
@@ -66,7 +68,8 @@ void checkSsml(std::string_view ssml, std::string_view where) {
     }
     const bool closing = tag.starts_with('/');
     if (closing) tag.remove_prefix(1);
-    if (tag.ends_with('/')) tag.remove_suffix(1);
+    const bool empty = tag.ends_with('/');
+    if (empty) tag.remove_suffix(1);
     std::size_t at = 0;
     while (at < tag.size() && isNameChar(tag[at])) ++at;
     const std::string_view name = tag.substr(0, at);
@@ -100,6 +103,22 @@ void checkSsml(std::string_view ssml, std::string_view where) {
       if (end == std::string_view::npos) fail(what, "a quoted value", quote(tag.substr(name_start)));
       at = end + 1;
     }
+    // Elements nest: each closing tag closes the innermost open element.
+    if (closing) {
+      if (open.empty() || open.back() != name) {
+        fail("SSML closing tag </" + std::string(name) + ">",
+             open.empty() ? "no closing tag (no element is open)"
+                          : "</" + std::string(open.back()) + "> first",
+             quote(name));
+      }
+      open.pop_back();
+    } else if (!empty) {
+      open.push_back(name);
+    }
+  }
+  if (!open.empty()) {
+    fail("SSML element <" + std::string(open.back()) + ">",
+         "its closing tag </" + std::string(open.back()) + ">", "the end of the text");
   }
 }
 

@@ -2,6 +2,11 @@ mien_test(agent_cli_test agent SOURCES cli_test.cpp)
 if(TARGET agent_cli_test)
   add_dependencies(agent_cli_test mien)
 endif()
+# Bad input of every kind to every command: exit 2 and the one wording (config/error.h).
+mien_test(agent_cli_exit_codes_test agent SOURCES cli_exit_codes_test.cpp)
+if(TARGET agent_cli_exit_codes_test)
+  add_dependencies(agent_cli_exit_codes_test mien)
+endif()
 mien_test(agent_core_test agent SOURCES behaviour_test.cpp layers_test.cpp fap_stream_test.cpp script_test.cpp
           timeline_test.cpp ../support/allocation_counter.cpp
           LIBS mien::agent)

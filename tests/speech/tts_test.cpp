@@ -97,6 +97,15 @@ TEST(Espeak, OnlyTheDocumentedSsmlIsAccepted) {
             where + "SSML entity, expected &amp; &lt; &gt; &quot; &apos; or &#NUMBER; but got \"&copy;\"");
   EXPECT_EQ(message("<speak>Hi <break time=\"200ms\""),
             where + "SSML tag, expected a tag closed by > but got \"<break time=\"200ms\"\"");
+  EXPECT_EQ(message("<speak>Hi <emphasis>there</speak>"),
+            where + "SSML closing tag </speak>, expected </emphasis> first but got \"speak\"");
+  EXPECT_EQ(
+      message("<speak>Hi</speak></prosody>"),
+      where +
+          "SSML closing tag </prosody>, expected no closing tag (no element is open) but got \"prosody\"");
+  EXPECT_EQ(
+      message("<speak>Hi <prosody rate=\"slow\">there"),
+      where + "SSML element <prosody>, expected its closing tag </prosody> but got the end of the text");
   EXPECT_EQ(message("<speak xml:lang=\"en\"><prosody rate=\"slow\" pitch=\"+10%\">Hello</prosody> "
                     "<emphasis>there</emphasis>"
                     "<mark name=\"m1\"/> &lt;3 &#233;</speak>"),
