@@ -1,5 +1,6 @@
 #include "config/error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -41,7 +42,12 @@ std::string numberText(double value) {
 std::string quote(std::string_view token) {
   constexpr std::size_t kMax = 40;
   std::string text = "\"";
-  text.append(token.substr(0, kMax));
+  std::size_t length = std::min(token.size(), kMax);
+  // Shortened at a character boundary: never inside a UTF-8 sequence (continuation bytes 10xxxxxx).
+  if (length < token.size()) {
+    while (length > 0 && (static_cast<unsigned char>(token[length]) & 0xC0) == 0x80) --length;
+  }
+  text.append(token.substr(0, length));
   if (token.size() > kMax) text.append("...");
   return text.append("\"");
 }

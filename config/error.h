@@ -44,7 +44,7 @@ std::string errorText(std::string_view where, std::string_view what);
 // "file:line:column: message", or "file:line: message" when column is 0. Lines and columns are 1-based.
 std::string placeText(std::string_view file, int line, int column, std::string_view message);
 
-// Quotes a user-supplied token for an error message: "abc" (shortened past 40 characters).
+// Quotes a user-supplied token for an error message: "abc" (past 40 bytes cut at a UTF-8 boundary, "...").
 std::string quote(std::string_view token);
 
 // A number as errors and config dumps print it: printf's "%g" (6 significant digits) when that

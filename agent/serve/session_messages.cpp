@@ -244,7 +244,9 @@ std::string Session::handle(std::string_view message) {
   nlohmann::json id;
   const auto replyWith = [&](Json reply) {
     if (!id.is_null()) reply["id"] = id;
-    return reply.dump();
+    // Texts in a reply are the client's (valid UTF-8, as parsed) or built from them: should one
+    // still hold a broken sequence, it is replaced (U+FFFD) rather than thrown.
+    return reply.dump(-1, ' ', false, Json::error_handler_t::replace);
   };
   const auto errorReply = [&](std::string text) {
     return replyWith(Json{{"type", "error"}, {"error", std::move(text)}});
@@ -272,8 +274,10 @@ std::string Session::handle(std::string_view message) {
     return errorReply(error.text);
   } catch (const JsonFieldError& error) {
     return errorReply(error.what());
-  } catch (const std::exception& error) {
-    return errorReply(errorText(kHandleWhere, "message", "a valid message", error.what()));
+  } catch (const std::exception&) {
+    // A library's exception is a mien bug: its text speaks of the library, not of the message.
+    return errorReply(errorText(kHandleWhere, "message", "a message mien can handle",
+                                "an internal error (please report the message)"));
   }
 }
 

@@ -22,6 +22,14 @@ TEST(ErrorText, PlacesAndQuotes) {
   EXPECT_EQ(placeText("a.yaml", 3, 7, "m"), "a.yaml:3:7: m");
   EXPECT_EQ(quote("abc"), "\"abc\"");
   EXPECT_EQ(quote(std::string(50, 'x')), "\"" + std::string(40, 'x') + "...\"");
+  // 39 bytes, then "é" (C3 A9) across the 40-byte cut: the cut moves before it, never inside.
+  EXPECT_EQ(quote(std::string(39, 'x') + "\xC3\xA9yy"), "\"" + std::string(39, 'x') + "...\"");
+  // A 4-byte character (U+1F600) straddling the cut at every offset is kept whole or left out.
+  for (std::size_t lead = 36; lead <= 40; ++lead) {
+    const std::string shortened = quote(std::string(lead, 'x') + "\xF0\x9F\x98\x80" + "z");
+    const std::string kept = lead + 4 <= 40 ? "\xF0\x9F\x98\x80" : "";
+    EXPECT_EQ(shortened, "\"" + std::string(lead, 'x') + kept + "...\"") << lead;
+  }
 }
 
 TEST(NumberText, TinyCasesByHand) {
