@@ -21,7 +21,9 @@ endif()
 
 add_executable(mien_web_tool web_tool.cpp ${mien_web_glue})
 target_link_libraries(mien_web_tool PRIVATE mien::face mien::face_offline)
-mien_test(web_face_mesh_test web SOURCES test/face_mesh_file_test.cpp face_mesh_file.cpp LIBS mien::face_offline)
+if(MIEN_BUILD_TESTS)  # mien_test comes from tests/, which the fuzz preset does not build
+  mien_test(web_face_mesh_test web SOURCES test/face_mesh_file_test.cpp face_mesh_file.cpp LIBS mien::face_offline)
+endif()
 
 # The browser tests: web/test/face_parity.mjs (the wasm build, the wasm preset's build/wasm/web/,
 # against this build, in Node.js and headless Chromium) and web/test/serve_site.mjs (`mien serve

@@ -123,7 +123,8 @@ const JsonField& JsonReader::field(std::string_view name) const {
 }
 
 void JsonReader::rejectUnknownKeys() const {
-  for (const auto& [key, value] : object_.items()) {
+  for (const auto& item : object_.items()) {
+    const std::string& key = item.key();  // not a structured binding: lambdas below capture it
     const auto named = [&](std::string_view name) { return name == key; };
     if (std::any_of(style_.always_allowed.begin(), style_.always_allowed.end(), named) ||
         std::any_of(fields_.begin(), fields_.end(), [&](const JsonField& f) { return f.name == key; }))

@@ -1,6 +1,6 @@
 # libFuzzer targets (docs/fuzzing.md): one per input format, built with clang under ASan + UBSan
 # when MIEN_FUZZ is on (the `fuzz` preset). .ci/fuzz runs each for a fixed time.
-set(mien_fuzz_targets fap fap_stream config obj gltf vrml xface fdp_sidecar timings wav marks script_trigger)
+set(mien_fuzz_targets fap fap_stream config obj gltf vrml xface fdp_sidecar timings wav audio marks script_trigger session)
 set(mien_fuzz_libs_fap mien::face)
 set(mien_fuzz_libs_fap_stream mien::agent)
 set(mien_fuzz_libs_config mien::agent mien::emotion)
@@ -11,8 +11,10 @@ set(mien_fuzz_libs_xface mien::face_offline)
 set(mien_fuzz_libs_fdp_sidecar mien::face_offline)
 set(mien_fuzz_libs_timings mien::speech)
 set(mien_fuzz_libs_wav mien::speech)
+set(mien_fuzz_libs_audio mien::speech)
 set(mien_fuzz_libs_marks mien::agent)
 set(mien_fuzz_libs_script_trigger mien::agent)
+set(mien_fuzz_libs_session mien::agent_serve)
 foreach(target ${mien_fuzz_targets})
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE mien_options ${mien_fuzz_libs_${target}})
