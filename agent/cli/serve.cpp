@@ -59,7 +59,10 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
                       "the page, the client library, the wasm module, faces (web/stage-site)");
   command->add_option("--frames", options->frames,
                       "Stop after this many frames (stdio mode; 0 = until end of input)");
-  command->footer("Prints {\"listening\": \"HOST:PORT\"} once bound. Stop with SIGINT or SIGTERM.");
+  command->footer(
+      "Prints {\"listening\": \"HOST:PORT\"} once bound. Stop with SIGINT or SIGTERM; on stderr, a line per "
+      "stall "
+      "of the frame clock and the frames dropped in total at the end.");
   command->callback([options] {
     ServeConfig config;
     if (!options->config.empty()) config = config::load<ServeConfig>(options->config);
@@ -85,6 +88,9 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
     std::cout << nlohmann::json{{"listening", config.host + ":" + std::to_string(port)}}.dump() << std::endl;
     const serve::StopOnSignals signals(server);
     server.run();
+    std::cerr << "mien serve: stopped: " << server.framesDropped() << " frames dropped ("
+              << server.ticksSkipped() << " ticks skipped), " << server.sessionsClosedSlow()
+              << " sessions closed for a slow call\n";
   });
 }
 

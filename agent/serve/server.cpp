@@ -114,6 +114,7 @@ struct Server::Impl {
   std::atomic<std::int64_t> busy_since{0};
   std::atomic<std::int64_t> stop_asked{0};
   std::atomic<std::uint64_t> slow_closed{0};
+  std::atomic<std::uint64_t> ticks_skipped{0};
 
   // Runs one call into `client`'s session on the loop thread, timed on the thread's CPU clock.
   // A call over max_step_cpu closes the session (an error message, then 1011): each session
@@ -337,7 +338,9 @@ struct Server::Impl {
 
   void tick() {
     pollScript();
-    for (auto& [id, client] : clients) {
+    for (auto& entry : clients) {  // not a structured binding: the lambda below captures them
+      const WsTransport::Id id = entry.first;
+      Client& client = entry.second;
       if (client.closing) continue;
       ++client.ticks;
       if (snapshot_frames > 0 &&
@@ -349,6 +352,23 @@ struct Server::Impl {
       }
       if (guarded(id, client, [&] { step(id, client); })) flush(id, client);
     }
+  }
+
+  // The loop fell behind and the transport skipped `skipped` ticks: each open session misses
+  // those frames. Counted as dropped frames and logged, one line per such stall.
+  void late(std::uint64_t skipped, std::chrono::nanoseconds behind) {
+    std::uint64_t sessions = 0;
+    for (const auto& entry : clients) sessions += entry.second.closing ? 0 : 1;
+    ticks_skipped += skipped;
+    dropped += skipped * sessions;
+    std::cerr << "mien serve: "
+              << errorText("agent::Server::tick", "frame clock",
+                           "a tick every " + millisecondsText(1.0 / config.fps),
+                           millisecondsText(1e-9 * static_cast<double>(behind.count())) + " behind; " +
+                               std::to_string(skipped) + " ticks skipped, " +
+                               std::to_string(skipped * sessions) + " frames dropped (" +
+                               std::to_string(dropped.load()) + " in total)")
+              << std::endl;
   }
 
   // run()'s watchdog: the process exits (code 1) when stop() has waited stop_grace seconds
@@ -413,6 +433,9 @@ Server::Server(const ServeConfig& config, SessionHooks* hooks) : impl_(std::make
     impl->message(id, payload, binary);
   };
   handlers.tick = [impl] { impl->tick(); };
+  handlers.late = [impl](std::uint64_t skipped, std::chrono::nanoseconds behind) {
+    impl->late(skipped, behind);
+  };
   handlers.http = [impl](const std::string& method, const std::string& resource, std::string& body,
                          std::string& content_type) {
     return impl->site ? impl->site->get(method, resource, body, content_type) : 404;
@@ -444,7 +467,9 @@ std::uint16_t Server::listen() {
   return port;
 }
 
-void Server::serveSite(StaticSite site) { impl_->site = std::move(site); }
+void Server::serveSite(StaticSite site) {
+  impl_->site = std::move(site);
+}
 
 void Server::run() {
   struct Watchdog {
@@ -476,6 +501,9 @@ std::size_t Server::sessionCount() const {
 }
 std::uint64_t Server::framesDropped() const {
   return impl_->dropped;
+}
+std::uint64_t Server::ticksSkipped() const {
+  return impl_->ticks_skipped;
 }
 std::uint64_t Server::sessionsClosedSlow() const {
   return impl_->slow_closed;

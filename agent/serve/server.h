@@ -37,8 +37,8 @@
 #include <thread>
 
 #include "agent/serve/session.h"
-#include "agent/serve/static_site.h"
 #include "agent/serve/state_store.h"
+#include "agent/serve/static_site.h"
 
 namespace mien::agent::serve {
 
@@ -63,7 +63,10 @@ class Server {
   // Thread-safe (not from a signal handler: see StopOnSignals): makes run() return soon.
   void stop();
   std::size_t sessionCount() const;
-  std::uint64_t framesDropped() const;       // frames skipped for slow clients, in total
+  // Frames not sent, in total: those skipped for slow clients, and every open session's frame of
+  // each tick skipped when the loop fell more than 10 frames behind (also logged on stderr).
+  std::uint64_t framesDropped() const;
+  std::uint64_t ticksSkipped() const;        // frame ticks skipped so, in total
   std::uint64_t sessionsClosedSlow() const;  // sessions closed for a call over max_step_cpu
 
  private:

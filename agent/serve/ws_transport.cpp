@@ -45,7 +45,11 @@ struct WsTransport::Impl {
   void schedule() {
     next_tick += period;
     const auto now = std::chrono::steady_clock::now();
-    if (next_tick < now - 10 * period) next_tick = now;  // far behind: no burst to catch up
+    if (next_tick < now - 10 * period) {  // far behind: skip the ticks due, no burst to catch up
+      const std::chrono::nanoseconds behind = now - next_tick;
+      next_tick = now;
+      if (handlers.late) handlers.late(static_cast<std::uint64_t>(behind / period), behind);
+    }
     timer->expires_at(next_tick);
     timer->async_wait([this](const std::error_code& ec) {
       if (ec) return;

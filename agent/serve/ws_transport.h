@@ -23,6 +23,9 @@ class WsTransport {
     std::function<void(Id, const std::string& payload, bool binary)> message;
     std::function<void(Id)> close;
     std::function<void()> tick;  // every `period`
+    // The loop fell more than 10 periods behind: `ticks` ticks are skipped (not run late in a
+    // burst) and the next tick runs now; `behind` is how late the first skipped one was.
+    std::function<void(std::uint64_t ticks, std::chrono::nanoseconds behind)> late;
     // A plain HTTP request on the same port (not a WebSocket upgrade): `resource` is the path with
     // its query; fill `body` and `content_type` and return the status (200, 404 ...). Unset: 404.
     std::function<int(const std::string& method, const std::string& resource, std::string& body,

@@ -7,7 +7,8 @@
 //     memory per session (RSS delta / sessions), the live stream's bytes per frame; baseline: the
 //     frame rate of one lone session in the same run.
 //   * BM_SpeakingSessions: N sessions that all speak, each a new sentence every 2-5 s (real
-//     espeak-ng), for S seconds: the slowest session's fps, p99 frame lateness, dropped frames,
+//     espeak-ng), for S seconds: the slowest session's fps, p99 frame lateness, frames missing at
+//     the clients and the server's own count of frames dropped (slow clients, skipped ticks),
 //     utterances without their speech_end, the server's CPU and its memory growth, and where the
 //     time goes (synthesis per utterance, say to speech_start). 100 x 20 s by default; the long
 //     run is MIEN_SERVE_BENCH_SPEAKING=500x600 (agent/docs/protocol.md "Performance").
@@ -22,6 +23,7 @@
 #include <websocketpp/config/asio_no_tls_client.hpp>
 
 #include <benchmark/benchmark.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -63,10 +65,12 @@ const char* const kTwentyWords =
     "The quick brown fox jumps over the lazy dog while a curious cat watches quietly from an old wooden "
     "fence.";
 
-// `mien serve --port 0 --config FILE` with generous message limits (the benchmark sends fast).
+// `mien serve --port 0 --config FILE` with generous message limits (the benchmark sends fast); its
+// stderr goes to a log file, read back by stop().
 struct ServeProcess {
   pid_t pid = -1;
   int port = 0;
+  std::string log = "/tmp/mien-serve-bench-" + std::to_string(getpid()) + ".log";
   ServeProcess() {
     const std::string config = "/tmp/mien-serve-bench-" + std::to_string(getpid()) + ".yaml";
     std::ofstream(config) << "max_messages_per_second: 5000\nmax_sessions: 2000\nstate_period: 0\n";
@@ -76,6 +80,8 @@ struct ServeProcess {
     if (pid == 0) {
       dup2(out[1], 1);
       close(out[0]);
+      const int err = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (err >= 0) dup2(err, 2);
       const std::string command = std::string(MIEN_BINARY_DIR) + "/mien serve --port 0 --config " + config;
       execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
       _exit(127);
@@ -91,11 +97,31 @@ struct ServeProcess {
       port = std::stoi(address.substr(address.rfind(':') + 1));
     }
   }
-  ~ServeProcess() {
-    if (pid <= 0) return;
+  ~ServeProcess() { stop(); }
+  // The server's own count of frames it did not send, from its last line on stderr ("mien serve:
+  // stopped: N frames dropped (M ticks skipped), ..."): slow clients' and those of skipped ticks.
+  struct Drops {
+    long long frames = -1, ticks = -1;  // -1: no such line (the server did not stop cleanly)
+  };
+  // SIGTERM, wait, and read that line.
+  Drops stop() {
+    Drops drops;
+    if (pid <= 0) return drops;
     kill(pid, SIGTERM);
     int status = 0;
     waitpid(pid, &status, 0);
+    pid = -1;
+    std::ifstream in(log);
+    for (std::string line; std::getline(in, line);) {
+      long long frames = 0, ticks = 0;
+      if (std::sscanf(line.c_str(), "mien serve: stopped: %lld frames dropped (%lld ticks skipped)", &frames,
+                      &ticks) == 2)
+        drops = {frames, ticks};
+      else if (!line.empty())
+        std::fprintf(stderr, "%s\n", line.c_str());  // the server's other messages, as they were
+    }
+    std::remove(log.c_str());
+    return drops;
   }
   // Resident memory, kB (VmRSS of /proc/PID/status).
   double rssKb() const {
@@ -272,7 +298,8 @@ struct Crowd {
   std::atomic<int> opened{0}, failed{0};
   std::mutex mutex;
 
-  Crowd(int port, int count) : frames(static_cast<std::size_t>(count)), frame_bytes(static_cast<std::size_t>(count)) {
+  Crowd(int port, int count)
+      : frames(static_cast<std::size_t>(count)), frame_bytes(static_cast<std::size_t>(count)) {
     client.clear_access_channels(websocketpp::log::alevel::all);
     client.clear_error_channels(websocketpp::log::elevel::all);
     client.init_asio();
@@ -282,14 +309,15 @@ struct Crowd {
       const auto slot = static_cast<std::size_t>(i);
       connection->set_open_handler([this](websocketpp::connection_hdl) { ++opened; });
       connection->set_fail_handler([this](websocketpp::connection_hdl) { ++failed; });
-      connection->set_message_handler([this, slot](websocketpp::connection_hdl, WsClient::message_ptr message) {
-        if (message->get_opcode() != websocketpp::frame::opcode::binary) return;
-        const std::string& payload = message->get_payload();
-        if (payload.empty() || static_cast<unsigned char>(payload[0]) == 0xFF) return;  // header, audio
-        std::lock_guard<std::mutex> lock(mutex);
-        ++frames[slot];
-        frame_bytes[slot] += payload.size();
-      });
+      connection->set_message_handler(
+          [this, slot](websocketpp::connection_hdl, WsClient::message_ptr message) {
+            if (message->get_opcode() != websocketpp::frame::opcode::binary) return;
+            const std::string& payload = message->get_payload();
+            if (payload.empty() || static_cast<unsigned char>(payload[0]) == 0xFF) return;  // header, audio
+            std::lock_guard<std::mutex> lock(mutex);
+            ++frames[slot];
+            frame_bytes[slot] += payload.size();
+          });
       handles.push_back(connection->get_handle());
       client.connect(connection);
     }
@@ -306,7 +334,8 @@ struct Crowd {
   }
   bool waitOpen(int count, double seconds) {
     const auto end = Clock::now() + std::chrono::duration<double>(seconds);
-    while (Clock::now() < end && opened + failed < count) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    while (Clock::now() < end && opened + failed < count)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     return opened == count;
   }
   std::vector<std::uint64_t> snapshot() {
@@ -591,6 +620,8 @@ void BM_SpeakingSessions(benchmark::State& state) {
     sending = false;
     sender.join();
     std::this_thread::sleep_for(std::chrono::seconds(6));  // the last utterances end (at most ~4 s each)
+    const ServeProcess::Drops drops = server.stop();       // over the whole run, warm-up included
+    if (drops.frames < 0) return fail(state, "mien serve did not stop cleanly (no stop line on stderr)");
 
     std::lock_guard<std::mutex> lock(crowd.mutex);
     double fps_min = 1e9, fps_sum = 0;
@@ -625,6 +656,8 @@ void BM_SpeakingSessions(benchmark::State& state) {
     state.counters["lateness_max_ms"] =
         lateness.empty() ? 0 : *std::max_element(lateness.begin(), lateness.end());
     state.counters["frames_missing"] = static_cast<double>(missing);
+    state.counters["server_frames_dropped"] = static_cast<double>(drops.frames);
+    state.counters["server_ticks_skipped"] = static_cast<double>(drops.ticks);
     state.counters["utterances"] = static_cast<double>(starts);
     state.counters["server_cores"] = cpu / wall;
     state.counters["client_cores"] = client_cpu / wall;  // near 1: the one client thread is the limit
@@ -641,10 +674,11 @@ void BM_SpeakingSessions(benchmark::State& state) {
     state.counters["x_lateness_goal"] = p99 / 10.0;
     state.counters["x_growth_goal"] = growth / 0.05;
     std::fprintf(stderr,
-                 "%d sessions x %.0f s: fps_min %.2f, frames missing %llu, lateness p99 %.1f ms, server %.2f "
-                 "cores, espeak-ng busy %.2f of the time, clients %.2f cores, RSS %+.1f %%\n",
-                 sessions, wall, fps_min, static_cast<unsigned long long>(missing), p99, cpu / wall,
-                 1e-3 * synthesis_total / wall, client_cpu / wall, 100.0 * growth);
+                 "%d sessions x %.0f s: fps_min %.2f, frames missing %llu, server frames dropped %lld (%lld "
+                 "ticks skipped), lateness p99 %.1f ms, server %.2f cores, espeak-ng busy %.2f of the time, "
+                 "clients %.2f cores, RSS %+.1f %%\n",
+                 sessions, wall, fps_min, static_cast<unsigned long long>(missing), drops.frames, drops.ticks,
+                 p99, cpu / wall, 1e-3 * synthesis_total / wall, client_cpu / wall, 100.0 * growth);
     if (fps_min < 25.0 - 2.0 / wall) {
       char text[96];
       std::snprintf(text, sizeof text, "the slowest session streamed %.2f fps, expected 25", fps_min);

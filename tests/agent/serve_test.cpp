@@ -14,12 +14,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -100,7 +101,7 @@ struct Recorder {
   std::vector<std::string> texts;
   std::vector<std::string> binaries;
   std::vector<std::chrono::steady_clock::time_point> binary_times;  // when each binary came
-  std::vector<std::pair<bool, std::string>> all;  // (binary, payload) in arrival order
+  std::vector<std::pair<bool, std::string>> all;                    // (binary, payload) in arrival order
   bool opened = false, failed = false, closed = false;
   int http_status = 0;
 
@@ -167,7 +168,8 @@ struct Recorder {
 
 std::uint32_t le32(const std::string& bytes, std::size_t at) {
   std::uint32_t value = 0;
-  for (int b = 3; b >= 0; --b) value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
+  for (int b = 3; b >= 0; --b)
+    value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
   return value;
 }
 
@@ -401,8 +403,9 @@ TEST(Serve, InterruptStopsSpeechAndTheConnectionSurvivesBadMessages) {
 }
 
 TEST(Serve, StdioModeStreamsBase64AudioAndEvents) {
-  const std::string command = "printf '%s\\n' '{\"type\":\"say\",\"text\":\"Hi [nod] there.\"}' '{\"type\":\"dance\"}' | " +
-                              std::string(MIEN_BINARY_DIR) + "/mien serve --stdio";
+  const std::string command =
+      "printf '%s\\n' '{\"type\":\"say\",\"text\":\"Hi [nod] there.\"}' '{\"type\":\"dance\"}' | " +
+      std::string(MIEN_BINARY_DIR) + "/mien serve --stdio";
   const mien::test::CommandResult run = mien::test::runCommand(command);
   EXPECT_EQ(run.code, 0);
   const std::string& out = run.out;
@@ -422,7 +425,9 @@ TEST(Serve, StdioModeStreamsBase64AudioAndEvents) {
   }
   ASSERT_GT(start, 0u);
   ASSERT_GT(error, 0u);
-  EXPECT_EQ(messages[error].dump(), R"({"error":"agent::Session::handle(): type, expected one of say, event, input, set_emotion, set_liveliness, gesture, interrupt, set_format, get_state but got \"dance\"","type":"error"})");
+  EXPECT_EQ(
+      messages[error].dump(),
+      R"({"error":"agent::Session::handle(): type, expected one of say, event, input, set_emotion, set_liveliness, gesture, interrupt, set_format, get_state but got \"dance\"","type":"error"})");
   const std::size_t samples = messages[start]["samples"];
   std::size_t total = 0, words = 0;
   for (const json& message : messages) {
@@ -620,9 +625,10 @@ TEST(Serve, InputWithoutAScriptGetsAnErrorAndTheConnectionSurvives) {
   ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
   client.send(R"({"type":"input","text":"hello"})");
   ASSERT_TRUE(client.waitFor([&] { return !client.textsOfType("error").empty(); }));
-  EXPECT_EQ(client.textsOfType("error")[0]["error"],
-            "agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none "
-            "loaded");
+  EXPECT_EQ(
+      client.textsOfType("error")[0]["error"],
+      "agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none "
+      "loaded");
   const std::size_t before = client.binaryCount();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_GE(client.binaryCount(), before + 4);
@@ -891,6 +897,51 @@ TEST(Serve, StateStoreErrorsAreClear) {
   EXPECT_NE(result.out.find(", expected a Redis server that answers but got Connection refused"),
             std::string::npos)
       << result.out;
+}
+
+// A frame clock that falls far behind (here: the process stopped for a second) skips the ticks it
+// missed rather than bursting them out; each is counted as one dropped frame per open session and
+// logged, and the total is printed when the server stops.
+TEST(Serve, SkippedFrameTicksAreCountedAsDroppedFrames) {
+  const std::string dir = freshDir("late");
+  std::system(("mkdir -p " + dir).c_str());
+  const std::string log = dir + "/stderr.log";
+  ServeProcess server("2>" + log);
+  ASSERT_GT(server.port, 0);
+  Recorder first(server.port), second(server.port);
+  ASSERT_TRUE(first.waitFor([&] { return first.binaries.size() >= 5; }));
+  ASSERT_TRUE(second.waitFor([&] { return second.binaries.size() >= 5; }));
+  kill(server.pid, SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  kill(server.pid, SIGCONT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(server.stop(), 0);
+  std::ifstream in(log);
+  long long skipped = 0, dropped = 0, longest = 0, total_dropped = -1, total_skipped = -1;
+  for (std::string line; std::getline(in, line);) {
+    long long ticks = 0, frames = 0, total = 0;
+    double every = 0, behind = 0;
+    if (std::sscanf(
+            line.c_str(),
+            "mien serve: agent::Server::tick(): frame clock, expected a tick every %lf ms but got %lf ms "
+            "behind; %lld ticks skipped, %lld frames dropped (%lld in total)",
+            &every, &behind, &ticks, &frames, &total) == 5) {
+      EXPECT_DOUBLE_EQ(every, 40.0) << line;
+      EXPECT_NEAR(static_cast<double>(ticks), behind / 40.0, 1.0) << line;
+      EXPECT_EQ(frames, 2 * ticks) << line;  // both sessions miss each skipped tick
+      skipped += ticks;
+      dropped += frames;
+      EXPECT_EQ(total, dropped) << line;
+      longest = std::max(longest, ticks);
+    }
+    std::sscanf(line.c_str(), "mien serve: stopped: %lld frames dropped (%lld ticks skipped)", &total_dropped,
+                &total_skipped);
+  }
+  // A second stopped at 25 fps: about 25 ticks at once (a busy machine may add shorter stalls).
+  EXPECT_GE(longest, 20);
+  EXPECT_LE(longest, 40);
+  EXPECT_EQ(total_skipped, skipped);
+  EXPECT_EQ(total_dropped, dropped);
 }
 
 }  // namespace
