@@ -30,8 +30,8 @@ std::string parseError(const std::string& text) {
 }
 
 TEST(FapRead, TinyFileCheckedByHand) {
-  const std::string text = "2.1 tiny 25 2\n" + mask({1, 3, 49}) + "\n0 1 10 63 0 200 5000\n" + mask({3}) +
-                           "\n1 -12.5\n";
+  const std::string text =
+      "2.1 tiny 25 2\n" + mask({1, 3, 49}) + "\n0 1 10 63 0 200 5000\n" + mask({3}) + "\n1 -12.5\n";
   const FapSequence s = parseFap(text, "t.fap");
   EXPECT_EQ(s.version, "2.1");
   EXPECT_EQ(s.name, "tiny");
@@ -71,8 +71,9 @@ TEST(FapRead, AcceptsGretasOneValueHighLevelFaps) {
 }
 
 TEST(FapRead, RejectsBadFilesWithFileAndLine) {
-  EXPECT_EQ(parseError(""), "t.fap:1: face::readFap(): header, expected <version> <name> <fps> <frames> but got an "
-                            "empty file");
+  EXPECT_EQ(parseError(""),
+            "t.fap:1: face::readFap(): header, expected <version> <name> <fps> <frames> but got an "
+            "empty file");
   EXPECT_EQ(parseError("3.0 x 25 1\n"),
             "t.fap:1: face::readFap(): header version, expected 2.0, 2.1 or 2.2 but got \"3.0\"");
   EXPECT_EQ(parseError("2.1 x fast 1\n"),
@@ -124,6 +125,16 @@ TEST(FapRead, FrameCountsOtherThanTheHeadersAreReadWithOneWarning) {
             std::vector<std::string>{"t.fap:1: header declares 2 frames but the file has 1; 1 "
                                      "read (the frame at line 5 is cut short: dropped)"});
   EXPECT_TRUE(parseFap("2.1 x 25 1\n" + mask({3}) + "\n0 5\n", "t.fap").warnings.empty());
+  // Declared frames and not one whole frame: nothing to go on with.
+  EXPECT_EQ(
+      parseError("2.1 x 25 10000000\n"),
+      "t.fap:1: face::readFap(): frames, expected at least one whole frame (the header declares 10000000) "
+      "but got none");
+  EXPECT_EQ(
+      parseError("2.1 x 25 2\n" + mask({3}) + "\n"),
+      "t.fap:1: face::readFap(): frames, expected at least one whole frame (the header declares 2) but got "
+      "none (the frame at line 2 is cut short)");
+  EXPECT_TRUE(parseFap("2.1 x 25 0\n", "t.fap").frames.empty());
 }
 
 TEST(FapRead, TruncatedFilesNeverCrash) {
@@ -166,7 +177,8 @@ TEST(FapRead, EverySharedFileParsesWithItsHeaderFrameCount) {
       if (end == std::string::npos) end = text.size();
       const std::string line = text.substr(start, end - start);
       start = end + 1;
-      if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+      if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#')
+        continue;
       ++non_comment;
     }
     value_lines = (non_comment - 1) / 2;
