@@ -155,8 +155,7 @@ class Parser {
  private:
   void readMask(const Line& line, std::bitset<kFapCount>& mask, int& expected) const {
     if (line.tokens.size() != 68 && line.tokens.size() != 69) {
-      fail(line.number, "mask line", "68 flags (or Greta's 69)",
-           std::to_string(line.tokens.size()) + " tokens");
+      fail(line.number, "mask line", "68 flags (or Greta's 69)", std::to_string(line.tokens.size()) + " tokens");
     }
     for (int k = 0; k < kFapCount; ++k) {
       const std::string_view token = line.tokens[static_cast<std::size_t>(k)];
@@ -189,35 +188,25 @@ class Parser {
     for (int k = 0; k < kFapCount; ++k) {
       if (!frame.mask[static_cast<std::size_t>(k)]) continue;
       if (k == 0 && !compact) {
-        frame.viseme.select1 =
-            static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme_select1", 0, 14));
-        frame.viseme.select2 =
-            static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme_select2", 0, 14));
-        frame.viseme.blend =
-            static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme_blend", 0, 63));
+        frame.viseme.select1 = static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme_select1", 0, 14));
+        frame.viseme.select2 = static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme_select2", 0, 14));
+        frame.viseme.blend = static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme_blend", 0, 63));
         frame.viseme.def = integer(line, line.tokens[t++], "viseme_def", 0, 1) != 0;
       } else if (k == 1 && !compact) {
         auto& e = frame.expression;
         e.select1 = static_cast<std::uint8_t>(integer(line, line.tokens[t++], "expression_select1", 0, 6));
-        e.intensity1 =
-            static_cast<std::uint8_t>(integer(line, line.tokens[t++], "expression_intensity1", 0, 63));
+        e.intensity1 = static_cast<std::uint8_t>(integer(line, line.tokens[t++], "expression_intensity1", 0, 63));
         e.select2 = static_cast<std::uint8_t>(integer(line, line.tokens[t++], "expression_select2", 0, 6));
-        e.intensity2 =
-            static_cast<std::uint8_t>(integer(line, line.tokens[t++], "expression_intensity2", 0, 63));
+        e.intensity2 = static_cast<std::uint8_t>(integer(line, line.tokens[t++], "expression_intensity2", 0, 63));
         e.init_face = integer(line, line.tokens[t++], "init_face", 0, 1) != 0;
         e.def = integer(line, line.tokens[t++], "expression_def", 0, 1) != 0;
       } else if (k <= 1) {
         // One-value form: the value is the viseme (FAP 1) or expression (FAP 2) number at full weight.
         if (k == 0) {
-          frame.viseme = {static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme", 0, 14)), 0, 63,
-                          false};
+          frame.viseme = {static_cast<std::uint8_t>(integer(line, line.tokens[t++], "viseme", 0, 14)), 0, 63, false};
         } else {
           frame.expression = {static_cast<std::uint8_t>(integer(line, line.tokens[t++], "expression", 0, 6)),
-                              63,
-                              0,
-                              0,
-                              false,
-                              false};
+                              63, 0, 0, false, false};
         }
       } else {
         frame.values[static_cast<std::size_t>(k)] = static_cast<float>(
@@ -247,9 +236,7 @@ std::vector<int> FapSequence::fapsUsed() const {
   return numbers;
 }
 
-FapSequence parseFap(std::string_view text, std::string_view source) {
-  return Parser(source).parse(text);
-}
+FapSequence parseFap(std::string_view text, std::string_view source) { return Parser(source).parse(text); }
 
 FapSequence readFapFile(const std::filesystem::path& file) {
   std::ifstream stream(file, std::ios::binary);

@@ -298,8 +298,7 @@ struct Crowd {
   std::atomic<int> opened{0}, failed{0};
   std::mutex mutex;
 
-  Crowd(int port, int count)
-      : frames(static_cast<std::size_t>(count)), frame_bytes(static_cast<std::size_t>(count)) {
+  Crowd(int port, int count) : frames(static_cast<std::size_t>(count)), frame_bytes(static_cast<std::size_t>(count)) {
     client.clear_access_channels(websocketpp::log::alevel::all);
     client.clear_error_channels(websocketpp::log::elevel::all);
     client.init_asio();
@@ -309,15 +308,14 @@ struct Crowd {
       const auto slot = static_cast<std::size_t>(i);
       connection->set_open_handler([this](websocketpp::connection_hdl) { ++opened; });
       connection->set_fail_handler([this](websocketpp::connection_hdl) { ++failed; });
-      connection->set_message_handler(
-          [this, slot](websocketpp::connection_hdl, WsClient::message_ptr message) {
-            if (message->get_opcode() != websocketpp::frame::opcode::binary) return;
-            const std::string& payload = message->get_payload();
-            if (payload.empty() || static_cast<unsigned char>(payload[0]) == 0xFF) return;  // header, audio
-            std::lock_guard<std::mutex> lock(mutex);
-            ++frames[slot];
-            frame_bytes[slot] += payload.size();
-          });
+      connection->set_message_handler([this, slot](websocketpp::connection_hdl, WsClient::message_ptr message) {
+        if (message->get_opcode() != websocketpp::frame::opcode::binary) return;
+        const std::string& payload = message->get_payload();
+        if (payload.empty() || static_cast<unsigned char>(payload[0]) == 0xFF) return;  // header, audio
+        std::lock_guard<std::mutex> lock(mutex);
+        ++frames[slot];
+        frame_bytes[slot] += payload.size();
+      });
       handles.push_back(connection->get_handle());
       client.connect(connection);
     }
@@ -334,8 +332,7 @@ struct Crowd {
   }
   bool waitOpen(int count, double seconds) {
     const auto end = Clock::now() + std::chrono::duration<double>(seconds);
-    while (Clock::now() < end && opened + failed < count)
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    while (Clock::now() < end && opened + failed < count) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     return opened == count;
   }
   std::vector<std::uint64_t> snapshot() {
@@ -620,11 +617,11 @@ void BM_SpeakingSessions(benchmark::State& state) {
     sending = false;
     sender.join();
     std::this_thread::sleep_for(std::chrono::seconds(6));  // the last utterances end (at most ~4 s each)
-    const ServeProcess::Drops drops = server.stop();       // over the whole run, warm-up included
-    if (drops.frames < 0) return fail(state, "mien serve did not stop cleanly (no stop line on stderr)");
 
     std::lock_guard<std::mutex> lock(crowd.mutex);
     double fps_min = 1e9, fps_sum = 0;
+    const ServeProcess::Drops drops = server.stop();       // over the whole run, warm-up included
+    if (drops.frames < 0) return fail(state, "mien serve did not stop cleanly (no stop line on stderr)");
     std::uint64_t missing = 0, says = 0, starts = 0, unended = 0, errors = 0;
     std::vector<double> lateness;
     for (const SpeakingCrowd::Member& member : crowd.members) {
@@ -656,11 +653,11 @@ void BM_SpeakingSessions(benchmark::State& state) {
     state.counters["lateness_max_ms"] =
         lateness.empty() ? 0 : *std::max_element(lateness.begin(), lateness.end());
     state.counters["frames_missing"] = static_cast<double>(missing);
-    state.counters["server_frames_dropped"] = static_cast<double>(drops.frames);
-    state.counters["server_ticks_skipped"] = static_cast<double>(drops.ticks);
     state.counters["utterances"] = static_cast<double>(starts);
     state.counters["server_cores"] = cpu / wall;
     state.counters["client_cores"] = client_cpu / wall;  // near 1: the one client thread is the limit
+    state.counters["server_frames_dropped"] = static_cast<double>(drops.frames);
+    state.counters["server_ticks_skipped"] = static_cast<double>(drops.ticks);
     state.counters["rss_mb"] = rss_after / 1024.0;
     state.counters["rss_growth_pct"] = 100.0 * growth;
     state.counters["synthesis_p50_ms"] = percentile(crowd.synthesis_ms, 0.5);

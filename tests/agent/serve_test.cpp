@@ -19,8 +19,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -101,7 +101,7 @@ struct Recorder {
   std::vector<std::string> texts;
   std::vector<std::string> binaries;
   std::vector<std::chrono::steady_clock::time_point> binary_times;  // when each binary came
-  std::vector<std::pair<bool, std::string>> all;                    // (binary, payload) in arrival order
+  std::vector<std::pair<bool, std::string>> all;  // (binary, payload) in arrival order
   bool opened = false, failed = false, closed = false;
   int http_status = 0;
 
@@ -168,8 +168,7 @@ struct Recorder {
 
 std::uint32_t le32(const std::string& bytes, std::size_t at) {
   std::uint32_t value = 0;
-  for (int b = 3; b >= 0; --b)
-    value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
+  for (int b = 3; b >= 0; --b) value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
   return value;
 }
 
@@ -403,9 +402,8 @@ TEST(Serve, InterruptStopsSpeechAndTheConnectionSurvivesBadMessages) {
 }
 
 TEST(Serve, StdioModeStreamsBase64AudioAndEvents) {
-  const std::string command =
-      "printf '%s\\n' '{\"type\":\"say\",\"text\":\"Hi [nod] there.\"}' '{\"type\":\"dance\"}' | " +
-      std::string(MIEN_BINARY_DIR) + "/mien serve --stdio";
+  const std::string command = "printf '%s\\n' '{\"type\":\"say\",\"text\":\"Hi [nod] there.\"}' '{\"type\":\"dance\"}' | " +
+                              std::string(MIEN_BINARY_DIR) + "/mien serve --stdio";
   const mien::test::CommandResult run = mien::test::runCommand(command);
   EXPECT_EQ(run.code, 0);
   const std::string& out = run.out;
@@ -425,9 +423,7 @@ TEST(Serve, StdioModeStreamsBase64AudioAndEvents) {
   }
   ASSERT_GT(start, 0u);
   ASSERT_GT(error, 0u);
-  EXPECT_EQ(
-      messages[error].dump(),
-      R"({"error":"agent::Session::handle(): type, expected one of say, event, input, set_emotion, set_liveliness, gesture, interrupt, set_format, get_state but got \"dance\"","type":"error"})");
+  EXPECT_EQ(messages[error].dump(), R"({"error":"agent::Session::handle(): type, expected one of say, event, input, set_emotion, set_liveliness, gesture, interrupt, set_format, get_state but got \"dance\"","type":"error"})");
   const std::size_t samples = messages[start]["samples"];
   std::size_t total = 0, words = 0;
   for (const json& message : messages) {
@@ -625,10 +621,9 @@ TEST(Serve, InputWithoutAScriptGetsAnErrorAndTheConnectionSurvives) {
   ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
   client.send(R"({"type":"input","text":"hello"})");
   ASSERT_TRUE(client.waitFor([&] { return !client.textsOfType("error").empty(); }));
-  EXPECT_EQ(
-      client.textsOfType("error")[0]["error"],
-      "agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none "
-      "loaded");
+  EXPECT_EQ(client.textsOfType("error")[0]["error"],
+            "agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none "
+            "loaded");
   const std::size_t before = client.binaryCount();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_GE(client.binaryCount(), before + 4);

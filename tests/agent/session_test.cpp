@@ -128,11 +128,11 @@ TEST(Session, BadMessagesGetExactErrorsAndTheSessionGoesOn) {
   EXPECT_EQ(error(session, "[1,2]"), prefix + "message, expected a JSON object but got an array");
   EXPECT_EQ(error(session, R"({"text":"hi"})"), prefix + "type, expected a string but got nothing");
   EXPECT_EQ(error(session, R"({"type":5})"), prefix + "type, expected a string but got 5");
-  EXPECT_EQ(error(session, R"({"type":"dance"})"),
-            prefix +
-                "type, expected one of say, event, input, set_emotion, set_liveliness, gesture, interrupt, "
-                "set_format, "
-                "get_state but got \"dance\"");
+  EXPECT_EQ(
+      error(session, R"({"type":"dance"})"),
+      prefix +
+          "type, expected one of say, event, input, set_emotion, set_liveliness, gesture, interrupt, set_format, "
+          "get_state but got \"dance\"");
   EXPECT_EQ(error(session, R"({"type":"say"})"), prefix + "text, expected a string but got nothing");
   EXPECT_EQ(
       error(session, R"({"type":"say","text":"hi [wave]"})"),
@@ -274,8 +274,7 @@ std::vector<json> ofType(const Drained& drained, std::string_view type) {
 
 std::uint32_t le32(const std::string& bytes, std::size_t at) {
   std::uint32_t value = 0;
-  for (int b = 3; b >= 0; --b)
-    value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
+  for (int b = 3; b >= 0; --b) value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
   return value;
 }
 
@@ -347,8 +346,7 @@ TEST(SessionSpeech, SayPlaysAudioVisemesAndWordsOnTheSessionClock) {
 
 TEST(SessionSpeech, InterruptStopsSpeechAndAudio) {
   Session session({}, 1, &services());
-  (void)reply(session,
-              R"({"type":"say","text":"This sentence is long enough to be cut off in the middle."})");
+  (void)reply(session, R"({"type":"say","text":"This sentence is long enough to be cut off in the middle."})");
   Drained drained;
   for (int i = 0; i < 10; ++i) session.tick();
   drain(session, drained);
@@ -386,8 +384,7 @@ TEST(SessionSpeech, EventsAndSetEmotionDriveTheEngine) {
   for (int i = 0; i < 250; ++i) session.tick();
   EXPECT_LT(json::parse(session.state()).at("emotion").at("joy").get<double>(), 0.5 * joy);
 
-  EXPECT_EQ(reply(session, R"({"type":"set_emotion","emotions":{"anger":0.7},"arousal":0.5})").at("type"),
-            "ok");
+  EXPECT_EQ(reply(session, R"({"type":"set_emotion","emotions":{"anger":0.7},"arousal":0.5})").at("type"), "ok");
   const json set = reply(session, R"({"type":"get_state"})");
   EXPECT_DOUBLE_EQ(set.at("emotion").at("anger").get<double>(), 0.7);
   EXPECT_DOUBLE_EQ(set.at("mood").at("arousal").get<double>(), 0.5);
@@ -399,14 +396,13 @@ TEST(SessionSpeech, EventsAndSetEmotionDriveTheEngine) {
   EXPECT_GT(json::parse(session.state()).at("emotion").at("joy").get<double>(), before + 0.3);
 
   const std::string prefix = "agent::Session::handle(): ";
-  EXPECT_EQ(
-      error(session, R"({"type":"event","name":"x","values":{"happiness":1}})"),
-      prefix +
-          "values.happiness, expected an appraisal variable or an emotion of model occ (desirability, "
-          "desirability_for_other, likelihood, importance, praiseworthiness, appealingness, liking, joy, "
-          "distress, hope, fear, satisfaction, fears_confirmed, relief, disappointment, happy_for, pity, "
-          "gloating, resentment, pride, shame, admiration, reproach, gratification, remorse, gratitude, "
-          "anger, love, hate, liking, disliking) but got \"happiness\"");
+  EXPECT_EQ(error(session, R"({"type":"event","name":"x","values":{"happiness":1}})"),
+            prefix +
+                "values.happiness, expected an appraisal variable or an emotion of model occ (desirability, "
+                "desirability_for_other, likelihood, importance, praiseworthiness, appealingness, liking, joy, "
+                "distress, hope, fear, satisfaction, fears_confirmed, relief, disappointment, happy_for, pity, "
+                "gloating, resentment, pride, shame, admiration, reproach, gratification, remorse, gratitude, "
+                "anger, love, hate, liking, disliking) but got \"happiness\"");
   EXPECT_EQ(error(session, R"({"type":"event","name":"x","values":{"likelihood":1.5}})"),
             prefix + "values.likelihood, expected a number in [0, 1] but got 1.5");
   EXPECT_EQ(error(session, R"({"type":"event","name":"x","prospect":"pending","values":{"desirability":1}})"),
@@ -414,20 +410,17 @@ TEST(SessionSpeech, EventsAndSetEmotionDriveTheEngine) {
   EXPECT_EQ(error(session, R"({"type":"event","name":"x","prospect":"maybe"})"),
             prefix + "prospect, expected none, pending, confirmed or disconfirmed but got \"maybe\"");
   EXPECT_EQ(error(session, R"({"type":"set_emotion","emotions":{"glee":1}})"),
-            prefix +
-                "emotions.glee, expected one of joy, distress, hope, fear, satisfaction, fears_confirmed, "
-                "relief, disappointment, happy_for, pity, gloating, resentment, pride, shame, admiration, "
-                "reproach, gratification, remorse, gratitude, anger, love, hate, liking, disliking but got "
-                "\"glee\"");
+            prefix + "emotions.glee, expected one of joy, distress, hope, fear, satisfaction, fears_confirmed, "
+                     "relief, disappointment, happy_for, pity, gloating, resentment, pride, shame, admiration, "
+                     "reproach, gratification, remorse, gratitude, anger, love, hate, liking, disliking but got "
+                     "\"glee\"");
   EXPECT_EQ(error(session, R"({"type":"set_emotion","emotions":{"joy":2}})"),
             prefix + "emotions.joy, expected a number in [0, 1] but got 2");
-  EXPECT_EQ(
-      error(session, R"({"type":"say","text":"[glee 0.5] hi"})"),
-      prefix +
-          "text, expected emotion marks of model occ (joy, distress, hope, fear, satisfaction, "
-          "fears_confirmed, relief, disappointment, happy_for, pity, gloating, resentment, pride, shame, "
-          "admiration, reproach, gratification, remorse, gratitude, anger, love, hate, liking, "
-          "disliking) but got \"glee\"");
+  EXPECT_EQ(error(session, R"({"type":"say","text":"[glee 0.5] hi"})"),
+            prefix + "text, expected emotion marks of model occ (joy, distress, hope, fear, satisfaction, "
+                     "fears_confirmed, relief, disappointment, happy_for, pity, gloating, resentment, pride, shame, "
+                     "admiration, reproach, gratification, remorse, gratitude, anger, love, hate, liking, "
+                     "disliking) but got \"glee\"");
 }
 
 TEST(SessionSpeech, EmotionMarksFireWhenTheirWordIsSpoken) {
@@ -494,16 +487,13 @@ TEST(SessionSpeech, ABadVoiceIsASpeechError) {
   Drained drained;
   drain(session, drained);
   ASSERT_EQ(drained.texts.size(), 1u);
-  EXPECT_EQ(
-      drained.texts[0].dump(),
-      R"({"error":"speech::SpeechAssets::table(): language, expected one with a phoneme table: de, en, es, fr but got \"no such voice\"","type":"speech_error","utterance":1})");
+  EXPECT_EQ(drained.texts[0].dump(),
+            R"({"error":"speech::SpeechAssets::table(): language, expected one with a phoneme table: de, en, es, fr but got \"no such voice\"","type":"speech_error","utterance":1})");
 }
 
 TEST(SessionPersistence, SnapshotRestoresEmotionClockAndSettings) {
   Session session({}, 9, &services());
-  (void)reply(
-      session,
-      R"({"type":"event","name":"exam","goal":"exam","prospect":"pending","values":{"desirability":0.8,"likelihood":0.5}})");
+  (void)reply(session, R"({"type":"event","name":"exam","goal":"exam","prospect":"pending","values":{"desirability":0.8,"likelihood":0.5}})");
   (void)reply(session, R"({"type":"set_liveliness","overall":0.3,"gaze":0.9})");
   (void)reply(session, R"({"type":"set_format","format":"json","audio":"off"})");
   for (int i = 0; i < 30; ++i) session.tick();
@@ -534,9 +524,7 @@ TEST(SessionPersistence, SnapshotRestoresEmotionClockAndSettings) {
     other.restore("{\"mien_session\":1", "s.json");
     FAIL();
   } catch (const mien::InputError& e) {
-    EXPECT_STREQ(
-        e.what(),
-        "agent::Session::restore(): s.json: snapshot, expected a JSON object but got something else");
+    EXPECT_STREQ(e.what(), "agent::Session::restore(): s.json: snapshot, expected a JSON object but got something else");
   }
 }
 
@@ -582,9 +570,8 @@ TEST(SessionScript, InputDrivesTheRunnerAndStateReportsIt) {
 
 TEST(SessionScript, InputWithoutAScriptIsAnErrorAndTheSessionGoesOn) {
   Session session({}, 1);
-  EXPECT_EQ(
-      session.handle(R"({"type":"input","text":"hello","id":"x"})"),
-      R"({"type":"error","error":"agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none loaded","id":"x"})");
+  EXPECT_EQ(session.handle(R"({"type":"input","text":"hello","id":"x"})"),
+            R"({"type":"error","error":"agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none loaded","id":"x"})");
   EXPECT_FALSE(json::parse(session.state()).contains("script"));
   EXPECT_EQ(reply(session, R"({"type":"get_state"})").at("type"), "state");
 }
@@ -635,20 +622,18 @@ TEST(SessionScript, SnapshotKeepsTheScriptPosition) {
     other.restore(bad.dump(), "state/session-4.json");
     FAIL();
   } catch (const mien::InputError& e) {
-    EXPECT_STREQ(
-        e.what(),
-        "agent::ScriptRunner::restore(): state/session-4.json: script.scene, expected one of the scenes of "
-        "desk.yaml: desk, office but got \"attic\"");
+    EXPECT_STREQ(e.what(),
+                 "agent::ScriptRunner::restore(): state/session-4.json: script.scene, expected one of the scenes of "
+                 "desk.yaml: desk, office but got \"attic\"");
   }
   bad["script"] = {{"scene", "desk"}, {"variables", {{"visits", 2}}}};
   try {
     other.restore(bad.dump(), "state/session-4.json");
     FAIL();
   } catch (const mien::InputError& e) {
-    EXPECT_STREQ(
-        e.what(),
-        "agent::Session::restore(): state/session-4.json: script.variables.visits, expected a text value "
-        "but got 2");
+    EXPECT_STREQ(e.what(),
+                 "agent::Session::restore(): state/session-4.json: script.variables.visits, expected a text value "
+                 "but got 2");
   }
 }
 
@@ -666,20 +651,17 @@ TEST(SessionScript, ScriptsAreCheckedAgainstTheEmotionModelAtLoad) {
     return "";
   };
   const std::string emotions =
-      "joy, distress, hope, fear, satisfaction, fears_confirmed, relief, disappointment, happy_for, pity, "
-      "gloating, "
-      "resentment, pride, shame, admiration, reproach, gratification, remorse, gratitude, anger, love, hate, "
-      "liking, "
+      "joy, distress, hope, fear, satisfaction, fears_confirmed, relief, disappointment, happy_for, pity, gloating, "
+      "resentment, pride, shame, admiration, reproach, gratification, remorse, gratitude, anger, love, hate, liking, "
       "disliking";
   EXPECT_EQ(error("start: a\nscenes:\n  a:\n    on_enter:\n      - say: \"Hi [glee 0.5]\"\n"),
             "m.yaml:5:9: agent::checkScriptForModel(): say: mark [glee], expected an emotion of model occ (" +
                 emotions + ") but got \"glee\"");
   EXPECT_EQ(error("start: a\nscenes:\n  a:\n    on_enter:\n      - expression: {name: smug}\n"),
-            "m.yaml:5:9: agent::checkScriptForModel(): expression, expected an emotion of model occ (" +
-                emotions + ") but got \"smug\"");
-  EXPECT_EQ(
-      error("start: a\nscenes:\n  a:\n    on_enter:\n      - event: {name: x, values: {likelihood: 2}}\n"),
-      "m.yaml:5:9: agent::checkScriptForModel(): values.likelihood, expected a number in [0, 1] but got 2");
+            "m.yaml:5:9: agent::checkScriptForModel(): expression, expected an emotion of model occ (" + emotions +
+                ") but got \"smug\"");
+  EXPECT_EQ(error("start: a\nscenes:\n  a:\n    on_enter:\n      - event: {name: x, values: {likelihood: 2}}\n"),
+            "m.yaml:5:9: agent::checkScriptForModel(): values.likelihood, expected a number in [0, 1] but got 2");
 }
 
 TEST(Session, ConfigLoadsStrictly) {
