@@ -137,6 +137,11 @@ class Parser {
       sequence.frames.push_back(frame);
     }
     const long read = static_cast<long>(sequence.frames.size());
+    if (read == 0 && count > 0) {  // nothing to go on with: not a short file but no FAP data at all
+      fail(header.number, "frames",
+           "at least one whole frame (the header declares " + std::to_string(count) + ")",
+           cut_line != 0 ? "none (the frame at line " + std::to_string(cut_line) + " is cut short)" : "none");
+    }
     if (read != count || cut_line != 0) {
       std::string note = "header declares " + std::to_string(count) + " frames but the file has " +
                          std::to_string(read) + "; " + std::to_string(read) + " read";

@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -1100,6 +1101,51 @@ TEST(Serve, SayAudioRejectsBadChunksWithExactErrors) {
       reply([&] { client.send(R"({"type":"say_audio_end","utterance":)" + std::to_string(u) + "}"); });
   EXPECT_EQ(end_ok["samples"], 1601);
   ASSERT_TRUE(client.waitFor([&] { return client.hasText("\"speech_end\""); }, 5.0));
+}
+
+// A frame clock that falls far behind (here: the process stopped for a second) skips the ticks it
+// missed rather than bursting them out; each is counted as one dropped frame per open session and
+// logged, and the total is printed when the server stops.
+TEST(Serve, SkippedFrameTicksAreCountedAsDroppedFrames) {
+  const std::string dir = freshDir("late");
+  std::system(("mkdir -p " + dir).c_str());
+  const std::string log = dir + "/stderr.log";
+  ServeProcess server("2>" + log);
+  ASSERT_GT(server.port, 0);
+  Recorder first(server.port), second(server.port);
+  ASSERT_TRUE(first.waitFor([&] { return first.binaries.size() >= 5; }));
+  ASSERT_TRUE(second.waitFor([&] { return second.binaries.size() >= 5; }));
+  kill(server.pid, SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  kill(server.pid, SIGCONT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(server.stop(), 0);
+  std::ifstream in(log);
+  long long skipped = 0, dropped = 0, longest = 0, total_dropped = -1, total_skipped = -1;
+  for (std::string line; std::getline(in, line);) {
+    long long ticks = 0, frames = 0, total = 0;
+    double every = 0, behind = 0;
+    if (std::sscanf(
+            line.c_str(),
+            "mien serve: agent::Server::tick(): frame clock, expected a tick every %lf ms but got %lf ms "
+            "behind; %lld ticks skipped, %lld frames dropped (%lld in total)",
+            &every, &behind, &ticks, &frames, &total) == 5) {
+      EXPECT_DOUBLE_EQ(every, 40.0) << line;
+      EXPECT_NEAR(static_cast<double>(ticks), behind / 40.0, 1.0) << line;
+      EXPECT_EQ(frames, 2 * ticks) << line;  // both sessions miss each skipped tick
+      skipped += ticks;
+      dropped += frames;
+      EXPECT_EQ(total, dropped) << line;
+      longest = std::max(longest, ticks);
+    }
+    std::sscanf(line.c_str(), "mien serve: stopped: %lld frames dropped (%lld ticks skipped)", &total_dropped,
+                &total_skipped);
+  }
+  // A second stopped at 25 fps: about 25 ticks at once (a busy machine may add shorter stalls).
+  EXPECT_GE(longest, 20);
+  EXPECT_LE(longest, 40);
+  EXPECT_EQ(total_skipped, skipped);
+  EXPECT_EQ(total_dropped, dropped);
 }
 
 }  // namespace

@@ -114,6 +114,29 @@ TEST(Session, LiveAudioWithoutSpeechIsRefused) {
             prefix + "audio chunk utterance, expected an open say_audio but got none");
 }
 
+// Whatever the text, the reply is one JSON object in the protocol's wording: a quoted value cut
+// at 40 bytes never splits a UTF-8 character, numbers too large for a double and nesting too deep
+// for anything are "not JSON", and no library's own text reaches the client.
+TEST(Session, AnyTextGetsAReplyInTheProtocolsWording) {
+  Session session({}, 1);
+  const std::string prefix = "agent::Session::handle(): ";
+  // 39 ASCII bytes, then "é" across the 40-byte cut.
+  const std::string name = std::string(39, 'x') + "\xC3\xA9" + "tail";
+  const json answer = json::parse(session.handle(R"({"type":")" + name + R"(","id":"a"})"));
+  EXPECT_EQ(answer.at("id"), "a");
+  const std::string text = answer.at("error");
+  EXPECT_TRUE(text.starts_with(prefix + "type, expected one of say, ")) << text;
+  EXPECT_TRUE(text.ends_with(" but got \"" + std::string(39, 'x') + "...\"")) << text;
+  EXPECT_EQ(error(session, R"({"type":"say","text":1e999})"),
+            prefix + "message, expected a JSON object but got text that is not JSON");
+  EXPECT_EQ(error(session, std::string(100000, '[') + std::string(100000, ']')),
+            prefix + "message, expected a JSON object but got an array");
+  EXPECT_EQ(error(session, R"({"type":"gesture","name":")" + std::string(60, 'n') + R"("})"),
+            prefix + "name, expected a gesture (nod, shake, blink, look_away, look_at) but got \"" +
+                std::string(40, 'n') + "...\"");
+  EXPECT_EQ(reply(session, R"({"type":"get_state"})").at("type"), "state");
+}
+
 TEST(Session, BadMessagesGetExactErrorsAndTheSessionGoesOn) {
   Session session({}, 1);
   const std::string prefix = "agent::Session::handle(): ";

@@ -117,14 +117,18 @@ TEST(CliFace, WeightsAndFoldGuard) {
   ASSERT_EQ(built.code, 0) << built.out;
   const auto bad = runMien("face influence default --weights mean");
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.out.find("--weights: mean not in {nearest-fellow,paper}"), std::string::npos) << bad.out;
+  EXPECT_EQ(
+      bad.out,
+      "mien: agent::cli(): option --weights of `mien face influence`, expected one of nearest-fellow, paper "
+      "but got \"mean\"\n");
 }
 
 TEST(CliFace, ErrorTexts) {
   const auto bad = runMien("face pose default --fap 2=5");
   EXPECT_EQ(bad.code, 2);
   EXPECT_EQ(lastLine(bad.out),
-            "mien: agent::face pose(): --fap, expected N=VALUE with N a low-level FAP 3..68 and VALUE in FAPU but got "
+            "mien: agent::face pose(): --fap, expected N=VALUE with N a low-level FAP 3..68 and VALUE in "
+            "FAPU but got "
             "\"2=5\"");
   const auto neither = runMien("face pose default");
   EXPECT_EQ(neither.code, 2);
