@@ -48,14 +48,22 @@ int materialOf(face::PartRole role) {
 // The shaders are render/shaders/ (face_shaders.h holds their text): lighting.glsl, then face.vert
 // or face.frag, behind the version line and MATERIAL. One program per material: llvmpipe runs both
 // sides of a branch under a mask, so a single shader with a material switch would cost every pixel
-// the eye's iris maths. kShadowPass is the key light's depth pass.
+// the eye's iris maths. kShadowPass is the key light's depth pass, kShadowBake the pass that
+// filters it once per vertex into the key-visibility attribute.
 constexpr int kShadowPass = 8;
-constexpr int kMaterialCount = 9;
+constexpr int kShadowBake = 9;
+constexpr int kMaterialCount = 10;
 constexpr const char* kMaterialNames[kMaterialCount] = {
-    "skin", "eye", "teeth", "tongue", "cavity", "other", "painted eye", "per-pixel skin", "shadow"};
+    "skin",  "eye",         "teeth",          "tongue", "cavity",
+    "other", "painted eye", "per-pixel skin", "shadow", "shadow bake"};
 
 // The key light's shadow map: square, its texels over the model's bounding sphere (see the header).
 constexpr int kShadowMapSize = 512;
+// The bake's target: one RGBA8 texel per vertex, row by row, kBakeWidth wide (face.vert's
+// kBakeWidth), as many rows as the largest sub-mesh needs.
+constexpr int kBakeWidth = 256;
+// Where the key-visibility attribute is (face.vert's a_key_visibility).
+constexpr GLuint kKeyVisibilityLocation = 5;
 
 void validateMesh(const face::FaceModel& model, std::size_t index) {
   const face::SubMesh& mesh = model.meshes[index];
@@ -211,7 +219,8 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
     const Uniforms uniforms{at("u_view_projection"), at("u_camera"),       at("u_iris"),
                             at("u_cavity"),          at("u_mouth"),        at("u_mouth_depth"),
                             at("u_pupil"),           at("u_pupil_rest"),   at("u_shadow_sphere"),
-                            at("u_shadow_map"),      at("u_shadow_texel"), at("u_shadow_offset")};
+                            at("u_shadow_map"),      at("u_shadow_texel"), at("u_shadow_offset"),
+                            at("u_bake_rows")};
     programs_.push_back({std::move(program), uniforms});
   }
   default_camera_ = frameFace(model, 1.0f);
@@ -301,13 +310,16 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
       low = glm::min(low, p);
       high = glm::max(high, p);
     }
+  glm::vec4 shadow_sphere(0.0f, 0.0f, 0.0f, 1.0f);
   if (low.x <= high.x) {
     const float radius = std::max(0.5f * glm::length(high - low) * 1.02f, 1e-6f);
-    shadow_sphere_ = glm::vec4(0.5f * (low + high), radius);
+    shadow_sphere = glm::vec4(0.5f * (low + high), radius);
   }
   // Three texels out along the normal: no surface shadows itself at grazing light.
-  shadow_offset_ = 3.0f * 2.0f * shadow_sphere_.w / kShadowMapSize;
-  glBindTexture(GL_TEXTURE_2D, shadow_depth_.id());
+  const float shadow_offset = 3.0f * 2.0f * shadow_sphere.w / kShadowMapSize;
+  Texture shadow_depth;
+  Framebuffer shadow_fbo;
+  glBindTexture(GL_TEXTURE_2D, shadow_depth.id());
   glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, kShadowMapSize, kShadowMapSize, 0, GL_DEPTH_COMPONENT,
                GL_UNSIGNED_INT, nullptr);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
@@ -319,8 +331,8 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
   glBindTexture(GL_TEXTURE_2D, 0);
   GLint previous = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
-  glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo_.id());
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow_depth_.id(), 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo.id());
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow_depth.id(), 0);
   glDrawBuffer(GL_NONE);
   glReadBuffer(GL_NONE);
   const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
@@ -343,12 +355,56 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
   glPolygonOffset(1.5f, 2.0f);
   const MaterialProgram& shadow = programs_[kShadowPass];
   glUseProgram(shadow.program.id());
-  glUniform4fv(shadow.uniforms.shadow_sphere, 1, glm::value_ptr(shadow_sphere_));
+  glUniform4fv(shadow.uniforms.shadow_sphere, 1, glm::value_ptr(shadow_sphere));
   for (const GpuMesh& mesh : meshes_) {
     glBindVertexArray(mesh.vao.id());
     glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
   }
   glDisable(GL_POLYGON_OFFSET_FILL);
+
+  // The bake: each vertex's key visibility, filtered from the map (keyVisibility()), one point per
+  // vertex into an RGBA8 target, read back and kept as the vertex attribute a_key_visibility.
+  std::size_t most_vertices = 1;
+  for (const GpuMesh& mesh : meshes_) most_vertices = std::max(most_vertices, mesh.vertices);
+  const int bake_rows = static_cast<int>((most_vertices + kBakeWidth - 1) / kBakeWidth);
+  Texture bake_colour;
+  Framebuffer bake_fbo;
+  glBindTexture(GL_TEXTURE_2D, bake_colour.id());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, kBakeWidth, bake_rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  glBindFramebuffer(GL_FRAMEBUFFER, bake_fbo.id());
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, bake_colour.id(), 0);
+  const GLenum bake_status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (bake_status != GL_FRAMEBUFFER_COMPLETE) {
+    glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(previous));
+    throw RuntimeError(errorText("render::FaceRenderer", "shadow bake framebuffer", "GL_FRAMEBUFFER_COMPLETE",
+                                 std::to_string(bake_status)));
+  }
+  glViewport(0, 0, kBakeWidth, bake_rows);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  glBindTexture(GL_TEXTURE_2D, shadow_depth.id());
+  const MaterialProgram& bake = programs_[kShadowBake];
+  glUseProgram(bake.program.id());
+  glUniform4fv(bake.uniforms.shadow_sphere, 1, glm::value_ptr(shadow_sphere));
+  glUniform1i(bake.uniforms.shadow_map, 0);
+  glUniform1f(bake.uniforms.shadow_texel, 1.0f / kShadowMapSize);
+  glUniform1f(bake.uniforms.shadow_offset, shadow_offset);
+  glUniform1f(bake.uniforms.bake_rows, static_cast<float>(bake_rows));
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  std::vector<std::uint8_t> baked;
+  for (GpuMesh& mesh : meshes_) {
+    const int rows = static_cast<int>((mesh.vertices + kBakeWidth - 1) / kBakeWidth);
+    glBindVertexArray(mesh.vao.id());
+    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(mesh.vertices));
+    baked.resize(static_cast<std::size_t>(rows) * kBakeWidth * 4);
+    glReadPixels(0, 0, kBakeWidth, rows, GL_RGBA, GL_UNSIGNED_BYTE, baked.data());
+    glBindBuffer(GL_ARRAY_BUFFER, mesh.key_visibility.id());
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices * 4), baked.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(kKeyVisibilityLocation);
+    glVertexAttribPointer(kKeyVisibilityLocation, 1, GL_UNSIGNED_BYTE, GL_TRUE, 4, nullptr);
+  }
+  glBindTexture(GL_TEXTURE_2D, 0);
+  glEnable(GL_DEPTH_TEST);
   glBindVertexArray(0);
   glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(previous));
   glViewport(previous_viewport[0], previous_viewport[1], previous_viewport[2], previous_viewport[3]);
@@ -465,8 +521,6 @@ void FaceRenderer::draw(const Camera& camera, glm::ivec2 viewport) const {
   const glm::vec3 background = srgbEncode(look_.background);
   glClearColor(background.r, background.g, background.b, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, shadow_depth_.id());
 
   const float aspect =
       viewport.y > 0 ? static_cast<float>(viewport.x) / static_cast<float>(viewport.y) : 1.0f;
@@ -484,10 +538,6 @@ void FaceRenderer::draw(const Camera& camera, glm::ivec2 viewport) const {
       glUniform3fv(u.cavity, 1, glm::value_ptr(look_.cavity));
       glUniform3fv(u.mouth, 1, glm::value_ptr(mouth_));
       glUniform1f(u.mouth_depth, mouth_depth_);
-      glUniform4fv(u.shadow_sphere, 1, glm::value_ptr(shadow_sphere_));
-      glUniform1i(u.shadow_map, 0);
-      glUniform1f(u.shadow_texel, 1.0f / kShadowMapSize);
-      glUniform1f(u.shadow_offset, shadow_offset_);
     }
     if (mesh.material == kEye || mesh.material == kPaintedEye) {
       const Uniforms& u = material.uniforms;
@@ -506,7 +556,6 @@ void FaceRenderer::draw(const Camera& camera, glm::ivec2 viewport) const {
   for (const GpuMesh& mesh : meshes_) drawMesh(mesh);
   for (const GpuMesh& mesh : extra_meshes_) drawMesh(mesh);
   glBindVertexArray(0);
-  glBindTexture(GL_TEXTURE_2D, 0);
 }
 
 glm::vec3 srgbEncode(glm::vec3 linear) {

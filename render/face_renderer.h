@@ -2,14 +2,14 @@
 // (subsurface-style) diffuse and a two-lobe specular under Fresnel, eyes with iris, pupil and a
 // corneal highlight, teeth, tongue and the mouth's inside darkened behind the lips, a dark mouth
 // cavity, and a soft shadow of the key light (a 512x512 shadow map of the rest pose, made once
-// at construction, percentage-closer filtered per pixel). Linear light, sRGB-encoded output. The GLSL is
-// render/shaders/ (the browser's renderer, web/mien-renderer.js, runs the same files); skin is lit per vertex
-// (Look::per_pixel_skin for per pixel), the other parts per pixel; the pupils follow FAPs 29/30
-// (setPupilDilation()).
+// at construction, percentage-closer filtered once per vertex into a vertex attribute). Linear light,
+// sRGB-encoded output. The GLSL is render/shaders/ (the browser's renderer, web/mien-renderer.js, runs the
+// same files); skin is lit per vertex (Look::per_pixel_skin for per pixel), the other parts per pixel; the
+// pupils follow FAPs 29/30 (setPupilDilation()).
 //
 // The GPU buffers are allocated once, at construction, with each sub-mesh's vertex count. Each
 // frame the caller uploads deformed positions and normals (e.g. face::FaceDeformer's spans) with
-// upload(); draw() then renders the shadow map and the face into the bound framebuffer. Neither
+// upload(); draw() then renders the face into the bound framebuffer. Neither
 // allocates nor throws.
 //
 // Materials follow PartRole (face/face_model.h); SubMesh::colors (per vertex: albedo with any baked
@@ -22,12 +22,15 @@
 // never shows the background, the far side of the head or of a mask-like mesh. Back faces of the skin, the
 // eyes and every closed, outward-wound part are culled (counter-clockwise is the front).
 //
-// The shadow is baked to the rest pose: each point looks itself up by its rest position, so a
-// shadow moves with the skin it falls on (the nose's shadow stays on the same cheek as the face
-// speaks) instead of following the light as the face deforms or the head turns. That trade keeps
-// the frame at its budget on llvmpipe: a depth pass of the posed head every frame costs about as
-// much CPU again as the whole frame (docs/rendering.md). The map covers the bounding sphere of
-// every part at rest.
+// The shadow is baked to the rest pose: each vertex looks itself up by its rest position and
+// normal once, at construction, and keeps its key light's visibility (four bilinear comparisons
+// over three texels) as a vertex attribute, interpolated across its triangles. So a shadow moves
+// with the skin it falls on (the nose's shadow stays on the same cheek as the face speaks) instead
+// of following the light as the face deforms or the head turns, and a frame pays no shadow lookup.
+// That trade keeps the frame at its budget on llvmpipe: a depth pass of the posed head every frame
+// costs about as much CPU again as the whole frame, per-pixel lookups a fifth (docs/rendering.md).
+// A shadow's edge is as sharp as the mesh's vertex spacing allows. The map covers the bounding
+// sphere of every part at rest.
 #pragma once
 
 #include <cstdint>
@@ -96,7 +99,8 @@ class FaceRenderer {
  private:
   struct GpuMesh {
     VertexArray vao;
-    Buffer positions, normals, rest, eye_local, colours, indices;  // rest: the rest pose, for the shadow
+    // rest: the rest pose, for the shadow bake; key_visibility: its result (RGBA8, red used).
+    Buffer positions, normals, rest, eye_local, colours, key_visibility, indices;
     std::size_t vertices = 0;
     GLsizei index_count = 0;
     int material = 0;
@@ -113,7 +117,7 @@ class FaceRenderer {
 
   struct Uniforms {
     GLint view_projection, camera, iris, cavity, mouth, mouth_depth, pupil, pupil_rest, shadow_sphere,
-        shadow_map, shadow_texel, shadow_offset;
+        shadow_map, shadow_texel, shadow_offset, bake_rows;
   };
   struct MaterialProgram {
     Program program;
@@ -130,12 +134,6 @@ class FaceRenderer {
   // Model units: the lips' front midpoint, where the inner-mouth shadow starts, and its depth (0: no mouth).
   glm::vec3 mouth_{0.0f};
   float mouth_depth_ = 0.0f;
-  // The key light's shadow map (a depth texture), what it covers (centre, radius; model units) and the
-  // normal offset of its lookups (model units).
-  Texture shadow_depth_;
-  Framebuffer shadow_fbo_;
-  glm::vec4 shadow_sphere_{0.0f, 0.0f, 0.0f, 1.0f};
-  float shadow_offset_ = 0.0f;
 };
 
 }  // namespace mien::render

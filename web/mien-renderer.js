@@ -4,7 +4,7 @@
 // the MATERIAL define, as render/face_renderer.cpp compiles it as `#version 330 core`. What the
 // native renderer prepares on the CPU is done here the same way: materials by role, the eye frames
 // and painted irises, the lip tint of an unpainted skin, the mouth bowl, culling of closed parts,
-// the key light's shadow map and the portrait framing (render/camera.cpp's frameFace). One ES
+// the key light's shadow map and its bake into each vertex, and the portrait framing (render/camera.cpp's frameFace). One ES
 // module, no build step.
 //
 //   const renderer = await MienRenderer.create(canvas.getContext("webgl2"), face);
@@ -14,10 +14,12 @@
 // FaceView wraps it for a page: the canvas sized to its element, the face filling it, orbit by drag.
 
 // face_renderer.cpp's Material numbers.
-const kSkin = 0, kEye = 1, kTeeth = 2, kTongue = 3, kCavity = 4, kOther = 5, kPaintedEye = 6, kSkinPerPixel = 7, kShadowPass = 8;
-const kMaterialCount = 9;
+const kSkin = 0, kEye = 1, kTeeth = 2, kTongue = 3, kCavity = 4, kOther = 5, kPaintedEye = 6, kSkinPerPixel = 7, kShadowPass = 8, kShadowBake = 9;
+const kMaterialCount = 10;
 const kRoleMaterial = { skin: kSkin, left_eye: kEye, right_eye: kEye, upper_teeth: kTeeth, lower_teeth: kTeeth, tongue: kTongue, other: kOther };
 const kShadowMapSize = 512;
+// The shadow bake's target: one RGBA8 texel per vertex, kBakeWidth wide (face.vert's kBakeWidth).
+const kBakeWidth = 256, kKeyVisibilityLocation = 5;
 // The procedural eye (face_renderer.h): iris radius 0.48, neutral pupil 0.2, in eye-frame units.
 const kProceduralIris = 0.48, kProceduralPupil = 0.2, kPupilMin = 0.1, kPupilMax = 0.95;
 
@@ -226,7 +228,7 @@ export class MienRenderer {
       if (!gl.getProgramParameter(program, gl.LINK_STATUS)) throw new Error(`web::MienRenderer: program ${material}, expected it to link but got ${gl.getProgramInfoLog(program)}`);
       const uniforms = {};
       for (const name of ["u_view_projection", "u_camera", "u_iris", "u_cavity", "u_mouth", "u_mouth_depth", "u_pupil", "u_pupil_rest",
-                          "u_shadow_sphere", "u_shadow_map", "u_shadow_texel", "u_shadow_offset"]) uniforms[name] = gl.getUniformLocation(program, name);
+                          "u_shadow_sphere", "u_shadow_map", "u_shadow_texel", "u_shadow_offset", "u_bake_rows"]) uniforms[name] = gl.getUniformLocation(program, name);
       this.programs.push({ program, uniforms });
     }
 
@@ -284,23 +286,23 @@ export class MienRenderer {
 
     // The key light's shadow map over the bounding sphere of the model at rest, with a margin of 2 %.
     const { low, high } = bounds(face.restPositions);
-    this.shadowSphere = low[0] <= high[0] ? [...scale(add(low, high), 0.5), Math.max(0.5 * length(sub(high, low)) * 1.02, 1e-6)] : [0, 0, 0, 1];
-    this.shadowOffset = 3 * 2 * this.shadowSphere[3] / kShadowMapSize;
-    this.shadowDepth = gl.createTexture();
-    gl.bindTexture(gl.TEXTURE_2D, this.shadowDepth);
+    const shadowSphere = low[0] <= high[0] ? [...scale(add(low, high), 0.5), Math.max(0.5 * length(sub(high, low)) * 1.02, 1e-6)] : [0, 0, 0, 1];
+    const shadowOffset = 3 * 2 * shadowSphere[3] / kShadowMapSize;
+    const shadowDepth = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, shadowDepth);
     gl.texImage2D(gl.TEXTURE_2D, 0, gl.DEPTH_COMPONENT24, kShadowMapSize, kShadowMapSize, 0, gl.DEPTH_COMPONENT, gl.UNSIGNED_INT, null);
     for (const [name, value] of [[gl.TEXTURE_MIN_FILTER, gl.LINEAR], [gl.TEXTURE_MAG_FILTER, gl.LINEAR], [gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE],
                                  [gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE], [gl.TEXTURE_COMPARE_MODE, gl.COMPARE_REF_TO_TEXTURE], [gl.TEXTURE_COMPARE_FUNC, gl.LEQUAL]]) gl.texParameteri(gl.TEXTURE_2D, name, value);
     gl.bindTexture(gl.TEXTURE_2D, null);
-    this.shadowFbo = gl.createFramebuffer();
-    gl.bindFramebuffer(gl.FRAMEBUFFER, this.shadowFbo);
-    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.TEXTURE_2D, this.shadowDepth, 0);
+    const shadowFbo = gl.createFramebuffer();
+    gl.bindFramebuffer(gl.FRAMEBUFFER, shadowFbo);
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.TEXTURE_2D, shadowDepth, 0);
     gl.drawBuffers([gl.NONE]);
     const status = gl.checkFramebufferStatus(gl.FRAMEBUFFER);
     gl.bindFramebuffer(gl.FRAMEBUFFER, null);
     if (status !== gl.FRAMEBUFFER_COMPLETE) throw new Error(`web::MienRenderer: shadow map framebuffer, expected FRAMEBUFFER_COMPLETE but got ${status}`);
     // The key light's depth pass, once, of the rest pose (render/face_renderer.h).
-    gl.bindFramebuffer(gl.FRAMEBUFFER, this.shadowFbo);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, shadowFbo);
     gl.viewport(0, 0, kShadowMapSize, kShadowMapSize);
     gl.enable(gl.DEPTH_TEST);
     gl.depthFunc(gl.LESS);
@@ -310,14 +312,53 @@ export class MienRenderer {
     gl.polygonOffset(1.5, 2.0);
     const shadow = this.programs[kShadowPass];
     gl.useProgram(shadow.program);
-    gl.uniform4fv(shadow.uniforms.u_shadow_sphere, this.shadowSphere);
+    gl.uniform4fv(shadow.uniforms.u_shadow_sphere, shadowSphere);
     for (const mesh of this.meshes) {
       gl.bindVertexArray(mesh.vao);
       gl.drawElements(gl.TRIANGLES, mesh.count, gl.UNSIGNED_INT, 0);
     }
     gl.disable(gl.POLYGON_OFFSET_FILL);
+
+    // The bake: each vertex's key visibility filtered from the map, one point per vertex into an
+    // RGBA8 target, read back and kept as the vertex attribute a_key_visibility (face_renderer.cpp).
+    const bakeRows = Math.max(1, ...this.meshes.map((mesh) => Math.ceil(mesh.vertices / kBakeWidth)));
+    const bakeColour = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, bakeColour);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, kBakeWidth, bakeRows, 0, gl.RGBA, gl.UNSIGNED_BYTE, null);
+    const bakeFbo = gl.createFramebuffer();
+    gl.bindFramebuffer(gl.FRAMEBUFFER, bakeFbo);
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, bakeColour, 0);
+    gl.drawBuffers([gl.COLOR_ATTACHMENT0]);
+    const bakeStatus = gl.checkFramebufferStatus(gl.FRAMEBUFFER);
+    if (bakeStatus !== gl.FRAMEBUFFER_COMPLETE) throw new Error(`web::MienRenderer: shadow bake framebuffer, expected FRAMEBUFFER_COMPLETE but got ${bakeStatus}`);
+    gl.viewport(0, 0, kBakeWidth, bakeRows);
+    gl.disable(gl.DEPTH_TEST);
+    gl.disable(gl.BLEND);
+    gl.bindTexture(gl.TEXTURE_2D, shadowDepth);
+    const bake = this.programs[kShadowBake];
+    gl.useProgram(bake.program);
+    gl.uniform4fv(bake.uniforms.u_shadow_sphere, shadowSphere);
+    gl.uniform1i(bake.uniforms.u_shadow_map, 0);
+    gl.uniform1f(bake.uniforms.u_shadow_texel, 1 / kShadowMapSize);
+    gl.uniform1f(bake.uniforms.u_shadow_offset, shadowOffset);
+    gl.uniform1f(bake.uniforms.u_bake_rows, bakeRows);
+    for (const mesh of this.meshes) {
+      const rows = Math.ceil(mesh.vertices / kBakeWidth);
+      gl.bindVertexArray(mesh.vao);
+      gl.drawArrays(gl.POINTS, 0, mesh.vertices);
+      const baked = new Uint8Array(rows * kBakeWidth * 4);
+      gl.readPixels(0, 0, kBakeWidth, rows, gl.RGBA, gl.UNSIGNED_BYTE, baked);
+      gl.bindBuffer(gl.ARRAY_BUFFER, gl.createBuffer());
+      gl.bufferData(gl.ARRAY_BUFFER, baked.subarray(0, mesh.vertices * 4), gl.STATIC_DRAW);
+      gl.enableVertexAttribArray(kKeyVisibilityLocation);
+      gl.vertexAttribPointer(kKeyVisibilityLocation, 1, gl.UNSIGNED_BYTE, true, 4, 0);
+    }
+    gl.bindTexture(gl.TEXTURE_2D, null);
+    gl.enable(gl.DEPTH_TEST);
     gl.bindFramebuffer(gl.FRAMEBUFFER, null);
     gl.bindVertexArray(null);
+    for (const texture of [shadowDepth, bakeColour]) gl.deleteTexture(texture);
+    for (const framebuffer of [shadowFbo, bakeFbo]) gl.deleteFramebuffer(framebuffer);
   }
 
   makeMesh(positions, normals, triangles, local, colours) {
@@ -332,7 +373,7 @@ export class MienRenderer {
       gl.vertexAttribPointer(location, 3, gl.FLOAT, false, 0, 0);
       return buffer;
     };
-    const mesh = { vao, count: triangles.length, positionBuffer: attribute(0, positions, gl.DYNAMIC_DRAW), normalBuffer: attribute(1, normals, gl.DYNAMIC_DRAW) };
+    const mesh = { vao, count: triangles.length, vertices: positions.length / 3, positionBuffer: attribute(0, positions, gl.DYNAMIC_DRAW), normalBuffer: attribute(1, normals, gl.DYNAMIC_DRAW) };
     attribute(4, positions, gl.STATIC_DRAW);  // the rest pose, where the shadow map saw each point
     if (local) attribute(2, local, gl.STATIC_DRAW);
     else gl.disableVertexAttribArray(2);
@@ -399,8 +440,6 @@ export class MienRenderer {
     const background = srgbEncode(this.look.background);
     gl.clearColor(background[0], background[1], background[2], 1);
     gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
-    gl.activeTexture(gl.TEXTURE0);
-    gl.bindTexture(gl.TEXTURE_2D, this.shadowDepth);
     const aspect = viewport[1] > 0 ? viewport[0] / viewport[1] : 1;
     const viewProjection = multiply(perspective(camera.fovY, aspect, camera.near, camera.far), lookAt(camera.eye, camera.target, camera.up));
     let bound = -1;
@@ -415,10 +454,6 @@ export class MienRenderer {
         gl.uniform3fv(u.u_cavity, this.look.cavity);
         gl.uniform3fv(u.u_mouth, this.mouth);
         gl.uniform1f(u.u_mouth_depth, this.mouthDepth);
-        gl.uniform4fv(u.u_shadow_sphere, this.shadowSphere);
-        gl.uniform1i(u.u_shadow_map, 0);
-        gl.uniform1f(u.u_shadow_texel, 1 / kShadowMapSize);
-        gl.uniform1f(u.u_shadow_offset, this.shadowOffset);
       }
       if (mesh.material === kEye || mesh.material === kPaintedEye) {
         gl.uniform1f(u.u_pupil, mesh.pupil);
@@ -433,7 +468,6 @@ export class MienRenderer {
     this.meshes.forEach(drawMesh);
     if (this.bowl) drawMesh(this.bowl);
     gl.bindVertexArray(null);
-    gl.bindTexture(gl.TEXTURE_2D, null);
   }
 }
 

@@ -13,14 +13,16 @@
 // the outer lip midpoints' frontmost), u_mouth_depth how deep the shadow takes to reach its floor
 // (0: the model has no mouth feature points, and nothing is darkened but teeth and tongue, evenly).
 #if MATERIAL == 0
-in vec3 v_shadowed;
-in vec3 v_lit;
-#elif MATERIAL != 8
+in vec3 v_skin;
+#elif MATERIAL != 8 && MATERIAL != 9
 in vec3 v_normal;
 in vec3 v_position;
 in vec3 v_colour;
 #endif
-#if MATERIAL != 8 && MATERIAL != 4
+#if MATERIAL != 0 && MATERIAL != 4 && MATERIAL < 8
+in float v_visibility;
+#endif
+#if MATERIAL == 9
 in vec3 v_shadow_at;
 #endif
 #if MATERIAL == 1 || MATERIAL == 6
@@ -43,9 +45,11 @@ float mouthOcclusion(vec3 p) {
 
 void main() {
 #if MATERIAL == 0
-  o_colour = vec4(mix(v_shadowed, v_lit, keyVisibility(v_shadow_at)), 1.0);
+  o_colour = vec4(v_skin, 1.0);
 #elif MATERIAL == 8
   o_colour = vec4(1.0);
+#elif MATERIAL == 9
+  o_colour = vec4(vec3(keyVisibility(v_shadow_at)), 1.0);
 #else
   vec3 n = normalize(v_normal);
   vec3 v = normalize(u_camera - v_position);
@@ -53,7 +57,7 @@ void main() {
   vec3 albedo = v_colour;
   vec3 colour;
 #if MATERIAL != 4
-  float visibility = keyVisibility(v_shadow_at);
+  float visibility = v_visibility;
 #endif
 #if MATERIAL == 4
   // The mouth bowl: nearly black, a faint red sheen so it reads as flesh in shadow.

@@ -61,12 +61,13 @@ vec3 shadowLookup(vec3 position, vec3 n) {
          vec3(0.0, 0.0, 2.0 * u_shadow_texel);
 }
 
-// The key light's visibility at shadow-map point `at`: two bilinear comparisons (each a 2x2
-// percentage-closer filter) on a diagonal three texels long, so the shadow's edge is soft. Each
-// comparison costs llvmpipe about a sixth of the frame's CPU: two is the budget's share.
+// The key light's visibility at shadow-map point `at`: four bilinear comparisons (each a 2x2
+// percentage-closer filter) at the corners of a square three texels wide, so the shadow's edge is
+// soft. Only the bake (MATERIAL 9) calls it, once per vertex at construction.
 float keyVisibility(vec3 at) {
   vec3 d = vec3(1.5 * u_shadow_texel, -1.5 * u_shadow_texel, 0.0);
-  return 0.5 * (texture(u_shadow_map, at + d) + texture(u_shadow_map, at - d));
+  return 0.25 * (texture(u_shadow_map, at + d) + texture(u_shadow_map, at - d) + texture(u_shadow_map, at + d.xxz) +
+                 texture(u_shadow_map, at + d.yyz));
 }
 
 float fresnel(float f0, float cosine) {
