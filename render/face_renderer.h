@@ -28,7 +28,7 @@
 // with the skin it falls on (the nose's shadow stays on the same cheek as the face speaks) instead
 // of following the light as the face deforms or the head turns, and a frame pays no shadow lookup.
 // That trade keeps the frame at its budget on llvmpipe: a depth pass of the posed head every frame
-// costs about as much CPU again as the whole frame, per-pixel lookups a fifth (docs/rendering.md).
+// costs about as much CPU again as the whole frame, per-pixel lookups about a quarter (docs/rendering.md).
 // A shadow's edge is as sharp as the mesh's vertex spacing allows. The map covers the bounding
 // sphere of every part at rest.
 #pragma once
