@@ -73,6 +73,10 @@ Camera frameFace(const face::FaceModel& model, float aspect) {
     bottom = low.y;
     top = high.y;
   }
+  return frameRegion(low, high, centre_x, bottom, top, aspect);
+}
+
+Camera frameRegion(glm::vec3 low, glm::vec3 high, float centre_x, float bottom, float top, float aspect) {
   // Bottom margin shows a little neck; half-extents include the head's width for wide images.
   const float height = top - bottom;
   const float half_height = 0.5f * height * 1.18f;

@@ -35,4 +35,9 @@ struct Camera {
 // any model can be looked at. `aspect` = width / height of the image.
 Camera frameFace(const face::FaceModel& model, float aspect = 1.0f);
 
+// A portrait of the box [low, high] (model units): its height from `bottom` to `top` with the same
+// margins as frameFace, horizontally centred on `centre_x`. frameFace's last step; also the framing
+// of a face without feature points from the region its morph targets move.
+Camera frameRegion(glm::vec3 low, glm::vec3 high, float centre_x, float bottom, float top, float aspect = 1.0f);
+
 }  // namespace mien::render

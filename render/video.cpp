@@ -203,8 +203,9 @@ VideoStats renderVideo(const face::FaceModel& model, const VideoJob& job, const 
   HeadlessContext context;
   FaceRenderer renderer(model, options.look);
   OffscreenTarget target(options.width, options.height, options.samples);
-  const Camera camera =
-      frameFace(model, static_cast<float>(options.width) / static_cast<float>(options.height));
+  const Camera camera = options.camera ? *options.camera
+                                       : frameFace(model, static_cast<float>(options.width) /
+                                                              static_cast<float>(options.height));
   std::optional<VideoEncoder> encoder;
   if (!job.output.empty())
     encoder.emplace(job.output, options.width, options.height, job.fps, stats.duration, job.wav,

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -77,6 +78,7 @@ struct VideoOptions {
   Look look;
   EncoderOptions encoder;
   std::filesystem::path png_dir;  // when set, each frame is also written as png_dir/frame_00000.png ...
+  std::optional<Camera> camera;   // the framing; frameFace(model, width / height) when empty
   // Called after each frame with (frames done, total), e.g. for a progress bar.
   std::function<void(std::size_t, std::size_t)> progress;
 };

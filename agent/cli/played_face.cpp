@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
 
 #include "config/error.h"
 #include "face/high_level.h"
@@ -159,6 +160,48 @@ GltfExportStats exportMorphGltf(const std::string& model_spec, const face::FapSe
   return stats;
 }
 
+std::optional<render::Camera> PlayedFace::framing(float aspect) const {
+  if (!morph_) return std::nullopt;
+  const face::FaceModel& model = morph_->model();
+  glm::vec3 low(std::numeric_limits<float>::max()), high(std::numeric_limits<float>::lowest());
+  glm::vec3 model_low = low, model_high = high;
+  std::vector<float> largest(morph_->targetCount(), 0.0f);
+  for (std::size_t m = 0; m < model.meshes.size(); ++m) {
+    for (const glm::vec3& p : model.meshes[m].positions) {
+      model_low = glm::min(model_low, p);
+      model_high = glm::max(model_high, p);
+    }
+    for (const face::MeshMorphTarget& target : morph_->meshTargets(m))
+      for (const face::MorphDelta& delta : target.deltas)
+        largest[target.target] = std::max(largest[target.target], glm::length(delta.offset));
+  }
+  for (std::size_t m = 0; m < model.meshes.size(); ++m) {
+    for (const face::MeshMorphTarget& target : morph_->meshTargets(m)) {
+      for (const face::MorphDelta& delta : target.deltas) {
+        if (!(glm::length(delta.offset) > 0.05f * largest[target.target])) continue;
+        const glm::vec3& p = model.meshes[m].positions[delta.vertex];
+        low = glm::min(low, p);
+        high = glm::max(high, p);
+      }
+    }
+  }
+  if (!(low.x < high.x && low.y < high.y)) return std::nullopt;
+  const float top = std::min(high.y + 0.45f * (high.y - low.y), model_high.y);
+  return render::frameRegion(low, glm::vec3(high.x, top, high.z), 0.5f * (low.x + high.x), low.y, top, aspect);
+}
+
+namespace {
+
+// The options with the morph face's framing when they set none.
+render::VideoOptions framedOptions(const PlayedFace& face, const render::VideoOptions& options) {
+  render::VideoOptions framed = options;
+  if (!framed.camera)
+    framed.camera = face.framing(static_cast<float>(options.width) / static_cast<float>(options.height));
+  return framed;
+}
+
+}  // namespace
+
 render::VideoStats renderPlayedVideo(PlayedFace& face, const face::FapSequence& sequence,
                                      const std::filesystem::path& wav, const std::filesystem::path& output,
                                      const render::VideoOptions& options) {
@@ -171,7 +214,7 @@ render::VideoStats renderPlayedVideo(PlayedFace& face, const face::FapSequence& 
                                face.pose(face::expandHighLevel(sequence.frames[frame], no_high_level),
                                          renderer);
                              }};
-  return render::renderVideo(face.model(), job, options);
+  return render::renderVideo(face.model(), job, framedOptions(face, options));
 }
 
 render::VideoStats renderArkitTrackVideo(PlayedFace& face, const face::offline::GltfWeightsTrack& track,
@@ -202,7 +245,7 @@ render::VideoStats renderArkitTrackVideo(PlayedFace& face, const face::offline::
                                    weights[static_cast<std::size_t>(canonical[k])] = sample[k];
                                face.poseArkit(weights, renderer);
                              }};
-  return render::renderVideo(face.model(), job, options);
+  return render::renderVideo(face.model(), job, framedOptions(face, options));
 }
 
 }  // namespace mien::agent::cli

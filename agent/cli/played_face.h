@@ -27,6 +27,7 @@
 #include "face/fap_table.h"
 #include "face/morph_face.h"
 #include "face/offline/morph_loader.h"
+#include "render/camera.h"
 #include "render/face_renderer.h"
 #include "render/video.h"
 
@@ -52,6 +53,11 @@ class PlayedFace {
   void poseArkit(std::span<const float, face::kArkitBlendshapeCount> weights, render::FaceRenderer& renderer);
   // The ARKit weights of the last pose (solved from FAPs, or as given).
   const face::ArkitWeights& lastArkitWeights() const { return arkit_; }
+  // The portrait of a morph-target face, which has no feature points: the box of the vertices its
+  // targets move (more than a twentieth of each target's largest offset), from the chin up to the
+  // brows, raised by 45 % of that height for the skull (within the model's bounds). nullopt for an
+  // FDP face (the renderer frames it by its FDPs) or a face whose targets move nothing.
+  std::optional<render::Camera> framing(float aspect) const;
   // Restarts the temporal smoothing (between unrelated sequences).
   void reset() { solve_.reset(); }
 

@@ -169,7 +169,7 @@ void runView(const ViewOptions& options) {
   render::GlfwWindow window(
       render::WindowOptions{.width = options.size, .height = options.size, .title = "mien"});
   render::FaceRenderer renderer(played.model());
-  const render::Camera home = renderer.defaultCamera();
+  const render::Camera home = played.framing(1.0f).value_or(renderer.defaultCamera());
   // The clock starts with the face on screen, so that --say lines are seen from their start.
   render::AudioPlayer player(kSpeechRate, options.audio_device);
   if (!player.hasDevice())

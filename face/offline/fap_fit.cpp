@@ -1,7 +1,9 @@
 // FAPs from FDP displacements; the definition is in fap_fit.h.
 #include "face/offline/fap_fit.h"
 
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "config/error.h"
 #include "face/offline/influence_builder.h"
@@ -20,7 +22,15 @@ FapValues fitFaps(const FaceModel& neutral, const FaceModel& posed) {
                       std::to_string(neutral.meshes.size()) + " meshes, as " + neutral.name,
                   std::to_string(posed.vertexCount()) + " in " + std::to_string(posed.meshes.size())));
   }
-  const Fapu fapu = modelFapu(neutral);
+  std::vector<FdpMotion> motion;
+  for (const FeaturePoint& point : neutral.feature_points) {
+    motion.push_back({point.id, posed.meshes[point.mesh].positions[point.vertex] -
+                                    neutral.meshes[point.mesh].positions[point.vertex]});
+  }
+  return fapsFromFdpMotion(modelFapu(neutral), motion);
+}
+
+FapValues fapsFromFdpMotion(const Fapu& fapu, std::span<const FdpMotion> motion) {
   FapValues values{};
   // The jaw's FAPs first (their FDP is 2.1): the FDPs the jaw carries are read relative to them.
   glm::vec3 jaw(0.0f);
@@ -28,11 +38,11 @@ FapValues fitFaps(const FaceModel& neutral, const FaceModel& posed) {
     for (const FapInfo& info : fapTable()) {
       if (info.motion != Motion::kTranslate || !info.fdp.valid()) continue;
       if ((info.fdp == FdpId{2, 1}) != jaw_pass) continue;
-      const FeaturePoint* point = neutral.find(info.fdp);
+      const auto point = std::find_if(motion.begin(), motion.end(),
+                                      [&](const FdpMotion& m) { return m.fdp == info.fdp; });
       const float unit = fapu.of(info.unit);
-      if (!point || !(unit > 0)) continue;
-      glm::vec3 moved = posed.meshes[point->mesh].positions[point->vertex] -
-                        neutral.meshes[point->mesh].positions[point->vertex];
+      if (point == motion.end() || !(unit > 0)) continue;
+      glm::vec3 moved = point->moved;
       if (!jaw_pass && jawCarries(info.fdp)) moved -= jaw;
       float value = static_cast<float>(info.sign) * moved[info.axis] / unit;
       if (info.unidirectional && value < 0) value = 0;

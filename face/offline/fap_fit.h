@@ -16,10 +16,25 @@
 // 41, 42) are clamped to >= 0.
 #pragma once
 
+#include <span>
+
+#include <glm/vec3.hpp>
+
 #include "face/face_model.h"
 #include "face/fap_table.h"
 
 namespace mien::face::offline {
+
+// One feature point's motion (posed - neutral), in model units.
+struct FdpMotion {
+  FdpId fdp;
+  glm::vec3 moved{0.0f};
+};
+
+// The conversion above from FDP motions alone: fitFaps's, and the marker import's
+// (marker_capture.h), so both read the jaw and what it carries the same way. FDPs not listed do not
+// move; FAPs of a unit that `fapu` lacks stay 0.
+FapValues fapsFromFdpMotion(const Fapu& fapu, std::span<const FdpMotion> motion);
 
 // `posed`: `neutral` in another pose (same sub-meshes and vertex counts, e.g. readObjPose), its
 // feature points those of `neutral`. Throws InputError when the vertex counts differ or the

@@ -14,6 +14,7 @@
 
 #include "face/fap_table.h"
 #include "face/feature_points.h"
+#include "face/offline/fap_fit.h"
 
 namespace mien::face::offline {
 
@@ -402,19 +403,18 @@ MarkerImport importMarkers(const MarkerTake& take, const MarkerMap& map, const F
       mask.set(static_cast<std::size_t>(info.number - 1));
   }
   mask.set(47), mask.set(48), mask.set(49);
+  std::vector<FdpMotion> motion(mapped.size());
   for (std::size_t f = 0; f < frames; ++f) {
     FapFrame frame;
     frame.mask = mask;
     for (std::size_t m = 0; m < mapped.size(); ++m) {
       const Eigen::Vector3d moved = scale * (align * (local[m][f] - neutral[m]));
-      for (const FapInfo& info : fapTable()) {
-        if (info.motion != Motion::kTranslate || info.fdp != mapped[m].fdp) continue;
-        const float unit = fapu.of(info.unit);
-        if (!(unit > 0)) continue;
-        float value = static_cast<float>(info.sign * moved[info.axis] / unit);
-        if (info.unidirectional && value < 0) value = 0;
-        frame.values[static_cast<std::size_t>(info.number - 1)] = value;
-      }
+      motion[m] = {mapped[m].fdp, glm::vec3(static_cast<float>(moved.x()), static_cast<float>(moved.y()),
+                                            static_cast<float>(moved.z()))};
+    }
+    const FapValues values = fapsFromFdpMotion(fapu, motion);
+    for (std::size_t k = 0; k < kFapCount; ++k) {
+      if (mask[k]) frame.values[k] = values[k];
     }
     const Eigen::Matrix3d head = align * rotations[f].toRotationMatrix() * align.transpose();
     const double pitch = std::asin(std::clamp(-head(1, 2), -1.0, 1.0));

@@ -30,7 +30,8 @@
 //      best carries P0 onto the model's FDPs of the same markers; d_i becomes s A d_i in model
 //      units, R_t becomes A R_t A^T.
 //   4. FAPs: each translation FAP whose FDP carries a marker gets v = sign * (s A d_i)[axis] / FAPU
-//      of the model (fap_fit.h's definition; unidirectional FAPs clamped at 0). The head's rotation
+//      of the model (fap_fit.h's fapsFromFdpMotion: the FDPs the jaw carries read relative to the
+//      jaw's marker 2.1, unidirectional FAPs clamped at 0). The head's rotation
 //      gives FAPs 48-50 as the deformer composes them, R = Ry(yaw) Rx(pitch) Rz(roll):
 //      pitch = asin(-R12), yaw = atan2(R02, R22), roll = atan2(R10, R11), in 1e-5 rad.
 #pragma once

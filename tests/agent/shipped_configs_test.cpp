@@ -24,6 +24,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr const char* kGeneratedData = "generated";
+
 // The config kind of each shipped YAML file, by its folder under config/ (and name for speech/).
 std::string kindOf(const fs::path& relative) {
   const std::string folder = relative.parent_path().generic_string();
@@ -37,6 +39,10 @@ std::string kindOf(const fs::path& relative) {
   if (folder == "examples/emotion-study" && name.starts_with("events-")) return "emotion-events";
   if (folder == "examples/emotion-study" && name.starts_with("personality-")) return "emotion-personality";
   if (folder == "examples/dialogue") return "dialogue-script";
+  if (folder == "examples/capture") return "capture-markers";
+  // Generated data with its own strict reader, not a config kind: face_arkit_test checks it
+  // (ArkitShippedMap) against a fresh fit of the scans.
+  if (folder == "faces" && name == "arkit_faps.yaml") return kGeneratedData;
   return "";
 }
 
@@ -48,6 +54,7 @@ TEST(ShippedConfigs, EveryFileLoadsAsItsKind) {
     const fs::path relative = fs::relative(entry.path(), root);
     const std::string kind = kindOf(relative);
     ASSERT_FALSE(kind.empty()) << relative << ": a shipped config this test does not know the kind of";
+    if (kind == kGeneratedData) continue;
     const auto result = mien::test::runMien("config check " + kind + " " + entry.path().string());
     EXPECT_EQ(result.code, 0) << relative << ": " << result.out;
     ++checked;

@@ -271,14 +271,23 @@ TEST(OculusVisemes, WeightsThroughMpeg4VisemesByHand) {
 
 TEST(OculusVisemes, ShippedMapOnSpeechVisemes) {
   // mien's own viseme targets (config/speech/visemes.yaml) through the shipped map: the open vowel
-  // opens the jaw more than the closed lips, and the rounded ou puckers more than the spread E.
+  // opens the jaw more than the closed lips (as FAPs: the scans' jawLeft and jawRight open the jaw
+  // too, and the solve may use them together in place of jawOpen), and the rounded ou puckers more
+  // than the spread E.
   const ArkitFapMap map(offline::loadArkitFapRows(offline::shippedArkitFapFile()));
   const auto targets =
       speech::loadVisemeConfig(config::shippedConfigDir() / "speech" / "visemes.yaml").targets();
   const OculusVisemeWeights weights = oculusVisemeWeights(map, targets);
   const std::size_t jaw = *findArkitBlendshape("jawOpen"), pucker = *findArkitBlendshape("mouthPucker");
   for (float w : weights[0]) EXPECT_EQ(w, 0.0f);
-  EXPECT_GT(weights[10][jaw], weights[1][jaw] + 0.1f);
+  FapValues open{}, closed{};
+  ASSERT_TRUE(map.weightsToFaps(weights[10], open));
+  ASSERT_TRUE(map.weightsToFaps(weights[1], closed));
+  const std::size_t open_jaw = fapIndex("open_jaw");
+  EXPECT_GT(open[open_jaw], closed[open_jaw] + 150.0f);  // aa sets 330 MNS, PP 20
+  EXPECT_GT(weights[10][jaw] + weights[10][*findArkitBlendshape("jawLeft")] +
+                weights[10][*findArkitBlendshape("jawRight")],
+            weights[1][jaw] + 0.5f);
   EXPECT_GT(weights[14][pucker], weights[11][pucker] + 0.1f);
   for (const ArkitWeights& viseme : weights)
     for (float w : viseme) EXPECT_TRUE(w >= 0 && w <= 1);

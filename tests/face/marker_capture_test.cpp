@@ -267,9 +267,11 @@ TEST(MarkerImport, RecoversFapsAndHeadMotionOfIctShapes) {
       "%.3f deg, stable-marker fit RMS %.3f mm\n",
       rms, motion, worst_angle, result.fit_rms_mm);
   // Measured (seeds 17, 5, 99): FAP RMS 0.70-0.92 mm, the noise of a displacement between two noisy
-  // samples alone being 0.71 mm; head rotation worst 0.65-0.85 degrees.
+  // samples alone being 0.71 mm; head rotation worst 0.65-0.85 degrees. The FAP motion (3.7 mm RMS)
+  // counts the lower lip relative to the jaw, as mien's FAPs do (fap_fit.h), so the noise is a
+  // quarter of it.
   EXPECT_LT(rms, 1.2);
-  EXPECT_LT(rms, 0.2 * motion);
+  EXPECT_LT(rms, 0.3 * motion);
   EXPECT_LT(worst_angle, 1.2);
 }
 
