@@ -1,6 +1,9 @@
 // `mien capture import`: performances captured elsewhere as MPEG-4 FAP files: ARKit weights from a
-// Live Link Face CSV (face/offline/live_link.h), or optical marker trajectories (TRC or CSV) mapped
-// to a model's feature points (face/offline/marker_capture.h).
+// Live Link Face CSV (face/offline/live_link.h) or from the weights animation of a glTF whose morph
+// targets are ARKit-named (face/offline/morph_loader.h), or optical marker trajectories (TRC or CSV)
+// mapped to a model's feature points (face/offline/marker_capture.h).
+#include <bitset>
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -16,8 +19,56 @@
 #include "face/offline/face_loader.h"
 #include "face/offline/live_link.h"
 #include "face/offline/marker_capture.h"
+#include "face/offline/morph_loader.h"
 
 namespace mien::agent::cli {
+namespace {
+
+bool isGltf(const std::filesystem::path& file) {
+  const std::string extension = file.extension().string();
+  return extension == ".glb" || extension == ".gltf";
+}
+
+// The weights animation of a glTF as FAPs: the track sampled at frame k / fps for k = 0 .. the
+// last key's frame (floor(last key time * fps) + 1 frames), each frame's ARKit weights (targets
+// named otherwise are ignored, and listed) through the map. Every FAP that the row of a blendshape
+// in the track moves is masked in every frame, as liveLinkToFaps does.
+face::FapSequence gltfWeightsToFaps(const face::offline::GltfWeightsTrack& track,
+                                    const face::ArkitFapMap& map, double fps,
+                                    std::vector<std::string>& ignored) {
+  std::vector<int> canonical;  // per track weight: its ARKit index, or -1
+  std::bitset<face::kFapCount> mask;
+  for (const std::string& name : track.names) {
+    const auto b = face::findArkitBlendshape(name);
+    canonical.push_back(b ? static_cast<int>(*b) : -1);
+    if (!b) {
+      ignored.push_back(name.empty() ? "(unnamed)" : name);
+      continue;
+    }
+    for (std::size_t i = 2; i < face::kFapCount; ++i)
+      if (map.rows()[*b][i] != 0) mask.set(i);
+  }
+  face::FapSequence sequence;
+  sequence.fps = fps;
+  const auto frames = static_cast<std::size_t>(std::floor(track.times.back() * fps + 1e-6)) + 1;
+  std::vector<float> sample(track.names.size());
+  face::ArkitWeights weights{};
+  face::FapValues faps{};
+  sequence.frames.resize(frames);
+  for (std::size_t k = 0; k < frames; ++k) {
+    track.sample(static_cast<double>(k) / fps, sample);
+    weights.fill(0.0f);
+    for (std::size_t i = 0; i < sample.size(); ++i)
+      if (canonical[i] >= 0) weights[static_cast<std::size_t>(canonical[i])] = sample[i];
+    map.weightsToFaps(weights, faps);
+    face::FapFrame& frame = sequence.frames[k];
+    frame.mask = mask;
+    for (std::size_t i = 0; i < face::kFapCount; ++i) frame.values[i] = mask[i] ? faps[i] : 0.0f;
+  }
+  return sequence;
+}
+
+}  // namespace
 
 void addCaptureCommands(CLI::App& app) {
   auto* capture = app.add_subcommand("capture", "Import captured performances as MPEG-4 FAP files");
@@ -30,16 +81,21 @@ void addCaptureCommands(CLI::App& app) {
   auto options = std::make_shared<Options>();
   auto* import = capture->add_subcommand(
       "import",
-      "A Live Link Face CSV (ARKit weights), or marker trajectories with --markers, as a .fap file");
+      "A Live Link Face CSV or a glTF's weights animation (ARKit weights), or marker trajectories with "
+      "--markers, as a .fap file");
   import
-      ->add_option(
-          "INPUT", options->input,
-          "A Live Link Face CSV (face/offline/live_link.h), or with --markers a .trc or .csv of markers")
+      ->add_option("INPUT", options->input,
+                   "A Live Link Face CSV (face/offline/live_link.h), a .glb/.gltf with an ARKit-named "
+                   "weights animation, "
+                   "or with --markers a .trc or .csv of markers")
       ->required();
   import->add_option("-o,--output", options->output, "The .fap file to write")->required();
   import->add_option("--arkit-map", options->map,
                      "The ARKit -> FAP map (default: config/faces/arkit_faps.yaml)");
-  import->add_option("--fps", options->fps, "Frame rate of the take (Live Link Face records at 60)")
+  import
+      ->add_option(
+          "--fps", options->fps,
+          "Frame rate of the take (Live Link Face records at 60); a glTF animation is resampled at it")
       ->check(CLI::Range(1.0, 1000.0))
       ->capture_default_str();
   import->add_option(
@@ -53,7 +109,8 @@ void addCaptureCommands(CLI::App& app) {
       ->capture_default_str();
   import->footer(
       "Weights become FAPs through the map measured on the ICT FaceKit (face/arkit.h); HeadYaw/Pitch/Roll\n"
-      "become FAPs 49, 48, 50 and the eye angles FAPs 23-26. Markers: the head's rigid motion (Kabsch on\n"
+      "become FAPs 49, 48, 50 and the eye angles FAPs 23-26. A glTF animation is sampled at --fps from 0 to\n"
+      "its last key. Markers: the head's rigid motion (Kabsch on\n"
       "the stable markers) becomes FAPs 48-50, the rest the FAPs of each marker's FDP in the model's FAPU.\n"
       "Prints frames, FAPs used, gaps filled and markers left out as JSON.");
   import->callback([options] {
@@ -87,6 +144,24 @@ return;
 const face::ArkitFapMap map(face::offline::loadArkitFapRows(options->map.empty()
                                                                 ? face::offline::shippedArkitFapFile()
                                                                 : std::filesystem::path(options->map)));
+if (isGltf(options->input)) {
+  const face::offline::GltfWeightsTrack track = face::offline::readGltfWeightsAnimation(options->input);
+  std::vector<std::string> ignored;
+  face::FapSequence sequence = gltfWeightsToFaps(track, map, options->fps, ignored);
+  sequence.name = std::filesystem::path(options->input).stem().string();
+  face::writeFapFile(options->output, sequence);
+  nlohmann::ordered_json out;
+  out["input"] = options->input;
+  out["format"] = "gltf-weights";
+  out["frames"] = sequence.frames.size();
+  out["fps"] = sequence.fps;
+  out["targets"] = track.names.size();
+  out["ignored"] = ignored;
+  out["faps"] = sequence.fapsUsed();
+  out["fap_file"] = options->output;
+  std::cout << out.dump() << "\n";
+  return;
+}
 const face::offline::LiveLinkTake take = face::offline::readLiveLinkCsv(options->input);
 face::FapSequence sequence = face::offline::liveLinkToFaps(take, map, options->fps);
 sequence.name = std::filesystem::path(options->input).stem().string();

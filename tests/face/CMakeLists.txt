@@ -30,7 +30,7 @@ mien_benchmark(face_arkit_bench face SOURCES arkit_bench.cpp LIBS mien::face_off
 mien_test(face_arkit_test face SOURCES arkit_test.cpp live_link_test.cpp ../support/allocation_counter.cpp LIBS mien::face_offline mien::speech)
 # Optical capture to FAPs: file readers, and the import on synthetic truth from the ICT scans.
 mien_test(face_capture_test face SOURCES marker_capture_test.cpp LIBS mien::face_offline)
-mien_test(face_capture_cli_test face SOURCES cli_capture_test.cpp LIBS mien::face)
+mien_test(face_capture_cli_test face SOURCES cli_capture_test.cpp LIBS mien::face_offline)
 if(TARGET face_capture_cli_test)
   add_dependencies(face_capture_cli_test mien)
 endif()
