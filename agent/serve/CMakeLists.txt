@@ -7,7 +7,7 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HIREDIS REQUIRED IMPORTED_TARGET hiredis)  # Debian's libhiredis-dev: snapshots in Redis
 mien_module(agent_serve SOURCES session.cpp session_messages.cpp session_snapshot.cpp session_live_audio.cpp live_audio.cpp json_fields.cpp server.cpp ws_transport.cpp agent_services.cpp state_store.cpp
-            LIBS mien::agent nlohmann_json::nlohmann_json Threads::Threads)
+            LIBS mien::agent mien::face_offline nlohmann_json::nlohmann_json Threads::Threads)
 target_link_libraries(mien_agent_serve PRIVATE PkgConfig::HIREDIS)
 # websocketpp 0.8.2 does not compile as C++20: its one user is a C++17 file behind a plain header.
 set_source_files_properties(ws_transport.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")

@@ -3,12 +3,15 @@
 #include <chrono>
 
 #include "emotion/personality.h"
+#include "face/offline/arkit_fit.h"
 
 namespace mien::agent::serve {
 
 AgentServices::AgentServices(const ServeConfig& config, bool synchronous)
     : assets_(speech::loadShippedSpeechAssets()),
       visemes_(speech::loadShippedVisemeModel()),
+      weight_maps_(face::offline::loadArkitFapRows(face::offline::shippedArkitFapFile()),
+                   assets_.lipsync.visemes().targets()),
       synchronous_(synchronous) {
   if (config.emotion_model != "none") {
     model_.emplace(emotion::findModel(config.emotion_model));

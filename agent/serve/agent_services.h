@@ -1,6 +1,7 @@
 // The real speech and emotion behind `mien serve` sessions: SessionHooks with espeak-ng
 // (speech::EspeakEngine, through speech::speak), the assets and viseme model of live audio, and an emotion
-// model and personality from emotion/. Synthesis runs on one worker thread (espeak-ng is one mutex-guarded
+// model and personality from emotion/, and the shipped ARKit map of weight frames
+// (config/faces/arkit_faps.yaml). Synthesis runs on one worker thread (espeak-ng is one mutex-guarded
 // engine per process anyway), so the server's loop never waits for it; results come back through each
 // request's SpeechDone. The stdin/stdout mode uses it synchronously.
 #pragma once
@@ -37,6 +38,7 @@ class AgentServices final : public SessionHooks {
   speech::ExpressionInput speakingExpression(const emotion::Engine& engine) const override {
     return speakingExpressionOf(engine, assets_.articulation);
   }
+  const WeightMaps* weightMaps() const override { return &weight_maps_; }
 
   // Synthesises and animates `request` now (what the worker runs). Never throws: a failure is
   // the result's error text.
@@ -47,6 +49,7 @@ class AgentServices final : public SessionHooks {
 
   speech::SpeechAssets assets_;
   speech::VisemeModel visemes_;  // the audio-only recogniser of say_audio
+  WeightMaps weight_maps_;       // the shipped ARKit map and the visemes' ARKit weights
   speech::EspeakEngine espeak_;
   std::optional<emotion::Model> model_;
   std::vector<double> personality_;

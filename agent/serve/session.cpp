@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <iterator>
 #include <limits>
 
 #include <nlohmann/json.hpp>
 
 #include "agent/serve/session_internal.h"
 #include "config/error.h"
+#include "speech/speech_config.h"
 
 namespace mien::agent::serve {
 
@@ -235,7 +238,7 @@ std::string Session::welcome() const {
            {"protocol", kProtocolVersion},
            {"session", id_},
            {"fps", config_.fps},
-           {"format", compact_ ? "compact" : "json"}};
+           {"format", frameFormatName(format_)}};
   return out.dump();
 }
 
@@ -250,6 +253,104 @@ std::string Session::jsonFrame(const face::FapFrame& frame) const {
   }
   return Json{{"type", "fap"}, {"frame", timeline_.frameIndex() - 1}, {"faps", faps}, {"values", values}}
       .dump();
+}
+
+namespace {
+
+constexpr std::string_view kFrameFormatNames[] = {"compact", "json", "arkit", "oculus"};
+constexpr float kOculusRidge = 1e-3f;  // times the mean diagonal of the visemes' normal equations
+constexpr int kOculusSweeps = 32;      // Gauss-Seidel sweeps per frame, warm-started
+
+}  // namespace
+
+std::string_view Session::frameFormatName(FrameFormat format) {
+  return kFrameFormatNames[static_cast<std::size_t>(format)];
+}
+
+Session::FrameFormat Session::frameFormatOf(std::string_view name) {
+  for (std::size_t i = 0; i < std::size(kFrameFormatNames); ++i)
+    if (kFrameFormatNames[i] == name) return static_cast<FrameFormat>(i);
+  return FrameFormat::kCompact;
+}
+
+namespace {
+
+// The ICT scans move the tongue with the jaw (jawOpen's row lowers the tongue tip by about as much
+// as it opens the jaw), while mien's tongue FAPs move it relative to the jaw and speech leaves them
+// near 0: with them in the solve, every spoken frame's still tongue would read as a closed jaw.
+face::ArkitFapRows withoutTongue(face::ArkitFapRows rows) {
+  for (face::FapValues& row : rows)
+    for (int k = 43; k <= 47; ++k) row[static_cast<std::size_t>(k - 1)] = 0.0f;
+  return rows;
+}
+
+}  // namespace
+
+WeightMaps::WeightMaps(const face::ArkitFapRows& rows,
+                       std::span<const face::FapValues, face::kOculusVisemeCount> viseme_targets)
+    : arkit(withoutTongue(rows), {.sweeps = 64}) {
+  for (std::size_t v = 0; v < face::kOculusVisemeCount; ++v)
+    for (int k : speech::speechFaps())
+      visemes[v][static_cast<std::size_t>(k - 1)] = viseme_targets[v][static_cast<std::size_t>(k - 1)];
+  double diagonal = 0;
+  for (std::size_t a = 0; a < face::kOculusVisemeCount; ++a) {
+    for (std::size_t b = 0; b < face::kOculusVisemeCount; ++b) {
+      double sum = 0;
+      for (std::size_t k = 0; k < face::kFapCount; ++k)
+        sum += static_cast<double>(visemes[a][k]) * visemes[b][k];
+      viseme_gram[a][b] = static_cast<float>(sum);
+    }
+    diagonal += viseme_gram[a][a];
+  }
+  const float ridge = kOculusRidge * static_cast<float>(diagonal / face::kOculusVisemeCount);
+  for (std::size_t a = 0; a < face::kOculusVisemeCount; ++a) viseme_gram[a][a] += ridge;
+}
+
+// A frame as weights. ARKit: the bounded least-squares solve of face/arkit.h, warm-started from the
+// session's last frame. Oculus (viseme i is MPEG-4 viseme i): the visemes o_1..o_14 in [0, 1] whose
+// targets come closest to the frame's mouth, min |sum o_i T_i - f|^2 over the speech FAPs
+// (projected Gauss-Seidel on the normal equations, warm-started), and sil the rest: 1 - the sum of
+// the others, at least 0. No allocation but the message's one string.
+void Session::queueWeights(const face::FapFrame& frame) {
+  const WeightMaps& maps = *hooks_->weightMaps();
+  std::span<const float> weights = arkit_weights_;
+  char kind = 'A';
+  if (format_ == FrameFormat::kArkit) {
+    maps.arkit.fapsToWeights(frame.values, arkit_weights_, arkit_state_);
+  } else {
+    kind = 'O';
+    std::array<float, face::kOculusVisemeCount> rhs{};
+    for (std::size_t a = 1; a < face::kOculusVisemeCount; ++a) {
+      float sum = 0;
+      for (std::size_t k = 0; k < face::kFapCount; ++k) sum += maps.visemes[a][k] * frame.values[k];
+      rhs[a] = sum;
+    }
+    for (int sweep = 0; sweep < kOculusSweeps; ++sweep) {
+      for (std::size_t a = 1; a < face::kOculusVisemeCount; ++a) {
+        float residual = rhs[a];
+        for (std::size_t b = 1; b < face::kOculusVisemeCount; ++b)
+          if (b != a) residual -= maps.viseme_gram[a][b] * oculus_weights_[b];
+        oculus_weights_[a] = std::clamp(residual / maps.viseme_gram[a][a], 0.0f, 1.0f);
+      }
+    }
+    float spoken = 0;
+    for (std::size_t a = 1; a < face::kOculusVisemeCount; ++a) spoken += oculus_weights_[a];
+    oculus_weights_[0] = std::max(0.0f, 1.0f - spoken);
+    weights = oculus_weights_;
+  }
+  std::string bytes(kWeightHeaderBytes + 4 * weights.size(), '\0');
+  bytes[0] = static_cast<char>(0xFF);
+  bytes[1] = 'M';
+  bytes[2] = 'W';
+  bytes[3] = kind;
+  putLe32(bytes, 4, static_cast<std::uint32_t>(timeline_.frameIndex() - 1));
+  putLe32(bytes, 8, static_cast<std::uint32_t>(weights.size()));
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    std::uint32_t word = 0;
+    std::memcpy(&word, &weights[i], 4);
+    putLe32(bytes, kWeightHeaderBytes + 4 * i, word);
+  }
+  outbox_.push_back({true, std::move(bytes), true});
 }
 
 namespace {
@@ -290,7 +391,7 @@ std::string Session::state() const {
   }
   out["liveliness"] = liveliness;
   out["blinks"] = behaviour.blinkCount();
-  out["format"] = compact_ ? "compact" : "json";
+  out["format"] = frameFormatName(format_);
   out["audio"] = detail::audioName(static_cast<int>(audio_));
   if (runner_) out["script"] = detail::scriptJson(runner_->state());
   return out.dump();
@@ -427,11 +528,13 @@ const face::FapFrame& Session::tick() {
   liveBeforeFrame();
   const face::FapFrame& frame = timeline_.step();
   liveAfterFrame();
-  if (compact_) {
+  if (format_ == FrameFormat::kCompact) {
     const auto packet = encoder_.encode(frame);
     outbox_.push_back({true, std::string(packet.begin(), packet.end()), true});
-  } else {
+  } else if (format_ == FrameFormat::kJson) {
     outbox_.push_back({false, jsonFrame(frame), true});
+  } else {
+    queueWeights(frame);
   }
   if (playback_) {
     const speech::Utterance& utterance = playback_->speech->utterance;

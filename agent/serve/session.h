@@ -40,6 +40,7 @@
 #include "agent/speech_playback.h"
 #include "agent/timeline.h"
 #include "emotion/engine.h"
+#include "face/arkit.h"
 #include "speech/speak.h"
 #include "speech/viseme_recognizer.h"
 
@@ -105,6 +106,20 @@ struct SpeechResult {
 };
 using SpeechDone = std::function<void(SpeechResult)>;
 
+// What `set_format` arkit and oculus stream from (protocol.md "Weight frames"), built once by the
+// server and read by every session: the ARKit <-> FAP map, and the MPEG-4 viseme targets (Oculus
+// viseme i is MPEG-4 viseme i) over the speech FAPs with their normal equations.
+struct WeightMaps {
+  // `rows`: the ARKit map (face/arkit.h), its tongue FAPs 43-47 left out (session.cpp says why);
+  // `viseme_targets`: MPEG-4 visemes 0-14 as FAPs (FAPU), speech's VisemeConfig::targets().
+  WeightMaps(const face::ArkitFapRows& rows,
+             std::span<const face::FapValues, face::kOculusVisemeCount> viseme_targets);
+  face::ArkitFapMap arkit;
+  std::array<face::FapValues, face::kOculusVisemeCount> visemes{};  // the targets, speech FAPs only
+  // T T^T + ridge I, T the 15 x 68 matrix of `visemes`.
+  std::array<std::array<float, face::kOculusVisemeCount>, face::kOculusVisemeCount> viseme_gram{};
+};
+
 // What a session cannot do alone: synthesis, and the emotion model its engine runs.
 class SessionHooks {
  public:
@@ -125,6 +140,9 @@ class SessionHooks {
   virtual speech::ExpressionInput speakingExpression(const emotion::Engine& engine) const {
     return speech::expressionFromFaps(engine.expressionFaps());
   }
+  // What weight frames are made with; nullptr when the server has no map (set_format arkit and
+  // oculus are then refused).
+  virtual const WeightMaps* weightMaps() const { return nullptr; }
 };
 
 // A message for the client: a text (JSON) or a binary (compact frame, audio chunk) message.
@@ -153,7 +171,7 @@ class Session {
   // Handles one binary client message (a live audio chunk, protocol.md "Live audio"): an empty
   // string when it was taken, else the JSON error reply. Never throws.
   std::string handleBinary(std::string_view message);
-  // Advances one frame; queues the frame (compact or JSON), due audio, viseme, word, speech_end
+  // Advances one frame; queues the frame (compact, JSON or weights), due audio, viseme, word, speech_end
   // and state messages in the outbox, in that order. Returns the frame.
   const face::FapFrame& tick();
   // Plays a synthesis result from the next frame, if it is the utterance the session waits for
@@ -165,8 +183,12 @@ class Session {
 
   std::vector<Outgoing>& outbox() { return outbox_; }
 
-  // The frame as the client asked for it: a compact packet, or a JSON text.
-  bool compact() const { return compact_; }
+  // How frames go out (`set_format`): compact FAP packets, JSON FAP texts, or binary weight frames
+  // (ARKit's 52 or Oculus's 15, protocol.md "Weight frames").
+  enum class FrameFormat : std::uint8_t { kCompact, kJson, kArkit, kOculus };
+  static std::string_view frameFormatName(FrameFormat format);
+  bool compact() const { return format_ == FrameFormat::kCompact; }
+  FrameFormat frameFormat() const { return format_; }
   std::span<const std::uint8_t> compactFrame(const face::FapFrame& frame) { return encoder_.encode(frame); }
   std::string jsonFrame(const face::FapFrame& frame) const;
   FapStreamEncoder& encoder() { return encoder_; }
@@ -197,7 +219,9 @@ class Session {
   struct Messages;   // one handler per client message type (session_messages.cpp)
   struct LiveAudio;  // the live audio messages (session_live_audio.cpp)
   enum class AudioFormat : std::uint8_t { kBinary, kBase64, kOff };
-  static AudioFormat audioFormat(std::string_view name);  // "binary", "base64" or "off"
+  static AudioFormat audioFormat(std::string_view name);    // "binary", "base64" or "off"
+  static FrameFormat frameFormatOf(std::string_view name);  // a name frameFormatName() gives
+  void queueWeights(const face::FapFrame& frame);           // the weight frame of `frame`
   void startScript();  // enters the script's start scene unless it has started
   // Starts `utterance` as the `say` message does; returns its number, 0 when nothing is spoken
   // (no speech hooks or no text). Throws (a bad-message error) for an emotion mark the model lacks.
@@ -222,7 +246,11 @@ class Session {
   int arousal_axis_ = -1, valence_axis_ = -1;  // mood axes of set_emotion's arousal and valence
   std::vector<std::string> goals_;             // goal names of `event` messages -> prospect ids
   FapStreamEncoder encoder_;
-  bool compact_ = true;
+  FrameFormat format_ = FrameFormat::kCompact;
+  // Weight frames: the solver's state, this frame's weights, and the message's bytes (sized once).
+  face::ArkitSolveState arkit_state_;
+  face::ArkitWeights arkit_weights_{};
+  std::array<float, face::kOculusVisemeCount> oculus_weights_{};
   AudioFormat audio_ = AudioFormat::kBinary;
   std::uint32_t last_utterance_ = 0;     // the last one asked for
   std::uint32_t pending_utterance_ = 0;  // being synthesised; 0 for none
@@ -252,5 +280,8 @@ void checkScriptForModel(const Script& script, const emotion::Model* model);
 
 // The binary audio chunk header (protocol.md "Audio chunks"): 16 bytes, then mono 16-bit PCM.
 inline constexpr std::size_t kAudioHeaderBytes = 16;
+// The binary weight frame header (protocol.md "Weight frames"): 12 bytes, then the weights as
+// 32-bit little-endian floats.
+inline constexpr std::size_t kWeightHeaderBytes = 12;
 
 }  // namespace mien::agent::serve

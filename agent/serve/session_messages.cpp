@@ -49,7 +49,7 @@ constexpr JsonField kSetLiveliness[] = {
     {.name = "blink", .type = JsonType::kNumber, .min = 0, .max = 3},
 };
 constexpr JsonField kGesture[] = {{.name = "name", .type = JsonType::kString, .required = true}};
-constexpr std::string_view kFormats[] = {"compact", "json"};
+constexpr std::string_view kFormats[] = {"compact", "json", "arkit", "oculus"};
 constexpr std::string_view kAudioFormats[] = {"binary", "base64", "off"};
 constexpr JsonField kSetFormat[] = {
     {.name = "format", .type = JsonType::kString, .choices = kFormats},
@@ -207,7 +207,15 @@ struct Session::Messages {
 
   static void setFormat(Session& s, const JsonReader& in, Json&) {
     if (const nlohmann::json* format = in.get("format")) {
-      s.compact_ = *format == "compact";
+      const FrameFormat next = frameFormatOf(format->get<std::string>());
+      const bool weights = next == FrameFormat::kArkit || next == FrameFormat::kOculus;
+      if (weights && !(s.hooks_ && s.hooks_->weightMaps()))
+        in.fail("format", "compact or json (this server has no ARKit map)", format->dump());
+      if (weights && next != s.format_) {
+        s.arkit_state_.reset();
+        s.oculus_weights_.fill(0.0f);
+      }
+      s.format_ = next;
       s.encoder_.forceIntra();
     }
     if (const nlohmann::json* audio = in.get("audio")) s.audio_ = audioFormat(audio->get<std::string>());

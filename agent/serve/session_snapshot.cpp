@@ -26,7 +26,7 @@ Json livelinessJson(const LivelinessConfig& live) {
               {"blink", live.blink}};
 }
 
-constexpr std::string_view kFormats[] = {"compact", "json"};
+constexpr std::string_view kFormats[] = {"compact", "json", "arkit", "oculus"};
 constexpr std::string_view kAudioFormats[] = {"binary", "base64", "off"};
 constexpr JsonField kAffect[] = {
     {.name = "arousal", .type = JsonType::kNumber, .required = true},
@@ -53,7 +53,7 @@ std::string Session::snapshot() const {
            {"session", id_},
            {"fps", config_.fps},
            {"frame", timeline_.frameIndex()},
-           {"format", compact_ ? "compact" : "json"},
+           {"format", frameFormatName(format_)},
            {"audio", detail::audioName(static_cast<int>(audio_))},
            {"utterances", last_utterance_},
            {"affect", {{"arousal", affect_.arousal()}, {"valence", affect_.valence()}}},
@@ -95,7 +95,7 @@ void Session::restore(std::string_view text, std::string_view source) {
        .type = JsonType::kString,
        .required = true,
        .choices = kFormats,
-       .expected = "compact or json"},
+       .expected = "compact, json, arkit or oculus"},
       {.name = "audio",
        .type = JsonType::kString,
        .required = true,
@@ -122,6 +122,9 @@ void Session::restore(std::string_view text, std::string_view source) {
   };
   const JsonReader snapshot(in, fields, style);
   snapshot.checkAll();
+  const FrameFormat format = frameFormatOf(in.at("format").get<std::string>());
+  if ((format == FrameFormat::kArkit || format == FrameFormat::kOculus) && !(hooks_ && hooks_->weightMaps()))
+    snapshot.fail("format", "compact or json (this server has no ARKit map)", in.at("format").dump());
   if (engine_) emotion::loadState(*engine_, in.at("emotion").dump(), std::string(source) + ": emotion");
 
   // The script position: checked against the running script, and applied, last (restore() of
@@ -159,7 +162,9 @@ void Session::restore(std::string_view text, std::string_view source) {
   for (const nlohmann::json& goal : in.at("goals")) goal_names.push_back(goal.get<std::string>());
   stopSpeech("interrupted");
   timeline_.resumeAt(in.at("frame").get<std::int64_t>());
-  compact_ = in.at("format") == "compact";
+  format_ = format;
+  arkit_state_.reset();
+  oculus_weights_.fill(0.0f);
   audio_ = audioFormat(in.at("audio").get<std::string>());
   last_utterance_ = in.at("utterances").get<std::uint32_t>();
   affect_.set(affect.at("arousal").get<float>(), affect.at("valence").get<float>());

@@ -15,16 +15,18 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -106,7 +108,7 @@ struct Recorder {
   std::vector<std::string> texts;
   std::vector<std::string> binaries;
   std::vector<std::chrono::steady_clock::time_point> binary_times;  // when each binary came
-  std::vector<std::pair<bool, std::string>> all;  // (binary, payload) in arrival order
+  std::vector<std::pair<bool, std::string>> all;                    // (binary, payload) in arrival order
   bool opened = false, failed = false, closed = false;
   int http_status = 0;
 
@@ -173,7 +175,8 @@ struct Recorder {
 
 std::uint32_t le32(const std::string& bytes, std::size_t at) {
   std::uint32_t value = 0;
-  for (int b = 3; b >= 0; --b) value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
+  for (int b = 3; b >= 0; --b)
+    value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
   return value;
 }
 
@@ -355,6 +358,176 @@ TEST(Serve, SayStreamsAudioVisemesAndWordsWithRealSpeech) {
   EXPECT_GE(visemes, 60);
 }
 
+// One weight frame (protocol.md "Weight frames"): FF 4D 57 'A' or 'O', frame u32 LE, count u32 LE,
+// then count 32-bit LE floats.
+struct WeightFrame {
+  std::uint32_t frame = 0;
+  std::vector<float> weights;
+};
+
+std::vector<WeightFrame> weightFrames(Recorder& client, char kind) {
+  std::lock_guard<std::recursive_mutex> lock(client.mutex);
+  std::vector<WeightFrame> out;
+  for (const std::string& binary : client.binaries) {
+    if (binary.size() < 12 || binary.compare(0, 3, "\xFFMW") != 0 || binary[3] != kind) continue;
+    WeightFrame frame;
+    frame.frame = le32(binary, 4);
+    const std::uint32_t count = le32(binary, 8);
+    EXPECT_EQ(binary.size(), 12 + 4 * static_cast<std::size_t>(count));
+    frame.weights.resize(count);
+    for (std::uint32_t i = 0; i < count && 12 + 4 * i + 4 <= binary.size(); ++i) {
+      const std::uint32_t word = le32(binary, 12 + 4 * static_cast<std::size_t>(i));
+      std::memcpy(&frame.weights[i], &word, 4);
+    }
+    out.push_back(std::move(frame));
+  }
+  return out;
+}
+
+// Says `text` and waits for its speech_end and then `after` frames more; returns (speech_start
+// frame, speech_end frame).
+std::pair<double, double> sayAndPlayOut(Recorder& client, const std::string& text, std::size_t after) {
+  client.send(R"({"type":"say","text":")" + text + "\"}");
+  EXPECT_TRUE(client.waitFor([&] { return client.hasText("\"speech_end\""); }, 20.0));
+  const std::size_t at_end = client.binaryCount();
+  EXPECT_TRUE(client.waitFor([&] { return client.binaryCount() >= at_end + after; }, 5.0));
+  const json start = client.textsOfType("speech_start").at(0);
+  const json end = client.textsOfType("speech_end").at(0);
+  return {start["frame"].get<double>(), end["time"].get<double>() * 25.0};
+}
+
+TEST(Serve, SetFormatArkitStreamsArkitWeightsWhoseJawFollowsTheSpeech) {
+  ServeProcess server("");
+  ASSERT_GT(server.port, 0);
+  Recorder client(server.port);
+  ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
+  client.send(R"({"type":"set_format","format":"fap"})");
+  ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 2; }));
+  EXPECT_EQ(
+      client.texts[1],
+      R"({"type":"error","error":"agent::Session::handle(): format, expected compact, json, arkit or oculus but got \"fap\""})");
+  client.send(R"({"type":"set_format","format":"arkit","id":7})");
+  ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 3; }));
+  EXPECT_EQ(client.texts[2], R"({"type":"ok","to":"set_format","id":7})");
+  const std::size_t before = client.binaryCount();
+  ASSERT_TRUE(client.waitFor([&] { return client.binaryCount() >= before + 10; }));
+  const auto [start, end] = sayAndPlayOut(client, kTwentyWords, 30);
+  client.send(R"({"type":"get_state"})");
+  ASSERT_TRUE(client.waitFor([&] { return !client.textsOfType("state").empty(); }));
+  EXPECT_EQ(client.textsOfType("state").back()["format"], "arkit");
+
+  const std::vector<WeightFrame> frames = weightFrames(client, 'A');
+  ASSERT_GT(frames.size(), 100u);
+  // One weight frame per frame, none missing, and nothing else in the stream once they start.
+  const std::uint32_t first = frames.front().frame;
+  std::size_t binaries_after_switch = 0;
+  {
+    std::lock_guard<std::recursive_mutex> lock(client.mutex);
+    for (std::size_t i = before; i < client.binaries.size(); ++i)
+      if (!isAudio(client.binaries[i])) ++binaries_after_switch;
+  }
+  EXPECT_EQ(binaries_after_switch, frames.size()) << "every frame after set_format is a weight frame";
+  constexpr std::size_t kJawOpen = 17;  // kArkitBlendshapeNames[17] == "jawOpen" (face/arkit.h)
+  float speaking_max = 0, speaking_mean = 0, rest_max = 0;
+  std::size_t speaking = 0, rest = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const WeightFrame& frame = frames[i];
+    EXPECT_EQ(frame.frame, first + i);
+    ASSERT_EQ(frame.weights.size(), 52u);
+    for (float w : frame.weights) {
+      ASSERT_TRUE(w >= 0.0f && w <= 1.0f) << w << " in frame " << frame.frame;
+    }
+    const float jaw = frame.weights[kJawOpen];
+    if (frame.frame >= start && frame.frame < end) {
+      speaking_max = std::max(speaking_max, jaw);
+      speaking_mean += jaw;
+      ++speaking;
+    } else if (frame.frame < start || frame.frame > end + 10) {  // the mouth settles after speech_end
+      rest_max = std::max(rest_max, jaw);
+      ++rest;
+    }
+  }
+  speaking_mean /= static_cast<float>(std::max<std::size_t>(speaking, 1));
+  std::cout << "jawOpen: speaking mean " << speaking_mean << " max " << speaking_max << ", at rest max "
+            << rest_max << " (" << speaking << " speaking frames, " << rest << " at rest)\n";
+  EXPECT_GE(speaking, 100u);
+  EXPECT_GE(rest, 25u);
+  // A spoken jaw of about 250 MNS against jawOpen's 1390 at weight 1 (config/faces/arkit_faps.yaml).
+  EXPECT_GT(speaking_max, 0.08f);
+  EXPECT_GT(speaking_mean, 0.03f);
+  EXPECT_LT(rest_max, 0.01f);
+}
+
+TEST(Serve, SetFormatOculusStreamsVisemeWeightsThatFollowTheSpeechsVisemes) {
+  ServeProcess server("");
+  ASSERT_GT(server.port, 0);
+  Recorder client(server.port);
+  ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
+  client.send(R"({"type":"set_format","format":"oculus"})");
+  ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 2; }));
+  EXPECT_EQ(client.texts[1], R"({"type":"ok","to":"set_format"})");
+  const std::size_t before = client.binaryCount();
+  ASSERT_TRUE(client.waitFor([&] { return client.binaryCount() >= before + 5; }));
+  const auto [start, end] = sayAndPlayOut(client, kTwentyWords, 30);
+  const std::vector<WeightFrame> frames = weightFrames(client, 'O');
+  ASSERT_GT(frames.size(), 100u);
+  const std::vector<json> visemes = client.textsOfType("viseme");
+  ASSERT_GE(visemes.size(), 60u);
+  // The speech's viseme at each frame's time: the viseme event that covers it.
+  const auto visemeAt = [&](double t) {
+    int current = -1;
+    for (const json& v : visemes)
+      if (v["time"].get<double>() <= t && t < v["time"].get<double>() + v["duration"].get<double>())
+        current = v["viseme"];
+    return current;
+  };
+  // Per viseme v: its mean weight in the frames the speech is at v, and in the frames it is at
+  // another spoken viseme. Following the speech: higher in its own frames.
+  std::array<double, 15> own{}, elsewhere{};
+  std::array<std::size_t, 15> own_frames{};
+  std::size_t spoken_frames = 0, rest = 0;
+  for (const WeightFrame& frame : frames) {
+    ASSERT_EQ(frame.weights.size(), 15u);
+    float sum = 0;
+    for (float w : frame.weights) {
+      ASSERT_TRUE(w >= 0.0f && w <= 1.0f) << w;
+      sum += w;
+    }
+    EXPECT_GE(sum, 1.0f - 1e-4f) << "sil is what the others leave";
+    if (frame.frame < start || frame.frame > end + 10) {
+      EXPECT_GT(frame.weights[0], 0.99f) << "at rest the face is sil, frame " << frame.frame;
+      ++rest;
+      continue;
+    }
+    const int viseme = visemeAt(frame.frame / 25.0);
+    if (viseme <= 0) continue;  // a pause, or between events
+    ++spoken_frames;
+    ++own_frames[static_cast<std::size_t>(viseme)];
+    for (std::size_t v = 1; v < 15; ++v)
+      (static_cast<int>(v) == viseme ? own : elsewhere)[v] += frame.weights[v];
+  }
+  ASSERT_GT(spoken_frames, 100u);
+  std::size_t visemes_seen = 0, followed = 0;
+  double lift = 0;
+  for (std::size_t v = 1; v < 15; ++v) {
+    if (own_frames[v] < 4) continue;
+    const double mean_own = own[v] / static_cast<double>(own_frames[v]);
+    const double mean_elsewhere = elsewhere[v] / static_cast<double>(spoken_frames - own_frames[v]);
+    std::cout << "viseme " << v << ": " << own_frames[v] << " frames, weight " << mean_own << " there, "
+              << mean_elsewhere << " elsewhere\n";
+    ++visemes_seen;
+    if (mean_own > mean_elsewhere) ++followed;
+    lift += mean_own - mean_elsewhere;
+  }
+  std::cout << "oculus: " << followed << " of " << visemes_seen
+            << " visemes weigh more in their own frames; mean lift "
+            << lift / static_cast<double>(visemes_seen) << " (" << rest << " frames at rest)\n";
+  EXPECT_GE(visemes_seen, 8u);
+  EXPECT_GE(followed + 2, visemes_seen);
+  EXPECT_GT(lift / static_cast<double>(visemes_seen), 0.15);
+  EXPECT_GE(rest, 25u);
+}
+
 TEST(Serve, InterruptStopsSpeechAndTheConnectionSurvivesBadMessages) {
   ServeProcess server("");
   ASSERT_GT(server.port, 0);
@@ -407,8 +580,9 @@ TEST(Serve, InterruptStopsSpeechAndTheConnectionSurvivesBadMessages) {
 }
 
 TEST(Serve, StdioModeStreamsBase64AudioAndEvents) {
-  const std::string command = "printf '%s\\n' '{\"type\":\"say\",\"text\":\"Hi [nod] there.\"}' '{\"type\":\"dance\"}' | " +
-                              std::string(MIEN_BINARY_DIR) + "/mien serve --stdio";
+  const std::string command =
+      "printf '%s\\n' '{\"type\":\"say\",\"text\":\"Hi [nod] there.\"}' '{\"type\":\"dance\"}' | " +
+      std::string(MIEN_BINARY_DIR) + "/mien serve --stdio";
   const mien::test::CommandResult run = mien::test::runCommand(command);
   EXPECT_EQ(run.code, 0);
   const std::string& out = run.out;
@@ -628,9 +802,10 @@ TEST(Serve, InputWithoutAScriptGetsAnErrorAndTheConnectionSurvives) {
   ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
   client.send(R"({"type":"input","text":"hello"})");
   ASSERT_TRUE(client.waitFor([&] { return !client.textsOfType("error").empty(); }));
-  EXPECT_EQ(client.textsOfType("error")[0]["error"],
-            "agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none "
-            "loaded");
+  EXPECT_EQ(
+      client.textsOfType("error")[0]["error"],
+      "agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none "
+      "loaded");
   const std::size_t before = client.binaryCount();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_GE(client.binaryCount(), before + 4);

@@ -168,7 +168,10 @@ TEST(Session, BadMessagesGetExactErrorsAndTheSessionGoesOn) {
   EXPECT_EQ(error(session, R"({"type":"event","name":"praise","values":{"desirability":"lots"}})"),
             prefix + "values.desirability, expected a number but got \"lots\"");
   EXPECT_EQ(error(session, R"({"type":"set_format","format":"xml"})"),
-            prefix + "format, expected compact or json but got \"xml\"");
+            prefix + "format, expected compact, json, arkit or oculus but got \"xml\"");
+  // Weight frames need the server's ARKit map; a session without hooks has none.
+  EXPECT_EQ(error(session, R"({"type":"set_format","format":"arkit"})"),
+            prefix + "format, expected compact or json (this server has no ARKit map) but got \"arkit\"");
   const json with_id = reply(session, R"({"type":"dance","id":9})");
   EXPECT_EQ(with_id.at("id"), 9);
   EXPECT_EQ(reply(session, R"({"type":"interrupt"})").at("type"), "ok");
@@ -231,7 +234,10 @@ TEST(SessionPersistence, BadSnapshotsGetExactErrorsInFieldOrder) {
   EXPECT_EQ(restoreError(bad), prefix + "format, expected a value but got nothing");
   bad = good;
   bad["format"] = 5;
-  EXPECT_EQ(restoreError(bad), prefix + "format, expected compact or json but got 5");
+  EXPECT_EQ(restoreError(bad), prefix + "format, expected compact, json, arkit or oculus but got 5");
+  bad["format"] = "oculus";  // a session without the server's ARKit map
+  EXPECT_EQ(restoreError(bad),
+            prefix + "format, expected compact or json (this server has no ARKit map) but got \"oculus\"");
   bad = good;
   bad["frame"] = 1.5;
   EXPECT_EQ(restoreError(bad), prefix + "frame, expected a frame count >= 0 but got 1.5");
@@ -525,6 +531,12 @@ TEST(SessionPersistence, SnapshotRestoresEmotionClockAndSettings) {
   EXPECT_EQ(state.at("liveliness").at("gaze"), 0.9);
   EXPECT_EQ(state.at("format"), "json");
   EXPECT_EQ(state.at("audio"), "off");
+  // Weight frames survive a resume too.
+  (void)reply(session, R"({"type":"set_format","format":"arkit"})");
+  Session resumed_weights({}, 9, &services());
+  resumed_weights.restore(session.snapshot(), "session-9.json");
+  EXPECT_EQ(json::parse(resumed_weights.state()).at("format"), "arkit");
+  EXPECT_EQ(resumed_weights.frameFormat(), Session::FrameFormat::kArkit);
   // The prospect survives: confirming the goal gives way from hope to satisfaction.
   (void)reply(resumed, R"({"type":"event","name":"exam","goal":"exam","prospect":"confirmed"})");
   EXPECT_GT(json::parse(resumed.state()).at("emotion").at("satisfaction").get<double>(), 0.1);
