@@ -110,8 +110,8 @@ void addCaptureCommands(CLI::App& app) {
   import->footer(
       "Weights become FAPs through the map measured on the ICT FaceKit (face/arkit.h); HeadYaw/Pitch/Roll\n"
       "become FAPs 49, 48, 50 and the eye angles FAPs 23-26. A glTF animation is sampled at --fps from 0 to\n"
-      "its last key. Markers: the head's rigid motion (Kabsch on\n"
-      "the stable markers) becomes FAPs 48-50, the rest the FAPs of each marker's FDP in the model's FAPU.\n"
+      "its last key. Markers: the head's rigid motion (Kabsch on the stable markers) becomes FAPs 48-50,\n"
+      "the rest the FAPs of each marker's FDP in the model's FAPU.\n"
       "Prints frames, FAPs used, gaps filled and markers left out as JSON.");
   import->callback([options] {
     if (!options->markers.empty()) {
