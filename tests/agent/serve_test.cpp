@@ -25,8 +25,8 @@
 #include <functional>
 #include <iostream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -108,7 +108,7 @@ struct Recorder {
   std::vector<std::string> texts;
   std::vector<std::string> binaries;
   std::vector<std::chrono::steady_clock::time_point> binary_times;  // when each binary came
-  std::vector<std::pair<bool, std::string>> all;                    // (binary, payload) in arrival order
+  std::vector<std::pair<bool, std::string>> all;  // (binary, payload) in arrival order
   bool opened = false, failed = false, closed = false;
   int http_status = 0;
 
@@ -175,8 +175,7 @@ struct Recorder {
 
 std::uint32_t le32(const std::string& bytes, std::size_t at) {
   std::uint32_t value = 0;
-  for (int b = 3; b >= 0; --b)
-    value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
+  for (int b = 3; b >= 0; --b) value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
   return value;
 }
 
@@ -452,10 +451,12 @@ TEST(Serve, SetFormatArkitStreamsArkitWeightsWhoseJawFollowsTheSpeech) {
             << rest_max << " (" << speaking << " speaking frames, " << rest << " at rest)\n";
   EXPECT_GE(speaking, 100u);
   EXPECT_GE(rest, 25u);
-  // A spoken jaw of about 250 MNS against jawOpen's 1390 at weight 1 (config/faces/arkit_faps.yaml).
-  EXPECT_GT(speaking_max, 0.08f);
-  EXPECT_GT(speaking_mean, 0.03f);
-  EXPECT_LT(rest_max, 0.01f);
+  // Small: a spoken jaw is about 250 MNS against jawOpen's 1390 at weight 1, and jawOpen's row also
+  // drops the lip corners and draws the lower lip back, which speech's jaw does not
+  // (config/faces/arkit_faps.yaml): the solve reads part of the jaw as other shapes.
+  EXPECT_GT(speaking_max, 0.04f);
+  EXPECT_GT(speaking_mean, 0.005f);
+  EXPECT_LT(rest_max, 0.002f);
 }
 
 TEST(Serve, SetFormatOculusStreamsVisemeWeightsThatFollowTheSpeechsVisemes) {
@@ -580,9 +581,8 @@ TEST(Serve, InterruptStopsSpeechAndTheConnectionSurvivesBadMessages) {
 }
 
 TEST(Serve, StdioModeStreamsBase64AudioAndEvents) {
-  const std::string command =
-      "printf '%s\\n' '{\"type\":\"say\",\"text\":\"Hi [nod] there.\"}' '{\"type\":\"dance\"}' | " +
-      std::string(MIEN_BINARY_DIR) + "/mien serve --stdio";
+  const std::string command = "printf '%s\\n' '{\"type\":\"say\",\"text\":\"Hi [nod] there.\"}' '{\"type\":\"dance\"}' | " +
+                              std::string(MIEN_BINARY_DIR) + "/mien serve --stdio";
   const mien::test::CommandResult run = mien::test::runCommand(command);
   EXPECT_EQ(run.code, 0);
   const std::string& out = run.out;
@@ -802,10 +802,9 @@ TEST(Serve, InputWithoutAScriptGetsAnErrorAndTheConnectionSurvives) {
   ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
   client.send(R"({"type":"input","text":"hello"})");
   ASSERT_TRUE(client.waitFor([&] { return !client.textsOfType("error").empty(); }));
-  EXPECT_EQ(
-      client.textsOfType("error")[0]["error"],
-      "agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none "
-      "loaded");
+  EXPECT_EQ(client.textsOfType("error")[0]["error"],
+            "agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none "
+            "loaded");
   const std::size_t before = client.binaryCount();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_GE(client.binaryCount(), before + 4);
