@@ -68,115 +68,122 @@ face::FapSequence gltfWeightsToFaps(const face::offline::GltfWeightsTrack& track
   return sequence;
 }
 
+// What `mien capture import` was given.
+struct CaptureImportOptions {
+  std::string input, output, map, model, sidecar, markers;
+  double fps = 60;
+  std::size_t neutral_frame = 0;
+};
+
+// The summary every import prints first: the input, its format, the frames written and their rate.
+nlohmann::ordered_json importSummary(const CaptureImportOptions& options, const char* format,
+                                     const face::FapSequence& sequence) {
+  nlohmann::ordered_json out;
+  out["input"] = options.input;
+  out["format"] = format;
+  out["frames"] = sequence.frames.size();
+  out["fps"] = sequence.fps;
+  return out;
+}
+
+void importMarkerTake(const CaptureImportOptions& options) {
+  if (options.model.empty()) {
+    throw InputError(errorText("agent::capture import", "--markers", "--model MODEL too", "no --model"));
+  }
+  const face::offline::MarkerMap map = face::offline::loadMarkerMap(options.markers);
+  face::offline::FaceLoadOptions load;
+  load.fdp_sidecar = options.sidecar;
+  const face::FaceModel model = face::offline::loadFaceModel(options.model, load, nullptr);
+  const face::offline::MarkerTake take = face::offline::readMarkerFile(options.input);
+  face::offline::MarkerImport result = face::offline::importMarkers(take, map, model, options.neutral_frame);
+  result.faps.name = std::filesystem::path(options.input).stem().string();
+  face::writeFapFile(options.output, result.faps);
+  nlohmann::ordered_json out = importSummary(options, "markers", result.faps);
+  out["faps"] = result.faps.fapsUsed();
+  out["stable_fit_rms_mm"] = result.fit_rms_mm;
+  nlohmann::ordered_json filled = nlohmann::ordered_json::object();
+  for (const auto& [name, count] : result.filled) filled[name] = count;
+  out["gaps_filled"] = filled;
+  out["unmapped"] = result.unmapped;
+  out["fap_file"] = options.output;
+  std::cout << out.dump() << "\n";
+}
+
+void importArkitWeights(const CaptureImportOptions& options) {
+  const face::ArkitFapMap map(face::offline::loadArkitFapRows(
+      options.map.empty() ? face::offline::shippedArkitFapFile() : std::filesystem::path(options.map)));
+  face::FapSequence sequence;
+  nlohmann::ordered_json specific;
+  const char* format = "live-link-face";
+  if (isGltf(options.input)) {
+    const face::offline::GltfWeightsTrack track = face::offline::readGltfWeightsAnimation(options.input);
+    std::vector<std::string> ignored;
+    sequence = gltfWeightsToFaps(track, map, options.fps, ignored);
+    format = "gltf-weights";
+    specific["targets"] = track.names.size();
+    specific["ignored"] = ignored;
+  } else {
+    const face::offline::LiveLinkTake take = face::offline::readLiveLinkCsv(options.input);
+    sequence = face::offline::liveLinkToFaps(take, map, options.fps);
+    specific["head"] = take.has_head;
+    specific["eyes"] = take.has_eyes;
+  }
+  sequence.name = std::filesystem::path(options.input).stem().string();
+  face::writeFapFile(options.output, sequence);
+  nlohmann::ordered_json out = importSummary(options, format, sequence);
+  for (const auto& [key, value] : specific.items()) out[key] = value;
+  out["faps"] = sequence.fapsUsed();
+  out["fap_file"] = options.output;
+  std::cout << out.dump() << "\n";
+}
+
 }  // namespace
 
 void addCaptureCommands(CLI::App& app) {
   auto* capture = app.add_subcommand("capture", "Import captured performances as MPEG-4 FAP files");
   capture->require_subcommand(1);
-  struct Options {
-    std::string input, output, map, model, sidecar, markers;
-    double fps = 60;
-    std::size_t neutral_frame = 0;
-  };
-  auto options = std::make_shared<Options>();
-  auto* import = capture->add_subcommand(
+  auto options = std::make_shared<CaptureImportOptions>();
+  auto* import_command = capture->add_subcommand(
       "import",
       "A Live Link Face CSV or a glTF's weights animation (ARKit weights), or marker trajectories with "
       "--markers, as a .fap file");
-  import
+  import_command
       ->add_option("INPUT", options->input,
                    "A Live Link Face CSV (face/offline/live_link.h), a .glb/.gltf with an ARKit-named "
                    "weights animation, "
                    "or with --markers a .trc or .csv of markers")
       ->required();
-  import->add_option("-o,--output", options->output, "The .fap file to write")->required();
-  import->add_option("--arkit-map", options->map,
-                     "The ARKit -> FAP map (default: config/faces/arkit_faps.yaml)");
-  import
+  import_command->add_option("-o,--output", options->output, "The .fap file to write")->required();
+  import_command->add_option("--arkit-map", options->map,
+                             "The ARKit -> FAP map (default: config/faces/arkit_faps.yaml)");
+  import_command
       ->add_option(
           "--fps", options->fps,
           "Frame rate of the take (Live Link Face records at 60); a glTF animation is resampled at it")
       ->check(CLI::Range(1.0, 1000.0))
       ->capture_default_str();
-  import->add_option(
+  import_command->add_option(
       "--markers", options->markers,
       "MAP.yaml: marker -> FDP and the stable markers (config/examples/capture/markers-27.yaml)");
-  import->add_option("--model", options->model,
-                     "With --markers: the model whose FDPs and FAPU the FAPs are in");
-  import->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of the model");
-  import
+  import_command->add_option("--model", options->model,
+                             "With --markers: the model whose FDPs and FAPU the FAPs are in");
+  import_command->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of the model");
+  import_command
       ->add_option("--neutral-frame", options->neutral_frame, "With --markers: the frame of the neutral face")
       ->capture_default_str();
-  import->footer(
+  import_command->footer(
       "Weights become FAPs through the map measured on the ICT FaceKit (face/arkit.h); HeadYaw/Pitch/Roll\n"
       "become FAPs 49, 48, 50 and the eye angles FAPs 23-26. A glTF animation is sampled at --fps from 0 to\n"
       "its last key. Markers: the head's rigid motion (Kabsch on the stable markers) becomes FAPs 48-50,\n"
       "the rest the FAPs of each marker's FDP in the model's FAPU.\n"
       "Prints frames, FAPs used, gaps filled and markers left out as JSON.");
-  import->callback([options] {
+  import_command->callback([options] {
     if (!options->markers.empty()) {
-      if (options->model.empty()) {
-        throw InputError(errorText("agent::capture import", "--markers", "--model MODEL too", "no --model"));
-}
-const face::offline::MarkerMap map = face::offline::loadMarkerMap(options->markers);
-face::offline::FaceLoadOptions load;
-load.fdp_sidecar = options->sidecar;
-const face::FaceModel model = face::offline::loadFaceModel(options->model, load, nullptr);
-const face::offline::MarkerTake take = face::offline::readMarkerFile(options->input);
-face::offline::MarkerImport result = face::offline::importMarkers(take, map, model, options->neutral_frame);
-result.faps.name = std::filesystem::path(options->input).stem().string();
-face::writeFapFile(options->output, result.faps);
-nlohmann::ordered_json out;
-out["input"] = options->input;
-out["format"] = "markers";
-out["frames"] = result.faps.frames.size();
-out["fps"] = result.faps.fps;
-out["faps"] = result.faps.fapsUsed();
-out["stable_fit_rms_mm"] = result.fit_rms_mm;
-nlohmann::ordered_json filled = nlohmann::ordered_json::object();
-for (const auto& [name, count] : result.filled) filled[name] = count;
-out["gaps_filled"] = filled;
-out["unmapped"] = result.unmapped;
-out["fap_file"] = options->output;
-std::cout << out.dump() << "\n";
-return;
-}  // namespace mien::agent::cli
-const face::ArkitFapMap map(face::offline::loadArkitFapRows(options->map.empty()
-                                                                ? face::offline::shippedArkitFapFile()
-                                                                : std::filesystem::path(options->map)));
-if (isGltf(options->input)) {
-  const face::offline::GltfWeightsTrack track = face::offline::readGltfWeightsAnimation(options->input);
-  std::vector<std::string> ignored;
-  face::FapSequence sequence = gltfWeightsToFaps(track, map, options->fps, ignored);
-  sequence.name = std::filesystem::path(options->input).stem().string();
-  face::writeFapFile(options->output, sequence);
-  nlohmann::ordered_json out;
-  out["input"] = options->input;
-  out["format"] = "gltf-weights";
-  out["frames"] = sequence.frames.size();
-  out["fps"] = sequence.fps;
-  out["targets"] = track.names.size();
-  out["ignored"] = ignored;
-  out["faps"] = sequence.fapsUsed();
-  out["fap_file"] = options->output;
-  std::cout << out.dump() << "\n";
-  return;
-}
-const face::offline::LiveLinkTake take = face::offline::readLiveLinkCsv(options->input);
-face::FapSequence sequence = face::offline::liveLinkToFaps(take, map, options->fps);
-sequence.name = std::filesystem::path(options->input).stem().string();
-face::writeFapFile(options->output, sequence);
-nlohmann::ordered_json out;
-out["input"] = options->input;
-out["format"] = "live-link-face";
-out["frames"] = sequence.frames.size();
-out["fps"] = sequence.fps;
-out["head"] = take.has_head;
-out["eyes"] = take.has_eyes;
-out["faps"] = sequence.fapsUsed();
-out["fap_file"] = options->output;
-std::cout << out.dump() << "\n";
-});
+      importMarkerTake(*options);
+    } else {
+      importArkitWeights(*options);
+    }
+  });
 }
 
 void addCaptureConfigKinds(ConfigKinds& kinds) {
