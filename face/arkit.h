@@ -10,15 +10,30 @@
 // config/faces/arkit_faps.yaml are measured, not written by hand: each is the MPEG-4 FAP vector of
 // the ICT FaceKit's scan of that blendshape (face/offline/arkit_fit.h, `mien face fit-arkit`).
 //
-// The way back, FAPs -> weights, is a bounded least-squares solve per frame:
-//   minimise |A w - f|^2 + ridge * d |w|^2 + temporal * d |w - w_prev|^2,  0 <= w_b <= 1,
-// A the 68 x 52 matrix of rows, f the frame's FAPs 3-68 (high-level FAPs 1 and 2 are ignored),
-// d the mean diagonal of A^T A (so the two weights are free of the FAP units), w_prev the previous
-// frame's solution (temporal smoothing; 0 turns it off). It is solved by projected Gauss-Seidel on
-// the 52 x 52 normal equations (cyclic coordinate descent, each weight clamped to [0, 1]), which
-// converges for this convex problem (Luo and Tseng 1992); a fixed number of sweeps, warm-started
-// from w_prev, no allocation. A blendshape whose row is zero and undamped (ridge and temporal 0)
-// takes weight 0.
+// The way back, FAPs -> weights, is a bounded least-squares solve per frame, the jaw's opening
+// first. A is the 68 x 52 matrix of rows, f the frame's FAPs 3-68 (high-level FAPs 1 and 2 are
+// ignored), d the mean diagonal of A^T A (so the damping weights are free of the FAP units), w_prev
+// the previous frame's solution (temporal smoothing; 0 turns it off). Each stage minimises, over
+// its blendshapes S and its FAPs K, weights in [0, 1],
+//   |A_KS w_S - t_K|^2 + ridge * d |w_S|^2 + temporal * d |w_S - w_prev,S|^2,
+// t the FAPs that the earlier stages leave (f minus A times their weights):
+//   1. jawOpen alone on open_jaw (FAP 3);
+//   2. the other 51 blendshapes on every other FAP, jawOpen held.
+// Why the jaw first: ARKit gives the jaw's opening to jawOpen ("opening of the lower jaw"; the mouth
+// shapes are lip motions), while ICT's mouth scans carry some opening of their own (mouthFunnel
+// 194 FAPU, mouthLowerDown 99) and ICT's jawOpen also drops the lip corners and draws the lower lip
+// back, which mien's spoken jaw does not. One joint solve over all FAPs therefore reads a spoken
+// jaw as mouthFunnel and mouthLowerDown and leaves jawOpen near 0 (docs/arkit-and-capture.md has
+// the figures). The price is on shapes whose own scan opens the jaw: their round trip reads that
+// opening as jawOpen. `jaw_open_first = false` is the one joint solve of all 52 on all FAPs.
+//
+// Each stage is a strictly convex quadratic programme on the unit box (ridge > 0, or rows that are
+// independent), solved exactly by the primal active-set method (Nocedal and Wright 2006, Algorithm
+// 16.3; solveUnitBox in arkit.cpp): it ends when the KKT conditions hold (free weights at a zero
+// gradient, weights at 0 with a gradient >= 0, at 1 with one <= 0), in at most a few dozen
+// Cholesky solves of at most 51 unknowns. Warm-started from w_prev (this changes the work, not the
+// result), on fixed-size workspaces: no allocation. A blendshape whose row is zero on its stage's
+// FAPs and undamped (ridge and temporal 0) takes weight 0.
 //
 // Oculus's 15 visemes (the Oculus Lipsync / Meta "viseme" set: sil, PP, FF, TH, DD, kk, CH, SS,
 // nn, RR, aa, E, ih, oh, ou) are MPEG-4's visemes 0-14 (ISO/IEC 14496-2 Annex C; visemes.csv) by
@@ -73,15 +88,16 @@ using ArkitFapRows = std::array<FapValues, kArkitBlendshapeCount>;
 using ArkitWeights = std::array<float, kArkitBlendshapeCount>;
 
 struct ArkitSolveOptions {
-  int sweeps = 256;       // Gauss-Seidel sweeps per frame
   float ridge = 1e-4f;    // weight of |w|^2, times the mean diagonal of A^T A; > 0 makes the solution unique
   float temporal = 0.0f;  // weight of |w - w_prev|^2, likewise; 0: no temporal smoothing
+  bool jaw_open_first = true;  // jawOpen on open_jaw first (above); false: one joint solve
 };
 
 // The caller's state for fapsToWeights: the previous frame's weights (the warm start, and what
 // temporal smoothing pulls toward). Start from zeros; reset() between unrelated sequences.
 struct ArkitSolveState {
   ArkitWeights previous{};
+  bool converged = true;  // false: the last frame's solve met a singular face of the box (ridge 0)
   void reset() { previous.fill(0.0f); }
 };
 
@@ -105,9 +121,15 @@ class ArkitFapMap {
  private:
   ArkitFapRows rows_;
   ArkitSolveOptions options_;
-  std::array<std::array<float, kArkitBlendshapeCount>, kArkitBlendshapeCount>
-      gram_{};       // A^T A + (ridge + temporal) d I
-  float scale_ = 0;  // d, the mean diagonal of A^T A
+  // One stage of the solve: its blendshapes, its FAPs and their damped Gram matrix.
+  struct Stage {
+    std::array<std::size_t, kArkitBlendshapeCount> shapes{};
+    std::size_t count = 0;
+    std::array<bool, kFapCount> faps{};
+    std::array<double, kArkitBlendshapeCount * kArkitBlendshapeCount> gram{};  // row-major, stride 52
+  };
+  std::array<Stage, 2> stages_{};
+  double scale_ = 0;  // d, the mean diagonal of A^T A
 };
 
 using OculusVisemeWeights = std::array<ArkitWeights, kOculusVisemeCount>;

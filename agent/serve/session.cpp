@@ -288,7 +288,7 @@ face::ArkitFapRows withoutTongue(face::ArkitFapRows rows) {
 
 WeightMaps::WeightMaps(const face::ArkitFapRows& rows,
                        std::span<const face::FapValues, face::kOculusVisemeCount> viseme_targets)
-    : arkit(withoutTongue(rows), {.sweeps = 64}) {
+    : arkit(withoutTongue(rows)) {
   for (std::size_t v = 0; v < face::kOculusVisemeCount; ++v)
     for (int k : speech::speechFaps())
       visemes[v][static_cast<std::size_t>(k - 1)] = viseme_targets[v][static_cast<std::size_t>(k - 1)];

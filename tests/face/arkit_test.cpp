@@ -83,7 +83,7 @@ TEST(ArkitFapMap, WeightsToFapsByHand) {
 TEST(ArkitFapMap, FapsToWeightsByHandAndInBounds) {
   // No ridge: the solve is exact on these orthogonal rows. open_jaw 50 -> jawOpen 0.5; the smile's
   // FAPs (8, 6) = 0.2 of its row.
-  const ArkitFapMap map(tinyRows(), {.sweeps = 8, .ridge = 0, .temporal = 0});
+  const ArkitFapMap map(tinyRows(), {.ridge = 0, .temporal = 0});
   FapValues faps{};
   faps[fapIndex("open_jaw")] = 50;
   faps[fapIndex("stretch_l_cornerlip")] = 8;
@@ -113,6 +113,57 @@ TEST(ArkitFapMap, FapsToWeightsByHandAndInBounds) {
   EXPECT_FALSE(map.fapsToWeights(faps, std::span<float>(weights).first(51), state));
 }
 
+TEST(ArkitFapMap, BoundedOptimumOfCoupledRowsByHand) {
+  // Three rows over X = stretch_l_cornerlip, Y = raise_l_cornerlip_o, Z = lower_t_midlip, no ridge:
+  // mouthSmileLeft a = (100, 0, 0), mouthDimpleLeft b = (0, 100, 0), mouthFunnel c = (50, 50, 100);
+  // target f = (100, -20, 60). Unbounded, c = 0.6, a = 0.7, b = -0.5. With b held at 0: a = 1 - c/2
+  // zeroes X, and c minimises (50c + 20)^2 + (100c - 60)^2: 12500 c = 5000, c = 0.4, a = 0.8. The KKT
+  // conditions hold there: b's gradient is 100 x (Y residual 40) > 0 at its lower bound.
+  ArkitFapRows rows{};
+  const std::size_t x = fapIndex("stretch_l_cornerlip"), y = fapIndex("raise_l_cornerlip_o"),
+                    z = fapIndex("lower_t_midlip");
+  rows[23][x] = 100;
+  rows[27][y] = 100;
+  rows[19][x] = 50, rows[19][y] = 50, rows[19][z] = 100;
+  FapValues faps{};
+  faps[x] = 100, faps[y] = -20, faps[z] = 60;
+  for (bool jaw_open_first : {true, false}) {  // no open_jaw in any row: the same answer
+    const ArkitFapMap map(rows, {.ridge = 0, .jaw_open_first = jaw_open_first});
+    for (float start : {0.0f, 1.0f}) {  // the warm start changes the work, not the optimum
+      ArkitSolveState state;
+      state.previous.fill(start);
+      ArkitWeights weights{};
+      ASSERT_TRUE(map.fapsToWeights(faps, weights, state));
+      EXPECT_TRUE(state.converged);
+      EXPECT_NEAR(weights[23], 0.8f, 1e-6) << start;
+      EXPECT_EQ(weights[27], 0.0f) << start;
+      EXPECT_NEAR(weights[19], 0.4f, 1e-6) << start;
+    }
+  }
+}
+
+TEST(ArkitFapMap, JawOpenExplainsTheOpeningFirstByHand) {
+  // jawOpen = (open_jaw 100, lower_t_midlip 50), mouthFunnel = (50, 100); the frame (100, 100), no
+  // ridge. One joint solve: 100 j + 50 c = 100 and 50 j + 100 c = 100, j = c = 2/3. The jaw first:
+  // jawOpen alone on open_jaw, j = 1; then mouthFunnel on what is left of lower_t_midlip,
+  // 100 - 50 = 50, c = 0.5.
+  ArkitFapRows rows{};
+  const std::size_t open = fapIndex("open_jaw"), lip = fapIndex("lower_t_midlip");
+  rows[17][open] = 100, rows[17][lip] = 50;
+  rows[19][open] = 50, rows[19][lip] = 100;
+  FapValues faps{};
+  faps[open] = 100, faps[lip] = 100;
+  ArkitWeights weights{};
+  ArkitSolveState state;
+  ASSERT_TRUE(ArkitFapMap(rows, {.ridge = 0, .jaw_open_first = false}).fapsToWeights(faps, weights, state));
+  EXPECT_NEAR(weights[17], 2.0f / 3.0f, 1e-6);
+  EXPECT_NEAR(weights[19], 2.0f / 3.0f, 1e-6);
+  state.reset();
+  ASSERT_TRUE(ArkitFapMap(rows, {.ridge = 0}).fapsToWeights(faps, weights, state));
+  EXPECT_NEAR(weights[17], 1.0f, 1e-6);
+  EXPECT_NEAR(weights[19], 0.5f, 1e-6);
+}
+
 TEST(ArkitFapMap, TemporalSmoothingByHand) {
   // One row, open_jaw 100: a = 100, A^T A = 10^4, d = 10^4 / 52. With temporal t the weight after a
   // step from 0 to open_jaw 100 (target 1) is w1 = 10^4 / (10^4 + t d); each next frame closes the
@@ -120,7 +171,7 @@ TEST(ArkitFapMap, TemporalSmoothingByHand) {
   ArkitFapRows rows{};
   rows[17][fapIndex("open_jaw")] = 100;
   const float t = 5.2f;  // t d = 1000
-  const ArkitFapMap map(rows, {.sweeps = 4, .ridge = 0, .temporal = t});
+  const ArkitFapMap map(rows, {.ridge = 0, .temporal = t});
   FapValues faps{};
   faps[fapIndex("open_jaw")] = 100;
   ArkitWeights weights{};
@@ -235,28 +286,48 @@ RoundTrip roundTrips(const ArkitFapMap& map) {
   return out;
 }
 
-TEST(ArkitShippedMap, RoundTripsOnTheIctShapes) {
-  const ArkitFapMap map(offline::loadArkitFapRows(offline::shippedArkitFapFile()));
-  const RoundTrip trip = roundTrips(map);
+struct RoundTripFigures {
   double weights_mean = 0, faps_mean = 0, faps_worst = 0;
-  std::size_t exact = 0;
-  std::printf("%-20s %14s %14s\n", "blendshape", "ARKit->FAP->AR", "FAP->AR->FAP");
+  std::size_t exact = 0;  // shapes back within 0.05
+};
+
+RoundTripFigures printRoundTrips(const char* title, const ArkitFapMap& map) {
+  const RoundTrip trip = roundTrips(map);
+  RoundTripFigures out;
+  std::printf("%s\n%-20s %14s %14s\n", title, "blendshape", "ARKit->FAP->AR", "FAP->AR->FAP");
   for (std::size_t b = 0; b + 1 < kArkitBlendshapeCount; ++b) {  // tongueOut has no scan
     std::printf("%-20s %14.3f %14.4f\n", std::string(kArkitBlendshapeNames[b]).c_str(), trip.weights_error[b],
                 trip.faps_error[b]);
-    weights_mean += trip.weights_error[b] / 51.0;
-    faps_mean += trip.faps_error[b] / 51.0;
-    faps_worst = std::max(faps_worst, static_cast<double>(trip.faps_error[b]));
-    exact += trip.weights_error[b] < 0.05f;
+    out.weights_mean += trip.weights_error[b] / 51.0;
+    out.faps_mean += trip.faps_error[b] / 51.0;
+    out.faps_worst = std::max(out.faps_worst, static_cast<double>(trip.faps_error[b]));
+    out.exact += trip.weights_error[b] < 0.05f;
   }
-  std::printf("mean %.3f (%zu of 51 within 0.05), FAP residual mean %.4f worst %.4f\n", weights_mean, exact,
-              faps_mean, faps_worst);
-  // Floors a little above the measured figures (mean 0.161, 31 of 51, residual worst 0.045): the
-  // shapes ICT's FAPs cannot tell apart (eyeLookIn/Out without eyeball motion, noseSneer) dominate.
-  EXPECT_LT(weights_mean, 0.2);
-  EXPECT_GE(exact, 28u);
-  EXPECT_LT(faps_worst, 0.06);
-  EXPECT_LT(faps_mean, 0.01);
+  std::printf("%s: mean %.3f (%zu of 51 within 0.05), FAP residual mean %.4f worst %.4f\n", title,
+              out.weights_mean, out.exact, out.faps_mean, out.faps_worst);
+  return out;
+}
+
+TEST(ArkitShippedMap, RoundTripsOnTheIctShapes) {
+  const ArkitFapRows rows = offline::loadArkitFapRows(offline::shippedArkitFapFile());
+  // The one joint solve, exact: the bounded least-squares optimum (measured: mean 0.135, 39 of 51,
+  // FAP residual mean 0.0043, worst 0.023). The shapes ICT's FAPs cannot tell apart (eyeLookIn/Out
+  // without eyeball motion, eyeSquint, eyeLookUp) dominate.
+  const RoundTripFigures joint = printRoundTrips("joint", ArkitFapMap(rows, {.jaw_open_first = false}));
+  EXPECT_LT(joint.weights_mean, 0.15);
+  EXPECT_GE(joint.exact, 36u);
+  EXPECT_LT(joint.faps_worst, 0.03);
+  EXPECT_LT(joint.faps_mean, 0.006);
+  // jawOpen first (the default; measured: mean 0.159, 35 of 51, FAP residual mean 0.043, worst 0.67).
+  // The shapes whose scans open the jaw (mouthLowerDown 99 FAPU, mouthFunnel 194, jawForward 83)
+  // come back with that opening as jawOpen, whose corners, lower lip and tongue the others cannot
+  // take back: their FAP residuals (mouthLowerDown 0.67, mouthFunnel 0.38, jawForward 0.23) are the
+  // price of a jawOpen that follows open_jaw.
+  const RoundTripFigures first = printRoundTrips("jawOpen first", ArkitFapMap(rows));
+  EXPECT_LT(first.weights_mean, 0.2);
+  EXPECT_GE(first.exact, 32u);
+  EXPECT_LT(first.faps_worst, 0.7);
+  EXPECT_LT(first.faps_mean, 0.05);
 }
 
 TEST(OculusVisemes, WeightsThroughMpeg4VisemesByHand) {
@@ -270,10 +341,9 @@ TEST(OculusVisemes, WeightsThroughMpeg4VisemesByHand) {
 }
 
 TEST(OculusVisemes, ShippedMapOnSpeechVisemes) {
-  // mien's own viseme targets (config/speech/visemes.yaml) through the shipped map: the open vowel
-  // opens the jaw more than the closed lips (as FAPs: the scans' jawLeft and jawRight open the jaw
-  // too, and the solve may use them together in place of jawOpen), and the rounded ou puckers more
-  // than the spread E.
+  // mien's own viseme targets (config/speech/visemes.yaml) through the shipped map: jawOpen is
+  // each viseme's open_jaw over the row's (aa 330 MNS, PP 20, against 1390.69; the ridge takes a
+  // hair off), and the rounded ou puckers more than the spread E.
   const ArkitFapMap map(offline::loadArkitFapRows(offline::shippedArkitFapFile()));
   const auto targets =
       speech::loadVisemeConfig(config::shippedConfigDir() / "speech" / "visemes.yaml").targets();
@@ -285,9 +355,8 @@ TEST(OculusVisemes, ShippedMapOnSpeechVisemes) {
   ASSERT_TRUE(map.weightsToFaps(weights[1], closed));
   const std::size_t open_jaw = fapIndex("open_jaw");
   EXPECT_GT(open[open_jaw], closed[open_jaw] + 150.0f);  // aa sets 330 MNS, PP 20
-  EXPECT_GT(weights[10][jaw] + weights[10][*findArkitBlendshape("jawLeft")] +
-                weights[10][*findArkitBlendshape("jawRight")],
-            weights[1][jaw] + 0.5f);
+  EXPECT_NEAR(weights[10][jaw], 330 / 1390.69f, 1e-3);
+  EXPECT_NEAR(weights[1][jaw], 20 / 1390.69f, 1e-3);
   EXPECT_GT(weights[14][pucker], weights[11][pucker] + 0.1f);
   for (const ArkitWeights& viseme : weights)
     for (float w : viseme) EXPECT_TRUE(w >= 0 && w <= 1);
