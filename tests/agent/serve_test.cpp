@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -25,8 +26,8 @@
 #include <functional>
 #include <iostream>
 #include <map>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -108,7 +109,7 @@ struct Recorder {
   std::vector<std::string> texts;
   std::vector<std::string> binaries;
   std::vector<std::chrono::steady_clock::time_point> binary_times;  // when each binary came
-  std::vector<std::pair<bool, std::string>> all;  // (binary, payload) in arrival order
+  std::vector<std::pair<bool, std::string>> all;                    // (binary, payload) in arrival order
   bool opened = false, failed = false, closed = false;
   int http_status = 0;
 
@@ -175,7 +176,8 @@ struct Recorder {
 
 std::uint32_t le32(const std::string& bytes, std::size_t at) {
   std::uint32_t value = 0;
-  for (int b = 3; b >= 0; --b) value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
+  for (int b = 3; b >= 0; --b)
+    value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
   return value;
 }
 
@@ -384,15 +386,40 @@ std::vector<WeightFrame> weightFrames(Recorder& client, char kind) {
 }
 
 // Says `text` and waits for its speech_end and then `after` frames more; returns (speech_start
-// frame, speech_end frame).
-std::pair<double, double> sayAndPlayOut(Recorder& client, const std::string& text, std::size_t after) {
+// frame, speech_end frame). `index`: how many utterances the client has had before this one.
+std::pair<double, double> sayAndPlayOut(Recorder& client, const std::string& text, std::size_t after,
+                                        std::size_t index = 0) {
   client.send(R"({"type":"say","text":")" + text + "\"}");
-  EXPECT_TRUE(client.waitFor([&] { return client.hasText("\"speech_end\""); }, 20.0));
+  EXPECT_TRUE(client.waitFor([&] { return client.textsOfType("speech_end").size() > index; }, 20.0));
   const std::size_t at_end = client.binaryCount();
   EXPECT_TRUE(client.waitFor([&] { return client.binaryCount() >= at_end + after; }, 5.0));
-  const json start = client.textsOfType("speech_start").at(0);
-  const json end = client.textsOfType("speech_end").at(0);
+  const json start = client.textsOfType("speech_start").at(index);
+  const json end = client.textsOfType("speech_end").at(index);
   return {start["frame"].get<double>(), end["time"].get<double>() * 25.0};
+}
+
+// jawOpen's open_jaw in FAPU at weight 1, read from the shipped map (config/faces/arkit_faps.yaml).
+double jawOpenRowOpenJaw() {
+  std::ifstream file(std::string(MIEN_SOURCE_DIR) + "/config/faces/arkit_faps.yaml");
+  std::string line;
+  bool in_jaw_open = false;
+  while (std::getline(file, line)) {
+    if (line.find("- name: ") != std::string::npos)
+      in_jaw_open = line.find("- name: jawOpen") != std::string::npos;
+    const std::size_t at = line.find("{open_jaw: ");
+    if (in_jaw_open && at != std::string::npos) return std::stod(line.substr(at + 11));
+  }
+  ADD_FAILURE() << "no jawOpen open_jaw in config/faces/arkit_faps.yaml";
+  return 1;
+}
+
+// Pearson's correlation of the pairs (x, y).
+double pearson(const std::vector<std::pair<double, double>>& pairs) {
+  double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  const double n = static_cast<double>(pairs.size());
+  for (const auto& [x, y] : pairs) sx += x, sy += y, sxx += x * x, syy += y * y, sxy += x * y;
+  const double cov = sxy - sx * sy / n, vx = sxx - sx * sx / n, vy = syy - sy * sy / n;
+  return vx > 0 && vy > 0 ? cov / std::sqrt(vx * vy) : 0.0;
 }
 
 TEST(Serve, SetFormatArkitStreamsArkitWeightsWhoseJawFollowsTheSpeech) {
@@ -451,12 +478,36 @@ TEST(Serve, SetFormatArkitStreamsArkitWeightsWhoseJawFollowsTheSpeech) {
             << rest_max << " (" << speaking << " speaking frames, " << rest << " at rest)\n";
   EXPECT_GE(speaking, 100u);
   EXPECT_GE(rest, 25u);
-  // Small: a spoken jaw is about 250 MNS against jawOpen's 1390 at weight 1, and jawOpen's row also
-  // drops the lip corners and draws the lower lip back, which speech's jaw does not
-  // (config/faces/arkit_faps.yaml): the solve reads part of the jaw as other shapes.
-  EXPECT_GT(speaking_max, 0.04f);
-  EXPECT_GT(speaking_mean, 0.005f);
   EXPECT_LT(rest_max, 0.002f);
+
+  // The same sentence again as FAP frames: open_jaw (FAP 3) at each frame from its speech_start,
+  // paired with jawOpen at the same frame from the first one's. jawOpen explains open_jaw first
+  // (face/arkit.h), so it follows it: in step (Pearson r) and in size (open_jaw over jawOpen's row).
+  client.send(R"({"type":"set_format","format":"json"})");
+  const auto [start_faps, end_faps] = sayAndPlayOut(client, kTwentyWords, 0, 1);
+  std::map<std::int64_t, double> open_jaw;
+  for (const json& frame : client.textsOfType("fap")) {
+    const std::int64_t at = frame["frame"].get<std::int64_t>() - static_cast<std::int64_t>(start_faps);
+    if (at < 0 || at >= static_cast<std::int64_t>(end_faps - start_faps)) continue;
+    double value = 0;  // a FAP a frame does not list is 0
+    for (std::size_t i = 0; i < frame["faps"].size(); ++i)
+      if (frame["faps"][i] == 3) value = frame["values"][i];
+    open_jaw[at] = value;
+  }
+  std::vector<std::pair<double, double>> pairs;
+  double open_jaw_max = 0;
+  for (const WeightFrame& frame : frames) {
+    const auto at = open_jaw.find(static_cast<std::int64_t>(frame.frame) - static_cast<std::int64_t>(start));
+    if (frame.frame < start || frame.frame >= end || at == open_jaw.end()) continue;
+    pairs.emplace_back(frame.weights[kJawOpen], at->second);
+    open_jaw_max = std::max(open_jaw_max, at->second);
+  }
+  const double row = jawOpenRowOpenJaw(), r = pearson(pairs);
+  std::cout << "jawOpen against open_jaw over " << pairs.size() << " speaking frames: r " << r
+            << ", peak open_jaw " << open_jaw_max << " (/ " << row << " = " << open_jaw_max / row << ")\n";
+  EXPECT_GE(pairs.size(), 100u);
+  EXPECT_GE(r, 0.8);
+  EXPECT_GE(speaking_max, 0.5 * open_jaw_max / row);
 }
 
 TEST(Serve, SetFormatOculusStreamsVisemeWeightsThatFollowTheSpeechsVisemes) {
@@ -581,8 +632,9 @@ TEST(Serve, InterruptStopsSpeechAndTheConnectionSurvivesBadMessages) {
 }
 
 TEST(Serve, StdioModeStreamsBase64AudioAndEvents) {
-  const std::string command = "printf '%s\\n' '{\"type\":\"say\",\"text\":\"Hi [nod] there.\"}' '{\"type\":\"dance\"}' | " +
-                              std::string(MIEN_BINARY_DIR) + "/mien serve --stdio";
+  const std::string command =
+      "printf '%s\\n' '{\"type\":\"say\",\"text\":\"Hi [nod] there.\"}' '{\"type\":\"dance\"}' | " +
+      std::string(MIEN_BINARY_DIR) + "/mien serve --stdio";
   const mien::test::CommandResult run = mien::test::runCommand(command);
   EXPECT_EQ(run.code, 0);
   const std::string& out = run.out;
@@ -802,9 +854,10 @@ TEST(Serve, InputWithoutAScriptGetsAnErrorAndTheConnectionSurvives) {
   ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
   client.send(R"({"type":"input","text":"hello"})");
   ASSERT_TRUE(client.waitFor([&] { return !client.textsOfType("error").empty(); }));
-  EXPECT_EQ(client.textsOfType("error")[0]["error"],
-            "agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none "
-            "loaded");
+  EXPECT_EQ(
+      client.textsOfType("error")[0]["error"],
+      "agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none "
+      "loaded");
   const std::size_t before = client.binaryCount();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_GE(client.binaryCount(), before + 4);
