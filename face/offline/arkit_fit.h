@@ -12,9 +12,12 @@
 // A row is fitFaps (fap_fit.h: FAPs 3-68 by the MPEG-4 definition, in FAPU of the ICT neutral) of
 // the neutral with the shape's delta added, the neutral rigged as `mien face place-fdp` rigs it
 // (placeFdps on vertex_indices.json's 68 landmarks, its sub-mesh roles applied). Translations only,
-// as fitFaps: rotations are 0 in every row. ICT's eyeLook* scans move the lids but not the eyeballs
-// (upstream turns the eyes apart from the blendshapes), so those rows carry the lids alone and the
-// eyeball FAPs 23-26 never reach a weight.
+// as fitFaps: rotations are 0 in every row. ICT's eyeLook* scans move the lids but not the eyeballs:
+// not one of the sclera and iris meshes' 3140 vertices moves in any of the eight (ArkitFit::
+// eyeball_motion, 0 cm; upstream turns the eyes apart from the blendshapes). With no rotation to
+// fit, the eyeball FAPs 23-26 are left out of those rows rather than guessed: ARKit documents the
+// eyeLook* shapes as eyelid motion consistent with a gaze, with no angle at weight 1. So the
+// eyeball FAPs never reach a weight.
 #pragma once
 
 #include <filesystem>
@@ -36,6 +39,10 @@ struct ArkitFit {
   std::array<std::vector<std::string>, kArkitBlendshapeCount> scans;  // per blendshape, ictScansOf
   std::vector<std::string> skipped;  // the ICT scans in expressions/ that no blendshape uses, sorted
   Fapu fapu;                         // of the ICT neutral
+  // The largest displacement (cm) of a vertex of the eyeball meshes (roles left_eye and right_eye:
+  // ICT's sclera and iris) in the eyeLook* scans, against the neutral.
+  float eyeball_motion = 0;
+  std::size_t eyeball_vertices = 0;  // the vertices of those meshes, each compared in every eyeLook* scan
 };
 
 // Fits the 52 rows from an ICT FaceKit folder (generic_neutral_mesh.obj, vertex_indices.json,

@@ -365,6 +365,9 @@ TEST(OculusVisemes, ShippedMapOnSpeechVisemes) {
 TEST(ArkitShippedMap, MatchesAFitOfTheIctScans) {
   MIEN_REQUIRE_SHARED_DATA(ict, "ict-facekit");
   const offline::ArkitFit fit = offline::fitArkitFaps(ict);
+  // The eyeballs (ICT's sclera and iris meshes) stay exactly still in the eyeLook* scans.
+  EXPECT_EQ(fit.eyeball_vertices, 3140u);
+  EXPECT_EQ(fit.eyeball_motion, 0.0f);
   EXPECT_EQ(fit.skipped,
             (std::vector<std::string>{"PupilDilate_L", "PupilDilate_R", "cheekRaiser_L", "cheekRaiser_R"}));
   // ICT's _L is the face's own left (+x): its left blink closes the left upper lid (FAP 19).
