@@ -30,7 +30,8 @@ constexpr std::size_t kJawOpen = 17;    // kArkitBlendshapeNames[17]
 constexpr std::size_t kOpenJawFap = 2;  // FAP 3's index
 
 // Cholesky factorisation in place of the leading n x n block of `a` (row-major, stride kN): its lower
-// triangle becomes L, a = L L^T. False when that block is not positive definite.
+// triangle becomes L, a = L L^T. False when that block is not positive definite. Written here, not
+// taken from Eigen: mien::face is also built to WebAssembly (web/) and depends on GLM alone.
 bool cholesky(std::array<double, kN * kN>& a, std::size_t n) {
   for (std::size_t j = 0; j < n; ++j) {
     double d = a[j * kN + j];

@@ -30,8 +30,8 @@
 // Each stage is a strictly convex quadratic programme on the unit box (ridge > 0, or rows that are
 // independent), solved exactly by the primal active-set method (Nocedal and Wright 2006, Algorithm
 // 16.3; solveUnitBox in arkit.cpp): it ends when the KKT conditions hold (free weights at a zero
-// gradient, weights at 0 with a gradient >= 0, at 1 with one <= 0), in at most a few dozen
-// Cholesky solves of at most 51 unknowns. Warm-started from w_prev (this changes the work, not the
+// gradient, weights at 0 with a gradient >= 0, at 1 with one <= 0), each step one Cholesky solve
+// of at most 51 unknowns. Warm-started from w_prev (this changes the work, not the
 // result), on fixed-size workspaces: no allocation. A blendshape whose row is zero on its stage's
 // FAPs and undamped (ridge and temporal 0) takes weight 0.
 //
@@ -97,7 +97,9 @@ struct ArkitSolveOptions {
 // temporal smoothing pulls toward). Start from zeros; reset() between unrelated sequences.
 struct ArkitSolveState {
   ArkitWeights previous{};
-  bool converged = true;  // false: the last frame's solve met a singular face of the box (ridge 0)
+  // false: the last frame's solve stopped short of the optimum (an iteration limit against rounding,
+  // or a singular face of the box, possible only with ridge and temporal 0)
+  bool converged = true;
   void reset() { previous.fill(0.0f); }
 };
 
