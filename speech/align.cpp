@@ -1,14 +1,18 @@
 #include "speech/align.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
+#include <sstream>
 #include <vector>
 
 #include "config/error.h"
 #include "speech/espeak_engine.h"
 #include "speech/mfcc.h"
+#include "speech/sphinx.h"
 
 namespace mien::speech {
 namespace {
@@ -176,16 +180,9 @@ std::string withBreaks(std::string_view text, const std::vector<TextSpan>& words
   return out + "</speak>";
 }
 
-}  // namespace
-
-Utterance alignText(EspeakEngine& espeak, const Audio& audio, std::string_view text, const std::string& voice,
-                    const AlignmentOptions& options) {
+Utterance alignByTemplate(EspeakEngine& espeak, const Audio& audio, Extent target, std::string_view text,
+                          const std::string& voice, const AlignmentOptions& options) {
   const double step = options.step;
-  const Extent target = audio.pcm.empty() ? Extent{-1, -1} : voicedExtent(audio.pcm, audio.sample_rate, step);
-  if (target.begin < 0) {
-    throw InputError(
-        errorText("speech::alignText", "audio", "speech (a frame within 35 dB of the loudest)", "silence"));
-  }
   TtsRequest request{.text = std::string(text), .voice = voice, .rate = options.template_rate};
   Utterance spoken = espeak.synthesize(request);
   Extent model = voicedExtent(spoken.pcm, spoken.sample_rate, step);
@@ -277,6 +274,102 @@ Utterance alignText(EspeakEngine& espeak, const Audio& audio, std::string_view t
     }
   }
   return out;
+}
+
+// The words of `text` with their pronunciations: the CMU dictionary's, else espeak-ng's phonemes of
+// the word in ARPAbet; words of neither (punctuation alone) are left out.
+struct SpokenWord {
+  std::string text;
+  Pronunciations pronunciations;
+};
+
+std::vector<SpokenWord> spokenWords(EspeakEngine& espeak, std::string_view text, const std::string& voice) {
+  std::vector<std::string> tokens;
+  const auto inWord = [](unsigned char c) { return std::isalnum(c) || c == '\'' || c >= 0x80; };
+  for (std::size_t k = 0; k < text.size();) {
+    if (!inWord(static_cast<unsigned char>(text[k]))) {
+      ++k;
+      continue;
+    }
+    std::size_t end = k;
+    while (end < text.size() && inWord(static_cast<unsigned char>(text[end]))) ++end;
+    tokens.emplace_back(text.substr(k, end - k));
+    k = end;
+  }
+  std::vector<Pronunciations> known = cmuPronunciations(tokens);
+  std::vector<SpokenWord> out;
+  for (std::size_t k = 0; k < tokens.size(); ++k) {
+    SpokenWord word{tokens[k], std::move(known[k])};
+    if (word.pronunciations.empty()) {
+      std::vector<std::string> phones;
+      std::istringstream mnemonics(espeak.phonemize(word.text, voice));
+      for (std::string mnemonic; mnemonics >> mnemonic;) {
+        for (std::string& phone : arpabetOfEspeak(mnemonic)) phones.push_back(std::move(phone));
+      }
+      if (phones.empty()) continue;
+      word.pronunciations.push_back(std::move(phones));
+    }
+    out.push_back(std::move(word));
+  }
+  return out;
+}
+// PocketSphinx's alignment of `words` as an utterance of `audio`; none when it finds no path.
+std::optional<Utterance> alignByAcousticModel(const Audio& audio, std::string_view text,
+                                              const std::vector<SpokenWord>& words) {
+  std::vector<Pronunciations> pronunciations;
+  for (const SpokenWord& word : words) pronunciations.push_back(word.pronunciations);
+  const std::vector<SphinxPhone> phones = sphinxAlign(audio, pronunciations);
+  if (phones.empty()) return std::nullopt;
+  Utterance out;
+  out.sample_rate = audio.sample_rate;
+  out.pcm = audio.pcm;
+  out.language = "en";
+  const auto total = static_cast<std::int64_t>(audio.pcm.size());
+  const auto toSample = [&](double seconds) {
+    return std::clamp<std::int64_t>(std::llround(seconds * audio.sample_rate), 0, total);
+  };
+  for (const SphinxPhone& phone : phones) {
+    const std::int64_t start = toSample(phone.start), end = toSample(phone.end);
+    if (end <= start) continue;
+    const bool silence = phone.phone == "SIL";
+    out.phonemes.push_back({silence ? "_:" : std::string(espeakOfArpabet(phone.phone)), start, end - start});
+    if (silence) continue;
+    if (out.words.size() <= phone.word) {
+      out.words.resize(phone.word + 1, {"", start, end});
+      out.words.back() = {words[phone.word].text, start, end};
+    }
+    out.words[phone.word].end = end;
+  }
+  // The decoder's last frame may end short of the audio's last sample.
+  if (!out.phonemes.empty()) out.phonemes.back().duration = total - out.phonemes.back().start;
+  if (!out.words.empty())
+    out.sentences.push_back({std::string(text), out.words.front().start, out.words.back().end});
+  return out;
+}
+
+}  // namespace
+
+Utterance alignText(EspeakEngine& espeak, const Audio& audio, std::string_view text, const std::string& voice,
+                    const AlignmentOptions& options) {
+  const Extent target =
+      audio.pcm.empty() ? Extent{-1, -1} : voicedExtent(audio.pcm, audio.sample_rate, options.step);
+  if (target.begin < 0) {
+    throw InputError(
+        errorText("speech::alignText", "audio", "speech (a frame within 35 dB of the loudest)", "silence"));
+  }
+  const AlignmentMethod method = options.method != AlignmentMethod::kByLanguage ? options.method
+                                 : languageOfVoice(voice) == "en" ? AlignmentMethod::kAcousticModel
+                                                                  : AlignmentMethod::kTemplateWarp;
+  if (method == AlignmentMethod::kAcousticModel) {
+    requireUtf8(text, "speech::alignText");
+    const std::vector<SpokenWord> words = spokenWords(espeak, text, voice);
+    if (words.empty()) {
+      throw InputError(errorText("speech::alignText", "text", "words espeak-ng speaks", quote(text)));
+    }
+    if (std::optional<Utterance> aligned = alignByAcousticModel(audio, text, words))
+      return std::move(*aligned);
+  }
+  return alignByTemplate(espeak, audio, target, text, voice, options);
 }
 
 }  // namespace mien::speech

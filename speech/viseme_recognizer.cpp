@@ -11,6 +11,7 @@
 #include "config/schema.h"
 #include "speech/json_input.h"
 #include "speech/speak.h"
+#include "speech/sphinx.h"
 
 namespace mien::speech {
 namespace {
@@ -222,6 +223,29 @@ Utterance recognizeVisemes(const VisemeModel& model, const Audio& audio) {
     k = end;
   }
   return out;
+}
+
+Utterance recognizeEnglishPhonemes(const Audio& audio) {
+  Utterance out;
+  out.sample_rate = audio.sample_rate;
+  out.pcm = audio.pcm;
+  out.language = "en";
+  const auto total = static_cast<std::int64_t>(audio.pcm.size());
+  const auto toSample = [&](double seconds) {
+    return std::clamp<std::int64_t>(std::llround(seconds * audio.sample_rate), 0, total);
+  };
+  for (const SphinxPhone& phone : sphinxRecognizePhones(audio)) {
+    const std::int64_t start = toSample(phone.start), end = toSample(phone.end);
+    const std::string_view mnemonic = espeakOfArpabet(phone.phone);
+    if (end <= start) continue;
+    out.phonemes.push_back(
+        {mnemonic.empty() || mnemonic == "_" ? "_:" : std::string(mnemonic), start, end - start});
+  }
+  return out;
+}
+
+Utterance recognizeSpeech(const VisemeModel& model, const Audio& audio, std::string_view language) {
+  return language == "en" ? recognizeEnglishPhonemes(audio) : recognizeVisemes(model, audio);
 }
 
 }  // namespace mien::speech

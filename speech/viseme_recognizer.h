@@ -7,7 +7,8 @@
 // 35 dB below the loudest, or below −60 dB re full scale, are silence (viseme 0). Runs of one class become
 // phonemes named by a representative English mnemonic of that viseme (kVisemeMnemonics), so that the ordinary
 // pipeline (speech/lipsync.h: dominance, legibility constraints, expression) animates them.
-// Why this rather than a phone recogniser (PocketSphinx, as Rhubarb): it is small (15 × 52 numbers,
+// English has a phone recogniser of its own (recognizeEnglishPhonemes below, PocketSphinx as
+// Rhubarb); this model serves every other language. Why it: it is small (15 × 52 numbers,
 // config/speech/viseme_model.json), language-independent in what it outputs, fast (a frame costs
 // 15 Gaussian scores and 15 × 15 Viterbi steps) and trained by one command from espeak-ng audio
 // whose timings are known; its limit is that espeak-ng's formant voices are not human voices.
@@ -80,5 +81,16 @@ void decodeVisemeFrames(const VisemeModel& model, std::span<const float> feature
 
 // An utterance of `audio` whose phonemes are the recognised runs (kVisemeMnemonics, language "en").
 Utterance recognizeVisemes(const VisemeModel& model, const Audio& audio);
+
+// English speech: the phones PocketSphinx recognises (speech/sphinx.h: allphone search over
+// context-independent phones weighted by the model's phonetic trigram, as Rhubarb Lip Sync), named
+// by the espeak-ng mnemonics of the same sounds (speech::espeakOfArpabet; silence and noise "_:"),
+// language "en". Its frames through timedVisemeFrames are the viseme classes. Throws
+// speech::findSphinxModel's InputError when the model is not installed.
+Utterance recognizeEnglishPhonemes(const Audio& audio);
+
+// Audio-only lip-sync by language: English through recognizeEnglishPhonemes (a model of human
+// speech), any other language through recognizeVisemes with `model`.
+Utterance recognizeSpeech(const VisemeModel& model, const Audio& audio, std::string_view language);
 
 }  // namespace mien::speech

@@ -6,7 +6,7 @@ mien_benchmark(speech_bench speech SOURCES speech_bench.cpp LIBS mien::speech mi
 # On the default head through the real deformer (face_offline: loader and influence builder).
 mien_test(speech_head_test speech SOURCES default_head_test.cpp LIBS mien::speech mien::face_offline mien::emotion)
 # Forced alignment and recognition from audio, on espeak-ng audio and the Crystal TTVS demo.
-mien_test(speech_align_test speech SOURCES align_test.cpp LIBS mien::speech)
+mien_test(speech_align_test speech SOURCES align_test.cpp sphinx_test.cpp LIBS mien::speech)
 mien_test(speech_recognition_test speech SOURCES recognition_test.cpp streaming_lipsync_test.cpp LIBS mien::speech mien::emotion)
 mien_benchmark(speech_voice_bench speech SOURCES voice_bench.cpp LIBS mien::speech)
 # Audio files of every format, written by libsndfile itself.

@@ -2,6 +2,7 @@
 // reference phonemes, the espeak-ng audio with known timings, and one way to score boundaries.
 #pragma once
 
+#include <yaml-cpp/yaml.h>
 #include <algorithm>
 #include <fstream>
 #include <map>
@@ -11,6 +12,7 @@
 
 #include "speech/speak.h"
 #include "speech/tts.h"
+#include "tests/support/shared_data.h"
 
 namespace mien::test {
 
@@ -176,6 +178,131 @@ inline double agreement(const std::vector<int>& a, const std::vector<int>& b) {
   std::size_t same = 0;
   for (std::size_t k = 0; k < n; ++k) same += a[k] == b[k];
   return n ? static_cast<double>(same) / static_cast<double>(n) : 0.0;
+}
+
+}  // namespace mien::test
+
+namespace mien::test {
+
+// tests/data/speech/demoEnglish.boundaries.yaml: mien's own phone boundaries of demoEnglish.wav,
+// each read off the waveform by the acoustic rule its header documents.
+struct AnnotatedBoundary {
+  std::size_t phone = 0;  // index into DemoAnnotation::phones
+  bool end = false;       // the phone's end (else its start)
+  double time = 0;        // seconds
+};
+
+struct DemoAnnotation {
+  std::vector<std::string> phones;  // ARPAbet labels, lower case, as demoEnglish.txt lists them
+  std::vector<AnnotatedBoundary> boundaries;
+};
+
+inline DemoAnnotation readDemoAnnotation() {
+  const YAML::Node root = YAML::LoadFile(testData("speech/demoEnglish.boundaries.yaml").string());
+  DemoAnnotation out;
+  for (const auto& phone : root["phones"]) out.phones.push_back(phone.as<std::string>());
+  for (const auto& b : root["boundaries"])
+    out.boundaries.push_back({b[0].as<std::size_t>(), b[1].as<std::string>() == "end", b[2].as<double>()});
+  return out;
+}
+
+// Boundary errors (seconds) of `aligned` against the annotation: the aligned spoken phonemes and the
+// annotated phones are matched by matchSequences (a substitution within one viseme costs 0); each
+// annotated boundary of a matched phone gives the error of the matched phoneme's start (or end).
+// `matched` (if given) counts the boundaries scored.
+inline std::vector<double> annotatedBoundaryErrors(const speech::Utterance& aligned,
+                                                   const DemoAnnotation& annotation,
+                                                   const speech::PhonemeTable& table,
+                                                   std::size_t* matched = nullptr) {
+  const auto ours = spokenPhonemes(aligned);
+  const auto pairs = matchSequences(ours.size(), annotation.phones.size(), [&](std::size_t i, std::size_t j) {
+    return mnemonicViseme(table, ours[i]->phoneme) == arpabetViseme(annotation.phones[j]) ? 0 : 1;
+  });
+  std::map<std::size_t, const speech::PhonemeEvent*> of;
+  for (const auto& [i, j] : pairs) of[j] = ours[i];
+  std::vector<double> errors;
+  for (const AnnotatedBoundary& b : annotation.boundaries) {
+    const auto it = of.find(b.phone);
+    if (it == of.end()) continue;
+    const std::int64_t sample = it->second->start + (b.end ? it->second->duration : 0);
+    errors.push_back(std::abs(aligned.seconds(sample) - b.time));
+  }
+  if (matched) *matched = errors.size();
+  return errors;
+}
+
+// The viseme of an ARPAbet label in the second half of its span: a diphthong's end viseme (as
+// speech::timedVisemeFrames labels espeak-ng's diphthongs), else arpabetViseme.
+inline int arpabetEndViseme(const std::string& label) {
+  static const std::map<std::string, int> ends = {{"ey", 12}, {"ay", 12}, {"oy", 12}, {"aw", 14}, {"ow", 14}};
+  const auto it = ends.find(label);
+  return it == ends.end() ? arpabetViseme(label) : it->second;
+}
+
+// The reference viseme of each frame (centred at k · step) from the annotation, -1 where it is not
+// known: frames between two consecutive annotated boundaries take the viseme of the phones between
+// them when those phones share one (a diphthong: its end viseme in the second half), 0 inside the
+// pause (a phone's end followed by the next phone's start); frames before the first boundary, after
+// the last, and between boundaries spanning phones of different visemes are unknown.
+inline std::vector<int> annotatedVisemeFrames(const DemoAnnotation& annotation, std::size_t count,
+                                              double step) {
+  std::vector<int> out(count, -1);
+  const auto& b = annotation.boundaries;
+  for (std::size_t k = 0; k + 1 < b.size(); ++k) {
+    int viseme = -1;
+    std::string label;
+    if (b[k].end) {
+      viseme = 0;  // a pause
+    } else {
+      const std::size_t first = b[k].phone, last = b[k + 1].end ? b[k + 1].phone : b[k + 1].phone - 1;
+      for (std::size_t p = first; p <= last && p < annotation.phones.size(); ++p) {
+        const int v = arpabetViseme(annotation.phones[p]);
+        viseme = p == first ? v : (v == viseme ? v : -2);
+      }
+      if (first == last) label = annotation.phones[first];
+    }
+    if (viseme < 0) continue;
+    for (std::size_t f = 0; f < count; ++f) {
+      const double t = static_cast<double>(f) * step;
+      if (t < b[k].time || t >= b[k + 1].time) continue;
+      const bool second_half = t >= (b[k].time + b[k + 1].time) / 2;
+      out[f] = second_half && !label.empty() ? arpabetEndViseme(label) : viseme;
+    }
+  }
+  return out;
+}
+
+// Share of the frames known in `reference` (not -1) whose classes agree; `known` (if given) counts them.
+inline double knownAgreement(const std::vector<int>& recognised, const std::vector<int>& reference,
+                             std::size_t* known = nullptr) {
+  std::size_t same = 0, total = 0;
+  for (std::size_t k = 0; k < std::min(recognised.size(), reference.size()); ++k) {
+    if (reference[k] < 0) continue;
+    ++total;
+    same += recognised[k] == reference[k];
+  }
+  if (known) *known = total;
+  return total ? static_cast<double>(same) / static_cast<double>(total) : 0.0;
+}
+
+// Boundary errors (seconds) between two timings of one text whose phoneme names may differ (an
+// acoustic model's phones named as espeak-ng's): as espeakBoundaryErrors, but phonemes are matched and
+// counted by viseme in `table`.
+inline std::vector<double> espeakBoundaryErrorsByViseme(const speech::Utterance& aligned,
+                                                        const speech::Utterance& truth,
+                                                        const speech::PhonemeTable& table) {
+  const auto ours = spokenPhonemes(aligned), true_ones = spokenPhonemes(truth);
+  const auto same = [&](std::size_t i, std::size_t j) {
+    return mnemonicViseme(table, ours[i]->phoneme) == mnemonicViseme(table, true_ones[j]->phoneme);
+  };
+  const auto pairs = matchSequences(ours.size(), true_ones.size(),
+                                    [&](std::size_t i, std::size_t j) { return same(i, j) ? 0 : 1; });
+  std::vector<double> errors;
+  for (const auto& [i, j] : pairs) {
+    if (same(i, j))
+      errors.push_back(std::abs(aligned.seconds(ours[i]->start) - truth.seconds(true_ones[j]->start)));
+  }
+  return errors;
 }
 
 }  // namespace mien::test
