@@ -245,7 +245,24 @@ Utterance recognizeEnglishPhonemes(const Audio& audio) {
 }
 
 Utterance recognizeSpeech(const VisemeModel& model, const Audio& audio, std::string_view language) {
-  return language == "en" ? recognizeEnglishPhonemes(audio) : recognizeVisemes(model, audio);
+  if (language != "en" || audio.pcm.empty()) return recognizeVisemes(model, audio);
+  Utterance phones = recognizeEnglishPhonemes(audio);
+  // Speech frames (the energy rule of decodeVisemeFrames) that the phone recogniser calls silence.
+  const std::vector<float> energy = frameLogEnergy(audio.pcm, audio.sample_rate, model.step);
+  const float loudest = *std::max_element(energy.begin(), energy.end());
+  const double threshold = std::max(loudest - kSilenceRange, kSilenceFloor);
+  std::size_t speech = 0, silent = 0, phone = 0;
+  for (std::size_t k = 0; k < energy.size(); ++k) {
+    const auto at =
+        static_cast<std::int64_t>(std::llround(static_cast<double>(k) * model.step * audio.sample_rate));
+    while (phone + 1 < phones.phonemes.size() &&
+           at >= phones.phonemes[phone].start + phones.phonemes[phone].duration)
+      ++phone;
+    if (energy[k] < threshold || phones.phonemes.empty()) continue;
+    ++speech;
+    silent += phones.phonemes[phone].phoneme[0] == '_';
+  }
+  return silent * 2 > speech ? recognizeVisemes(model, audio) : phones;
 }
 
 }  // namespace mien::speech

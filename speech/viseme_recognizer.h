@@ -90,7 +90,10 @@ Utterance recognizeVisemes(const VisemeModel& model, const Audio& audio);
 Utterance recognizeEnglishPhonemes(const Audio& audio);
 
 // Audio-only lip-sync by language: English through recognizeEnglishPhonemes (a model of human
-// speech), any other language through recognizeVisemes with `model`.
+// speech), any other language through recognizeVisemes with `model`. English falls back to `model`
+// when the phone recogniser calls silence more than half of the frames the energy rule above calls
+// speech: on audio far from human speech (espeak-ng's formant voices) it can take a whole sentence for
+// silence, which would leave the mouth shut.
 Utterance recognizeSpeech(const VisemeModel& model, const Audio& audio, std::string_view language);
 
 }  // namespace mien::speech

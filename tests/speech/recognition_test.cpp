@@ -26,18 +26,23 @@ struct Figures {
   double jaw_r = 0;
 };
 
-// How a voice's audio is recognised: the shipped Gaussian model, or (English) PocketSphinx.
-enum class Recogniser { kGaussian, kPhones };
+// How a voice's audio is recognised: the shipped Gaussian model, PocketSphinx's phones alone, or
+// English as `mien speech animate` runs it (speech::recognizeSpeech: the phones, the Gaussian model
+// where they call speech silence).
+enum class Recogniser { kGaussian, kPhones, kEnglish };
+
+speech::Utterance recognisedUtterance(Recogniser recogniser, const speech::Audio& audio) {
+  if (recogniser == Recogniser::kGaussian) return speech::recognizeVisemes(model(), audio);
+  if (recogniser == Recogniser::kPhones) return speech::recognizeEnglishPhonemes(audio);
+  return speech::recognizeSpeech(model(), audio, "en");
+}
 
 std::vector<int> recognisedFrames(Recogniser recogniser, const speech::Audio& audio) {
   if (recogniser == Recogniser::kGaussian) return speech::recognizeVisemeFrames(model(), audio);
-  return speech::timedVisemeFrames(speech::recognizeEnglishPhonemes(audio), test::speechAssets().table("en"),
-                                   model().step);
-}
-
-speech::Utterance recognisedUtterance(Recogniser recogniser, const speech::Audio& audio) {
-  return recogniser == Recogniser::kGaussian ? speech::recognizeVisemes(model(), audio)
-                                             : speech::recognizeEnglishPhonemes(audio);
+  const speech::Utterance u = recognisedUtterance(recogniser, audio);
+  // The Gaussian model's runs are named by kVisemeMnemonics, which the English table maps to their
+  // visemes too.
+  return speech::timedVisemeFrames(u, test::speechAssets().table("en"), model().step);
 }
 
 Figures espeakFigures(const std::string& language, const std::string& voice, Recogniser recogniser) {
@@ -60,28 +65,32 @@ Figures espeakFigures(const std::string& language, const std::string& voice, Rec
 }
 
 const char* nameOf(Recogniser recogniser) {
-  return recogniser == Recogniser::kGaussian ? "Gaussian model" : "PocketSphinx phones";
+  if (recogniser == Recogniser::kGaussian) return "Gaussian model";
+  return recogniser == Recogniser::kPhones ? "PocketSphinx phones" : "English recogniser";
 }
 
-// Floors: the figures measured (Gaussian model: 53-58 % of frames, r 0.69-0.80), less about 0.05
-// (espeak-ng's run-to-run variation of a few samples moves them by less than 0.01); the commonest
-// class alone would agree on about 20 % of frames.
+// Floors: the figures measured less about 0.05 (espeak-ng's run-to-run variation of a few samples
+// moves them by less than 0.01; PocketSphinx's results are the same on every run, sphinx_test.cpp);
+// the commonest class alone would agree on about 20 % of frames. Measured: Gaussian model 53-58 %;
+// PocketSphinx's phones 28 % (en-us+f3) and 15 % (en+m3: whole sentences of this formant voice taken
+// for silence); the English recogniser, which falls back to the Gaussian model there, 30 % and 46 %.
+// PocketSphinx's phones on fr+f2, de+m3 and es+f3 agreed on 16-23 % of frames, so those languages keep
+// the Gaussian model. Jaw-loudness r: the goal, 0.6, everywhere (measured 0.69-0.81).
 TEST(VisemeRecognition, EspeakVoicesNotTrainedOn) {
   struct Case {
     std::string language, voice;
     Recogniser recogniser;
     double floor, jaw_floor;
   };
-  const std::vector<Case> cases = {{"en", "en-us+f3", Recogniser::kGaussian, 0.48, 0.33},
-                                   {"en", "en+m3", Recogniser::kGaussian, 0.48, 0.33},
-                                   {"fr", "fr+f2", Recogniser::kGaussian, 0.48, 0.33},
-                                   {"de", "de+m3", Recogniser::kGaussian, 0.48, 0.33},
-                                   {"es", "es+f3", Recogniser::kGaussian, 0.48, 0.33},
-                                   {"en", "en-us+f3", Recogniser::kPhones, 0.0, 0.0},
-                                   {"en", "en+m3", Recogniser::kPhones, 0.0, 0.0},
-                                   {"fr", "fr+f2", Recogniser::kPhones, 0.0, 0.0},
-                                   {"de", "de+m3", Recogniser::kPhones, 0.0, 0.0},
-                                   {"es", "es+f3", Recogniser::kPhones, 0.0, 0.0}};
+  const std::vector<Case> cases = {{"en", "en-us+f3", Recogniser::kGaussian, 0.48, 0.6},
+                                   {"en", "en+m3", Recogniser::kGaussian, 0.48, 0.6},
+                                   {"fr", "fr+f2", Recogniser::kGaussian, 0.48, 0.6},
+                                   {"de", "de+m3", Recogniser::kGaussian, 0.48, 0.6},
+                                   {"es", "es+f3", Recogniser::kGaussian, 0.48, 0.6},
+                                   {"en", "en-us+f3", Recogniser::kPhones, 0.23, 0.6},
+                                   {"en", "en+m3", Recogniser::kPhones, 0.10, 0.6},
+                                   {"en", "en-us+f3", Recogniser::kEnglish, 0.25, 0.6},
+                                   {"en", "en+m3", Recogniser::kEnglish, 0.40, 0.6}};
   for (const Case& c : cases) {
     const Figures f = espeakFigures(c.language, c.voice, c.recogniser);
     std::cout << "[ figure ] audio-only visemes, " << c.voice << ", " << nameOf(c.recogniser) << ": "
@@ -94,13 +103,16 @@ TEST(VisemeRecognition, EspeakVoicesNotTrainedOn) {
 // The recorded demo against mien's annotation (tests/data/speech/demoEnglish.boundaries.yaml: the
 // frames between two annotated boundaries whose phones share a viseme) and against demoEnglish.txt
 // as it is and after its best constant shift; the file runs ahead of the audio and its offsets vary
-// inside phrases (align_test.cpp), so the floors hold against the annotation.
+// inside phrases (align_test.cpp), so the floors hold against the annotation: measured 40 % (Gaussian
+// model) and 67 % (PocketSphinx's phones, and the English recogniser, which keeps them here) of 254
+// frames, less about 0.06 (a phone boundary 20 ms off moves the figure by about 0.01); jaw-loudness r
+// the goal (measured 0.88-0.91).
 TEST(VisemeRecognition, RecordedDemo) {
   MIEN_REQUIRE_SHARED_DATA(demo, "crystal-ttvs/Demo");
   const auto reference = test::readDemoReference(demo / "demoEnglish.txt");
   const auto annotation = test::readDemoAnnotation();
   const speech::Audio audio = speech::readAudioFile(demo / "demoEnglish.wav");
-  for (const Recogniser recogniser : {Recogniser::kGaussian, Recogniser::kPhones}) {
+  for (const Recogniser recogniser : {Recogniser::kGaussian, Recogniser::kPhones, Recogniser::kEnglish}) {
     const auto recognised = recognisedFrames(recogniser, audio);
     std::size_t known = 0;
     const double annotated = test::knownAgreement(
@@ -121,7 +133,7 @@ TEST(VisemeRecognition, RecordedDemo) {
               << raw * 100 << " % (" << best * 100 << " % shifted by " << best_shift * 1000
               << " ms); jaw-loudness r " << r << "\n";
     EXPECT_GT(known, 200u);
-    EXPECT_GE(annotated, recogniser == Recogniser::kGaussian ? 0.0 : 0.0);
+    EXPECT_GE(annotated, recogniser == Recogniser::kGaussian ? 0.34 : 0.60);
     EXPECT_GE(r, 0.6);
   }
 }

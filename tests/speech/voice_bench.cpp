@@ -1,14 +1,17 @@
 // Any voice: lip-sync of audio that did not come from espeak-ng's events, each figure against a
 // baseline measured in the same run.
-//   BM_AlignText         forced alignment (speech/align.h) of the Crystal TTVS demo and of en-us+f3
-//                        speech at 140 wpm; baseline: the audio's duration (x_realtime). Quality:
-//                        median and 90th percentile boundary error (goal 20 / 50 ms); fails above
-//                        the floors of align_test.cpp.
-//   BM_RecognizeVisemes  audio-only visemes (speech/viseme_recognizer.h) on one thread; baseline: the
-//                        audio's duration (goal >= 50x real time), against the thread's CPU time
-//                        (x_realtime) and the wall clock (x_realtime_wall, lower on a loaded machine).
-//                        Quality: frames agreeing with the true visemes on en-us+f3 (goal 70 %), jaw-loudness
-//                        r of the track.
+//   BM_AlignText         forced alignment (speech/align.h) of en-us+f3 speech at 140 wpm by both methods, on
+//                        the thread's CPU time: x_realtime of each; baseline: the template warp
+//                        (model_speed_vs_warp). Quality: median and 90th percentile boundary errors on that
+//                        speech (the warp's by name, the model's by viseme; fail above the floors of
+//                        align_test.cpp) and on the Crystal TTVS demo against mien's annotation (fails
+//                        above the goal, 20 / 50 ms, for English's method).
+//   BM_RecognizeVisemes  audio-only visemes (speech/viseme_recognizer.h) of en-us+f3 speech on one thread:
+//                        the Gaussian model and the English recogniser (recognizeSpeech: PocketSphinx's
+//                        phones); x_realtime of each against the thread's CPU time (goal >= 50x real time);
+//                        baseline: the Gaussian model (english_speed_vs_gaussian). Quality: frames agreeing
+//                        with the true visemes (floors of recognition_test.cpp), on the demo against the
+//                        annotation, and the jaw-loudness r of the English track (fails below 0.6).
 //   BM_JawLoudness       speech::JawLoudness of espeak-ng speech per language, pooled (r_VOICE) and
 //                        per sentence (r_VOICE_sentence, the mean); fails below 0.6 (the goal);
 //                        baseline: r of the same tracks with the jaw of the visemes alone
@@ -40,49 +43,86 @@ std::optional<std::filesystem::path> demo() {
   return test::sharedData("crystal-ttvs/Demo");
 }
 
+speech::AlignmentOptions withMethod(speech::AlignmentMethod method) {
+  speech::AlignmentOptions options;
+  options.method = method;
+  return options;
+}
+
 void BM_AlignText(benchmark::State& state) {
   std::vector<speech::Utterance> truths;
-  for (const auto& sentence : test::sentences("en"))
-    truths.push_back(test::espeak().synthesize({.text = sentence, .voice = "en-us+f3", .rate = 140}));
   const auto sentences = test::sentences("en");
-  double seconds = 0, audio_seconds = 0;
-  std::vector<double> espeak_errors, demo_errors;
-  for (auto _ : state) {
-    espeak_errors.clear();
-    demo_errors.clear();
-    audio_seconds = 0;
-    const auto start = Clock::now();
-    for (std::size_t i = 0; i < truths.size(); ++i) {
-      const auto aligned =
-          speech::alignText(test::espeak(), {truths[i].sample_rate, truths[i].pcm}, sentences[i], "en-us");
-      const auto e = test::espeakBoundaryErrors(aligned, truths[i]);
-      espeak_errors.insert(espeak_errors.end(), e.begin(), e.end());
-      audio_seconds += truths[i].duration();
-    }
-    if (const auto dir = demo()) {
-      const speech::Audio audio = speech::readAudioFile(*dir / "demoEnglish.wav");
-      const auto aligned = speech::alignText(test::espeak(), audio, test::kDemoEnglishText, "en-us");
-      demo_errors = test::demoBoundaryErrors(aligned, test::readDemoReference(*dir / "demoEnglish.txt"),
-                                             test::speechAssets().table("en"));
-      audio_seconds += aligned.duration();
-    }
-    seconds += std::chrono::duration<double>(Clock::now() - start).count();
+  double audio_seconds = 0;
+  for (const auto& sentence : sentences) {
+    truths.push_back(test::espeak().synthesize({.text = sentence, .voice = "en-us+f3", .rate = 140}));
+    audio_seconds += truths.back().duration();
   }
-  const double espeak_median = test::quantile(espeak_errors, 0.5),
-               espeak_p90 = test::quantile(espeak_errors, 0.9);
-  if (espeak_median > 0.020 || espeak_p90 > 0.050)
-    state.SkipWithError("alignment of en-us+f3 above its floor");
-  state.counters["x_realtime"] = audio_seconds * static_cast<double>(state.iterations()) / seconds;
-  state.counters["espeak_median_ms"] = espeak_median * 1000;
-  state.counters["espeak_p90_ms"] = espeak_p90 * 1000;
-  if (!demo_errors.empty()) {
-    const double median = test::quantile(demo_errors, 0.5), p90 = test::quantile(demo_errors, 0.9);
-    if (median > 0.265 || p90 > 0.430) state.SkipWithError("alignment of the demo above its floor");
-    state.counters["demo_median_ms"] = median * 1000;
-    state.counters["demo_p90_ms"] = p90 * 1000;
+  const auto& table = test::speechAssets().table("en");
+  double warp_cpu = 0, model_cpu = 0;
+  std::vector<double> warp_errors, model_errors;
+  for (auto _ : state) {
+    warp_errors.clear();
+    model_errors.clear();
+    for (const auto method :
+         {speech::AlignmentMethod::kTemplateWarp, speech::AlignmentMethod::kAcousticModel}) {
+      const bool warp = method == speech::AlignmentMethod::kTemplateWarp;
+      const double start = threadCpuSeconds();
+      for (std::size_t i = 0; i < truths.size(); ++i) {
+        const auto aligned = speech::alignText(test::espeak(), {truths[i].sample_rate, truths[i].pcm},
+                                               sentences[i], "en-us", withMethod(method));
+        const auto e = warp ? test::espeakBoundaryErrors(aligned, truths[i])
+                            : test::espeakBoundaryErrorsByViseme(aligned, truths[i], table);
+        (warp ? warp_errors : model_errors)
+            .insert((warp ? warp_errors : model_errors).end(), e.begin(), e.end());
+      }
+      (warp ? warp_cpu : model_cpu) += threadCpuSeconds() - start;
+    }
+  }
+  const double iterations = static_cast<double>(state.iterations());
+  // Baseline: the template warp of the same audio in the same process.
+  state.counters["warp_x_realtime"] = audio_seconds * iterations / warp_cpu;
+  state.counters["model_x_realtime"] = audio_seconds * iterations / model_cpu;
+  state.counters["model_speed_vs_warp"] = warp_cpu / model_cpu;
+  state.counters["espeak_warp_median_ms"] = test::quantile(warp_errors, 0.5) * 1000;
+  state.counters["espeak_warp_p90_ms"] = test::quantile(warp_errors, 0.9) * 1000;
+  state.counters["espeak_model_median_ms"] = test::quantile(model_errors, 0.5) * 1000;
+  state.counters["espeak_model_p90_ms"] = test::quantile(model_errors, 0.9) * 1000;
+  if (test::quantile(warp_errors, 0.5) > 0.020 || test::quantile(warp_errors, 0.9) > 0.050)
+    state.SkipWithError("template warp of en-us+f3 above its floor");
+  if (test::quantile(model_errors, 0.5) > 0.023 || test::quantile(model_errors, 0.9) > 0.068)
+    state.SkipWithError("acoustic model on en-us+f3 above its floor");
+  if (const auto dir = demo()) {
+    const speech::Audio audio = speech::readAudioFile(*dir / "demoEnglish.wav");
+    const auto annotation = test::readDemoAnnotation();
+    const auto model = test::annotatedBoundaryErrors(
+        speech::alignText(test::espeak(), audio, test::kDemoEnglishText, "en-us"), annotation, table);
+    const auto warp = test::annotatedBoundaryErrors(
+        speech::alignText(test::espeak(), audio, test::kDemoEnglishText, "en-us",
+                          withMethod(speech::AlignmentMethod::kTemplateWarp)),
+        annotation, table);
+    state.counters["demo_model_median_ms"] = test::quantile(model, 0.5) * 1000;
+    state.counters["demo_model_p90_ms"] = test::quantile(model, 0.9) * 1000;
+    state.counters["demo_warp_median_ms"] = test::quantile(warp, 0.5) * 1000;
+    state.counters["demo_warp_p90_ms"] = test::quantile(warp, 0.9) * 1000;
+    // The goal, against mien's annotation of the demo (align_test.cpp).
+    if (test::quantile(model, 0.5) > 0.020 || test::quantile(model, 0.9) > 0.050)
+      state.SkipWithError("alignment of the demo above the goal (20 / 50 ms)");
   }
 }
 BENCHMARK(BM_AlignText)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Frames agreeing with `truth`'s visemes, over all utterances.
+double espeakAgreement(const std::vector<speech::Utterance>& truths,
+                       const std::vector<std::vector<int>>& recognised) {
+  std::size_t same = 0, total = 0;
+  for (std::size_t i = 0; i < truths.size(); ++i) {
+    const auto expected = speech::timedVisemeFrames(truths[i], test::speechAssets().table("en"), 0.01);
+    const std::size_t n = std::min(expected.size(), recognised[i].size());
+    for (std::size_t k = 0; k < n; ++k) same += expected[k] == recognised[i][k];
+    total += n;
+  }
+  return static_cast<double>(same) / static_cast<double>(total);
+}
 
 void BM_RecognizeVisemes(benchmark::State& state) {
   const speech::VisemeModel model = speech::loadShippedVisemeModel();
@@ -92,37 +132,57 @@ void BM_RecognizeVisemes(benchmark::State& state) {
     truths.push_back(test::espeak().synthesize({.text = sentence, .voice = "en-us+f3"}));
     audio_seconds += truths.back().duration();
   }
-  double best = 1e9, best_cpu = 1e9;
-  std::vector<std::vector<int>> recognised(truths.size());
+  double gaussian_cpu = 1e9, english_cpu = 1e9, best = 1e9;
+  std::vector<std::vector<int>> gaussian(truths.size()), english(truths.size());
   for (auto _ : state) {
     const auto start = Clock::now();
-    const double cpu_start = threadCpuSeconds();
+    double cpu_start = threadCpuSeconds();
     for (std::size_t i = 0; i < truths.size(); ++i) {
-      recognised[i] = speech::recognizeVisemeFrames(model, {truths[i].sample_rate, truths[i].pcm});
-      benchmark::DoNotOptimize(recognised[i].data());
+      gaussian[i] = speech::recognizeVisemeFrames(model, {truths[i].sample_rate, truths[i].pcm});
+      benchmark::DoNotOptimize(gaussian[i].data());
     }
-    best_cpu = std::min(best_cpu, threadCpuSeconds() - cpu_start);
+    gaussian_cpu = std::min(gaussian_cpu, threadCpuSeconds() - cpu_start);
     best = std::min(best, std::chrono::duration<double>(Clock::now() - start).count());
+    cpu_start = threadCpuSeconds();
+    for (std::size_t i = 0; i < truths.size(); ++i) {
+      english[i] = speech::timedVisemeFrames(
+          speech::recognizeSpeech(model, {truths[i].sample_rate, truths[i].pcm}, "en"),
+          test::speechAssets().table("en"), 0.01);
+      benchmark::DoNotOptimize(english[i].data());
+    }
+    english_cpu = std::min(english_cpu, threadCpuSeconds() - cpu_start);
   }
-  std::size_t same = 0, total = 0;
   speech::JawLoudness jaw;
-  for (std::size_t i = 0; i < truths.size(); ++i) {
-    const auto expected = speech::timedVisemeFrames(truths[i], test::speechAssets().table("en"), model.step);
-    const std::size_t n = std::min(expected.size(), recognised[i].size());
-    for (std::size_t k = 0; k < n; ++k) same += expected[k] == recognised[i][k];
-    total += n;
-    const speech::Audio audio{truths[i].sample_rate, truths[i].pcm};
+  for (const auto& truth : truths) {
+    const speech::Audio audio{truth.sample_rate, truth.pcm};
     jaw.add(
-        speech::animateUtterance(speech::recognizeVisemes(model, audio), test::speechAssets(), {}, 25.0).faps,
-        truths[i].pcm, truths[i].sample_rate);
+        speech::animateUtterance(speech::recognizeSpeech(model, audio, "en"), test::speechAssets(), {}, 25.0)
+            .faps,
+        truth.pcm, truth.sample_rate);
   }
-  const double agreement = static_cast<double>(same) / static_cast<double>(total);
-  if (agreement < 0.48) state.SkipWithError("audio-only visemes below their floor");
-  state.counters["x_realtime"] = audio_seconds / best_cpu;
-  state.counters["x_realtime_wall"] = audio_seconds / best;
-  state.counters["meets_50x"] = audio_seconds / best_cpu >= 50 ? 1 : 0;
-  state.counters["frames_agree_pct"] = agreement * 100;
-  state.counters["jaw_loudness_r"] = jaw.r();
+  const double gaussian_agreement = espeakAgreement(truths, gaussian),
+               english_agreement = espeakAgreement(truths, english);
+  if (gaussian_agreement < 0.48) state.SkipWithError("Gaussian visemes below their floor");
+  if (english_agreement < 0.25) state.SkipWithError("English recogniser below its floor on en-us+f3");
+  if (jaw.r() < 0.6) state.SkipWithError("jaw-loudness r below 0.6");
+  state.counters["gaussian_x_realtime"] = audio_seconds / gaussian_cpu;
+  state.counters["gaussian_x_realtime_wall"] = audio_seconds / best;
+  state.counters["english_x_realtime"] = audio_seconds / english_cpu;
+  // Baseline: the Gaussian model on the same audio in the same process.
+  state.counters["english_speed_vs_gaussian"] = gaussian_cpu / english_cpu;
+  state.counters["english_meets_50x"] = audio_seconds / english_cpu >= 50 ? 1 : 0;
+  state.counters["gaussian_frames_agree_pct"] = gaussian_agreement * 100;
+  state.counters["english_frames_agree_pct"] = english_agreement * 100;
+  state.counters["english_jaw_loudness_r"] = jaw.r();
+  if (const auto dir = demo()) {
+    const speech::Audio audio = speech::readAudioFile(*dir / "demoEnglish.wav");
+    const auto frames = speech::timedVisemeFrames(speech::recognizeSpeech(model, audio, "en"),
+                                                  test::speechAssets().table("en"), 0.01);
+    const double agreement = test::knownAgreement(
+        frames, test::annotatedVisemeFrames(test::readDemoAnnotation(), frames.size(), 0.01));
+    state.counters["demo_english_frames_agree_pct"] = agreement * 100;
+    if (agreement < 0.60) state.SkipWithError("English recogniser below its floor on the demo");
+  }
 }
 BENCHMARK(BM_RecognizeVisemes)->Unit(benchmark::kMillisecond);
 
