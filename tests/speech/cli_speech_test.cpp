@@ -1,6 +1,8 @@
 // `mien speech ...` end to end, with the real executable and real espeak-ng.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <nlohmann/json.hpp>
 
 #include "emotion/model.h"
@@ -76,7 +78,14 @@ TEST(SpeechCli, SayWritesAlignedFapWavAndTimings) {
   ASSERT_EQ(align.code, 0) << align.out;
   EXPECT_EQ(mien::face::readFapFile(aligned).frames.size(), sequence.frames.size());
   const auto aligned_json = nlohmann::json::parse(mien::test::readText(aligned_timings));
-  EXPECT_EQ(aligned_json["phonemes"].size(), json["phonemes"].size());
+  // English is aligned by PocketSphinx, which may time a stop's silent closure as a pause: the
+  // spoken phonemes match one for one.
+  const auto spoken = [](const nlohmann::json& phonemes) {
+    std::size_t n = 0;
+    for (const auto& p : phonemes) n += p["phoneme"].get<std::string>()[0] != '_';
+    return n;
+  };
+  EXPECT_EQ(spoken(aligned_json["phonemes"]), spoken(json["phonemes"]));
   EXPECT_EQ(aligned_json["phonemes"][0]["phoneme"], "b");
   EXPECT_NEAR(aligned_json["phonemes"][0]["start"].get<double>(), json["phonemes"][0]["start"].get<double>(),
               0.02);
@@ -87,6 +96,19 @@ TEST(SpeechCli, SayWritesAlignedFapWavAndTimings) {
   const auto alone = runMien("speech animate --wav " + wav.string() + " --fap " + recognised.string());
   ASSERT_EQ(alone.code, 0) << alone.out;
   EXPECT_EQ(mien::face::readFapFile(recognised).frames.size(), sequence.frames.size());
+}
+
+TEST(SpeechCli, MissingPocketSphinxModelExitsWithTwo) {
+  const auto wav = scratch("hello.wav"), fap = scratch("hello.fap");
+  ASSERT_EQ(runMien("speech say hello --fap " + fap.string() + " --wav " + wav.string()).code, 0);
+  ::setenv("MIEN_POCKETSPHINX_MODEL", "/nonexistent/model", 1);
+  const auto run = runMien("speech animate --wav " + wav.string() + " --fap " + fap.string());
+  ::unsetenv("MIEN_POCKETSPHINX_MODEL");
+  EXPECT_EQ(run.code, 2);
+  EXPECT_EQ(run.out,
+            "mien: speech::findSphinxModel(): PocketSphinx model, expected a folder with en-us/mdef, "
+            "cmudict-en-us.dict and en-us-phone.lm.bin (Debian package pocketsphinx-en-us) but got "
+            "/nonexistent/model\n");
 }
 
 TEST(SpeechCli, BadInputExitsWithTwoAndOneWording) {
@@ -105,9 +127,10 @@ TEST(SpeechCli, BadInputExitsWithTwoAndOneWording) {
       "en-us, en-gb, fr, de, es but got \"en-nonsense\"\n");
   run = runMien("speech say hello --emotion glee=1 --fap " + fap + " --wav " + wav);
   EXPECT_EQ(run.code, 2);
-  EXPECT_EQ(run.out,
-            "mien: agent::speechSay(): --emotion glee=1, expected an expression of model ekman (joy, sadness, "
-            "anger, fear, disgust, surprise) but got \"glee\"\n");
+  EXPECT_EQ(
+      run.out,
+      "mien: agent::speechSay(): --emotion glee=1, expected an expression of model ekman (joy, sadness, "
+      "anger, fear, disgust, surprise) but got \"glee\"\n");
   run = runMien("speech say \"$(printf 'caf\\351')\" --fap " + fap + " --wav " + wav);
   EXPECT_EQ(run.code, 2);
   EXPECT_EQ(
