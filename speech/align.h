@@ -12,7 +12,8 @@
 // espeak-ng's formant voice has them; tests/speech/align_test.cpp measures both methods on the same
 // audio. When no path survives (speech that is not the text), the template warp below is used.
 //
-// French, German, Spanish (and any language espeak-ng speaks): the template warp. Method: dynamic time warping against espeak-ng's own rendering of the same text.
+// French, German, Spanish (and any language espeak-ng speaks): the template warp, dynamic time
+// warping against espeak-ng's own rendering of the same text.
 //   1. espeak-ng phonemises and synthesises `text` (the template); its phoneme events give
 //      exact template times (speech/espeak_engine.h).
 //   2. The template is re-synthesised at the speaking rate of the audio: the rate (words per

@@ -34,9 +34,10 @@ struct DecoderDeleter {
 using Decoder = std::unique_ptr<ps_decoder_t, DecoderDeleter>;
 
 // A decoder over the acoustic model with `options` (name, value pairs) on top of the common ones:
-// no voice-activity cut (frame indices stay those of the audio), no log, an empty
-// dictionary (the phones are added as words).
-Decoder makeDecoder(const SphinxModelFiles& model, std::vector<std::pair<std::string, std::string>> options) {
+// no voice-activity cut (frame indices stay those of the audio), cepstral means per utterance (as
+// the model's feat.params), no log, an empty dictionary (the phones are added as words).
+Decoder makeSphinxDecoder(const SphinxModelFiles& model,
+                          std::vector<std::pair<std::string, std::string>> options) {
   const std::string acoustic = model.acoustic.string();
   std::vector<std::pair<std::string, std::string>> all = {
       {"-hmm", acoustic}, {"-dict", "/dev/null"}, {"-remove_silence", "no"}, {"-cmn", "batch"}};
@@ -51,15 +52,14 @@ Decoder makeDecoder(const SphinxModelFiles& model, std::vector<std::pair<std::st
   cmd_ln_t* config = cmd_ln_parse_r(nullptr, ps_args(), static_cast<int32>(argv.size()),
                                     const_cast<char**>(argv.data()), TRUE);
   if (!config) {
-    throw RuntimeError(errorText("speech::sphinx", "decoder options", "options PocketSphinx accepts",
-                                 "a refusal of its command-line parser"));
+    throw RuntimeError(errorText("speech::makeSphinxDecoder", "decoder options",
+                                 "options PocketSphinx accepts", "a refusal of its command-line parser"));
   }
   Decoder decoder(ps_init(config));
   cmd_ln_free_r(config);
   if (!decoder) {
-    throw RuntimeError(errorText("speech::sphinx", "decoder",
-                                 "PocketSphinx to load its model from " + acoustic,
-                                 "a failure (see its log with -logfn)"));
+    throw RuntimeError(errorText("speech::makeSphinxDecoder", "decoder",
+                                 "PocketSphinx to load its model from " + acoustic, "a failure"));
   }
   return decoder;
 }
@@ -200,11 +200,11 @@ std::vector<SphinxPhone> sphinxAlign(const Audio& audio, const std::vector<Pronu
     const std::lock_guard lock(s.mutex);
     if (!s.aligner) {
       // Wide beams: the grammar allows one sentence, so pruning only risks losing it.
-      s.aligner = makeDecoder(modelOf(s), {{"-fsgusefiller", "no"},
-                                           {"-beam", "1e-80"},
-                                           {"-pbeam", "1e-80"},
-                                           {"-wbeam", "1e-60"},
-                                           {"-bestpath", "no"}});
+      s.aligner = makeSphinxDecoder(modelOf(s), {{"-fsgusefiller", "no"},
+                                                 {"-beam", "1e-80"},
+                                                 {"-pbeam", "1e-80"},
+                                                 {"-wbeam", "1e-60"},
+                                                 {"-bestpath", "no"}});
       addPhoneWords(s.aligner.get());
     }
     if (ps_set_jsgf_string(s.aligner.get(), "align", grammar.c_str()) < 0 ||
@@ -265,11 +265,11 @@ std::vector<SphinxPhone> sphinxRecognizePhones(const Audio& audio) {
     // Gaussian mixtures evaluated every second frame (-ds 2) with the best 2 Gaussians of each
     // codebook (-topn 2): twice as fast as every frame with 4, with the same frame agreement on the
     // recorded demo (tests/speech/recognition_test.cpp); the language weight is the decoder's default.
-    s.recognizer = makeDecoder(model, {{"-allphone", model.phone_lm.string()},
-                                       {"-allphone_ci", "yes"},
-                                       {"-ds", "2"},
-                                       {"-topn", "2"},
-                                       {"-bestpath", "no"}});
+    s.recognizer = makeSphinxDecoder(model, {{"-allphone", model.phone_lm.string()},
+                                             {"-allphone_ci", "yes"},
+                                             {"-ds", "2"},
+                                             {"-topn", "2"},
+                                             {"-bestpath", "no"}});
   }
   std::vector<SphinxPhone> out = decode(s.recognizer.get(), input);
   for (SphinxPhone& p : out) {

@@ -183,6 +183,43 @@ TEST(ForcedAlignment, WordsAndSentenceComeFromTheText) {
   EXPECT_EQ(at, static_cast<std::int64_t>(truth.pcm.size()));
 }
 
+// The annotation's scoring on a case worked by hand (times in seconds at 100 Hz).
+TEST(ForcedAlignment, AnnotationScoringByHand) {
+  test::DemoAnnotation annotation;
+  annotation.phones = {"m", "aa", "ey"};
+  annotation.boundaries = {{1, false, 0.10}, {2, false, 0.20}, {2, true, 0.40}};
+  speech::Utterance aligned;
+  aligned.sample_rate = 100;
+  aligned.pcm.resize(50);
+  aligned.phonemes = {{"_:", 0, 5}, {"m", 5, 7}, {"A:", 12, 9}, {"eI", 21, 17}, {"_:", 38, 12}};
+  const auto errors = test::annotatedBoundaryErrors(aligned, annotation, test::speechAssets().table("en"));
+  ASSERT_EQ(errors.size(), 3u);
+  EXPECT_NEAR(errors[0], 0.02, 1e-9);  // aa: 0.12 against 0.10
+  EXPECT_NEAR(errors[1], 0.01, 1e-9);  // ey: 0.21 against 0.20
+  EXPECT_NEAR(errors[2], 0.02, 1e-9);  // ey's end: 0.38 against 0.40
+  // Unknown before the first boundary and after the last; ey's second half takes its end viseme.
+  EXPECT_EQ(test::annotatedVisemeFrames(annotation, 10, 0.05),
+            (std::vector<int>{-1, -1, 10, 10, 11, 11, 12, 12, -1, -1}));
+  std::size_t known = 0;
+  EXPECT_DOUBLE_EQ(test::knownAgreement({0, 0, 10, 5, 11, 11, 12, 0, 0, 0},
+                                        {-1, -1, 10, 10, 11, 11, 12, 12, -1, -1}, &known),
+                   4.0 / 6.0);
+  EXPECT_EQ(known, 6u);
+}
+
+// The committed annotation is well formed: phone indices in range, times increasing.
+TEST(ForcedAlignment, DemoAnnotationIsWellFormed) {
+  const test::DemoAnnotation annotation = test::readDemoAnnotation();
+  ASSERT_EQ(annotation.phones.size(), 39u);
+  ASSERT_EQ(annotation.boundaries.size(), 32u);
+  for (std::size_t k = 0; k < annotation.boundaries.size(); ++k) {
+    EXPECT_LT(annotation.boundaries[k].phone, annotation.phones.size()) << k;
+    if (k) {
+      EXPECT_GT(annotation.boundaries[k].time, annotation.boundaries[k - 1].time) << k;
+    }
+  }
+}
+
 TEST(ForcedAlignment, SilenceIsRejected) {
   try {
     speech::alignText(test::espeak(), {16000, std::vector<std::int16_t>(16000, 0)}, "hello", "en");
