@@ -11,6 +11,7 @@
 #include "config/schema.h"
 #include "speech/json_input.h"
 #include "speech/speak.h"
+#include "speech/sphinx.h"
 
 namespace mien::speech {
 namespace {
@@ -222,6 +223,46 @@ Utterance recognizeVisemes(const VisemeModel& model, const Audio& audio) {
     k = end;
   }
   return out;
+}
+
+Utterance recognizeEnglishPhonemes(const Audio& audio) {
+  Utterance out;
+  out.sample_rate = audio.sample_rate;
+  out.pcm = audio.pcm;
+  out.language = "en";
+  const auto total = static_cast<std::int64_t>(audio.pcm.size());
+  const auto toSample = [&](double seconds) {
+    return std::clamp<std::int64_t>(std::llround(seconds * audio.sample_rate), 0, total);
+  };
+  for (const SphinxPhone& phone : sphinxRecognizePhones(audio)) {
+    const std::int64_t start = toSample(phone.start), end = toSample(phone.end);
+    const std::string_view mnemonic = espeakOfArpabet(phone.phone);
+    if (end <= start) continue;
+    out.phonemes.push_back(
+        {mnemonic.empty() || mnemonic == "_" ? "_:" : std::string(mnemonic), start, end - start});
+  }
+  return out;
+}
+
+Utterance recognizeSpeech(const VisemeModel& model, const Audio& audio, std::string_view language) {
+  if (language != "en" || audio.pcm.empty()) return recognizeVisemes(model, audio);
+  Utterance phones = recognizeEnglishPhonemes(audio);
+  // Speech frames (the energy rule of decodeVisemeFrames) that the phone recogniser calls silence.
+  const std::vector<float> energy = frameLogEnergy(audio.pcm, audio.sample_rate, model.step);
+  const float loudest = *std::max_element(energy.begin(), energy.end());
+  const double threshold = std::max(loudest - kSilenceRange, kSilenceFloor);
+  std::size_t speech = 0, silent = 0, phone = 0;
+  for (std::size_t k = 0; k < energy.size(); ++k) {
+    const auto at =
+        static_cast<std::int64_t>(std::llround(static_cast<double>(k) * model.step * audio.sample_rate));
+    while (phone + 1 < phones.phonemes.size() &&
+           at >= phones.phonemes[phone].start + phones.phonemes[phone].duration)
+      ++phone;
+    if (energy[k] < threshold || phones.phonemes.empty()) continue;
+    ++speech;
+    silent += phones.phonemes[phone].phoneme[0] == '_';
+  }
+  return silent * 2 > speech ? recognizeVisemes(model, audio) : phones;
 }
 
 }  // namespace mien::speech
