@@ -3,15 +3,43 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
+#include <string_view>
 
 #include "config/error.h"
 #include "speech/loudness.h"
 #include "speech/mfcc.h"
 
 namespace mien::speech {
+namespace {
+
+constexpr double kImpossible = -std::numeric_limits<double>::infinity();
+
+bool isPause(std::string_view mnemonic) {
+  return !mnemonic.empty() && mnemonic.front() == '_';
+}
+
+// Stops, whose closure is silent.
+bool isStop(std::string_view mnemonic) {
+  return mnemonic == "p" || mnemonic == "b" || mnemonic == "t" || mnemonic == "d" || mnemonic == "k" ||
+         mnemonic == "g";
+}
+
+// The log-likelihood of normalised frame `x` under class v's diagonal Gaussian, without its prior.
+double classScore(const VisemeModel& model, std::size_t v, std::span<const float> x) {
+  double sum = 0;
+  for (std::size_t c = 0; c < kMfccWidth; ++c) {
+    const double d = x[c] - model.mean[v][c];
+    sum -= 0.5 * (d * d / model.variance[v][c] + std::log(2 * 3.141592653589793 * model.variance[v][c]));
+  }
+  return sum;
+}
+
+}  // namespace
 
 StreamingLipSync::StreamingLipSync(const VisemeModel& model, const LipSync& lipsync,
-                                   const PhonemeTable& table, int sample_rate, StreamingOptions options)
+                                   const PhonemeTable& table, int sample_rate, StreamingOptions options,
+                                   const Utterance* transcript)
     : model_(model), lipsync_(lipsync), table_(table), sample_rate_(sample_rate), options_(options) {
   if (sample_rate < 8000 || sample_rate > 192000) {
     throw InputError(errorText("speech::StreamingLipSync", "sample rate", "8000 to 192000 Hz",
@@ -39,6 +67,118 @@ StreamingLipSync::StreamingLipSync(const VisemeModel& model, const LipSync& lips
   levels_.resize(window);
   plan_.segments.reserve(2 * window + 2);
   plan_.loudness.reserve(window);
+  if (!transcript) return;
+  // The chain of states (header): silence, the phonemes, silence; a pause is merged with the one before.
+  const auto pause = [&](int phoneme, double amplitude, double dominance) {
+    if (!states_.empty() && states_.back().skippable) return;
+    states_.push_back({.phoneme = phoneme,
+                       .repeats = true,
+                       .skippable = true,
+                       .amplitude = amplitude,
+                       .dominance = dominance});
+  };
+  pause(-1, 1, 1);
+  bool speech = false;
+  for (std::size_t i = 0; i < transcript->phonemes.size(); ++i) {
+    const PhonemeEvent& p = transcript->phonemes[i];
+    const PhonemeRule* rule = table.find(p.phoneme);
+    if (!rule) {
+      throw InputError(errorText("speech::StreamingLipSync", "phoneme of language " + table.language,
+                                 "a mnemonic listed in its phoneme table", quote(p.phoneme)));
+    }
+    const auto index = static_cast<int>(i);
+    if (isPause(p.phoneme)) {
+      pause(index, rule->amplitude, rule->dominance);
+      continue;
+    }
+    speech = true;
+    const bool diphthong = rule->end_viseme >= 0;
+    const double frames = transcript->seconds(p.duration) / model_.step;
+    int n = std::clamp(static_cast<int>(std::lround(kTranscriptMinShare * frames)), 1, kTranscriptMinFrames);
+    if (diphthong) n = std::max(n, 2);
+    for (int j = 0; j < n; ++j) {
+      states_.push_back({.phoneme = index,
+                         .viseme = diphthong && 2 * j >= n ? rule->end_viseme : rule->viseme,
+                         .repeats = j == n - 1 || (diphthong && j == (n - 1) / 2),
+                         .silent_score = isStop(p.phoneme) ? -kClosurePenalty : -kSilentSpeechPenalty,
+                         .amplitude = rule->amplitude,
+                         .dominance = rule->dominance});
+    }
+  }
+  if (!speech) {
+    throw InputError(
+        errorText("speech::StreamingLipSync", "transcript", "phonemes to align the audio to", "none"));
+  }
+  pause(-1, 1, 1);
+  score_.assign(states_.size(), kImpossible);
+  next_score_.assign(states_.size(), kImpossible);
+  steps_.assign(window * states_.size(), 0);
+  phonemes_.reserve(window);
+}
+
+void StreamingLipSync::align(const std::array<double, kMfccWidth>& mean,
+                             const std::array<double, kMfccWidth>& deviation, double silence) {
+  const std::size_t count = states_.size();
+  const std::size_t ring = back_.size();
+  std::array<float, kMfccWidth> x{};
+  std::array<double, kVisemeCount> scores{};
+  for (; aligned_ < energy_.size(); ++aligned_) {
+    const std::size_t k = aligned_;
+    const bool silent = energy_[k] < silence;
+    if (!silent) {
+      for (std::size_t c = 0; c < kMfccWidth; ++c)
+        x[c] = static_cast<float>((raw_[k * kMfccWidth + c] - mean[c]) / deviation[c]);
+      for (std::size_t v = 0; v < kVisemeCount; ++v)
+        scores[v] = model_.frames[v] > 0 ? classScore(model_, v, x) : kImpossible;
+    }
+    std::uint8_t* steps = steps_.data() + (k % ring) * count;
+    double best_score = kImpossible;
+    for (std::size_t s = 0; s < count; ++s) {
+      const AlignState& state = states_[s];
+      double from = kImpossible;
+      std::uint8_t step = 0;
+      if (k == 0) {
+        from = s == 0 || (s == 1 && states_[0].skippable) ? 0.0 : kImpossible;
+      } else {
+        if (state.repeats) from = score_[s];
+        if (s >= 1 && score_[s - 1] > from) {
+          from = score_[s - 1];
+          step = 1;
+        }
+        if (s >= 2 && states_[s - 1].skippable && score_[s - 2] > from) {
+          from = score_[s - 2];
+          step = 2;
+        }
+      }
+      const double emission = silent ? state.silent_score : scores[static_cast<std::size_t>(state.viseme)];
+      next_score_[s] = from + emission;
+      steps[s] = step;
+      best_score = std::max(best_score, next_score_[s]);
+    }
+    // Scores relative to the best: only their differences matter, and they stay small.
+    for (std::size_t s = 0; s < count; ++s) score_[s] = next_score_[s] - best_score;
+  }
+}
+
+void StreamingLipSync::traceAlignment(std::size_t first, std::size_t count) {
+  const std::size_t states = states_.size();
+  const std::size_t ring = back_.size();
+  phonemes_.resize(count);
+  if (count == 0) return;
+  // The best state at the newest frame; at the end, the last phoneme or the silence after it.
+  std::size_t from = 0;
+  if (finished_) {
+    from = states - 1;
+    while (from > 0 && states_[from].skippable) --from;
+  }
+  std::size_t s = from;
+  for (std::size_t t = from; t < states; ++t)
+    if (score_[t] > score_[s]) s = t;
+  for (std::size_t k = first + count; k-- > first;) {
+    phonemes_[k - first] = states_[s].phoneme;
+    classes_[k - first] = states_[s].viseme;
+    s -= steps_[(k % ring) * states + s];
+  }
 }
 
 bool StreamingLipSync::push(std::span<const std::int16_t> samples) {
@@ -90,6 +230,7 @@ void StreamingLipSync::measure(bool all) {
 
 void StreamingLipSync::decode() {
   decoded_upto_ = energy_.size();
+  decoded_finished_ = finished_;
   const std::size_t count = std::min(energy_.size(), back_.size());
   const std::size_t first = energy_.size() - count;
   decoded_first_ = first;
@@ -104,19 +245,45 @@ void StreamingLipSync::decode() {
     mean[c] = sum_[c] / n;
     deviation[c] = std::sqrt(std::max(0.0, square_[c] / n - mean[c] * mean[c])) + 1e-6;
   }
-  for (std::size_t k = 0; k < count; ++k)
+  for (std::size_t k = 0; !transcribed() && k < count; ++k)
     for (std::size_t c = 0; c < kMfccWidth; ++c)
       normalised_[k * kMfccWidth + c] =
           static_cast<float>((raw_[(first + k) * kMfccWidth + c] - mean[c]) / deviation[c]);
   const double silence = std::max(static_cast<double>(loudest_) - kVisemeSilenceRange, kVisemeSilenceFloor);
-  decodeVisemeFrames(model_, std::span<const float>(normalised_).first(count * kMfccWidth),
-                     std::span<const float>(energy_).subspan(first, count), silence,
-                     std::span(back_).first(count), classes_);
-  // Runs of one class: frame k covers [k − ½, k + ½) · step, the last run open at the newest frame.
   const double step = model_.step;
   const auto edge = [&](std::size_t k) { return std::max(0.0, (static_cast<double>(k) - 0.5) * step); };
   if (first == 0) plan_.segments.push_back(lipsync_.segment(-0.3, 0.0, 0, -1, 1, 1));  // rest before
-  for (std::size_t k = 0; k < count;) {
+  if (transcribed()) {
+    align(mean, deviation, silence);
+    traceAlignment(first, count);
+  } else {
+    decodeVisemeFrames(model_, std::span<const float>(normalised_).first(count * kMfccWidth),
+                       std::span<const float>(energy_).subspan(first, count), silence,
+                       std::span(back_).first(count), classes_);
+  }
+  // Runs of one class (and, with a transcript, one phoneme): frame k covers [k − ½, k + ½) · step,
+  // the last run open at the newest frame.
+  for (std::size_t k = 0; transcribed() && k < count;) {
+    std::size_t end = k;
+    while (end < count && classes_[end] == classes_[k] && phonemes_[end] == phonemes_[k]) ++end;
+    const double start = edge(first + k);
+    const double stop = end == count ? (static_cast<double>(first + count) - 0.5) * step : edge(first + end);
+    if (stop > start) {
+      const int phoneme = phonemes_[k];
+      // The state's rule: any state of the phoneme carries it.
+      double amplitude = 1, dominance = 1;
+      for (const AlignState& state : states_) {
+        if (state.phoneme == phoneme) {
+          amplitude = state.amplitude;
+          dominance = state.dominance;
+          break;
+        }
+      }
+      plan_.segments.push_back(lipsync_.segment(start, stop, classes_[k], phoneme, amplitude, dominance));
+    }
+    k = end;
+  }
+  for (std::size_t k = 0; !transcribed() && k < count;) {
     std::size_t end = k;
     while (end < count && classes_[end] == classes_[k]) ++end;
     const double start = edge(first + k);
@@ -153,7 +320,7 @@ void StreamingLipSync::decode() {
 }
 
 bool StreamingLipSync::frame(double t, const ExpressionInput& expression, face::FapFrame& out) {
-  if (decoded_upto_ != energy_.size() || classes_.empty()) decode();
+  if (decoded_upto_ != energy_.size() || decoded_finished_ != finished_ || classes_.empty()) decode();
   // Past the newest frame the plan's last shape holds (LipSync::frame refuses times past its reach).
   const double at = std::clamp(t, 0.0, std::max(0.0, plan_.duration));
   return lipsync_.frame(plan_, at, expression, out);

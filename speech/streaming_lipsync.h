@@ -23,6 +23,27 @@
 // has it), so the mouth trails the audio by `lag`; co-articulation anticipates only what that
 // lookahead holds. Past the newest decoded frame the last class holds and the jaw's loudness share
 // falls to 0.
+//
+// With a transcript (espeak-ng's rendering of the audio's text: its phonemes in order, with their
+// durations) the recogniser's free Viterbi gives way to a forced alignment, advanced as frames come:
+//   * the phonemes form a left-to-right chain of states (an HMM with minimum durations, as in
+//     Rabiner 1989, "A tutorial on hidden Markov models", Proc. IEEE 77(2) §IV.D): phoneme i is
+//     min(max(1, round(kTranscriptMinShare · d_i / step)), kTranscriptMinFrames) states in a row (d_i:
+//     its rendered duration), the last of which may repeat; a diphthong's later half of them show
+//     its end viseme. A pause of the rendering (a mnemonic starting with '_', consecutive ones
+//     merged) is one repeating state that may be skipped, and so are the silences before and after
+//     the phonemes, since another voice pauses where it likes;
+//   * a frame's score in a state is the recogniser's Gaussian of the state's viseme class (without
+//     its prior: the transcript says which class comes next); a silent frame (the silence rule of
+//     the recogniser) scores 0 in a pause, −kClosurePenalty in a stop (p b t d k g: their closure
+//     is silent) and −kSilentSpeechPenalty in any other phoneme;
+//   * each new frame advances the Viterbi scores of every state once, normalised with the mean and
+//     variance of every frame so far when it is taken in; the back pointers of the last `window`
+//     seconds are kept, and each decode traces the best path back from the newest frame (at the
+//     end: from the last phoneme or the silence after it);
+//   * the path's runs of one phoneme (and half of a diphthong) become that phoneme's segments
+//     (LipSync::segment with its rule in `table`), so a /p b m/ of the transcript is a bilabial
+//     segment and its legibility constraint closes the lips.
 #pragma once
 
 #include <array>
@@ -43,13 +64,23 @@ struct StreamingOptions {
 
 inline constexpr double kFeatureReach = 0.05;  // seconds of audio past a frame's centre it needs
 inline constexpr double kFeatureMargin = 0.1;  // seconds before new audio recomputed with it
+// The transcript's alignment (above): minimum durations and the scores of silent frames.
+inline constexpr double kTranscriptMinShare = 0.5;  // of a phoneme's rendered duration
+inline constexpr int kTranscriptMinFrames = 5;      // frames: the longest minimum
+inline constexpr double kClosurePenalty = 1;        // log-likelihood units per silent frame of a stop
+inline constexpr double kSilentSpeechPenalty = 8;   // per silent frame of another phoneme
 
 class StreamingLipSync {
  public:
   // `model`, `lipsync` and `table` outlive this. `sample_rate`: Hz of the pushed mono audio,
   // 8000 to 192000. Allocates for options.max_seconds.
+  // With a `transcript` (espeak-ng's rendering of the audio's text, read at construction only;
+  // `table` is its language's), the audio is aligned to its phonemes; throws InputError
+  // `speech::StreamingLipSync(): transcript, expected phonemes to align the audio to but got none`
+  // for a rendering without a phoneme that is not a pause, and `speech::StreamingLipSync():
+  // phoneme of language en, expected a mnemonic listed in its phoneme table but got "xx"`.
   StreamingLipSync(const VisemeModel& model, const LipSync& lipsync, const PhonemeTable& table,
-                   int sample_rate, StreamingOptions options = {});
+                   int sample_rate, StreamingOptions options = {}, const Utterance* transcript = nullptr);
 
   // Appends mono 16-bit samples and measures the frames they complete. False, and nothing
   // appended, when the stream would pass max_seconds.
@@ -73,10 +104,29 @@ class StreamingLipSync {
   // Viseme classes of the last decode and the frame index of the first (for tests and events).
   std::span<const int> decodedClasses() const { return classes_; }
   std::size_t decodedFirstFrame() const { return decoded_first_; }
+  // With a transcript: the phoneme of each decoded frame (an index into the transcript's phonemes;
+  // −1 in the silences before and after them); empty without one.
+  std::span<const int> decodedPhonemes() const { return phonemes_; }
+  bool transcribed() const { return !states_.empty(); }
+  // Frames measured so far (frame k centred at k · step seconds).
+  std::size_t measuredFrames() const { return energy_.size(); }
+  double step() const { return model_.step; }
 
  private:
   void measure(bool all);  // features of the frames the audio now completes
   void decode();           // Viterbi over the window, then the plan
+  // The transcript's alignment: one state of the chain, and the Viterbi step of each new frame.
+  struct AlignState {
+    int phoneme = -1;  // index into the transcript's phonemes; -1: the silence before or after them
+    int viseme = 0;
+    bool repeats = false;  // may last more than one frame
+    bool skippable = false;
+    double silent_score = 0;              // the score of a silent frame in it
+    double amplitude = 1, dominance = 1;  // its phoneme's rule
+  };
+  void align(const std::array<double, kMfccWidth>& mean, const std::array<double, kMfccWidth>& deviation,
+             double silence);
+  void traceAlignment(std::size_t first, std::size_t count);
 
   const VisemeModel& model_;
   const LipSync& lipsync_;
@@ -92,7 +142,8 @@ class StreamingLipSync {
   float loudest_ = -1e30f;
   float loudest_rms_ = 0;
   bool finished_ = false;
-  std::size_t decoded_upto_ = 0;  // frames measured when the plan was last decoded
+  std::size_t decoded_upto_ = 0;   // frames measured when the plan was last decoded
+  bool decoded_finished_ = false;  // the last decode knew the audio had ended
   // The decode (reused buffers).
   std::vector<float> normalised_;
   std::vector<std::array<std::uint8_t, kVisemeCount>> back_;
@@ -100,6 +151,12 @@ class StreamingLipSync {
   std::size_t decoded_first_ = 0;
   std::vector<float> levels_;
   SpeechPlan plan_;
+  // The transcript's alignment (empty without one).
+  std::vector<AlignState> states_;
+  std::vector<double> score_, next_score_;  // per state: the best path ending there at the newest frame
+  std::vector<std::uint8_t> steps_;  // window × states ring: 0 stayed, 1 came from s − 1, 2 from s − 2
+  std::size_t aligned_ = 0;          // frames the alignment has taken in
+  std::vector<int> phonemes_;
 };
 
 }  // namespace mien::speech

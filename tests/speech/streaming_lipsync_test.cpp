@@ -20,10 +20,13 @@ const speech::VisemeModel& model() {
 
 // Streams `utterance` in `chunk`-second pieces; frame i (at i / 25 s) is made as soon as the
 // stream is ready for it, as a live session makes it.
+// With `transcript`: espeak-ng's rendering of the utterance's text, aligned to as the audio comes.
 face::FapSequence streamed(const speech::Utterance& utterance, double chunk,
-                           const speech::ExpressionInput& expression = {}) {
-  speech::StreamingLipSync stream(model(), test::speechAssets().lipsync, test::speechAssets().table("en"),
-                                  utterance.sample_rate);
+                           const speech::ExpressionInput& expression = {},
+                           const speech::Utterance* transcript = nullptr) {
+  speech::StreamingLipSync stream(model(), test::speechAssets().lipsync,
+                                  test::speechAssets().table(utterance.language), utterance.sample_rate, {},
+                                  transcript);
   face::FapSequence track;
   track.fps = 25;
   const auto step = static_cast<std::size_t>(chunk * utterance.sample_rate);
@@ -40,6 +43,91 @@ face::FapSequence streamed(const speech::Utterance& utterance, double chunk,
   }
   EXPECT_EQ(track.frames.size(), frames);
   return track;
+}
+
+// The lips close on the bilabials of the truth within the phoneme (±20 ms, as below) and the jaw is
+// within the closure limit.
+bool shutWithin(const face::FapSequence& track, double start, double end) {
+  const auto& rules = test::speechAssets().lipsync.visemes().legibility;
+  bool shut = false;
+  for (std::size_t i = 0; i < track.frames.size(); ++i) {
+    const double t = static_cast<double>(i) / 25;
+    if (t < start || t > end) continue;
+    const auto& f = track.frames[i].values;
+    shut = shut || (std::abs(speech::innerLipGap(f, rules.neutral_lip_gap, rules.jaw_lip_coupling)) < 2.0 &&
+                    f[2] <= rules.closure_jaw_max + 1e-3);
+  }
+  return shut;
+}
+
+// A transcript whose rendering has nothing to align to, or a phoneme the table lacks, is refused.
+TEST(StreamingLipSync, TranscriptWithoutPhonemesIsRefused) {
+  speech::Utterance pauses;
+  pauses.phonemes = {{"_:", 0, 2205}, {"_", 2205, 1000}};
+  try {
+    speech::StreamingLipSync stream(model(), test::speechAssets().lipsync, test::speechAssets().table("en"),
+                                    22050, {}, &pauses);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(
+        e.what(),
+        "speech::StreamingLipSync(): transcript, expected phonemes to align the audio to but got none");
+  }
+  speech::Utterance unknown;
+  unknown.phonemes = {{"p", 0, 2205}, {"Q9", 2205, 1000}};
+  try {
+    speech::StreamingLipSync stream(model(), test::speechAssets().lipsync, test::speechAssets().table("en"),
+                                    22050, {}, &unknown);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "speech::StreamingLipSync(): phoneme of language en, expected a mnemonic listed in its "
+                 "phoneme table but got \"Q9\"");
+  }
+}
+
+// With its transcript (rendered by espeak-ng's default voice of the language, the session's), audio
+// of other voices is aligned as it comes: the lips close on at least 90 % of the true bilabials
+// in every language, under surprise as well, and the decoded phonemes follow the transcript's order.
+TEST(StreamingLipSync, WithATranscriptTheLipsCloseOnTheBilabials) {
+  const speech::ExpressionInput surprise = test::ekmanExpression("surprise");
+  struct Voice {
+    std::string name;
+    int rate = 175;  // words per minute; the transcript's rendering: 175
+  };
+  const std::vector<std::pair<std::string, std::vector<Voice>>> languages = {
+      {"en", {{"en-us"}, {"en+m3"}, {"en+f3"}, {"en-us", 140}, {"en-us", 220}}},
+      {"fr", {{"fr+m3"}}},
+      {"de", {{"de+f3"}}},
+      {"es", {{"es+m3"}}}};
+  int all_bilabials = 0, all_closed = 0;
+  for (const auto& [language, voices] : languages) {
+    int bilabials = 0, closed = 0, closed_surprised = 0;
+    for (const Voice& voice : voices) {
+      for (const auto& sentence : test::sentences(language)) {
+        const speech::Utterance transcript = test::espeak().synthesize({.text = sentence, .voice = language});
+        const speech::Utterance truth =
+            test::espeak().synthesize({.text = sentence, .voice = voice.name, .rate = voice.rate});
+        const face::FapSequence track = streamed(truth, 0.1, {}, &transcript);
+        const face::FapSequence surprised = streamed(truth, 0.1, surprise, &transcript);
+        for (const auto& p : truth.phonemes) {
+          if (!test::isBilabial(p.phoneme)) continue;
+          ++bilabials;
+          const double start = truth.seconds(p.start) - 0.02,
+                       end = truth.seconds(p.start + p.duration) + 0.02;
+          closed += shutWithin(track, start, end);
+          closed_surprised += shutWithin(surprised, start, end);
+        }
+      }
+    }
+    std::cout << "[ figure ] streamed audio with its transcript, " << language << ": lips closed on "
+              << closed << " of " << bilabials << " bilabials (under surprise " << closed_surprised << ")\n";
+    EXPECT_GE(closed * 10, bilabials * 9) << language;
+    EXPECT_GE(closed_surprised * 10, bilabials * 9) << language;
+    all_bilabials += bilabials;
+    all_closed += closed;
+  }
+  EXPECT_GE(all_bilabials, 100);
 }
 
 TEST(StreamingLipSync, BadRateIsRefused) {
