@@ -37,10 +37,27 @@ std::string chunkError(std::string_view what, std::string_view expected, std::st
 
 LiveAudioSpeech::LiveAudioSpeech(std::uint32_t utterance, LiveAudioFormat format,
                                  const speech::SpeechAssets& assets, const speech::VisemeModel& model,
-                                 double max_seconds)
+                                 double max_seconds, const speech::Utterance* transcript)
     : utterance_(utterance),
       format_(format),
-      stream_(model, assets.lipsync, assets.table("en"), format.sample_rate, {.max_seconds = max_seconds}) {}
+      stream_(model, assets.lipsync, assets.table(transcript ? transcript->language : "en"),
+              format.sample_rate, {.max_seconds = max_seconds}, transcript) {
+  if (!transcript) return;
+  for (const speech::PhonemeEvent& p : transcript->phonemes) phonemes_.push_back(p.phoneme);
+  // A word's phonemes: those whose middle lies within it.
+  for (const speech::TextSpan& span : transcript->words) {
+    Word word{span.text, -1, -1};
+    for (std::size_t i = 0; i < transcript->phonemes.size(); ++i) {
+      const speech::PhonemeEvent& p = transcript->phonemes[i];
+      const std::int64_t middle = p.start + p.duration / 2;
+      if (middle < span.start || middle >= span.end) continue;
+      if (word.first < 0) word.first = static_cast<int>(i);
+      word.last = static_cast<int>(i);
+    }
+    if (word.first >= 0) words_.push_back(std::move(word));
+  }
+  events_.reserve(words_.size() + phonemes_.size());
+}
 
 std::optional<std::string> LiveAudioSpeech::binaryChunk(std::string_view message) {
   if (message.size() < kLiveAudioHeaderBytes) {
@@ -117,6 +134,7 @@ std::optional<std::string> LiveAudioSpeech::chunk(std::uint32_t utterance, std::
 
 SpeechSample LiveAudioSpeech::sample(double t, double, LayerFrame& mouth) {
   SpeechSample sample;
+  sampled_ = t;
   if (!stream_.frame(t, expression_, frame_)) return sample;
   for (int k = 3; k <= face::kFapCount; ++k) {
     const auto i = static_cast<std::size_t>(k - 1);
@@ -125,6 +143,85 @@ SpeechSample LiveAudioSpeech::sample(double t, double, LayerFrame& mouth) {
   sample.speaking = true;
   sample.loudness = static_cast<float>(stream_.loudness(t));
   return sample;
+}
+
+std::span<const LiveAudioEvent> LiveAudioSpeech::takeEvents(bool all) {
+  events_.clear();
+  const std::span<const int> classes = stream_.decodedClasses();
+  const std::span<const int> phonemes = stream_.decodedPhonemes();
+  const std::size_t first = stream_.decodedFirstFrame();
+  const std::size_t decoded = first + classes.size();
+  const double step = stream_.step();
+  // Frames up to the one the last frame showed (all decoded ones at the end), in the last decode.
+  std::size_t upto =
+      all ? decoded
+          : std::min(decoded, static_cast<std::size_t>(std::max(0.0, std::floor(sampled_ / step))) + 1);
+  for (std::size_t k = std::max(committed_, first); k < upto; ++k) {
+    const std::size_t j = k - first;
+    int key = classes[j];
+    if (stream_.transcribed()) {
+      // Ordinals along the transcript: 0 the silence before it, i + 1 phoneme i, then the silence
+      // after; a later decode never takes a run back.
+      const int phoneme = phonemes[j];
+      key = phoneme >= 0 ? phoneme + 1 : run_key_ > 0 ? static_cast<int>(phonemes_.size()) + 1 : 0;
+      key = std::max(key, run_key_);
+    }
+    if (k == committed_ && committed_ == 0) {
+      run_key_ = key;
+      run_viseme_ = classes[j];
+    } else if (key != run_key_) {
+      closeRun(k);
+      run_key_ = key;
+      run_viseme_ = classes[j];
+      run_start_ = k;
+    }
+  }
+  committed_ = std::max(committed_, upto);
+  if (all && committed_ > run_start_) {
+    closeRun(committed_);
+    run_start_ = committed_;
+    for (; next_word_ < words_.size() && word_start_ >= 0; ++next_word_) {  // a word cut short
+      const double end = std::min(stream_.received(), (static_cast<double>(committed_) - 0.5) * step);
+      events_.push_back({.word = true,
+                         .start = word_start_,
+                         .end = end,
+                         .name = words_[next_word_].text,
+                         .index = next_word_});
+      word_start_ = -1;
+    }
+  }
+  return events_;
+}
+
+void LiveAudioSpeech::closeRun(std::size_t end) {
+  const double step = stream_.step();
+  const double start = std::max(0.0, (static_cast<double>(run_start_) - 0.5) * step);
+  const double stop = std::min(stream_.received(), (static_cast<double>(end) - 0.5) * step);
+  if (stop <= start) return;
+  if (!stream_.transcribed()) {
+    events_.push_back({.start = start,
+                       .end = stop,
+                       .viseme = run_viseme_,
+                       .name = speech::kVisemeMnemonics[static_cast<std::size_t>(run_viseme_)]});
+    return;
+  }
+  const int phoneme = run_key_ - 1;
+  if (phoneme < 0 || phoneme >= static_cast<int>(phonemes_.size())) return;  // the silences around it
+  events_.push_back({.start = start,
+                     .end = stop,
+                     .viseme = run_viseme_,
+                     .name = phonemes_[static_cast<std::size_t>(phoneme)]});
+  for (; next_word_ < words_.size() && words_[next_word_].first <= phoneme; ++next_word_) {
+    const Word& word = words_[next_word_];
+    if (word_start_ < 0) word_start_ = start;
+    if (phoneme < word.last) break;  // the word goes on
+    events_.push_back({.word = true,
+                       .start = word_start_,
+                       .end = phoneme == word.last ? stop : start,
+                       .name = word.text,
+                       .index = next_word_});
+    word_start_ = -1;
+  }
 }
 
 bool decodeBase64(std::string_view text, std::string& out, std::size_t& bad_at) {

@@ -7,6 +7,11 @@
 // (utterance, first sample, rate, length, finite floats) and refused with the protocol's error
 // text, naming the field; channels are averaged and float samples clipped to [-1, 1] and scaled
 // to 16 bits, as speech/audio_file.h does for files.
+//
+// With a transcript, the stream aligns the audio to espeak-ng's rendering of the text (its
+// phonemes and words; speech/streaming_lipsync.h). Events (protocol.md "Live audio"): the decoded
+// runs (the transcript's phonemes, or the recogniser's viseme classes without one) and, with a
+// transcript, its words, each once the audio a frame shows has passed its end.
 #pragma once
 
 #include <cstdint>
@@ -34,11 +39,23 @@ struct LiveAudioFormat {
   std::string name() const { return float32 ? "f32le" : "s16le"; }
 };
 
+// One `viseme` or `word` event of live audio; times in seconds of the audio.
+struct LiveAudioEvent {
+  bool word = false;
+  double start = 0, end = 0;
+  int viseme = 0;         // viseme events: MPEG-4 viseme 0..14
+  std::string_view name;  // the phoneme's mnemonic, or the word's text
+  std::size_t index = 0;  // word events: the word's index in the transcript
+};
+
 class LiveAudioSpeech final : public SpeechPort {
  public:
-  // `assets` and `model` outlive it. Allocates its buffers for `max_seconds` of audio.
+  // `assets` and `model` outlive it. Allocates its buffers for `max_seconds` of audio. With a
+  // `transcript` (espeak-ng's rendering of the audio's text; its language's phoneme table must be
+  // in `assets`), the audio is aligned to it; throws InputError as speech::StreamingLipSync does.
   LiveAudioSpeech(std::uint32_t utterance, LiveAudioFormat format, const speech::SpeechAssets& assets,
-                  const speech::VisemeModel& model, double max_seconds);
+                  const speech::VisemeModel& model, double max_seconds,
+                  const speech::Utterance* transcript = nullptr);
 
   std::uint32_t utterance() const { return utterance_; }
   const LiveAudioFormat& format() const { return format_; }
@@ -61,7 +78,29 @@ class LiveAudioSpeech final : public SpeechPort {
   double duration() const override { return stream_.finished() ? stream_.received() : 1e9; }
   SpeechSample sample(double t, double dt, LayerFrame& mouth) override;
 
+  // The events whose run has ended by the audio time of the last sampled frame (all of them with
+  // `all`: the utterance is over), each once, in order; they stay valid until the next call.
+  std::span<const LiveAudioEvent> takeEvents(bool all);
+  std::size_t words() const { return words_.size(); }
+
  private:
+  struct Word {
+    std::string text;
+    int first = 0, last = 0;  // its phonemes in the transcript
+  };
+  void closeRun(std::size_t end);  // the open run ends at frame `end`: its events
+
+  std::vector<std::string> phonemes_;  // the transcript's mnemonics
+  std::vector<Word> words_;
+  double sampled_ = 0;         // audio time of the last sampled frame
+  std::size_t committed_ = 0;  // frames whose run is known
+  std::size_t run_start_ = 0;
+  int run_key_ = -1;  // the open run's class, or its ordinal in the transcript (0: silence before)
+  int run_viseme_ = 0;
+  std::size_t next_word_ = 0;
+  double word_start_ = -1;
+  std::vector<LiveAudioEvent> events_;
+
   std::uint32_t utterance_;
   LiveAudioFormat format_;
   speech::StreamingLipSync stream_;

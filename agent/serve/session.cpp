@@ -527,7 +527,6 @@ const face::FapFrame& Session::tick() {
   }
   liveBeforeFrame();
   const face::FapFrame& frame = timeline_.step();
-  liveAfterFrame();
   if (format_ == FrameFormat::kCompact) {
     const auto packet = encoder_.encode(frame);
     outbox_.push_back({true, std::string(packet.begin(), packet.end()), true});
@@ -536,6 +535,7 @@ const face::FapFrame& Session::tick() {
   } else {
     queueWeights(frame);
   }
+  liveAfterFrame();
   if (playback_) {
     const speech::Utterance& utterance = playback_->speech->utterance;
     const double rate = utterance.sample_rate;

@@ -28,6 +28,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -136,6 +137,15 @@ class SessionHooks {
   // model (speech/viseme_recognizer.h); nullptr for either when the server has none.
   virtual const speech::SpeechAssets* speechAssets() const { return nullptr; }
   virtual const speech::VisemeModel* visemeModel() const { return nullptr; }
+  // espeak-ng's rendering of a live utterance's transcript (`say_audio` `text`) in `voice`: its
+  // phonemes and words with their durations; nothing when the server has no synthesis. Throws
+  // InputError for a bad voice or text. Runs on the caller's thread.
+  virtual std::optional<speech::Utterance> renderTranscript(const std::string& text,
+                                                            const std::string& voice) {
+    (void)text;
+    (void)voice;
+    return std::nullopt;
+  }
   // The expression `engine` shows now, as speech takes it (articulation styles of speech/).
   virtual speech::ExpressionInput speakingExpression(const emotion::Engine& engine) const {
     return speech::expressionFromFaps(engine.expressionFaps());
@@ -260,8 +270,9 @@ class Session {
   std::unique_ptr<LiveAudioSpeech> live_;  // a say_audio stream; plays once startable
   bool live_playing_ = false;
   double live_start_time_ = 0.0;  // seconds, session clock: the frame that shows sample 0
+  std::string live_text_;         // its transcript; empty: none
   void liveBeforeFrame();         // starts the live stream once it has its lookahead; its expression
-  void liveAfterFrame();          // ends it once played out
+  void liveAfterFrame();          // its viseme and word events; ends it once played out
   void stopLive(std::string_view reason);
   SpeechDone speech_done_;
   std::vector<Outgoing> outbox_;

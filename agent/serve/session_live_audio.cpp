@@ -5,6 +5,8 @@
 
 #include "agent/serve/live_audio.h"
 
+#include <algorithm>
+
 namespace mien::agent::serve {
 
 using detail::bad;
@@ -23,16 +25,59 @@ void Session::LiveAudio::sayAudio(Session& s, const JsonReader& in, Json& reply)
   format.sample_rate = static_cast<int>(in.number("sample_rate"));
   format.channels = static_cast<int>(in.number("channels", 1));
   format.float32 = in.text("format", "s16le") == "f32le";
+  const nlohmann::json* text = in.get("text");
+  const nlohmann::json* voice = in.get("voice");
   const speech::SpeechAssets* assets = s.hooks_ ? s.hooks_->speechAssets() : nullptr;
   const speech::VisemeModel* model = s.hooks_ ? s.hooks_->visemeModel() : nullptr;
   if (!assets || !model) bad("say_audio", "a server with speech (its assets and viseme model)", "none");
+  if (voice && !text) bad("voice", "a voice only with a text (the transcript's language)", in.got(*voice));
+  std::optional<speech::Utterance> transcript;
+  if (text) transcript = renderTranscript(s, *assets, in.text("text"), in.text("voice", s.config_.voice));
   s.stopSpeech("replaced");
   const std::uint32_t number = ++s.last_utterance_;
-  s.live_ = std::make_unique<LiveAudioSpeech>(number, format, *assets, *model, kMaxLiveSeconds);
+  try {
+    s.live_ = std::make_unique<LiveAudioSpeech>(number, format, *assets, *model, kMaxLiveSeconds,
+                                                transcript ? &*transcript : nullptr);
+  } catch (const InputError& error) {
+    throw BadMessage{error.what()};
+  }
   s.live_playing_ = false;
+  s.live_text_ = text ? in.text("text") : std::string();
   reply["utterance"] = number;
   reply["lag"] = wireTime(s.live_->lag());
+  if (transcript) reply["words"] = s.live_->words();
   s.dirty_ = true;
+}
+
+std::optional<speech::Utterance> Session::LiveAudio::renderTranscript(Session& s,
+                                                                      const speech::SpeechAssets& assets,
+                                                                      const std::string& text,
+                                                                      const std::string& voice) {
+  constexpr std::string_view kWords = "the words the audio says (or no text)";
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) bad("text", kWords, quote(text));
+  const std::string language = speech::languageOfVoice(voice);
+  const bool spoken =
+      std::any_of(assets.tables.begin(), assets.tables.end(),
+                  [&](const speech::PhonemeTable& table) { return table.language == language; });
+  if (!spoken) {
+    std::string languages;
+    for (const speech::PhonemeTable& table : assets.tables)
+      languages += (languages.empty() ? "" : ", ") + table.language;
+    bad("voice", "a voice of a language with a phoneme table: " + languages, quote(voice));
+  }
+  std::optional<speech::Utterance> rendering;
+  try {
+    rendering = s.hooks_->renderTranscript(text, voice);
+  } catch (const InputError& error) {
+    throw BadMessage{error.what()};
+  }
+  if (!rendering) bad("text", "a server with speech synthesis (to render the transcript)", "none");
+  const bool phonemes =
+      std::any_of(rendering->phonemes.begin(), rendering->phonemes.end(),
+                  [](const speech::PhonemeEvent& p) { return p.phoneme.rfind('_', 0) != 0; });
+  if (!phonemes) bad("text", kWords, quote(text));
+  rendering->language = language;
+  return rendering;
 }
 
 void Session::LiveAudio::sayAudioChunk(Session& s, const JsonReader& in, Json&) {
@@ -96,18 +141,43 @@ void Session::liveBeforeFrame() {
   live_playing_ = true;
   timeline_.attachSpeech(live_.get());
   live_start_time_ = timeline_.time();
-  queueText(Json{{"type", "speech_start"},
-                 {"utterance", live_->utterance()},
-                 {"live", true},
-                 {"time", wireTime(live_start_time_)},
-                 {"frame", timeline_.frameIndex()},
-                 {"sample_rate", live_->format().sample_rate},
-                 {"lag", wireTime(live_->lag())}}
-                .dump());
+  Json start{{"type", "speech_start"},
+             {"utterance", live_->utterance()},
+             {"live", true},
+             {"time", wireTime(live_start_time_)},
+             {"frame", timeline_.frameIndex()},
+             {"sample_rate", live_->format().sample_rate},
+             {"lag", wireTime(live_->lag())}};
+  if (live_->stream().transcribed()) {
+    start["text"] = live_text_;
+    start["words"] = live_->words();
+  }
+  queueText(start.dump());
 }
 
 void Session::liveAfterFrame() {
-  if (live_ && live_playing_ && !timeline_.speaking()) stopLive("done");
+  if (!live_ || !live_playing_) return;
+  const bool done = !timeline_.speaking();
+  for (const LiveAudioEvent& event : live_->takeEvents(done)) {
+    if (event.word) {
+      queueText(Json{{"type", "word"},
+                     {"utterance", live_->utterance()},
+                     {"index", event.index},
+                     {"text", event.name},
+                     {"time", wireTime(live_start_time_ + event.start)},
+                     {"end", wireTime(live_start_time_ + event.end)}}
+                    .dump());
+    } else {
+      queueText(Json{{"type", "viseme"},
+                     {"utterance", live_->utterance()},
+                     {"time", wireTime(live_start_time_ + event.start)},
+                     {"duration", wireTime(event.end - event.start)},
+                     {"viseme", event.viseme},
+                     {"phoneme", event.name}}
+                    .dump());
+    }
+  }
+  if (done) stopLive("done");
 }
 
 void Session::stopLive(std::string_view reason) {

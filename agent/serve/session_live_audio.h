@@ -21,6 +21,8 @@ inline constexpr JsonField kSayAudio[] = {
      .expected = "an integer in [8000, 192000] (Hz)"},
     {.name = "channels", .type = JsonType::kCount, .min = 1, .max = 2, .expected = "1 or 2"},
     {.name = "format", .type = JsonType::kString, .choices = kLiveSampleFormats},
+    {.name = "text", .type = JsonType::kString},
+    {.name = "voice", .type = JsonType::kString},
 };
 inline constexpr JsonField kSayAudioChunk[] = {
     {.name = "utterance", .type = JsonType::kCount, .required = true},
@@ -34,6 +36,9 @@ struct Session::LiveAudio {
   static void sayAudio(Session& s, const JsonReader& in, detail::Json& reply);
   static void sayAudioChunk(Session& s, const JsonReader& in, detail::Json& reply);
   static void sayAudioEnd(Session& s, const JsonReader& in, detail::Json& reply);
+  // espeak-ng's rendering of `text` in `voice`, checked: words, a language with a phoneme table.
+  static std::optional<speech::Utterance> renderTranscript(Session& s, const speech::SpeechAssets& assets,
+                                                           const std::string& text, const std::string& voice);
 };
 
 }  // namespace mien::agent::serve

@@ -25,8 +25,8 @@
 #include <functional>
 #include <iostream>
 #include <map>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -108,7 +108,8 @@ struct Recorder {
   std::vector<std::string> texts;
   std::vector<std::string> binaries;
   std::vector<std::chrono::steady_clock::time_point> binary_times;  // when each binary came
-  std::vector<std::pair<bool, std::string>> all;  // (binary, payload) in arrival order
+  std::vector<std::chrono::steady_clock::time_point> text_times;    // when each text came
+  std::vector<std::pair<bool, std::string>> all;                    // (binary, payload) in arrival order
   bool opened = false, failed = false, closed = false;
   int http_status = 0;
 
@@ -135,6 +136,7 @@ struct Recorder {
         binary_times.push_back(std::chrono::steady_clock::now());
       } else {
         texts.push_back(message->get_payload());
+        text_times.push_back(std::chrono::steady_clock::now());
       }
     });
     socket.connect(port, query, authorization);
@@ -175,7 +177,8 @@ struct Recorder {
 
 std::uint32_t le32(const std::string& bytes, std::size_t at) {
   std::uint32_t value = 0;
-  for (int b = 3; b >= 0; --b) value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
+  for (int b = 3; b >= 0; --b)
+    value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
   return value;
 }
 
@@ -581,8 +584,9 @@ TEST(Serve, InterruptStopsSpeechAndTheConnectionSurvivesBadMessages) {
 }
 
 TEST(Serve, StdioModeStreamsBase64AudioAndEvents) {
-  const std::string command = "printf '%s\\n' '{\"type\":\"say\",\"text\":\"Hi [nod] there.\"}' '{\"type\":\"dance\"}' | " +
-                              std::string(MIEN_BINARY_DIR) + "/mien serve --stdio";
+  const std::string command =
+      "printf '%s\\n' '{\"type\":\"say\",\"text\":\"Hi [nod] there.\"}' '{\"type\":\"dance\"}' | " +
+      std::string(MIEN_BINARY_DIR) + "/mien serve --stdio";
   const mien::test::CommandResult run = mien::test::runCommand(command);
   EXPECT_EQ(run.code, 0);
   const std::string& out = run.out;
@@ -802,9 +806,10 @@ TEST(Serve, InputWithoutAScriptGetsAnErrorAndTheConnectionSurvives) {
   ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
   client.send(R"({"type":"input","text":"hello"})");
   ASSERT_TRUE(client.waitFor([&] { return !client.textsOfType("error").empty(); }));
-  EXPECT_EQ(client.textsOfType("error")[0]["error"],
-            "agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none "
-            "loaded");
+  EXPECT_EQ(
+      client.textsOfType("error")[0]["error"],
+      "agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none "
+      "loaded");
   const std::size_t before = client.binaryCount();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_GE(client.binaryCount(), before + 4);
@@ -1086,44 +1091,49 @@ void sendBinary(Recorder& client, const std::string& bytes) {
   client.client.send(client.socket.handle, bytes, websocketpp::frame::opcode::binary, ec);
 }
 
-// espeak-ng audio of a sentence full of p, b and m, streamed in real time in 100 ms chunks: frames
-// reflecting it arrive while it streams, and the lips close on the bilabials (espeak-ng's own
-// phoneme times are the truth) about as often as the audio-only recogniser finds them (about
-// half, speech/streaming_lipsync_test.cpp); the open vowels open the jaw wider than the bilabials.
-TEST(Serve, SayAudioLipSyncsStreamedAudioAndClosesTheLipsOnBilabials) {
+// What a client that streams live audio sees (`say_audio`): espeak-ng speech of `sentence` in
+// `voice` streamed in real time in 100 ms chunks over a real socket, JSON frames, `extra` fields
+// in say_audio (a transcript); the mouth against espeak-ng's own phoneme times (the truth).
+struct LiveRun {
+  json ok, start, end, ended;
+  std::vector<json> visemes, words;
+  std::size_t samples = 0, frames_while_streaming = 0;
+  int bilabials = 0, closed = 0;
+  double bilabial_jaw = 0, vowel_jaw = 0;  // mean FAP 3 (MNS) on the bilabials, on the open vowels
+  std::vector<double> lag_ms;  // per chunk: its sending to the arrival of the frame showing its first sample
+};
+
+LiveRun streamLive(const std::string& sentence, const std::string& voice, const std::string& extra) {
+  LiveRun run;
   const std::string dir = "/tmp/mien_serve_live_test_" + std::to_string(getpid());
   std::filesystem::create_directories(dir);
-  const auto said =
-      mien::test::runMien("speech say \"Bob met my mum by the big pub, maybe, Pam.\" --voice en-us --wav " +
-                          dir + "/a.wav --timings " + dir + "/a.json --fap " + dir + "/a.fap");
-  ASSERT_EQ(said.code, 0) << said.out;
+  const auto said = mien::test::runMien("speech say \"" + sentence + "\" --voice " + voice + " --wav " + dir +
+                                        "/a.wav --timings " + dir + "/a.json --fap " + dir + "/a.fap");
+  EXPECT_EQ(said.code, 0) << said.out;
   const Wav16 wav = readWav16(dir + "/a.wav");
-  ASSERT_EQ(wav.rate, 22050u);
-  ASSERT_GT(wav.pcm.size(), 22050u);
+  EXPECT_EQ(wav.rate, 22050u);
+  EXPECT_GT(wav.pcm.size(), 22050u);
   std::ifstream timings_file(dir + "/a.json");
   const json timings = json::parse(timings_file);
   std::filesystem::remove_all(dir);
+  run.samples = wav.pcm.size();
 
   ServeProcess server("");
-  ASSERT_GT(server.port, 0);
+  EXPECT_GT(server.port, 0);
   Recorder client(server.port);
-  ASSERT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
+  EXPECT_TRUE(client.waitFor([&] { return client.texts.size() >= 1; }));
   client.send(R"({"type":"set_format","format":"json"})");
-  client.send(R"({"type":"say_audio","sample_rate":22050,"id":"l"})");
-  ASSERT_TRUE(client.waitFor([&] { return client.textsOfType("ok").size() >= 2; }));
-  const json ok = client.textsOfType("ok")[1];
-  ASSERT_EQ(ok["to"], "say_audio");
-  EXPECT_EQ(ok["id"], "l");
-  const std::uint32_t utterance = ok["utterance"];
-  const double lag = ok["lag"];
-  EXPECT_GT(lag, 0.0);
-  EXPECT_LE(lag, 0.2);
+  client.send(R"({"type":"say_audio","sample_rate":22050,"id":"l")" + extra + "}");
+  EXPECT_TRUE(client.waitFor([&] { return client.textsOfType("ok").size() >= 2; }));
+  run.ok = client.textsOfType("ok").at(1);
+  const std::uint32_t utterance = run.ok.value("utterance", 0u);
 
   const std::size_t step = 2205;  // 100 ms
-  std::size_t frames_while_streaming = 0;
+  std::vector<std::chrono::steady_clock::time_point> sent;
   auto next = std::chrono::steady_clock::now();
   for (std::size_t at = 0; at < wav.pcm.size(); at += step) {
     const std::size_t count = std::min(step, wav.pcm.size() - at);
+    sent.push_back(std::chrono::steady_clock::now());
     sendBinary(client,
                liveAudioChunk(utterance, static_cast<std::uint32_t>(at), 22050, wav.pcm.data() + at, count));
     next += std::chrono::milliseconds(100);
@@ -1132,41 +1142,47 @@ TEST(Serve, SayAudioLipSyncsStreamedAudioAndClosesTheLipsOnBilabials) {
   {
     std::lock_guard<std::recursive_mutex> lock(client.mutex);
     const auto starts = client.textsOfType("speech_start");
-    ASSERT_EQ(starts.size(), 1u) << "speech_start while streaming";
+    EXPECT_EQ(starts.size(), 1u) << "speech_start while streaming";
     for (const json& frame : client.textsOfType("fap"))
-      if (frame["frame"].get<std::int64_t>() >= starts[0]["frame"].get<std::int64_t>())
-        ++frames_while_streaming;
+      if (!starts.empty() && frame["frame"].get<std::int64_t>() >= starts[0]["frame"].get<std::int64_t>())
+        ++run.frames_while_streaming;
   }
-  EXPECT_GE(frames_while_streaming, static_cast<std::size_t>(wav.pcm.size() / 22050.0 * 25 * 0.6));
   client.send(R"({"type":"say_audio_end","utterance":)" + std::to_string(utterance) + "}");
-  ASSERT_TRUE(client.waitFor([&] { return client.hasText("\"speech_end\""); }, 5.0));
-  const json start = client.textsOfType("speech_start").at(0);
-  EXPECT_EQ(start["utterance"], utterance);
-  EXPECT_EQ(start["live"], true);
-  EXPECT_EQ(start["sample_rate"], 22050);
-  const json end = client.textsOfType("speech_end").at(0);
-  EXPECT_EQ(end["reason"], "done");
-  const double duration = static_cast<double>(wav.pcm.size()) / 22050.0;
-  EXPECT_NEAR(end["time"].get<double>(), start["time"].get<double>() + duration, 0.041);
-  const json ended = client.textsOfType("ok").at(2);
-  EXPECT_EQ(ended["to"], "say_audio_end");
-  EXPECT_EQ(ended["samples"], wav.pcm.size());
+  EXPECT_TRUE(client.waitFor([&] { return client.hasText("\"speech_end\""); }, 5.0));
+  std::lock_guard<std::recursive_mutex> lock(client.mutex);
+  run.start = client.textsOfType("speech_start").at(0);
+  run.end = client.textsOfType("speech_end").at(0);
+  run.ended = client.textsOfType("ok").at(2);
+  run.visemes = client.textsOfType("viseme");
+  run.words = client.textsOfType("word");
 
-  // The mouth of each audio time t: frame start.frame + t * 25 (FAPs 3, 4, 5: jaw, inner lips).
+  // The mouth of each audio time t: frame start.frame + t * 25 (FAPs 3, 4, 5: jaw, inner lips), and
+  // when each frame came.
+  const std::int64_t start_frame = run.start["frame"];
   std::map<std::int64_t, std::array<double, 3>> mouth;
-  for (const json& frame : client.textsOfType("fap")) {
+  std::map<std::int64_t, std::chrono::steady_clock::time_point> arrived;
+  for (std::size_t i = 0; i < client.texts.size(); ++i) {
+    const json frame = json::parse(client.texts[i]);
+    if (frame.value("type", "") != "fap") continue;
     std::array<double, 3> m{0, 0, 0};
-    for (std::size_t i = 0; i < frame["faps"].size(); ++i) {
-      const int fap = frame["faps"][i];
-      if (fap >= 3 && fap <= 5) m[static_cast<std::size_t>(fap - 3)] = frame["values"][i];
+    for (std::size_t f = 0; f < frame["faps"].size(); ++f) {
+      const int fap = frame["faps"][f];
+      if (fap >= 3 && fap <= 5) m[static_cast<std::size_t>(fap - 3)] = frame["values"][f];
     }
-    mouth[frame["frame"].get<std::int64_t>() - start["frame"].get<std::int64_t>()] = m;
+    mouth[frame["frame"].get<std::int64_t>() - start_frame] = m;
+    arrived[frame["frame"].get<std::int64_t>()] = client.text_times[i];
   }
-  int bilabials = 0, closed = 0;
-  double bilabial_jaw = 0, vowel_jaw = 0;
+  // The frame that shows sample s: the first at or after start + s / rate.
+  for (std::size_t j = 0; j < sent.size(); ++j) {
+    const auto frame = start_frame + static_cast<std::int64_t>(
+                                         std::ceil(static_cast<double>(j * step) * 25 / 22050.0 - 1e-9));
+    const auto shown = arrived.find(frame);
+    EXPECT_NE(shown, arrived.end()) << "frame " << frame << " is missing";
+    if (shown != arrived.end())
+      run.lag_ms.push_back(std::chrono::duration<double, std::milli>(shown->second - sent[j]).count());
+  }
   int bilabial_frames = 0, vowel_frames = 0;
   for (const json& p : timings["phonemes"]) {
-    const std::string phoneme = p["phoneme"];
     const double from = p["start"].get<double>(), to = p["end"].get<double>();
     const int viseme = p["viseme"];
     bool shut = false;
@@ -1176,26 +1192,126 @@ TEST(Serve, SayAudioLipSyncsStreamedAudioAndClosesTheLipsOnBilabials) {
       const double gap = m[0] - m[1] - m[2];  // neutral gap 0, the lower lip follows the jaw
       if (viseme == 1) {
         shut = shut || (std::abs(gap) < 2.0 && m[0] <= 30.01);
-        bilabial_jaw += m[0];
+        run.bilabial_jaw += m[0];
         ++bilabial_frames;
       } else if (viseme == 10 || viseme == 11 || viseme == 13) {  // aa, E, oh: open vowels
-        vowel_jaw += m[0];
+        run.vowel_jaw += m[0];
         ++vowel_frames;
       }
     }
     if (viseme == 1) {
-      ++bilabials;
-      closed += shut;
+      ++run.bilabials;
+      run.closed += shut;
     }
   }
-  std::cout << "[ figure ] say_audio: lips closed on " << closed << " of " << bilabials
-            << " bilabials; mean jaw " << bilabial_jaw / std::max(1, bilabial_frames) << " on them, "
-            << vowel_jaw / std::max(1, vowel_frames) << " on open vowels (MNS)\n";
-  EXPECT_GE(bilabials, 10);
+  run.bilabial_jaw /= std::max(1, bilabial_frames);
+  run.vowel_jaw /= std::max(1, vowel_frames);
+  return run;
+}
+
+double percentileOf(std::vector<double> values, double share) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  return values[static_cast<std::size_t>(std::ceil(share * static_cast<double>(values.size() - 1)))];
+}
+
+constexpr const char* kBilabialSentence = "Bob met my mum by the big pub, maybe, Pam.";
+
+// espeak-ng audio of a sentence full of p, b and m, streamed in real time in 100 ms chunks with no
+// transcript: frames reflecting it arrive while it streams, and the lips close on the bilabials
+// about as often as the audio-only recogniser finds them (about half,
+// speech/streaming_lipsync_test.cpp); the open vowels open the jaw wider than the bilabials. The
+// events are the recogniser's runs, and there are no words.
+TEST(Serve, SayAudioLipSyncsStreamedAudioAndClosesTheLipsOnBilabials) {
+  const LiveRun run = streamLive(kBilabialSentence, "en-us", "");
+  ASSERT_EQ(run.ok["to"], "say_audio");
+  EXPECT_EQ(run.ok["id"], "l");
+  EXPECT_FALSE(run.ok.contains("words"));
+  const double lag = run.ok["lag"];
+  EXPECT_GT(lag, 0.0);
+  EXPECT_LE(lag, 0.2);
+  EXPECT_GE(run.frames_while_streaming, static_cast<std::size_t>(run.samples / 22050.0 * 25 * 0.6));
+  EXPECT_EQ(run.start["utterance"], run.ok["utterance"]);
+  EXPECT_EQ(run.start["live"], true);
+  EXPECT_EQ(run.start["sample_rate"], 22050);
+  EXPECT_FALSE(run.start.contains("text"));
+  EXPECT_EQ(run.end["reason"], "done");
+  const double duration = static_cast<double>(run.samples) / 22050.0;
+  EXPECT_NEAR(run.end["time"].get<double>(), run.start["time"].get<double>() + duration, 0.041);
+  EXPECT_EQ(run.ended["to"], "say_audio_end");
+  EXPECT_EQ(run.ended["samples"], run.samples);
+
+  std::cout << "[ figure ] say_audio: lips closed on " << run.closed << " of " << run.bilabials
+            << " bilabials; mean jaw " << run.bilabial_jaw << " on them, " << run.vowel_jaw
+            << " on open vowels (MNS); mouth lag p99 " << percentileOf(run.lag_ms, 0.99) << " ms\n";
+  EXPECT_GE(run.bilabials, 10);
   // 30 %: the recogniser finds about half (40 % is the floor over 84 bilabials in
   // streaming_lipsync_test.cpp; one sentence of 14, decoded as the chunks happen to arrive, varies more).
-  EXPECT_GE(closed * 10, bilabials * 3);
-  EXPECT_LT(bilabial_jaw / std::max(1, bilabial_frames), 0.75 * vowel_jaw / std::max(1, vowel_frames));
+  EXPECT_GE(run.closed * 10, run.bilabials * 3);
+  EXPECT_LT(run.bilabial_jaw, 0.75 * run.vowel_jaw);
+  // Viseme events: the recogniser's runs, in order, contiguous, within the utterance, named by
+  // their class's mnemonic; bilabial runs among them.
+  ASSERT_GE(run.visemes.size(), 10u);
+  EXPECT_TRUE(run.words.empty());
+  double at = run.start["time"];
+  int bilabial_runs = 0;
+  for (const json& v : run.visemes) {
+    EXPECT_NEAR(v["time"].get<double>(), at, 1e-3) << v.dump();
+    EXPECT_GT(v["duration"].get<double>(), 0.0) << v.dump();
+    at = v["time"].get<double>() + v["duration"].get<double>();
+    bilabial_runs += v["viseme"] == 1 && v["phoneme"] == "p";
+  }
+  EXPECT_NEAR(at, run.end["time"].get<double>(), 0.011);
+  EXPECT_GE(bilabial_runs, 3);
+}
+
+// The same audio with its transcript (rendered by the server's voice, en): the lips close on at
+// least 90 % of the true bilabials, the mouth trails each chunk by at most 200 ms at p99 over the
+// socket, and the events are the transcript's phonemes and words, in order.
+TEST(Serve, SayAudioWithATranscriptClosesTheLipsOnTheBilabialsAndSendsWords) {
+  const LiveRun run =
+      streamLive(kBilabialSentence, "en-us", std::string(R"(,"text":")") + kBilabialSentence + "\"");
+  ASSERT_EQ(run.ok["to"], "say_audio") << run.ok.dump();
+  EXPECT_EQ(run.ok["words"], 10);
+  EXPECT_EQ(run.start["text"], kBilabialSentence);
+  EXPECT_EQ(run.start["words"], 10);
+  EXPECT_EQ(run.end["reason"], "done");
+  const double lag_p99 = percentileOf(run.lag_ms, 0.99);
+  std::cout << "[ figure ] say_audio with its transcript: lips closed on " << run.closed << " of "
+            << run.bilabials << " bilabials; mean jaw " << run.bilabial_jaw << " on them, " << run.vowel_jaw
+            << " on open vowels (MNS); mouth lag p50 " << percentileOf(run.lag_ms, 0.5) << " ms, p99 "
+            << lag_p99 << " ms over " << run.lag_ms.size() << " chunks\n";
+  EXPECT_GE(run.bilabials, 10);
+  EXPECT_GE(run.closed * 10, run.bilabials * 9);
+  EXPECT_LT(run.bilabial_jaw, 0.75 * run.vowel_jaw);
+  EXPECT_LE(lag_p99, 200.0);
+  // Words: every one, in order, each within the utterance and after the one before.
+  const std::vector<std::string> expected = {"Bob", "met", "my",  "mum",   "by",
+                                             "the", "big", "pub", "maybe", "Pam"};
+  ASSERT_EQ(run.words.size(), expected.size());
+  double last_end = run.start["time"];
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(run.words[i]["index"], i);
+    EXPECT_EQ(run.words[i]["text"], expected[i]);
+    EXPECT_GE(run.words[i]["time"].get<double>(), last_end - 1e-3) << run.words[i].dump();
+    EXPECT_GT(run.words[i]["end"].get<double>(), run.words[i]["time"].get<double>()) << run.words[i].dump();
+    last_end = run.words[i]["end"];
+  }
+  EXPECT_LE(last_end, run.end["time"].get<double>() + 1e-3);
+  // Visemes: the transcript's phonemes in order; its bilabials (p, b, m: 14) as viseme 1.
+  int bilabial_events = 0;
+  double at = run.start["time"];
+  for (const json& v : run.visemes) {
+    EXPECT_GE(v["time"].get<double>(), at - 1e-3) << v.dump();
+    at = v["time"].get<double>() + v["duration"].get<double>();
+    const std::string phoneme = v["phoneme"];
+    if (phoneme == "p" || phoneme == "b" || phoneme == "m") {
+      EXPECT_EQ(v["viseme"], 1) << v.dump();
+      ++bilabial_events;
+    }
+  }
+  EXPECT_GE(bilabial_events * 10, run.bilabials * 9);
+  EXPECT_LE(bilabial_events, run.bilabials);
 }
 
 // Bad live audio gets the documented error, naming the field; the connection and the utterance go on.
@@ -1233,8 +1349,20 @@ TEST(Serve, SayAudioRejectsBadChunksWithExactErrors) {
   EXPECT_EQ(error(reply([&] { client.send(R"({"type":"say_audio","sample_rate":16000,"format":"mp3"})"); })),
             prefix + "format, expected s16le or f32le but got \"mp3\"");
   EXPECT_EQ(
-      error(reply([&] { client.send(R"({"type":"say_audio","sample_rate":16000,"text":"hi"})"); })),
-      prefix + "unknown key text, expected one of: type, id, sample_rate, channels, format but got \"text\"");
+      error(reply([&] { client.send(R"({"type":"say_audio","sample_rate":16000,"tempo":1})"); })),
+      prefix +
+          "unknown key tempo, expected one of: type, id, sample_rate, channels, format, text, voice but got "
+          "\"tempo\"");
+  EXPECT_EQ(error(reply([&] { client.send(R"({"type":"say_audio","sample_rate":16000,"text":" "})"); })),
+            prefix + "text, expected the words the audio says (or no text) but got \" \"");
+  EXPECT_EQ(error(reply([&] { client.send(R"({"type":"say_audio","sample_rate":16000,"text":"..."})"); })),
+            prefix + "text, expected the words the audio says (or no text) but got \"...\"");
+  EXPECT_EQ(
+      error(reply(
+          [&] { client.send(R"({"type":"say_audio","sample_rate":16000,"text":"ciao","voice":"it"})"); })),
+      prefix + "voice, expected a voice of a language with a phoneme table: de, en, es, fr but got \"it\"");
+  EXPECT_EQ(error(reply([&] { client.send(R"({"type":"say_audio","sample_rate":16000,"voice":"fr"})"); })),
+            prefix + "voice, expected a voice only with a text (the transcript's language) but got \"fr\"");
   const json ok = reply([&] { client.send(R"({"type":"say_audio","sample_rate":16000})"); });
   ASSERT_EQ(ok["to"], "say_audio");
   const std::uint32_t u = ok["utterance"];
