@@ -320,7 +320,7 @@ void StreamingLipSync::decode() {
 }
 
 bool StreamingLipSync::frame(double t, const ExpressionInput& expression, face::FapFrame& out) {
-  if (decoded_upto_ != energy_.size() || decoded_finished_ != finished_ || classes_.empty()) decode();
+  refresh();
   // Past the newest frame the plan's last shape holds (LipSync::frame refuses times past its reach).
   const double at = std::clamp(t, 0.0, std::max(0.0, plan_.duration));
   return lipsync_.frame(plan_, at, expression, out);

@@ -99,6 +99,11 @@ class StreamingLipSync {
   // The mouth at audio time `t` seconds (the latest decode of the window ending at the newest
   // frame), as LipSync::frame makes it; false on the bad data LipSync::frame rejects. No allocation.
   bool frame(double t, const ExpressionInput& expression, face::FapFrame& out);
+  // Decodes the newest frames if the last decode lacks them (frame() does so itself): for readers
+  // of the decode (decodedClasses(), decodedPhonemes()) after finish().
+  void refresh() {
+    if (decoded_upto_ != energy_.size() || decoded_finished_ != finished_ || classes_.empty()) decode();
+  }
   // The loudness envelope e(t) of the last decode (0..1; 0 outside it).
   double loudness(double t) const { return plan_.loudnessAt(t); }
   // Viseme classes of the last decode and the frame index of the first (for tests and events).

@@ -147,6 +147,7 @@ SpeechSample LiveAudioSpeech::sample(double t, double, LayerFrame& mouth) {
 
 std::span<const LiveAudioEvent> LiveAudioSpeech::takeEvents(bool all) {
   events_.clear();
+  if (all) stream_.refresh();
   const std::span<const int> classes = stream_.decodedClasses();
   const std::span<const int> phonemes = stream_.decodedPhonemes();
   const std::size_t first = stream_.decodedFirstFrame();

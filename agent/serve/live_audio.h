@@ -80,7 +80,7 @@ class LiveAudioSpeech final : public SpeechPort {
 
   // The events whose run has ended by the audio time of the last sampled frame (all of them with
   // `all`: the utterance is over), each once, in order; they stay valid until the next call.
-  std::span<const LiveAudioEvent> takeEvents(bool all);
+  std::span<const LiveAudioEvent> takeEvents(bool all);  // not const: it may decode the last frames
   std::size_t words() const { return words_.size(); }
 
  private:

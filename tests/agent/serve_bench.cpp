@@ -6,7 +6,8 @@
 //     streamed in real time in 100 ms chunks; the first chunk to the first FAP frame that reflects
 //     it (p50, p99), and the mouth lag: for each chunk, the arrival of the frame that shows its first
 //     sample against the chunk's sending (p50, p99, max). Fails when the p99 mouth lag passes 200 ms;
-//     baseline: the get_state round trip.
+//     baseline: the get_state round trip. /transcript:0 streams the first second of the 20 words
+//     alone, /transcript:1 a short sentence whole with its transcript (the forced alignment path).
 //   * BM_ConcurrentSessions: 500 sessions streaming at 25 fps from one server, held by one client
 //     thread; frames per second per session (min and mean), the server's CPU (cores) and its
 //     memory per session (RSS delta / sessions), the live stream's bytes per frame; baseline: the
@@ -346,11 +347,16 @@ struct LiveProbe {
   }
 };
 
+// Arg 0: the first second of the 20 words, no transcript. Arg 1: a short sentence, all of it, with
+// its transcript (say_audio `text`, rendered by the server at say_audio).
+const char* const kLiveTranscript = "The quick brown fox jumps over the dog.";
+
 void BM_SayAudioToFirstFrame(benchmark::State& state) {
+  const bool transcribed = state.range(0) == 1;
   const std::string wav_path = "/tmp/mien-serve-bench-live-" + std::to_string(getpid()) + ".wav";
-  const std::string say = std::string(MIEN_BINARY_DIR) + "/mien speech say \"" + kTwentyWords +
-                          "\" --voice en-us --wav " + wav_path + " --fap " + wav_path +
-                          ".fap > /dev/null 2>&1";
+  const std::string say = std::string(MIEN_BINARY_DIR) + "/mien speech say \"" +
+                          (transcribed ? kLiveTranscript : kTwentyWords) + "\" --voice en-us --wav " +
+                          wav_path + " --fap " + wav_path + ".fap > /dev/null 2>&1";
   if (std::system(say.c_str()) != 0) return fail(state, "mien speech say failed");
   const mien::test::Wav16 wav = mien::test::readWav16(wav_path);
   std::remove(wav_path.c_str());
@@ -362,8 +368,8 @@ void BM_SayAudioToFirstFrame(benchmark::State& state) {
   if (!probe.wait([&] { return probe.opened; })) return fail(state, "no connection");
   probe.socket.send(R"({"type":"set_format","format":"json"})");
   if (!probe.wait([&] { return probe.replies.size() >= 1; })) return fail(state, "no set_format reply");
-  const std::size_t chunk = 2205;           // 100 ms
-  const std::size_t streamed = 10 * chunk;  // 1 s of each utterance
+  const std::size_t chunk = 2205;                                          // 100 ms
+  const std::size_t streamed = transcribed ? wav.pcm.size() : 10 * chunk;  // 1 s, or all of it
   const int fps = 25;
   std::vector<double> first_frame, lag, round_trip;
   for (auto _ : state) {
@@ -379,7 +385,9 @@ void BM_SayAudioToFirstFrame(benchmark::State& state) {
       probe.start_frame = -1;
       probe.ended = false;
     }
-    probe.socket.send(R"({"type":"say_audio","sample_rate":22050})");
+    probe.socket.send(transcribed ? std::string(R"({"type":"say_audio","sample_rate":22050,"text":")") +
+                                        kLiveTranscript + "\"}"
+                                  : std::string(R"({"type":"say_audio","sample_rate":22050})"));
     if (!probe.wait([&] { return probe.replies.size() > replied; })) return fail(state, "no say_audio reply");
     const json ok = probe.replies.back();
     if (ok.value("to", "") != "say_audio") return fail(state, "say_audio refused: " + ok.dump());
@@ -389,7 +397,7 @@ void BM_SayAudioToFirstFrame(benchmark::State& state) {
     for (std::size_t at = 0; at < streamed; at += chunk) {
       chunk_sent.push_back(Clock::now());
       probe.sendBinary(mien::test::liveAudioChunk(utterance, static_cast<std::uint32_t>(at), 22050,
-                                                  wav.pcm.data() + at, chunk));
+                                                  wav.pcm.data() + at, std::min(chunk, streamed - at)));
       next += std::chrono::milliseconds(100);
       std::this_thread::sleep_until(next);
     }
@@ -420,7 +428,13 @@ void BM_SayAudioToFirstFrame(benchmark::State& state) {
   state.counters["x_get_state"] = percentile(first_frame, 0.5) / std::max(percentile(round_trip, 0.5), 1e-3);
   if (lag_p99 > 200.0) fail(state, "mouth lag p99 above 200 ms");
 }
-BENCHMARK(BM_SayAudioToFirstFrame)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SayAudioToFirstFrame)
+    ->ArgName("transcript")
+    ->Arg(0)
+    ->Arg(1)
+    ->Iterations(20)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // Many connections on one client thread, counting what each receives.
 struct Crowd {
@@ -431,7 +445,8 @@ struct Crowd {
   std::atomic<int> opened{0}, failed{0};
   std::mutex mutex;
 
-  Crowd(int port, int count) : frames(static_cast<std::size_t>(count)), frame_bytes(static_cast<std::size_t>(count)) {
+  Crowd(int port, int count)
+      : frames(static_cast<std::size_t>(count)), frame_bytes(static_cast<std::size_t>(count)) {
     client.clear_access_channels(websocketpp::log::alevel::all);
     client.clear_error_channels(websocketpp::log::elevel::all);
     client.init_asio();
@@ -441,14 +456,15 @@ struct Crowd {
       const auto slot = static_cast<std::size_t>(i);
       connection->set_open_handler([this](websocketpp::connection_hdl) { ++opened; });
       connection->set_fail_handler([this](websocketpp::connection_hdl) { ++failed; });
-      connection->set_message_handler([this, slot](websocketpp::connection_hdl, WsClient::message_ptr message) {
-        if (message->get_opcode() != websocketpp::frame::opcode::binary) return;
-        const std::string& payload = message->get_payload();
-        if (payload.empty() || static_cast<unsigned char>(payload[0]) == 0xFF) return;  // header, audio
-        std::lock_guard<std::mutex> lock(mutex);
-        ++frames[slot];
-        frame_bytes[slot] += payload.size();
-      });
+      connection->set_message_handler(
+          [this, slot](websocketpp::connection_hdl, WsClient::message_ptr message) {
+            if (message->get_opcode() != websocketpp::frame::opcode::binary) return;
+            const std::string& payload = message->get_payload();
+            if (payload.empty() || static_cast<unsigned char>(payload[0]) == 0xFF) return;  // header, audio
+            std::lock_guard<std::mutex> lock(mutex);
+            ++frames[slot];
+            frame_bytes[slot] += payload.size();
+          });
       handles.push_back(connection->get_handle());
       client.connect(connection);
     }
@@ -465,7 +481,8 @@ struct Crowd {
   }
   bool waitOpen(int count, double seconds) {
     const auto end = Clock::now() + std::chrono::duration<double>(seconds);
-    while (Clock::now() < end && opened + failed < count) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    while (Clock::now() < end && opened + failed < count)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     return opened == count;
   }
   std::vector<std::uint64_t> snapshot() {
@@ -753,7 +770,7 @@ void BM_SpeakingSessions(benchmark::State& state) {
 
     std::lock_guard<std::mutex> lock(crowd.mutex);
     double fps_min = 1e9, fps_sum = 0;
-    const ServeProcess::Drops drops = server.stop();       // over the whole run, warm-up included
+    const ServeProcess::Drops drops = server.stop();  // over the whole run, warm-up included
     if (drops.frames < 0) return fail(state, "mien serve did not stop cleanly (no stop line on stderr)");
     std::uint64_t missing = 0, says = 0, starts = 0, unended = 0, errors = 0;
     std::vector<double> lateness;
