@@ -7,7 +7,8 @@
 //     it (p50, p99), and the mouth lag: for each chunk, the arrival of the frame that shows its first
 //     sample against the chunk's sending (p50, p99, max). Fails when the p99 mouth lag passes 200 ms;
 //     baseline: the get_state round trip. /transcript:0 streams the first second of the 20 words
-//     alone, /transcript:1 a short sentence whole with its transcript (the forced alignment path).
+//     alone, /transcript:1 a short sentence whole with its transcript (the forced alignment path);
+//     say_audio_reply_p50_ms: say_audio to its reply (with a transcript, espeak-ng renders it first).
 //   * BM_ConcurrentSessions: 500 sessions streaming at 25 fps from one server, held by one client
 //     thread; frames per second per session (min and mean), the server's CPU (cores) and its
 //     memory per session (RSS delta / sessions), the live stream's bytes per frame; baseline: the
@@ -371,7 +372,7 @@ void BM_SayAudioToFirstFrame(benchmark::State& state) {
   const std::size_t chunk = 2205;                                          // 100 ms
   const std::size_t streamed = transcribed ? wav.pcm.size() : 10 * chunk;  // 1 s, or all of it
   const int fps = 25;
-  std::vector<double> first_frame, lag, round_trip;
+  std::vector<double> first_frame, lag, round_trip, open_reply;
   for (auto _ : state) {
     std::size_t replied = probe.replies.size();
     auto sent = Clock::now();
@@ -388,7 +389,9 @@ void BM_SayAudioToFirstFrame(benchmark::State& state) {
     probe.socket.send(transcribed ? std::string(R"({"type":"say_audio","sample_rate":22050,"text":")") +
                                         kLiveTranscript + "\"}"
                                   : std::string(R"({"type":"say_audio","sample_rate":22050})"));
+    const auto asked = Clock::now();
     if (!probe.wait([&] { return probe.replies.size() > replied; })) return fail(state, "no say_audio reply");
+    open_reply.push_back(ms(asked, Clock::now()));
     const json ok = probe.replies.back();
     if (ok.value("to", "") != "say_audio") return fail(state, "say_audio refused: " + ok.dump());
     const std::uint32_t utterance = ok["utterance"];
@@ -425,6 +428,7 @@ void BM_SayAudioToFirstFrame(benchmark::State& state) {
   state.counters["mouth_lag_p99_ms"] = lag_p99;
   state.counters["mouth_lag_max_ms"] = percentile(lag, 1.0);
   state.counters["get_state_p50_ms"] = percentile(round_trip, 0.5);
+  state.counters["say_audio_reply_p50_ms"] = percentile(open_reply, 0.5);  // with a transcript: its rendering
   state.counters["x_get_state"] = percentile(first_frame, 0.5) / std::max(percentile(round_trip, 0.5), 1e-3);
   if (lag_p99 > 200.0) fail(state, "mouth lag p99 above 200 ms");
 }

@@ -130,6 +130,41 @@ TEST(StreamingLipSync, WithATranscriptTheLipsCloseOnTheBilabials) {
   EXPECT_GE(all_bilabials, 100);
 }
 
+// Without a transcript, on voices the recogniser was not trained on (config/speech/viseme_corpus.txt):
+// the share of true bilabials whose lips close (about half: the recogniser takes most short
+// stops, 17-40 ms in espeak-ng, for their neighbours), and of other phonemes (40 ms or longer,
+// their middle: 10 ms in from each end) whose lips close all the same. Floors: 40 % and at most 10 %.
+TEST(StreamingLipSync, WithoutATranscriptOnHeldOutVoices) {
+  int bilabials = 0, closed = 0, others = 0, others_closed = 0;
+  for (const auto& [language, voice] : std::vector<std::pair<std::string, std::string>>{
+           {"en", "en+m3"}, {"en", "en+f3"}, {"fr", "fr+m3"}, {"de", "de+f3"}, {"es", "es+m3"}}) {
+    int voice_bilabials = 0, voice_closed = 0;
+    for (const auto& sentence : test::sentences(language)) {
+      const speech::Utterance truth = test::espeak().synthesize({.text = sentence, .voice = voice});
+      const face::FapSequence track = streamed(truth, 0.1);
+      for (const auto& p : truth.phonemes) {
+        const double start = truth.seconds(p.start), end = truth.seconds(p.start + p.duration);
+        if (test::isBilabial(p.phoneme)) {
+          ++voice_bilabials;
+          voice_closed += shutWithin(track, start - 0.02, end + 0.02);
+        } else if (p.phoneme[0] != '_' && end - start >= 0.04) {
+          ++others;
+          others_closed += shutWithin(track, start + 0.01, end - 0.01);
+        }
+      }
+    }
+    std::cout << "[ figure ] streamed audio without a transcript, " << voice << ": lips closed on "
+              << voice_closed << " of " << voice_bilabials << " bilabials\n";
+    bilabials += voice_bilabials;
+    closed += voice_closed;
+  }
+  std::cout << "[ figure ] streamed audio without a transcript, held-out voices: lips closed on " << closed
+            << " of " << bilabials << " bilabials, on " << others_closed << " of " << others
+            << " other phonemes\n";
+  EXPECT_GE(closed * 10, bilabials * 4);
+  EXPECT_LE(others_closed * 10, others);
+}
+
 TEST(StreamingLipSync, BadRateIsRefused) {
   try {
     speech::StreamingLipSync stream(model(), test::speechAssets().lipsync, test::speechAssets().table("en"),
