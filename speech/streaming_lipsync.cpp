@@ -67,7 +67,13 @@ StreamingLipSync::StreamingLipSync(const VisemeModel& model, const LipSync& lips
   levels_.resize(window);
   plan_.segments.reserve(2 * window + 2);
   plan_.loudness.reserve(window);
-  if (!transcript) return;
+  if (transcript) setTranscript(*transcript);
+}
+
+void StreamingLipSync::setTranscript(const Utterance& utterance) {
+  assert(decoded_upto_ == 0 && classes_.empty() && states_.empty());
+  const Utterance* transcript = &utterance;
+  const PhonemeTable& table = table_;
   // The chain of states (header): silence, the phonemes, silence; a pause is merged with the one before.
   const auto pause = [&](int phoneme, double amplitude, double dominance) {
     if (!states_.empty() && states_.back().skippable) return;
@@ -83,6 +89,7 @@ StreamingLipSync::StreamingLipSync(const VisemeModel& model, const LipSync& lips
     const PhonemeEvent& p = transcript->phonemes[i];
     const PhonemeRule* rule = table.find(p.phoneme);
     if (!rule) {
+      states_.clear();  // a refused transcript changes nothing
       throw InputError(errorText("speech::StreamingLipSync", "phoneme of language " + table.language,
                                  "a mnemonic listed in its phoneme table", quote(p.phoneme)));
     }
@@ -106,13 +113,16 @@ StreamingLipSync::StreamingLipSync(const VisemeModel& model, const LipSync& lips
     }
   }
   if (!speech) {
+    states_.clear();
     throw InputError(
         errorText("speech::StreamingLipSync", "transcript", "phonemes to align the audio to", "none"));
   }
   pause(-1, 1, 1);
+  const std::size_t window = back_.size();
   score_.assign(states_.size(), kImpossible);
   next_score_.assign(states_.size(), kImpossible);
   steps_.assign(window * states_.size(), 0);
+  path_.resize(window);
   phonemes_.reserve(window);
 }
 
@@ -175,6 +185,7 @@ void StreamingLipSync::traceAlignment(std::size_t first, std::size_t count) {
   for (std::size_t t = from; t < states; ++t)
     if (score_[t] > score_[s]) s = t;
   for (std::size_t k = first + count; k-- > first;) {
+    path_[k - first] = s;
     phonemes_[k - first] = states_[s].phoneme;
     classes_[k - first] = states_[s].viseme;
     s -= steps_[(k % ring) * states + s];
@@ -269,17 +280,9 @@ void StreamingLipSync::decode() {
     const double start = edge(first + k);
     const double stop = end == count ? (static_cast<double>(first + count) - 0.5) * step : edge(first + end);
     if (stop > start) {
-      const int phoneme = phonemes_[k];
-      // The state's rule: any state of the phoneme carries it.
-      double amplitude = 1, dominance = 1;
-      for (const AlignState& state : states_) {
-        if (state.phoneme == phoneme) {
-          amplitude = state.amplitude;
-          dominance = state.dominance;
-          break;
-        }
-      }
-      plan_.segments.push_back(lipsync_.segment(start, stop, classes_[k], phoneme, amplitude, dominance));
+      const AlignState& state = states_[path_[k]];
+      plan_.segments.push_back(
+          lipsync_.segment(start, stop, state.viseme, state.phoneme, state.amplitude, state.dominance));
     }
     k = end;
   }

@@ -81,6 +81,9 @@ class StreamingLipSync {
   // phoneme of language en, expected a mnemonic listed in its phoneme table but got "xx"`.
   StreamingLipSync(const VisemeModel& model, const LipSync& lipsync, const PhonemeTable& table,
                    int sample_rate, StreamingOptions options = {}, const Utterance* transcript = nullptr);
+  // The transcript, as the constructor takes it, given later: before the first frame() (the audio
+  // pushed until then is aligned at that frame). Throws as the constructor does, changing nothing.
+  void setTranscript(const Utterance& transcript);
 
   // Appends mono 16-bit samples and measures the frames they complete. False, and nothing
   // appended, when the stream would pass max_seconds.
@@ -162,6 +165,7 @@ class StreamingLipSync {
   std::vector<std::uint8_t> steps_;  // window × states ring: 0 stayed, 1 came from s − 1, 2 from s − 2
   std::size_t aligned_ = 0;          // frames the alignment has taken in
   std::vector<int> phonemes_;
+  std::vector<std::size_t> path_;  // per decoded frame: its state
 };
 
 }  // namespace mien::speech

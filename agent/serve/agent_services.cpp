@@ -39,8 +39,14 @@ SpeechResult AgentServices::synthesize(const SpeechRequest& request) {
   result.utterance = request.utterance;
   const auto start = std::chrono::steady_clock::now();
   try {
-    result.speech = std::make_shared<const speech::Speech>(
-        speech::speak(espeak_, request.tts, assets_, request.expression, request.fps));
+    if (request.transcript_only) {
+      speech::Speech rendering;
+      rendering.utterance = espeak_.synthesize(request.tts);
+      result.speech = std::make_shared<const speech::Speech>(std::move(rendering));
+    } else {
+      result.speech = std::make_shared<const speech::Speech>(
+          speech::speak(espeak_, request.tts, assets_, request.expression, request.fps));
+    }
   } catch (const std::exception& error) {
     result.error = error.what();
   }

@@ -35,10 +35,6 @@ class AgentServices final : public SessionHooks {
   std::span<const double> personality() const override { return personality_; }
   const speech::SpeechAssets* speechAssets() const override { return &assets_; }
   const speech::VisemeModel* visemeModel() const override { return &visemes_; }
-  std::optional<speech::Utterance> renderTranscript(const std::string& text,
-                                                    const std::string& voice) override {
-    return espeak_.synthesize({.text = text, .voice = voice});
-  }
   speech::ExpressionInput speakingExpression(const emotion::Engine& engine) const override {
     return speakingExpressionOf(engine, assets_.articulation);
   }

@@ -37,12 +37,18 @@ std::string chunkError(std::string_view what, std::string_view expected, std::st
 
 LiveAudioSpeech::LiveAudioSpeech(std::uint32_t utterance, LiveAudioFormat format,
                                  const speech::SpeechAssets& assets, const speech::VisemeModel& model,
-                                 double max_seconds, const speech::Utterance* transcript)
+                                 double max_seconds, std::string_view transcript_language)
     : utterance_(utterance),
       format_(format),
-      stream_(model, assets.lipsync, assets.table(transcript ? transcript->language : "en"),
-              format.sample_rate, {.max_seconds = max_seconds}, transcript) {
-  if (!transcript) return;
+      stream_(model, assets.lipsync, assets.table(transcript_language.empty() ? "en" : transcript_language),
+              format.sample_rate, {.max_seconds = max_seconds}) {
+  awaits_transcript_ = !transcript_language.empty();
+}
+
+void LiveAudioSpeech::setTranscript(const speech::Utterance& rendering) {
+  stream_.setTranscript(rendering);
+  awaits_transcript_ = false;
+  const speech::Utterance* transcript = &rendering;
   for (const speech::PhonemeEvent& p : transcript->phonemes) phonemes_.push_back(p.phoneme);
   // A word's phonemes: those whose middle lies within it.
   for (const speech::TextSpan& span : transcript->words) {

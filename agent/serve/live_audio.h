@@ -50,12 +50,16 @@ struct LiveAudioEvent {
 
 class LiveAudioSpeech final : public SpeechPort {
  public:
-  // `assets` and `model` outlive it. Allocates its buffers for `max_seconds` of audio. With a
-  // `transcript` (espeak-ng's rendering of the audio's text; its language's phoneme table must be
-  // in `assets`), the audio is aligned to it; throws InputError as speech::StreamingLipSync does.
+  // `assets` and `model` outlive it. Allocates its buffers for `max_seconds` of audio. A
+  // `transcript_language` (one with a phoneme table in `assets`) says a transcript in it comes
+  // (setTranscript()); until it has, the utterance does not start.
   LiveAudioSpeech(std::uint32_t utterance, LiveAudioFormat format, const speech::SpeechAssets& assets,
                   const speech::VisemeModel& model, double max_seconds,
-                  const speech::Utterance* transcript = nullptr);
+                  std::string_view transcript_language = {});
+  // espeak-ng's rendering of the audio's text: the audio is aligned to it. Throws InputError as
+  // speech::StreamingLipSync does.
+  void setTranscript(const speech::Utterance& transcript);
+  bool awaitsTranscript() const { return awaits_transcript_; }
 
   std::uint32_t utterance() const { return utterance_; }
   const LiveAudioFormat& format() const { return format_; }
@@ -71,7 +75,7 @@ class LiveAudioSpeech final : public SpeechPort {
   void end() { stream_.finish(); }
   bool ended() const { return stream_.finished(); }
   // The frame whose mouth shows sample 0 may play: the stream has its lookahead (or has ended).
-  bool startable() const { return stream_.ready() >= 0.0 && stream_.samples() > 0; }
+  bool startable() const { return !awaits_transcript_ && stream_.ready() >= 0.0 && stream_.samples() > 0; }
 
   void setExpression(const speech::ExpressionInput& expression) { expression_ = expression; }
   // Until end(): practically endless; then the audio's duration.
@@ -90,6 +94,7 @@ class LiveAudioSpeech final : public SpeechPort {
   };
   void closeRun(std::size_t end);  // the open run ends at frame `end`: its events
 
+  bool awaits_transcript_ = false;
   std::vector<std::string> phonemes_;  // the transcript's mnemonics
   std::vector<Word> words_;
   double sampled_ = 0;         // audio time of the last sampled frame

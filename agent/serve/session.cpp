@@ -400,6 +400,10 @@ std::string Session::state() const {
 // ---- speech playback ----------------------------------------------------------------------------
 
 bool Session::startSpeech(SpeechResult result) {
+  if (live_ && live_->awaitsTranscript() && result.utterance == live_->utterance()) {
+    liveTranscript(std::move(result));
+    return false;
+  }
   if (result.utterance == 0 || result.utterance != pending_utterance_)
     return false;  // interrupted or replaced
   pending_utterance_ = 0;

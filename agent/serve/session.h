@@ -28,7 +28,6 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -95,6 +94,9 @@ struct SpeechRequest {
   speech::TtsRequest tts;
   speech::ExpressionInput expression;  // the expression it starts under, shaped for articulation
   int fps = 25;
+  // A live utterance's transcript (`say_audio` `text`): espeak-ng's rendering alone (the result's
+  // speech->utterance: phonemes, words, audio), not animated.
+  bool transcript_only = false;
 };
 
 // What synthesis gave: the speech (audio, timings, mouth FAPs at the session's rate), or why not.
@@ -137,15 +139,6 @@ class SessionHooks {
   // model (speech/viseme_recognizer.h); nullptr for either when the server has none.
   virtual const speech::SpeechAssets* speechAssets() const { return nullptr; }
   virtual const speech::VisemeModel* visemeModel() const { return nullptr; }
-  // espeak-ng's rendering of a live utterance's transcript (`say_audio` `text`) in `voice`: its
-  // phonemes and words with their durations; nothing when the server has no synthesis. Throws
-  // InputError for a bad voice or text. Runs on the caller's thread.
-  virtual std::optional<speech::Utterance> renderTranscript(const std::string& text,
-                                                            const std::string& voice) {
-    (void)text;
-    (void)voice;
-    return std::nullopt;
-  }
   // The expression `engine` shows now, as speech takes it (articulation styles of speech/).
   virtual speech::ExpressionInput speakingExpression(const emotion::Engine& engine) const {
     return speech::expressionFromFaps(engine.expressionFaps());
@@ -274,6 +267,7 @@ class Session {
   void liveBeforeFrame();         // starts the live stream once it has its lookahead; its expression
   void liveAfterFrame();          // its viseme and word events; ends it once played out
   void stopLive(std::string_view reason);
+  void liveTranscript(SpeechResult result);  // the open stream's transcript rendered (or not)
   SpeechDone speech_done_;
   std::vector<Outgoing> outbox_;
   std::int64_t state_every_ = 0;  // frames between pushed states; 0: none

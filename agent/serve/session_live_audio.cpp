@@ -6,6 +6,7 @@
 #include "agent/serve/live_audio.h"
 
 #include <algorithm>
+#include <cctype>
 
 namespace mien::agent::serve {
 
@@ -31,30 +32,40 @@ void Session::LiveAudio::sayAudio(Session& s, const JsonReader& in, Json& reply)
   const speech::VisemeModel* model = s.hooks_ ? s.hooks_->visemeModel() : nullptr;
   if (!assets || !model) bad("say_audio", "a server with speech (its assets and viseme model)", "none");
   if (voice && !text) bad("voice", "a voice only with a text (the transcript's language)", in.got(*voice));
-  std::optional<speech::Utterance> transcript;
-  if (text) transcript = renderTranscript(s, *assets, in.text("text"), in.text("voice", s.config_.voice));
+  SpeechRequest request;
+  std::string language;
+  if (text) {
+    request.tts.text = in.text("text");
+    request.tts.voice = in.text("voice", s.config_.voice);
+    language = transcriptLanguage(*assets, request.tts.text, request.tts.voice);
+  }
   s.stopSpeech("replaced");
   const std::uint32_t number = ++s.last_utterance_;
-  try {
-    s.live_ = std::make_unique<LiveAudioSpeech>(number, format, *assets, *model, kMaxLiveSeconds,
-                                                transcript ? &*transcript : nullptr);
-  } catch (const InputError& error) {
-    throw BadMessage{error.what()};
-  }
+  s.live_ = std::make_unique<LiveAudioSpeech>(number, format, *assets, *model, kMaxLiveSeconds, language);
   s.live_playing_ = false;
-  s.live_text_ = text ? in.text("text") : std::string();
+  s.live_text_ = request.tts.text;
   reply["utterance"] = number;
   reply["lag"] = wireTime(s.live_->lag());
-  if (transcript) reply["words"] = s.live_->words();
   s.dirty_ = true;
+  if (!text) return;
+  // The rendering comes back through startSpeech(), as a `say`'s synthesis does.
+  request.session = s.id_;
+  request.utterance = number;
+  request.fps = s.config_.fps;
+  request.transcript_only = true;
+  if (!s.hooks_->say(request, s.speech_done_)) {
+    s.live_.reset();
+    bad("text", "a server with speech synthesis (to render the transcript)", "none");
+  }
 }
 
-std::optional<speech::Utterance> Session::LiveAudio::renderTranscript(Session& s,
-                                                                      const speech::SpeechAssets& assets,
-                                                                      const std::string& text,
-                                                                      const std::string& voice) {
-  constexpr std::string_view kWords = "the words the audio says (or no text)";
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos) bad("text", kWords, quote(text));
+std::string Session::LiveAudio::transcriptLanguage(const speech::SpeechAssets& assets,
+                                                   const std::string& text, const std::string& voice) {
+  // A word has a letter or a digit (any byte of a multi-byte UTF-8 character counts as one).
+  const bool words = std::any_of(text.begin(), text.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || static_cast<unsigned char>(c) >= 0x80;
+  });
+  if (!words) bad("text", "the words the audio says (or no text)", quote(text));
   const std::string language = speech::languageOfVoice(voice);
   const bool spoken =
       std::any_of(assets.tables.begin(), assets.tables.end(),
@@ -65,19 +76,23 @@ std::optional<speech::Utterance> Session::LiveAudio::renderTranscript(Session& s
       languages += (languages.empty() ? "" : ", ") + table.language;
     bad("voice", "a voice of a language with a phoneme table: " + languages, quote(voice));
   }
-  std::optional<speech::Utterance> rendering;
-  try {
-    rendering = s.hooks_->renderTranscript(text, voice);
-  } catch (const InputError& error) {
-    throw BadMessage{error.what()};
+  return language;
+}
+
+void Session::liveTranscript(SpeechResult result) {
+  std::string error = result.error;
+  if (result.speech) {
+    try {
+      live_->setTranscript(result.speech->utterance);
+    } catch (const InputError& refused) {
+      error = refused.what();
+    }
   }
-  if (!rendering) bad("text", "a server with speech synthesis (to render the transcript)", "none");
-  const bool phonemes =
-      std::any_of(rendering->phonemes.begin(), rendering->phonemes.end(),
-                  [](const speech::PhonemeEvent& p) { return p.phoneme.rfind('_', 0) != 0; });
-  if (!phonemes) bad("text", kWords, quote(text));
-  rendering->language = language;
-  return rendering;
+  if (error.empty()) return;
+  // As a `say` whose synthesis fails: the utterance ends with its speech_error.
+  queueText(Json{{"type", "speech_error"}, {"utterance", live_->utterance()}, {"error", error}}.dump());
+  live_.reset();
+  live_playing_ = false;
 }
 
 void Session::LiveAudio::sayAudioChunk(Session& s, const JsonReader& in, Json&) {

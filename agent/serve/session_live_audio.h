@@ -36,9 +36,10 @@ struct Session::LiveAudio {
   static void sayAudio(Session& s, const JsonReader& in, detail::Json& reply);
   static void sayAudioChunk(Session& s, const JsonReader& in, detail::Json& reply);
   static void sayAudioEnd(Session& s, const JsonReader& in, detail::Json& reply);
-  // espeak-ng's rendering of `text` in `voice`, checked: words, a language with a phoneme table.
-  static std::optional<speech::Utterance> renderTranscript(Session& s, const speech::SpeechAssets& assets,
-                                                           const std::string& text, const std::string& voice);
+  // The language of a transcript's `voice`, checked with its `text`: words, a language with a
+  // phoneme table.
+  static std::string transcriptLanguage(const speech::SpeechAssets& assets, const std::string& text,
+                                        const std::string& voice);
 };
 
 }  // namespace mien::agent::serve

@@ -1272,7 +1272,7 @@ TEST(Serve, SayAudioWithATranscriptClosesTheLipsOnTheBilabialsAndSendsWords) {
   const LiveRun run =
       streamLive(kBilabialSentence, "en-us", std::string(R"(,"text":")") + kBilabialSentence + "\"");
   ASSERT_EQ(run.ok["to"], "say_audio") << run.ok.dump();
-  EXPECT_EQ(run.ok["words"], 10);
+  EXPECT_FALSE(run.ok.contains("words"));  // the transcript is rendered after the reply
   EXPECT_EQ(run.start["text"], kBilabialSentence);
   EXPECT_EQ(run.start["words"], 10);
   EXPECT_EQ(run.end["reason"], "done");

@@ -2,6 +2,8 @@
 // error replies (a bad message never ends the session).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "agent/live_agent.h"
@@ -112,6 +114,97 @@ TEST(Session, LiveAudioWithoutSpeechIsRefused) {
           "message, expected a JSON text message or an audio chunk of say_audio but got a binary message");
   EXPECT_EQ(json::parse(session.handleBinary(std::string("\xFFMAI", 4) + std::string(12, '\0'))).at("error"),
             prefix + "audio chunk utterance, expected an open say_audio but got none");
+}
+
+// Speech for live audio with a transcript: the shipped assets and viseme model, and a synthesis
+// path that keeps each request until the test delivers its result.
+class TranscriptHooks final : public mien::agent::serve::SessionHooks {
+ public:
+  bool say(const mien::agent::serve::SpeechRequest& request, mien::agent::serve::SpeechDone done) override {
+    requests.push_back(request);
+    dones.push_back(std::move(done));
+    return true;
+  }
+  const mien::speech::SpeechAssets* speechAssets() const override { return &assets; }
+  const mien::speech::VisemeModel* visemeModel() const override { return &model; }
+  mien::speech::SpeechAssets assets = mien::speech::loadShippedSpeechAssets();
+  mien::speech::VisemeModel model = mien::speech::loadShippedVisemeModel();
+  std::vector<mien::agent::serve::SpeechRequest> requests;
+  std::vector<mien::agent::serve::SpeechDone> dones;
+};
+
+std::vector<json> outboxTexts(Session& session, const std::string& type) {
+  std::vector<json> out;
+  for (const auto& message : session.outbox()) {
+    if (message.binary || message.frame) continue;
+    const json parsed = json::parse(message.data);
+    if (parsed.value("type", "") == type) out.push_back(parsed);
+  }
+  return out;
+}
+
+// A transcript is rendered on the synthesis path (SessionHooks::say, transcript_only), off the
+// session's thread in the server; the live utterance takes audio meanwhile and starts once the
+// rendering is there. A rendering that fails ends the utterance with its speech_error.
+TEST(Session, LiveTranscriptIsRenderedBeforeTheUtteranceStarts) {
+  TranscriptHooks hooks;
+  Session session({}, 1, &hooks);
+  const json ok =
+      reply(session, R"({"type":"say_audio","sample_rate":22050,"text":"Bob met my mum.","voice":"en"})");
+  ASSERT_EQ(ok.at("type"), "ok") << ok.dump();
+  const std::uint32_t utterance = ok.at("utterance");
+  ASSERT_EQ(hooks.requests.size(), 1u);
+  EXPECT_TRUE(hooks.requests[0].transcript_only);
+  EXPECT_EQ(hooks.requests[0].tts.text, "Bob met my mum.");
+  EXPECT_EQ(hooks.requests[0].tts.voice, "en");
+  EXPECT_EQ(hooks.requests[0].utterance, utterance);
+  // Half a second of a 200 Hz tone: taken, but no speech_start before the rendering.
+  std::string chunk("\xFFMAI", 4);
+  for (const std::uint32_t value : {utterance, 0u, 22050u})
+    for (int b = 0; b < 4; ++b) chunk.push_back(static_cast<char>((value >> (8 * b)) & 0xFF));
+  for (int i = 0; i < 11025; ++i) {
+    const auto sample = static_cast<std::uint16_t>(static_cast<std::int16_t>(8000 * std::sin(i * 0.057)));
+    chunk.push_back(static_cast<char>(sample & 0xFF));
+    chunk.push_back(static_cast<char>(sample >> 8));
+  }
+  EXPECT_EQ(session.handleBinary(chunk), "");
+  for (int i = 0; i < 5; ++i) session.tick();
+  EXPECT_TRUE(outboxTexts(session, "speech_start").empty());
+  session.outbox().clear();
+  // The rendering, by hand: "Bob met my mum." as espeak-ng's en phonemes, 80 ms each, in 4 words.
+  auto rendering = std::make_shared<mien::speech::Speech>();
+  std::int64_t at = 0;
+  for (const char* phoneme : {"b", "0", "b", "m", "E", "t", "m", "aI", "m", "V", "m", "_:"}) {
+    rendering->utterance.phonemes.push_back({phoneme, at, 1764});
+    at += 1764;
+  }
+  rendering->utterance.words = {{"Bob", 0, 3 * 1764},
+                                {"met", 3 * 1764, 6 * 1764},
+                                {"my", 6 * 1764, 8 * 1764},
+                                {"mum", 8 * 1764, 11 * 1764}};
+  hooks.dones[0]({.session = 1, .utterance = utterance, .speech = rendering});
+  session.tick();
+  const auto starts = outboxTexts(session, "speech_start");
+  ASSERT_EQ(starts.size(), 1u);
+  EXPECT_EQ(starts[0].at("text"), "Bob met my mum.");
+  EXPECT_EQ(starts[0].at("words"), 4);
+  session.outbox().clear();
+
+  const json second = reply(session, R"({"type":"say_audio","sample_rate":22050,"text":"Hi."})");
+  ASSERT_EQ(hooks.requests.size(), 2u);
+  EXPECT_EQ(hooks.requests[1].tts.voice, "en");  // the server's voice
+  EXPECT_EQ(outboxTexts(session, "speech_end").at(0).at("reason"), "replaced");
+  hooks.dones[1]({.session = 1,
+                  .utterance = second.at("utterance"),
+                  .error = "speech::EspeakEngine(): synthesis failed"});
+  const auto errors = outboxTexts(session, "speech_error");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].at("utterance"), second.at("utterance"));
+  EXPECT_EQ(errors[0].at("error"), "speech::EspeakEngine(): synthesis failed");
+  EXPECT_FALSE(session.liveAudioOpen());
+  // A late rendering of the replaced utterance changes nothing.
+  hooks.dones[0]({.session = 1, .utterance = utterance, .speech = rendering});
+  EXPECT_FALSE(session.liveAudioOpen());
 }
 
 // Whatever the text, the reply is one JSON object in the protocol's wording: a quoted value cut
@@ -296,7 +389,8 @@ std::vector<json> ofType(const Drained& drained, std::string_view type) {
 
 std::uint32_t le32(const std::string& bytes, std::size_t at) {
   std::uint32_t value = 0;
-  for (int b = 3; b >= 0; --b) value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
+  for (int b = 3; b >= 0; --b)
+    value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
   return value;
 }
 
@@ -368,7 +462,8 @@ TEST(SessionSpeech, SayPlaysAudioVisemesAndWordsOnTheSessionClock) {
 
 TEST(SessionSpeech, InterruptStopsSpeechAndAudio) {
   Session session({}, 1, &services());
-  (void)reply(session, R"({"type":"say","text":"This sentence is long enough to be cut off in the middle."})");
+  (void)reply(session,
+              R"({"type":"say","text":"This sentence is long enough to be cut off in the middle."})");
   Drained drained;
   for (int i = 0; i < 10; ++i) session.tick();
   drain(session, drained);
@@ -406,7 +501,8 @@ TEST(SessionSpeech, EventsAndSetEmotionDriveTheEngine) {
   for (int i = 0; i < 250; ++i) session.tick();
   EXPECT_LT(json::parse(session.state()).at("emotion").at("joy").get<double>(), 0.5 * joy);
 
-  EXPECT_EQ(reply(session, R"({"type":"set_emotion","emotions":{"anger":0.7},"arousal":0.5})").at("type"), "ok");
+  EXPECT_EQ(reply(session, R"({"type":"set_emotion","emotions":{"anger":0.7},"arousal":0.5})").at("type"),
+            "ok");
   const json set = reply(session, R"({"type":"get_state"})");
   EXPECT_DOUBLE_EQ(set.at("emotion").at("anger").get<double>(), 0.7);
   EXPECT_DOUBLE_EQ(set.at("mood").at("arousal").get<double>(), 0.5);
@@ -418,13 +514,14 @@ TEST(SessionSpeech, EventsAndSetEmotionDriveTheEngine) {
   EXPECT_GT(json::parse(session.state()).at("emotion").at("joy").get<double>(), before + 0.3);
 
   const std::string prefix = "agent::Session::handle(): ";
-  EXPECT_EQ(error(session, R"({"type":"event","name":"x","values":{"happiness":1}})"),
-            prefix +
-                "values.happiness, expected an appraisal variable or an emotion of model occ (desirability, "
-                "desirability_for_other, likelihood, importance, praiseworthiness, appealingness, liking, joy, "
-                "distress, hope, fear, satisfaction, fears_confirmed, relief, disappointment, happy_for, pity, "
-                "gloating, resentment, pride, shame, admiration, reproach, gratification, remorse, gratitude, "
-                "anger, love, hate, liking, disliking) but got \"happiness\"");
+  EXPECT_EQ(
+      error(session, R"({"type":"event","name":"x","values":{"happiness":1}})"),
+      prefix +
+          "values.happiness, expected an appraisal variable or an emotion of model occ (desirability, "
+          "desirability_for_other, likelihood, importance, praiseworthiness, appealingness, liking, joy, "
+          "distress, hope, fear, satisfaction, fears_confirmed, relief, disappointment, happy_for, pity, "
+          "gloating, resentment, pride, shame, admiration, reproach, gratification, remorse, gratitude, "
+          "anger, love, hate, liking, disliking) but got \"happiness\"");
   EXPECT_EQ(error(session, R"({"type":"event","name":"x","values":{"likelihood":1.5}})"),
             prefix + "values.likelihood, expected a number in [0, 1] but got 1.5");
   EXPECT_EQ(error(session, R"({"type":"event","name":"x","prospect":"pending","values":{"desirability":1}})"),
@@ -432,17 +529,20 @@ TEST(SessionSpeech, EventsAndSetEmotionDriveTheEngine) {
   EXPECT_EQ(error(session, R"({"type":"event","name":"x","prospect":"maybe"})"),
             prefix + "prospect, expected none, pending, confirmed or disconfirmed but got \"maybe\"");
   EXPECT_EQ(error(session, R"({"type":"set_emotion","emotions":{"glee":1}})"),
-            prefix + "emotions.glee, expected one of joy, distress, hope, fear, satisfaction, fears_confirmed, "
-                     "relief, disappointment, happy_for, pity, gloating, resentment, pride, shame, admiration, "
-                     "reproach, gratification, remorse, gratitude, anger, love, hate, liking, disliking but got "
-                     "\"glee\"");
+            prefix +
+                "emotions.glee, expected one of joy, distress, hope, fear, satisfaction, fears_confirmed, "
+                "relief, disappointment, happy_for, pity, gloating, resentment, pride, shame, admiration, "
+                "reproach, gratification, remorse, gratitude, anger, love, hate, liking, disliking but got "
+                "\"glee\"");
   EXPECT_EQ(error(session, R"({"type":"set_emotion","emotions":{"joy":2}})"),
             prefix + "emotions.joy, expected a number in [0, 1] but got 2");
-  EXPECT_EQ(error(session, R"({"type":"say","text":"[glee 0.5] hi"})"),
-            prefix + "text, expected emotion marks of model occ (joy, distress, hope, fear, satisfaction, "
-                     "fears_confirmed, relief, disappointment, happy_for, pity, gloating, resentment, pride, shame, "
-                     "admiration, reproach, gratification, remorse, gratitude, anger, love, hate, liking, "
-                     "disliking) but got \"glee\"");
+  EXPECT_EQ(
+      error(session, R"({"type":"say","text":"[glee 0.5] hi"})"),
+      prefix +
+          "text, expected emotion marks of model occ (joy, distress, hope, fear, satisfaction, "
+          "fears_confirmed, relief, disappointment, happy_for, pity, gloating, resentment, pride, shame, "
+          "admiration, reproach, gratification, remorse, gratitude, anger, love, hate, liking, "
+          "disliking) but got \"glee\"");
 }
 
 TEST(SessionSpeech, EmotionMarksFireWhenTheirWordIsSpoken) {
@@ -509,13 +609,16 @@ TEST(SessionSpeech, ABadVoiceIsASpeechError) {
   Drained drained;
   drain(session, drained);
   ASSERT_EQ(drained.texts.size(), 1u);
-  EXPECT_EQ(drained.texts[0].dump(),
-            R"({"error":"speech::SpeechAssets::table(): language, expected one with a phoneme table: de, en, es, fr but got \"no such voice\"","type":"speech_error","utterance":1})");
+  EXPECT_EQ(
+      drained.texts[0].dump(),
+      R"({"error":"speech::SpeechAssets::table(): language, expected one with a phoneme table: de, en, es, fr but got \"no such voice\"","type":"speech_error","utterance":1})");
 }
 
 TEST(SessionPersistence, SnapshotRestoresEmotionClockAndSettings) {
   Session session({}, 9, &services());
-  (void)reply(session, R"({"type":"event","name":"exam","goal":"exam","prospect":"pending","values":{"desirability":0.8,"likelihood":0.5}})");
+  (void)reply(
+      session,
+      R"({"type":"event","name":"exam","goal":"exam","prospect":"pending","values":{"desirability":0.8,"likelihood":0.5}})");
   (void)reply(session, R"({"type":"set_liveliness","overall":0.3,"gaze":0.9})");
   (void)reply(session, R"({"type":"set_format","format":"json","audio":"off"})");
   for (int i = 0; i < 30; ++i) session.tick();
@@ -552,7 +655,9 @@ TEST(SessionPersistence, SnapshotRestoresEmotionClockAndSettings) {
     other.restore("{\"mien_session\":1", "s.json");
     FAIL();
   } catch (const mien::InputError& e) {
-    EXPECT_STREQ(e.what(), "agent::Session::restore(): s.json: snapshot, expected a JSON object but got something else");
+    EXPECT_STREQ(
+        e.what(),
+        "agent::Session::restore(): s.json: snapshot, expected a JSON object but got something else");
   }
 }
 
@@ -598,8 +703,9 @@ TEST(SessionScript, InputDrivesTheRunnerAndStateReportsIt) {
 
 TEST(SessionScript, InputWithoutAScriptIsAnErrorAndTheSessionGoesOn) {
   Session session({}, 1);
-  EXPECT_EQ(session.handle(R"({"type":"input","text":"hello","id":"x"})"),
-            R"({"type":"error","error":"agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none loaded","id":"x"})");
+  EXPECT_EQ(
+      session.handle(R"({"type":"input","text":"hello","id":"x"})"),
+      R"({"type":"error","error":"agent::Session::handle(): input, expected a dialogue script (mien serve --script FILE) but got none loaded","id":"x"})");
   EXPECT_FALSE(json::parse(session.state()).contains("script"));
   EXPECT_EQ(reply(session, R"({"type":"get_state"})").at("type"), "state");
 }
@@ -650,18 +756,20 @@ TEST(SessionScript, SnapshotKeepsTheScriptPosition) {
     other.restore(bad.dump(), "state/session-4.json");
     FAIL();
   } catch (const mien::InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "agent::ScriptRunner::restore(): state/session-4.json: script.scene, expected one of the scenes of "
-                 "desk.yaml: desk, office but got \"attic\"");
+    EXPECT_STREQ(
+        e.what(),
+        "agent::ScriptRunner::restore(): state/session-4.json: script.scene, expected one of the scenes of "
+        "desk.yaml: desk, office but got \"attic\"");
   }
   bad["script"] = {{"scene", "desk"}, {"variables", {{"visits", 2}}}};
   try {
     other.restore(bad.dump(), "state/session-4.json");
     FAIL();
   } catch (const mien::InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "agent::Session::restore(): state/session-4.json: script.variables.visits, expected a text value "
-                 "but got 2");
+    EXPECT_STREQ(
+        e.what(),
+        "agent::Session::restore(): state/session-4.json: script.variables.visits, expected a text value "
+        "but got 2");
   }
 }
 
@@ -679,17 +787,20 @@ TEST(SessionScript, ScriptsAreCheckedAgainstTheEmotionModelAtLoad) {
     return "";
   };
   const std::string emotions =
-      "joy, distress, hope, fear, satisfaction, fears_confirmed, relief, disappointment, happy_for, pity, gloating, "
-      "resentment, pride, shame, admiration, reproach, gratification, remorse, gratitude, anger, love, hate, liking, "
+      "joy, distress, hope, fear, satisfaction, fears_confirmed, relief, disappointment, happy_for, pity, "
+      "gloating, "
+      "resentment, pride, shame, admiration, reproach, gratification, remorse, gratitude, anger, love, hate, "
+      "liking, "
       "disliking";
   EXPECT_EQ(error("start: a\nscenes:\n  a:\n    on_enter:\n      - say: \"Hi [glee 0.5]\"\n"),
             "m.yaml:5:9: agent::checkScriptForModel(): say: mark [glee], expected an emotion of model occ (" +
                 emotions + ") but got \"glee\"");
   EXPECT_EQ(error("start: a\nscenes:\n  a:\n    on_enter:\n      - expression: {name: smug}\n"),
-            "m.yaml:5:9: agent::checkScriptForModel(): expression, expected an emotion of model occ (" + emotions +
-                ") but got \"smug\"");
-  EXPECT_EQ(error("start: a\nscenes:\n  a:\n    on_enter:\n      - event: {name: x, values: {likelihood: 2}}\n"),
-            "m.yaml:5:9: agent::checkScriptForModel(): values.likelihood, expected a number in [0, 1] but got 2");
+            "m.yaml:5:9: agent::checkScriptForModel(): expression, expected an emotion of model occ (" +
+                emotions + ") but got \"smug\"");
+  EXPECT_EQ(
+      error("start: a\nscenes:\n  a:\n    on_enter:\n      - event: {name: x, values: {likelihood: 2}}\n"),
+      "m.yaml:5:9: agent::checkScriptForModel(): values.likelihood, expected a number in [0, 1] but got 2");
 }
 
 TEST(Session, ConfigLoadsStrictly) {
