@@ -37,10 +37,10 @@
 //     its prior: the transcript says which class comes next); a silent frame (the silence rule of
 //     the recogniser) scores 0 in a pause, −kClosurePenalty in a stop (p b t d k g: their closure
 //     is silent) and −kSilentSpeechPenalty in any other phoneme;
-//   * each new frame advances the Viterbi scores of every state once, normalised with the mean and
-//     variance of every frame so far when it is taken in; the back pointers of the last `window`
-//     seconds are kept, and each decode traces the best path back from the newest frame (at the
-//     end: from the last phoneme or the silence after it);
+//   * each decode advances the Viterbi scores of every state over the frames measured since the
+//     last one (each frame once, normalised with the mean and variance of every frame measured by
+//     then); the back pointers of the last `window` seconds are kept, and the decode traces the
+//     best path back from the newest frame (at the end: from the last phoneme or the silence after it);
 //   * the path's runs of one phoneme (and half of a diphthong) become that phoneme's segments
 //     (LipSync::segment with its rule in `table`), so a /p b m/ of the transcript is a bilabial
 //     segment and its legibility constraint closes the lips.
@@ -116,9 +116,7 @@ class StreamingLipSync {
   // −1 in the silences before and after them); empty without one.
   std::span<const int> decodedPhonemes() const { return phonemes_; }
   bool transcribed() const { return !states_.empty(); }
-  // Frames measured so far (frame k centred at k · step seconds).
-  std::size_t measuredFrames() const { return energy_.size(); }
-  double step() const { return model_.step; }
+  double step() const { return model_.step; }  // seconds between frames: frame k is at k · step
 
  private:
   void measure(bool all);  // features of the frames the audio now completes

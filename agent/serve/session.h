@@ -17,7 +17,9 @@
 // tick(), startSpeech() and handle(); the owner drains it after each call, in order.
 //
 // Live audio (`say_audio`): the client streams its own speech, lip-synced as it arrives
-// (live_audio.h) and played through the timeline like synthesised speech.
+// (live_audio.h) and played through the timeline like synthesised speech. With a transcript,
+// SessionHooks::say renders it (SpeechRequest::transcript_only) and startSpeech() hands the
+// rendering to the stream, which aligns the audio to it; the stream sends viseme and word events.
 //
 // Files: session.cpp (construction, speech playback, the frame), session_messages.cpp (handle():
 // one handler per message type over the field descriptions of json_fields.h),
