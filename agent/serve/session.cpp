@@ -400,6 +400,10 @@ std::string Session::state() const {
 // ---- speech playback ----------------------------------------------------------------------------
 
 bool Session::startSpeech(SpeechResult result) {
+  if (live_ && live_->awaitsTranscript() && result.utterance == live_->utterance()) {
+    liveTranscript(std::move(result));
+    return false;
+  }
   if (result.utterance == 0 || result.utterance != pending_utterance_)
     return false;  // interrupted or replaced
   pending_utterance_ = 0;
@@ -527,7 +531,6 @@ const face::FapFrame& Session::tick() {
   }
   liveBeforeFrame();
   const face::FapFrame& frame = timeline_.step();
-  liveAfterFrame();
   if (format_ == FrameFormat::kCompact) {
     const auto packet = encoder_.encode(frame);
     outbox_.push_back({true, std::string(packet.begin(), packet.end()), true});
@@ -536,6 +539,7 @@ const face::FapFrame& Session::tick() {
   } else {
     queueWeights(frame);
   }
+  liveAfterFrame();
   if (playback_) {
     const speech::Utterance& utterance = playback_->speech->utterance;
     const double rate = utterance.sample_rate;

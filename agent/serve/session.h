@@ -17,7 +17,9 @@
 // tick(), startSpeech() and handle(); the owner drains it after each call, in order.
 //
 // Live audio (`say_audio`): the client streams its own speech, lip-synced as it arrives
-// (live_audio.h) and played through the timeline like synthesised speech.
+// (live_audio.h) and played through the timeline like synthesised speech. With a transcript,
+// SessionHooks::say renders it (SpeechRequest::transcript_only) and startSpeech() hands the
+// rendering to the stream, which aligns the audio to it; the stream sends viseme and word events.
 //
 // Files: session.cpp (construction, speech playback, the frame), session_messages.cpp (handle():
 // one handler per message type over the field descriptions of json_fields.h),
@@ -94,6 +96,9 @@ struct SpeechRequest {
   speech::TtsRequest tts;
   speech::ExpressionInput expression;  // the expression it starts under, shaped for articulation
   int fps = 25;
+  // A live utterance's transcript (`say_audio` `text`): espeak-ng's rendering alone (the result's
+  // speech->utterance: phonemes, words, audio), not animated.
+  bool transcript_only = false;
 };
 
 // What synthesis gave: the speech (audio, timings, mouth FAPs at the session's rate), or why not.
@@ -260,9 +265,11 @@ class Session {
   std::unique_ptr<LiveAudioSpeech> live_;  // a say_audio stream; plays once startable
   bool live_playing_ = false;
   double live_start_time_ = 0.0;  // seconds, session clock: the frame that shows sample 0
+  std::string live_text_;         // its transcript; empty: none
   void liveBeforeFrame();         // starts the live stream once it has its lookahead; its expression
-  void liveAfterFrame();          // ends it once played out
+  void liveAfterFrame();          // its viseme and word events; ends it once played out
   void stopLive(std::string_view reason);
+  void liveTranscript(SpeechResult result);  // the open stream's transcript rendered (or not)
   SpeechDone speech_done_;
   std::vector<Outgoing> outbox_;
   std::int64_t state_every_ = 0;  // frames between pushed states; 0: none

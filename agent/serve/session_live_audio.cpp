@@ -5,6 +5,9 @@
 
 #include "agent/serve/live_audio.h"
 
+#include <algorithm>
+#include <cctype>
+
 namespace mien::agent::serve {
 
 using detail::bad;
@@ -23,16 +26,73 @@ void Session::LiveAudio::sayAudio(Session& s, const JsonReader& in, Json& reply)
   format.sample_rate = static_cast<int>(in.number("sample_rate"));
   format.channels = static_cast<int>(in.number("channels", 1));
   format.float32 = in.text("format", "s16le") == "f32le";
+  const nlohmann::json* text = in.get("text");
+  const nlohmann::json* voice = in.get("voice");
   const speech::SpeechAssets* assets = s.hooks_ ? s.hooks_->speechAssets() : nullptr;
   const speech::VisemeModel* model = s.hooks_ ? s.hooks_->visemeModel() : nullptr;
   if (!assets || !model) bad("say_audio", "a server with speech (its assets and viseme model)", "none");
+  if (voice && !text) bad("voice", "a voice only with a text (the transcript's language)", in.got(*voice));
+  SpeechRequest request;
+  std::string language;
+  if (text) {
+    request.tts.text = in.text("text");
+    request.tts.voice = in.text("voice", s.config_.voice);
+    language = transcriptLanguage(*assets, request.tts.text, request.tts.voice);
+  }
   s.stopSpeech("replaced");
   const std::uint32_t number = ++s.last_utterance_;
-  s.live_ = std::make_unique<LiveAudioSpeech>(number, format, *assets, *model, kMaxLiveSeconds);
+  s.live_ = std::make_unique<LiveAudioSpeech>(number, format, *assets, *model, kMaxLiveSeconds, language);
   s.live_playing_ = false;
+  s.live_text_ = request.tts.text;
   reply["utterance"] = number;
   reply["lag"] = wireTime(s.live_->lag());
   s.dirty_ = true;
+  if (!text) return;
+  // The rendering comes back through startSpeech(), as a `say`'s synthesis does.
+  request.session = s.id_;
+  request.utterance = number;
+  request.fps = s.config_.fps;
+  request.transcript_only = true;
+  if (!s.hooks_->say(request, s.speech_done_)) {
+    s.live_.reset();
+    bad("text", "a server with speech synthesis (to render the transcript)", "none");
+  }
+}
+
+std::string Session::LiveAudio::transcriptLanguage(const speech::SpeechAssets& assets,
+                                                   const std::string& text, const std::string& voice) {
+  // A word has a letter or a digit (any byte of a multi-byte UTF-8 character counts as one).
+  const bool words = std::any_of(text.begin(), text.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || static_cast<unsigned char>(c) >= 0x80;
+  });
+  if (!words) bad("text", "the words the audio says (or no text)", quote(text));
+  const std::string language = speech::languageOfVoice(voice);
+  const bool spoken =
+      std::any_of(assets.tables.begin(), assets.tables.end(),
+                  [&](const speech::PhonemeTable& table) { return table.language == language; });
+  if (!spoken) {
+    std::string languages;
+    for (const speech::PhonemeTable& table : assets.tables)
+      languages += (languages.empty() ? "" : ", ") + table.language;
+    bad("voice", "a voice of a language with a phoneme table: " + languages, quote(voice));
+  }
+  return language;
+}
+
+void Session::liveTranscript(SpeechResult result) {
+  std::string error = result.error;
+  if (result.speech) {
+    try {
+      live_->setTranscript(result.speech->utterance);
+    } catch (const InputError& refused) {
+      error = refused.what();
+    }
+  }
+  if (error.empty()) return;
+  // As a `say` whose synthesis fails: the utterance ends with its speech_error.
+  queueText(Json{{"type", "speech_error"}, {"utterance", live_->utterance()}, {"error", error}}.dump());
+  live_.reset();
+  live_playing_ = false;
 }
 
 void Session::LiveAudio::sayAudioChunk(Session& s, const JsonReader& in, Json&) {
@@ -96,18 +156,43 @@ void Session::liveBeforeFrame() {
   live_playing_ = true;
   timeline_.attachSpeech(live_.get());
   live_start_time_ = timeline_.time();
-  queueText(Json{{"type", "speech_start"},
-                 {"utterance", live_->utterance()},
-                 {"live", true},
-                 {"time", wireTime(live_start_time_)},
-                 {"frame", timeline_.frameIndex()},
-                 {"sample_rate", live_->format().sample_rate},
-                 {"lag", wireTime(live_->lag())}}
-                .dump());
+  Json start{{"type", "speech_start"},
+             {"utterance", live_->utterance()},
+             {"live", true},
+             {"time", wireTime(live_start_time_)},
+             {"frame", timeline_.frameIndex()},
+             {"sample_rate", live_->format().sample_rate},
+             {"lag", wireTime(live_->lag())}};
+  if (live_->stream().transcribed()) {
+    start["text"] = live_text_;
+    start["words"] = live_->words();
+  }
+  queueText(start.dump());
 }
 
 void Session::liveAfterFrame() {
-  if (live_ && live_playing_ && !timeline_.speaking()) stopLive("done");
+  if (!live_ || !live_playing_) return;
+  const bool done = !timeline_.speaking();
+  for (const LiveAudioEvent& event : live_->takeEvents(done)) {
+    if (event.word) {
+      queueText(Json{{"type", "word"},
+                     {"utterance", live_->utterance()},
+                     {"index", event.index},
+                     {"text", event.name},
+                     {"time", wireTime(live_start_time_ + event.start)},
+                     {"end", wireTime(live_start_time_ + event.end)}}
+                    .dump());
+    } else {
+      queueText(Json{{"type", "viseme"},
+                     {"utterance", live_->utterance()},
+                     {"time", wireTime(live_start_time_ + event.start)},
+                     {"duration", wireTime(event.end - event.start)},
+                     {"viseme", event.viseme},
+                     {"phoneme", event.name}}
+                    .dump());
+    }
+  }
+  if (done) stopLive("done");
 }
 
 void Session::stopLive(std::string_view reason) {
