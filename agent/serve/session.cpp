@@ -275,9 +275,9 @@ Session::FrameFormat Session::frameFormatOf(std::string_view name) {
 
 namespace {
 
-// The ICT scans move the tongue with the jaw (jawOpen's row lowers the tongue tip by about as much
-// as it opens the jaw), while mien's tongue FAPs move it relative to the jaw and speech leaves them
-// near 0: with them in the solve, every spoken frame's still tongue would read as a closed jaw.
+// The ICT scans lower the tongue in the mouth as the jaw opens (jawOpen's row: raise_tongue_tip
+// -593 MNS relative to the jaw, open_jaw 1391), while mien's speech leaves the tongue FAPs near 0:
+// with them in the solve, every spoken frame's still tongue would read as a closed jaw.
 face::ArkitFapRows withoutTongue(face::ArkitFapRows rows) {
   for (face::FapValues& row : rows)
     for (int k = 43; k <= 47; ++k) row[static_cast<std::size_t>(k - 1)] = 0.0f;

@@ -11,6 +11,13 @@
 // FAP 5 of a shape whose lower lip drops with the chin is 0, not the chin's drop a second time (which
 // the deformer would add to the jaw's).
 //
+// The tongue too: the deformer moves the tongue mesh's FDPs (6.1-6.4) by their own FAPs and then turns
+// the whole tongue with the jaw (about the jaw pivot, jawPivot in influence_builder.h, by the angle
+// whose arc at 2.1 is 2.1's drop, then FAPs 15 and 14 shift it; face/deformer.h). So their FAPs read
+// their posed positions with that turn and shift undone: a tongue that rides the opening jaw and no
+// more has tongue FAPs 0 (the ICT jawOpen scan's raise_tongue_tip is -593 MNS so, -1404 from the raw
+// motion, which the jaw then lowered a second time).
+//
 // Only translations are fitted: rotations (eyeballs 23-26, head 48-50), pupil dilation (29, 30) and
 // tongue roll (47) are left at 0, as are FAPs whose FDP the model lacks. Unidirectional FAPs (3, 14,
 // 41, 42) are clamped to >= 0.

@@ -168,8 +168,7 @@ RigidParts rigidParts(const FaceModel& model, float es0, std::vector<std::string
   if (!chin) {
     warnings.push_back("no feature point 2.1: FAPs 3, 14 and 15 do nothing");
   } else {
-    const auto ear_l = model.fdpPosition({10, 9}), ear_r = model.fdpPosition({10, 10});
-    rigid.jaw_pivot = ear_l && ear_r ? (*ear_l + *ear_r) * 0.5f : *chin + glm::vec3(0, 1.0f, -1.2f) * es0;
+    rigid.jaw_pivot = *jawPivot(model, es0);
     if (lower_teeth < 0) warnings.push_back("no lower_teeth mesh: FAPs 3, 14 and 15 move the skin only");
   }
   if (const auto neck = model.fdpPosition({7, 1})) {
@@ -615,6 +614,13 @@ int smoothingPasses(const SubMesh& mesh, float length) {
 }
 
 }  // namespace
+
+std::optional<glm::vec3> jawPivot(const FaceModel& model, float es0) {
+  const auto chin = model.fdpPosition({2, 1});
+  if (!chin) return std::nullopt;
+  const auto ear_l = model.fdpPosition({10, 9}), ear_r = model.fdpPosition({10, 10});
+  return ear_l && ear_r ? (*ear_l + *ear_r) * 0.5f : *chin + glm::vec3(0, 1.0f, -1.2f) * es0;
+}
 
 bool jawCarries(FdpId id) {
   static constexpr FdpId kJaw[] = {{2, 1}, {2, 3}, {2, 8}, {2, 9}, {2, 10}, {8, 2}, {8, 7}, {8, 8}};

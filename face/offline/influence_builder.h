@@ -120,6 +120,10 @@
 // FDP, then excluded vertices are removed and set weights replace the automatic ones.
 #pragma once
 
+#include <optional>
+
+#include <glm/vec3.hpp>
+
 #include "face/face_model.h"
 #include "face/influence_table.h"
 #include "face/offline/influence_overrides.h"
@@ -155,6 +159,11 @@ struct InfluenceOptions {
 // vertices have weight 1 in the jaw's regions, so FAPs 3, 14 and 15 move them as they move 2.1 and
 // their own FAPs move them relative to the jaw (see the header).
 bool jawCarries(FdpId id);
+
+// The jaw's pivot (RigidParts::jaw_pivot, about which FAP 3 turns the lower teeth and the tongue):
+// the midpoint of 10.9 and 10.10 (where the ears meet the face, near the jaw joint) when both exist,
+// else 2.1 + (0, 1, -1.2) * es0 (es0: ES0 in model units); nullopt when the model lacks 2.1.
+std::optional<glm::vec3> jawPivot(const FaceModel& model, float es0);
 
 // Builds the influence table of `model`. Throws InputError when FAPU cannot be measured
 // (computeFapu), or an override names an FDP the model lacks, an axis, mesh or vertex out of range.

@@ -264,5 +264,45 @@ TEST(FapFit, TheLowerLipIsReadRelativeToTheJaw) {
   EXPECT_NEAR(up[5 - 1], 1024, 1e-2);
 }
 
+// The tongue is read relative to the jaw's turn (fap_fit.h), as the deformer moves it: its own FAPs,
+// then the jaw's turn about the pivot (10.9 and 10.10's midpoint, here (0, 0, -1)) by the angle whose
+// arc at 2.1 is 2.1's drop. 2.1 at (0, -0.6, 0) drops by 0.3 (= MNS0: open_jaw 1024): radius
+// |(-0.6, 1)| = 1.1662, angle 0.2572 rad. A tongue tip at (0, -0.4, 0.5) turned with the jaw alone has
+// tongue FAPs 0 (read from its raw motion, y -0.3685: raise_tongue_tip would be -1258); raised by
+// 0.03 first (raise_tongue_tip 102.4 MNS), then turned, it reads 102.4.
+TEST(FapFit, TheTongueIsReadRelativeToTheJawsTurn) {
+  FaceModel neutral;
+  neutral.name = "points";
+  SubMesh jaw;
+  jaw.name = "jaw_points";
+  jaw.positions = {{0, -0.6f, 0}, {1, 0, -1}, {-1, 0, -1}};
+  SubMesh tongue;
+  tongue.name = "tongue";
+  tongue.role = PartRole::kTongue;
+  tongue.positions = {{0, -0.4f, 0.5f}};
+  neutral.meshes = {jaw, tongue};
+  neutral.feature_points = {{{2, 1}, 0, 0}, {{10, 9}, 0, 1}, {{10, 10}, 0, 2}, {{6, 1}, 1, 0}};
+  test::addFapuPoints(neutral);
+  const glm::vec3 pivot(0, 0, -1);
+  const float angle = 0.3f / std::sqrt(0.6f * 0.6f + 1.0f);
+  const auto turned = [&](glm::vec3 p) {
+    const glm::vec3 r = p - pivot;
+    return pivot + glm::vec3(r.x, std::cos(angle) * r.y - std::sin(angle) * r.z,
+                             std::sin(angle) * r.y + std::cos(angle) * r.z);
+  };
+  FaceModel posed = neutral;
+  posed.meshes[0].positions[0].y -= 0.3f;
+  posed.meshes[1].positions[0] = turned(neutral.meshes[1].positions[0]);
+  const FapValues with_jaw = offline::fitFaps(neutral, posed);
+  EXPECT_NEAR(with_jaw[3 - 1], 1024, 1e-2);
+  EXPECT_NEAR(posed.meshes[1].positions[0].y - neutral.meshes[1].positions[0].y, -0.3685f, 1e-4f);
+  for (const int fap : {43, 44, 45}) EXPECT_NEAR(with_jaw[fap - 1], 0, 0.1) << fap;
+  posed.meshes[1].positions[0] = turned(neutral.meshes[1].positions[0] + glm::vec3(0, 0.03f, 0));
+  const FapValues raised = offline::fitFaps(neutral, posed);
+  EXPECT_NEAR(raised[44 - 1], 102.4, 0.1);
+  EXPECT_NEAR(raised[43 - 1], 0, 0.1);
+  EXPECT_NEAR(raised[45 - 1], 0, 0.1);
+}
+
 }  // namespace
 }  // namespace mien::face
