@@ -474,9 +474,9 @@ class MeshBuilder {
           for (std::uint32_t v : support) pinned[v] = pinned[v] || w[v] >= 1.0f;
         }
         // The jaw's field spans the lower face and its share jumps where the paper's selection drops
-        // a lower-lip FDP: smoothed twice as far (4 x the passes).
-        const int region_passes =
-            jaw ? std::min(kJawSmoothing * passes, 2 * InfluenceOptions::kMaxSmoothingPasses) : passes;
+        // a lower-lip FDP: smoothed twice as far (4 x the passes, at every density: a cap of its own
+        // below 4 x kMaxSmoothingPasses smoothed a denser mesh's jaw less far).
+        const int region_passes = jaw ? kJawSmoothing * passes : passes;
         for (int pass = 0; pass < region_passes; ++pass) {
           for (std::uint32_t v : support) {
             if (pinned[v]) {

@@ -126,11 +126,15 @@ TEST(Deformer, AcrossTheMouthTheOtherLipStaysStill) {
 }
 
 TEST(Deformer, DensityIndependence) {
-  // The same surface at 41 and 81 columns (the fine grid holds every coarse vertex): a mixed
-  // expression displaces matching vertices alike. Tolerance, relative to the largest displacement:
-  // mean difference under 2 %, 95th percentile under 8 % (measured: 1.31 % and 6.61 %). The worst
-  // single vertex differs more (17.8 %), where a region's set of FDPs changes between neighbouring
-  // vertices; see MostlyContinuous.
+  // The same surface with the same feature points at 41 and 81 columns: the fine grid holds every
+  // coarse vertex, and each of the fine face's FDPs is put on the coarse one's vertex (proceduralFace
+  // snaps them to its own grid: 4.1 and 4.2 lay 0.035 apart, 6 % of ES0, on the two faces, and the
+  // inner brows' regions made the 95th percentile 6.6 %). A mixed expression displaces matching
+  // vertices alike.
+  // Tolerance, relative to the largest displacement: mean difference under 1 %, 95th percentile
+  // under 3 % (measured: 0.41 % and 1.69 %). The worst single vertex differs more (7.4 %, below the
+  // mouth corners: the umbrella smoothing spreads the jaw's and the corners' y regions there a little
+  // differently on each grid; with smoothing_es 0 the worst is 1.7 %).
   const FapValues expression = faps({{3, 300},
                                      {5, -150},
                                      {12, 200},
@@ -142,7 +146,21 @@ TEST(Deformer, DensityIndependence) {
                                      {53, 80},
                                      {54, 80}});
   const FaceModel coarse = proceduralFace({.columns = 41, .eyes = false, .teeth = false, .tongue = false});
-  const FaceModel fine = proceduralFace({.columns = 81, .eyes = false, .teeth = false, .tongue = false});
+  FaceModel fine = proceduralFace({.columns = 81, .eyes = false, .teeth = false, .tongue = false});
+  int moved_fdps = 0;
+  for (FeaturePoint& point : fine.feature_points) {
+    const FeaturePoint* on_coarse = coarse.find(point.id);
+    const glm::vec3 at = coarse.meshes[0].positions[on_coarse->vertex];
+    const auto& fine_positions = fine.meshes[0].positions;
+    for (std::uint32_t u = 0; u < fine_positions.size(); ++u) {
+      if (glm::distance(fine_positions[u], at) > 1e-5f) continue;
+      moved_fdps += u != point.vertex;
+      point.vertex = u;
+      break;
+    }
+  }
+  fine.validateFeaturePoints(fine.name);
+  EXPECT_EQ(moved_fdps, 12);  // the brows 4.1-4.6, the outer lip midpoints 8.1, 8.2, 8.5-8.8
   FaceDeformer a(coarse, buildInfluence(coarse)), b(fine, buildInfluence(fine));
   a.apply(expression);
   b.apply(expression);
@@ -171,8 +189,8 @@ TEST(Deformer, DensityIndependence) {
       "density independence (41 vs 81 columns): largest displacement %.4f; difference mean %.2f %%, "
       "95th percentile %.2f %%, worst %.1f %%\n",
       largest, 100 * mean / largest, 100 * p95 / largest, 100 * differences.back() / largest);
-  EXPECT_LT(mean, 0.02 * largest);
-  EXPECT_LT(p95, 0.08f * largest);
+  EXPECT_LT(mean, 0.01 * largest);
+  EXPECT_LT(p95, 0.03f * largest);
 }
 
 TEST(Deformer, RigidParts) {
