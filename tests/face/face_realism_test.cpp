@@ -9,8 +9,14 @@
 // Each mean's floor is the baseline plus 0.02, about 2.5 % of the mean: a regression of one shape by
 // 1.0 (53 shapes) or of every shape by 0.02 fails. The worst shape may not pass its baseline plus
 // 0.04. Lower figures pass: lower the floors with them.
-// Motion kept (FaceDeformer::lastMotionKept) over the same shapes, baseline 0.761 (paper) and 0.968
-// (current rig) with the guard, 0.986 without: it may not fall by more than 0.02 either.
+// Motion kept (FaceDeformer::lastMotionKept) over the same shapes, baseline 0.762 (paper) and 0.970
+// (current rig) with the guard, 0.986 without: the paper's and the unguarded may not fall by more
+// than 0.02, the current rig's mean holds the goal, 0.97 (docs/performance.md "Motion kept"). Its
+// worst shape, jawOpen, keeps 0.56 (floor 0.54; the goal, 0.85, is missed there and on mouthClose,
+// 0.67). What folds there: a thin strip of the lower lip's inner side next to each inner corner (2.4,
+// 2.5), where the jaw's share rises towards the lips' line (open_jaw 1391 alone folds 20 of its
+// triangles); the scans keep it whole by motion no fitted FAP asks for (jawOpen takes the chin 2.9 cm
+// back, thrust_jaw is unidirectional; both shapes move the corners along z, which no FAP does).
 #include <gtest/gtest.h>
 
 #include "tests/face/ict_realism.h"
@@ -30,8 +36,9 @@ TEST(IctRealism, NeutralMeansStayWithinTheBaselineFloors) {
   EXPECT_LE(head.mean[1][1], 0.782) << "nearest-fellow, guard off";
   EXPECT_LE(head.worst[0][0], 1.04);
   EXPECT_LE(head.worst[1][0], 1.15);
-  EXPECT_GE(head.mean_kept[0][0], 0.741) << "paper weights, guard on";
-  EXPECT_GE(head.mean_kept[1][0], 0.948) << "nearest-fellow, guard on";
+  EXPECT_GE(head.mean_kept[0][0], 0.742) << "paper weights, guard on";
+  EXPECT_GE(head.mean_kept[1][0], 0.97) << "nearest-fellow, guard on";
+  EXPECT_GE(head.worst_kept[1][0], 0.54) << "nearest-fellow, guard on";
   EXPECT_GE(head.mean_kept[1][1], 0.966) << "nearest-fellow, guard off";
 }
 
