@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <tuple>
 #include <utility>
 
 #include "face/fold_guard.h"
@@ -20,12 +21,26 @@ DeformPlan::DeformPlan(const FaceModel& model, const InfluenceTable& table)
     : feature_points_(model.feature_points),
       entries_(table.entries().begin(), table.entries().end()),
       rigid_(table.rigid()) {
+  build(model, table, nullptr);
+}
+
+DeformPlan::DeformPlan(const FaceModel& model, const InfluenceTable& table, const SpringNetwork& springs)
+    : feature_points_(model.feature_points),
+      entries_(table.entries().begin(), table.entries().end()),
+      rigid_(table.rigid()) {
+  build(model, table, &springs);
+}
+
+void DeformPlan::build(const FaceModel& model, const InfluenceTable& table, const SpringNetwork* springs) {
   checkTableMatches(table, model, "face::FaceDeformer");
   fapu_ = modelFapu(model);
 
   addRestPose(model);
-  const auto slots = addSlots(model, table);
-  addRegions(model, table, slots);
+  std::vector<InfluenceRegion> regions(table.regions().begin(), table.regions().end());
+  if (springs) addSpringRegions(model, *springs, regions);
+  const SlotMap slots = addSlots(model, regions);
+  if (springs) addSpringTerms(model, *springs, slots);
+  addRegions(model, regions, slots);
   addVertexRegions();
   addChunkCuts();
   addLids(model);
@@ -68,11 +83,65 @@ void DeformPlan::addRestPose(const FaceModel& model) {
   }
 }
 
+// The springs' axes that their `to` has no region along: its largest region per sub-mesh, taken
+// along that axis as well.
+void DeformPlan::addSpringRegions(const FaceModel& model, const SpringNetwork& springs,
+                                  std::vector<InfluenceRegion>& regions) const {
+  const glm::mat3 frame = faceFrame(model);
+  std::map<std::tuple<FdpId, int, std::uint32_t>, const InfluenceRegion*> have;
+  for (const InfluenceRegion& region : regions) have[{region.fdp, region.axis, region.mesh}] = &region;
+  std::vector<InfluenceRegion> added;
+  for (const FdpSpring& spring : springs.springs) {
+    const glm::vec3 gain = frame * spring.gain;
+    for (std::uint32_t m = 0; m < model.meshes.size(); ++m) {
+      const InfluenceRegion* largest = nullptr;
+      for (int axis = 0; axis < 3; ++axis) {
+        const auto it = have.find({spring.to, axis, m});
+        if (it != have.end() && it->second &&
+            (!largest || it->second->end - it->second->begin > largest->end - largest->begin))
+          largest = it->second;
+      }
+      if (!largest) continue;
+      for (int axis = 0; axis < 3; ++axis) {
+        if (!(std::abs(gain[axis]) >= kMinSpringGain) || have.count({spring.to, axis, m})) continue;
+        InfluenceRegion copy = *largest;
+        copy.axis = static_cast<std::uint8_t>(axis);
+        added.push_back(copy);
+        have[{spring.to, axis, m}] = nullptr;  // taken; `largest` is looked up among the table's only
+      }
+    }
+  }
+  regions.insert(regions.end(), added.begin(), added.end());
+  std::sort(regions.begin(), regions.end(), [](const InfluenceRegion& a, const InfluenceRegion& b) {
+    return std::tie(a.fdp, a.axis, a.mesh) < std::tie(b.fdp, b.axis, b.mesh);
+  });
+}
+
+void DeformPlan::addSpringTerms(const FaceModel& model, const SpringNetwork& springs, const SlotMap& slots) {
+  const glm::mat3 frame = faceFrame(model);
+  std::vector<char> fed(slot_count_, 0);
+  for (const Term& term : terms_) fed[term.slot] = 1;
+  for (const FdpSpring& spring : springs.springs) {
+    const auto source = slots.find({spring.from, spring.axis});
+    bool used = false;
+    if (source != slots.end() && fed[source->second]) {
+      const glm::vec3 gain = frame * spring.gain;
+      for (int axis = 0; axis < 3; ++axis) {
+        const auto target = slots.find({spring.to, axis});
+        if (!(std::abs(gain[axis]) >= kMinSpringGain) || target == slots.end()) continue;
+        spring_terms_.push_back({target->second, source->second, gain[axis]});
+        used = true;
+      }
+    }
+    springs_unused_ += !used;
+  }
+}
+
 // One amount slot per (FDP, axis) that has regions; the FAP terms that feed it.
-std::map<std::pair<FdpId, int>, std::uint32_t> DeformPlan::addSlots(const FaceModel& model,
-                                                                    const InfluenceTable& table) {
-  std::map<std::pair<FdpId, int>, std::uint32_t> slots;
-  for (const InfluenceRegion& region : table.regions()) {
+DeformPlan::SlotMap DeformPlan::addSlots(const FaceModel& model,
+                                         const std::vector<InfluenceRegion>& regions) {
+  SlotMap slots;
+  for (const InfluenceRegion& region : regions) {
     slots.try_emplace({region.fdp, region.axis}, static_cast<std::uint32_t>(slots.size()));
   }
   slot_count_ = static_cast<std::uint32_t>(slots.size());
@@ -115,11 +184,11 @@ std::map<std::pair<FdpId, int>, std::uint32_t> DeformPlan::addSlots(const FaceMo
   return slots;
 }
 
-void DeformPlan::addRegions(const FaceModel& model, const InfluenceTable& table,
-                            const std::map<std::pair<FdpId, int>, std::uint32_t>& slots) {
+void DeformPlan::addRegions(const FaceModel& model, const std::vector<InfluenceRegion>& regions,
+                            const SlotMap& slots) {
   // Regions grouped by mesh; per deformable mesh, the vertices they touch and the normals to redo.
   std::vector<std::vector<RegionRef>> by_mesh(meshes_.size());
-  for (const InfluenceRegion& region : table.regions()) {
+  for (const InfluenceRegion& region : regions) {
     by_mesh[region.mesh].push_back(
         {slots.at({region.fdp, region.axis}), region.axis, region.begin, region.end, region.fdp});
   }

@@ -12,6 +12,14 @@
 // the slots of 6.3 and 6.4 along y with angle * half the tongue's width. An FDP on the vertex of
 // another (Song's 8.3 on 2.4) feeds that one's slot, which is then a shared slot (the deformer
 // takes the mean of its non-zero terms).
+//
+// Springs (face/spring_network.h), when the face has them: a spring (from, axis, to, gain) feeds the
+// slots of `to` along each model axis b with gain_b (turned from the face's frame into the model's
+// axes) times the FAP-driven amount of (from, axis), read before any spring adds to it: one pass over
+// the spring terms per frame, d = u + G u. A component below kMinSpringGain is left out. Where `to`
+// has no region along b, its largest region on each sub-mesh it has regions on is taken along b too
+// (the same vertices and weights), so its region moves by the corrected 3-D displacement. A spring
+// whose `from` slot no FAP feeds or whose `to` has no regions does nothing (springsUnused()).
 #pragma once
 
 #include <cstddef>
@@ -26,6 +34,7 @@
 #include "face/face_model.h"
 #include "face/fap_table.h"
 #include "face/influence_table.h"
+#include "face/spring_network.h"
 
 namespace mien::face {
 
@@ -38,6 +47,10 @@ class DeformPlan {
 
   // Throws InputError when `table` was not built from `model` (checkTableMatches). Allocates.
   DeformPlan(const FaceModel& model, const InfluenceTable& table);
+  // The same, with the spring correction (header). Throws InputError as faceFrame does.
+  DeformPlan(const FaceModel& model, const InfluenceTable& table, const SpringNetwork& springs);
+
+  static constexpr float kMinSpringGain = 1e-3f;  // |gain component| kept, dimensionless
 
   std::size_t meshCount() const { return meshes_.size(); }
   std::size_t vertexCount() const { return rest_positions_.size(); }
@@ -46,6 +59,9 @@ class DeformPlan {
   const RigidParts& rigid() const { return rigid_; }
   // The model's feature point `id`, or nullptr when it has none.
   const FeaturePoint* find(FdpId id) const;
+  // Spring terms applied per frame, and springs that do nothing on this face (header).
+  std::size_t springTerms() const { return spring_terms_.size(); }
+  std::size_t springsUnused() const { return springs_unused_; }
 
  private:
   friend class FaceDeformer;
@@ -70,6 +86,10 @@ class DeformPlan {
   struct Term {  // amount[slot] += faps[fap_index] * scale
     std::uint32_t fap_index, slot;
     float scale;
+  };
+  struct SpringTerm {  // amount[target] += driven[source] * gain (driven: the amounts before springs)
+    std::uint32_t target, source;
+    float gain;
   };
   struct RegionRef {
     std::uint32_t slot;
@@ -97,13 +117,17 @@ class DeformPlan {
     std::uint8_t axis;
   };
 
-  // The constructor's steps, in order.
+  using SlotMap = std::map<std::pair<FdpId, int>, std::uint32_t>;
+  // The constructor's steps, in order. `regions`: the table's, with the springs' (sorted alike).
+  void build(const FaceModel& model, const InfluenceTable& table, const SpringNetwork* springs);
   void addRestPose(const FaceModel& model);
-  std::map<std::pair<FdpId, int>, std::uint32_t> addSlots(const FaceModel& model,
-                                                          const InfluenceTable& table);
+  SlotMap addSlots(const FaceModel& model, const std::vector<InfluenceRegion>& regions);
+  // The regions the springs add, into `regions`; their terms once the slots are known (addSpringTerms).
+  void addSpringRegions(const FaceModel& model, const SpringNetwork& springs,
+                        std::vector<InfluenceRegion>& regions) const;
+  void addSpringTerms(const FaceModel& model, const SpringNetwork& springs, const SlotMap& slots);
   // The regions per sub-mesh, the vertices they touch, the moving triangles and the normal tables.
-  void addRegions(const FaceModel& model, const InfluenceTable& table,
-                  const std::map<std::pair<FdpId, int>, std::uint32_t>& slots);
+  void addRegions(const FaceModel& model, const std::vector<InfluenceRegion>& regions, const SlotMap& slots);
   void addVertexRegions();
   void addChunkCuts();
   void addLids(const FaceModel& model);
@@ -118,6 +142,8 @@ class DeformPlan {
   std::uint32_t slot_count_ = 0;
   std::vector<Term> terms_;
   std::vector<std::uint32_t> shared_slots_;  // slots moved by several FDPs on one vertex
+  std::vector<SpringTerm> spring_terms_;
+  std::size_t springs_unused_ = 0;
   std::vector<RegionRef> regions_;
   std::vector<MotionProbe> motion_probes_;      // per deformable mesh, one per FDP vertex with regions
   std::vector<std::uint32_t> touched_;          // per deformable mesh, ascending mesh-local vertices

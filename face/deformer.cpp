@@ -35,11 +35,15 @@ float finite(float value) {
 FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table)
     : FaceDeformer(std::make_shared<const DeformPlan>(model, table)) {}
 
+FaceDeformer::FaceDeformer(const FaceModel& model, const InfluenceTable& table, const SpringNetwork& springs)
+    : FaceDeformer(std::make_shared<const DeformPlan>(model, table, springs)) {}
+
 FaceDeformer::FaceDeformer(std::shared_ptr<const DeformPlan> plan) : plan_(std::move(plan)) {
   assert(plan_ && "face::FaceDeformer(): the plan is null");
   const DeformPlan& p = *plan_;
   const std::size_t regions = p.regions_.size();
   amounts_.assign(p.slot_count_, 0.0f);
+  driven_.assign(p.slot_count_, 0.0f);
   movers_.assign(p.slot_count_, 0);
   moved_last_frame_.assign(p.meshes_.size(), 0);
   faces_ = p.rest_faces_;
@@ -256,6 +260,12 @@ bool FaceDeformer::apply(const FapValues& faps) {
     for (const Term& term : plan.terms_) movers_[term.slot] += finite(faps[term.fap_index]) != 0.0f;
     for (std::uint32_t slot : plan.shared_slots_)
       amounts_[slot] /= static_cast<float>(std::max<std::uint8_t>(movers_[slot], 1));
+  }
+  // Springs: d = u + G u, G read from the FAP-driven amounts only.
+  if (!plan.spring_terms_.empty()) {
+    std::copy(amounts_.begin(), amounts_.end(), driven_.begin());
+    for (const DeformPlan::SpringTerm& term : plan.spring_terms_)
+      amounts_[term.target] += term.gain * driven_[term.source];
   }
   guard_ = {};
   motion_kept_ = {};

@@ -44,6 +44,12 @@
 // over those that are non-zero. FAPs 12 and 59 at 330 move it 330, as each alone does; their sum
 // would have moved it twice as far as either asks.
 //
+// Springs (optional, per face: face/spring_network.h): before deformation, each FDP's FAP-driven
+// displacement is corrected to a 3-D one, d = u + G u, by one pass over the plan's spring terms
+// (face/deform_plan.h); every FDP's region then moves by its corrected displacement, along the axes its
+// FAPs lack too. The pass reads and writes the per-slot amounts only: its cost is one multiply-add per
+// term, against the deformation's per vertex (influence_bench measures the ratio).
+//
 // Pupil dilation (29, 30) changes no geometry (it belongs to the eye texture): it does nothing.
 // A part the model lacks makes its FAPs do nothing; the builder warned about it once.
 //
@@ -138,6 +144,8 @@ class FaceDeformer {
   // Builds a plan of its own (DeformPlan(model, table)) and allocates everything once. Throws
   // InputError when `table` was not built from `model` (checkTableMatches).
   FaceDeformer(const FaceModel& model, const InfluenceTable& table);
+  // The same with the spring correction (Springs above). Throws InputError also as faceFrame does.
+  FaceDeformer(const FaceModel& model, const InfluenceTable& table, const SpringNetwork& springs);
   // A deformer over a shared plan (many sessions, one face). Allocates everything once.
   // Precondition: plan is not null.
   explicit FaceDeformer(std::shared_ptr<const DeformPlan> plan);
@@ -241,6 +249,7 @@ class FaceDeformer {
   std::shared_ptr<const DeformPlan> plan_;
   // Per frame.
   std::vector<float> amounts_;                  // per slot
+  std::vector<float> driven_;                   // per slot: the amounts the FAPs ask for, before springs
   std::vector<std::uint8_t> movers_;            // per slot, this frame: its FAP terms that are non-zero
   std::vector<std::uint8_t> moved_last_frame_;  // per mesh
   std::vector<glm::vec4> faces_;  // per triangle around a moving vertex: cross(b - a, c - a), posed; w = 0

@@ -24,6 +24,6 @@ list(APPEND mien_face_offline_sources geodesic.cpp influence_builder.cpp influen
 # from the ICT FaceKit, with baked ambient occlusion; the ARKit map from the ICT scans; captured
 # performances (Live Link Face CSV, marker trajectories: Eigen for the rigid fits).
 list(APPEND mien_face_offline_sources ambient_occlusion.cpp fap_fit.cpp fdp_placement.cpp ict_head.cpp arkit_fit.cpp
-     live_link.cpp marker_capture.cpp)
+     live_link.cpp marker_capture.cpp spring_fit.cpp)
 mien_module(face_offline SOURCES ${mien_face_offline_sources}
             LIBS mien::face mien::config Eigen3::Eigen TinyGLTF::TinyGLTF tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)

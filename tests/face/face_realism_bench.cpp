@@ -29,15 +29,16 @@ using namespace mien::face::test;
 
 void printHead(const HeadResult& head, bool per_shape) {
   if (per_shape) {
-    std::printf("\n%-20s %8s %8s %8s %8s %7s %7s %5s %5s %6s %6s %6s %6s\n", head.name.c_str(), "paper",
-                "paper-ng", "nearest", "near-ng", "scale-p", "scale-n", "reg-p", "reg-n", "kept-p", "kept-n",
-                "kpt-pn", "kpt-nn");
+    std::printf("\n%-20s %8s %8s %8s %8s %7s %7s %5s %5s %6s %6s %6s %6s %7s %7s %7s\n", head.name.c_str(),
+                "paper", "paper-ng", "nearest", "near-ng", "scale-p", "scale-n", "reg-p", "reg-n", "kept-p",
+                "kept-n", "kpt-pn", "kpt-nn", "spr-in", "spr-out", "spr-gen");
     for (const ShapeResult& row : head.shapes) {
-      std::printf("%-20s %8.3f %8.3f %8.3f %8.3f %7.2f %7.2f %5u %5u %6.2f %6.2f %6.2f %6.2f\n",
-                  row.name.c_str(), row.error[0][0], row.error[0][1], row.error[1][0], row.error[1][1],
-                  row.smallest_scale[0], row.smallest_scale[1], row.limited_regions[0],
-                  row.limited_regions[1], row.motion_kept[0][0], row.motion_kept[1][0], row.motion_kept[0][1],
-                  row.motion_kept[1][1]);
+      std::printf(
+          "%-20s %8.3f %8.3f %8.3f %8.3f %7.2f %7.2f %5u %5u %6.2f %6.2f %6.2f %6.2f %7.3f %7.3f %7.3f\n",
+          row.name.c_str(), row.error[0][0], row.error[0][1], row.error[1][0], row.error[1][1],
+          row.smallest_scale[0], row.smallest_scale[1], row.limited_regions[0], row.limited_regions[1],
+          row.motion_kept[0][0], row.motion_kept[1][0], row.motion_kept[0][1], row.motion_kept[1][1],
+          row.springs[0], row.springs[1], row.springs[2]);
     }
   }
   std::printf("%-20s %8.3f %8.3f %8.3f %8.3f   (mean of %zu shapes; worst %.3f %.3f %.3f %.3f)\n",
@@ -47,6 +48,11 @@ void printHead(const HeadResult& head, bool per_shape) {
   std::printf("%-20s %8.3f %8.3f %8.3f %8.3f   (motion kept, mean; worst shape %.2f %.2f %.2f %.2f)\n", "",
               head.mean_kept[0][0], head.mean_kept[0][1], head.mean_kept[1][0], head.mean_kept[1][1],
               head.worst_kept[0][0], head.worst_kept[0][1], head.worst_kept[1][0], head.worst_kept[1][1]);
+  std::printf(
+      "%-20s %8.3f %8.3f %8.3f   (springs, nearest-fellow, guard on: in-sample, held-out, generic "
+      "held-out; worst shape %.3f %.3f %.3f)\n",
+      "", head.springs_mean[0], head.springs_mean[1], head.springs_mean[2], head.springs_worst[0],
+      head.springs_worst[1], head.springs_worst[2]);
 }
 
 void setCounters(benchmark::State& state, const HeadResult& head, double shapes) {
@@ -55,6 +61,9 @@ void setCounters(benchmark::State& state, const HeadResult& head, double shapes)
   state.counters["nearest_fellow"] = head.mean[1][0];
   state.counters["nearest_fellow_no_guard"] = head.mean[1][1];
   state.counters["motion_kept_nearest_fellow"] = head.mean_kept[1][0];
+  state.counters["springs_in_sample"] = head.springs_mean[0];
+  state.counters["springs_held_out"] = head.springs_mean[1];
+  state.counters["springs_generic_held_out"] = head.springs_mean[2];
   state.counters["shapes"] = shapes;
 }
 
@@ -73,6 +82,11 @@ void BM_RealismNeutral(benchmark::State& state) {
       "region scale, reg: regions it scaled; kept: motion kept, guard on, kpt-?n guard off; -p paper "
       "weights, -n nearest-fellow)\n");
   printHead(result.neutral, true);
+  std::printf(
+      "springs fitted on all %zu shapes: %zu springs; skin residual (sum of squares, the fit's "
+      "linear model, guard off) %.4g with the FAPs alone, %.4g with the springs (in-sample)\n",
+      result.neutral.shapes.size(), result.neutral.springs_count, result.neutral.skin_residual_faps,
+      result.neutral.skin_residual_springs);
   setCounters(state, result.neutral, static_cast<double>(result.neutral.shapes.size()));
 }
 BENCHMARK(BM_RealismNeutral)->Iterations(1)->Unit(benchmark::kSecond);
@@ -100,6 +114,10 @@ void BM_RealismIdentities(benchmark::State& state) {
         all.mean_kept[w][g] += head.mean_kept[w][g] / static_cast<double>(result.identities.size());
         all.worst_kept[w][g] = std::min(all.worst_kept[w][g], head.worst_kept[w][g]);
       }
+    }
+    for (int c = 0; c < 3; ++c) {
+      all.springs_mean[c] += head.springs_mean[c] / static_cast<double>(result.identities.size());
+      all.springs_worst[c] = std::max(all.springs_worst[c], head.springs_worst[c]);
     }
     all.shapes.insert(all.shapes.end(), head.shapes.begin(), head.shapes.end());
   }

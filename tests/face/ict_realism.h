@@ -14,6 +14,7 @@
 #include "face/offline/fap_fit.h"
 #include "face/offline/fdp_placement.h"
 #include "face/offline/influence_builder.h"
+#include "face/offline/spring_fit.h"
 #include "tests/support/shared_data.h"
 
 namespace mien::face::test {
@@ -29,7 +30,13 @@ struct ShapeResult {
   float smallest_scale[2] = {1, 1};
   std::uint32_t limited_regions[2] = {};
   float motion_kept[2][2] = {};  // FaceDeformer::lastMotionKept().share, [weights][guard]
+  // The current rig (nearest-fellow), guard on, with springs (face/offline/spring_fit.h):
+  // [0] fitted on all of this head's shapes (in-sample), [1] fitted on the other half of this head's
+  // shapes (held out: even and odd shapes in turn), [2] the generic fit: on the other half of the
+  // neutral's shapes (for the neutral head the same as [1]).
+  double springs[3] = {};
 };
+inline constexpr const char* kSpringColumns[3] = {"in-sample", "held-out", "generic held-out"};
 
 struct HeadResult {
   std::string name;
@@ -38,6 +45,9 @@ struct HeadResult {
   double worst[2][2] = {};
   double mean_kept[2][2] = {};                 // mean motion kept
   double worst_kept[2][2] = {{1, 1}, {1, 1}};  // the shape with the least motion kept
+  double springs_mean[3] = {}, springs_worst[3] = {};
+  std::size_t springs_count = 0;                             // springs of the in-sample fit
+  double skin_residual_faps = 0, skin_residual_springs = 0;  // the in-sample fit's (SpringFit)
 };
 
 struct Study {
@@ -45,7 +55,55 @@ struct Study {
   std::string why;
   HeadResult neutral;
   std::vector<HeadResult> identities;
+  SpringNetwork neutral_halves[2];  // springs fitted on the neutral's even and odd shapes
 };
+
+// The shapes' targets on `head`: head + S - neutral.
+inline std::vector<FaceModel> targets(const FaceModel& head, const FaceModel& neutral,
+                                      const std::vector<std::pair<std::string, FaceModel>>& shapes) {
+  std::vector<FaceModel> out;
+  for (const auto& [shape_name, shape] : shapes) {
+    FaceModel target = head;
+    target.name = shape_name;
+    for (std::size_t m = 0; m < head.meshes.size(); ++m) {
+      for (std::size_t v = 0; v < head.meshes[m].positions.size(); ++v) {
+        target.meshes[m].positions[v] += shape.meshes[m].positions[v] - neutral.meshes[m].positions[v];
+      }
+    }
+    out.push_back(std::move(target));
+  }
+  return out;
+}
+
+// Which half of the shapes a shape is in: the even or odd position of its name without _L / _R among
+// the sorted names, so a shape and its mirror image fall in the same half.
+inline std::vector<int> halves(const std::vector<std::pair<std::string, FaceModel>>& shapes) {
+  std::vector<std::string> bases;
+  for (const auto& shape : shapes) {
+    std::string base = shape.first;
+    if (base.size() > 2 && (base.ends_with("_L") || base.ends_with("_R"))) base.resize(base.size() - 2);
+    if (bases.empty() || bases.back() != base) bases.push_back(base);
+  }
+  std::vector<int> out;
+  for (const auto& shape : shapes) {
+    for (std::size_t b = 0; b < bases.size(); ++b) {
+      if (shape.first.rfind(bases[b], 0) == 0 &&
+          (shape.first.size() == bases[b].size() || shape.first.size() == bases[b].size() + 2))
+        out.push_back(static_cast<int>(b % 2));
+    }
+  }
+  return out;
+}
+
+// The springs fitted on the shapes of `all` in half `half` (halves()).
+inline SpringNetwork halfFit(const FaceModel& head, const InfluenceTable& table,
+                             const std::vector<FaceModel>& all, const std::vector<int>& half_of, int half) {
+  std::vector<FaceModel> part;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (half_of[i] == half) part.push_back(all[i]);
+  }
+  return fitSprings(head, table, part, SpringFitOptions{}).network;
+}
 
 // The model with FDPs and roles placed from the landmarks.
 inline FaceModel rigged(FaceModel model, const Landmarks& landmarks) {
@@ -74,8 +132,10 @@ inline double relativeError(const FaceModel& neutral, const FaceModel& target, c
 }
 
 // One head against every shape; `shapes` are the neutral's poses, applied as deltas to `head`.
+// `generic_halves`: springs fitted on the neutral's halves (nullptr: this head's own, the neutral).
 inline HeadResult measureHead(const std::string& name, const FaceModel& head, const FaceModel& neutral,
-                              const std::vector<std::pair<std::string, FaceModel>>& shapes) {
+                              const std::vector<std::pair<std::string, FaceModel>>& shapes,
+                              const SpringNetwork* generic_halves) {
   HeadResult result;
   result.name = name;
   std::optional<FaceDeformer> deformers[2];
@@ -86,16 +146,33 @@ inline HeadResult measureHead(const std::string& name, const FaceModel& head, co
     tables.push_back(buildInfluence(head, options));
   }
   for (int w = 0; w < 2; ++w) deformers[w].emplace(head, tables[static_cast<std::size_t>(w)]);
-  for (const auto& [shape_name, shape] : shapes) {
-    FaceModel target = head;
-    for (std::size_t m = 0; m < head.meshes.size(); ++m) {
-      for (std::size_t v = 0; v < head.meshes[m].positions.size(); ++v) {
-        target.meshes[m].positions[v] += shape.meshes[m].positions[v] - neutral.meshes[m].positions[v];
-      }
-    }
+  const std::vector<FaceModel> goals = targets(head, neutral, shapes);
+  const std::vector<int> half_of = halves(shapes);
+  const SpringFit in_sample = fitSprings(head, tables[1], goals, SpringFitOptions{});
+  result.springs_count = in_sample.network.springs.size();
+  result.skin_residual_faps = in_sample.skin_residual_faps;
+  result.skin_residual_springs = in_sample.skin_residual_springs;
+  const SpringNetwork own_halves[2] = {halfFit(head, tables[1], goals, half_of, 0),
+                                       halfFit(head, tables[1], goals, half_of, 1)};
+  const SpringNetwork* generic = generic_halves ? generic_halves : own_halves;
+  std::optional<FaceDeformer> sprung[5];  // in-sample, own half 0 and 1, generic half 0 and 1
+  sprung[0].emplace(head, tables[1], in_sample.network);
+  for (int h = 0; h < 2; ++h) {
+    sprung[1 + h].emplace(head, tables[1], own_halves[h]);
+    if (generic_halves) sprung[3 + h].emplace(head, tables[1], generic[h]);
+  }
+  for (std::size_t index = 0; index < shapes.size(); ++index) {
+    const FaceModel& target = goals[index];
     const FapValues faps = fitFaps(head, target);
     ShapeResult row;
-    row.name = shape_name;
+    row.name = shapes[index].first;
+    const int other = 1 - half_of[index];  // the half that did not see this shape
+    FaceDeformer* spring_deformers[3] = {&*sprung[0], &*sprung[1 + other],
+                                         generic_halves ? &*sprung[3 + other] : &*sprung[1 + other]};
+    for (int c = 0; c < 3; ++c) {
+      spring_deformers[c]->apply(faps);
+      row.springs[c] = relativeError(head, target, *spring_deformers[c]);
+    }
     for (int w = 0; w < 2; ++w) {
       for (int g = 0; g < 2; ++g) {
         deformers[w]->setFoldGuard(g == 0);
@@ -109,6 +186,12 @@ inline HeadResult measureHead(const std::string& name, const FaceModel& head, co
       }
     }
     result.shapes.push_back(row);
+  }
+  for (const ShapeResult& row : result.shapes) {
+    for (int c = 0; c < 3; ++c) {
+      result.springs_mean[c] += row.springs[c] / static_cast<double>(result.shapes.size());
+      result.springs_worst[c] = std::max(result.springs_worst[c], row.springs[c]);
+    }
   }
   for (int w = 0; w < 2; ++w) {
     for (int g = 0; g < 2; ++g) {
@@ -130,6 +213,9 @@ inline bool valid(const HeadResult& head) {
       for (double e : weights) {
         if (!std::isfinite(e) || e < 0) return false;
       }
+    }
+    for (double e : row.springs) {
+      if (!std::isfinite(e) || e < 0) return false;
     }
   }
   return !head.shapes.empty();
@@ -161,15 +247,18 @@ inline Study& study(bool with_identities) {
     }
     out.ok = true;
     if (!with_identities) {
-      out.neutral = measureHead("neutral", neutral, neutral, shapes);
+      out.neutral = measureHead("neutral", neutral, neutral, shapes, nullptr);
       out.ok = valid(out.neutral);
       if (!out.ok) out.why = "an error is not finite";
     } else {
+      const std::vector<FaceModel> goals = targets(neutral, neutral, shapes);
+      const InfluenceTable table = buildInfluence(neutral, InfluenceOptions{});
+      for (int h = 0; h < 2; ++h) out.neutral_halves[h] = halfFit(neutral, table, goals, halves(shapes), h);
       for (int i = 0; i < 10; ++i) {
         const std::string name = "identity00" + std::to_string(i);
         const FaceModel identity =
             rigged(readObjPose(base, *root / "identities" / (name + ".obj")), landmarks);
-        out.identities.push_back(measureHead(name, identity, neutral, shapes));
+        out.identities.push_back(measureHead(name, identity, neutral, shapes, out.neutral_halves));
         if (!valid(out.identities.back())) out.ok = false, out.why = name + ": an error is not finite";
       }
     }
