@@ -1,11 +1,14 @@
 // `mien face ...`: inspect face models (face-assets: `info`, `make-default`) and build / pose their
 // rigs (face-influence: `influence`, `pose`). Each subcommand keeps to its own block below.
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -22,6 +25,7 @@
 #include "face/offline/fdp_placement.h"
 #include "face/offline/ict_head.h"
 #include "face/offline/influence_builder.h"
+#include "face/offline/spring_fit.h"
 
 namespace mien::agent::cli {
 namespace {
@@ -184,6 +188,7 @@ void addFacePose(CLI::App& face) {
     std::vector<std::string> faps;
     int frame = 0;
     std::string weights = "nearest-fellow";
+    std::string springs;
     bool no_fold_guard = false;
   };
   auto options = std::make_shared<Options>();
@@ -196,6 +201,9 @@ void addFacePose(CLI::App& face) {
       ->check(CLI::IsMember({"nearest-fellow", "paper"}));
   pose->add_flag("--no-fold-guard", options->no_fold_guard,
                  "Pose the rig as built, without the deformer's fold guard (face/deformer.h)");
+  pose->add_option("--springs", options->springs,
+                   "Correct the FDPs' motion with the springs of this file before deformation (written by "
+                   "`mien face fit-springs`; face/spring_network.h)");
   auto* fap = pose->add_option("--fap", options->faps, "A low-level FAP value N=VALUE (FAPU; AU for angles), repeatable");
   auto* file = pose->add_option("--fap-file", options->fap_file, "Take the FAP values from a .fap file ...");
   auto* frame_option = pose->add_option("--frame", options->frame,
@@ -234,7 +242,10 @@ void addFacePose(CLI::App& face) {
         options->table.empty() ? buildTable(model, options->overrides, nullptr, options->weights)
                                : face::readInfluenceTable(options->table);
     if (!options->table.empty()) face::checkTableMatches(table, model, options->table);
-    face::FaceDeformer deformer(model, table);
+    face::FaceDeformer deformer =
+        options->springs.empty()
+            ? face::FaceDeformer(model, table)
+            : face::FaceDeformer(model, table, face::offline::loadSprings(options->springs));
     deformer.setFoldGuard(!options->no_fold_guard);
     deformer.apply(values);
 
@@ -274,6 +285,11 @@ void addFacePose(CLI::App& face) {
         used[std::to_string(k)] = values[static_cast<std::size_t>(k - 1)];
     }
     out["faps"] = used;
+    if (!options->springs.empty()) {
+      out["springs"] = {{"file", options->springs},
+                        {"terms", deformer.plan()->springTerms()},
+                        {"unused", deformer.plan()->springsUnused()}};
+    }
     out["moved_vertices"] = moved;
     out["max_displacement"] = largest;
     const face::FoldGuardReport& guard = deformer.lastFoldGuard();
@@ -444,6 +460,79 @@ void addFaceFitFaps(CLI::App& face) {
 }
 // ---- end face fit-faps ----
 
+// ---- face fit-springs ----
+void addFaceFitSprings(CLI::App& face) {
+  struct Options {
+    std::string model, sidecar, poses, output, overrides;
+    std::string weights = "nearest-fellow";
+    int neighbours = face::offline::SpringFitOptions{}.neighbours;
+    double ridge = face::offline::SpringFitOptions{}.ridge;
+  };
+  auto options = std::make_shared<Options>();
+  auto* fit = face.add_subcommand("fit-springs",
+                                  "Fit the spring correction between FDPs from example poses by least "
+                                  "squares (face/offline/spring_fit.h)");
+  fit->add_option("MODEL", options->model, "The neutral model: an .obj file (with its FDP sidecar)")
+      ->required();
+  fit->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of the model");
+  fit->add_option("--poses", options->poses,
+                  "A folder of position-only OBJs of MODEL's vertices (e.g. the ICT FaceKit's expressions/)")
+      ->required();
+  fit->add_option("-o,--output", options->output, "The springs file to write (YAML)")->required();
+  fit->add_option("--weights", options->weights, std::string(kWeightsHelp) + ", of the rig the fit poses")
+      ->check(CLI::IsMember({"nearest-fellow", "paper"}));
+  fit->add_option("--overrides", options->overrides, "Designer edits of the rig's influence table (YAML)");
+  fit->add_option("--neighbours", options->neighbours, "Other FDPs each moved FDP connects to (default 4)");
+  fit->add_option("--ridge", options->ridge,
+                  "Ridge regularisation, relative to the normal matrix's mean diagonal (default 1)");
+  fit->callback([options] {
+    constexpr const char* kWhere = "agent::face fit-springs";
+    const std::filesystem::path folder(options->poses);
+    std::error_code error;
+    if (!std::filesystem::is_directory(folder, error)) {
+      throw InputError(
+          errorText(kWhere, "--poses " + options->poses, "a folder of OBJ files", "no such folder"));
+    }
+    std::vector<std::filesystem::path> files;
+    for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+      if (entry.is_regular_file() && entry.path().extension() == ".obj") files.push_back(entry.path());
+    }
+    std::sort(files.begin(), files.end());
+    if (files.empty()) {
+      throw InputError(
+          errorText(kWhere, "--poses " + options->poses, "a folder of OBJ files", "none in it"));
+    }
+    const face::FaceModel model = loadModel(options->model, options->sidecar);
+    std::vector<face::FaceModel> poses;
+    for (const auto& file : files) {
+      poses.push_back(face::offline::readObjPose(model, file));
+      poses.back().name = file.filename().string();
+    }
+    const face::InfluenceTable table = buildTable(model, options->overrides, nullptr, options->weights);
+    const face::offline::SpringFit result = face::offline::fitSprings(
+        model, table, poses, {.neighbours = options->neighbours, .ridge = options->ridge});
+    const std::string header =
+        "mien springs of " + model.name + ": fitted by `mien face fit-springs` from " +
+        std::to_string(poses.size()) + " poses in " + options->poses + " (neighbours " +
+        std::to_string(options->neighbours) + ", ridge " + numberText(options->ridge) +
+        ").\nApply with `mien face pose MODEL --springs FILE`;" + " the method: face/offline/spring_fit.h.";
+    std::ofstream stream(options->output, std::ios::binary);
+    stream << face::offline::springsText(result.network, header);
+    stream.close();
+    if (!stream) throw RuntimeError(errorText(kWhere, "cannot write file " + quote(options->output)));
+    nlohmann::ordered_json out;
+    out["model"] = model.name;
+    out["poses"] = poses.size();
+    out["moved_fdps"] = result.moved_fdps;
+    out["springs"] = result.network.springs.size();
+    out["skin_residual_faps"] = result.skin_residual_faps;
+    out["skin_residual_springs"] = result.skin_residual_springs;
+    out["springs_file"] = options->output;
+    std::cout << out.dump() << "\n";
+  });
+}
+// ---- end face fit-springs ----
+
 // ---- face fit-arkit ----
 void addFaceFitArkit(CLI::App& face) {
   struct Options {
@@ -494,6 +583,19 @@ void addFaceConfigKinds(ConfigKinds& kinds) {
                                    "      weights: [{vertex: 77, weight: 0.5}]");
              },
              [](const std::filesystem::path& file) { face::offline::loadInfluenceOverrides(file); }});
+  kinds.add(
+      {"springs", "a face's spring correction between FDPs (mien face fit-springs, mien face pose --springs)",
+       [] {
+         face::offline::SpringsFile example;
+         example.springs.push_back(
+             {.from = "4.3", .axis = "y", .to = "4.3", .direction = {0, 0, 1}, .gain = 0.2});
+         return config::dump(example,
+                             "mien springs: the steady state of a spring network between FDPs, "
+                             "d = u + G u (face/spring_network.h).\n"
+                             "`mien face fit-springs MODEL --poses DIR -o FILE` fits one; this "
+                             "example moves the top of the left brow (4.3) out of the face as it rises.");
+       },
+       [](const std::filesystem::path& file) { face::offline::loadSprings(file); }});
 }
 
 void addFaceCommands(CLI::App& app) {
@@ -506,6 +608,7 @@ void addFaceCommands(CLI::App& app) {
   addFaceFitFaps(*face);
   addFaceMakeDefault(*face);
   addFaceFitArkit(*face);
+  addFaceFitSprings(*face);
 }
 
 }  // namespace mien::agent::cli

@@ -25,6 +25,11 @@ mien_test(face_fdp_test face SOURCES fdp_placement_test.cpp LIBS mien::face_offl
 # Realism against the ICT FaceKit's scanned expressions (shared data).
 mien_benchmark(face_realism_bench face SOURCES face_realism_bench.cpp LIBS mien::face_offline)
 mien_test(face_realism_test face SOURCES face_realism_test.cpp LIBS mien::face_offline)
+# The spring correction between FDPs (face/spring_network.h, face/offline/spring_fit.h) and its CLI.
+mien_test(face_springs_test face SOURCES springs_test.cpp ../support/allocation_counter.cpp LIBS mien::face_offline)
+if(TARGET face_springs_test)
+  add_dependencies(face_springs_test mien)
+endif()
 # ARKit's 52 weights and Oculus's visemes <-> FAPs, the map measured on the ICT scans.
 mien_benchmark(face_arkit_bench face SOURCES arkit_bench.cpp LIBS mien::face_offline)
 mien_test(face_arkit_test face SOURCES arkit_test.cpp live_link_test.cpp ../support/allocation_counter.cpp LIBS mien::face_offline mien::speech)

@@ -1,0 +1,309 @@
+// The spring correction between FDPs (face/spring_network.h): the deformer's pre-pass by hand, its
+// file, the least-squares fit (face/offline/spring_fit.h) recovering a network it posed itself, and
+// `mien face fit-springs` / `mien face pose --springs` with their bad-input errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "config/error.h"
+#include "face/deformer.h"
+#include "face/offline/influence_builder.h"
+#include "face/offline/procedural_head.h"
+#include "face/offline/spring_fit.h"
+#include "face/spring_network.h"
+#include "tests/face/face_fixtures.h"
+#include "tests/support/allocation_counter.h"
+#include "tests/support/run_mien.h"
+#include "tests/support/shared_data.h"
+
+namespace mien::face {
+namespace {
+
+using offline::buildInfluence;
+using test::faps;
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::path(MIEN_BINARY_DIR) / "tests" / "springs_scratch" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+void write(const fs::path& file, const std::string& text) {
+  std::ofstream(file, std::ios::binary) << text;
+}
+
+const FaceModel& head() {
+  static const FaceModel model = offline::makeProceduralHead();
+  return model;
+}
+const InfluenceTable& table() {
+  static const InfluenceTable built = buildInfluence(head());
+  return built;
+}
+
+// raise_l_m_eyebrow (FAP 33) moves 4.3 up by v * ENS; one spring 4.3/y -> 4.3 with gain 0.5 along the
+// face's z makes it move 0.5 times that out of the face too, and nothing else changes its own y.
+TEST(Springs, OneSpringGivesItsFdpTheLostAxisByHand) {
+  const Fapu fapu = modelFapu(head());
+  const glm::mat3 frame = faceFrame(head());
+  SpringNetwork network;
+  network.springs.push_back({.from = {4, 3}, .axis = 1, .to = {4, 3}, .gain = {0, 0, 0.5f}});
+  FaceDeformer plain(head(), table()), sprung(head(), table(), network);
+  plain.setFoldGuard(false);
+  sprung.setFoldGuard(false);
+  const FapValues values = faps({{33, 100}});
+  plain.apply(values);
+  sprung.apply(values);
+  const glm::vec3 rest = *head().fdpPosition({4, 3});
+  const float dy = 100 * fapu.ens;
+  EXPECT_NEAR(plain.featurePoint({4, 3}).y - rest.y, dy, 1e-6f);
+  EXPECT_EQ(plain.featurePoint({4, 3}).z, rest.z);
+  const glm::vec3 expected = rest + glm::vec3(0, dy, 0) + frame * glm::vec3(0, 0, 0.5f * dy);
+  EXPECT_NEAR(sprung.featurePoint({4, 3}).x, expected.x, 1e-5f);
+  EXPECT_NEAR(sprung.featurePoint({4, 3}).y, expected.y, 1e-5f);
+  EXPECT_NEAR(sprung.featurePoint({4, 3}).z, expected.z, 1e-5f);
+  EXPECT_GT(sprung.featurePoint({4, 3}).z - rest.z, 0.45f * dy);
+  // The right brow is not connected: it stays as the plain rig leaves it.
+  EXPECT_EQ(sprung.featurePoint({4, 4}), plain.featurePoint({4, 4}));
+  EXPECT_EQ(sprung.plan()->springTerms(), 3u - (std::abs((frame * glm::vec3(0, 0, 0.5f)).x) < 1e-3f) -
+                                              (std::abs((frame * glm::vec3(0, 0, 0.5f)).y) < 1e-3f));
+  EXPECT_EQ(sprung.plan()->springsUnused(), 0u);
+}
+
+TEST(Springs, AnEmptyNetworkGivesTheSameBitsAndApplyAllocatesNothing) {
+  FaceDeformer plain(head(), table()), empty(head(), table(), SpringNetwork{});
+  SpringNetwork network;
+  for (FdpId fdp : {FdpId{8, 3}, FdpId{8, 4}, FdpId{2, 1}, FdpId{4, 5}})
+    network.springs.push_back({.from = fdp, .axis = 1, .to = fdp, .gain = {0.1f, 0.2f, 0.3f}});
+  network.springs.push_back(
+      {.from = {11, 5}, .axis = 1, .to = {2, 2}, .gain = {0, 0, 1}});  // no FAP moves 11.5
+  FaceDeformer sprung(head(), table(), network);
+  EXPECT_EQ(sprung.plan()->springsUnused(), 1u);
+  FapValues values{};
+  const std::size_t before = mien::test::allocationCount();
+  for (int frame = 0; frame < 30; ++frame) {
+    for (int k = 3; k <= 68; ++k)
+      values[static_cast<std::size_t>(k - 1)] = 150.0f * std::sin(0.1f * static_cast<float>(frame + k));
+    plain.apply(values);
+    empty.apply(values);
+    sprung.apply(values);
+    for (std::size_t m = 0; m < head().meshes.size(); ++m) {
+      const auto a = plain.positions(m), b = empty.positions(m);
+      ASSERT_TRUE(std::equal(a.begin(), a.end(), b.begin())) << "frame " << frame << " mesh " << m;
+    }
+  }
+  EXPECT_EQ(mien::test::allocationCount() - before, 0u);
+}
+
+// Poses made by the rig with a known network (guard off): the fit, barely regularised and each FDP
+// connected to itself only (so that the poses determine every gain), finds the
+// network's gains again and leaves no residual but float rounding.
+TEST(Springs, TheFitRecoversANetworkThatPosedItsExamples) {
+  SpringNetwork truth;
+  truth.springs.push_back({.from = {4, 3}, .axis = 1, .to = {4, 3}, .gain = {0, 0, 0.4f}});
+  truth.springs.push_back({.from = {8, 3}, .axis = 0, .to = {8, 3}, .gain = {0, 0, -0.3f}});
+  FaceDeformer sprung(head(), table(), truth);
+  sprung.setFoldGuard(false);
+  std::vector<FaceModel> poses;
+  const std::vector<std::vector<std::pair<int, float>>> frames = {
+      {{33, 120}}, {{53, 80}}, {{33, -60}, {53, 40}}, {{33, 30}, {53, -70}}, {{31, 50}}, {{5, 60}}};
+  for (const auto& frame : frames) {
+    FapValues values{};
+    for (const auto& [k, v] : frame) values[static_cast<std::size_t>(k - 1)] = v;
+    sprung.apply(values);
+    FaceModel pose = head();
+    pose.name = "pose" + std::to_string(poses.size());
+    for (std::size_t m = 0; m < pose.meshes.size(); ++m) {
+      const auto p = sprung.positions(m);
+      pose.meshes[m].positions.assign(p.begin(), p.end());
+    }
+    poses.push_back(pose);
+  }
+  const offline::SpringFit fit =
+      offline::fitSprings(head(), table(), poses, {.neighbours = 0, .ridge = 1e-9});
+  EXPECT_EQ(fit.poses, 6u);
+  EXPECT_GT(fit.skin_residual_faps, 0);
+  EXPECT_LT(fit.skin_residual_springs, 1e-5 * fit.skin_residual_faps);
+  const auto gain = [&](FdpId from, int axis, FdpId to) {
+    for (const FdpSpring& spring : fit.network.springs) {
+      if (spring.from == from && spring.axis == axis && spring.to == to) return spring.gain;
+    }
+    return glm::vec3(0);
+  };
+  // The face's frame is tilted on this head, so a gain along its z has a part along the FAP's own
+  // axis, which fitFaps reads as FAP motion: the pose holds u (1 + g_axis) along the axis and g u
+  // off it, and the fit finds g' = (g without its own-axis part) / (1 + g_axis), in the frame.
+  const glm::mat3 frame = faceFrame(head());
+  const auto expected = [&](glm::vec3 truth_gain, int axis) {
+    glm::vec3 g = frame * truth_gain;
+    const float own = g[axis];
+    g[axis] = 0;
+    return glm::transpose(frame) * (g / (1 + own));
+  };
+  EXPECT_LT(glm::length(gain({4, 3}, 1, {4, 3}) - expected({0, 0, 0.4f}, 1)), 1e-3f);
+  // 8.3's spring also moves it along y, which fitFaps reads as FAP 59: its x and y inputs are then
+  // proportional and share the z gain between them (the residual above is what pins it down).
+  EXPECT_GT(std::abs(gain({4, 3}, 1, {4, 3}).z), 0.35f);
+}
+
+TEST(Springs, FitRejectsBadInput) {
+  EXPECT_THROW(
+      {
+        try {
+          offline::fitSprings(head(), table(), {});
+        } catch (const InputError& error) {
+          EXPECT_STREQ(error.what(),
+                       "face::offline::fitSprings(): example poses of \"procedural\", expected at least one "
+                       "but got none");
+          throw;
+        }
+      },
+      InputError);
+  FaceModel pose = head();
+  pose.name = "broken";
+  pose.meshes[0].positions[3].y = std::nanf("");
+  try {
+    offline::fitSprings(head(), table(), std::vector<FaceModel>{pose});
+    ADD_FAILURE() << "no throw";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "face::offline::fitSprings(): vertex of pose \"broken\" sub-mesh \"" + head().meshes[0].name +
+                  "\", expected finite coordinates but got a non-finite one");
+  }
+  try {
+    offline::fitSprings(head(), table(), std::vector<FaceModel>{head()}, {.neighbours = 84});
+    ADD_FAILURE() << "no throw";
+  } catch (const InputError& error) {
+    EXPECT_STREQ(error.what(), "face::offline::fitSprings(): neighbours, expected 0..83 but got 84");
+  }
+}
+
+TEST(Springs, FileRoundTripsAndRejectsBadRecordsWithTheirPlace) {
+  const fs::path dir = scratch("file");
+  SpringNetwork network;
+  network.springs.push_back({.from = {2, 1}, .axis = 1, .to = {2, 1}, .gain = {0, -0.1f, 0.45f}});
+  network.springs.push_back({.from = {8, 3}, .axis = 0, .to = {5, 1}, .gain = {0.2f, 0, 0}});
+  write(dir / "ok.yaml", offline::springsText(network, "test"));
+  const SpringNetwork back = offline::loadSprings(dir / "ok.yaml");
+  ASSERT_EQ(back.springs.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(back.springs[i].from, network.springs[i].from);
+    EXPECT_EQ(back.springs[i].axis, network.springs[i].axis);
+    EXPECT_EQ(back.springs[i].to, network.springs[i].to);
+    EXPECT_LT(glm::length(back.springs[i].gain - network.springs[i].gain), 1e-3f);
+  }
+  write(dir / "half.yaml",
+        "strength: 0.5\nsprings:\n  - {from: \"8.3\", axis: x, to: \"5.1\", direction: [2, 0, 0], gain: "
+        "0.2}\n");
+  EXPECT_NEAR(offline::loadSprings(dir / "half.yaml").springs[0].gain.x, 0.1f, 1e-7f);
+  const auto error = [&](const std::string& text) {
+    write(dir / "bad.yaml", text);
+    try {
+      offline::loadSprings(dir / "bad.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string file = (dir / "bad.yaml").string();
+  EXPECT_EQ(
+      error("springs:\n  - {from: \"2.x\", axis: y, to: \"2.1\", direction: [0, 0, 1], gain: 0.2}\n"),
+      file +
+          ":2:5: face::offline::loadSprings(): springs[0].from, expected an MPEG-4 feature point id such "
+          "as \"2.1\" but got \"2.x\"");
+  EXPECT_EQ(
+      error("springs:\n  - {from: \"2.1\", axis: y, to: \"2.1\", direction: [0, 1], gain: 0.2}\n"),
+      file +
+          ":2:5: face::offline::loadSprings(): springs[0].direction, expected 3 numbers but got 2 numbers");
+  EXPECT_EQ(
+      error("springs:\n  - {from: \"2.1\", axis: y, to: \"2.1\", direction: [0, 0, 0], gain: 0.2}\n"),
+      file +
+          ":2:5: face::offline::loadSprings(): springs[0].direction, expected a vector of non-zero length "
+          "but got [0, 0, 0]");
+  EXPECT_EQ(error("springs:\n  - {from: \"2.1\", axis: w, to: \"2.1\", direction: [0, 0, 1], gain: 0.2}\n"),
+            file + ":2:25: config::load(): springs[0].axis, expected one of x, y, z but got \"w\"");
+  EXPECT_EQ(error("stiffness: 2\n"),
+            file +
+                ":1:1: config::load(): unknown key stiffness, expected one of: strength, springs but got "
+                "\"stiffness\"");
+}
+
+// The CLI's bad input: the one wording, exit code 2.
+TEST(Springs, FitSpringsCliRejectsBadPosesWithExitTwo) {
+  const fs::path dir = scratch("cli");
+  const std::string model = mien::test::testData("face/tiny.obj").string();
+  const std::string out = (dir / "springs.yaml").string();
+  const auto fit = [&](const fs::path& poses) {
+    return mien::test::runMien("face fit-springs " + model + " --poses " + poses.string() + " -o " + out);
+  };
+  fs::create_directories(dir / "empty");
+  auto run = fit(dir / "empty");
+  EXPECT_EQ(run.code, 2);
+  EXPECT_EQ(run.out, "mien: agent::face fit-springs(): --poses " + (dir / "empty").string() +
+                         ", expected a folder of OBJ files but got none in it\n");
+  run = fit(dir / "missing");
+  EXPECT_EQ(run.code, 2);
+  EXPECT_EQ(run.out, "mien: agent::face fit-springs(): --poses " + (dir / "missing").string() +
+                         ", expected a folder of OBJ files but got no such folder\n");
+  fs::create_directories(dir / "short");
+  write(dir / "short" / "a.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\n");
+  run = fit(dir / "short");
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(
+      run.out.find("mien: face::offline::readObjPose(): vertex count of pose " +
+                   (dir / "short" / "a.obj").string() + ", expected 7 vertices (as model tiny) but got 3\n"),
+      std::string::npos)
+      << run.out;
+  fs::create_directories(dir / "nan");
+  write(dir / "nan" / "a.obj", "v 0 0 0\nv 1 0 0\nv 1 nan 0\nv 0 1 0\nv 2 0 0\nv 3 0 0\nv 2 1 0\n");
+  run = fit(dir / "nan");
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.out.find(
+                (dir / "nan" / "a.obj").string() +
+                ":3: face::offline::readObj(): vertex coordinate, expected a finite number but got \"nan\""),
+            std::string::npos)
+      << run.out;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// On the ICT FaceKit (shared data): fit-springs over its expressions, then pose with the file.
+TEST(Springs, FitSpringsAndPoseOnTheIctHead) {
+  MIEN_REQUIRE_SHARED_DATA(neutral, "ict-facekit/generic_neutral_mesh.obj");
+  MIEN_REQUIRE_SHARED_DATA(indices, "ict-facekit/vertex_indices.json");
+  MIEN_REQUIRE_SHARED_DATA(expressions, "ict-facekit/expressions");
+  const fs::path dir = scratch("ict");
+  const std::string sidecar = (dir / "ict.fdp.json").string(), springs = (dir / "ict.springs.yaml").string();
+  ASSERT_EQ(mien::test::runMien("face place-fdp " + neutral.string() + " --landmarks " + indices.string() +
+                                " -o " + sidecar)
+                .code,
+            0);
+  const auto fit = mien::test::runMien("face fit-springs " + neutral.string() + " --fdp-sidecar " + sidecar +
+                                       " --poses " + expressions.string() + " -o " + springs);
+  ASSERT_EQ(fit.code, 0) << fit.out;
+  const auto report = nlohmann::json::parse(fit.out.substr(fit.out.rfind("\n{") + 1));
+  EXPECT_EQ(report["poses"], 57);
+  EXPECT_GT(report["springs"].get<int>(), 50);
+  // In-sample, the fit removes part of the skin's squared residual (the realism bench holds shapes out).
+  EXPECT_LT(report["skin_residual_springs"].get<double>(), 0.9 * report["skin_residual_faps"].get<double>());
+  const auto pose = [&](const std::string& extra) {
+    const auto run = mien::test::runMien("face pose " + neutral.string() + " --fdp-sidecar " + sidecar +
+                                         " --fap 33=300 " + extra);
+    EXPECT_EQ(run.code, 0) << run.out;
+    return nlohmann::json::parse(run.out.substr(run.out.rfind("\n{") + 1));
+  };
+  const auto plain = pose(""), sprung = pose("--springs " + springs);
+  EXPECT_FALSE(plain.contains("springs"));
+  EXPECT_GT(sprung["springs"]["terms"].get<int>(), 0);
+  EXPECT_NE(sprung["max_displacement"], plain["max_displacement"]);
+}
+
+}  // namespace
+}  // namespace mien::face
