@@ -9,6 +9,9 @@
 // Each mean's floor is the baseline plus 0.02, about 2.5 % of the mean: a regression of one shape by
 // 1.0 (53 shapes) or of every shape by 0.02 fails. The worst shape may not pass its baseline plus
 // 0.04. Lower figures pass: lower the floors with them.
+// Springs (face/offline/spring_fit.h, default options) on the current rig, guard on, held out (fitted on
+// the other half of the shapes, a shape and its mirror in the same half): mean 0.761, worst 1.003
+// (in-sample 0.735, not the result). Floors as above: +0.02 on the mean, +0.04 on the worst.
 // Motion kept (FaceDeformer::lastMotionKept) over the same shapes, baseline 0.761 (paper) and 0.968
 // (current rig) with the guard, 0.986 without: it may not fall by more than 0.02 either.
 #include <gtest/gtest.h>
@@ -30,6 +33,8 @@ TEST(IctRealism, NeutralMeansStayWithinTheBaselineFloors) {
   EXPECT_LE(head.mean[1][1], 0.782) << "nearest-fellow, guard off";
   EXPECT_LE(head.worst[0][0], 1.04);
   EXPECT_LE(head.worst[1][0], 1.15);
+  EXPECT_LE(head.springs_mean[1], 0.781) << "springs, held out";
+  EXPECT_LE(head.springs_worst[1], 1.043) << "springs, held out";
   EXPECT_GE(head.mean_kept[0][0], 0.741) << "paper weights, guard on";
   EXPECT_GE(head.mean_kept[1][0], 0.948) << "nearest-fellow, guard on";
   EXPECT_GE(head.mean_kept[1][1], 0.966) << "nearest-fellow, guard off";

@@ -17,8 +17,16 @@
 //     see the same machine; x_one_thread: its time / ours), check that both give the same bits,
 //     and time a frame after a 2 ms pause, when the worker has gone to sleep (after_pause_ms: a
 //     frame at 25 fps pays this wake-up; the steady figure is ms).
+//   BM_DeformSpringsDefaultHead/amplitude: the spring pre-pass (face/spring_network.h) on the default
+//     head, at 15 FAPU (a frame the guard leaves alone) and 150: a network denser than `mien face
+//     fit-springs` writes by default (every skin FDP a FAP moves pulled by itself and its 4 nearest such
+//     FDPs along each of their FAP axes, into all three axes), timed frame for frame against the plain
+//     deformer in the same run. Counters: ms (with springs), plain_ms, x_plain (ms / plain_ms; goal
+//     <= 1.10), spring_terms, motion_kept, flipped (0). Checks: the springs move 4.3 out of the face
+//     where the plain rig does not, and no skin triangle turns over.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -33,6 +41,7 @@
 #include "face/offline/influence_builder.h"
 #include "face/offline/procedural_face.h"
 #include "face/deformer.h"
+#include "face/spring_network.h"
 #include "tests/face/face_fixtures.h"
 
 namespace {
@@ -247,5 +256,74 @@ void BM_DeformProcedural100kNoFold(benchmark::State& state) {
   deformBenchmark(state, procedural100k(), 15.0f, static_cast<int>(state.range(0)));
 }
 BENCHMARK(BM_DeformProcedural100kNoFold)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(kDeformSeconds);
+
+// Every skin FDP a translation FAP moves, pulled by itself and its 4 nearest such FDPs along each of
+// their FAP axes, with a gain of 0.05 into each of the three axes.
+SpringNetwork denseSprings(const FaceModel& face) {
+  std::vector<std::pair<FdpId, int>> driven;
+  std::vector<FdpId> moved;
+  for (const FapInfo& fap : fapTable()) {
+    const FeaturePoint* point = fap.motion == Motion::kTranslate ? face.find(fap.fdp) : nullptr;
+    if (!point || face.meshes[point->mesh].role != PartRole::kSkin) continue;
+    driven.push_back({fap.fdp, fap.axis});
+    if (std::find(moved.begin(), moved.end(), fap.fdp) == moved.end()) moved.push_back(fap.fdp);
+  }
+  SpringNetwork network;
+  for (FdpId to : moved) {
+    std::vector<std::pair<float, FdpId>> near;
+    for (FdpId other : moved)
+      near.push_back({glm::distance(*face.fdpPosition(other), *face.fdpPosition(to)), other});
+    std::sort(near.begin(), near.end());
+    for (std::size_t i = 0; i < near.size() && i < 5; ++i) {
+      for (const auto& [from, axis] : driven) {
+        if (from == near[i].second)
+          network.springs.push_back(
+              {.from = from, .axis = static_cast<std::uint8_t>(axis), .to = to, .gain = glm::vec3(0.05f)});
+      }
+    }
+  }
+  return network;
+}
+
+void BM_DeformSpringsDefaultHead(benchmark::State& state) {
+  static const Rig rig = rigOf(loadFaceModel("default"));
+  static const SpringNetwork springs = denseSprings(rig.face);
+  FaceDeformer plain(rig.face, rig.table), sprung(rig.face, rig.table, springs);
+  const FapValues values = everyFap(static_cast<float>(state.range(0)));
+  double best = 1e9, best_plain = 1e9;
+  for (auto _ : state) {
+    best_plain = std::min(best_plain, bestFrame(plain, values, 1));
+    best = std::min(best, bestFrame(sprung, values, 1));
+  }
+  // Check: the springs reach an axis the FAPs lack (4.3, the left brow's top, moves in z), the rig
+  // alone does not, and the guarded frame turns no skin triangle over.
+  FapValues brow{};
+  brow[32] = 100;  // FAP 33, raise_l_m_eyebrow
+  plain.apply(brow);
+  sprung.apply(brow);
+  const float rest_z = rig.face.fdpPosition({4, 3})->z;
+  if (plain.featurePoint({4, 3}).z != rest_z || !(std::abs(sprung.featurePoint({4, 3}).z - rest_z) > 0)) {
+    state.SkipWithError("the springs do not move 4.3 along z");
+    return;
+  }
+  sprung.apply(values);
+  const int flipped = test::flippedTriangles(rig.face, sprung, values);
+  if (flipped > 0) {
+    state.SkipWithError("the guarded frame with springs flips skin triangles");
+    return;
+  }
+  state.counters["ms"] = best * 1e3;
+  state.counters["plain_ms"] = best_plain * 1e3;
+  state.counters["x_plain"] = best / best_plain;
+  state.counters["spring_terms"] = static_cast<double>(sprung.plan()->springTerms());
+  state.counters["motion_kept"] = sprung.lastMotionKept().share;
+  state.counters["flipped"] = flipped;
+}
+BENCHMARK(BM_DeformSpringsDefaultHead)
+    ->ArgName("amplitude")
+    ->Arg(15)
+    ->Arg(150)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(kDeformSeconds);
 
 }  // namespace
