@@ -274,6 +274,25 @@ TEST(Springs, FitSpringsCliRejectsBadPosesWithExitTwo) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// The `springs` config kind: its dump loads, `config check` rejects a bad file with exit code 2.
+TEST(Springs, ConfigKindDumpLoadsAndCheckRejectsBadFiles) {
+  const fs::path dir = scratch("kind");
+  const auto dump = mien::test::runMien("config dump springs");
+  ASSERT_EQ(dump.code, 0) << dump.out;
+  write(dir / "dump.yaml", dump.out);
+  EXPECT_EQ(offline::loadSprings(dir / "dump.yaml").springs.size(), 1u);
+  const auto ok = mien::test::runMien("config check springs " + (dir / "dump.yaml").string());
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  write(dir / "bad.yaml",
+        "springs:\n  - {from: \"2.1\", axis: y, to: \"2.1\", direction: [0, 0, 0], gain: 0.2}\n");
+  const auto bad = mien::test::runMien("config check springs " + (dir / "bad.yaml").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.out,
+            "mien: " + (dir / "bad.yaml").string() +
+                ":2:5: face::offline::loadSprings(): springs[0].direction, expected a vector of non-zero "
+                "length but got [0, 0, 0]\n");
+}
+
 // On the ICT FaceKit (shared data): fit-springs over its expressions, then pose with the file.
 TEST(Springs, FitSpringsAndPoseOnTheIctHead) {
   MIEN_REQUIRE_SHARED_DATA(neutral, "ict-facekit/generic_neutral_mesh.obj");
