@@ -23,7 +23,8 @@ mien_test(face_attachment_test face SOURCES skin_attachment_test.cpp LIBS mien::
 # Feature points from 68 landmarks (the ICT FaceKit head on shared data).
 mien_test(face_fdp_test face SOURCES fdp_placement_test.cpp LIBS mien::face_offline)
 # Realism against the ICT FaceKit's scanned expressions (shared data).
-mien_benchmark(face_realism_bench face SOURCES face_realism_bench.cpp LIBS mien::face_offline)
+find_package(meshoptimizer CONFIG REQUIRED)  # the realism study's re-meshed head
+mien_benchmark(face_realism_bench face SOURCES face_realism_bench.cpp LIBS mien::face_offline meshoptimizer::meshoptimizer)
 mien_test(face_realism_test face SOURCES face_realism_test.cpp LIBS mien::face_offline)
 # The spring correction between FDPs (face/spring_network.h, face/offline/spring_fit.h) and its CLI.
 mien_test(face_springs_test face SOURCES springs_test.cpp ../support/allocation_counter.cpp LIBS mien::face_offline)

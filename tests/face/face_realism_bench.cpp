@@ -11,20 +11,32 @@
 // kNearestFellow: face/offline/influence_builder.h), each with the fold guard on and off, and how
 // far the guard scaled down (FoldGuardReport::smallest_scale, limited regions) and the motion kept
 // (FaceDeformer::lastMotionKept, face/deformer.h, guard on and off); then the means.
+// Springs (face/offline/spring_fit.h, default options; current rig, guard on): spr-in fitted on all of the
+// head's shapes (in-sample, not a result), spr-out fitted on the other half of its shapes (held out: a
+// shape and its mirror in the same half, halves in turn), spr-gen the generic fit, on the other half of
+// the ICT neutral's shapes (the same as spr-out on the neutral).
 // BM_RealismIdentities does the same on identities 000-009 with the expression deltas added
-// (identity + S - neutral: another face, the same expression), FDPs placed on each identity.
-// Counters: the four mean errors, the current rig's mean motion kept and the number of shapes. Run time: a
-// few seconds for the neutral, about three times that for the identities. Checks: every error is finite and
+// (identity + S - neutral: another face, the same expression), FDPs placed on each identity; spr-out is
+// then the personal fit, spr-gen the generic one. BM_RealismRemeshed: the ICT neutral re-meshed to
+// another topology (meshoptimizer's simplifier: half the skin's triangles, FDPs on the nearest kept
+// vertex) against the shapes at its vertices, spr-gen the springs fitted on the ICT topology.
+// Counters: the four mean errors, the springs' three, the current rig's mean motion kept and the number of
+// shapes. Run time: a few seconds for the neutral, about three times that for the identities and the
+// re-meshed head. Checks: every error is finite and
 // >= 0; a shape that moves no skin, a head without FAPU or a load error fails the run (SkipWithError).
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
 #include <string>
+#include <vector>
+
+#include <meshoptimizer.h>
 
 #include "tests/face/ict_realism.h"
 
 namespace {
 
+using namespace mien::face;
 using namespace mien::face::test;
 
 void printHead(const HeadResult& head, bool per_shape) {
@@ -125,6 +137,145 @@ void BM_RealismIdentities(benchmark::State& state) {
   setCounters(state, all, static_cast<double>(all.shapes.size()));
 }
 BENCHMARK(BM_RealismIdentities)->Iterations(1)->Unit(benchmark::kSecond);
+
+// A face of another topology: the ICT neutral with each skin sub-mesh simplified by meshoptimizer to
+// half its triangles (borders kept), so a subset of its vertices joined by other, larger triangles.
+// Its FDPs are placed on the vertex nearest each ICT FDP. `kept[m]`: per sub-mesh, the ICT vertex of
+// each of its vertices (every vertex for the other parts), the correspondence to the ICT shapes: the
+// nearest ICT vertex of each re-meshed vertex is itself.
+struct Remeshed {
+  FaceModel head;
+  std::vector<std::vector<std::uint32_t>> kept;
+};
+
+Remeshed remesh(const FaceModel& neutral) {
+  Remeshed out{neutral, {}};
+  out.head.name = "ict-remeshed";
+  out.kept.resize(neutral.meshes.size());
+  std::vector<std::vector<std::int64_t>> index_of(neutral.meshes.size());
+  for (std::size_t m = 0; m < neutral.meshes.size(); ++m) {
+    const SubMesh& mesh = neutral.meshes[m];
+    std::vector<std::uint32_t>& kept = out.kept[m];
+    index_of[m].assign(mesh.positions.size(), -1);
+    if (mesh.role != PartRole::kSkin) {
+      for (std::uint32_t v = 0; v < mesh.positions.size(); ++v) index_of[m][v] = kept.emplace_back(v);
+      continue;
+    }
+    std::vector<unsigned> indices;
+    for (const glm::uvec3& t : mesh.triangles) indices.insert(indices.end(), {t.x, t.y, t.z});
+    std::vector<unsigned> simplified(indices.size());
+    simplified.resize(meshopt_simplify(simplified.data(), indices.data(), indices.size(),
+                                       &mesh.positions[0].x, mesh.positions.size(), sizeof(glm::vec3),
+                                       indices.size() / 2, 0.02f, meshopt_SimplifyLockBorder, nullptr));
+    for (unsigned v : simplified) index_of[m][v] = 0;
+    for (std::uint32_t v = 0; v < mesh.positions.size(); ++v) {
+      if (index_of[m][v] == 0) index_of[m][v] = static_cast<std::int64_t>(kept.size()), kept.push_back(v);
+    }
+    SubMesh& target = out.head.meshes[m];
+    target.positions.clear();
+    target.colors.clear();
+    target.source_vertices.clear();
+    for (std::uint32_t v : kept) {
+      target.positions.push_back(mesh.positions[v]);
+      if (mesh.colors.size() == mesh.positions.size()) target.colors.push_back(mesh.colors[v]);
+    }
+    target.triangles.clear();
+    for (std::size_t i = 0; i + 2 < simplified.size(); i += 3) {
+      target.triangles.push_back(glm::uvec3(index_of[m][simplified[i]], index_of[m][simplified[i + 1]],
+                                            index_of[m][simplified[i + 2]]));
+    }
+    target.normals = computeNormals(target.positions, target.triangles);
+  }
+  for (FeaturePoint& point : out.head.feature_points) {
+    if (index_of[point.mesh][point.vertex] >= 0) {
+      point.vertex = static_cast<std::uint32_t>(index_of[point.mesh][point.vertex]);
+      continue;
+    }
+    const glm::vec3 at = neutral.meshes[point.mesh].positions[point.vertex];
+    const auto& positions = out.head.meshes[point.mesh].positions;
+    std::uint32_t best = 0;
+    for (std::uint32_t v = 1; v < positions.size(); ++v) {
+      if (glm::distance(positions[v], at) < glm::distance(positions[best], at)) best = v;
+    }
+    point.vertex = best;
+  }
+  out.head.validateFeaturePoints(out.head.name);
+  return out;
+}
+
+// The springs fitted on the ICT topology (the neutral's halves) applied to the re-meshed head, against
+// the re-meshed shapes (each shape at the kept vertices); and the re-meshed head's own fit.
+void BM_RealismRemeshed(benchmark::State& state) {
+  static Study remeshed_study;
+  static std::size_t ict_vertices = 0, remeshed_vertices = 0, remeshed_triangles = 0, ict_triangles = 0;
+  static double fdp_shift = 0;  // mean distance of the re-meshed FDPs from the ICT ones, model units
+  for (auto _ : state) {
+    if (remeshed_study.ok || !remeshed_study.why.empty()) break;
+    const Study& base = study(false);
+    if (!base.ok) {
+      state.SkipWithError(base.why.c_str());
+      return;
+    }
+    try {
+      const auto root = mien::test::sharedData("ict-facekit");
+      const Landmarks landmarks = readLandmarks(*root / "vertex_indices.json");
+      const FaceModel neutral =
+          rigged(loadFaceModel((*root / "generic_neutral_mesh.obj").string(), {}, nullptr), landmarks);
+      std::vector<std::pair<std::string, FaceModel>> shapes, remeshed_shapes;
+      std::vector<fs::path> files;
+      for (const auto& entry : fs::directory_iterator(*root / "expressions")) files.push_back(entry.path());
+      std::sort(files.begin(), files.end());
+      const Remeshed remeshed = remesh(neutral);
+      for (const fs::path& file : files) {
+        const std::string name = file.stem().string();
+        if (name.rfind("PupilDilate", 0) == 0 || name.rfind("cheekRaiser", 0) == 0) continue;
+        const FaceModel shape = readObjPose(neutral, file);
+        FaceModel on_remesh = remeshed.head;
+        for (std::size_t m = 0; m < on_remesh.meshes.size(); ++m) {
+          for (std::size_t v = 0; v < remeshed.kept[m].size(); ++v)
+            on_remesh.meshes[m].positions[v] = shape.meshes[m].positions[remeshed.kept[m][v]];
+        }
+        shapes.push_back({name, shape});
+        remeshed_shapes.push_back({name, std::move(on_remesh)});
+      }
+      const std::vector<FaceModel> goals = targets(neutral, neutral, shapes);
+      const InfluenceTable table = buildInfluence(neutral, InfluenceOptions{});
+      const std::vector<int> half_of = halves(shapes);
+      for (int h = 0; h < 2; ++h)
+        remeshed_study.neutral_halves[h] = halfFit(neutral, table, goals, half_of, h);
+      remeshed_study.neutral = measureHead("ict-remeshed", remeshed.head, remeshed.head, remeshed_shapes,
+                                           remeshed_study.neutral_halves);
+      remeshed_study.ok = valid(remeshed_study.neutral);
+      if (!remeshed_study.ok) remeshed_study.why = "an error is not finite";
+      for (std::size_t m = 0; m < neutral.meshes.size(); ++m) {
+        if (neutral.meshes[m].role != PartRole::kSkin) continue;
+        ict_vertices += neutral.meshes[m].positions.size();
+        ict_triangles += neutral.meshes[m].triangles.size();
+        remeshed_vertices += remeshed.head.meshes[m].positions.size();
+        remeshed_triangles += remeshed.head.meshes[m].triangles.size();
+      }
+      for (const FeaturePoint& point : remeshed.head.feature_points) {
+        fdp_shift += glm::distance(*remeshed.head.fdpPosition(point.id), *neutral.fdpPosition(point.id)) /
+                     static_cast<double>(remeshed.head.feature_points.size());
+      }
+    } catch (const std::exception& error) {
+      remeshed_study.why = error.what();
+    }
+  }
+  if (!remeshed_study.ok) {
+    state.SkipWithError(remeshed_study.why.c_str());
+    return;
+  }
+  std::printf(
+      "\nICT head re-meshed (skin %zu -> %zu vertices, %zu -> %zu triangles; FDPs on the nearest kept "
+      "vertex, "
+      "mean shift %.3f cm): spr-gen = springs fitted on the ICT topology (the other half of the shapes), "
+      "spr-out = fitted on the re-meshed head's own other half\n",
+      ict_vertices, remeshed_vertices, ict_triangles, remeshed_triangles, fdp_shift);
+  printHead(remeshed_study.neutral, true);
+  setCounters(state, remeshed_study.neutral, static_cast<double>(remeshed_study.neutral.shapes.size()));
+}
+BENCHMARK(BM_RealismRemeshed)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 
