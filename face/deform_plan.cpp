@@ -37,9 +37,10 @@ void DeformPlan::build(const FaceModel& model, const InfluenceTable& table, cons
 
   addRestPose(model);
   std::vector<InfluenceRegion> regions(table.regions().begin(), table.regions().end());
-  if (springs) addSpringRegions(model, *springs, regions);
+  const bool sprung = springs && !springs->springs.empty();
+  if (sprung) addSpringRegions(model, *springs, regions);
   const SlotMap slots = addSlots(model, regions);
-  if (springs) addSpringTerms(model, *springs, slots);
+  if (sprung) addSpringTerms(model, *springs, slots);
   addRegions(model, regions, slots);
   addVertexRegions();
   addChunkCuts();

@@ -47,7 +47,8 @@ class DeformPlan {
 
   // Throws InputError when `table` was not built from `model` (checkTableMatches). Allocates.
   DeformPlan(const FaceModel& model, const InfluenceTable& table);
-  // The same, with the spring correction (header). Throws InputError as faceFrame does.
+  // The same, with the spring correction (header). Throws InputError as faceFrame does, unless
+  // `springs` is empty.
   DeformPlan(const FaceModel& model, const InfluenceTable& table, const SpringNetwork& springs);
 
   static constexpr float kMinSpringGain = 1e-3f;  // |gain component| kept, dimensionless

@@ -48,7 +48,9 @@
 // displacement is corrected to a 3-D one, d = u + G u, by one pass over the plan's spring terms
 // (face/deform_plan.h); every FDP's region then moves by its corrected displacement, along the axes its
 // FAPs lack too. The pass reads and writes the per-slot amounts only: its cost is one multiply-add per
-// term, against the deformation's per vertex (influence_bench measures the ratio).
+// term, against the deformation's per vertex; the regions the springs add for the lost axes cost what
+// any region does (influence_bench measures the ratio). Motion kept (below) then asks for the corrected
+// displacement, along the axes the springs add too.
 //
 // Pupil dilation (29, 30) changes no geometry (it belongs to the eye texture): it does nothing.
 // A part the model lacks makes its FAPs do nothing; the builder warned about it once.

@@ -12,6 +12,7 @@
 #include "face/offline/face_loader.h"
 #include "face/offline/influence_builder.h"
 #include "face/offline/morph_loader.h"
+#include "face/offline/spring_fit.h"
 #include "render/video.h"
 #include "speech/speech_config.h"
 
@@ -26,7 +27,7 @@ constexpr float kExportTemporal = 0.05f;
 
 }  // namespace
 
-PlayedFace::PlayedFace(const std::string& spec) {
+PlayedFace::PlayedFace(const std::string& spec, const std::string& springs) {
   std::vector<std::string> warnings;
   morph_ = face::offline::loadMorphFace(spec, &warnings);
   if (!morph_) {
@@ -35,8 +36,15 @@ PlayedFace::PlayedFace(const std::string& spec) {
   for (const std::string& warning : warnings) std::cerr << "warning: " << warning << "\n";
   map_.emplace(face::offline::loadArkitFapRows(face::offline::shippedArkitFapFile()));
   if (!morph_) {
-    deformer_ = std::make_unique<face::FaceDeformer>(*fdp_model_, face::offline::buildInfluence(*fdp_model_));
+    const face::InfluenceTable table = face::offline::buildInfluence(*fdp_model_);
+    deformer_ = springs.empty() ? std::make_unique<face::FaceDeformer>(*fdp_model_, table)
+                                : std::make_unique<face::FaceDeformer>(*fdp_model_, table,
+                                                                       face::offline::loadSprings(springs));
     return;
+  }
+  if (!springs.empty()) {
+    throw InputError(errorText("agent::PlayedFace", "--springs " + springs + " for model " + spec,
+                               "a face with feature points", "a morph-target face"));
   }
   poser_ = std::make_unique<face::MorphPoser>(morph_);
   face_weights_.assign(morph_->targetCount(), 0.0f);

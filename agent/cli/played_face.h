@@ -38,8 +38,9 @@ class PlayedFace {
   // Loads `spec` ("default" or a model file): a morph-target face when loadMorphFace finds one,
   // else loadFaceModel with its influence regions built. The loaders' warnings go to stderr, one
   // line each ("warning: ..."). Throws what the loaders throw, and InputError when the shipped map
-  // cannot be read.
-  explicit PlayedFace(const std::string& spec);
+  // cannot be read. `springs`: a springs file (face/offline/spring_fit.h) the FDP face's deformer
+  // applies (empty: none); InputError for a morph-target face, which has no FDPs.
+  explicit PlayedFace(const std::string& spec, const std::string& springs = {});
   ~PlayedFace();
 
   const face::FaceModel& model() const;

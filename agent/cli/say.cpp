@@ -35,7 +35,7 @@ std::filesystem::path besideVideo(const std::filesystem::path& video, std::strin
 render::VideoStats renderFaceVideo(const FaceVideoRequest& request, const face::FapSequence& sequence,
                                    const std::filesystem::path& wav, const std::filesystem::path& video) {
   // The face: an FDP face posed by its influence regions, or a morph-target face by weights.
-  PlayedFace played(request.model);
+  PlayedFace played(request.model, request.springs);
 
   render::VideoOptions options;
   options.width = options.height = request.size;
@@ -51,7 +51,7 @@ render::VideoStats renderFaceVideo(const FaceVideoRequest& request, const face::
 void addSayCommand(CLI::App& app) {
   struct Options {
     std::string text, output, model = "default", emotion_model = "ekman", personality = "average", voice = "en";
-    std::string gltf;
+    std::string gltf, springs;
     std::vector<std::string> emotions;
     int fps = 25, size = 512;
     bool progress = false;
@@ -68,6 +68,8 @@ void addSayCommand(CLI::App& app) {
   say->add_option("--fps", options->fps, "Frames per second: 25, 30 or 60")->capture_default_str()->check(CLI::IsMember({25, 30, 60}));
   say->add_option("--size", options->size, "Frame width and height in pixels (even)")->capture_default_str()->check(CLI::Range(64, 2048));
   say->add_flag("--progress", options->progress, "Show a progress bar on stderr");
+  say->add_option("--springs", options->springs,
+                  "Correct the FDPs' motion with the springs of this file (mien face fit-springs); an FDP face only");
   say->add_option(
       "--gltf", options->gltf,
       "Also write the face as a GLB with ARKit-named morph targets and the animation as their weights");
@@ -100,7 +102,11 @@ void addSayCommand(CLI::App& app) {
     speech::writeWav(wav_file, {utterance.sample_rate, utterance.pcm});
 
     const render::VideoStats stats = renderFaceVideo(
-        {.model = options->model, .size = options->size, .progress = options->progress, .label = "mien say"},
+        {.model = options->model,
+         .size = options->size,
+         .progress = options->progress,
+         .label = "mien say",
+         .springs = options->springs},
         sequence, wav_file, video);
 
     GltfExportStats exported;

@@ -16,6 +16,7 @@ struct FaceVideoRequest {
   int size = 512;                 // frame width and height, pixels
   bool progress = false;          // a progress bar on stderr (also when stderr is a terminal)
   std::string_view label = "mien";
+  std::string springs;  // a springs file (face/offline/spring_fit.h) for an FDP face; empty = none
 };
 
 // Builds the model's influence regions, then renders `sequence` with `wav` into `video`. Warnings

@@ -293,6 +293,22 @@ TEST(Springs, ConfigKindDumpLoadsAndCheckRejectsBadFiles) {
                 "length but got [0, 0, 0]\n");
 }
 
+// `mien say --springs`: a bad file is bad input of the video command too.
+TEST(Springs, SayRejectsABadSpringsFileWithExitTwo) {
+  const fs::path dir = scratch("say");
+  write(dir / "bad.yaml",
+        "springs:\n  - {from: \"4.3\", axis: y, to: \"4.x\", direction: [0, 0, 1], gain: 0.2}\n");
+  const auto run = mien::test::runMien("say Hi -o " + (dir / "hi.mp4").string() + " --springs " +
+                                       (dir / "bad.yaml").string());
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(
+      run.out.find("mien: " + (dir / "bad.yaml").string() +
+                   ":2:5: face::offline::loadSprings(): springs[0].to, expected an MPEG-4 feature point id "
+                   "such as \"2.1\" but got \"4.x\"\n"),
+      std::string::npos)
+      << run.out;
+}
+
 // On the ICT FaceKit (shared data): fit-springs over its expressions, then pose with the file.
 TEST(Springs, FitSpringsAndPoseOnTheIctHead) {
   MIEN_REQUIRE_SHARED_DATA(neutral, "ict-facekit/generic_neutral_mesh.obj");
