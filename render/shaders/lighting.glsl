@@ -61,13 +61,18 @@ vec3 shadowLookup(vec3 position, vec3 n) {
          vec3(0.0, 0.0, 2.0 * u_shadow_texel);
 }
 
-// The key light's visibility at shadow-map point `at`: four bilinear comparisons (each a 2x2
-// percentage-closer filter) at the corners of a square three texels wide, so the shadow's edge is
-// soft. Only the bake (MATERIAL 9) calls it, once per vertex at construction.
+// The key light's visibility at shadow-map point `at`: a 4x4 grid of bilinear comparisons (each a
+// 2x2 percentage-closer filter) two texels apart, so the penumbra is about eight texels wide:
+// wider than the skin's vertex spacing on the neck and chest, where a narrower edge, interpolated
+// across the triangles, would show their staircase. Only the bake (MATERIAL 9) calls it, once per
+// vertex at construction.
 float keyVisibility(vec3 at) {
-  vec3 d = vec3(1.5 * u_shadow_texel, -1.5 * u_shadow_texel, 0.0);
-  return 0.25 * (texture(u_shadow_map, at + d) + texture(u_shadow_map, at - d) + texture(u_shadow_map, at + d.xxz) +
-                 texture(u_shadow_map, at + d.yyz));
+  float sum = 0.0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      sum += texture(u_shadow_map, at + vec3((float(i) - 1.5) * 2.0 * u_shadow_texel,
+                                             (float(j) - 1.5) * 2.0 * u_shadow_texel, 0.0));
+  return sum / 16.0;
 }
 
 float fresnel(float f0, float cosine) {
