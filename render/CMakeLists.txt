@@ -7,6 +7,8 @@ find_package(glm CONFIG REQUIRED)
 find_package(glfw3 3.3 CONFIG REQUIRED)
 set(OpenGL_GL_PREFERENCE GLVND)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+# Mesh simplification of the mouth's inside (face_renderer.cpp): Debian's libmeshoptimizer-dev.
+find_package(meshoptimizer CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # Sound for the live view (`mien view`): ALSA, Debian's libasound2-dev.
@@ -15,7 +17,7 @@ pkg_check_modules(ALSA REQUIRED IMPORTED_TARGET alsa)
 mien_module(render
   SOURCES gl.cpp egl_context.cpp glfw_window.cpp image.cpp camera.cpp face_renderer.cpp offscreen.cpp video.cpp audio_output.cpp
   LIBS mien::face mien::errors glm::glm)
-target_link_libraries(mien_render PRIVATE OpenGL::OpenGL OpenGL::EGL glfw PkgConfig::STB PkgConfig::ALSA)
+target_link_libraries(mien_render PRIVATE OpenGL::OpenGL OpenGL::EGL glfw PkgConfig::STB PkgConfig::ALSA meshoptimizer::meshoptimizer)
 
 # The GLSL in render/shaders/ (shared with web/mien-renderer.js, which fetches the same files) as
 # string constants: generated/render/face_shaders.h, rewritten when a shader file changes.

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string>
 
+#include <meshoptimizer.h>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "config/error.h"
@@ -204,6 +205,24 @@ bool closedOutward(std::span<const glm::vec3> positions, std::span<const glm::uv
   return std::adjacent_find(edges.begin(), edges.end()) == edges.end() && edges == reversed && volume > 0.0;
 }
 
+// The triangles of a part inside the mouth (teeth, gums, tongue), simplified by meshoptimizer's
+// edge collapse (Garland and Heckbert's quadric error) to within `error` model units of the
+// original surface, over the same vertices (so upload() is unchanged) and keeping open borders.
+// Behind closed lips they are all hidden and open ones show them small, yet on the default head
+// they hold 30 % of the triangles, each a fixed cost to llvmpipe's setup and rasteriser.
+std::vector<glm::uvec3> simplifiedInterior(std::span<const glm::vec3> positions,
+                                           std::span<const glm::uvec3> triangles, float error) {
+  std::vector<glm::uvec3> kept(triangles.size());
+  if (triangles.empty()) return kept;
+  const float scale = meshopt_simplifyScale(&positions[0].x, positions.size(), sizeof(glm::vec3));
+  if (!(scale > 0.0f)) return {triangles.begin(), triangles.end()};
+  const std::size_t indices =
+      meshopt_simplify(&kept[0].x, &triangles[0].x, triangles.size() * 3, &positions[0].x, positions.size(),
+                       sizeof(glm::vec3), 0, error / scale, meshopt_SimplifyLockBorder, nullptr);
+  kept.resize(indices / 3);
+  return kept;
+}
+
 }  // namespace
 
 FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : look_(look) {
@@ -230,6 +249,17 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
   } catch (const InputError&) {
     // A model without the eye FDPs: painted pupils keep their size.
   }
+
+  // The mouth's inside is simplified to a twentieth of a percent of the model's size: a quarter of
+  // a pixel at 512 x 512 when the face fills the frame.
+  glm::vec3 model_low(std::numeric_limits<float>::max()), model_high(std::numeric_limits<float>::lowest());
+  for (const face::SubMesh& mesh : model.meshes)
+    for (const glm::vec3& p : mesh.positions) {
+      model_low = glm::min(model_low, p);
+      model_high = glm::max(model_high, p);
+    }
+  const float interior_error =
+      model_low.x <= model_high.x ? 5e-4f * glm::length(model_high - model_low) : 0.0f;
 
   meshes_.reserve(model.meshes.size());
   for (std::size_t i = 0; i < model.meshes.size(); ++i) {
@@ -265,8 +295,12 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
           colours[v] = glm::mix(colours[v], colours[v] * glm::vec3(0.86f, 0.52f, 0.52f), lips[v]);
       }
     }
-    meshes_.push_back(makeMesh(mesh.positions, mesh.normals, mesh.triangles, local, colours, material,
-                               mesh.base_color, true));
+    const bool interior = material == kTeeth || material == kTongue;
+    const std::vector<glm::uvec3> simplified =
+        interior && interior_error > 0.0f ? simplifiedInterior(mesh.positions, mesh.triangles, interior_error)
+                                          : std::vector<glm::uvec3>{};
+    meshes_.push_back(makeMesh(mesh.positions, mesh.normals, simplified.empty() ? mesh.triangles : simplified,
+                               local, colours, material, mesh.base_color, true));
     if (material == kEye || material == kPaintedEye) {
       GpuMesh& gpu = meshes_.back();
       gpu.pupil = gpu.pupil_rest = pupil_rest;
@@ -553,7 +587,17 @@ void FaceRenderer::draw(const Camera& camera, glm::ivec2 viewport) const {
     glBindVertexArray(mesh.vao.id());
     glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
   };
-  for (const GpuMesh& mesh : meshes_) drawMesh(mesh);
+  // The skin first: the parts behind it (the mouth's inside, the eyes' hidden halves) then fail
+  // the depth test before shading. glFlush hands the skin, most of the triangles, to llvmpipe's
+  // rasteriser threads, which draw it while this thread processes the other parts' vertices.
+  const auto skin = [](const GpuMesh& mesh) {
+    return mesh.material == kSkin || mesh.material == kSkinPerPixel;
+  };
+  for (const GpuMesh& mesh : meshes_)
+    if (skin(mesh)) drawMesh(mesh);
+  glFlush();
+  for (const GpuMesh& mesh : meshes_)
+    if (!skin(mesh)) drawMesh(mesh);
   for (const GpuMesh& mesh : extra_meshes_) drawMesh(mesh);
   glBindVertexArray(0);
 }

@@ -23,14 +23,18 @@
 // eyes and every closed, outward-wound part are culled (counter-clockwise is the front).
 //
 // The shadow is baked to the rest pose: each vertex looks itself up by its rest position and
-// normal once, at construction, and keeps its key light's visibility (four bilinear comparisons
-// over three texels) as a vertex attribute, interpolated across its triangles. So a shadow moves
+// normal once, at construction, and keeps its key light's visibility (a 4x4 grid of bilinear
+// comparisons two texels apart) as a vertex attribute, interpolated across its triangles. So a shadow moves
 // with the skin it falls on (the nose's shadow stays on the same cheek as the face speaks) instead
 // of following the light as the face deforms or the head turns, and a frame pays no shadow lookup.
 // That trade keeps the frame at its budget on llvmpipe: a depth pass of the posed head every frame
 // costs about as much CPU again as the whole frame, per-pixel lookups about a quarter (docs/rendering.md).
-// A shadow's edge is as sharp as the mesh's vertex spacing allows. The map covers the bounding
-// sphere of every part at rest.
+// The penumbra (about eight texels) is wider than the skin's vertex spacing on the neck, so its
+// edge shows no staircase of triangles. The map covers the bounding sphere of every part at rest.
+//
+// draw() draws the skin first and flushes it to the rasteriser before the other parts (llvmpipe
+// rasterises it on its threads while the calling thread processes the rest), and the mouth's
+// inside (teeth, gums, tongue) with simplified triangles (triangleCount()).
 #pragma once
 
 #include <cstdint>
@@ -71,6 +75,9 @@ class FaceRenderer {
   std::size_t vertexCount(std::size_t mesh) const {
     return mesh < meshes_.size() ? meshes_[mesh].vertices : 0;
   }
+  // The triangles draw() draws: the model's, but inside the mouth (teeth, gums, tongue), whose
+  // triangles are simplified to within 0.05 % of the model's size (a quarter of a pixel at 512 x
+  // 512 when the face fills the frame) over the same vertices.
   std::size_t triangleCount() const;
   const Camera& defaultCamera() const { return default_camera_; }
 

@@ -17,8 +17,8 @@
 #include "config/error.h"
 #include "face/deformer.h"
 #include "face/offline/face_loader.h"
-#include "face/offline/procedural_head.h"
 #include "face/offline/influence_builder.h"
+#include "face/offline/procedural_head.h"
 #include "render/camera.h"
 #include "render/face_renderer.h"
 #include "render/gl_context.h"
@@ -270,11 +270,16 @@ TEST_F(RenderTest, RendererRejectsMalformedMeshesAndMismatchedUploads) {
   EXPECT_FALSE(renderer.upload(0, std::span(skin.positions).first(10), skin.normals));
   EXPECT_FALSE(renderer.upload(0, skin.positions, model.meshes[1].normals));
   EXPECT_FALSE(renderer.upload(model.meshes.size(), skin.positions, skin.normals));
-  EXPECT_EQ(renderer.triangleCount(), [&] {
-    std::size_t n = 0;
-    for (const auto& mesh : model.meshes) n += mesh.triangles.size();
-    return n;
-  }());
+  // Every triangle is drawn but inside the mouth (teeth, gums, tongue), which is simplified.
+  std::size_t outside = 0, inside = 0;
+  for (const auto& mesh : model.meshes)
+    (mesh.role == face::PartRole::kUpperTeeth || mesh.role == face::PartRole::kLowerTeeth ||
+             mesh.role == face::PartRole::kTongue
+         ? inside
+         : outside) += mesh.triangles.size();
+  ASSERT_GT(inside, 0u);
+  EXPECT_LT(renderer.triangleCount(), outside + inside);
+  EXPECT_GE(renderer.triangleCount(), outside + inside / 10);
 }
 
 TEST_F(RenderTest, MaterialsShowInThePixels) {
