@@ -14,6 +14,7 @@ if(TARGET render_video_test)
 endif()
 mien_benchmark(render_bench render SOURCES render_bench.cpp LIBS mien::render mien::face_offline)
 if(TARGET render_bench)
+  target_compile_definitions(render_bench PRIVATE MIEN_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
   add_dependencies(render_bench mien)  # BM_SayToMp4 runs the main job
   set_tests_properties(render_bench PROPERTIES ENVIRONMENT "${mien_test_environment};ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0")
 endif()

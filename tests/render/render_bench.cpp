@@ -5,7 +5,10 @@
 //     frame's shader JIT excluded. Goal: >= 150 fps on llvmpipe. Baseline in the same run: glClear +
 //     readback of the same target. Quality figures: the share of the image the face covers (it must
 //     be drawn, not just cleared) and diff_per_pixel, the mean |fast - reference| in 8-bit levels
-//     of the last frame against the same pose with per-pixel skin lighting (Look::per_pixel_skin).
+//     of the last frame against the same pose with per-pixel skin lighting (Look::per_pixel_skin);
+//     with per-vertex skin, golden_mean_diff and golden_share_over32: the neutral pose at 4x MSAA
+//     against tests/render/golden/default_head_neutral.png, within render_test's tolerance (mean
+//     under 1 level, under 0.1 % of the pixels over 32 levels).
 //     fps is wall time and suffers when other jobs share the 2 cores; cpu_ms (all threads) and
 //     main_ms (the serial part) do not.
 //   BM_HeadlessFrameIct/<samples>: the same frame of the ICT-FaceKit neutral head (26,719 vertices,
@@ -150,6 +153,21 @@ void BM_HeadlessFrame(benchmark::State& state) {
   const ImageDiff diff = compareImages(fast, target.readImage(), 32);
   if (diff.mean_abs > 1.5) state.SkipWithError("the fast shading strays from per-pixel lighting");
   state.counters["diff_per_pixel"] = diff.mean_abs;
+  if (state.range(1) == 0) {
+    // The neutral pose as render_test draws its golden frame (4x MSAA), within render_test's tolerance.
+    deformer.apply(mien::face::FapValues{});
+    uploadPose(renderer, deformer);
+    OffscreenTarget golden_target(512, 512, 4);
+    golden_target.bind();
+    renderer.draw(camera, {512, 512});
+    const ImageDiff golden =
+        compareImages(golden_target.readImage(),
+                      readPng(std::filesystem::path(MIEN_GOLDEN_DIR) / "default_head_neutral.png"), 32);
+    if (golden.mean_abs >= 1.0 || golden.fraction_over >= 0.001)
+      state.SkipWithError("the neutral frame strays from tests/render/golden/default_head_neutral.png");
+    state.counters["golden_mean_diff"] = golden.mean_abs;
+    state.counters["golden_share_over32"] = golden.fraction_over;
+  }
   state.counters["fps"] = 1.0 / per_frame;
   state.counters["cpu_ms"] = 1e3 * cpu_per_frame;
   state.counters["main_ms"] = 1e3 * serial_per_frame;
