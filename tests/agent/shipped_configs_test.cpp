@@ -43,6 +43,7 @@ std::string kindOf(const fs::path& relative) {
   // Generated data with its own strict reader, not a config kind: face_arkit_test checks it
   // (ArkitShippedMap) against a fresh fit of the scans.
   if (folder == "faces" && name == "arkit_faps.yaml") return kGeneratedData;
+  if (folder == "faces" && name.ends_with(".springs.yaml")) return "springs";
   return "";
 }
 
