@@ -204,6 +204,7 @@ struct Server::Impl {
       if (message.frame) {
         if (buffered > config.max_buffered_bytes) {
           client.dropped = true;  // a slow reader: skip its frame, never wait for it
+          client.session->frameNotSent();
           ++dropped;
           continue;
         }
@@ -359,7 +360,11 @@ struct Server::Impl {
   // those frames. Counted as dropped frames and logged, one line per such stall.
   void late(std::uint64_t skipped, std::chrono::nanoseconds behind) {
     std::uint64_t sessions = 0;
-    for (const auto& entry : clients) sessions += entry.second.closing ? 0 : 1;
+    for (auto& entry : clients) {
+      if (entry.second.closing) continue;
+      ++sessions;
+      entry.second.session->ticksSkipped(skipped);
+    }
     ticks_skipped += skipped;
     dropped += skipped * sessions;
     std::cerr << "mien serve: "

@@ -365,6 +365,16 @@ Json namedValues(const std::vector<std::string>& names, std::span<const double> 
 
 }  // namespace
 
+std::string Session::stats() const {
+  return Json{{"type", "stats"},
+              {"session", id_},
+              {"frames", frames_made_},
+              {"frames_sent", frames_made_ - frames_not_sent_},
+              {"dropped_frames", frames_not_sent_ + ticks_skipped_},
+              {"ticks_skipped", ticks_skipped_}}
+      .dump();
+}
+
 std::string Session::state() const {
   Behaviour& behaviour = const_cast<Timeline&>(timeline_).behaviour();
   const LivelinessConfig& live = behaviour.config().liveliness;
@@ -528,6 +538,7 @@ const face::FapFrame& Session::tick() {
   liveBeforeFrame();
   const face::FapFrame& frame = timeline_.step();
   liveAfterFrame();
+  ++frames_made_;
   if (format_ == FrameFormat::kCompact) {
     const auto packet = encoder_.encode(frame);
     outbox_.push_back({true, std::string(packet.begin(), packet.end()), true});

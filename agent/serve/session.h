@@ -199,6 +199,13 @@ class Session {
   Timeline& timeline() { return timeline_; }
   emotion::Engine* engine() { return engine_.get(); }
   std::string state() const;  // the `state` message
+  // Frame counts of the connection, the `get_stats` reply (protocol.md "Frame statistics"): the
+  // frames tick() made, those the owner did not send (frameNotSent(): a slow client's skipped
+  // frames) and the frame ticks the owner skipped while the session was open (ticksSkipped():
+  // its loop fell behind, no frame was made).
+  std::string stats() const;
+  void frameNotSent() { ++frames_not_sent_; }
+  void ticksSkipped(std::uint64_t ticks) { ticks_skipped_ += ticks; }
   // The session's script runner; nullptr without a script.
   const ScriptRunner* script() const { return runner_.get(); }
   // A reloaded script (ScriptWatcher): ScriptRunner::replace. Ignored without a script.
@@ -271,6 +278,7 @@ class Session {
   bool script_started_ = false;
   bool script_speaking_ = false;  // the runner waits for an utterance it started
   bool dirty_ = false;
+  std::uint64_t frames_made_ = 0, frames_not_sent_ = 0, ticks_skipped_ = 0;
 };
 
 // Checks what a script asks of the emotion model of `mien serve` sessions: emotion marks of

@@ -223,8 +223,9 @@ struct Session::Messages {
   }
 
   static void getState(Session& s, const JsonReader&, Json& reply) { reply = Json::parse(s.state()); }
+  static void getStats(Session& s, const JsonReader&, Json& reply) { reply = Json::parse(s.stats()); }
 
-  static constexpr std::array<Type, 12> kTypes{{
+  static constexpr std::array<Type, 13> kTypes{{
       {"say", kSay, say},
       {"say_audio", kSayAudio, LiveAudio::sayAudio},
       {"say_audio_chunk", kSayAudioChunk, LiveAudio::sayAudioChunk},
@@ -237,6 +238,7 @@ struct Session::Messages {
       {"interrupt", {}, interrupt},
       {"set_format", kSetFormat, setFormat},
       {"get_state", {}, getState},
+      {"get_stats", {}, getStats},
   }};
 };
 

@@ -604,7 +604,7 @@ TEST(Serve, StdioModeStreamsBase64AudioAndEvents) {
   ASSERT_GT(error, 0u);
   EXPECT_EQ(
       messages[error].dump(),
-      R"({"error":"agent::Session::handle(): type, expected one of say, say_audio, say_audio_chunk, say_audio_end, event, input, set_emotion, set_liveliness, gesture, interrupt, set_format, get_state but got \"dance\"","type":"error"})");
+      R"({"error":"agent::Session::handle(): type, expected one of say, say_audio, say_audio_chunk, say_audio_end, event, input, set_emotion, set_liveliness, gesture, interrupt, set_format, get_state, get_stats but got \"dance\"","type":"error"})");
   const std::size_t samples = messages[start]["samples"];
   std::size_t total = 0, words = 0;
   for (const json& message : messages) {
@@ -1280,7 +1280,7 @@ TEST(Serve, SayAudioRejectsBadChunksWithExactErrors) {
 // A frame clock that falls far behind (here: the process stopped for a second) skips the ticks it
 // missed rather than bursting them out; each is counted as one dropped frame per open session and
 // logged, and the total is printed when the server stops.
-TEST(Serve, SkippedFrameTicksAreCountedAsDroppedFrames) {
+TEST(Serve, SkippedFrameTicksAreCountedAsDroppedFramesAndReportedByGetStats) {
   const std::string dir = freshDir("late");
   std::system(("mkdir -p " + dir).c_str());
   const std::string log = dir + "/stderr.log";
@@ -1293,6 +1293,24 @@ TEST(Serve, SkippedFrameTicksAreCountedAsDroppedFrames) {
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   kill(server.pid, SIGCONT);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // get_stats: each session open through the stall counts the skipped ticks as dropped frames; a
+  // session opened after it has dropped none (a client that reads every frame).
+  Recorder later(server.port);
+  ASSERT_TRUE(later.waitFor([&] { return later.binaries.size() >= 5; }));
+  first.send(R"({"type":"get_stats","id":"s1"})");
+  later.send(R"({"type":"get_stats"})");
+  ASSERT_TRUE(first.waitFor([&] { return !first.textsOfType("stats").empty(); }));
+  ASSERT_TRUE(later.waitFor([&] { return !later.textsOfType("stats").empty(); }));
+  const json stalled = first.textsOfType("stats").front(), fresh = later.textsOfType("stats").front();
+  EXPECT_EQ(stalled["id"], "s1");
+  EXPECT_GE(stalled["dropped_frames"].get<long long>(), 20) << stalled.dump();
+  EXPECT_EQ(stalled["dropped_frames"], stalled["ticks_skipped"]) << stalled.dump();  // it reads every frame
+  EXPECT_EQ(stalled["frames_sent"], stalled["frames"]) << stalled.dump();
+  EXPECT_GE(stalled["frames"].get<long long>(), 4) << stalled.dump();
+  EXPECT_EQ(fresh["dropped_frames"], 0) << fresh.dump();
+  EXPECT_EQ(fresh["ticks_skipped"], 0) << fresh.dump();
+  EXPECT_GE(fresh["frames_sent"].get<long long>(), 4) << fresh.dump();  // 5 binaries: the header, 4 frames
+  const long long stalled_dropped = stalled["dropped_frames"].get<long long>();
   EXPECT_EQ(server.stop(), 0);
   std::ifstream in(log);
   long long skipped = 0, dropped = 0, longest = 0, total_dropped = -1, total_skipped = -1;
@@ -1306,7 +1324,8 @@ TEST(Serve, SkippedFrameTicksAreCountedAsDroppedFrames) {
             &every, &behind, &ticks, &frames, &total) == 5) {
       EXPECT_DOUBLE_EQ(every, 40.0) << line;
       EXPECT_NEAR(static_cast<double>(ticks), behind / 40.0, 1.0) << line;
-      EXPECT_EQ(frames, 2 * ticks) << line;  // both sessions miss each skipped tick
+      // Every open session misses each skipped tick: both, or all three once `later` is open.
+      EXPECT_TRUE(frames == 2 * ticks || frames == 3 * ticks) << line;
       skipped += ticks;
       dropped += frames;
       EXPECT_EQ(total, dropped) << line;
@@ -1320,6 +1339,7 @@ TEST(Serve, SkippedFrameTicksAreCountedAsDroppedFrames) {
   EXPECT_LE(longest, 40);
   EXPECT_EQ(total_skipped, skipped);
   EXPECT_EQ(total_dropped, dropped);
+  EXPECT_LE(stalled_dropped, skipped);  // the session's share of the server's count
 }
 
 }  // namespace

@@ -149,7 +149,7 @@ TEST(Session, BadMessagesGetExactErrorsAndTheSessionGoesOn) {
       error(session, R"({"type":"dance"})"),
       prefix +
           "type, expected one of say, say_audio, say_audio_chunk, say_audio_end, event, input, set_emotion, "
-          "set_liveliness, gesture, interrupt, set_format, get_state but got \"dance\"");
+          "set_liveliness, gesture, interrupt, set_format, get_state, get_stats but got \"dance\"");
   EXPECT_EQ(error(session, R"({"type":"say"})"), prefix + "text, expected a string but got nothing");
   EXPECT_EQ(
       error(session, R"({"type":"say","text":"hi [wave]"})"),
@@ -187,7 +187,8 @@ TEST(Session, ErrorsComeInTheOrderOfTheChecks) {
   EXPECT_EQ(error(session, R"({"type":"dance","zzz":1})"),
             prefix +
                 "type, expected one of say, say_audio, say_audio_chunk, say_audio_end, event, input, "
-                "set_emotion, set_liveliness, gesture, interrupt, set_format, get_state but got \"dance\"");
+                "set_emotion, set_liveliness, gesture, interrupt, set_format, get_state, get_stats but got "
+                "\"dance\"");
   EXPECT_EQ(error(session, R"({"type":"say","text":5,"speed":2,"alpha":1})"),
             prefix + "unknown key alpha, expected one of: type, id, text, voice but got \"alpha\"");
   EXPECT_EQ(error(session, R"({"type":"event","name":"x","values":{"a":"b"},"prospect":5})"),
