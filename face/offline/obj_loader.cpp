@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <unordered_map>
 
 #include "config/error.h"
 #include "face/offline/face_loader.h"
@@ -61,8 +62,8 @@ FaceModel parseObj(const std::filesystem::path& file, std::vector<glm::vec3>& al
   std::vector<glm::vec3>& positions = all_positions;  // the file's global vertex list
   positions.clear();
   // Per sub-mesh: global index -> local index.
-  struct Open {
-    std::vector<std::int64_t> local;
+  struct Open {  // only the vertices the sub-mesh uses
+    std::unordered_map<std::uint32_t, std::uint32_t> local;
   };
   std::vector<Open> open;
   std::size_t current = 0;  // the sub-mesh faces go to
@@ -124,7 +125,7 @@ FaceModel parseObj(const std::filesystem::path& file, std::vector<glm::vec3>& al
       if (tokens.size() < 4) fail(file, number, "face", "at least 3 vertices", std::to_string(tokens.size() - 1));
       if (model.meshes.empty()) startMesh(model.name);
       SubMesh& mesh = model.meshes[current];
-      std::vector<std::int64_t>& local = open[current].local;
+      std::unordered_map<std::uint32_t, std::uint32_t>& local = open[current].local;
       std::vector<std::uint32_t> corner;
       for (std::size_t k = 1; k < tokens.size(); ++k) {
         const std::string_view t = tokens[k].substr(0, tokens[k].find('/'));
@@ -138,13 +139,13 @@ FaceModel parseObj(const std::filesystem::path& file, std::vector<glm::vec3>& al
           fail(file, number, "face vertex index", "1.." + std::to_string(positions.size()) + " (vertices so far)",
                std::to_string(index));
         }
-        if (local.size() < positions.size()) local.resize(positions.size(), -1);
-        if (local[global] < 0) {
-          local[global] = static_cast<std::int64_t>(mesh.positions.size());
+        const auto [at, added] = local.try_emplace(static_cast<std::uint32_t>(global),
+                                                   static_cast<std::uint32_t>(mesh.positions.size()));
+        if (added) {
           mesh.positions.push_back(positions[global]);
           mesh.source_vertices.push_back(static_cast<std::uint32_t>(global));
         }
-        corner.push_back(static_cast<std::uint32_t>(local[global]));
+        corner.push_back(at->second);
       }
       for (std::size_t k = 1; k + 1 < corner.size(); ++k) mesh.triangles.push_back({corner[0], corner[k], corner[k + 1]});
     }
