@@ -1,12 +1,14 @@
 // Client messages of `mien serve` (agent/serve/session.h): the input is JSON lines, each handed to
 // Session::handle of one new session that runs the shipped quiz script with the real agent services
-// (espeak-ng speech, synchronous, and the default OCC emotion model), two frames ticked after each.
+// (espeak-ng speech, synchronous, and the default OCC emotion model), two frames ticked after each;
+// the start scene's greeting, the same in every input, is synthesised once (RememberingHooks).
 // Bounded per input: the first 16 lines. A finding besides the sanitizers' is a handle() that throws
-// or a reply other than one JSON object of type ok, state or error, whose error text is in mien's
+// or a reply other than one JSON object of type ok, state, stats or error, whose error text is in mien's
 // wording (agent/docs/protocol.md) rather than a library's.
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -42,19 +44,71 @@ void checkReply(const std::string& reply) {
     if (!error || !error->starts_with("agent::") || !has("(): ") || !has(", expected ") ||
         !has(" but got ") || has("internal error") || has("json.exception"))
       finding("an error reply outside mien's wording", reply);
-  } else if (type != "ok" && type != "state") {
+  } else if (type != "ok" && type != "state" && type != "stats") {
     finding("a reply of an unknown type", reply);
   }
 }
 
+// The agent services, with a memo of the last synthesis: a request equal to it (text, SSML, voice,
+// rate, pitch, the expression it starts under, frame rate) gets the same speech again, as espeak-ng
+// would make it. Every input's new session enters the quiz's start scene, whose greeting is then
+// synthesised once rather than per input; every other `say` is synthesised.
+class RememberingHooks final : public mien::agent::serve::SessionHooks {
+ public:
+  explicit RememberingHooks(AgentServices& services) : services_(services) {}
+  bool say(const mien::agent::serve::SpeechRequest& request, mien::agent::serve::SpeechDone done) override {
+    if (remembered_ && same(request, last_)) {
+      mien::agent::serve::SpeechResult result = *remembered_;
+      result.session = request.session;
+      result.utterance = request.utterance;
+      done(std::move(result));
+      return true;
+    }
+    return services_.say(request, [this, request, done](mien::agent::serve::SpeechResult result) {
+      last_ = request;
+      remembered_ = result;
+      done(std::move(result));
+    });
+  }
+  const mien::emotion::Model* emotionModel() const override { return services_.emotionModel(); }
+  std::span<const double> personality() const override { return services_.personality(); }
+  const mien::speech::SpeechAssets* speechAssets() const override { return services_.speechAssets(); }
+  const mien::speech::VisemeModel* visemeModel() const override { return services_.visemeModel(); }
+  mien::speech::ExpressionInput speakingExpression(const mien::emotion::Engine& engine) const override {
+    return services_.speakingExpression(engine);
+  }
+  const mien::agent::serve::WeightMaps* weightMaps() const override { return services_.weightMaps(); }
+
+ private:
+  static bool same(const mien::agent::serve::SpeechRequest& a, const mien::agent::serve::SpeechRequest& b) {
+    return a.tts.text == b.tts.text && a.tts.ssml == b.tts.ssml && a.tts.voice == b.tts.voice &&
+           a.tts.rate == b.tts.rate && a.tts.pitch == b.tts.pitch && a.fps == b.fps &&
+           a.expression.faps == b.expression.faps && a.expression.jaw_scale == b.expression.jaw_scale &&
+           a.expression.lip_tension == b.expression.lip_tension;
+  }
+  AgentServices& services_;
+  mien::agent::serve::SpeechRequest last_;
+  std::optional<mien::agent::serve::SpeechResult> remembered_;
+};
+
+// Built once, before the first input: the server's configuration, its agent services (the
+// espeak-ng voice, the OCC model) and the quiz script.
+const ServeConfig* config = nullptr;
+RememberingHooks* hooks = nullptr;
+std::shared_ptr<const mien::agent::Script> script;
+
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const ServeConfig config;
-  static AgentServices services(config, true);
-  static const auto script = std::make_shared<const mien::agent::Script>(
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  config = new ServeConfig();
+  hooks = new RememberingHooks(*new AgentServices(*config, true));
+  script = std::make_shared<const mien::agent::Script>(
       mien::agent::loadScript(mien::config::shippedConfigDir() / "scripts" / "quiz.yaml"));
-  Session session(config, 1, &services, script);
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  Session session(*config, 1, hooks, script);
   std::string_view rest = mien::fuzz::text(data, size);
   for (int n = 0; n < kMaxMessages && !rest.empty(); ++n) {
     const std::size_t end = rest.find('\n');

@@ -19,12 +19,20 @@ inline std::string_view text(const std::uint8_t* data, std::size_t size) {
   return {reinterpret_cast<const char*>(data), size};
 }
 
-// Writes the input to a per-process scratch file named `name` and returns its path.
+// The per-process scratch directory, made at the first call.
+inline const std::filesystem::path& scratchDir() {
+  static const std::filesystem::path dir = [] {
+    std::filesystem::path made =
+        std::filesystem::temp_directory_path() / ("mien-fuzz-" + std::to_string(getpid()));
+    std::filesystem::create_directories(made);
+    return made;
+  }();
+  return dir;
+}
+
+// Writes the input to a scratch file named `name` (in scratchDir()) and returns its path.
 inline std::filesystem::path scratchFile(std::string_view name, std::string_view bytes) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("mien-fuzz-" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path path = dir / name;
+  const std::filesystem::path path = scratchDir() / name;
   std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   return path;
 }
