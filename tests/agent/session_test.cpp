@@ -37,6 +37,24 @@ TEST(Session, WelcomeAndState) {
   EXPECT_EQ(state.at("speaking"), false);
 }
 
+// get_stats by hand: 3 frames made, one of them not sent (a slow client), 2 ticks skipped.
+TEST(Session, StatsCountFramesMadeSentAndDropped) {
+  Session session({}, 3);
+  EXPECT_EQ(
+      reply(session, R"({"type":"get_stats"})"),
+      json::parse(
+          R"({"type":"stats","session":3,"frames":0,"frames_sent":0,"dropped_frames":0,"ticks_skipped":0})"));
+  for (int i = 0; i < 3; ++i) session.tick();
+  session.frameNotSent();
+  session.ticksSkipped(2);
+  EXPECT_EQ(
+      reply(session, R"({"type":"get_stats","id":"x"})"),
+      json::parse(
+          R"({"type":"stats","session":3,"frames":3,"frames_sent":2,"dropped_frames":3,"ticks_skipped":2,"id":"x"})"));
+  EXPECT_EQ(error(session, R"({"type":"get_stats","reset":true})"),
+            "agent::Session::handle(): unknown key reset, expected one of: type, id but got \"reset\"");
+}
+
 TEST(Session, LivelinessAndEmotionReachBehaviour) {
   Session session({}, 1);
   EXPECT_EQ(reply(session, R"({"type":"set_liveliness","overall":0})").at("type"), "ok");
