@@ -208,20 +208,8 @@ TEST(StreamingLipSync, SilenceGivesARestingMouth) {
 // them, and on as many under surprise (jaw wide open) as with no expression, less 2 (legibility:
 // bilabials close whatever the emotion). The jaw follows the loudness: r >= 0.6, the goal.
 TEST(StreamingLipSync, LipsCloseOnBilabialsAndTheJawFollowsLoudness) {
-  const auto& rules = test::speechAssets().lipsync.visemes().legibility;
   int bilabials = 0, closed = 0, closed_offline = 0, closed_surprised = 0;
   const speech::ExpressionInput surprise = test::ekmanExpression("surprise");
-  const auto shutWithin = [&](const face::FapSequence& track, double start, double end) {
-    bool shut = false;
-    for (std::size_t i = 0; i < track.frames.size(); ++i) {
-      const double t = static_cast<double>(i) / 25;
-      if (t < start || t > end) continue;
-      const auto& f = track.frames[i].values;
-      shut = shut || (std::abs(speech::innerLipGap(f, rules.neutral_lip_gap, rules.jaw_lip_coupling)) < 2.0 &&
-                      f[2] <= rules.closure_jaw_max + 1e-3);
-    }
-    return shut;
-  };
   speech::JawLoudness streamed_r, offline_r;
   double difference = 0;
   std::size_t compared = 0;
