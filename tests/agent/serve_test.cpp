@@ -444,16 +444,18 @@ TEST(Serve, SetFormatArkitStreamsArkitWeightsWhoseJawFollowsTheSpeech) {
   ASSERT_TRUE(client.waitFor([&] { return !client.textsOfType("state").empty(); }));
   EXPECT_EQ(client.textsOfType("state").back()["format"], "arkit");
 
-  const std::vector<WeightFrame> frames = weightFrames(client, 'A');
-  ASSERT_GT(frames.size(), 100u);
-  // One weight frame per frame, none missing, and nothing else in the stream once they start.
-  const std::uint32_t first = frames.front().frame;
+  // One weight frame per frame, none missing, and nothing else in the stream once they start: the
+  // frames and the count read under one lock, as frames keep arriving.
+  std::vector<WeightFrame> frames;
   std::size_t binaries_after_switch = 0;
   {
     std::lock_guard<std::recursive_mutex> lock(client.mutex);
+    frames = weightFrames(client, 'A');
     for (std::size_t i = before; i < client.binaries.size(); ++i)
       if (!isAudio(client.binaries[i])) ++binaries_after_switch;
   }
+  ASSERT_GT(frames.size(), 100u);
+  const std::uint32_t first = frames.front().frame;
   EXPECT_EQ(binaries_after_switch, frames.size()) << "every frame after set_format is a weight frame";
   constexpr std::size_t kJawOpen = 17;  // kArkitBlendshapeNames[17] == "jawOpen" (face/arkit.h)
   float speaking_max = 0, speaking_mean = 0, rest_max = 0;
