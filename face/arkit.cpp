@@ -29,8 +29,8 @@ constexpr std::size_t kN = kArkitBlendshapeCount;
 constexpr std::size_t kJawOpen = 17;    // kArkitBlendshapeNames[17]
 constexpr std::size_t kOpenJawFap = 2;  // FAP 3's index
 
-// Cholesky factorisation in place of the leading n x n block of `a` (row-major, stride kN): its lower
-// triangle becomes L, a = L L^T. False when that block is not positive definite. Written here, not
+// Factors the leading n x n block of `a` (row-major, stride kN) as L L^T (Cholesky), overwriting its
+// lower triangle with L. False when that block is not positive definite. Written here, not
 // taken from Eigen: mien::face is also built to WebAssembly (web/) and depends on GLM alone.
 bool cholesky(std::array<double, kN * kN>& a, std::size_t n) {
   for (std::size_t j = 0; j < n; ++j) {
@@ -48,7 +48,8 @@ bool cholesky(std::array<double, kN * kN>& a, std::size_t n) {
   return true;
 }
 
-// Solves L L^T z = z (the leading n entries) with the factor of cholesky().
+// Solves L L^T x = b over the leading n entries of `z`, which holds b on entry and x on return; `l`
+// holds L as cholesky() wrote it.
 void choleskySolve(const std::array<double, kN * kN>& l, std::size_t n, std::array<double, kN>& z) {
   for (std::size_t i = 0; i < n; ++i) {
     double v = z[i];
