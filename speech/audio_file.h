@@ -9,22 +9,33 @@
 // file's rate is not the one asked for.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 
 #include "speech/wav.h"
 
 namespace mien::speech {
 
+// The longest file readAudioFile decodes by default, in frames at the file's rate: 2^28, about 93
+// minutes at 48 kHz (512 MB of 16-bit samples). Compressed formats can pack hours of silence into a
+// few kilobytes, so the bound is on what decodes, not on the file's size or its header.
+inline constexpr std::size_t kMaxAudioFrames = std::size_t{1} << 28;
+
 // Reads `file` and, when `sample_rate` > 0 differs from the file's, resamples it to `sample_rate`
-// Hz. Throws InputError naming the file and what is wrong with it:
+// Hz as it decodes. Throws InputError naming the file and what is wrong with it:
 //   `FILE: speech::readAudioFile(): audio, expected a WAV, FLAC, Ogg Vorbis/Opus or MP3 file but got
 //    contents of no known audio format`
+//   `FILE: speech::readAudioFile(): format, expected at least one channel and a sample rate of 1000 to
+//    384000 Hz but got 1 channels at 10000000 Hz`
+//   `FILE: speech::readAudioFile(): length, expected at most MAX frames but got more`
 //   `FILE: speech::readAudioFile(): samples, expected at least one but got 0`
 //   `speech::readAudioFile(): cannot read file FILE, expected a readable audio file but got no such file`
-Audio readAudioFile(const std::filesystem::path& file, int sample_rate = 0);
+Audio readAudioFile(const std::filesystem::path& file, int sample_rate = 0,
+                    std::size_t max_frames = kMaxAudioFrames);
 
 // Resamples mono 16-bit `audio` to `sample_rate` Hz (libsamplerate, as above); the same audio when
-// the rates agree. Throws RuntimeError when libsamplerate fails.
+// the rates agree. Throws RuntimeError when libsamplerate fails or the ratio of the rates is outside
+// [1/256, 256] (rates within kMinSampleRate..kMaxSampleRate never are, to or from 16 kHz).
 Audio resampleAudio(const Audio& audio, int sample_rate);
 
 }  // namespace mien::speech

@@ -85,8 +85,10 @@ Audio parseWav(std::string_view b, std::string_view source) {
         throw fail("sample format", "16-bit PCM or 32-bit float",
                    "format " + std::to_string(format) + " with " + std::to_string(bits) + " bits");
       }
-      if (channels < 1 || rate < 1000) {
-        throw fail("fmt chunk", "at least one channel and a sample rate >= 1000 Hz",
+      if (channels < 1 || rate < kMinSampleRate || rate > kMaxSampleRate) {
+        throw fail("fmt chunk",
+                   "at least one channel and a sample rate of " + std::to_string(kMinSampleRate) + " to " +
+                       std::to_string(kMaxSampleRate) + " Hz",
                    std::to_string(channels) + " channels at " + std::to_string(rate) + " Hz");
       }
       const std::size_t available = std::min<std::size_t>(size, b.size() - body);

@@ -8,6 +8,11 @@
 
 namespace mien::speech {
 
+// The sample rates every reader accepts (Hz): telephone audio at 8 kHz down to 1 kHz, studio audio up
+// to 384 kHz, all within libsamplerate's conversion ratios (1/256 to 256) to and from 16 kHz.
+inline constexpr int kMinSampleRate = 1000;
+inline constexpr int kMaxSampleRate = 384000;
+
 struct Audio {
   int sample_rate = 0;            // Hz
   std::vector<std::int16_t> pcm;  // mono (channels are averaged on reading)

@@ -114,9 +114,9 @@ TEST(AudioFile, SixteenBitAtTheSameRateIsExact) {
   EXPECT_EQ(speech::readAudioFile(file).sample_rate, 22050);
 }
 
-std::string message(const std::filesystem::path& file) {
+std::string message(const std::filesystem::path& file, std::size_t max_frames = speech::kMaxAudioFrames) {
   try {
-    speech::readAudioFile(file, 22050);
+    speech::readAudioFile(file, 22050, max_frames);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -151,6 +151,66 @@ TEST(AudioFile, BadFilesNameTheFileAndTheFault) {
   const auto folder = scratch("");
   EXPECT_EQ(message(folder), "speech::readAudioFile(): cannot read file " + folder.string() +
                                  ", expected a readable audio file but got not a regular file");
+}
+
+// A RIFF WAVE header of 16-bit mono PCM at `rate` Hz followed by `frames` silent frames.
+std::string wavBytes(std::uint32_t rate, std::uint32_t frames) {
+  std::string bytes;
+  const auto put = [&](std::uint32_t value, int size) {
+    for (int i = 0; i < size; ++i) bytes.push_back(static_cast<char>((value >> (8 * i)) & 0xff));
+  };
+  bytes += "RIFF";
+  put(36 + 2 * frames, 4);
+  bytes += "WAVEfmt ";
+  put(16, 4);
+  put(1, 2);  // PCM
+  put(1, 2);  // mono
+  put(rate, 4);
+  put(rate * 2, 4);
+  put(2, 2);
+  put(16, 2);
+  bytes += "data";
+  put(2 * frames, 4);
+  bytes.append(2 * static_cast<std::size_t>(frames), '\0');
+  return bytes;
+}
+
+TEST(AudioFile, SampleRatesOutsideTheResamplersRangeAreRejected) {
+  const auto file = scratch("ten-megahertz.wav");
+  std::ofstream(file, std::ios::binary) << wavBytes(10'000'000, 100);
+  EXPECT_EQ(message(file),
+            file.string() +
+                ": speech::readAudioFile(): format, expected at least one channel and a sample "
+                "rate of 1000 to 384000 Hz but got 1 channels at 10000000 Hz");
+  try {
+    speech::readWav(file);
+    ADD_FAILURE() << "readWav accepted 10 MHz";
+  } catch (const InputError& e) {
+    EXPECT_EQ(
+        std::string(e.what()),
+        file.string() +
+            ": speech::readWav(): fmt chunk, expected at least one channel and a sample rate of 1000 to "
+            "384000 Hz but got 1 channels at 10000000 Hz");
+  }
+  const auto highest = scratch("highest.wav");
+  std::ofstream(highest, std::ios::binary) << wavBytes(384'000, 3840);
+  const speech::Audio audio = speech::readAudioFile(highest, 16000);
+  EXPECT_EQ(audio.sample_rate, 16000);
+  EXPECT_NEAR(static_cast<double>(audio.pcm.size()), 160.0, 2.0);  // 10 ms
+}
+
+TEST(AudioFile, TheLengthBoundCountsDecodedFramesNotTheHeader) {
+  // 0.4 s at 16 kHz is 6,400 frames: one more than the bound is refused, the bound itself decodes.
+  const auto file = writeTone("bounded.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16, 16000, 1);
+  EXPECT_EQ(message(file, 6399),
+            file.string() + ": speech::readAudioFile(): length, expected at most 6399 frames but got more");
+  EXPECT_EQ(message(file, 6400), "no error");
+  // A data chunk claiming 4 G frames over 100 real ones: the 100 decode, nothing is sized by the claim.
+  const auto claim = scratch("claims-more.wav");
+  std::string bytes = wavBytes(16000, 100);
+  bytes.replace(40, 4, std::string("\xf0\xff\xff\xff", 4));
+  std::ofstream(claim, std::ios::binary) << bytes;
+  EXPECT_EQ(speech::readAudioFile(claim).pcm.size(), 100u);
 }
 
 }  // namespace
