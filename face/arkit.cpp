@@ -5,6 +5,9 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <string>
+
+#include "config/error.h"
 
 namespace mien::face {
 
@@ -237,6 +240,50 @@ OculusVisemeWeights oculusVisemeWeights(const ArkitFapMap& map,
     masked.fapsToWeights(mpeg4_targets[v], out[v], state);
   }
   return out;
+}
+
+VisemeBlendFit::VisemeBlendFit(std::span<const float> targets, std::size_t dimension, float ridge)
+    : targets_(targets.begin(), targets.end()), dimension_(dimension) {
+  if (targets.size() != dimension * kOculusVisemeCount) {
+    throw RuntimeError(errorText("face::VisemeBlendFit", "targets",
+                                 std::to_string(dimension * kOculusVisemeCount) + " values",
+                                 std::to_string(targets.size())));
+  }
+  double diagonal = 0;
+  for (std::size_t a = 0; a < kOculusVisemeCount; ++a) {
+    for (std::size_t b = 0; b < kOculusVisemeCount; ++b) {
+      double sum = 0;
+      for (std::size_t k = 0; k < dimension; ++k)
+        sum += static_cast<double>(targets_[a * dimension + k]) * targets_[b * dimension + k];
+      gram_[a][b] = static_cast<float>(sum);
+    }
+    diagonal += gram_[a][a];
+  }
+  const float damping = ridge * static_cast<float>(diagonal / kOculusVisemeCount);
+  for (std::size_t a = 0; a < kOculusVisemeCount; ++a) gram_[a][a] += damping;
+}
+
+bool VisemeBlendFit::solve(std::span<const float> frame, std::span<float, kOculusVisemeCount> weights) const {
+  if (frame.size() != dimension_ || dimension_ == 0) return false;
+  std::array<float, kOculusVisemeCount> rhs{};
+  for (std::size_t a = 0; a < kOculusVisemeCount; ++a) {
+    float sum = 0;
+    for (std::size_t k = 0; k < dimension_; ++k) sum += targets_[a * dimension_ + k] * frame[k];
+    rhs[a] = sum;
+  }
+  for (int sweep = 0; sweep < kSweeps; ++sweep) {
+    for (std::size_t a = 0; a < kOculusVisemeCount; ++a) {
+      if (!(gram_[a][a] > 0)) {  // every target zero
+        weights[a] = 0;
+        continue;
+      }
+      float residual = rhs[a];
+      for (std::size_t b = 0; b < kOculusVisemeCount; ++b)
+        if (b != a) residual -= gram_[a][b] * weights[b];
+      weights[a] = std::clamp(residual / gram_[a][a], 0.0f, 1.0f);
+    }
+  }
+  return true;
 }
 
 }  // namespace mien::face

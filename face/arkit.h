@@ -45,6 +45,7 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "face/fap_table.h"
 
@@ -143,5 +144,34 @@ using OculusVisemeWeights = std::array<ArkitWeights, kOculusVisemeCount>;
 // it once, not per frame.
 OculusVisemeWeights oculusVisemeWeights(const ArkitFapMap& map,
                                         std::span<const FapValues, kOculusVisemeCount> mpeg4_targets);
+
+// Oculus viseme weights o in [0, 1] whose blend of targets comes closest to a frame y:
+// min |sum_i o_i t_i - y|^2 + r |o|^2, where r is `ridge` times the mean diagonal of the targets'
+// Gram matrix, by projected Gauss-Seidel on the normal equations: 32 sweeps from the weights passed
+// in (the last frame's, a warm start). The targets t_i share one length D: FAP vectors (a session
+// streaming `oculus`), or ARKit weights (an Oculus-only avatar shown from ARKit weights). A zero
+// target (sil's) gets weight 0. Built once; solve() does not allocate.
+class VisemeBlendFit {
+ public:
+  static constexpr int kSweeps = 32;
+  static constexpr float kRidge = 1e-3f;
+
+  VisemeBlendFit() = default;
+  template <std::size_t D>
+  explicit VisemeBlendFit(const std::array<std::array<float, D>, kOculusVisemeCount>& targets,
+                          float ridge = kRidge)
+      : VisemeBlendFit(std::span<const float>(targets[0].data(), D * kOculusVisemeCount), D, ridge) {}
+  // `targets`: viseme i's target at [i * dimension, (i + 1) * dimension).
+  VisemeBlendFit(std::span<const float> targets, std::size_t dimension, float ridge = kRidge);
+
+  std::size_t dimension() const { return dimension_; }
+  // False (weights untouched) unless frame has dimension() entries.
+  bool solve(std::span<const float> frame, std::span<float, kOculusVisemeCount> weights) const;
+
+ private:
+  std::vector<float> targets_;
+  std::size_t dimension_ = 0;
+  std::array<std::array<float, kOculusVisemeCount>, kOculusVisemeCount> gram_{};  // T T^T + r I
+};
 
 }  // namespace mien::face

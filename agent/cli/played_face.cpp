@@ -19,8 +19,6 @@
 namespace mien::agent::cli {
 namespace {
 
-constexpr int kOculusSweeps = 32;
-constexpr float kOculusRidge = 1e-3f;  // times the mean diagonal of the normal equations
 // Temporal smoothing of the exported weights (ArkitSolveOptions::temporal): a baked animation
 // is played back as it is, so it is smoothed once here.
 constexpr float kExportTemporal = 0.05f;
@@ -52,19 +50,7 @@ PlayedFace::PlayedFace(const std::string& spec, const std::string& springs) {
   oculus_binding_ = face::offline::bindOculusVisemes(*morph_);
   if (arkit_binding_.bound() == 0 && oculus_binding_.bound() > 0) {
     const auto targets = speech::loadVisemeConfig(speech::shippedSpeechDir() / "visemes.yaml").targets();
-    oculus_arkit_ = face::oculusVisemeWeights(*map_, targets);
-    double diagonal = 0;
-    for (std::size_t a = 0; a < face::kOculusVisemeCount; ++a) {
-      for (std::size_t b = 0; b < face::kOculusVisemeCount; ++b) {
-        double sum = 0;
-        for (std::size_t k = 0; k < face::kArkitBlendshapeCount; ++k)
-          sum += static_cast<double>(oculus_arkit_[a][k]) * oculus_arkit_[b][k];
-        oculus_gram_[a][b] = static_cast<float>(sum);
-      }
-      diagonal += oculus_gram_[a][a];
-    }
-    const float ridge = kOculusRidge * static_cast<float>(diagonal / face::kOculusVisemeCount);
-    for (std::size_t a = 0; a < face::kOculusVisemeCount; ++a) oculus_gram_[a][a] += ridge;
+    oculus_fit_ = face::VisemeBlendFit(face::oculusVisemeWeights(*map_, targets));
   }
 }
 
@@ -100,23 +86,8 @@ void PlayedFace::uploadMorph(render::FaceRenderer& renderer) {
   if (arkit_binding_.bound() > 0) {
     arkit_binding_.scatter(arkit_, face_weights_);
   } else if (oculus_binding_.bound() > 0) {
-    // The viseme weights o in [0, 1] whose ARKit weights come closest to these: min |V o - w|^2,
-    // by projected Gauss-Seidel on the normal equations, warm-started from the last frame.
-    std::array<float, face::kOculusVisemeCount> rhs{};
-    for (std::size_t a = 0; a < face::kOculusVisemeCount; ++a) {
-      float sum = 0;
-      for (std::size_t k = 0; k < face::kArkitBlendshapeCount; ++k) sum += oculus_arkit_[a][k] * arkit_[k];
-      rhs[a] = sum;
-    }
-    for (int sweep = 0; sweep < kOculusSweeps; ++sweep) {
-      for (std::size_t a = 0; a < face::kOculusVisemeCount; ++a) {
-        if (!(oculus_gram_[a][a] > 0)) continue;
-        float residual = rhs[a];
-        for (std::size_t b = 0; b < face::kOculusVisemeCount; ++b)
-          if (b != a) residual -= oculus_gram_[a][b] * oculus_[b];
-        oculus_[a] = std::clamp(residual / oculus_gram_[a][a], 0.0f, 1.0f);
-      }
-    }
+    // The viseme weights whose ARKit weights come closest to these, warm-started from the last frame.
+    oculus_fit_.solve(arkit_, oculus_);
     oculus_binding_.scatter(oculus_, face_weights_);
   }
   poser_->apply(face_weights_);
@@ -195,7 +166,8 @@ std::optional<render::Camera> PlayedFace::framing(float aspect) const {
   }
   if (!(low.x < high.x && low.y < high.y)) return std::nullopt;
   const float top = std::min(high.y + 0.45f * (high.y - low.y), model_high.y);
-  return render::frameRegion(low, glm::vec3(high.x, top, high.z), 0.5f * (low.x + high.x), low.y, top, aspect);
+  return render::frameRegion(low, glm::vec3(high.x, top, high.z), 0.5f * (low.x + high.x), low.y, top,
+                             aspect);
 }
 
 namespace {

@@ -74,8 +74,7 @@ class PlayedFace {
   face::ArkitWeights arkit_{};
   face::MorphBinding arkit_binding_, oculus_binding_;
   // Oculus-only faces: per viseme, its ARKit weights; and the normal equations of fitting them.
-  face::OculusVisemeWeights oculus_arkit_{};
-  std::array<std::array<float, face::kOculusVisemeCount>, face::kOculusVisemeCount> oculus_gram_{};
+  face::VisemeBlendFit oculus_fit_;  // over the visemes' ARKit weights
   std::array<float, face::kOculusVisemeCount> oculus_{};
   std::vector<float> face_weights_;
   face::FapValues faps_{};

@@ -258,8 +258,6 @@ std::string Session::jsonFrame(const face::FapFrame& frame) const {
 namespace {
 
 constexpr std::string_view kFrameFormatNames[] = {"compact", "json", "arkit", "oculus"};
-constexpr float kOculusRidge = 1e-3f;  // times the mean diagonal of the visemes' normal equations
-constexpr int kOculusSweeps = 32;      // Gauss-Seidel sweeps per frame, warm-started
 
 }  // namespace
 
@@ -284,33 +282,27 @@ face::ArkitFapRows withoutTongue(face::ArkitFapRows rows) {
   return rows;
 }
 
+// The viseme targets restricted to the speech FAPs: a viseme says nothing of the brows or the head.
+std::array<face::FapValues, face::kOculusVisemeCount> speechVisemes(
+    std::span<const face::FapValues, face::kOculusVisemeCount> viseme_targets) {
+  std::array<face::FapValues, face::kOculusVisemeCount> visemes{};
+  for (std::size_t v = 0; v < face::kOculusVisemeCount; ++v)
+    for (int k : speech::speechFaps())
+      visemes[v][static_cast<std::size_t>(k - 1)] = viseme_targets[v][static_cast<std::size_t>(k - 1)];
+  return visemes;
+}
+
 }  // namespace
 
 WeightMaps::WeightMaps(const face::ArkitFapRows& rows,
                        std::span<const face::FapValues, face::kOculusVisemeCount> viseme_targets)
-    : arkit(withoutTongue(rows)) {
-  for (std::size_t v = 0; v < face::kOculusVisemeCount; ++v)
-    for (int k : speech::speechFaps())
-      visemes[v][static_cast<std::size_t>(k - 1)] = viseme_targets[v][static_cast<std::size_t>(k - 1)];
-  double diagonal = 0;
-  for (std::size_t a = 0; a < face::kOculusVisemeCount; ++a) {
-    for (std::size_t b = 0; b < face::kOculusVisemeCount; ++b) {
-      double sum = 0;
-      for (std::size_t k = 0; k < face::kFapCount; ++k)
-        sum += static_cast<double>(visemes[a][k]) * visemes[b][k];
-      viseme_gram[a][b] = static_cast<float>(sum);
-    }
-    diagonal += viseme_gram[a][a];
-  }
-  const float ridge = kOculusRidge * static_cast<float>(diagonal / face::kOculusVisemeCount);
-  for (std::size_t a = 0; a < face::kOculusVisemeCount; ++a) viseme_gram[a][a] += ridge;
-}
+    : arkit(withoutTongue(rows)), visemes(speechVisemes(viseme_targets)) {}
 
 // A frame as weights. ARKit: the bounded least-squares solve of face/arkit.h, warm-started from the
 // session's last frame. Oculus (viseme i is MPEG-4 viseme i): the visemes o_1..o_14 in [0, 1] whose
-// targets come closest to the frame's mouth, min |sum o_i T_i - f|^2 over the speech FAPs
-// (projected Gauss-Seidel on the normal equations, warm-started), and sil the rest: 1 - the sum of
-// the others, at least 0. No allocation but the message's one string.
+// targets come closest to the frame's mouth over the speech FAPs (face::VisemeBlendFit,
+// warm-started), and sil the rest: 1 - the sum of the others, at least 0. No allocation but the message's one
+// string.
 void Session::queueWeights(const face::FapFrame& frame) {
   const WeightMaps& maps = *hooks_->weightMaps();
   std::span<const float> weights = arkit_weights_;
@@ -319,20 +311,7 @@ void Session::queueWeights(const face::FapFrame& frame) {
     maps.arkit.fapsToWeights(frame.values, arkit_weights_, arkit_state_);
   } else {
     kind = 'O';
-    std::array<float, face::kOculusVisemeCount> rhs{};
-    for (std::size_t a = 1; a < face::kOculusVisemeCount; ++a) {
-      float sum = 0;
-      for (std::size_t k = 0; k < face::kFapCount; ++k) sum += maps.visemes[a][k] * frame.values[k];
-      rhs[a] = sum;
-    }
-    for (int sweep = 0; sweep < kOculusSweeps; ++sweep) {
-      for (std::size_t a = 1; a < face::kOculusVisemeCount; ++a) {
-        float residual = rhs[a];
-        for (std::size_t b = 1; b < face::kOculusVisemeCount; ++b)
-          if (b != a) residual -= maps.viseme_gram[a][b] * oculus_weights_[b];
-        oculus_weights_[a] = std::clamp(residual / maps.viseme_gram[a][a], 0.0f, 1.0f);
-      }
-    }
+    maps.visemes.solve(frame.values, oculus_weights_);
     float spoken = 0;
     for (std::size_t a = 1; a < face::kOculusVisemeCount; ++a) spoken += oculus_weights_[a];
     oculus_weights_[0] = std::max(0.0f, 1.0f - spoken);

@@ -120,9 +120,7 @@ struct WeightMaps {
   WeightMaps(const face::ArkitFapRows& rows,
              std::span<const face::FapValues, face::kOculusVisemeCount> viseme_targets);
   face::ArkitFapMap arkit;
-  std::array<face::FapValues, face::kOculusVisemeCount> visemes{};  // the targets, speech FAPs only
-  // T T^T + ridge I, T the 15 x 68 matrix of `visemes`.
-  std::array<std::array<float, face::kOculusVisemeCount>, face::kOculusVisemeCount> viseme_gram{};
+  face::VisemeBlendFit visemes;  // over the targets' speech FAPs only
 };
 
 // What a session cannot do alone: synthesis, and the emotion model its engine runs.

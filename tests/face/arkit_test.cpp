@@ -340,6 +340,28 @@ TEST(OculusVisemes, WeightsThroughMpeg4VisemesByHand) {
   for (float w : weights[0]) EXPECT_EQ(w, 0.0f);
 }
 
+TEST(VisemeBlendFit, BoundedBlendByHand) {
+  // Three dimensions; viseme 1 is the first axis, viseme 2 the second, the others (sil among them) zero.
+  std::array<std::array<float, 3>, kOculusVisemeCount> targets{};
+  targets[1] = {1, 0, 0};
+  targets[2] = {0, 1, 0};
+  const VisemeBlendFit fit(targets);
+  std::array<float, kOculusVisemeCount> weights{};
+  weights[5] = 0.7f;  // a warm start on a zero target is cleared
+  const std::array<float, 3> frame = {0.5f, 2.0f, 0.3f};
+  ASSERT_TRUE(fit.solve(frame, weights));
+  // Ridge r = 1e-3 times the mean diagonal (2 / 15): o_1 = 0.5 / (1 + r); o_2 = 2 / (1 + r), clamped to 1.
+  const float ridge = 1e-3f * 2.0f / 15.0f;
+  EXPECT_NEAR(weights[1], 0.5f / (1 + ridge), 1e-6f);
+  EXPECT_EQ(weights[2], 1.0f);
+  for (std::size_t v : {0u, 3u, 5u, 14u}) EXPECT_EQ(weights[v], 0.0f) << v;
+  const std::array<float, 2> short_frame = {1, 1};
+  weights[1] = 0.25f;
+  EXPECT_FALSE(fit.solve(short_frame, weights));
+  EXPECT_EQ(weights[1], 0.25f);
+  EXPECT_FALSE(VisemeBlendFit().solve(frame, weights));
+}
+
 TEST(OculusVisemes, ShippedMapOnSpeechVisemes) {
   // mien's own viseme targets (config/speech/visemes.yaml) through the shipped map: jawOpen is
   // each viseme's open_jaw over the row's (aa 330 MNS, PP 20, against 1390.69; the ridge takes a
