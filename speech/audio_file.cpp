@@ -140,7 +140,14 @@ Audio readAudioFile(const std::filesystem::path& file, int sample_rate, std::siz
     }
     for (std::size_t f = 0; f < n; ++f) {
       float sum = 0;
-      for (std::size_t c = 0; c < channels; ++c) sum += std::clamp(block[f * channels + c], -1.0f, 1.0f);
+      for (std::size_t c = 0; c < channels; ++c) {
+        const float sample = block[f * channels + c];
+        if (!std::isfinite(sample)) {
+          throw fail("sample of frame " + std::to_string(frames - n + f), "a finite value",
+                     std::isnan(sample) ? "NaN" : "infinity");
+        }
+        sum += std::clamp(sample, -1.0f, 1.0f);
+      }
       mono[f] = sum / static_cast<float>(channels);
     }
     if (resampler) {

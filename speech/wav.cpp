@@ -1,5 +1,7 @@
 #include "speech/wav.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 
@@ -106,6 +108,10 @@ Audio parseWav(std::string_view b, std::string_view source) {
             float v = 0;
             const std::uint32_t raw = get32(b, p);
             std::memcpy(&v, &raw, 4);
+            if (!std::isfinite(v)) {
+              throw fail("sample of frame " + std::to_string((f - body) / frame_bytes), "a finite value",
+                         std::isnan(v) ? "NaN" : "infinity");
+            }
             sum += std::clamp(static_cast<double>(v), -1.0, 1.0) * 32767.0;
           }
         }

@@ -199,6 +199,33 @@ TEST(AudioFile, SampleRatesOutsideTheResamplersRangeAreRejected) {
   EXPECT_NEAR(static_cast<double>(audio.pcm.size()), 160.0, 2.0);  // 10 ms
 }
 
+TEST(AudioFile, NonFiniteFloatSamplesAreRejected) {
+  const auto file = scratch("nan.wav");
+  {
+    SF_INFO info{.frames = 0,
+                 .samplerate = 16000,
+                 .channels = 1,
+                 .format = SF_FORMAT_WAV | SF_FORMAT_FLOAT,
+                 .sections = 0,
+                 .seekable = 0};
+    SNDFILE* handle = sf_open(file.c_str(), SFM_WRITE, &info);
+    ASSERT_NE(handle, nullptr);
+    const float samples[4] = {0.1f, 0.2f, std::nanf(""), 0.3f};
+    sf_writef_float(handle, samples, 4);
+    sf_close(handle);
+  }
+  EXPECT_EQ(
+      message(file),
+      file.string() + ": speech::readAudioFile(): sample of frame 2, expected a finite value but got NaN");
+  try {
+    speech::readWav(file);
+    ADD_FAILURE() << "readWav accepted NaN";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              file.string() + ": speech::readWav(): sample of frame 2, expected a finite value but got NaN");
+  }
+}
+
 TEST(AudioFile, TheLengthBoundCountsDecodedFramesNotTheHeader) {
   // 0.4 s at 16 kHz is 6,400 frames: one more than the bound is refused, the bound itself decodes.
   const auto file = writeTone("bounded.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16, 16000, 1);
