@@ -28,8 +28,9 @@ std::filesystem::path scratch(const std::string& name) {
   return dir / name;
 }
 
-// Writes the tone with `format` at `rate` Hz; channel 0 carries it, any other channel is silent.
-std::filesystem::path writeTone(const std::string& name, int format, int rate, int channels) {
+// Writes `samples` (interleaved, `channels` per frame) with `format` at `rate` Hz.
+std::filesystem::path writeSamples(const std::string& name, int format, int rate, int channels,
+                                   const std::vector<float>& samples) {
   const auto file = scratch(name);
   SF_INFO info{};
   info.samplerate = rate;
@@ -38,15 +39,21 @@ std::filesystem::path writeTone(const std::string& name, int format, int rate, i
   SNDFILE* handle = sf_open(file.c_str(), SFM_WRITE, &info);
   EXPECT_NE(handle, nullptr) << name << ": " << sf_strerror(nullptr);
   if (!handle) return file;
+  sf_writef_float(handle, samples.data(),
+                  static_cast<sf_count_t>(samples.size() / static_cast<std::size_t>(channels)));
+  sf_close(handle);
+  return file;
+}
+
+// Writes the tone with `format` at `rate` Hz; channel 0 carries it, any other channel is silent.
+std::filesystem::path writeTone(const std::string& name, int format, int rate, int channels) {
   const auto frames = static_cast<std::size_t>(kSeconds * rate);
   std::vector<float> samples(frames * static_cast<std::size_t>(channels), 0.0f);
   for (std::size_t i = 0; i < frames; ++i) {
     samples[i * static_cast<std::size_t>(channels)] = static_cast<float>(
         kAmplitude * std::sin(2 * std::numbers::pi * kTone * static_cast<double>(i) / rate));
   }
-  sf_writef_float(handle, samples.data(), static_cast<sf_count_t>(frames));
-  sf_close(handle);
-  return file;
+  return writeSamples(name, format, rate, channels, samples);
 }
 
 double rms(const speech::Audio& audio) {
@@ -131,16 +138,7 @@ TEST(AudioFile, BadFilesNameTheFileAndTheFault) {
                 ": speech::readAudioFile(): audio, expected a WAV, FLAC, Ogg Vorbis/Opus or MP3 "
                 "file but got contents of no known audio format");
 
-  const auto empty = writeTone("empty.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 16000, 1);
-  {
-    SF_INFO info{.frames = 0,
-                 .samplerate = 16000,
-                 .channels = 1,
-                 .format = SF_FORMAT_WAV | SF_FORMAT_PCM_16,
-                 .sections = 0,
-                 .seekable = 0};
-    sf_close(sf_open(empty.c_str(), SFM_WRITE, &info));
-  }
+  const auto empty = writeSamples("empty.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 16000, 1, {});
   EXPECT_EQ(message(empty),
             empty.string() + ": speech::readAudioFile(): samples, expected at least one but got 0");
 
@@ -200,20 +198,8 @@ TEST(AudioFile, SampleRatesOutsideTheResamplersRangeAreRejected) {
 }
 
 TEST(AudioFile, NonFiniteFloatSamplesAreRejected) {
-  const auto file = scratch("nan.wav");
-  {
-    SF_INFO info{.frames = 0,
-                 .samplerate = 16000,
-                 .channels = 1,
-                 .format = SF_FORMAT_WAV | SF_FORMAT_FLOAT,
-                 .sections = 0,
-                 .seekable = 0};
-    SNDFILE* handle = sf_open(file.c_str(), SFM_WRITE, &info);
-    ASSERT_NE(handle, nullptr);
-    const float samples[4] = {0.1f, 0.2f, std::nanf(""), 0.3f};
-    sf_writef_float(handle, samples, 4);
-    sf_close(handle);
-  }
+  const auto file =
+      writeSamples("nan.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, 16000, 1, {0.1f, 0.2f, std::nanf(""), 0.3f});
   EXPECT_EQ(
       message(file),
       file.string() + ": speech::readAudioFile(): sample of frame 2, expected a finite value but got NaN");
