@@ -20,12 +20,12 @@
 // Prints one JSON summary; exits 1 on any failure.
 import { execFileSync } from "node:child_process";
 import { mkdirSync, readFileSync, existsSync } from "node:fs";
-import { createServer } from "node:http";
-import { dirname, extname, join, resolve } from "node:path";
+import { dirname, join, resolve } from "node:path";
 import { performance } from "node:perf_hooks";
 import { fileURLToPath, pathToFileURL } from "node:url";
 
 import { runParity } from "./parity_core.js";
+import { launchChromium, newPage, serveFiles } from "./support.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const args = {};
@@ -168,31 +168,11 @@ let chromiumResult = null;
 if (args.chromium) {
   const roots = { "/wasm/": wasmDir, "/web/": resolve(here, ".."), "/data/": work };
   const types = { ".mjs": "text/javascript", ".js": "text/javascript", ".wasm": "application/wasm", ".html": "text/html" };
-  const server = createServer((request, response) => {
-    const path = new URL(request.url, "http://x").pathname;
-    const root = Object.keys(roots).find((prefix) => path.startsWith(prefix));
-    const file = root && resolve(roots[root], "." + path.slice(root.length - 1));
-    if (!file || !file.startsWith(roots[root]) || !existsSync(file)) {
-      response.writeHead(404).end();
-      return;
-    }
-    response.writeHead(200, { "Content-Type": types[extname(file)] ?? "application/octet-stream" });
-    response.end(readFileSync(file));
-  });
-  await new Promise((done) => server.listen(0, "127.0.0.1", done));
-  const { default: puppeteer } = await import("puppeteer-core");
-  const browser = await puppeteer.launch({
-    executablePath: args.chromium,
-    headless: true,
-    userDataDir: join(work, "chromium-profile"),
-    args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-           "--disable-component-update", "--disable-sync"],
-  });
+  const server = await serveFiles(roots, types);
+  const browser = await launchChromium(args);
   const consoleErrors = [];
   try {
-    const page = await browser.newPage();
-    page.on("console", (message) => message.type() === "error" && consoleErrors.push(message.text()));
-    page.on("pageerror", (error) => consoleErrors.push(String(error)));
+    const page = await newPage(browser, consoleErrors);
     await page.goto(`http://127.0.0.1:${server.address().port}/web/test/page.html`);
     await page.waitForFunction("window.pageReady === true", { timeout: 30000 });
     const results = [];

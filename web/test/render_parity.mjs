@@ -13,10 +13,10 @@
 // the face covers a sensible share of both images. Writes the browser's frame to DIR/browser.png
 // (the native one is DIR/native/frame_00000.png). Prints one JSON summary; exits 1 on any failure.
 import { execFileSync } from "node:child_process";
-import { existsSync, mkdirSync, readFileSync, rmSync, writeFileSync } from "node:fs";
-import { createServer } from "node:http";
-import { dirname, extname, join, resolve } from "node:path";
+import { existsSync, mkdirSync, rmSync, writeFileSync } from "node:fs";
+import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
+import { launchChromium, newPage, serveFiles } from "./support.mjs";
 
 // Measured on this machine (Mesa 22.3.6 llvmpipe, Chromium 156 with SwiftShader, 512x512): mean
 // 0.025 levels, 0.011 % of the pixels (30) over 32 levels, all on silhouettes and the lip line,
@@ -60,30 +60,12 @@ check(existsSync(join(pngDir, "frame_00000.png")), "native: frame_00000.png, exp
 // ---- Chromium ----
 const roots = { "/wasm/": resolve(args["wasm-dir"]), "/web/": resolve(here, ".."), "/shaders/": resolve(here, "../../render/shaders"), "/data/": work };
 const types = { ".mjs": "text/javascript", ".js": "text/javascript", ".wasm": "application/wasm", ".html": "text/html", ".png": "image/png" };
-const server = createServer((request, response) => {
-  const path = new URL(request.url, "http://x").pathname;
-  const root = Object.keys(roots).find((prefix) => path.startsWith(prefix));
-  const file = root && resolve(roots[root], "." + path.slice(root.length - 1));
-  if (!file || !file.startsWith(roots[root]) || !existsSync(file)) {
-    response.writeHead(404).end();
-    return;
-  }
-  response.writeHead(200, { "Content-Type": types[extname(file)] ?? "application/octet-stream" });
-  response.end(readFileSync(file));
-});
-await new Promise((done) => server.listen(0, "127.0.0.1", done));
-const { default: puppeteer } = await import("puppeteer-core");
-const browser = await puppeteer.launch({
-  executablePath: args.chromium, headless: true, userDataDir: join(work, "chromium-profile"),
-  args: ["--no-sandbox", "--disable-gpu", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync"],
-});
+const server = await serveFiles(roots, types);
+const browser = await launchChromium(args);
 const consoleErrors = [];
 let result = null;
 try {
-  const page = await browser.newPage();
-  page.on("console", (message) => message.type() === "error" && consoleErrors.push(message.text()));
-  page.on("pageerror", (error) => consoleErrors.push(String(error)));
+  const page = await newPage(browser, consoleErrors);
   await page.goto(`http://127.0.0.1:${server.address().port}/web/test/page.html`);
   await page.waitForFunction("window.pageReady === true", { timeout: 30000 });
   result = await page.evaluate(async (values, size) => {

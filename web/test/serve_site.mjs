@@ -10,39 +10,14 @@
 // frames, and a `say` brings speech_start, audio chunks, a mouth region whose pixels change, and
 // speech_end. Reports the first frame on screen after `say` (ms) and the page's frame rate.
 // Prints one JSON summary; exits 1 on any failure.
-import { execFileSync, spawn } from "node:child_process";
-import { mkdirSync } from "node:fs";
-import { dirname, join, resolve } from "node:path";
-import { fileURLToPath } from "node:url";
 import { request } from "node:http";
+import { Checks, launchChromium, newPage, parseArgs, stageSite, startServer } from "./support.mjs";
 
-const here = dirname(fileURLToPath(import.meta.url));
-const args = {};
-for (let i = 2; i < process.argv.length; i += 2) args[process.argv[i].replace(/^--/, "")] = process.argv[i + 1];
-for (const key of ["mien", "tool", "wasm-dir", "work", "chromium"]) {
-  if (!args[key]) {
-    console.error(`web test: --${key}, expected a value but got nothing`);
-    process.exit(1);
-  }
-}
-const failures = [];
-const check = (ok, message) => ok || failures.push(message);
-
-const work = resolve(args.work), site = join(work, "site");
-mkdirSync(work, { recursive: true });
-execFileSync(join(here, "..", "stage-site"), [site, "--mien", args.mien, "--tool", args.tool, "--wasm-dir", args["wasm-dir"]],
-             { stdio: ["ignore", "inherit", "inherit"] });
-
-const server = spawn(args.mien, ["serve", "--port", "0", "--web", site], { stdio: ["ignore", "pipe", "inherit"] });
-const port = await new Promise((done, failed) => {
-  let text = "";
-  server.stdout.on("data", (chunk) => {
-    text += chunk;
-    const match = text.match(/"listening":"[^"]*:(\d+)"/);
-    if (match) done(Number(match[1]));
-  });
-  server.on("exit", (code) => failed(new Error(`mien serve exited with ${code} before listening`)));
-});
+const args = parseArgs(["mien", "tool", "wasm-dir", "work", "chromium"]);
+const checks = new Checks();
+const check = (ok, message) => checks.check(ok, message);
+const site = stageSite(args);
+const { process: server, port } = await startServer(args.mien, ["--web", site]);
 const base = `http://127.0.0.1:${port}`;
 
 function http(method, path) {
@@ -74,16 +49,9 @@ try {
   const post = await http("POST", "/");
   check(post.status === 405, `POST /: status, expected 405 but got ${post.status}`);
 
-  const { default: puppeteer } = await import("puppeteer-core");
-  browser = await puppeteer.launch({
-    executablePath: args.chromium, headless: true, userDataDir: join(work, "chromium-profile"),
-    args: ["--no-sandbox", "--disable-gpu", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-quic", "--no-first-run", "--disable-background-networking",
-           "--disable-component-update", "--disable-sync"],
-  });
+  browser = await launchChromium(args);
   const consoleErrors = [];
-  const page = await browser.newPage();
-  page.on("console", (message) => message.type() === "error" && consoleErrors.push(message.text()));
-  page.on("pageerror", (error) => consoleErrors.push(String(error)));
+  const page = await newPage(browser, consoleErrors);
   await page.goto(`${base}/`);
   await page.waitForFunction("window.mien && (window.mien.ready || window.mien.error)", { timeout: 30000 });
   await page.waitForFunction("window.mien.head && window.mien.head.frames >= 10", { timeout: 20000 });
@@ -151,13 +119,9 @@ try {
   check(speaking.mouth_mean_abs_diff > 0.5, `page: mouth region, expected its pixels to change while speaking but got a mean difference of ${speaking.mouth_mean_abs_diff}`);
   check(consoleErrors.length === 0, `page: console, expected no error but got ${JSON.stringify(consoleErrors)}`);
 } catch (error) {
-  failures.push(String(error));
+  checks.check(false, String(error));
 } finally {
   if (browser) await browser.close();
   server.kill("SIGTERM");
 }
-console.log(JSON.stringify({ ...summary, failures }, null, 1));
-if (failures.length) {
-  for (const message of failures) console.error(message);
-  process.exit(1);
-}
+checks.report(summary);

@@ -1,9 +1,10 @@
-// What the browser tests of `mien serve --web` share: arguments, the staged site, the server, the
+// What the browser tests share: arguments, the staged site, the server, a static file server, the
 // headless Chromium, and a TCP proxy that can stall, break or corrupt a WebSocket stream.
 import { execFileSync, spawn } from "node:child_process";
-import { mkdirSync } from "node:fs";
+import { existsSync, mkdirSync, readFileSync } from "node:fs";
+import { createServer as createHttpServer } from "node:http";
 import { createConnection, createServer } from "node:net";
-import { dirname, join, resolve } from "node:path";
+import { dirname, extname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 
 const here = dirname(fileURLToPath(import.meta.url));
@@ -60,6 +61,24 @@ export function startServer(mien, extra) {
   });
 }
 
+// An HTTP server on 127.0.0.1 (a free port) of the files under `roots` ({"/url/prefix/": folder}),
+// typed by extension from `types`; anything outside a root or missing is 404. Resolves once it listens.
+export async function serveFiles(roots, types) {
+  const server = createHttpServer((request, response) => {
+    const path = new URL(request.url, "http://x").pathname;
+    const root = Object.keys(roots).find((prefix) => path.startsWith(prefix));
+    const file = root && resolve(roots[root], "." + path.slice(root.length - 1));
+    if (!file || !file.startsWith(roots[root]) || !existsSync(file)) {
+      response.writeHead(404).end();
+      return;
+    }
+    response.writeHead(200, { "Content-Type": types[extname(file)] ?? "application/octet-stream" });
+    response.end(readFileSync(file));
+  });
+  await new Promise((done) => server.listen(0, "127.0.0.1", done));
+  return server;
+}
+
 // Headless Chromium with WebGL2 on SwiftShader; extraFlags e.g. an autoplay policy.
 export async function launchChromium(args, extraFlags = []) {
   const { default: puppeteer } = await import("puppeteer-core");
@@ -70,10 +89,10 @@ export async function launchChromium(args, extraFlags = []) {
   });
 }
 
-// A page that records its console errors in page.consoleErrors.
-export async function newPage(browser) {
+// A page that records its console errors in page.consoleErrors (the array passed, or a new one).
+export async function newPage(browser, consoleErrors = []) {
   const page = await browser.newPage();
-  page.consoleErrors = [];
+  page.consoleErrors = consoleErrors;
   page.on("console", (message) => message.type() === "error" && page.consoleErrors.push(message.text()));
   page.on("pageerror", (error) => page.consoleErrors.push(String(error)));
   return page;
