@@ -26,6 +26,8 @@ mien_test(face_fdp_test face SOURCES fdp_placement_test.cpp LIBS mien::face_offl
 find_package(meshoptimizer CONFIG REQUIRED)  # the realism study's re-meshed head
 mien_benchmark(face_realism_bench face SOURCES face_realism_bench.cpp LIBS mien::face_offline meshoptimizer::meshoptimizer)
 mien_test(face_realism_test face SOURCES face_realism_test.cpp LIBS mien::face_offline)
+find_package(Eigen3 CONFIG REQUIRED)  # the diagnosis's radial-basis fits
+mien_benchmark(face_realism_diagnosis_bench face SOURCES face_realism_diagnosis_bench.cpp LIBS mien::face_offline Eigen3::Eigen)
 # The spring correction between FDPs (face/spring_network.h, face/offline/spring_fit.h) and its CLI.
 mien_test(face_springs_test face SOURCES springs_test.cpp ../support/allocation_counter.cpp LIBS mien::face_offline)
 if(TARGET face_springs_test)
