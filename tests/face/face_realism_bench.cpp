@@ -279,4 +279,3 @@ BENCHMARK(BM_RealismRemeshed)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
