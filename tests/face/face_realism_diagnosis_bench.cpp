@@ -71,11 +71,15 @@ enum Column {
   kResIn,
   kTangent,
   kTanPu,
+  kTrueFill,
+  kLinFill,
+  kLinFillLoo,
   kColumns
 };
-constexpr const char* kNames[kColumns] = {"faps",    "true-fap", "true-3d", "true-pu", "rbf-fap", "rbf-3d",
-                                          "rbf-68",  "res-true", "lin-3d",  "lin-in",  "lin-pu",  "lin-pu-in",
-                                          "res-lin", "res-in",   "tangent", "tan-pu"};
+constexpr const char* kNames[kColumns] = {"faps",   "true-fap",  "true-3d",  "true-pu", "rbf-fap",
+                                          "rbf-3d", "rbf-68",    "res-true", "lin-3d",  "lin-in",
+                                          "lin-pu", "lin-pu-in", "res-lin",  "res-in",  "tangent",
+                                          "tan-pu", "true-fill", "lin-fill", "fill-loo"};
 
 // The sweep of the local fit (localFit below): ridge (relative) by neighbours.
 constexpr double kSweepRidges[] = {0.03, 0.3, 1, 3};
@@ -115,15 +119,23 @@ Poses restPose(const FaceModel& neutral) {
 
 // The table's regions driven by each FDP's 3-D motion `motion` (FDP -> displacement): along the table's
 // axes, and with `all_axes` along the others by the FDP's largest region on each sub-mesh.
-// With `unity`, each vertex's weights along an axis (its own regions' and the borrowed) are divided by
-// their sum where it passes 1.
+// How the borrowed regions (the lost axes) join the regions already on an axis at a vertex: added
+// (as DeformPlan adds springs' regions), all of them divided by their sum where it passes 1 (unity), or
+// the borrowed scaled to fill what the own regions leave of 1 (fill: the FAP-driven motion unchanged).
+enum class Blend { kAdd, kUnity, kFill };
+
 Poses regionPose(const FaceModel& neutral, const InfluenceTable& table,
-                 const std::map<FdpId, glm::vec3>& motion, bool all_axes, bool unity = false) {
+                 const std::map<FdpId, glm::vec3>& motion, bool all_axes, Blend blend = Blend::kAdd) {
   Poses out = restPose(neutral);
-  std::vector<std::vector<glm::vec3>> sums(neutral.meshes.size()), moves(neutral.meshes.size());
-  for (std::size_t m = 0; m < neutral.meshes.size(); ++m) {
-    sums[m].assign(neutral.meshes[m].positions.size(), glm::vec3(0.0f));
-    moves[m].assign(neutral.meshes[m].positions.size(), glm::vec3(0.0f));
+  // [0] the own regions, [1] the borrowed: weight sums and motion per vertex and axis.
+  std::vector<std::vector<glm::vec3>> sums[2], moves[2];
+  for (int k = 0; k < 2; ++k) {
+    sums[k].resize(neutral.meshes.size());
+    moves[k].resize(neutral.meshes.size());
+    for (std::size_t m = 0; m < neutral.meshes.size(); ++m) {
+      sums[k][m].assign(neutral.meshes[m].positions.size(), glm::vec3(0.0f));
+      moves[k][m].assign(neutral.meshes[m].positions.size(), glm::vec3(0.0f));
+    }
   }
   const FdpId jaw{2, 1};
   const auto moved = [&](FdpId fdp) {
@@ -135,26 +147,30 @@ Poses regionPose(const FaceModel& neutral, const InfluenceTable& table,
     if (fdp != jaw && offline::jawCarries(fdp) && table.find(jaw, axis, mesh)) value -= moved(jaw)[axis];
     return value;
   };
-  const auto add = [&](const InfluenceRegion& region, int axis, float value) {
-    if (neutral.meshes[region.mesh].role != PartRole::kSkin || value == 0.0f) return;
+  const auto add = [&](const InfluenceRegion& region, int axis, float value, int borrowed) {
+    if (neutral.meshes[region.mesh].role != PartRole::kSkin) return;
     for (const InfluenceEntry& entry : table.entries(region)) {
-      moves[region.mesh][entry.vertex][axis] += entry.weight * value;
-      sums[region.mesh][entry.vertex][axis] += entry.weight;
+      moves[borrowed][region.mesh][entry.vertex][axis] += entry.weight * value;
+      sums[borrowed][region.mesh][entry.vertex][axis] += entry.weight;
     }
   };
   const auto finish = [&] {
     for (std::size_t m = 0; m < out.size(); ++m) {
       for (std::size_t v = 0; v < out[m].size(); ++v) {
         for (int a = 0; a < 3; ++a) {
-          const float sum = sums[m][v][a];
-          out[m][v][a] += unity && sum > 1.0f ? moves[m][v][a] / sum : moves[m][v][a];
+          const float own = sums[0][m][v][a], lent = sums[1][m][v][a];
+          float scale_own = 1, scale_lent = 1;
+          if (blend == Blend::kUnity && own + lent > 1.0f) scale_own = scale_lent = 1.0f / (own + lent);
+          if (blend == Blend::kFill && lent > 0 && own + lent > 1.0f)
+            scale_lent = std::max(0.0f, 1.0f - own) / lent;
+          out[m][v][a] += scale_own * moves[0][m][v][a] + scale_lent * moves[1][m][v][a];
         }
       }
     }
     return out;
   };
   for (const InfluenceRegion& region : table.regions())
-    add(region, region.axis, amount(region.fdp, region.axis, region.mesh));
+    add(region, region.axis, amount(region.fdp, region.axis, region.mesh), 0);
   if (!all_axes) return finish();
   std::vector<std::pair<FdpId, std::uint32_t>> done;
   for (const InfluenceRegion& region : table.regions()) {
@@ -167,7 +183,7 @@ Poses regionPose(const FaceModel& neutral, const InfluenceTable& table,
     }
     for (int axis = 0; axis < 3; ++axis) {
       if (!table.find(region.fdp, axis, region.mesh))
-        add(*largest, axis, amount(region.fdp, axis, region.mesh));
+        add(*largest, axis, amount(region.fdp, axis, region.mesh), 1);
     }
   }
   return finish();
@@ -278,6 +294,7 @@ struct Diagnosis {
   bool ok = false;
   std::string why;
   std::vector<std::string> names;
+  std::size_t points = 0;  // the FDPs' distinct vertices
   std::vector<std::array<double, kColumns>> rows, still;
   double sweep[std::size(kSweepRidges)][std::size(kSweepNeighbours)][2] = {};  // mean: held out, in-sample
 };
@@ -328,6 +345,7 @@ const Diagnosis& diagnose() {
     }
     std::vector<FdpId> point_fdps;  // the first FDP on each of fdp_points
     const std::vector<Vertex> fdp_points = distinctVertices(neutral, region_fdps, &point_fdps);
+    out.points = fdp_points.size();
     std::vector<Vertex> landmark_points;
     for (std::uint32_t m = 0; m < neutral.meshes.size(); ++m) {
       const SubMesh& mesh = neutral.meshes[m];
@@ -400,6 +418,22 @@ const Diagnosis& diagnose() {
       return Eigen::MatrixXd(normal.ldlt().solve(x.transpose() * y));
     };
     const Eigen::MatrixXd truth_fit[3] = {ridgeFit(truth, -1), ridgeFit(truth, 0), ridgeFit(truth, 1)};
+    // Leave one out: fitted on every shape but k and its mirror (the same name without _L / _R).
+    const auto baseName = [&](std::size_t k) {
+      std::string name = shapes[k].first;
+      if (name.ends_with("_L") || name.ends_with("_R")) name.resize(name.size() - 2);
+      return name;
+    };
+    const auto leaveOut = [&](std::size_t left_out) {
+      std::vector<Eigen::Index> rows;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (baseName(k) != baseName(left_out)) rows.push_back(static_cast<Eigen::Index>(k));
+      }
+      const Eigen::MatrixXd x = u(rows, Eigen::all), y = truth(rows, Eigen::all);
+      Eigen::MatrixXd normal = x.transpose() * x;
+      normal.diagonal().array() += normal.diagonal().mean();
+      return Eigen::MatrixXd(normal.ldlt().solve(x.transpose() * y));
+    };
     // The same per point from the inputs of its own FDP and its `neighbours` nearest points' (rest
     // positions), the springs' connectivity; lambda relative to each small normal matrix's mean diagonal.
     const auto localFit = [&](const Eigen::MatrixXd& y_all, int half, double ridge, int neighbours) {
@@ -462,10 +496,12 @@ const Diagnosis& diagnose() {
           double still = 0;
           out.sweep[r][c][0] +=
               errorOf(neutral, goals[k],
-                      regionPose(neutral, table, predict(fits[2 - half_of[k]]), true, true), &still) /
+                      regionPose(neutral, table, predict(fits[2 - half_of[k]]), true, Blend::kUnity),
+                      &still) /
               static_cast<double>(n);
           out.sweep[r][c][1] +=
-              errorOf(neutral, goals[k], regionPose(neutral, table, predict(fits[0]), true, true), &still) /
+              errorOf(neutral, goals[k], regionPose(neutral, table, predict(fits[0]), true, Blend::kUnity),
+                      &still) /
               static_cast<double>(n);
         }
       }
@@ -483,7 +519,7 @@ const Diagnosis& diagnose() {
       for (FdpId fdp : region_fdps) motion[fdp] = *goal.fdpPosition(fdp) - *neutral.fdpPosition(fdp);
       judge(kTrueFap, regionPose(neutral, table, motion, false));
       judge(kTrue3d, regionPose(neutral, table, motion, true));
-      judge(kTruePu, regionPose(neutral, table, motion, true, true));
+      judge(kTruePu, regionPose(neutral, table, motion, true, Blend::kUnity));
       judge(kTangent, tangentPose(neutral, table, rig_poses[k]));
       const auto pointValues = [&](const Eigen::MatrixXd& source, bool fap_axes_only) {
         std::vector<glm::vec3> values(fdp_points.size());
@@ -523,8 +559,11 @@ const Diagnosis& diagnose() {
       };
       judge(kLin3d, regionPose(neutral, table, predictedMotion(truth_fit[other]), true));
       judge(kLinIn, regionPose(neutral, table, predictedMotion(truth_fit[0]), true));
-      judge(kLinPu, regionPose(neutral, table, predictedMotion(truth_fit[other]), true, true));
-      judge(kLinPuIn, regionPose(neutral, table, predictedMotion(truth_fit[0]), true, true));
+      judge(kLinPu, regionPose(neutral, table, predictedMotion(truth_fit[other]), true, Blend::kUnity));
+      judge(kTrueFill, regionPose(neutral, table, motion, true, Blend::kFill));
+      judge(kLinFill, regionPose(neutral, table, predictedMotion(truth_fit[other]), true, Blend::kFill));
+      judge(kLinFillLoo, regionPose(neutral, table, predictedMotion(leaveOut(k)), true, Blend::kFill));
+      judge(kLinPuIn, regionPose(neutral, table, predictedMotion(truth_fit[0]), true, Blend::kUnity));
       {  // each FDP's lost axes keep its motion tangent to the neutral surface there (least change)
         std::map<FdpId, glm::vec3> tangent = motion;
         for (std::size_t i = 0; i < fdp_points.size(); ++i) {
@@ -541,7 +580,7 @@ const Diagnosis& diagnose() {
           tangent[fdp] = known;
           if (lost_length > 0.09f) tangent[fdp] -= glm::dot(known, normal) / lost_length * lost_normal;
         }
-        judge(kTanPu, regionPose(neutral, table, tangent, true, true));
+        judge(kTanPu, regionPose(neutral, table, tangent, true, Blend::kUnity));
       }
       // The rig plus a smooth field through its residual at the FDPs: true, predicted held out and in-sample.
       judge(kResTrue, rbfFrom(rig_poses[k], fdp_points, pointValues(residual, false)));
@@ -582,7 +621,9 @@ void BM_RealismDiagnosis(benchmark::State& state) {
   }
   const Diagnosis& d = diagnose();
   std::printf(
-      "\nICT neutral: relative error of interpolations of the FDPs' motion (docs/realism-diagnosis.md)\n");
+      "\nICT neutral: relative error of interpolations of the motion of its %zu FDP vertices with regions "
+      "(docs/realism-diagnosis.md)\n",
+      d.points);
   std::printf("%-18s", "shape");
   for (const char* name : kNames) std::printf(" %8s", name);
   std::printf("\n");
