@@ -12,6 +12,8 @@
 //             deformer's interpolation with the FAP fitting taken out;
 //   true-3d   the same with the lost axes too, each carried by the FDP's largest region (as DeformPlan
 //             carries springs: added to the regions already on that axis);
+//   true-fill true-3d with the borrowed regions scaled to fill what the table's leave of 1 at each
+//             vertex and axis (the FAP-driven motion unchanged);
 //   true-pu   true-3d with each vertex's weights along an axis (its own and the borrowed) divided by
 //             their sum where it passes 1 (a partition of unity);
 //   rbf-fap   a radial-basis fit (kernel r, linear term) through the FDPs' motion along their FAP axes,
@@ -22,6 +24,8 @@
 // squares (lambda: the normal matrix's mean diagonal) over the other half of the shapes (held out, a
 // shape and its mirror in one half, as face_realism_bench's springs) or all of them (-in, in-sample):
 //   lin-3d, lin-in      through the regions as true-3d;  lin-pu, lin-pu-in  as true-pu;
+//   lin-fill            as true-fill (held out); fill-loo the same fitted on every shape but S and its
+//                       mirror (leave one out);
 //   res-lin, res-in     the deformer's residual at the FDPs predicted, added as res-true;
 //   tangent   the deformer's pose with each vertex sliding on the neutral surface (z from x and y);
 //   tan-pu    as true-pu with each FDP's lost axes keeping its motion tangent to the neutral surface.
@@ -58,6 +62,7 @@ enum Column {
   kFaps,
   kTrueFap,
   kTrue3d,
+  kTrueFill,
   kTruePu,
   kRbfFap,
   kRbf3d,
@@ -65,21 +70,20 @@ enum Column {
   kResTrue,
   kLin3d,
   kLinIn,
+  kLinFill,
+  kLinFillLoo,
   kLinPu,
   kLinPuIn,
   kResLin,
   kResIn,
   kTangent,
   kTanPu,
-  kTrueFill,
-  kLinFill,
-  kLinFillLoo,
   kColumns
 };
-constexpr const char* kNames[kColumns] = {"faps",   "true-fap",  "true-3d",  "true-pu", "rbf-fap",
-                                          "rbf-3d", "rbf-68",    "res-true", "lin-3d",  "lin-in",
-                                          "lin-pu", "lin-pu-in", "res-lin",  "res-in",  "tangent",
-                                          "tan-pu", "true-fill", "lin-fill", "fill-loo"};
+constexpr const char* kNames[kColumns] = {"faps",    "true-fap", "true-3d",  "true-fill", "true-pu",
+                                          "rbf-fap", "rbf-3d",   "rbf-68",   "res-true",  "lin-3d",
+                                          "lin-in",  "lin-fill", "fill-loo", "lin-pu",    "lin-pu-in",
+                                          "res-lin", "res-in",   "tangent",  "tan-pu"};
 
 // The sweep of the local fit (localFit below): ridge (relative) by neighbours.
 constexpr double kSweepRidges[] = {0.03, 0.3, 1, 3};
@@ -117,13 +121,14 @@ Poses restPose(const FaceModel& neutral) {
   return out;
 }
 
-// The table's regions driven by each FDP's 3-D motion `motion` (FDP -> displacement): along the table's
-// axes, and with `all_axes` along the others by the FDP's largest region on each sub-mesh.
 // How the borrowed regions (the lost axes) join the regions already on an axis at a vertex: added
 // (as DeformPlan adds springs' regions), all of them divided by their sum where it passes 1 (unity), or
 // the borrowed scaled to fill what the own regions leave of 1 (fill: the FAP-driven motion unchanged).
 enum class Blend { kAdd, kUnity, kFill };
 
+// The table's regions driven by each FDP's 3-D motion `motion` (FDP -> displacement): along the table's
+// axes, and with `all_axes` along the others by the FDP's largest region on each sub-mesh, joined by
+// `blend`.
 Poses regionPose(const FaceModel& neutral, const InfluenceTable& table,
                  const std::map<FdpId, glm::vec3>& motion, bool all_axes, Blend blend = Blend::kAdd) {
   Poses out = restPose(neutral);
@@ -218,8 +223,7 @@ Poses tangentPose(const FaceModel& neutral, const InfluenceTable& table, const P
 // the lips' middles and the chin) leave the linear term's free part at 0 (minimum norm).
 struct RbfFit {
   std::vector<glm::dvec3> centres;
-  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>
-      lu;  // minimum norm when the centres do not span 3-D
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> solver;
 
   explicit RbfFit(std::vector<glm::dvec3> points) : centres(std::move(points)) {
     const Eigen::Index n = static_cast<Eigen::Index>(centres.size());
@@ -231,13 +235,13 @@ struct RbfFit {
       const double p[4] = {1, c.x, c.y, c.z};
       for (Eigen::Index k = 0; k < 4; ++k) a(i, n + k) = a(n + k, i) = p[k];
     }
-    lu.compute(a);
+    solver.compute(a);
   }
   // values: n x k; returns the (n + 4) x k coefficients.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& values) const {
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(values.rows() + 4, values.cols());
     rhs.topRows(values.rows()) = values;
-    return lu.solve(rhs);
+    return solver.solve(rhs);
   }
   template <typename Out>
   void evaluate(const Eigen::MatrixXd& coefficients, const glm::dvec3& at, Out&& out) const {
