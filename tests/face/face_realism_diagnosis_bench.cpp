@@ -29,7 +29,7 @@
 //   res-lin, res-in     the deformer's residual at the FDPs predicted, added as res-true;
 //   tangent   the deformer's pose with each vertex sliding on the neutral surface (z from x and y);
 //   tan-pu    as true-pu with each FDP's lost axes keeping its motion tangent to the neutral surface.
-// Then lin-pu with a local fit (each FDP from its own and its nearest FDPs' u, the springs'
+// Then lin-fill with a local fit (each FDP from its own and its nearest FDPs' u, the springs'
 // connectivity) over a sweep of ridge and neighbours.
 // Printed: the 16 typical shapes, their mean, the mean over all 53, and "still": sum |posed - S| over the
 // skin vertices S does not move, over the same denominator (what a field moves that should stay).
@@ -477,7 +477,7 @@ const Diagnosis& diagnose() {
     };
     const Eigen::MatrixXd residual_fit[3] = {ridgeFit(residual, -1), ridgeFit(residual, 0),
                                              ridgeFit(residual, 1)};
-    // The sweep: lost axes predicted per point by localFit, through the regions with unity.
+    // The sweep: lost axes predicted per point by localFit, through the regions as true-fill.
     for (std::size_t r = 0; r < std::size(kSweepRidges); ++r) {
       for (std::size_t c = 0; c < std::size(kSweepNeighbours); ++c) {
         const Eigen::MatrixXd fits[3] = {localFit(truth, -1, kSweepRidges[r], kSweepNeighbours[c]),
@@ -500,11 +500,10 @@ const Diagnosis& diagnose() {
           double still = 0;
           out.sweep[r][c][0] +=
               errorOf(neutral, goals[k],
-                      regionPose(neutral, table, predict(fits[2 - half_of[k]]), true, Blend::kUnity),
-                      &still) /
+                      regionPose(neutral, table, predict(fits[2 - half_of[k]]), true, Blend::kFill), &still) /
               static_cast<double>(n);
           out.sweep[r][c][1] +=
-              errorOf(neutral, goals[k], regionPose(neutral, table, predict(fits[0]), true, Blend::kUnity),
+              errorOf(neutral, goals[k], regionPose(neutral, table, predict(fits[0]), true, Blend::kFill),
                       &still) /
               static_cast<double>(n);
         }
@@ -653,7 +652,7 @@ void BM_RealismDiagnosis(benchmark::State& state) {
   for (double e : still) std::printf(" %8.3f", e);
   std::printf("\n");
   std::printf(
-      "\nlin-pu with the lost axes predicted per point from its own and its nearest FDPs' FAP motion (the "
+      "\nlin-fill with the lost axes predicted per point from its own and its nearest FDPs' FAP motion (the "
       "springs' connectivity), mean of %zu, held out (in-sample)\n%-10s",
       d.rows.size(), "ridge");
   for (int count : kSweepNeighbours) std::printf("   neighbours %d  ", count);
