@@ -23,6 +23,14 @@ constexpr float kOutwardReach = 1.0f;  // of the search radius
 // the chin (74 triangles at open_jaw 700 on the default head), 1 to 1.5 fold 2.
 constexpr float kJawFade = 1.5f;
 constexpr int kJawSmoothing = 4;
+// limitJawRise: the jaw's field may rise upward along the skin by at most kJawRiseLimit / (kJawRiseMns
+// * MNS) per model unit, so that open_jaw up to kJawRiseMns alone leaves every triangle at least
+// 1 - kJawRiseLimit of its rest area, projected on its rest plane. 1500 MNS: the ICT kit's jawOpen
+// asks 1391 (a jaw open as far as it goes).
+constexpr float kJawRiseMns = 1500.0f;
+constexpr float kJawRiseLimit = 0.9f;
+constexpr float kJawRiseSlack = 1.001f;  // a sweep leaves triangles within 0.1 % of the limit alone
+constexpr int kJawRiseSweeps = 200;
 
 struct ResolvedOverride {
   FdpId fdp;
@@ -156,8 +164,10 @@ RigidParts rigidParts(const FaceModel& model, float es0, std::vector<std::string
   const int left = index(PartRole::kLeftEye), right = index(PartRole::kRightEye);
   rigid.has_left_eye = left >= 0;
   rigid.has_right_eye = right >= 0;
-  if (left >= 0) rigid.left_eye_centre = model.meshes[left].pivot.value_or(boxCentre(model.meshes[left].positions));
-  if (right >= 0) rigid.right_eye_centre = model.meshes[right].pivot.value_or(boxCentre(model.meshes[right].positions));
+  if (left >= 0)
+    rigid.left_eye_centre = model.meshes[left].pivot.value_or(boxCentre(model.meshes[left].positions));
+  if (right >= 0)
+    rigid.right_eye_centre = model.meshes[right].pivot.value_or(boxCentre(model.meshes[right].positions));
   if (left < 0) warnings.push_back("no left_eye mesh: FAPs 23, 25 and 27 do nothing");
   if (right < 0) warnings.push_back("no right_eye mesh: FAPs 24, 26 and 28 do nothing");
 
@@ -542,6 +552,73 @@ class MeshBuilder {
     }
   }
 
+  // kNearestFellow: the jaw's field may not rise along the skin's upward direction faster than
+  // `max_rise` per model unit (see the header). FAP 3 moves a vertex down by J w (J = open_jaw *
+  // MNS); on a triangle whose field rises upward by s (the in-plane gradient of w dotted with +y,
+  // = sum of w_i (grad phi_i . y) over its corners, phi_i the barycentric coordinates) the posed
+  // area projected on the rest plane is (1 - J s) of the rest area, exactly (the motion is along y
+  // alone): it turns over once J s passes 1. Where a triangle rises faster, its corners with grad
+  // phi_i . y > 0 (the upper ones) are lowered by the least-squares step that brings it to
+  // max_rise, sweep after sweep (a lowered corner can make the triangle above it rise: the limit
+  // runs up the skin) until none rises faster. FDP vertices keep their weight. Lowering only: the
+  // field still partitions unity or less with the regions the jaw does not carry.
+  void limitJawRise(float max_rise) {
+    if (paper_ || !(max_rise > 0)) return;
+    std::int32_t chin = -1;
+    for (std::size_t f = 0; f < fdps_.size(); ++f) {
+      if (fdps_[f].id == FdpId{2, 1}) chin = static_cast<std::int32_t>(f);
+    }
+    if (chin < 0 || rows_[static_cast<std::size_t>(chin) * 3 + 1].empty()) return;
+    const std::size_t n = mesh_.positions.size();
+    std::vector<float> w(n, 0.0f);
+    for (const InfluenceEntry& e : rows_[static_cast<std::size_t>(chin) * 3 + 1]) w[e.vertex] = e.weight;
+    std::vector<char> pinned(n, 0);
+    for (const FeaturePoint& point : fdps_) pinned[point.vertex] = 1;
+    // Per triangle with a corner in the field: grad phi_i . y for its three corners.
+    struct Rise {
+      glm::uvec3 corners;
+      glm::vec3 rate;
+    };
+    std::vector<Rise> rises;
+    for (const glm::uvec3& t : mesh_.triangles) {
+      if (!(w[t.x] > 0 || w[t.y] > 0 || w[t.z] > 0)) continue;
+      const glm::vec3 a = mesh_.positions[t.x], b = mesh_.positions[t.y], c = mesh_.positions[t.z];
+      const glm::vec3 normal = glm::cross(b - a, c - a);
+      const float area2 = glm::dot(normal, normal);  // (twice the area)^2
+      if (!(area2 > 0)) continue;
+      // grad phi_i = normal x (edge opposite i, in the triangle's order) / |normal|^2.
+      const glm::vec3 up(0, 1, 0);
+      rises.push_back(
+          {t, glm::vec3(glm::dot(glm::cross(normal, c - b), up), glm::dot(glm::cross(normal, a - c), up),
+                        glm::dot(glm::cross(normal, b - a), up)) /
+                  area2});
+    }
+    for (int sweep = 0; sweep < kJawRiseSweeps; ++sweep) {
+      bool changed = false;
+      for (const Rise& r : rises) {
+        const std::uint32_t v[3] = {r.corners.x, r.corners.y, r.corners.z};
+        float rise = 0, squares = 0;
+        for (int k = 0; k < 3; ++k) {
+          rise += r.rate[k] * w[v[k]];
+          if (r.rate[k] > 0 && !pinned[v[k]] && w[v[k]] > 0) squares += r.rate[k] * r.rate[k];
+        }
+        if (!(rise > max_rise * kJawRiseSlack) || !(squares > 0)) continue;
+        const float step = (rise - max_rise) / squares;
+        for (int k = 0; k < 3; ++k) {
+          if (r.rate[k] > 0 && !pinned[v[k]]) w[v[k]] = std::max(0.0f, w[v[k]] - step * r.rate[k]);
+        }
+        changed = true;
+      }
+      if (!changed) break;
+    }
+    for (int a = 0; a < 3; ++a) {
+      auto& row = rows_[static_cast<std::size_t>(chin) * 3 + a];
+      if (row.empty()) continue;
+      for (InfluenceEntry& e : row) e.weight = std::min(e.weight, w[e.vertex]);
+      std::erase_if(row, [](const InfluenceEntry& e) { return e.weight < InfluenceOptions::kMinWeight; });
+    }
+  }
+
   void applyEdits(std::span<const ResolvedOverride> overrides) {
     for (const ResolvedOverride& o : overrides) {
       if (o.mesh != mesh_index_) continue;
@@ -629,6 +706,7 @@ bool jawCarries(FdpId id) {
 
 InfluenceTable buildInfluence(const FaceModel& model, const InfluenceOptions& options) {
   const Fapu fapu = computeFapu(model);
+  const Fapu animated = modelFapu(model);  // the units FAP 3 moves the jaw in (face/deformer.h)
   const float es0 = fapu.es * 1024.0f;
   const std::vector<ResolvedOverride> overrides = resolveOverrides(model, options.overrides);
   std::vector<std::string> warnings;
@@ -650,6 +728,7 @@ InfluenceTable buildInfluence(const FaceModel& model, const InfluenceOptions& op
     builder.jawRegions();
     builder.smooth(smoothingPasses(mesh, options.smoothing_es * es0), options.smoothing_es * es0);
     builder.partitionJaw();
+    builder.limitJawRise(kJawRiseLimit / (kJawRiseMns * animated.mns));
     builder.applyEdits(overrides);
     builder.emit(rows);
   }

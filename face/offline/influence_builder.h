@@ -102,6 +102,13 @@
 // of the FDPs it does not carry: w_jaw <= 1 - their y weights' sum at every vertex (the jaw stands for
 // the carried FDPs' share; smoothed four times as far as the lip regions it passed 1 with the corners
 // beside them, and where corner and jaw drop together, the ICT head's inner mouth corners folded).
+// Then (kNearestFellow) the jaw's field is kept from rising upward along the skin faster than 0.9 /
+// (1500 MNS) per model unit: FAP 3 moves the skin straight down by J w, which leaves a triangle whose
+// field rises upward by s (its in-plane gradient along +y) 1 - J s of its area, so a field rising
+// towards the lips' line turned the lower lip's inner side over beside each inner corner (2.4, 2.5:
+// the corner's share, 1 - the jaw's there, reaches farther down into the mouth than along the lip
+// line). Where a triangle rises faster, its upper corners' jaw weights are lowered, sweep after sweep;
+// open_jaw up to 1500 MNS alone then folds nothing (the ICT kit's jawOpen asks 1391).
 // Weights under kMinWeight are dropped.
 //
 // kNearestFellow against kPaper, on the default head and Song: the six Ekman expressions at full
