@@ -2,6 +2,7 @@
 // the ICT FaceKit's neutral head rigged from its landmarks (shared data).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -9,6 +10,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "face/deformer.h"
 #include "face/fap_file.h"
@@ -108,21 +110,35 @@ int playAll(const FaceModel& model, const std::filesystem::path& root, bool* fin
 
 // Motion kept (FaceDeformer::lastMotionKept) over every frame of every shared .fap file: its mean
 // and worst frame, the frames in which the fold guard acted, and the flipped (triangle, frame) pairs.
+// Prints the kWorstFrames worst frames with what the guard did in each: the FDP that kept the least of
+// its motion, the smallest region scale and the regions scaled.
 struct FapFilesMotion {
   int frames = 0, guarded = 0, flipped = 0;
   double mean = 0;
   float worst = 1;
 };
 
+constexpr std::size_t kWorstFrames = 10;
+
 FapFilesMotion motionKept(const FaceModel& model, const std::filesystem::path& root) {
   FaceDeformer deformer(model, offline::buildInfluence(model));
   FapFilesMotion kept;
   double total = 0;
-  std::string worst_frame;
+  struct Frame {
+    float share;
+    std::string where;
+    MotionKept motion;
+    FoldGuardReport guard;
+  };
+  std::vector<Frame> frames;
+  std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
-    if (entry.path().extension() != ".fap") continue;
+    if (entry.path().extension() == ".fap") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const std::filesystem::path& file : files) {
     int index = 0;
-    for (const FapFrame& frame : readFapFile(entry.path()).frames) {
+    for (const FapFrame& frame : readFapFile(file).frames) {
       const FapValues values = expandHighLevel(frame, HighLevelTables{});
       deformer.apply(values);
       ++kept.frames;
@@ -130,17 +146,27 @@ FapFilesMotion motionKept(const FaceModel& model, const std::filesystem::path& r
       kept.flipped += test::flippedTriangles(model, deformer, values);
       const float share = deformer.lastMotionKept().share;
       total += share;
-      if (share < kept.worst)
-        kept.worst = share, worst_frame = entry.path().filename().string() + ":" + std::to_string(index);
+      kept.worst = std::min(kept.worst, share);
+      frames.push_back({share, file.filename().string() + ":" + std::to_string(index),
+                        deformer.lastMotionKept(), deformer.lastFoldGuard()});
       ++index;
     }
   }
   kept.mean = kept.frames ? total / kept.frames : 1.0;
+  std::stable_sort(frames.begin(), frames.end(),
+                   [](const Frame& a, const Frame& b) { return a.share < b.share; });
   std::printf(
-      "%s: motion kept over %d frames of the shared .fap files: mean %.4f, worst %.4f (%s); the fold guard "
-      "acted in %d frames; %d flipped (triangle, frame) pairs\n",
-      model.name.c_str(), kept.frames, kept.mean, kept.worst, worst_frame.c_str(), kept.guarded,
-      kept.flipped);
+      "%s: motion kept over %d frames of the shared .fap files: mean %.4f, worst %.4f; the fold guard acted "
+      "in "
+      "%d frames; %d flipped (triangle, frame) pairs. Worst frames:\n",
+      model.name.c_str(), kept.frames, kept.mean, kept.worst, kept.guarded, kept.flipped);
+  for (std::size_t i = 0; i < std::min(kWorstFrames, frames.size()); ++i) {
+    const Frame& f = frames[i];
+    std::printf(
+        "  %-28s kept %.3f; least kept: FDP %s, %.3f; guard: %d rounds, %u regions, smallest scale %.3f\n",
+        f.where.c_str(), f.share, f.motion.worst_fdp.valid() ? f.motion.worst_fdp.text().c_str() : "-",
+        f.motion.worst_fdp_share, f.guard.rounds, f.guard.limited_regions, f.guard.smallest_scale);
+  }
   return kept;
 }
 
@@ -156,11 +182,12 @@ std::optional<FaceModel> ictHead() {
 }
 
 // What the rig keeps today, as a floor: a change that throws more motion away fails here. Measured
-// (FaceDeformer::lastMotionKept, mean / worst frame): procedural 0.962 / 0.586, ICT neutral 0.958 /
-// 0.537, Song 0.909 / 0.477; each floor lies about 0.01 below. The worst frames ask for the impossible
-// (interpolation_emot.fap squeezes the inner brows past each other) or drop the lower lip with the jaw
-// and again by its own FAPs (xface fear.fap: open_jaw 707 and raise_b_midlip -852, authored for a jaw
-// that does not carry the lip).
+// (FaceDeformer::lastMotionKept, mean / worst frame): proceduralFace({}) 0.962 / 0.586, ICT neutral
+// 0.958 / 0.537, the shipped procedural head 0.947 / 0.589, default 0.947 / 0.536, Song 0.909 / 0.477;
+// each floor lies about 0.01 below. The worst frames ask for the impossible
+// (TheWorstSharedFramesAskTheImpossible): interpolation_emot.fap squeezes the inner brows past each
+// other, and xface fear.fap drops the lower lip with the jaw and again by its own FAPs (open_jaw 688
+// and raise_b_midlip -862, authored for a jaw that does not carry the lip) below Song's chin.
 TEST(RealFaces, MotionKeptOverTheSharedFapFiles) {
   MIEN_REQUIRE_SHARED_DATA(root, "");
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
@@ -171,8 +198,8 @@ TEST(RealFaces, MotionKeptOverTheSharedFapFiles) {
     float worst;
   } heads[] = {{proceduralFace({}), 0.955, 0.575f},
                {*ictHead(), 0.948, 0.525f},
-               {loadFaceModel("procedural"), 0.94, 0.58f},
-               {loadFaceModel("default"), 0.93, 0.53f},
+               {loadFaceModel("procedural"), 0.937, 0.58f},
+               {loadFaceModel("default"), 0.937, 0.526f},
                {loadFaceModel(song.string()), 0.899, 0.465f}};
   for (const auto& head : heads) {
     const FapFilesMotion kept = motionKept(head.model, root);
@@ -182,6 +209,93 @@ TEST(RealFaces, MotionKeptOverTheSharedFapFiles) {
   }
 }
 
+// The FDP positions a frame asks for, in the head's own frame: the frame posed with the fold guard off
+// and the head held still (FAPs 48-50 at 0). An FDP's vertex belongs to its own regions alone (weight 1,
+// and the jaw's where the jaw carries it), so it lands where the FAPs send it.
+FaceDeformer requested(const FaceModel& model, FapValues faps) {
+  FaceDeformer deformer(model, offline::buildInfluence(model));
+  deformer.setFoldGuard(false);
+  faps[47] = faps[48] = faps[49] = 0;
+  deformer.apply(faps);
+  return deformer;
+}
+
+FapValues frameOf(const std::filesystem::path& file, std::size_t index) {
+  return expandHighLevel(readFapFile(file).frames.at(index), HighLevelTables{});
+}
+
+// The worst frames of MotionKeptOverTheSharedFapFiles ask for motion no surface can give: the FDPs
+// they move cross. interpolation_emot.fap frame 31 (the worst on every head but Song) squeezes the
+// inner brows 4.1 and 4.2 toward each other by 408 ES each (FAPs 37, 38), so far that they swap sides;
+// xface fear.fap frame 31 (Song's worst) drops the lower lip with the jaw (open_jaw 688) and again by
+// its own FAPs (raise_b_midlip_o -862), below Song's chin (2.1): the skin between must turn over or
+// stay behind.
+TEST(RealFaces, TheWorstSharedFramesAskTheImpossible) {
+  MIEN_REQUIRE_SHARED_DATA(emot, "crystal-ttvs/Expression/interpolation_emot.fap");
+  MIEN_REQUIRE_SHARED_DATA(fear, "xface/Faps/fear.fap");
+  MIEN_REQUIRE_SHARED_DATA(song_path, "crystal-ttvs/Song/song.fdp");
+  for (const FaceModel& model : {loadFaceModel("default"), loadFaceModel("procedural")}) {
+    ASSERT_GT(model.fdpPosition({4, 1})->x, model.fdpPosition({4, 2})->x) << model.name;  // left is +x
+    const FaceDeformer asked = requested(model, frameOf(emot, 31));
+    EXPECT_LT(asked.featurePoint({4, 1}).x, asked.featurePoint({4, 2}).x) << model.name;
+  }
+  const FaceModel song = loadFaceModel(song_path.string());
+  ASSERT_GT(song.fdpPosition({8, 2})->y, song.fdpPosition({2, 1})->y);
+  const FaceDeformer asked = requested(song, frameOf(fear, 31));
+  EXPECT_LT(asked.featurePoint({8, 2}).y, asked.featurePoint({2, 1}).y);
+}
+
+// The jaw's field does not rise upward along the skin faster than 0.9 / (1500 MNS) per model unit
+// (face/offline/influence_builder.h): on every skin triangle the in-plane gradient of the jaw's y
+// weights, dotted with +y, is at most that. So open_jaw up to 1500 MNS alone folds nothing and needs no
+// guard. (Before the limit, the field rose towards the lips' line on the lower lip's inner side beside
+// each inner corner: the default head kept 0.35 of open_jaw 1500, the ICT head 0.67 of its jawOpen's
+// 1391.)
+void checkJawRise(const FaceModel& model) {
+  const InfluenceTable table = offline::buildInfluence(model);
+  const float limit = 0.9f / (1500 * modelFapu(model).mns);
+  float steepest = 0;
+  for (const InfluenceRegion& region : table.regions()) {
+    if (region.fdp != FdpId{2, 1} || region.axis != 1) continue;
+    const SubMesh& mesh = model.meshes[region.mesh];
+    std::vector<float> w(mesh.positions.size(), 0.0f);
+    for (const InfluenceEntry& e : table.entries(region)) w[e.vertex] = e.weight;
+    for (const glm::uvec3& t : mesh.triangles) {
+      const glm::vec3 a = mesh.positions[t.x], b = mesh.positions[t.y], c = mesh.positions[t.z];
+      const glm::vec3 n = glm::cross(b - a, c - a);
+      if (!(glm::dot(n, n) > 0)) continue;
+      // grad w = n x (w_a (c - b) + w_b (a - c) + w_c (b - a)) / |n|^2
+      const glm::vec3 gradient =
+          glm::cross(n, w[t.x] * (c - b) + w[t.y] * (a - c) + w[t.z] * (b - a)) / glm::dot(n, n);
+      steepest = std::max(steepest, gradient.y);
+    }
+  }
+  std::printf("%s: the jaw's field rises upward at most %.4g per model unit (limit %.4g)\n",
+              model.name.c_str(), steepest, limit);
+  EXPECT_GT(steepest, 0) << model.name;  // it does rise somewhere (towards the chin from the neck)
+  EXPECT_LE(steepest, limit * 1.002f) << model.name;
+  FaceDeformer deformer(model, table);
+  for (const float open : {700.0f, 1500.0f}) {
+    const FapValues values = faps({{3, open}});
+    deformer.setFoldGuard(true);
+    deformer.apply(values);
+    EXPECT_EQ(deformer.lastFoldGuard().rounds, 0) << model.name << " " << open;
+    EXPECT_NEAR(deformer.lastMotionKept().share, 1.0f, 1e-5f) << model.name << " " << open;
+    deformer.setFoldGuard(false);
+    deformer.apply(values);
+    EXPECT_EQ(test::flippedTriangles(model, deformer, values), 0) << model.name << " " << open;
+  }
+}
+
+TEST(RealFaces, TheJawsFieldRisesNoFasterThanAWideOpenJawCanTake) {
+  checkJawRise(loadFaceModel("default"));
+  checkJawRise(loadFaceModel("procedural"));
+  MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
+  MIEN_REQUIRE_SHARED_DATA(ict, "ict-facekit/generic_neutral_mesh.obj");
+  checkJawRise(loadFaceModel(song.string()));
+  checkJawRise(*ictHead());
+}
+
 // The goal: no flipped triangle, mean motion kept >= 0.97 and worst frame >= 0.85 on every head.
 // Not met (MotionKeptOverTheSharedFapFiles prints where each head stands, docs/performance.md
 // "Motion kept" why): run it with --gtest_also_run_disabled_tests.
@@ -189,8 +303,8 @@ TEST(RealFaces, DISABLED_MotionKeptGoal) {
   MIEN_REQUIRE_SHARED_DATA(root, "");
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
   MIEN_REQUIRE_SHARED_DATA(ict, "ict-facekit/generic_neutral_mesh.obj");
-  for (const FaceModel& model : {proceduralFace({}), *ictHead(), loadFaceModel("procedural"), loadFaceModel("default"),
-                                 loadFaceModel(song.string())}) {
+  for (const FaceModel& model : {proceduralFace({}), *ictHead(), loadFaceModel("procedural"),
+                                 loadFaceModel("default"), loadFaceModel(song.string())}) {
     const FapFilesMotion kept = motionKept(model, root);
     EXPECT_EQ(kept.flipped, 0) << model.name;
     EXPECT_GE(kept.mean, 0.97) << model.name;
@@ -223,13 +337,12 @@ TEST(RealFaces, DefaultHeadMouth) {
   checkMouth(loadFaceModel("default"));
 }
 
-// open_jaw parts the lips: the lower lip goes down with the chin, the upper lip stays, and an
-// ordinary opening needs no fold guard. On the default head a wide one (550 MNS) the guard holds
-// back by about a tenth (a figure, checked below).
+// open_jaw parts the lips: the lower lip goes down with the chin, the upper lip stays, and no opening
+// up to 1500 MNS needs the fold guard (TheJawsFieldRisesNoFasterThanAWideOpenJawCanTake).
 TEST(RealFaces, DefaultHeadLipsPartWhenTheJawOpens) {
   const FaceModel model = loadFaceModel("default");
   FaceDeformer deformer(model, offline::buildInfluence(model));
-  for (const float open : {150.0f, 400.0f}) {
+  for (const float open : {150.0f, 400.0f, 550.0f, 1500.0f}) {
     deformer.apply(faps({{3, open}}));
     const float drop = open * deformer.fapu().mns;
     EXPECT_NEAR(deformer.featurePoint({2, 1}).y, model.fdpPosition({2, 1})->y - drop, 1e-3f) << open;
@@ -237,10 +350,6 @@ TEST(RealFaces, DefaultHeadLipsPartWhenTheJawOpens) {
     EXPECT_EQ(deformer.featurePoint({2, 2}), *model.fdpPosition({2, 2})) << open;
     EXPECT_EQ(deformer.lastFoldGuard().rounds, 0) << open;
   }
-  deformer.apply(faps({{3, 550}}));
-  const float drop = 550 * deformer.fapu().mns;
-  EXPECT_GT(model.fdpPosition({2, 3})->y - deformer.featurePoint({2, 3}).y, 0.85f * drop);
-  EXPECT_EQ(deformer.featurePoint({2, 2}), *model.fdpPosition({2, 2}));
 }
 
 TEST(RealFaces, ProceduralHeadLipsPartWhenTheJawOpens) {
