@@ -12,14 +12,17 @@
 // Springs (face/offline/spring_fit.h, default options) on the current rig, guard on, held out (fitted on
 // the other half of the shapes, a shape and its mirror in the same half): mean 0.761, worst 1.003
 // (in-sample 0.735, not the result). Floors as above: +0.02 on the mean, +0.04 on the worst.
-// Motion kept (FaceDeformer::lastMotionKept) over the same shapes, baseline 0.762 (paper) and 0.970
+// Motion kept (FaceDeformer::lastMotionKept) over the same shapes, baseline 0.762 (paper) and 0.971
 // (current rig) with the guard, 0.986 without: the paper's and the unguarded may not fall by more
 // than 0.02, the current rig's mean holds the goal, 0.97 (docs/performance.md "Motion kept"). Its
-// worst shape, jawOpen, keeps 0.56 (floor 0.54; the goal, 0.85, is missed there and on mouthClose,
-// 0.67). What folds there: a thin strip of the lower lip's inner side next to each inner corner (2.4,
-// 2.5), where the jaw's share rises towards the lips' line (open_jaw 1391 alone folds 20 of its
-// triangles); the scans keep it whole by motion no fitted FAP asks for (jawOpen takes the chin 2.9 cm
-// back, thrust_jaw is unidirectional; both shapes move the corners along z, which no FAP does).
+// worst shape, jawOpen, keeps 0.60 (floor 0.58; the goal, 0.85, is missed there and on mouthClose,
+// 0.67). The jaw's field no longer folds the lower lip's inner side (open_jaw 1391 alone needs no
+// guard: face/offline/influence_builder.h); what folds in jawOpen is that strip again under
+// push_b_lip -934, which fitFaps reads from the lip's swing back with a jaw that turns (the chin goes
+// 2.9 cm back, thrust_jaw is unidirectional), pulling the lower lip's midpoint 2.3 0.8 cm behind the
+// corners (which no FAP moves along z), a thin crease behind each inner corner under the corners'
+// drop, and the tongue. mouthClose is a corrective shape, made to be added to jawOpen: alone it asks
+// the lower lip to rise through the upper one (MouthCloseAloneAsksTheLipsToCross).
 #include <gtest/gtest.h>
 
 #include "tests/face/ict_realism.h"
@@ -43,8 +46,26 @@ TEST(IctRealism, NeutralMeansStayWithinTheBaselineFloors) {
   EXPECT_LE(head.springs_worst[1], 1.043) << "springs, held out";
   EXPECT_GE(head.mean_kept[0][0], 0.742) << "paper weights, guard on";
   EXPECT_GE(head.mean_kept[1][0], 0.97) << "nearest-fellow, guard on";
-  EXPECT_GE(head.worst_kept[1][0], 0.54) << "nearest-fellow, guard on";
+  EXPECT_GE(head.worst_kept[1][0], 0.58) << "nearest-fellow, guard on";
   EXPECT_GE(head.mean_kept[1][1], 0.966) << "nearest-fellow, guard off";
+}
+
+// ICT's mouthClose closes the lips of a jaw opened by jawOpen. Alone, the scan itself moves the lower
+// lip's outer midpoint 8.2 above the upper lip's 8.1 (3.1 cm up, against 0.05 down): no surface between
+// them can follow without turning over, so the guard holds the shape back (motion kept 0.67).
+TEST(IctRealism, MouthCloseAloneAsksTheLipsToCross) {
+  MIEN_REQUIRE_SHARED_DATA(root, "ict-facekit");
+  MIEN_REQUIRE_SHARED_DATA(shape_file, "ict-facekit/expressions/mouthClose.obj");
+  const FaceModel neutral =
+      test::rigged(offline::loadFaceModel((root / "generic_neutral_mesh.obj").string(), {}, nullptr),
+                   offline::readLandmarks(root / "vertex_indices.json"));
+  const FaceModel shape = offline::readObjPose(neutral, shape_file);
+  const auto at = [](const FaceModel& model, FdpId id) {
+    const FeaturePoint& point = *model.find(id);
+    return model.meshes[point.mesh].positions[point.vertex];
+  };
+  EXPECT_GT(at(neutral, {8, 1}).y, at(neutral, {8, 2}).y);
+  EXPECT_LT(at(shape, {8, 1}).y, at(shape, {8, 2}).y);
 }
 
 }  // namespace
