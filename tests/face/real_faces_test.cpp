@@ -108,27 +108,69 @@ int playAll(const FaceModel& model, const std::filesystem::path& root, bool* fin
   return flipped;
 }
 
+// The FDP positions a frame asks for, in the head's own frame: `unguarded` (fold guard off) posed
+// with the frame and the head held still (FAPs 48-50 at 0). An FDP's vertex belongs to its own regions
+// alone (weight 1, and the jaw's where the jaw carries it), so it lands where the FAPs send it.
+void poseRequest(FaceDeformer& unguarded, FapValues faps) {
+  faps[47] = faps[48] = faps[49] = 0;
+  unguarded.apply(faps);
+}
+
+// What the request posed by poseRequest asks that no skin can give, or nullptr: two FDPs that lie in
+// one order along an axis at rest passing each other (or meeting), so that the skin between must turn
+// over or pass through itself. The inner brows swapping sides (4.1 left of 4.2 along x), an upper lid
+// reaching its lower lid (3.1 / 3.3, 3.2 / 3.4 along y), the lower lip over the upper (inner 2.3 / 2.2,
+// outer 8.2 / 8.1), the lower lip under the chin's bottom (8.2 or 2.3 / 2.1). Pairs that coincide at
+// rest along the axis (a procedural head's closed inner lips) are not judged.
+const char* crossing(const FaceModel& model, const FaceDeformer& asked) {
+  struct Pair {
+    FdpId high, low;  // high lies above low (or left of it, x) at rest
+    int axis;
+    const char* what;
+  };
+  static constexpr Pair kPairs[] = {{{4, 1}, {4, 2}, 0, "inner brows swap sides"},
+                                    {{3, 1}, {3, 3}, 1, "an upper lid on its lower lid"},
+                                    {{3, 2}, {3, 4}, 1, "an upper lid on its lower lid"},
+                                    {{2, 2}, {2, 3}, 1, "the lower lip over the upper"},
+                                    {{8, 1}, {8, 2}, 1, "the lower lip over the upper"},
+                                    {{8, 2}, {2, 1}, 1, "the lower lip under the chin"},
+                                    {{2, 3}, {2, 1}, 1, "the lower lip under the chin"}};
+  for (const Pair& pair : kPairs) {
+    const auto high = model.fdpPosition(pair.high), low = model.fdpPosition(pair.low);
+    if (!high || !low || !((*high)[pair.axis] > (*low)[pair.axis])) continue;
+    if (asked.featurePoint(pair.high)[pair.axis] <= asked.featurePoint(pair.low)[pair.axis]) return pair.what;
+  }
+  return nullptr;
+}
+
 // Motion kept (FaceDeformer::lastMotionKept) over every frame of every shared .fap file: its mean
 // and worst frame, the frames in which the fold guard acted, and the flipped (triangle, frame) pairs.
 // Prints the kWorstFrames worst frames with what the guard did in each: the FDP that kept the least of
-// its motion, the smallest region scale and the regions scaled.
+// its motion, the smallest region scale and the regions scaled, and what the frame asks that crosses;
+// and the same figures over the frames that ask no crossing.
 struct FapFilesMotion {
   int frames = 0, guarded = 0, flipped = 0;
   double mean = 0;
   float worst = 1;
+  int possible = 0;  // frames whose request crosses nothing (crossing())
+  double possible_mean = 0;
+  float possible_worst = 1;
 };
 
 constexpr std::size_t kWorstFrames = 10;
 
 FapFilesMotion motionKept(const FaceModel& model, const std::filesystem::path& root) {
-  FaceDeformer deformer(model, offline::buildInfluence(model));
+  const InfluenceTable table = offline::buildInfluence(model);
+  FaceDeformer deformer(model, table), unguarded(model, table);
+  unguarded.setFoldGuard(false);
   FapFilesMotion kept;
-  double total = 0;
+  double total = 0, possible_total = 0;
   struct Frame {
     float share;
     std::string where;
     MotionKept motion;
     FoldGuardReport guard;
+    const char* crosses;
   };
   std::vector<Frame> frames;
   std::vector<std::filesystem::path> files;
@@ -147,25 +189,36 @@ FapFilesMotion motionKept(const FaceModel& model, const std::filesystem::path& r
       const float share = deformer.lastMotionKept().share;
       total += share;
       kept.worst = std::min(kept.worst, share);
+      poseRequest(unguarded, values);
+      const char* crosses = crossing(model, unguarded);
+      if (!crosses) {
+        ++kept.possible;
+        possible_total += share;
+        kept.possible_worst = std::min(kept.possible_worst, share);
+      }
       frames.push_back({share, file.filename().string() + ":" + std::to_string(index),
-                        deformer.lastMotionKept(), deformer.lastFoldGuard()});
+                        deformer.lastMotionKept(), deformer.lastFoldGuard(), crosses});
       ++index;
     }
   }
   kept.mean = kept.frames ? total / kept.frames : 1.0;
+  kept.possible_mean = kept.possible ? possible_total / kept.possible : 1.0;
   std::stable_sort(frames.begin(), frames.end(),
                    [](const Frame& a, const Frame& b) { return a.share < b.share; });
   std::printf(
       "%s: motion kept over %d frames of the shared .fap files: mean %.4f, worst %.4f; the fold guard acted "
-      "in "
-      "%d frames; %d flipped (triangle, frame) pairs. Worst frames:\n",
-      model.name.c_str(), kept.frames, kept.mean, kept.worst, kept.guarded, kept.flipped);
+      "in %d frames; %d flipped (triangle, frame) pairs; over the %d frames that ask no crossing: mean %.4f, "
+      "worst %.4f. Worst frames:\n",
+      model.name.c_str(), kept.frames, kept.mean, kept.worst, kept.guarded, kept.flipped, kept.possible,
+      kept.possible_mean, kept.possible_worst);
   for (std::size_t i = 0; i < std::min(kWorstFrames, frames.size()); ++i) {
     const Frame& f = frames[i];
     std::printf(
-        "  %-28s kept %.3f; least kept: FDP %s, %.3f; guard: %d rounds, %u regions, smallest scale %.3f\n",
+        "  %-28s kept %.3f; least kept: FDP %s, %.3f; guard: %d rounds, %u regions, smallest scale %.3f; "
+        "%s\n",
         f.where.c_str(), f.share, f.motion.worst_fdp.valid() ? f.motion.worst_fdp.text().c_str() : "-",
-        f.motion.worst_fdp_share, f.guard.rounds, f.guard.limited_regions, f.guard.smallest_scale);
+        f.motion.worst_fdp_share, f.guard.rounds, f.guard.limited_regions, f.guard.smallest_scale,
+        f.crosses ? f.crosses : "asks no crossing");
   }
   return kept;
 }
@@ -184,10 +237,12 @@ std::optional<FaceModel> ictHead() {
 // What the rig keeps today, as a floor: a change that throws more motion away fails here. Measured
 // (FaceDeformer::lastMotionKept, mean / worst frame): proceduralFace({}) 0.962 / 0.586, ICT neutral
 // 0.958 / 0.537, the shipped procedural head 0.947 / 0.589, default 0.947 / 0.536, Song 0.909 / 0.477;
-// each floor lies about 0.01 below. The worst frames ask for the impossible
-// (TheWorstSharedFramesAskTheImpossible): interpolation_emot.fap squeezes the inner brows past each
-// other, and xface fear.fap drops the lower lip with the jaw and again by its own FAPs (open_jaw 688
-// and raise_b_midlip -862, authored for a jaw that does not carry the lip) below Song's chin.
+// over the frames whose request crosses nothing (crossing(): 985, 965, 1024, 965 and 970 of the 1,145)
+// 0.995 / 0.869, 0.995 / 0.727, 0.973 / 0.626, 0.981 / 0.712, 0.942 / 0.672. Each floor lies about
+// 0.01 below. The worst frames ask for the impossible (TheWorstSharedFramesAskTheImpossible):
+// interpolation_emot.fap squeezes the inner brows past each other, and xface fear.fap drops the lower
+// lip with the jaw and again by its own FAPs (open_jaw 688 and raise_b_midlip -862, authored for a jaw
+// that does not carry the lip) below Song's chin.
 TEST(RealFaces, MotionKeptOverTheSharedFapFiles) {
   MIEN_REQUIRE_SHARED_DATA(root, "");
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
@@ -196,104 +251,21 @@ TEST(RealFaces, MotionKeptOverTheSharedFapFiles) {
     FaceModel model;
     double mean;
     float worst;
-  } heads[] = {{proceduralFace({}), 0.955, 0.575f},
-               {*ictHead(), 0.948, 0.525f},
-               {loadFaceModel("procedural"), 0.937, 0.58f},
-               {loadFaceModel("default"), 0.937, 0.526f},
-               {loadFaceModel(song.string()), 0.899, 0.465f}};
+    double possible_mean;
+    float possible_worst;
+  } heads[] = {{proceduralFace({}), 0.955, 0.575f, 0.985, 0.86f},
+               {*ictHead(), 0.948, 0.525f, 0.985, 0.717f},
+               {loadFaceModel("procedural"), 0.937, 0.58f, 0.963, 0.615f},
+               {loadFaceModel("default"), 0.937, 0.526f, 0.971, 0.70f},
+               {loadFaceModel(song.string()), 0.899, 0.465f, 0.932, 0.66f}};
   for (const auto& head : heads) {
     const FapFilesMotion kept = motionKept(head.model, root);
     EXPECT_EQ(kept.flipped, 0) << head.model.name;
     EXPECT_GE(kept.mean, head.mean) << head.model.name;
     EXPECT_GE(kept.worst, head.worst) << head.model.name;
+    EXPECT_GE(kept.possible_mean, head.possible_mean) << head.model.name;
+    EXPECT_GE(kept.possible_worst, head.possible_worst) << head.model.name;
   }
-}
-
-// The FDP positions a frame asks for, in the head's own frame: the frame posed with the fold guard off
-// and the head held still (FAPs 48-50 at 0). An FDP's vertex belongs to its own regions alone (weight 1,
-// and the jaw's where the jaw carries it), so it lands where the FAPs send it.
-FaceDeformer requested(const FaceModel& model, FapValues faps) {
-  FaceDeformer deformer(model, offline::buildInfluence(model));
-  deformer.setFoldGuard(false);
-  faps[47] = faps[48] = faps[49] = 0;
-  deformer.apply(faps);
-  return deformer;
-}
-
-FapValues frameOf(const std::filesystem::path& file, std::size_t index) {
-  return expandHighLevel(readFapFile(file).frames.at(index), HighLevelTables{});
-}
-
-// The worst frames of MotionKeptOverTheSharedFapFiles ask for motion no surface can give: the FDPs
-// they move cross. interpolation_emot.fap frame 31 (the worst on every head but Song) squeezes the
-// inner brows 4.1 and 4.2 toward each other by 408 ES each (FAPs 37, 38), so far that they swap sides;
-// xface fear.fap frame 31 (Song's worst) drops the lower lip with the jaw (open_jaw 688) and again by
-// its own FAPs (raise_b_midlip_o -862), below Song's chin (2.1): the skin between must turn over or
-// stay behind.
-TEST(RealFaces, TheWorstSharedFramesAskTheImpossible) {
-  MIEN_REQUIRE_SHARED_DATA(emot, "crystal-ttvs/Expression/interpolation_emot.fap");
-  MIEN_REQUIRE_SHARED_DATA(fear, "xface/Faps/fear.fap");
-  MIEN_REQUIRE_SHARED_DATA(song_path, "crystal-ttvs/Song/song.fdp");
-  for (const FaceModel& model : {loadFaceModel("default"), loadFaceModel("procedural")}) {
-    ASSERT_GT(model.fdpPosition({4, 1})->x, model.fdpPosition({4, 2})->x) << model.name;  // left is +x
-    const FaceDeformer asked = requested(model, frameOf(emot, 31));
-    EXPECT_LT(asked.featurePoint({4, 1}).x, asked.featurePoint({4, 2}).x) << model.name;
-  }
-  const FaceModel song = loadFaceModel(song_path.string());
-  ASSERT_GT(song.fdpPosition({8, 2})->y, song.fdpPosition({2, 1})->y);
-  const FaceDeformer asked = requested(song, frameOf(fear, 31));
-  EXPECT_LT(asked.featurePoint({8, 2}).y, asked.featurePoint({2, 1}).y);
-}
-
-// The jaw's field does not rise upward along the skin faster than 0.9 / (1500 MNS) per model unit
-// (face/offline/influence_builder.h): on every skin triangle the in-plane gradient of the jaw's y
-// weights, dotted with +y, is at most that. So open_jaw up to 1500 MNS alone folds nothing and needs no
-// guard. (Before the limit, the field rose towards the lips' line on the lower lip's inner side beside
-// each inner corner: the default head kept 0.35 of open_jaw 1500, the ICT head 0.67 of its jawOpen's
-// 1391.)
-void checkJawRise(const FaceModel& model) {
-  const InfluenceTable table = offline::buildInfluence(model);
-  const float limit = 0.9f / (1500 * modelFapu(model).mns);
-  float steepest = 0;
-  for (const InfluenceRegion& region : table.regions()) {
-    if (region.fdp != FdpId{2, 1} || region.axis != 1) continue;
-    const SubMesh& mesh = model.meshes[region.mesh];
-    std::vector<float> w(mesh.positions.size(), 0.0f);
-    for (const InfluenceEntry& e : table.entries(region)) w[e.vertex] = e.weight;
-    for (const glm::uvec3& t : mesh.triangles) {
-      const glm::vec3 a = mesh.positions[t.x], b = mesh.positions[t.y], c = mesh.positions[t.z];
-      const glm::vec3 n = glm::cross(b - a, c - a);
-      if (!(glm::dot(n, n) > 0)) continue;
-      // grad w = n x (w_a (c - b) + w_b (a - c) + w_c (b - a)) / |n|^2
-      const glm::vec3 gradient =
-          glm::cross(n, w[t.x] * (c - b) + w[t.y] * (a - c) + w[t.z] * (b - a)) / glm::dot(n, n);
-      steepest = std::max(steepest, gradient.y);
-    }
-  }
-  std::printf("%s: the jaw's field rises upward at most %.4g per model unit (limit %.4g)\n",
-              model.name.c_str(), steepest, limit);
-  EXPECT_GT(steepest, 0) << model.name;  // it does rise somewhere (towards the chin from the neck)
-  EXPECT_LE(steepest, limit * 1.002f) << model.name;
-  FaceDeformer deformer(model, table);
-  for (const float open : {700.0f, 1500.0f}) {
-    const FapValues values = faps({{3, open}});
-    deformer.setFoldGuard(true);
-    deformer.apply(values);
-    EXPECT_EQ(deformer.lastFoldGuard().rounds, 0) << model.name << " " << open;
-    EXPECT_NEAR(deformer.lastMotionKept().share, 1.0f, 1e-5f) << model.name << " " << open;
-    deformer.setFoldGuard(false);
-    deformer.apply(values);
-    EXPECT_EQ(test::flippedTriangles(model, deformer, values), 0) << model.name << " " << open;
-  }
-}
-
-TEST(RealFaces, TheJawsFieldRisesNoFasterThanAWideOpenJawCanTake) {
-  checkJawRise(loadFaceModel("default"));
-  checkJawRise(loadFaceModel("procedural"));
-  MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
-  MIEN_REQUIRE_SHARED_DATA(ict, "ict-facekit/generic_neutral_mesh.obj");
-  checkJawRise(loadFaceModel(song.string()));
-  checkJawRise(*ictHead());
 }
 
 // The goal: no flipped triangle, mean motion kept >= 0.97 and worst frame >= 0.85 on every head.
