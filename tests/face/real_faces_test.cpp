@@ -2,6 +2,7 @@
 // the ICT FaceKit's neutral head rigged from its landmarks (shared data).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -9,6 +10,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "face/deformer.h"
 #include "face/fap_file.h"
@@ -106,23 +108,79 @@ int playAll(const FaceModel& model, const std::filesystem::path& root, bool* fin
   return flipped;
 }
 
+// The FDP positions a frame asks for, in the head's own frame: `unguarded` (fold guard off) posed
+// with the frame and the head held still (FAPs 48-50 at 0). An FDP's vertex belongs to its own regions
+// alone (weight 1, and the jaw's where the jaw carries it), so it lands where the FAPs send it.
+void poseRequest(FaceDeformer& unguarded, FapValues faps) {
+  faps[47] = faps[48] = faps[49] = 0;
+  unguarded.apply(faps);
+}
+
+// What the request posed by poseRequest asks that no skin can give, or nullptr: two FDPs that lie in
+// one order along an axis at rest passing each other (or meeting), so that the skin between must turn
+// over or pass through itself. The inner brows swapping sides (4.1 left of 4.2 along x), an upper lid
+// reaching its lower lid (3.1 / 3.3, 3.2 / 3.4 along y), the lower lip over the upper (inner 2.3 / 2.2,
+// outer 8.2 / 8.1), the lower lip under the chin's bottom (8.2 or 2.3 / 2.1). Pairs that coincide at
+// rest along the axis (a procedural head's closed inner lips) are not judged.
+const char* crossing(const FaceModel& model, const FaceDeformer& asked) {
+  struct Pair {
+    FdpId high, low;  // high lies above low (or left of it, x) at rest
+    int axis;
+    const char* what;
+  };
+  static constexpr Pair kPairs[] = {{{4, 1}, {4, 2}, 0, "inner brows swap sides"},
+                                    {{3, 1}, {3, 3}, 1, "an upper lid on its lower lid"},
+                                    {{3, 2}, {3, 4}, 1, "an upper lid on its lower lid"},
+                                    {{2, 2}, {2, 3}, 1, "the lower lip over the upper"},
+                                    {{8, 1}, {8, 2}, 1, "the lower lip over the upper"},
+                                    {{8, 2}, {2, 1}, 1, "the lower lip under the chin"},
+                                    {{2, 3}, {2, 1}, 1, "the lower lip under the chin"}};
+  for (const Pair& pair : kPairs) {
+    const auto high = model.fdpPosition(pair.high), low = model.fdpPosition(pair.low);
+    if (!high || !low || !((*high)[pair.axis] > (*low)[pair.axis])) continue;
+    if (asked.featurePoint(pair.high)[pair.axis] <= asked.featurePoint(pair.low)[pair.axis]) return pair.what;
+  }
+  return nullptr;
+}
+
 // Motion kept (FaceDeformer::lastMotionKept) over every frame of every shared .fap file: its mean
 // and worst frame, the frames in which the fold guard acted, and the flipped (triangle, frame) pairs.
+// Prints the kWorstFrames worst frames with what the guard did in each: the FDP that kept the least of
+// its motion, the smallest region scale and the regions scaled, and what the frame asks that crosses;
+// and the same figures over the frames that ask no crossing.
 struct FapFilesMotion {
   int frames = 0, guarded = 0, flipped = 0;
   double mean = 0;
   float worst = 1;
+  int possible = 0;  // frames whose request crosses nothing (crossing())
+  double possible_mean = 0;
+  float possible_worst = 1;
 };
 
+constexpr std::size_t kWorstFrames = 10;
+
 FapFilesMotion motionKept(const FaceModel& model, const std::filesystem::path& root) {
-  FaceDeformer deformer(model, offline::buildInfluence(model));
+  const InfluenceTable table = offline::buildInfluence(model);
+  FaceDeformer deformer(model, table), unguarded(model, table);
+  unguarded.setFoldGuard(false);
   FapFilesMotion kept;
-  double total = 0;
-  std::string worst_frame;
+  double total = 0, possible_total = 0;
+  struct Frame {
+    float share;
+    std::string where;
+    MotionKept motion;
+    FoldGuardReport guard;
+    const char* crosses;
+  };
+  std::vector<Frame> frames;
+  std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
-    if (entry.path().extension() != ".fap") continue;
+    if (entry.path().extension() == ".fap") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const std::filesystem::path& file : files) {
     int index = 0;
-    for (const FapFrame& frame : readFapFile(entry.path()).frames) {
+    for (const FapFrame& frame : readFapFile(file).frames) {
       const FapValues values = expandHighLevel(frame, HighLevelTables{});
       deformer.apply(values);
       ++kept.frames;
@@ -130,17 +188,38 @@ FapFilesMotion motionKept(const FaceModel& model, const std::filesystem::path& r
       kept.flipped += test::flippedTriangles(model, deformer, values);
       const float share = deformer.lastMotionKept().share;
       total += share;
-      if (share < kept.worst)
-        kept.worst = share, worst_frame = entry.path().filename().string() + ":" + std::to_string(index);
+      kept.worst = std::min(kept.worst, share);
+      poseRequest(unguarded, values);
+      const char* crosses = crossing(model, unguarded);
+      if (!crosses) {
+        ++kept.possible;
+        possible_total += share;
+        kept.possible_worst = std::min(kept.possible_worst, share);
+      }
+      frames.push_back({share, file.filename().string() + ":" + std::to_string(index),
+                        deformer.lastMotionKept(), deformer.lastFoldGuard(), crosses});
       ++index;
     }
   }
   kept.mean = kept.frames ? total / kept.frames : 1.0;
+  kept.possible_mean = kept.possible ? possible_total / kept.possible : 1.0;
+  std::stable_sort(frames.begin(), frames.end(),
+                   [](const Frame& a, const Frame& b) { return a.share < b.share; });
   std::printf(
-      "%s: motion kept over %d frames of the shared .fap files: mean %.4f, worst %.4f (%s); the fold guard "
-      "acted in %d frames; %d flipped (triangle, frame) pairs\n",
-      model.name.c_str(), kept.frames, kept.mean, kept.worst, worst_frame.c_str(), kept.guarded,
-      kept.flipped);
+      "%s: motion kept over %d frames of the shared .fap files: mean %.4f, worst %.4f; the fold guard acted "
+      "in %d frames; %d flipped (triangle, frame) pairs; over the %d frames that ask no crossing: mean %.4f, "
+      "worst %.4f. Worst frames:\n",
+      model.name.c_str(), kept.frames, kept.mean, kept.worst, kept.guarded, kept.flipped, kept.possible,
+      kept.possible_mean, kept.possible_worst);
+  for (std::size_t i = 0; i < std::min(kWorstFrames, frames.size()); ++i) {
+    const Frame& f = frames[i];
+    std::printf(
+        "  %-28s kept %.3f; least kept: FDP %s, %.3f; guard: %d rounds, %u regions, smallest scale %.3f; "
+        "%s\n",
+        f.where.c_str(), f.share, f.motion.worst_fdp.valid() ? f.motion.worst_fdp.text().c_str() : "-",
+        f.motion.worst_fdp_share, f.guard.rounds, f.guard.limited_regions, f.guard.smallest_scale,
+        f.crosses ? f.crosses : "asks no crossing");
+  }
   return kept;
 }
 
@@ -156,11 +235,14 @@ std::optional<FaceModel> ictHead() {
 }
 
 // What the rig keeps today, as a floor: a change that throws more motion away fails here. Measured
-// (FaceDeformer::lastMotionKept, mean / worst frame): procedural 0.962 / 0.586, ICT neutral 0.958 /
-// 0.537, Song 0.909 / 0.477; each floor lies about 0.01 below. The worst frames ask for the impossible
-// (interpolation_emot.fap squeezes the inner brows past each other) or drop the lower lip with the jaw
-// and again by its own FAPs (xface fear.fap: open_jaw 707 and raise_b_midlip -852, authored for a jaw
-// that does not carry the lip).
+// (FaceDeformer::lastMotionKept, mean / worst frame): proceduralFace({}) 0.962 / 0.586, ICT neutral
+// 0.958 / 0.537, the shipped procedural head 0.947 / 0.589, default 0.947 / 0.536, Song 0.909 / 0.477;
+// over the frames whose request crosses nothing (crossing(): 985, 965, 1024, 965 and 970 of the 1,145)
+// 0.995 / 0.869, 0.995 / 0.727, 0.973 / 0.626, 0.981 / 0.712, 0.942 / 0.672. Each floor lies about
+// 0.01 below. The worst frames ask for the impossible (TheWorstSharedFramesAskTheImpossible):
+// interpolation_emot.fap squeezes the inner brows past each other, and xface fear.fap drops the lower
+// lip with the jaw and again by its own FAPs (open_jaw 688 and raise_b_midlip -862, authored for a jaw
+// that does not carry the lip) below Song's chin.
 TEST(RealFaces, MotionKeptOverTheSharedFapFiles) {
   MIEN_REQUIRE_SHARED_DATA(root, "");
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
@@ -169,16 +251,20 @@ TEST(RealFaces, MotionKeptOverTheSharedFapFiles) {
     FaceModel model;
     double mean;
     float worst;
-  } heads[] = {{proceduralFace({}), 0.955, 0.575f},
-               {*ictHead(), 0.948, 0.525f},
-               {loadFaceModel("procedural"), 0.94, 0.58f},
-               {loadFaceModel("default"), 0.93, 0.53f},
-               {loadFaceModel(song.string()), 0.899, 0.465f}};
+    double possible_mean;
+    float possible_worst;
+  } heads[] = {{proceduralFace({}), 0.955, 0.575f, 0.985, 0.86f},
+               {*ictHead(), 0.948, 0.525f, 0.985, 0.717f},
+               {loadFaceModel("procedural"), 0.937, 0.58f, 0.963, 0.615f},
+               {loadFaceModel("default"), 0.937, 0.526f, 0.971, 0.70f},
+               {loadFaceModel(song.string()), 0.899, 0.465f, 0.932, 0.66f}};
   for (const auto& head : heads) {
     const FapFilesMotion kept = motionKept(head.model, root);
     EXPECT_EQ(kept.flipped, 0) << head.model.name;
     EXPECT_GE(kept.mean, head.mean) << head.model.name;
     EXPECT_GE(kept.worst, head.worst) << head.model.name;
+    EXPECT_GE(kept.possible_mean, head.possible_mean) << head.model.name;
+    EXPECT_GE(kept.possible_worst, head.possible_worst) << head.model.name;
   }
 }
 
@@ -189,8 +275,8 @@ TEST(RealFaces, DISABLED_MotionKeptGoal) {
   MIEN_REQUIRE_SHARED_DATA(root, "");
   MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
   MIEN_REQUIRE_SHARED_DATA(ict, "ict-facekit/generic_neutral_mesh.obj");
-  for (const FaceModel& model : {proceduralFace({}), *ictHead(), loadFaceModel("procedural"), loadFaceModel("default"),
-                                 loadFaceModel(song.string())}) {
+  for (const FaceModel& model : {proceduralFace({}), *ictHead(), loadFaceModel("procedural"),
+                                 loadFaceModel("default"), loadFaceModel(song.string())}) {
     const FapFilesMotion kept = motionKept(model, root);
     EXPECT_EQ(kept.flipped, 0) << model.name;
     EXPECT_GE(kept.mean, 0.97) << model.name;
@@ -223,13 +309,12 @@ TEST(RealFaces, DefaultHeadMouth) {
   checkMouth(loadFaceModel("default"));
 }
 
-// open_jaw parts the lips: the lower lip goes down with the chin, the upper lip stays, and an
-// ordinary opening needs no fold guard. On the default head a wide one (550 MNS) the guard holds
-// back by about a tenth (a figure, checked below).
+// open_jaw parts the lips: the lower lip goes down with the chin, the upper lip stays, and no opening
+// up to 1500 MNS needs the fold guard (TheJawsFieldRisesNoFasterThanAWideOpenJawCanTake).
 TEST(RealFaces, DefaultHeadLipsPartWhenTheJawOpens) {
   const FaceModel model = loadFaceModel("default");
   FaceDeformer deformer(model, offline::buildInfluence(model));
-  for (const float open : {150.0f, 400.0f}) {
+  for (const float open : {150.0f, 400.0f, 550.0f, 1500.0f}) {
     deformer.apply(faps({{3, open}}));
     const float drop = open * deformer.fapu().mns;
     EXPECT_NEAR(deformer.featurePoint({2, 1}).y, model.fdpPosition({2, 1})->y - drop, 1e-3f) << open;
@@ -237,10 +322,6 @@ TEST(RealFaces, DefaultHeadLipsPartWhenTheJawOpens) {
     EXPECT_EQ(deformer.featurePoint({2, 2}), *model.fdpPosition({2, 2})) << open;
     EXPECT_EQ(deformer.lastFoldGuard().rounds, 0) << open;
   }
-  deformer.apply(faps({{3, 550}}));
-  const float drop = 550 * deformer.fapu().mns;
-  EXPECT_GT(model.fdpPosition({2, 3})->y - deformer.featurePoint({2, 3}).y, 0.85f * drop);
-  EXPECT_EQ(deformer.featurePoint({2, 2}), *model.fdpPosition({2, 2}));
 }
 
 TEST(RealFaces, ProceduralHeadLipsPartWhenTheJawOpens) {
