@@ -42,6 +42,16 @@ function(mien_benchmark name label)
   if(NOT MIEN_BUILD_BENCHMARKS)
     return()
   endif()
+  # Google Benchmark's own main would take the place of the failing one without a word from the
+  # linker (an object's main wins over the library's), and the benchmark's checks could not fail.
+  foreach(source IN LISTS ARG_SOURCES)
+    get_filename_component(path "${source}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+    file(STRINGS "${path}" own_main REGEX "^[ \t]*BENCHMARK_MAIN[ \t]*\\(")
+    if(own_main)
+      message(FATAL_ERROR "${path}: BENCHMARK_MAIN, expected mien's failing main (tests/support/benchmark_main.h) "
+                          "but got Google Benchmark's, which returns 0 after SkipWithError")
+    endif()
+  endforeach()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE mien_benchmark_support ${ARG_LIBS})
   if(NOT ARG_OWN_MAIN)

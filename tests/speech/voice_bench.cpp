@@ -223,4 +223,3 @@ BENCHMARK(BM_JawLoudness)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
-BENCHMARK_MAIN();
