@@ -63,6 +63,9 @@ constexpr int kShadowMapSize = 512;
 // The bake's target: one RGBA8 texel per vertex, row by row, kBakeWidth wide (face.vert's
 // kBakeWidth), as many rows as the largest sub-mesh needs.
 constexpr int kBakeWidth = 256;
+// The mouth's rim (mouthRim()): the skin within this share of the mouth width of the inner lip
+// contour, which holds the lips' inner edges wherever the contour's points lie between vertices.
+constexpr float kMouthRimReach = 0.1f;
 // Where the key-visibility attribute is (face.vert's a_key_visibility).
 constexpr GLuint kKeyVisibilityLocation = 5;
 
@@ -223,6 +226,34 @@ std::vector<glm::uvec3> simplifiedInterior(std::span<const glm::vec3> positions,
   return kept;
 }
 
+// The skin vertices around the mouth's opening: those within `reach` model units of the inner
+// lip contour of the neutral face, the loop 2.4, 2.6, 2.2, 2.7, 2.5, 2.9, 2.3, 2.8 (MPEG-4 FDPs:
+// the inner corners and the inner contour's midpoints and quarter points). Empty when the model
+// lacks one of those points.
+std::vector<std::uint32_t> mouthRim(const face::FaceModel& model, const face::SubMesh& mesh, float reach) {
+  constexpr std::uint8_t kLoop[8] = {4, 6, 2, 7, 5, 9, 3, 8};
+  glm::vec3 loop[8];
+  for (int k = 0; k < 8; ++k) {
+    const auto at = model.fdpPosition({2, kLoop[k]});
+    if (!at) return {};
+    loop[k] = *at;
+  }
+  std::vector<std::uint32_t> rim;
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const glm::vec3 p = mesh.positions[v];
+    for (int k = 0; k < 8; ++k) {
+      const glm::vec3 a = loop[k], ab = loop[(k + 1) % 8] - a;
+      const float along =
+          glm::dot(ab, ab) > 0.0f ? std::clamp(glm::dot(p - a, ab) / glm::dot(ab, ab), 0.0f, 1.0f) : 0.0f;
+      if (glm::distance(p, a + along * ab) <= reach) {
+        rim.push_back(static_cast<std::uint32_t>(v));
+        break;
+      }
+    }
+  }
+  return rim;
+}
+
 }  // namespace
 
 FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : look_(look) {
@@ -327,6 +358,14 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
     if (upper && lower) mouth.z = std::max(upper->z, lower->z);
     mouth_ = mouth;
     mouth_depth_ = std::max(0.6f * mouth_width, 1e-4f);
+    if (look_.scissor_mouth_interior)
+      for (std::size_t i = 0; i < meshes_.size(); ++i)
+        if (model.meshes[i].role == face::PartRole::kSkin) {
+          meshes_[i].mouth_rim = mouthRim(model, model.meshes[i], kMouthRimReach * mouth_width);
+          meshes_[i].mouth_rim_positions.resize(meshes_[i].mouth_rim.size());
+          for (std::size_t r = 0; r < meshes_[i].mouth_rim.size(); ++r)
+            meshes_[i].mouth_rim_positions[r] = model.meshes[i].positions[meshes_[i].mouth_rim[r]];
+        }
     const glm::vec3 centre(mouth.x, mouth.y - 0.1f * mouth_width, mouth.z - 0.5f * mouth_width);
     std::vector<glm::vec3> positions, normals;
     std::vector<glm::uvec3> triangles;
@@ -507,6 +546,9 @@ bool FaceRenderer::upload(std::size_t mesh, std::span<const glm::vec3> positions
   glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(positions.size_bytes()), positions.data());
   glBindBuffer(GL_ARRAY_BUFFER, gpu.normals.id());
   glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(normals.size_bytes()), normals.data());
+  GpuMesh& posed = meshes_[mesh];
+  for (std::size_t r = 0; r < posed.mouth_rim.size(); ++r)
+    posed.mouth_rim_positions[r] = positions[posed.mouth_rim[r]];
   return true;
 }
 
@@ -593,12 +635,42 @@ void FaceRenderer::draw(const Camera& camera, glm::ivec2 viewport) const {
   const auto skin = [](const GpuMesh& mesh) {
     return mesh.material == kSkin || mesh.material == kSkinPerPixel;
   };
+  const auto interior = [](const GpuMesh& mesh) {
+    return mesh.material == kTeeth || mesh.material == kTongue;
+  };
   for (const GpuMesh& mesh : meshes_)
     if (skin(mesh)) drawMesh(mesh);
   glFlush();
   for (const GpuMesh& mesh : meshes_)
-    if (!skin(mesh)) drawMesh(mesh);
+    if (!skin(mesh) && !interior(mesh)) drawMesh(mesh);
+  // The mouth's inside shows through the mouth's opening only, which lies within the rim's
+  // projection: a ray that reaches the inside without meeting the skin passes through the opening's
+  // spanning surface, and that surface lies in the rim's convex hull. So the inside is drawn under
+  // a scissor box around the projected rim (a pixel of margin for the samples), and llvmpipe's
+  // setup drops the triangles outside it before binning them.
+  std::size_t rim = 0, in_front = 0;
+  glm::vec2 low(std::numeric_limits<float>::max()), high(std::numeric_limits<float>::lowest());
+  for (const GpuMesh& mesh : meshes_)
+    for (const glm::vec3& p : mesh.mouth_rim_positions) {
+      ++rim;
+      const glm::vec4 clip = view_projection * glm::vec4(p, 1.0f);
+      if (!(clip.w > 0.0f)) continue;  // behind the camera: no box
+      ++in_front;
+      const glm::vec2 at = (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * glm::vec2(viewport);
+      low = glm::min(low, at);
+      high = glm::max(high, at);
+    }
+  if (rim > 0 && in_front == rim) {
+    const glm::vec2 size(viewport);
+    const glm::ivec2 from(glm::clamp(glm::floor(low) - 1.0f, glm::vec2(0.0f), size));
+    const glm::ivec2 to(glm::clamp(glm::ceil(high) + 1.0f, glm::vec2(0.0f), size));
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(from.x, from.y, to.x - from.x, to.y - from.y);
+  }
+  for (const GpuMesh& mesh : meshes_)
+    if (interior(mesh)) drawMesh(mesh);
   for (const GpuMesh& mesh : extra_meshes_) drawMesh(mesh);
+  glDisable(GL_SCISSOR_TEST);
   glBindVertexArray(0);
 }
 

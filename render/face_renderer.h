@@ -56,6 +56,11 @@ struct Look {
   // Skin is lit per vertex (Gouraud; ~40 % less CPU per frame on llvmpipe). true lights it per
   // pixel: the reference the fast path is measured against (render_bench), or for coarse meshes.
   bool per_pixel_skin = false;
+  // Teeth, tongue and the mouth bowl are drawn under a scissor box around the projection of the
+  // mouth's rim (the skin along the inner lip contour, FDPs 2.2-2.9), through which alone they
+  // show: the same pixels for less work. false draws them unclipped: the reference it is tested
+  // against.
+  bool scissor_mouth_interior = true;
 };
 
 // sRGB's encoding (IEC 61966-2-1) of a linear colour, clamped to 0..1: what the shaders' srgb() does.
@@ -117,6 +122,9 @@ class FaceRenderer {
     float pupil = 0.0f, pupil_rest = 0.0f, pupil_scale = 0.0f;
     glm::vec3 iris{0.0f};
     bool left_eye = false;
+    // Skin: the vertices of the mouth's rim (Look::scissor_mouth_interior) and their posed positions.
+    std::vector<std::uint32_t> mouth_rim;
+    std::vector<glm::vec3> mouth_rim_positions;
   };
   GpuMesh makeMesh(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
                    std::span<const glm::uvec3> triangles, std::span<const glm::vec3> eye_local,

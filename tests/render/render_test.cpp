@@ -632,6 +632,43 @@ TEST_P(DefaultHeadGolden, MatchesWithinTolerance) {
   EXPECT_LT(diff.fraction_over, kGoldenPixelFraction) << GetParam().name;
 }
 
+// The scissor around the mouth's opening (Look::scissor_mouth_interior) changes no pixel of any
+// golden pose, from the default camera and from cameras turned up, down and to the sides, and it
+// saves work: fewer fragments shaded (llvmpipe's pipeline statistics).
+TEST_P(DefaultHeadGolden, MouthInteriorScissorChangesNoPixel) {
+  face::FaceDeformer deformer(*model_, *table_);
+  face::FapValues values{};
+  for (const auto& [number, value] : GetParam().faps) values[static_cast<std::size_t>(number - 1)] = value;
+  deformer.apply(values);
+  FaceRenderer scissored(*model_);
+  FaceRenderer unclipped(*model_, Look{.scissor_mouth_interior = false});
+  ASSERT_TRUE(uploadPose(scissored, deformer, values));
+  ASSERT_TRUE(uploadPose(unclipped, deformer, values));
+  OffscreenTarget target(kGoldenFrameSize, kGoldenFrameSize, 4);
+  GLuint query = 0;
+  glGenQueries(1, &query);
+  const auto render = [&](const FaceRenderer& renderer, const Camera& camera, GLuint64& fragments) {
+    target.bind();
+    glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, query);
+    renderer.draw(camera, {kGoldenFrameSize, kGoldenFrameSize});
+    glEndQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
+    glGetQueryObjectui64v(query, GL_QUERY_RESULT, &fragments);
+    return target.readImage();
+  };
+  const Camera home = scissored.defaultCamera();
+  for (const Camera& camera : {home, home.orbited(0.7f, 0.0f), home.orbited(-0.4f, 0.35f),
+                               home.orbited(0.2f, -0.4f), home.zoomed(0.75f)}) {
+    GLuint64 with = 0, without = 0;
+    const RgbaImage clipped_image = render(scissored, camera, with);
+    const RgbaImage unclipped_image = render(unclipped, camera, without);
+    const ImageDiff diff = compareImages(clipped_image, unclipped_image, 0);
+    EXPECT_EQ(diff.max_abs, 0) << GetParam().name << " from " << camera.eye.x << " " << camera.eye.y << " "
+                               << camera.eye.z;
+    EXPECT_LT(with, without) << GetParam().name;
+  }
+  glDeleteQueries(1, &query);
+}
+
 // Values in FAPU: open_jaw 3 moves the chin down by MNS units (1024 MNS = the mouth-nose distance);
 // joy after EMFACS AU6+12 and surprise after AU1+2+5+26 (expressions_fap.csv gives signs only:
 // magnitudes chosen to read clearly); speech is an open vowel, the jaw down and the upper lip up
