@@ -226,6 +226,38 @@ std::vector<glm::uvec3> simplifiedInterior(std::span<const glm::vec3> positions,
   return kept;
 }
 
+// The order llvmpipe shades a part's vertices in: its draw module runs the vertex shader once per
+// vertex of each segment of the index buffer, remembered in a small direct-mapped cache keyed by
+// the vertex index, so a vertex that comes back after others took its slot is shaded again (on the
+// default head, 1.5 times per vertex). meshoptimizer orders the triangles for a vertex cache
+// (Forsyth's algorithm, meshopt_optimizeVertexCache) and numbers the vertices in the order of
+// their first use (meshopt_optimizeVertexFetchRemap), so that a triangle's vertices sit close to
+// their neighbours' and no two of a segment collide in the cache. `triangles` comes back
+// renumbered; the result lists, for each new vertex, the part's vertex it is (vertices no triangle
+// uses are left out).
+std::vector<std::uint32_t> shadingOrder(std::vector<glm::uvec3>& triangles, std::size_t vertices) {
+  if (triangles.empty()) return {};
+  const std::size_t indices = triangles.size() * 3;
+  unsigned int* index = &triangles[0].x;
+  meshopt_optimizeVertexCache(index, index, indices, vertices);
+  std::vector<unsigned int> remap(vertices);
+  const std::size_t used = meshopt_optimizeVertexFetchRemap(remap.data(), index, indices, vertices);
+  meshopt_remapIndexBuffer(index, index, indices, remap.data());
+  std::vector<std::uint32_t> gather(used);
+  for (std::size_t v = 0; v < vertices; ++v)
+    if (remap[v] != ~0u) gather[remap[v]] = static_cast<std::uint32_t>(v);
+  return gather;
+}
+
+template <typename T>
+std::vector<T> gathered(std::span<const T> values, std::span<const std::uint32_t> gather) {
+  std::vector<T> out;
+  if (values.empty()) return out;
+  out.reserve(gather.size());
+  for (const std::uint32_t v : gather) out.push_back(values[v]);
+  return out;
+}
+
 // The skin vertices around the mouth's opening: those within `reach` model units of the inner
 // lip contour of the neutral face, the loop 2.4, 2.6, 2.2, 2.7, 2.5, 2.9, 2.3, 2.8 (MPEG-4 FDPs:
 // the inner corners and the inner contour's midpoints and quarter points). Empty when the model
@@ -327,11 +359,17 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
       }
     }
     const bool interior = material == kTeeth || material == kTongue;
-    const std::vector<glm::uvec3> simplified =
+    std::vector<glm::uvec3> triangles =
         interior && interior_error > 0.0f ? simplifiedInterior(mesh.positions, mesh.triangles, interior_error)
                                           : std::vector<glm::uvec3>{};
-    meshes_.push_back(makeMesh(mesh.positions, mesh.normals, simplified.empty() ? mesh.triangles : simplified,
-                               local, colours, material, mesh.base_color, true));
+    if (triangles.empty()) triangles = mesh.triangles;
+    std::vector<std::uint32_t> gather = shadingOrder(triangles, mesh.positions.size());
+    meshes_.push_back(makeMesh(gathered<glm::vec3>(mesh.positions, gather),
+                               gathered<glm::vec3>(mesh.normals, gather), triangles,
+                               gathered<glm::vec3>(local, gather), gathered<glm::vec3>(colours, gather),
+                               material, mesh.base_color, true));
+    meshes_.back().model_vertices = mesh.positions.size();
+    meshes_.back().gather = std::move(gather);
     if (material == kEye || material == kPaintedEye) {
       GpuMesh& gpu = meshes_.back();
       gpu.pupil = gpu.pupil_rest = pupil_rest;
@@ -495,7 +533,7 @@ FaceRenderer::GpuMesh FaceRenderer::makeMesh(std::span<const glm::vec3> position
                                              std::span<const glm::vec3> colours, int material,
                                              glm::vec3 colour, bool dynamic) {
   GpuMesh mesh;
-  mesh.vertices = positions.size();
+  mesh.vertices = mesh.model_vertices = positions.size();
   mesh.index_count = static_cast<GLsizei>(triangles.size() * 3);
   mesh.material = material;
   mesh.colour = colour;
@@ -540,15 +578,26 @@ std::size_t FaceRenderer::triangleCount() const {
 bool FaceRenderer::upload(std::size_t mesh, std::span<const glm::vec3> positions,
                           std::span<const glm::vec3> normals) {
   if (mesh >= meshes_.size()) return false;
-  const GpuMesh& gpu = meshes_[mesh];
-  if (positions.size() != gpu.vertices || normals.size() != gpu.vertices) return false;
-  glBindBuffer(GL_ARRAY_BUFFER, gpu.positions.id());
-  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(positions.size_bytes()), positions.data());
-  glBindBuffer(GL_ARRAY_BUFFER, gpu.normals.id());
-  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(normals.size_bytes()), normals.data());
-  GpuMesh& posed = meshes_[mesh];
-  for (std::size_t r = 0; r < posed.mouth_rim.size(); ++r)
-    posed.mouth_rim_positions[r] = positions[posed.mouth_rim[r]];
+  GpuMesh& gpu = meshes_[mesh];
+  if (positions.size() != gpu.model_vertices || normals.size() != gpu.model_vertices) return false;
+  const auto write = [&](const Buffer& buffer, std::span<const glm::vec3> values) {
+    glBindBuffer(GL_ARRAY_BUFFER, buffer.id());
+    const auto bytes = static_cast<GLsizeiptr>(gpu.vertices * sizeof(glm::vec3));
+    if (gpu.gather.empty()) {
+      glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, values.data());
+      return;
+    }
+    // In the shading order (shadingOrder()), written straight into the buffer.
+    auto* out = static_cast<glm::vec3*>(
+        glMapBufferRange(GL_ARRAY_BUFFER, 0, bytes, GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT));
+    if (!out) return;
+    for (std::size_t v = 0; v < gpu.gather.size(); ++v) out[v] = values[gpu.gather[v]];
+    glUnmapBuffer(GL_ARRAY_BUFFER);
+  };
+  write(gpu.positions, positions);
+  write(gpu.normals, normals);
+  for (std::size_t r = 0; r < gpu.mouth_rim.size(); ++r)
+    gpu.mouth_rim_positions[r] = positions[gpu.mouth_rim[r]];
   return true;
 }
 

@@ -77,8 +77,9 @@ class FaceRenderer {
   FaceRenderer& operator=(FaceRenderer&&) noexcept;
 
   std::size_t meshCount() const { return meshes_.size(); }
+  // The vertex count upload() takes for sub-mesh `mesh`: the model's.
   std::size_t vertexCount(std::size_t mesh) const {
-    return mesh < meshes_.size() ? meshes_[mesh].vertices : 0;
+    return mesh < meshes_.size() ? meshes_[mesh].model_vertices : 0;
   }
   // The triangles draw() draws: the model's, but inside the mouth (teeth, gums, tongue), whose
   // triangles are simplified to within 0.05 % of the model's size (a quarter of a pixel at 512 x
@@ -113,7 +114,11 @@ class FaceRenderer {
     VertexArray vao;
     // rest: the rest pose, for the shadow bake; key_visibility: its result (RGBA8, red used).
     Buffer positions, normals, rest, eye_local, colours, key_visibility, indices;
-    std::size_t vertices = 0;
+    // vertices: in the buffers, in the shading order (face_renderer.cpp's shadingOrder()); gather[i]:
+    // the model's vertex that buffer vertex i is (empty: the model's order); model_vertices: the
+    // sub-mesh's own count, what upload() takes.
+    std::size_t vertices = 0, model_vertices = 0;
+    std::vector<std::uint32_t> gather;
     GLsizei index_count = 0;
     int material = 0;
     bool cull = false;  // draw front faces only

@@ -669,6 +669,29 @@ TEST_P(DefaultHeadGolden, MouthInteriorScissorChangesNoPixel) {
   glDeleteQueries(1, &query);
 }
 
+// The buffers hold each part's vertices in the order llvmpipe shades them best (face_renderer.cpp's
+// shadingOrder()): a frame runs the vertex shader about once per vertex, where the model's own
+// order and triangle order cost 1.5 runs per vertex (llvmpipe's pipeline statistics). The bound
+// counts every vertex of the model and of the mouth bowl, drawn or not.
+TEST_F(DefaultHeadGolden, EachVertexIsShadedAboutOnce) {
+  FaceRenderer renderer(*model_);
+  OffscreenTarget target(kGoldenFrameSize, kGoldenFrameSize, 0);
+  target.bind();
+  renderer.draw(renderer.defaultCamera(), {kGoldenFrameSize, kGoldenFrameSize});  // compiles the shaders
+  GLuint query = 0;
+  glGenQueries(1, &query);
+  glBeginQuery(GL_VERTEX_SHADER_INVOCATIONS_ARB, query);
+  renderer.draw(renderer.defaultCamera(), {kGoldenFrameSize, kGoldenFrameSize});
+  glEndQuery(GL_VERTEX_SHADER_INVOCATIONS_ARB);
+  GLuint64 runs = 0;
+  glGetQueryObjectui64v(query, GL_QUERY_RESULT, &runs);
+  glDeleteQueries(1, &query);
+  constexpr std::size_t kBowlVertices = 13 * 25;  // face_renderer.cpp's makeBowl(): 12 rings, 24 segments
+  const std::size_t vertices = model_->vertexCount() + kBowlVertices;
+  EXPECT_GT(runs, vertices / 2);
+  EXPECT_LT(static_cast<double>(runs), 1.1 * static_cast<double>(vertices));
+}
+
 // Values in FAPU: open_jaw 3 moves the chin down by MNS units (1024 MNS = the mouth-nose distance);
 // joy after EMFACS AU6+12 and surprise after AU1+2+5+26 (expressions_fap.csv gives signs only:
 // magnitudes chosen to read clearly); speech is an open vowel, the jaw down and the upper lip up
