@@ -8,7 +8,9 @@
 //     of the last frame against the same pose with per-pixel skin lighting (Look::per_pixel_skin);
 //     with per-vertex skin, golden_mean_diff and golden_share_over32: the neutral pose at 4x MSAA
 //     against tests/render/golden/default_head_neutral.png, within render_test's tolerance (mean
-//     under 1 level, under 0.1 % of the pixels over 32 levels).
+//     under 1 level, under 0.1 % of the pixels over 32 levels). vertex_shader_runs and
+//     fragment_shader_runs: what the last pose's draw cost llvmpipe's shader stages (its pipeline
+//     statistics; fragments in whole 4x4 blocks, hidden ones included).
 //     fps is wall time and suffers when other jobs share the 2 cores; cpu_ms (all threads) and
 //     main_ms (the serial part) do not.
 //   BM_HeadlessFrameIct/<samples>: the same frame of the ICT-FaceKit neutral head (26,719 vertices,
@@ -101,6 +103,27 @@ double coverage(std::span<const std::uint8_t> rgba, std::span<const std::uint8_t
   return static_cast<double>(face) / static_cast<double>(rgba.size() / 4);
 }
 
+// What one draw() costs llvmpipe's shader stages, from its pipeline statistics: vertex shader
+// runs, and fragment shader runs (llvmpipe counts whole 4x4 blocks, hidden ones included).
+struct ShaderRuns {
+  GLuint64 vertex = 0, fragment = 0;
+};
+ShaderRuns shaderRuns(const FaceRenderer& renderer, const Camera& camera, const OffscreenTarget& target) {
+  GLuint queries[2] = {0, 0};
+  glGenQueries(2, queries);
+  target.bind();
+  glBeginQuery(GL_VERTEX_SHADER_INVOCATIONS_ARB, queries[0]);
+  glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, queries[1]);
+  renderer.draw(camera, {target.width(), target.height()});
+  glEndQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
+  glEndQuery(GL_VERTEX_SHADER_INVOCATIONS_ARB);
+  ShaderRuns runs;
+  glGetQueryObjectui64v(queries[0], GL_QUERY_RESULT, &runs.vertex);
+  glGetQueryObjectui64v(queries[1], GL_QUERY_RESULT, &runs.fragment);
+  glDeleteQueries(2, queries);
+  return runs;
+}
+
 void BM_HeadlessFrame(benchmark::State& state) {
   const int samples = static_cast<int>(state.range(0));
   const mien::face::FaceModel& model = head().model;
@@ -145,6 +168,9 @@ void BM_HeadlessFrame(benchmark::State& state) {
   const std::uint8_t background[3] = {pixels[0], pixels[1], pixels[2]};  // corner pixel: the backdrop
   const double face_share = coverage(pixels, background);
   if (face_share < 0.2 || face_share > 0.8) state.SkipWithError("the face is not in the picture");
+  const ShaderRuns runs = shaderRuns(renderer, camera, target);
+  state.counters["vertex_shader_runs"] = static_cast<double>(runs.vertex);
+  state.counters["fragment_shader_runs"] = static_cast<double>(runs.fragment);
   // The same (last) pose with per-pixel lighting.
   const RgbaImage fast = target.readImage();
   uploadPose(reference, deformer);
