@@ -33,8 +33,11 @@
 // edge shows no staircase of triangles. The map covers the bounding sphere of every part at rest.
 //
 // draw() draws the skin first and flushes it to the rasteriser before the other parts (llvmpipe
-// rasterises it on its threads while the calling thread processes the rest), and the mouth's
-// inside (teeth, gums, tongue) with simplified triangles (triangleCount()).
+// rasterises it on its threads while the calling thread processes the rest), the mouth's inside
+// (teeth, gums, tongue) with simplified triangles (triangleCount()) and under a scissor box around
+// the mouth's opening (Look::scissor_mouth_interior). Each part's vertices sit in the buffers in
+// the order llvmpipe shades them once each (meshoptimizer's vertex cache and fetch order), which
+// upload() follows.
 #pragma once
 
 #include <cstdint>
