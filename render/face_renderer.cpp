@@ -696,12 +696,16 @@ void FaceRenderer::draw(const Camera& camera, glm::ivec2 viewport) const {
   // projection: a ray that reaches the inside without meeting the skin passes through the opening's
   // spanning surface, and that surface lies in the rim's convex hull. So the inside is drawn under
   // a scissor box around the projected rim (a pixel of margin for the samples), and llvmpipe's
-  // setup drops the triangles outside it before binning them.
+  // setup drops the triangles outside it before binning them. That holds for a camera in front of
+  // the face (MPEG-4's +z, turned with the head) at the mouth: from behind, through a mask-like
+  // mesh open at the back or a head's culled inside, the inside shows elsewhere, and is not clipped.
   std::size_t rim = 0, in_front = 0;
+  glm::vec3 rim_sum(0.0f);
   glm::vec2 low(std::numeric_limits<float>::max()), high(std::numeric_limits<float>::lowest());
   for (const GpuMesh& mesh : meshes_)
     for (const glm::vec3& p : mesh.mouth_rim_positions) {
       ++rim;
+      rim_sum += p;
       const glm::vec4 clip = view_projection * glm::vec4(p, 1.0f);
       if (!(clip.w > 0.0f)) continue;  // behind the camera: no box
       ++in_front;
@@ -709,7 +713,9 @@ void FaceRenderer::draw(const Camera& camera, glm::ivec2 viewport) const {
       low = glm::min(low, at);
       high = glm::max(high, at);
     }
-  if (rim > 0 && in_front == rim) {
+  const bool facing =
+      rim > 0 && glm::dot(camera.eye - rim_sum / static_cast<float>(rim), bowl_rotation_[2]) > 0.0f;
+  if (facing && in_front == rim) {
     const glm::vec2 size(viewport);
     const glm::ivec2 from(glm::clamp(glm::floor(low) - 1.0f, glm::vec2(0.0f), size));
     const glm::ivec2 to(glm::clamp(glm::ceil(high) + 1.0f, glm::vec2(0.0f), size));

@@ -6,10 +6,12 @@
 //   MIEN_UPDATE_GOLDEN=1 build/release/tests/render/render_test --gtest_filter='Golden*'
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <new>
 #include <type_traits>
@@ -667,6 +669,36 @@ TEST_P(DefaultHeadGolden, MouthInteriorScissorChangesNoPixel) {
     EXPECT_LT(with, without) << GetParam().name;
   }
   glDeleteQueries(1, &query);
+}
+
+// Seen from behind, through a mask (the default head with the back half of its skin cut away), the
+// mouth's inside shows outside the mouth's opening: the scissor is not used, and again no pixel
+// changes.
+TEST_F(DefaultHeadGolden, MouthInteriorScissorKeepsAMaskSeenFromBehind) {
+  face::FaceModel mask = *model_;
+  for (face::SubMesh& mesh : mask.meshes) {
+    if (mesh.role != face::PartRole::kSkin) continue;
+    float low = std::numeric_limits<float>::max(), high = std::numeric_limits<float>::lowest();
+    for (const glm::vec3& p : mesh.positions) {
+      low = std::min(low, p.z);
+      high = std::max(high, p.z);
+    }
+    std::erase_if(mesh.triangles, [&](const glm::uvec3& t) {
+      return mesh.positions[t.x].z + mesh.positions[t.y].z + mesh.positions[t.z].z < 1.5f * (low + high);
+    });
+  }
+  FaceRenderer scissored(mask);
+  FaceRenderer unclipped(mask, Look{.scissor_mouth_interior = false});
+  OffscreenTarget target(kGoldenFrameSize, kGoldenFrameSize, 0);
+  const Camera behind = scissored.defaultCamera().orbited(3.1f, 0.1f);
+  const auto render = [&](const FaceRenderer& renderer) {
+    target.bind();
+    renderer.draw(behind, {kGoldenFrameSize, kGoldenFrameSize});
+    return target.readImage();
+  };
+  const RgbaImage clipped_image = render(scissored);
+  const RgbaImage unclipped_image = render(unclipped);
+  EXPECT_EQ(compareImages(clipped_image, unclipped_image, 0).max_abs, 0);
 }
 
 // The buffers hold each part's vertices in the order llvmpipe shades them best (face_renderer.cpp's
