@@ -63,6 +63,9 @@ constexpr int kShadowMapSize = 512;
 // The bake's target: one RGBA8 texel per vertex, row by row, kBakeWidth wide (face.vert's
 // kBakeWidth), as many rows as the largest sub-mesh needs.
 constexpr int kBakeWidth = 256;
+// The mouth's rim (mouthRim()): the skin within this share of the mouth width of the inner lip
+// contour, which holds the lips' inner edges wherever the contour's points lie between vertices.
+constexpr float kMouthRimReach = 0.1f;
 // Where the key-visibility attribute is (face.vert's a_key_visibility).
 constexpr GLuint kKeyVisibilityLocation = 5;
 
@@ -223,6 +226,66 @@ std::vector<glm::uvec3> simplifiedInterior(std::span<const glm::vec3> positions,
   return kept;
 }
 
+// The order llvmpipe shades a part's vertices in: its draw module runs the vertex shader once per
+// vertex of each segment of the index buffer, remembered in a small direct-mapped cache keyed by
+// the vertex index, so a vertex that comes back after others took its slot is shaded again (on the
+// default head, 1.5 times per vertex). meshoptimizer orders the triangles for a vertex cache
+// (Forsyth's algorithm, meshopt_optimizeVertexCache) and numbers the vertices in the order of
+// their first use (meshopt_optimizeVertexFetchRemap), so that a triangle's vertices sit close to
+// their neighbours' and no two of a segment collide in the cache. `triangles` comes back
+// renumbered; the result lists, for each new vertex, the part's vertex it is (vertices no triangle
+// uses are left out).
+std::vector<std::uint32_t> shadingOrder(std::vector<glm::uvec3>& triangles, std::size_t vertices) {
+  if (triangles.empty()) return {};
+  const std::size_t indices = triangles.size() * 3;
+  unsigned int* index = &triangles[0].x;
+  meshopt_optimizeVertexCache(index, index, indices, vertices);
+  std::vector<unsigned int> remap(vertices);
+  const std::size_t used = meshopt_optimizeVertexFetchRemap(remap.data(), index, indices, vertices);
+  meshopt_remapIndexBuffer(index, index, indices, remap.data());
+  std::vector<std::uint32_t> gather(used);
+  for (std::size_t v = 0; v < vertices; ++v)
+    if (remap[v] != ~0u) gather[remap[v]] = static_cast<std::uint32_t>(v);
+  return gather;
+}
+
+template <typename T>
+std::vector<T> gathered(std::span<const T> values, std::span<const std::uint32_t> gather) {
+  std::vector<T> out;
+  if (values.empty()) return out;
+  out.reserve(gather.size());
+  for (const std::uint32_t v : gather) out.push_back(values[v]);
+  return out;
+}
+
+// The skin vertices around the mouth's opening: those within `reach` model units of the inner
+// lip contour of the neutral face, the loop 2.4, 2.6, 2.2, 2.7, 2.5, 2.9, 2.3, 2.8 (MPEG-4 FDPs:
+// the inner corners and the inner contour's midpoints and quarter points). Empty when the model
+// lacks one of those points.
+std::vector<std::uint32_t> mouthRim(const face::FaceModel& model, const face::SubMesh& mesh, float reach) {
+  constexpr std::uint8_t kLoop[8] = {4, 6, 2, 7, 5, 9, 3, 8};
+  glm::vec3 loop[8];
+  for (int k = 0; k < 8; ++k) {
+    const auto at = model.fdpPosition({2, kLoop[k]});
+    if (!at) return {};
+    loop[k] = *at;
+  }
+  std::vector<std::uint32_t> rim;
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const glm::vec3 p = mesh.positions[v];
+    for (int k = 0; k < 8; ++k) {
+      const glm::vec3 a = loop[k], ab = loop[(k + 1) % 8] - a;
+      const float along =
+          glm::dot(ab, ab) > 0.0f ? std::clamp(glm::dot(p - a, ab) / glm::dot(ab, ab), 0.0f, 1.0f) : 0.0f;
+      if (glm::distance(p, a + along * ab) <= reach) {
+        rim.push_back(static_cast<std::uint32_t>(v));
+        break;
+      }
+    }
+  }
+  return rim;
+}
+
 }  // namespace
 
 FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : look_(look) {
@@ -296,11 +359,17 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
       }
     }
     const bool interior = material == kTeeth || material == kTongue;
-    const std::vector<glm::uvec3> simplified =
+    std::vector<glm::uvec3> triangles =
         interior && interior_error > 0.0f ? simplifiedInterior(mesh.positions, mesh.triangles, interior_error)
                                           : std::vector<glm::uvec3>{};
-    meshes_.push_back(makeMesh(mesh.positions, mesh.normals, simplified.empty() ? mesh.triangles : simplified,
-                               local, colours, material, mesh.base_color, true));
+    if (triangles.empty()) triangles = mesh.triangles;
+    std::vector<std::uint32_t> gather = shadingOrder(triangles, mesh.positions.size());
+    meshes_.push_back(makeMesh(gathered<glm::vec3>(mesh.positions, gather),
+                               gathered<glm::vec3>(mesh.normals, gather), triangles,
+                               gathered<glm::vec3>(local, gather), gathered<glm::vec3>(colours, gather),
+                               material, mesh.base_color, true));
+    meshes_.back().model_vertices = mesh.positions.size();
+    meshes_.back().gather = std::move(gather);
     if (material == kEye || material == kPaintedEye) {
       GpuMesh& gpu = meshes_.back();
       gpu.pupil = gpu.pupil_rest = pupil_rest;
@@ -327,6 +396,14 @@ FaceRenderer::FaceRenderer(const face::FaceModel& model, const Look& look) : loo
     if (upper && lower) mouth.z = std::max(upper->z, lower->z);
     mouth_ = mouth;
     mouth_depth_ = std::max(0.6f * mouth_width, 1e-4f);
+    if (look_.scissor_mouth_interior)
+      for (std::size_t i = 0; i < meshes_.size(); ++i)
+        if (model.meshes[i].role == face::PartRole::kSkin) {
+          meshes_[i].mouth_rim = mouthRim(model, model.meshes[i], kMouthRimReach * mouth_width);
+          meshes_[i].mouth_rim_positions.resize(meshes_[i].mouth_rim.size());
+          for (std::size_t r = 0; r < meshes_[i].mouth_rim.size(); ++r)
+            meshes_[i].mouth_rim_positions[r] = model.meshes[i].positions[meshes_[i].mouth_rim[r]];
+        }
     const glm::vec3 centre(mouth.x, mouth.y - 0.1f * mouth_width, mouth.z - 0.5f * mouth_width);
     std::vector<glm::vec3> positions, normals;
     std::vector<glm::uvec3> triangles;
@@ -456,7 +533,7 @@ FaceRenderer::GpuMesh FaceRenderer::makeMesh(std::span<const glm::vec3> position
                                              std::span<const glm::vec3> colours, int material,
                                              glm::vec3 colour, bool dynamic) {
   GpuMesh mesh;
-  mesh.vertices = positions.size();
+  mesh.vertices = mesh.model_vertices = positions.size();
   mesh.index_count = static_cast<GLsizei>(triangles.size() * 3);
   mesh.material = material;
   mesh.colour = colour;
@@ -501,12 +578,26 @@ std::size_t FaceRenderer::triangleCount() const {
 bool FaceRenderer::upload(std::size_t mesh, std::span<const glm::vec3> positions,
                           std::span<const glm::vec3> normals) {
   if (mesh >= meshes_.size()) return false;
-  const GpuMesh& gpu = meshes_[mesh];
-  if (positions.size() != gpu.vertices || normals.size() != gpu.vertices) return false;
-  glBindBuffer(GL_ARRAY_BUFFER, gpu.positions.id());
-  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(positions.size_bytes()), positions.data());
-  glBindBuffer(GL_ARRAY_BUFFER, gpu.normals.id());
-  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(normals.size_bytes()), normals.data());
+  GpuMesh& gpu = meshes_[mesh];
+  if (positions.size() != gpu.model_vertices || normals.size() != gpu.model_vertices) return false;
+  const auto write = [&](const Buffer& buffer, std::span<const glm::vec3> values) {
+    glBindBuffer(GL_ARRAY_BUFFER, buffer.id());
+    const auto bytes = static_cast<GLsizeiptr>(gpu.vertices * sizeof(glm::vec3));
+    if (gpu.gather.empty()) {
+      glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, values.data());
+      return;
+    }
+    // In the shading order (shadingOrder()), written straight into the buffer.
+    auto* out = static_cast<glm::vec3*>(
+        glMapBufferRange(GL_ARRAY_BUFFER, 0, bytes, GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT));
+    if (!out) return;
+    for (std::size_t v = 0; v < gpu.gather.size(); ++v) out[v] = values[gpu.gather[v]];
+    glUnmapBuffer(GL_ARRAY_BUFFER);
+  };
+  write(gpu.positions, positions);
+  write(gpu.normals, normals);
+  for (std::size_t r = 0; r < gpu.mouth_rim.size(); ++r)
+    gpu.mouth_rim_positions[r] = positions[gpu.mouth_rim[r]];
   return true;
 }
 
@@ -593,12 +684,48 @@ void FaceRenderer::draw(const Camera& camera, glm::ivec2 viewport) const {
   const auto skin = [](const GpuMesh& mesh) {
     return mesh.material == kSkin || mesh.material == kSkinPerPixel;
   };
+  const auto interior = [](const GpuMesh& mesh) {
+    return mesh.material == kTeeth || mesh.material == kTongue;
+  };
   for (const GpuMesh& mesh : meshes_)
     if (skin(mesh)) drawMesh(mesh);
   glFlush();
   for (const GpuMesh& mesh : meshes_)
-    if (!skin(mesh)) drawMesh(mesh);
+    if (!skin(mesh) && !interior(mesh)) drawMesh(mesh);
+  // The mouth's inside shows through the mouth's opening only, which lies within the rim's
+  // projection: a ray that reaches the inside without meeting the skin passes through the opening's
+  // spanning surface, and that surface lies in the rim's convex hull. So the inside is drawn under
+  // a scissor box around the projected rim (a pixel of margin for the samples), and llvmpipe's
+  // setup drops the triangles outside it before binning them. That holds for a camera in front of
+  // the face (MPEG-4's +z, turned with the head) at the mouth: from behind, through a mask-like
+  // mesh open at the back or a head's culled inside, the inside shows elsewhere, and is not clipped.
+  std::size_t rim = 0, in_front = 0;
+  glm::vec3 rim_sum(0.0f);
+  glm::vec2 low(std::numeric_limits<float>::max()), high(std::numeric_limits<float>::lowest());
+  for (const GpuMesh& mesh : meshes_)
+    for (const glm::vec3& p : mesh.mouth_rim_positions) {
+      ++rim;
+      rim_sum += p;
+      const glm::vec4 clip = view_projection * glm::vec4(p, 1.0f);
+      if (!(clip.w > 0.0f)) continue;  // behind the camera: no box
+      ++in_front;
+      const glm::vec2 at = (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * glm::vec2(viewport);
+      low = glm::min(low, at);
+      high = glm::max(high, at);
+    }
+  const bool facing =
+      rim > 0 && glm::dot(camera.eye - rim_sum / static_cast<float>(rim), bowl_rotation_[2]) > 0.0f;
+  if (facing && in_front == rim) {
+    const glm::vec2 size(viewport);
+    const glm::ivec2 from(glm::clamp(glm::floor(low) - 1.0f, glm::vec2(0.0f), size));
+    const glm::ivec2 to(glm::clamp(glm::ceil(high) + 1.0f, glm::vec2(0.0f), size));
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(from.x, from.y, to.x - from.x, to.y - from.y);
+  }
+  for (const GpuMesh& mesh : meshes_)
+    if (interior(mesh)) drawMesh(mesh);
   for (const GpuMesh& mesh : extra_meshes_) drawMesh(mesh);
+  glDisable(GL_SCISSOR_TEST);
   glBindVertexArray(0);
 }
 

@@ -33,8 +33,11 @@
 // edge shows no staircase of triangles. The map covers the bounding sphere of every part at rest.
 //
 // draw() draws the skin first and flushes it to the rasteriser before the other parts (llvmpipe
-// rasterises it on its threads while the calling thread processes the rest), and the mouth's
-// inside (teeth, gums, tongue) with simplified triangles (triangleCount()).
+// rasterises it on its threads while the calling thread processes the rest), the mouth's inside
+// (teeth, gums, tongue) with simplified triangles (triangleCount()) and under a scissor box around
+// the mouth's opening (Look::scissor_mouth_interior). Each part's vertices sit in the buffers in
+// the order llvmpipe shades them once each (meshoptimizer's vertex cache and fetch order), which
+// upload() follows.
 #pragma once
 
 #include <cstdint>
@@ -56,6 +59,11 @@ struct Look {
   // Skin is lit per vertex (Gouraud; ~40 % less CPU per frame on llvmpipe). true lights it per
   // pixel: the reference the fast path is measured against (render_bench), or for coarse meshes.
   bool per_pixel_skin = false;
+  // Teeth, tongue and the mouth bowl are drawn under a scissor box around the projection of the
+  // mouth's rim (the skin along the inner lip contour, FDPs 2.2-2.9), through which alone they
+  // show: the same pixels for less work. false draws them unclipped: the reference it is tested
+  // against.
+  bool scissor_mouth_interior = true;
 };
 
 // sRGB's encoding (IEC 61966-2-1) of a linear colour, clamped to 0..1: what the shaders' srgb() does.
@@ -72,8 +80,9 @@ class FaceRenderer {
   FaceRenderer& operator=(FaceRenderer&&) noexcept;
 
   std::size_t meshCount() const { return meshes_.size(); }
+  // The vertex count upload() takes for sub-mesh `mesh`: the model's.
   std::size_t vertexCount(std::size_t mesh) const {
-    return mesh < meshes_.size() ? meshes_[mesh].vertices : 0;
+    return mesh < meshes_.size() ? meshes_[mesh].model_vertices : 0;
   }
   // The triangles draw() draws: the model's, but inside the mouth (teeth, gums, tongue), whose
   // triangles are simplified to within 0.05 % of the model's size (a quarter of a pixel at 512 x
@@ -108,7 +117,11 @@ class FaceRenderer {
     VertexArray vao;
     // rest: the rest pose, for the shadow bake; key_visibility: its result (RGBA8, red used).
     Buffer positions, normals, rest, eye_local, colours, key_visibility, indices;
-    std::size_t vertices = 0;
+    // vertices: in the buffers, in the shading order (face_renderer.cpp's shadingOrder()); gather[i]:
+    // the model's vertex that buffer vertex i is (empty: the model's order); model_vertices: the
+    // sub-mesh's own count, what upload() takes.
+    std::size_t vertices = 0, model_vertices = 0;
+    std::vector<std::uint32_t> gather;
     GLsizei index_count = 0;
     int material = 0;
     bool cull = false;  // draw front faces only
@@ -117,6 +130,9 @@ class FaceRenderer {
     float pupil = 0.0f, pupil_rest = 0.0f, pupil_scale = 0.0f;
     glm::vec3 iris{0.0f};
     bool left_eye = false;
+    // Skin: the vertices of the mouth's rim (Look::scissor_mouth_interior) and their posed positions.
+    std::vector<std::uint32_t> mouth_rim;
+    std::vector<glm::vec3> mouth_rim_positions;
   };
   GpuMesh makeMesh(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
                    std::span<const glm::uvec3> triangles, std::span<const glm::vec3> eye_local,

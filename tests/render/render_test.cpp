@@ -6,10 +6,12 @@
 //   MIEN_UPDATE_GOLDEN=1 build/release/tests/render/render_test --gtest_filter='Golden*'
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <new>
 #include <type_traits>
@@ -630,6 +632,96 @@ TEST_P(DefaultHeadGolden, MatchesWithinTolerance) {
     writePng(outputDir() / ("diff_" + file), differenceImage(image, readPng(golden)));
   EXPECT_LT(diff.mean_abs, kGoldenMeanTolerance) << GetParam().name;
   EXPECT_LT(diff.fraction_over, kGoldenPixelFraction) << GetParam().name;
+}
+
+// The scissor around the mouth's opening (Look::scissor_mouth_interior) changes no pixel of any
+// golden pose, from the default camera and from cameras turned up, down and to the sides, and it
+// saves work: fewer fragments shaded (llvmpipe's pipeline statistics).
+TEST_P(DefaultHeadGolden, MouthInteriorScissorChangesNoPixel) {
+  face::FaceDeformer deformer(*model_, *table_);
+  face::FapValues values{};
+  for (const auto& [number, value] : GetParam().faps) values[static_cast<std::size_t>(number - 1)] = value;
+  deformer.apply(values);
+  FaceRenderer scissored(*model_);
+  FaceRenderer unclipped(*model_, Look{.scissor_mouth_interior = false});
+  ASSERT_TRUE(uploadPose(scissored, deformer, values));
+  ASSERT_TRUE(uploadPose(unclipped, deformer, values));
+  OffscreenTarget target(kGoldenFrameSize, kGoldenFrameSize, 4);
+  GLuint query = 0;
+  glGenQueries(1, &query);
+  const auto render = [&](const FaceRenderer& renderer, const Camera& camera, GLuint64& fragments) {
+    target.bind();
+    glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, query);
+    renderer.draw(camera, {kGoldenFrameSize, kGoldenFrameSize});
+    glEndQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
+    glGetQueryObjectui64v(query, GL_QUERY_RESULT, &fragments);
+    return target.readImage();
+  };
+  const Camera home = scissored.defaultCamera();
+  for (const Camera& camera : {home, home.orbited(0.7f, 0.0f), home.orbited(-0.4f, 0.35f),
+                               home.orbited(0.2f, -0.4f), home.zoomed(0.75f)}) {
+    GLuint64 with = 0, without = 0;
+    const RgbaImage clipped_image = render(scissored, camera, with);
+    const RgbaImage unclipped_image = render(unclipped, camera, without);
+    const ImageDiff diff = compareImages(clipped_image, unclipped_image, 0);
+    EXPECT_EQ(diff.max_abs, 0) << GetParam().name << " from " << camera.eye.x << " " << camera.eye.y << " "
+                               << camera.eye.z;
+    EXPECT_LT(with, without) << GetParam().name;
+  }
+  glDeleteQueries(1, &query);
+}
+
+// Seen from behind, through a mask (the default head with the back half of its skin cut away), the
+// mouth's inside shows outside the mouth's opening: the scissor is not used, and again no pixel
+// changes.
+TEST_F(DefaultHeadGolden, MouthInteriorScissorKeepsAMaskSeenFromBehind) {
+  face::FaceModel mask = *model_;
+  for (face::SubMesh& mesh : mask.meshes) {
+    if (mesh.role != face::PartRole::kSkin) continue;
+    float low = std::numeric_limits<float>::max(), high = std::numeric_limits<float>::lowest();
+    for (const glm::vec3& p : mesh.positions) {
+      low = std::min(low, p.z);
+      high = std::max(high, p.z);
+    }
+    std::erase_if(mesh.triangles, [&](const glm::uvec3& t) {
+      return mesh.positions[t.x].z + mesh.positions[t.y].z + mesh.positions[t.z].z < 1.5f * (low + high);
+    });
+  }
+  FaceRenderer scissored(mask);
+  FaceRenderer unclipped(mask, Look{.scissor_mouth_interior = false});
+  OffscreenTarget target(kGoldenFrameSize, kGoldenFrameSize, 0);
+  const Camera behind = scissored.defaultCamera().orbited(3.1f, 0.1f);
+  const auto render = [&](const FaceRenderer& renderer) {
+    target.bind();
+    renderer.draw(behind, {kGoldenFrameSize, kGoldenFrameSize});
+    return target.readImage();
+  };
+  const RgbaImage clipped_image = render(scissored);
+  const RgbaImage unclipped_image = render(unclipped);
+  EXPECT_EQ(compareImages(clipped_image, unclipped_image, 0).max_abs, 0);
+}
+
+// The buffers hold each part's vertices in the order llvmpipe shades them best (face_renderer.cpp's
+// shadingOrder()): a frame runs the vertex shader about once per vertex, where the model's own
+// order and triangle order cost 1.5 runs per vertex (llvmpipe's pipeline statistics). The bound
+// counts every vertex of the model and of the mouth bowl, drawn or not.
+TEST_F(DefaultHeadGolden, EachVertexIsShadedAboutOnce) {
+  FaceRenderer renderer(*model_);
+  OffscreenTarget target(kGoldenFrameSize, kGoldenFrameSize, 0);
+  target.bind();
+  renderer.draw(renderer.defaultCamera(), {kGoldenFrameSize, kGoldenFrameSize});  // compiles the shaders
+  GLuint query = 0;
+  glGenQueries(1, &query);
+  glBeginQuery(GL_VERTEX_SHADER_INVOCATIONS_ARB, query);
+  renderer.draw(renderer.defaultCamera(), {kGoldenFrameSize, kGoldenFrameSize});
+  glEndQuery(GL_VERTEX_SHADER_INVOCATIONS_ARB);
+  GLuint64 runs = 0;
+  glGetQueryObjectui64v(query, GL_QUERY_RESULT, &runs);
+  glDeleteQueries(1, &query);
+  constexpr std::size_t kBowlVertices = 13 * 25;  // face_renderer.cpp's makeBowl(): 12 rings, 24 segments
+  const std::size_t vertices = model_->vertexCount() + kBowlVertices;
+  EXPECT_GT(runs, vertices / 2);
+  EXPECT_LT(static_cast<double>(runs), 1.1 * static_cast<double>(vertices));
 }
 
 // Values in FAPU: open_jaw 3 moves the chin down by MNS units (1024 MNS = the mouth-nose distance);
