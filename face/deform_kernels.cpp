@@ -8,6 +8,54 @@
 
 namespace mien::face::kernels {
 
+void displaceVertices(const glm::vec3* rest, const std::uint32_t* vertices, const std::uint32_t* offsets,
+                      const VertexShare* shares, const glm::vec4* amounts, std::uint32_t begin,
+                      std::uint32_t end, glm::vec3* positions) {
+#if defined(__SSE2__)
+  // glm's p + w * a lane by lane (the same bits); 8 + 4-byte loads and stores (the rest pose has no
+  // padding vertex, and a 16-byte store would write the next vertex's x, maybe another chunk's). Two
+  // vertices at a time: each one's sum is a chain of dependent adds, so two chains fill the wait.
+  const auto load = [&](std::uint32_t v) {
+    return _mm_movelh_ps(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(&rest[v].x))),
+                         _mm_load_ss(&rest[v].z));
+  };
+  const auto share = [&](std::uint32_t j) {
+    return _mm_mul_ps(_mm_set1_ps(shares[j].weight), _mm_loadu_ps(&amounts[shares[j].group].x));
+  };
+  const auto store = [&](std::uint32_t v, __m128 p) {
+    _mm_storel_pi(reinterpret_cast<__m64*>(&positions[v].x), p);
+    positions[v].z = _mm_cvtss_f32(_mm_movehl_ps(p, p));
+  };
+  std::uint32_t i = begin;
+  for (; i + 1 < end; i += 2) {
+    const std::uint32_t v0 = vertices[i], v1 = vertices[i + 1];
+    __m128 p0 = load(v0), p1 = load(v1);
+    std::uint32_t j0 = offsets[i], j1 = offsets[i + 1];
+    const std::uint32_t end0 = j1, end1 = offsets[i + 2];
+    for (; j0 < end0 && j1 < end1; ++j0, ++j1) {
+      p0 = _mm_add_ps(p0, share(j0));
+      p1 = _mm_add_ps(p1, share(j1));
+    }
+    for (; j0 < end0; ++j0) p0 = _mm_add_ps(p0, share(j0));
+    for (; j1 < end1; ++j1) p1 = _mm_add_ps(p1, share(j1));
+    store(v0, p0);
+    store(v1, p1);
+  }
+  if (i < end) {
+    __m128 p = load(vertices[i]);
+    for (std::uint32_t j = offsets[i]; j < offsets[i + 1]; ++j) p = _mm_add_ps(p, share(j));
+    store(vertices[i], p);
+  }
+#else
+  for (std::uint32_t i = begin; i < end; ++i) {
+    glm::vec3 p = rest[vertices[i]];
+    for (std::uint32_t j = offsets[i]; j < offsets[i + 1]; ++j)
+      p += shares[j].weight * glm::vec3(amounts[shares[j].group]);
+    positions[vertices[i]] = p;
+  }
+#endif
+}
+
 template <bool kTest, bool kIncremental>
 std::uint32_t updateFaces(const glm::vec3* p, const std::uint8_t* dirty, const MovingTri* tris,
                           std::uint32_t begin, std::uint32_t end, glm::vec4* faces, std::uint8_t* state,

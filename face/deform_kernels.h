@@ -1,5 +1,6 @@
-// The deformer's arithmetic kernels (face/deformer.h): the posed face normals of the moving
-// triangles with the fold test, the unit vertex normals summed from them, and the head turn.
+// The deformer's arithmetic kernels (face/deformer.h): the displacement of the influenced vertices,
+// the posed face normals of the moving triangles with the fold test, the unit vertex normals summed
+// from them, and the head turn.
 //
 // Each kernel runs over a range [begin, end) of one chunk and writes only what that range owns,
 // so two threads can run disjoint ranges at once. With SSE2 (when the compiler offers it) each
@@ -21,7 +22,22 @@ struct MovingTri {
   float limit;            // foldLimit() of its rest corners: folded when dot(n, n0) < limit
 };                        // (rest_normal and limit adjacent: the face kernel loads them as 16 bytes)
 
+// An influence entry seen from its vertex: the vertex moves by weight * its group's displacement
+// (DeformPlan: displacement groups).
+struct VertexShare {
+  std::uint32_t group;
+  float weight;
+};
+
 namespace kernels {
+
+// For i in [begin, end): v = vertices[i], positions[v] = rest[v] + the sum of shares[j].weight *
+// amounts[shares[j].group] over j in [offsets[i], offsets[i + 1]), added axis by axis in j order
+// (amounts' w unused). An amount of -0 adds nothing (x + -0 is x for every x, -0 included): it is how
+// a group leaves an axis alone. Reads 12 bytes a rest vertex, writes 12 bytes a posed one.
+void displaceVertices(const glm::vec3* rest, const std::uint32_t* vertices, const std::uint32_t* offsets,
+                      const VertexShare* shares, const glm::vec4* amounts, std::uint32_t begin,
+                      std::uint32_t end, glm::vec3* positions);
 
 // For tris[begin, end): faces[i] = (cross(p[b] - p[a], p[c] - p[a]), 0). With kTest the fold
 // test too: state[i] = dot(face, rest_normal) < limit, and the folded ones' indices first + i

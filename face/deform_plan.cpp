@@ -42,6 +42,7 @@ void DeformPlan::build(const FaceModel& model, const InfluenceTable& table, cons
   const SlotMap slots = addSlots(model, regions);
   if (sprung) addSpringTerms(model, *springs, slots);
   addRegions(model, regions, slots);
+  addDisplaceGroups();
   addVertexRegions();
   addChunkCuts();
   addLids(model);
@@ -275,6 +276,57 @@ void DeformPlan::addRegions(const FaceModel& model, const std::vector<InfluenceR
                                     normal_face_offsets_.end() - 1);
     for (std::size_t i = 0; i < triangles.size(); ++i) {
       corners(i, [&](std::uint32_t slot) { normal_faces_[fill[slot]++] = face_of[i]; });
+    }
+  }
+}
+
+// A region joins the group of an earlier region of its FDP over the same entries that has no region
+// along its axis yet, unless a region along that axis lies between them (the axis would then sum
+// them in another order); else it starts a group.
+void DeformPlan::addDisplaceGroups() {
+  share_offsets_.assign(touched_.size() + 1, 0);
+  for (Mesh& mesh : meshes_) {
+    mesh.group_begin = static_cast<std::uint32_t>(displace_groups_.size());
+    std::vector<std::uint32_t> first_regions;  // per group of this mesh
+    std::vector<char> grouped(mesh.region_end - mesh.region_begin, 0);
+    for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
+      if (grouped[r - mesh.region_begin]) continue;
+      DisplaceGroup group{.region = {kNoRegion, kNoRegion, kNoRegion}};
+      group.region[regions_[r].axis] = r;
+      for (std::uint32_t c = r + 1; c < mesh.region_end && regions_[c].fdp == regions_[r].fdp; ++c) {
+        const RegionRef& candidate = regions_[c];
+        if (grouped[c - mesh.region_begin] || group.region[candidate.axis] != kNoRegion ||
+            candidate.begin != regions_[r].begin || candidate.end != regions_[r].end)
+          continue;
+        bool between = false;
+        for (std::uint32_t k = r + 1; k < c; ++k) between = between || regions_[k].axis == candidate.axis;
+        if (between) continue;
+        group.region[candidate.axis] = c;
+        grouped[c - mesh.region_begin] = 1;
+      }
+      displace_groups_.push_back(group);
+      first_regions.push_back(r);
+    }
+    mesh.group_end = static_cast<std::uint32_t>(displace_groups_.size());
+    if (mesh.touched_end == mesh.touched_begin) continue;
+    // Each touched vertex's shares, its groups ascending (CSR over touched_).
+    std::vector<std::uint32_t> touched_index(mesh.size, 0);
+    for (std::uint32_t i = mesh.touched_begin; i < mesh.touched_end; ++i) touched_index[touched_[i]] = i;
+    for (const std::uint32_t r : first_regions) {
+      for (std::uint32_t e = regions_[r].begin; e < regions_[r].end; ++e)
+        ++share_offsets_[touched_index[entries_[e].vertex] + 1];
+    }
+    for (std::uint32_t i = mesh.touched_begin; i < mesh.touched_end; ++i)
+      share_offsets_[i + 1] += share_offsets_[i];
+    shares_.resize(share_offsets_[mesh.touched_end]);
+    std::vector<std::uint32_t> fill(share_offsets_.begin() + mesh.touched_begin,
+                                    share_offsets_.begin() + mesh.touched_end);
+    for (std::uint32_t g = 0; g < first_regions.size(); ++g) {
+      const RegionRef& region = regions_[first_regions[g]];
+      for (std::uint32_t e = region.begin; e < region.end; ++e) {
+        const std::uint32_t i = touched_index[entries_[e].vertex];
+        shares_[fill[i - mesh.touched_begin]++] = {mesh.group_begin + g, entries_[e].weight};
+      }
     }
   }
 }

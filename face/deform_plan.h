@@ -20,6 +20,15 @@
 // has no region along b, its largest region on each sub-mesh it has regions on is taken along b too
 // (the same vertices and weights), so its region moves by the corrected 3-D displacement. A spring
 // whose `from` slot no FAP feeds or whose `to` has no regions does nothing (springsUnused()).
+//
+// Displacement groups: an FDP's regions on one sub-mesh over the same entries (a region and the copies
+// the springs take of it along the lost axes) form one group, whose per-frame displacement is a 3-D
+// vector (each axis its own region's amount). The deformer displaces vertex by vertex: each touched
+// vertex sums weight * displacement over its groups (kernels::displaceVertices), so the axes the
+// springs add cost nothing per vertex but two more lanes of the same add, and each vertex is written
+// once. Each axis of a vertex still sums its regions in region order (an FDP has one region per axis
+// on a sub-mesh, and a group starts at its first region), so the pose has the bits that displacing
+// region by region, entry by entry, would give.
 #pragma once
 
 #include <cstddef>
@@ -72,6 +81,7 @@ class DeformPlan {
     std::size_t offset = 0, size = 0;  // into the flat buffers
     bool deformable = false;           // skin or tongue: has regions
     std::uint32_t region_begin = 0, region_end = 0;
+    std::uint32_t group_begin = 0, group_end = 0;      // into displace_groups_
     std::uint32_t touched_begin = 0, touched_end = 0;  // vertices some region may move
     std::uint32_t normal_vertex_begin = 0, normal_vertex_end = 0;
     std::uint32_t moving_tri_begin = 0, moving_tri_end = 0;  // into moving_tris_
@@ -97,6 +107,10 @@ class DeformPlan {
     std::uint8_t axis;
     std::uint32_t begin, end;  // into entries_
     FdpId fdp;
+  };
+  static constexpr std::uint32_t kNoRegion = 0xffffffffu;
+  struct DisplaceGroup {      // one FDP's regions on a sub-mesh over the same entries (header)
+    std::uint32_t region[3];  // per axis, the region moving it, or kNoRegion
   };
   struct MotionProbe {     // an FDP's vertex (FaceDeformer::lastMotionKept)
     std::uint32_t vertex;  // flat index
@@ -129,6 +143,8 @@ class DeformPlan {
   void addSpringTerms(const FaceModel& model, const SpringNetwork& springs, const SlotMap& slots);
   // The regions per sub-mesh, the vertices they touch, the moving triangles and the normal tables.
   void addRegions(const FaceModel& model, const std::vector<InfluenceRegion>& regions, const SlotMap& slots);
+  // The displacement groups, and per touched vertex its shares of them.
+  void addDisplaceGroups();
   void addVertexRegions();
   void addChunkCuts();
   void addLids(const FaceModel& model);
@@ -146,8 +162,11 @@ class DeformPlan {
   std::vector<SpringTerm> spring_terms_;
   std::size_t springs_unused_ = 0;
   std::vector<RegionRef> regions_;
+  std::vector<DisplaceGroup> displace_groups_;  // per mesh, in the order of their first regions
   std::vector<MotionProbe> motion_probes_;      // per deformable mesh, one per FDP vertex with regions
   std::vector<std::uint32_t> touched_;          // per deformable mesh, ascending mesh-local vertices
+  std::vector<std::uint32_t> share_offsets_;    // per touched_ entry + 1: into shares_
+  std::vector<VertexShare> shares_;             // per touched vertex, its groups ascending
   std::vector<std::uint32_t> normal_vertices_;  // per deformable mesh, the vertices whose normal moves
   std::vector<MovingTri> moving_tris_;
   // Per triangle around a moving vertex: cross(b - a, c - a) at rest, w = 0 (the deformer

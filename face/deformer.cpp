@@ -53,6 +53,7 @@ FaceDeformer::FaceDeformer(std::shared_ptr<const DeformPlan> plan) : plan_(std::
   local_normals_.emplace_back(0.0f);  // padding: the head turn reads 16 bytes per vertex
   posed_positions_ = p.rest_positions_;
   posed_normals_ = p.rest_normals_;
+  group_amounts_.assign(p.displace_groups_.size(), glm::vec4(-0.0f));
   region_scale_.assign(regions, 1.0f);
   lid_sums_.assign(p.lid_sum_vertex_.size(), glm::vec3(0));
   folded_.assign(p.moving_tris_.size(), 0);
@@ -122,19 +123,6 @@ void FaceDeformer::runChunk(std::uint32_t chunk, int thread) {
   }
 }
 
-bool DisplaceJob::validate() const {
-  if (axis < 0 || axis > 2) return false;
-  return entries.empty() || entries.back().vertex < positions.size();
-}
-
-bool DisplaceJob::run() const {
-  if (!validate()) return false;
-  float* base = &positions.data()->x + axis;
-  for (const InfluenceEntry& entry : entries)
-    base[3 * static_cast<std::size_t>(entry.vertex)] += entry.weight * amount;
-  return true;
-}
-
 void FaceDeformer::poseRigid(const Mesh& mesh, const glm::mat3& rotation, const glm::vec3& centre,
                              const glm::vec3& shift) {
   const DeformPlan& plan = *plan_;
@@ -191,39 +179,37 @@ void FaceDeformer::recomputeNormals(const Mesh& mesh, std::uint32_t chunk) {
 }
 
 void FaceDeformer::displace(const Mesh& mesh, bool from_rest_copy) {
+  const DeformPlan& plan = *plan_;
+  // Each group's 3-D displacement; -0 on the axes it leaves alone (kernels::displaceVertices).
+  for (std::uint32_t g = mesh.group_begin; g < mesh.group_end; ++g) {
+    glm::vec4 amount(-0.0f);
+    for (int axis = 0; axis < 3; ++axis) {
+      const std::uint32_t r = plan.displace_groups_[g].region[axis];
+      if (r == DeformPlan::kNoRegion) continue;
+      const float value = amounts_[plan.regions_[r].slot] * region_scale_[r];
+      if (value != 0.0f) amount[axis] = value;
+    }
+    group_amounts_[g] = amount;
+  }
   job_from_rest_copy_ = from_rest_copy;
   run(Pass::kDisplace, &mesh);
 }
 
 void FaceDeformer::displaceChunk(const Mesh& mesh, std::uint32_t chunk) {
   const DeformPlan& plan = *plan_;
-  const std::span<glm::vec3> local(local_positions_.data() + mesh.offset, mesh.size);
+  glm::vec3* local = local_positions_.data() + mesh.offset;
   const std::uint32_t cut = mesh.cut_begin + chunk;
-  // One copy when the whole chunk starts from rest: the tongue, or all of its vertices touched (a
-  // big face's usually are).
-  if (job_from_rest_copy_ || plan.touched_cuts_[cut + 1] - plan.touched_cuts_[cut] ==
-                                 plan.vertex_cuts_[cut + 1] - plan.vertex_cuts_[cut]) {
-    std::memcpy(local.data() + plan.vertex_cuts_[cut],
+  // The tongue starts from rest (the jaw turned all of it last frame); the touched vertices are
+  // written whole from rest below.
+  if (job_from_rest_copy_) {
+    std::memcpy(local + plan.vertex_cuts_[cut],
                 plan.rest_positions_.data() + mesh.offset + plan.vertex_cuts_[cut],
                 (plan.vertex_cuts_[cut + 1] - plan.vertex_cuts_[cut]) * sizeof(glm::vec3));
-  } else {
-    for (std::uint32_t i = plan.touched_cuts_[cut]; i < plan.touched_cuts_[cut + 1]; ++i) {
-      const std::uint32_t v = plan.touched_[i];
-      local[v] = plan.rest_positions_[mesh.offset + v];
-    }
   }
-  for (std::uint32_t r = mesh.region_begin; r < mesh.region_end; ++r) {
-    const RegionRef& ref = plan.regions_[r];
-    const float amount = amounts_[ref.slot] * region_scale_[r];
-    if (amount == 0.0f) continue;
-    const std::uint32_t* entry_cuts = plan.region_cuts_.data() + r * (kChunks + 1) + chunk;
-    DisplaceJob{.entries = std::span(plan.entries_).subspan(entry_cuts[0], entry_cuts[1] - entry_cuts[0]),
-                .axis = ref.axis,
-                .amount = amount,
-                .positions = local}
-        .run();
-  }
-  pushLidsOut(mesh, chunk, false);  // the chunk's vertices are final: it owns all their entries
+  kernels::displaceVertices(plan.rest_positions_.data() + mesh.offset, plan.touched_.data(),
+                            plan.share_offsets_.data(), plan.shares_.data(), group_amounts_.data(),
+                            plan.touched_cuts_[cut], plan.touched_cuts_[cut + 1], local);
+  pushLidsOut(mesh, chunk, false);  // the chunk's vertices are final: it owns all their shares
 }
 
 void FaceDeformer::headTurn(std::uint32_t chunk) {

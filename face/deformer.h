@@ -48,9 +48,11 @@
 // displacement is corrected to a 3-D one, d = u + G u, by one pass over the plan's spring terms
 // (face/deform_plan.h); every FDP's region then moves by its corrected displacement, along the axes its
 // FAPs lack too. The pass reads and writes the per-slot amounts only: its cost is one multiply-add per
-// term, against the deformation's per vertex; the regions the springs add for the lost axes cost what
-// any region does (influence_bench measures the ratio). Motion kept (below) then asks for the corrected
-// displacement, along the axes the springs add too.
+// term, against the deformation's per vertex. The regions the springs add for the lost axes share their
+// vertices and weights with the FDP's own region, and the displacement runs vertex by vertex over
+// groups of such regions (face/deform_plan.h), so they add two lanes to an add the vertex does anyway,
+// not a pass of their own (influence_bench: BM_DeformSprings*, x_plain). Motion kept (below) then asks
+// for the corrected displacement, along the axes the springs add too.
 //
 // Pupil dilation (29, 30) changes no geometry (it belongs to the eye texture): it does nothing.
 // A part the model lacks makes its FAPs do nothing; the builder warned about it once.
@@ -96,20 +98,6 @@
 #include "face/influence_table.h"
 
 namespace mien::face {
-
-// One region's share of a frame: positions[e.vertex][axis] += e.weight * amount for each entry.
-// A job owns no memory; build it on the stack.
-struct DisplaceJob {
-  std::span<const InfluenceEntry> entries;  // vertices strictly ascending (InfluenceTable guarantees it)
-  int axis = 0;                             // 0 = x, 1 = y, 2 = z
-  float amount = 0;                         // the FDP's displacement along axis, model units
-  std::span<glm::vec3> positions;           // the sub-mesh, read and written
-
-  // O(1): axis in 0..2 and the last (largest) vertex inside positions.
-  bool validate() const;
-  // validate(), then the displacement; false (and nothing written) when invalid.
-  bool run() const;
-};
 
 // Motion kept: the share of the requested feature-point motion that a posed frame delivers (1 when
 // nothing is scaled down). Per FDP f of a deformable mesh (FDPs on one vertex count once, under the
@@ -251,6 +239,7 @@ class FaceDeformer {
   std::shared_ptr<const DeformPlan> plan_;
   // Per frame.
   std::vector<float> amounts_;                  // per slot
+  std::vector<glm::vec4> group_amounts_;        // per displacement group (DeformPlan): its 3-D displacement
   std::vector<float> driven_;                   // per slot: the amounts the FAPs ask for, before springs
   std::vector<std::uint8_t> movers_;            // per slot, this frame: its FAP terms that are non-zero
   std::vector<std::uint8_t> moved_last_frame_;  // per mesh

@@ -122,7 +122,7 @@ void FaceDeformer::foldRates(const Mesh& mesh, std::uint32_t chunk, int thread) 
   }
 }
 
-// (Written out rather than through DisplaceJob: the same sum, marking each vertex it moves.)
+// Region by region (only the stepped regions move), marking each vertex it moves.
 void FaceDeformer::redisplace(const Mesh& mesh, std::uint32_t chunk) {
   const DeformPlan& plan = *plan_;
   glm::vec3* local = local_positions_.data() + mesh.offset;

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "config/error.h"
+#include "face/deform_kernels.h"
 #include "face/deform_plan.h"
 #include "face/fap_file.h"
 #include "face/high_level.h"
@@ -527,17 +528,25 @@ TEST(Deformer, ApplyOnASharedPlanAllocatesNothing) {
   EXPECT_EQ(mien::test::allocationCount() - before, 0u);
 }
 
-TEST(DisplaceJob, ValidatesBeforeWriting) {
-  std::vector<glm::vec3> positions(3, glm::vec3(0));
-  const std::vector<InfluenceEntry> entries = {{0, 0.5f}, {2, 1.0f}};
-  EXPECT_TRUE((DisplaceJob{.entries = entries, .axis = 1, .amount = 2, .positions = positions}.run()));
-  EXPECT_EQ(positions[0], glm::vec3(0, 1, 0));
-  EXPECT_EQ(positions[1], glm::vec3(0));
-  EXPECT_EQ(positions[2], glm::vec3(0, 2, 0));
-  EXPECT_FALSE((DisplaceJob{.entries = entries, .axis = 3, .amount = 2, .positions = positions}.run()));
-  std::vector<glm::vec3> short_positions(2, glm::vec3(0));
-  EXPECT_FALSE((DisplaceJob{.entries = entries, .axis = 0, .amount = 2, .positions = short_positions}.run()));
-  EXPECT_EQ(short_positions[0], glm::vec3(0));
+// Two vertices by hand: vertex 0 in groups 0 (weight 0.5) and 1 (weight 1), vertex 2 in group 1 only,
+// vertex 1 untouched; group 1 leaves y alone (-0). The odd count runs the kernel's single-vertex tail.
+TEST(DisplaceVertices, SumsEachVertexsGroupsAndLeavesTheRestAlone) {
+  const std::vector<glm::vec3> rest = {{1, 2, 3}, {4, 5, 6}, {-0.0f, 0, 1}};
+  std::vector<glm::vec3> positions(3, glm::vec3(9));
+  const std::vector<std::uint32_t> vertices = {0, 2}, offsets = {0, 2, 3};
+  const std::vector<VertexShare> shares = {{0, 0.5f}, {1, 1.0f}, {1, 0.25f}};
+  const std::vector<glm::vec4> amounts = {{2, 4, -2, 0}, {1, -0.0f, 4, 0}};
+  kernels::displaceVertices(rest.data(), vertices.data(), offsets.data(), shares.data(), amounts.data(), 0, 2,
+                            positions.data());
+  EXPECT_EQ(positions[0], glm::vec3(1 + 1 + 1, 2 + 2, 3 - 1 + 4));
+  EXPECT_EQ(positions[1], glm::vec3(9));  // not in `vertices`: not written
+  EXPECT_EQ(positions[2], glm::vec3(0.25f, 0, 2));
+  // A -0 amount keeps even a -0 coordinate's sign: it adds nothing.
+  const std::vector<glm::vec4> still = {{-0.0f, -0.0f, -0.0f, 0}, {-0.0f, -0.0f, -0.0f, 0}};
+  kernels::displaceVertices(rest.data(), vertices.data(), offsets.data(), shares.data(), still.data(), 1, 2,
+                            positions.data());
+  EXPECT_TRUE(std::signbit(positions[2].x));
+  EXPECT_EQ(positions[2], rest[2]);
 }
 
 // Plays every .fap file of the shared data on the procedural face; returns the flipped triangles

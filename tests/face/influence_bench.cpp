@@ -6,8 +6,8 @@
 //     linearly in the vertex count past the paper's largest size), us_per_vertex (how time grows),
 //     influences_per_vertex (quality). Goals: <= 20 ms at 5781, <= 0.5 s at 100k, one core.
 //   BM_Deform/...: one frame with every low-level FAP set (head turned too: the worst case) on
-//     Song's head, the default head, the procedural head and the 100k procedural face. Counters: ms per frame,
-//     x_memcpy (our time / a plain memcpy of the posed positions' bytes, timed in the same run),
+//     Song's head, the default head, the procedural head and the 100k procedural face. Counters: ms per
+//     frame, x_memcpy (our time / a plain memcpy of the posed positions' bytes, timed in the same run),
 //     moved_share (quality: share of vertices the frame moves), guard_rounds (the fold guard's
 //     re-displacements: at 150 FAPU on every FAP each head folds somewhere), flipped (skin triangles
 //     turned over after the guard: must be 0). Goals: <= 0.3 ms for Song, <= 2 ms for 100k.
@@ -17,13 +17,14 @@
 //     see the same machine; x_one_thread: its time / ours), check that both give the same bits,
 //     and time a frame after a 2 ms pause, when the worker has gone to sleep (after_pause_ms: a
 //     frame at 25 fps pays this wake-up; the steady figure is ms).
-//   BM_DeformSpringsDefaultHead/amplitude: the spring pre-pass (face/spring_network.h) on the default
-//     head, at 15 FAPU (a frame the guard leaves alone) and 150: a network denser than `mien face
-//     fit-springs` writes by default (every skin FDP a FAP moves pulled by itself and its 4 nearest such
-//     FDPs along each of their FAP axes, into all three axes), timed frame for frame against the plain
-//     deformer in the same run. Counters: ms (with springs), plain_ms, x_plain (ms / plain_ms; goal
-//     <= 1.10), spring_terms, motion_kept, flipped (0). Checks: the springs move 4.3 out of the face
-//     where the plain rig does not, and no skin triangle turns over.
+//   BM_DeformSpringsDefaultHead/amplitude: the spring correction (face/spring_network.h) the default head
+//     ships with (config/faces/ict_head.springs.yaml, fitted by `mien face fit-springs`), at 15 FAPU (a
+//     frame the guard leaves alone) and 150, timed frame for frame against the plain deformer in the same
+//     run. BM_DeformSpringsDenseDefaultHead: the same with a denser network (every skin FDP a FAP moves
+//     pulled by itself and its 4 nearest such FDPs along each of their FAP axes, into all three axes).
+//     Counters: ms (with springs), plain_ms, x_plain (ms / plain_ms; goal <= 1.10), spring_terms,
+//     motion_kept, flipped (0). Checks: the springs move 4.3 out of the face where the plain rig does
+//     not, and no skin triangle turns over.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -37,10 +38,12 @@
 #include <utility>
 #include <vector>
 
+#include "face/deformer.h"
 #include "face/offline/face_loader.h"
+#include "face/offline/ict_head.h"
 #include "face/offline/influence_builder.h"
 #include "face/offline/procedural_face.h"
-#include "face/deformer.h"
+#include "face/offline/spring_fit.h"
 #include "face/spring_network.h"
 #include "tests/face/face_fixtures.h"
 
@@ -54,7 +57,8 @@ int columnsFor(std::size_t vertices) {
   int best = 9;
   for (int c = 9; c < 400; c += 2) {
     const auto diff = [&](int cols) {
-      return std::abs(static_cast<double>(offline::proceduralSkinVertices(cols)) - static_cast<double>(vertices));
+      return std::abs(static_cast<double>(offline::proceduralSkinVertices(cols)) -
+                      static_cast<double>(vertices));
     };
     if (diff(c) < diff(best)) best = c;
   }
@@ -83,8 +87,11 @@ bool checkTable(const FaceModel& face, const InfluenceTable& table) {
 }
 
 void BM_BuildInfluence(benchmark::State& state) {
-  const FaceModel face = offline::proceduralFace(
-      {.columns = columnsFor(static_cast<std::size_t>(state.range(0))), .eyes = false, .teeth = false, .tongue = false});
+  const FaceModel face =
+      offline::proceduralFace({.columns = columnsFor(static_cast<std::size_t>(state.range(0))),
+                               .eyes = false,
+                               .teeth = false,
+                               .tongue = false});
   const std::size_t vertices = face.vertexCount();
   double best = 1e9;
   InfluenceTable table;
@@ -104,13 +111,20 @@ void BM_BuildInfluence(benchmark::State& state) {
   state.counters["us_per_vertex"] = best * 1e6 / static_cast<double>(vertices);
   state.counters["influences_per_vertex"] = offline::influenceStats(table).influences_per_vertex;
 }
-BENCHMARK(BM_BuildInfluence)->Arg(431)->Arg(2020)->Arg(5781)->Arg(100000)->Unit(benchmark::kMillisecond)->MinTime(0.2);
+BENCHMARK(BM_BuildInfluence)
+    ->Arg(431)
+    ->Arg(2020)
+    ->Arg(5781)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(0.2);
 
 // Every low-level FAP set, at `amplitude` FAPU: 150 folds the skin somewhere on every head (the
 // fold guard acts: its rounds are a counter); 15 is an ordinary frame that folds nothing.
 FapValues everyFap(float amplitude = 150.0f) {
   FapValues values{};
-  for (int k = 3; k <= kFapCount; ++k) values[static_cast<std::size_t>(k - 1)] = amplitude * std::sin(0.7f * static_cast<float>(k));
+  for (int k = 3; k <= kFapCount; ++k)
+    values[static_cast<std::size_t>(k - 1)] = amplitude * std::sin(0.7f * static_cast<float>(k));
   for (int k : {23, 24, 25, 26, 48, 49, 50}) values[static_cast<std::size_t>(k - 1)] = 8000.0f;  // angles, AU
   return values;
 }
@@ -209,8 +223,10 @@ void deformBenchmark(benchmark::State& state, const Rig& rig, float amplitude = 
   state.counters["threads"] = threads;
   if (one) {  // and the same bits
     for (std::size_t m = 0; m < face.meshes.size(); ++m) {
-      if (std::memcmp(one->positions(m).data(), deformer.positions(m).data(), one->positions(m).size_bytes()) != 0 ||
-          std::memcmp(one->normals(m).data(), deformer.normals(m).data(), one->normals(m).size_bytes()) != 0) {
+      if (std::memcmp(one->positions(m).data(), deformer.positions(m).data(),
+                      one->positions(m).size_bytes()) != 0 ||
+          std::memcmp(one->normals(m).data(), deformer.normals(m).data(), one->normals(m).size_bytes()) !=
+              0) {
         state.SkipWithError("two threads and one give different poses");
         return;
       }
@@ -250,12 +266,22 @@ BENCHMARK(BM_DeformProceduralHead)->Unit(benchmark::kMicrosecond)->MinTime(kDefo
 void BM_DeformProcedural100k(benchmark::State& state) {
   deformBenchmark(state, procedural100k(), 150.0f, static_cast<int>(state.range(0)));
 }
-BENCHMARK(BM_DeformProcedural100k)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(kDeformSeconds);
+BENCHMARK(BM_DeformProcedural100k)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(kDeformSeconds);
 
 void BM_DeformProcedural100kNoFold(benchmark::State& state) {
   deformBenchmark(state, procedural100k(), 15.0f, static_cast<int>(state.range(0)));
 }
-BENCHMARK(BM_DeformProcedural100kNoFold)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(kDeformSeconds);
+BENCHMARK(BM_DeformProcedural100kNoFold)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(kDeformSeconds);
 
 // Every skin FDP a translation FAP moves, pulled by itself and its 4 nearest such FDPs along each of
 // their FAP axes, with a gain of 0.05 into each of the three axes.
@@ -285,9 +311,8 @@ SpringNetwork denseSprings(const FaceModel& face) {
   return network;
 }
 
-void BM_DeformSpringsDefaultHead(benchmark::State& state) {
-  static const Rig rig = rigOf(loadFaceModel("default"));
-  static const SpringNetwork springs = denseSprings(rig.face);
+// The springs' frame against the plain deformer's, frame for frame in the same run (both best of).
+void springsBenchmark(benchmark::State& state, const Rig& rig, const SpringNetwork& springs) {
   FaceDeformer plain(rig.face, rig.table), sprung(rig.face, rig.table, springs);
   const FapValues values = everyFap(static_cast<float>(state.range(0)));
   double best = 1e9, best_plain = 1e9;
@@ -319,7 +344,28 @@ void BM_DeformSpringsDefaultHead(benchmark::State& state) {
   state.counters["motion_kept"] = sprung.lastMotionKept().share;
   state.counters["flipped"] = flipped;
 }
+
+const Rig& defaultHead() {
+  static const Rig rig = rigOf(loadFaceModel("default"));
+  return rig;
+}
+
+void BM_DeformSpringsDefaultHead(benchmark::State& state) {
+  static const SpringNetwork springs = loadSprings(defaultHeadFile().parent_path() / "ict_head.springs.yaml");
+  springsBenchmark(state, defaultHead(), springs);
+}
 BENCHMARK(BM_DeformSpringsDefaultHead)
+    ->ArgName("amplitude")
+    ->Arg(15)
+    ->Arg(150)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(kDeformSeconds);
+
+void BM_DeformSpringsDenseDefaultHead(benchmark::State& state) {
+  static const SpringNetwork springs = denseSprings(defaultHead().face);
+  springsBenchmark(state, defaultHead(), springs);
+}
+BENCHMARK(BM_DeformSpringsDenseDefaultHead)
     ->ArgName("amplitude")
     ->Arg(15)
     ->Arg(150)

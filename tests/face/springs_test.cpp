@@ -3,16 +3,20 @@
 // `mien face fit-springs` / `mien face pose --springs` with their bad-input errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "config/error.h"
+#include "face/deform_plan.h"
 #include "face/deformer.h"
+#include "face/fap_table.h"
 #include "face/offline/influence_builder.h"
 #include "face/offline/procedural_head.h"
 #include "face/offline/spring_fit.h"
@@ -101,6 +105,84 @@ TEST(Springs, AnEmptyNetworkGivesTheSameBitsAndApplyAllocatesNothing) {
     }
   }
   EXPECT_EQ(mien::test::allocationCount() - before, 0u);
+}
+
+// The pre-pass and the lost axes' regions, region by region as face/deform_plan.h states them, against
+// the deformer (which displaces vertex by vertex, each group of an FDP's regions in one go): every skin
+// vertex outside the lids within float rounding, over frames of brow and lip FAPs (guard off, no jaw).
+TEST(Springs, TheDeformerMovesTheSkinAsTheSpringsRegionByRegionDo) {
+  const Fapu fapu = modelFapu(head());
+  const glm::mat3 frame = faceFrame(head());
+  SpringNetwork network;
+  for (FdpId fdp : {FdpId{4, 1}, FdpId{4, 3}, FdpId{4, 5}, FdpId{8, 3}, FdpId{8, 4}, FdpId{2, 2}})
+    network.springs.push_back({.from = fdp, .axis = 1, .to = fdp, .gain = {0.05f, 0.1f, 0.4f}});
+  network.springs.push_back({.from = {4, 3}, .axis = 1, .to = {4, 5}, .gain = {0, 0.2f, -0.3f}});
+  network.springs.push_back({.from = {8, 3}, .axis = 0, .to = {8, 3}, .gain = {0, 0.3f, -0.2f}});
+  network.springs.push_back({.from = {8, 3}, .axis = 0, .to = {2, 2}, .gain = {0.1f, 0, 0.25f}});
+  FaceDeformer sprung(head(), table(), network);
+  sprung.setFoldGuard(false);
+  ASSERT_GT(sprung.plan()->springTerms(), 20u);
+  const std::vector<int> moved = {31, 32, 33, 34, 35, 36, 51, 53, 54, 59, 60};
+  const std::uint32_t skin = 0;
+  ASSERT_EQ(head().meshes[skin].role, PartRole::kSkin);
+  for (int k = 0; k < 6; ++k) {
+    FapValues values{};
+    for (int fap : moved) values[static_cast<std::size_t>(fap - 1)] = 60.0f * std::sin(0.9f * k + 0.4f * fap);
+    sprung.apply(values);
+    // u per (FDP, axis), then d = u + G u with G from the FAP-driven u only.
+    std::map<std::pair<FdpId, int>, float> u, d;
+    for (int fap : moved) {
+      const FapInfo& info = fapInfo(fap);
+      u[{info.fdp, info.axis}] += values[static_cast<std::size_t>(fap - 1)] * fapu.of(info.unit) * info.sign;
+    }
+    d = u;
+    const auto has_region = [&](FdpId fdp, int axis) {
+      return std::any_of(table().regions().begin(), table().regions().end(), [&](const InfluenceRegion& r) {
+        return r.fdp == fdp && r.axis == axis && r.mesh == skin;
+      });
+    };
+    const auto has_any = [&](FdpId fdp) {
+      return has_region(fdp, 0) || has_region(fdp, 1) || has_region(fdp, 2);
+    };
+    for (const FdpSpring& spring : network.springs) {
+      const auto from = u.find({spring.from, spring.axis});
+      if (from == u.end() || !has_any(spring.to)) continue;
+      const glm::vec3 gain = frame * spring.gain;
+      for (int b = 0; b < 3; ++b) {
+        if (std::abs(gain[b]) >= DeformPlan::kMinSpringGain) d[{spring.to, b}] += gain[b] * from->second;
+      }
+    }
+    // Each FDP's region per axis: its own, or (a lost axis with a displacement) its largest.
+    std::vector<glm::vec3> expected = head().meshes[skin].positions;
+    for (const auto& [key, amount] : d) {
+      const InfluenceRegion* own = nullptr;
+      const InfluenceRegion* largest = nullptr;
+      for (const InfluenceRegion& r : table().regions()) {
+        if (r.fdp != key.first || r.mesh != skin) continue;
+        if (r.axis == key.second) own = &r;
+        if (!largest || r.end - r.begin > largest->end - largest->begin) largest = &r;
+      }
+      const InfluenceRegion* region = own ? own : largest;
+      if (!region) continue;
+      for (const InfluenceEntry& e : table().entries(*region))
+        expected[e.vertex][key.second] += e.weight * amount;
+    }
+    // The lid regions' vertices are held off the eyeballs (deformer.h), which no region sum knows of.
+    std::vector<char> lid(expected.size(), 0);
+    for (const InfluenceRegion& r : table().regions()) {
+      if (r.mesh == skin && r.fdp.group == 3 && r.fdp.index <= 4)
+        for (const InfluenceEntry& e : table().entries(r)) lid[e.vertex] = 1;
+    }
+    const auto posed = sprung.positions(skin);
+    float worst = 0, largest_motion = 0;
+    for (std::size_t v = 0; v < expected.size(); ++v) {
+      if (lid[v]) continue;
+      worst = std::max(worst, glm::length(posed[v] - expected[v]));
+      largest_motion = std::max(largest_motion, glm::length(expected[v] - head().meshes[skin].positions[v]));
+    }
+    EXPECT_GT(largest_motion, 1.0f) << "frame " << k;
+    EXPECT_LT(worst, 1e-5f * largest_motion) << "frame " << k;
+  }
 }
 
 // Poses made by the rig with a known network (guard off): the fit, barely regularised and each FDP
