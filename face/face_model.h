@@ -87,6 +87,10 @@ struct FaceModel {
   // Length of the source file's vertex list (OBJ: its `v` lines, referenced by faces or not); 0 for
   // formats without one. See SubMesh::source_vertices.
   std::uint32_t source_vertex_count = 0;
+  // The spring correction this face names (its FDP sidecar's `springs`: face/offline/face_loader.h): a
+  // springs file (face/offline/spring_fit.h) that the commands playing the face apply unless told
+  // otherwise. Empty (the default): none.
+  std::string springs_file;
 
   std::size_t vertexCount() const;
   // The feature point `id`, or nullptr when the model lacks it.

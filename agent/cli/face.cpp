@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "agent/cli/commands.h"
+#include "agent/cli/played_face.h"
 #include "config/error.h"
 #include "face/arkit.h"
 #include "face/deformer.h"
@@ -189,6 +190,7 @@ void addFacePose(CLI::App& face) {
     int frame = 0;
     std::string weights = "nearest-fellow";
     std::string springs;
+    bool no_springs = false;
     bool no_fold_guard = false;
   };
   auto options = std::make_shared<Options>();
@@ -201,9 +203,12 @@ void addFacePose(CLI::App& face) {
       ->check(CLI::IsMember({"nearest-fellow", "paper"}));
   pose->add_flag("--no-fold-guard", options->no_fold_guard,
                  "Pose the rig as built, without the deformer's fold guard (face/deformer.h)");
-  pose->add_option("--springs", options->springs,
-                   "Correct the FDPs' motion with the springs of this file before deformation (written by "
-                   "`mien face fit-springs`; face/spring_network.h)");
+  auto* springs = pose->add_option("--springs", options->springs,
+                                   "Correct the FDPs' motion with the springs of this file before deformation "
+                                   "(written by `mien face fit-springs`; face/spring_network.h) instead of the "
+                                   "face's own (its sidecar's `springs`)");
+  pose->add_flag("--no-springs", options->no_springs, "Pose the face without its spring correction")
+      ->excludes(springs);
   auto* fap = pose->add_option("--fap", options->faps, "A low-level FAP value N=VALUE (FAPU; AU for angles), repeatable");
   auto* file = pose->add_option("--fap-file", options->fap_file, "Take the FAP values from a .fap file ...");
   auto* frame_option = pose->add_option("--frame", options->frame,
@@ -242,10 +247,11 @@ void addFacePose(CLI::App& face) {
         options->table.empty() ? buildTable(model, options->overrides, nullptr, options->weights)
                                : face::readInfluenceTable(options->table);
     if (!options->table.empty()) face::checkTableMatches(table, model, options->table);
-    face::FaceDeformer deformer =
-        options->springs.empty()
-            ? face::FaceDeformer(model, table)
-            : face::FaceDeformer(model, table, face::offline::loadSprings(options->springs));
+    const std::string springs_file =
+        SpringsChoice{.file = options->springs, .off = options->no_springs}.fileFor(model);
+    face::FaceDeformer deformer = springs_file.empty()
+                                      ? face::FaceDeformer(model, table)
+                                      : face::FaceDeformer(model, table, face::offline::loadSprings(springs_file));
     deformer.setFoldGuard(!options->no_fold_guard);
     deformer.apply(values);
 
@@ -285,8 +291,8 @@ void addFacePose(CLI::App& face) {
         used[std::to_string(k)] = values[static_cast<std::size_t>(k - 1)];
     }
     out["faps"] = used;
-    if (!options->springs.empty()) {
-      out["springs"] = {{"file", options->springs},
+    if (!springs_file.empty()) {
+      out["springs"] = {{"file", springs_file},
                         {"terms", deformer.plan()->springTerms()},
                         {"unused", deformer.plan()->springsUnused()}};
     }

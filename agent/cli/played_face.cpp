@@ -27,7 +27,7 @@ constexpr float kExportTemporal = 0.05f;
 
 }  // namespace
 
-PlayedFace::PlayedFace(const std::string& spec, const std::string& springs) {
+PlayedFace::PlayedFace(const std::string& spec, const SpringsChoice& springs) {
   std::vector<std::string> warnings;
   morph_ = face::offline::loadMorphFace(spec, &warnings);
   if (!morph_) {
@@ -37,13 +37,15 @@ PlayedFace::PlayedFace(const std::string& spec, const std::string& springs) {
   map_.emplace(face::offline::loadArkitFapRows(face::offline::shippedArkitFapFile()));
   if (!morph_) {
     const face::InfluenceTable table = face::offline::buildInfluence(*fdp_model_);
-    deformer_ = springs.empty() ? std::make_unique<face::FaceDeformer>(*fdp_model_, table)
-                                : std::make_unique<face::FaceDeformer>(*fdp_model_, table,
-                                                                       face::offline::loadSprings(springs));
+    springs_file_ = springs.fileFor(*fdp_model_);
+    deformer_ = springs_file_.empty()
+                    ? std::make_unique<face::FaceDeformer>(*fdp_model_, table)
+                    : std::make_unique<face::FaceDeformer>(*fdp_model_, table,
+                                                           face::offline::loadSprings(springs_file_));
     return;
   }
-  if (!springs.empty()) {
-    throw InputError(errorText("agent::PlayedFace", "--springs " + springs + " for model " + spec,
+  if (!springs.file.empty()) {
+    throw InputError(errorText("agent::PlayedFace", "--springs " + springs.file + " for model " + spec,
                                "a face with feature points", "a morph-target face"));
   }
   poser_ = std::make_unique<face::MorphPoser>(morph_);

@@ -33,17 +33,31 @@
 
 namespace mien::agent::cli {
 
+// Which spring correction an FDP face's deformer applies (face/spring_network.h): the face's own
+// (FaceModel::springs_file, named by its sidecar) unless `file` (--springs FILE) names another or `off`
+// (--no-springs) turns them off.
+struct SpringsChoice {
+  std::string file;
+  bool off = false;
+  // The springs file that applies to `model`; empty for none.
+  std::string fileFor(const face::FaceModel& model) const {
+    return off ? std::string() : !file.empty() ? file : model.springs_file;
+  }
+};
+
 class PlayedFace {
  public:
   // Loads `spec` ("default" or a model file): a morph-target face when loadMorphFace finds one,
   // else loadFaceModel with its influence regions built. The loaders' warnings go to stderr, one
   // line each ("warning: ..."). Throws what the loaders throw, and InputError when the shipped map
-  // cannot be read. `springs`: a springs file (face/offline/spring_fit.h) the FDP face's deformer
-  // applies (empty: none); InputError for a morph-target face, which has no FDPs.
-  explicit PlayedFace(const std::string& spec, const std::string& springs = {});
+  // cannot be read. `springs`: which springs file (face/offline/spring_fit.h) the FDP face's deformer
+  // applies (SpringsChoice); InputError for --springs FILE on a morph-target face, which has no FDPs.
+  explicit PlayedFace(const std::string& spec, const SpringsChoice& springs = {});
   ~PlayedFace();
 
   const face::FaceModel& model() const;
+  // The springs file the FDP face's deformer applies (SpringsChoice::fileFor); empty for none.
+  const std::string& springsFile() const { return springs_file_; }
   // The morph-target face, or nullptr for an FDP face.
   const face::MorphFace* morphFace() const { return morph_.get(); }
 
@@ -65,6 +79,7 @@ class PlayedFace {
  private:
   void uploadMorph(render::FaceRenderer& renderer);
 
+  std::string springs_file_;
   std::unique_ptr<face::FaceModel> fdp_model_;
   std::unique_ptr<face::FaceDeformer> deformer_;
   std::shared_ptr<const face::MorphFace> morph_;

@@ -52,6 +52,7 @@ void addSayCommand(CLI::App& app) {
   struct Options {
     std::string text, output, model = "default", emotion_model = "ekman", personality = "average", voice = "en";
     std::string gltf, springs;
+    bool no_springs = false;
     std::vector<std::string> emotions;
     int fps = 25, size = 512;
     bool progress = false;
@@ -68,8 +69,10 @@ void addSayCommand(CLI::App& app) {
   say->add_option("--fps", options->fps, "Frames per second: 25, 30 or 60")->capture_default_str()->check(CLI::IsMember({25, 30, 60}));
   say->add_option("--size", options->size, "Frame width and height in pixels (even)")->capture_default_str()->check(CLI::Range(64, 2048));
   say->add_flag("--progress", options->progress, "Show a progress bar on stderr");
-  say->add_option("--springs", options->springs,
-                  "Correct the FDPs' motion with the springs of this file (mien face fit-springs); an FDP face only");
+  auto* springs = say->add_option("--springs", options->springs,
+                                  "Correct the FDPs' motion with the springs of this file (mien face "
+                                  "fit-springs) instead of the face's own (its sidecar's `springs`); an FDP face only");
+  say->add_flag("--no-springs", options->no_springs, "Play the face without its spring correction")->excludes(springs);
   say->add_option(
       "--gltf", options->gltf,
       "Also write the face as a GLB with ARKit-named morph targets and the animation as their weights");
@@ -106,7 +109,7 @@ void addSayCommand(CLI::App& app) {
          .size = options->size,
          .progress = options->progress,
          .label = "mien say",
-         .springs = options->springs},
+         .springs = {.file = options->springs, .off = options->no_springs}},
         sequence, wav_file, video);
 
     GltfExportStats exported;

@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "agent/cli/played_face.h"
 #include "face/fap_file.h"
 #include "render/video.h"
 
@@ -16,7 +17,7 @@ struct FaceVideoRequest {
   int size = 512;                 // frame width and height, pixels
   bool progress = false;          // a progress bar on stderr (also when stderr is a terminal)
   std::string_view label = "mien";
-  std::string springs;  // a springs file (face/offline/spring_fit.h) for an FDP face; empty = none
+  SpringsChoice springs;  // an FDP face's spring correction: its own unless told otherwise
 };
 
 // Builds the model's influence regions, then renders `sequence` with `wav` into `video`. Warnings

@@ -152,8 +152,19 @@ void applyFdpSidecar(FaceModel& model, const std::filesystem::path& sidecar) {
   }
   if (!doc.is_object()) sidecarError(sidecar, "(top level)", "an object", doc.type_name());
   for (const auto& [key, value] : doc.items()) {
-    if (key != "feature_points" && key != "roles" && key != "pivots")
-      sidecarError(sidecar, key, "one of: feature_points, roles, pivots", quote(key));
+    if (key != "feature_points" && key != "roles" && key != "pivots" && key != "springs")
+      sidecarError(sidecar, key, "one of: feature_points, roles, pivots, springs", quote(key));
+  }
+  if (doc.contains("springs")) {
+    const nlohmann::json& springs = doc["springs"];
+    constexpr std::string_view kSprings = "a springs file, relative to the sidecar's folder";
+    if (!springs.is_string() || springs.get<std::string>().empty())
+      sidecarError(sidecar, "springs", kSprings, springs.dump());
+    const std::filesystem::path file = sidecar.parent_path() / springs.get<std::string>();
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(file, error))
+      sidecarError(sidecar, "springs", kSprings, "no such file " + file.string());
+    model.springs_file = file.string();
   }
   const auto meshIndex = [&](const nlohmann::json& ref, const std::string& field) -> std::uint32_t {
     if (ref.is_number_unsigned()) {

@@ -37,11 +37,13 @@
 //       "9.3": 5120                                // a plain vertex index: only for one-mesh models
 //     },
 //     "roles": {"eye.L": "left_eye", "Teeth_low": "lower_teeth"},  // optional, by sub-mesh name
-//     "pivots": {"eye.L": [31.0, 36.0, 78.6]}                       // optional: SubMesh::pivot, model units
-//   }
+//     "pivots": {"eye.L": [31.0, 36.0, 78.6]},                      // optional: SubMesh::pivot, model units
+//     "springs": "head.springs.yaml"  // optional: the face's spring correction (FaceModel::springs_file),
+//   }                                 // relative to the sidecar's folder; default: none
 //
 // Every key is checked: an id that is not one of the 84 MPEG-4 FDPs, a mesh that does not exist, a
-// vertex index out of range or an unknown key is an InputError naming the sidecar and the field.
+// vertex index out of range, a springs file that does not exist or an unknown key is an InputError
+// naming the sidecar and the field (the springs file is read when a command applies it).
 //
 // Roles not given are guessed from sub-mesh names (case-insensitive): "tongue"; "teeth"/"tooth" with
 // "up"/"top" or "low"/"bot"; "eye"/"pupil"/"iris"/"sclera" with "left"/"right" (or a trailing l/r)

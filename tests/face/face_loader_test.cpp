@@ -200,7 +200,7 @@ TEST(Sidecar, ErrorsNameTheField) {
             where + "feature_points.2.1.mesh, expected a mesh of the model (skin, eye_left) but got \"nose\"");
   EXPECT_EQ(error(R"({"feature_points": {"2.1": {"mesh": 2, "vertex": 0}}})"),
             where + "feature_points.2.1.mesh, expected a mesh index below 2 but got 2");
-  EXPECT_EQ(error(R"({"points": {}})"), where + "points, expected one of: feature_points, roles, pivots but got \"points\"");
+  EXPECT_EQ(error(R"({"points": {}})"), where + "points, expected one of: feature_points, roles, pivots, springs but got \"points\"");
   EXPECT_EQ(error(R"({"roles": {"skin": "face"}})"),
             where + "roles.skin, expected one of: skin, left_eye, right_eye, upper_teeth, lower_teeth, tongue, other but "
                     "got \"face\"");

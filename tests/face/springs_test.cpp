@@ -17,6 +17,7 @@
 #include "face/deform_plan.h"
 #include "face/deformer.h"
 #include "face/fap_table.h"
+#include "face/offline/ict_head.h"
 #include "face/offline/influence_builder.h"
 #include "face/offline/procedural_head.h"
 #include "face/offline/spring_fit.h"
@@ -389,6 +390,64 @@ TEST(Springs, SayRejectsABadSpringsFileWithExitTwo) {
                    "such as \"2.1\" but got \"4.x\"\n"),
       std::string::npos)
       << run.out;
+}
+
+// A face names its springs in its FDP sidecar (`springs`, relative to the sidecar): `face pose` and `say`
+// apply them with no flag, --springs FILE takes another file, --no-springs turns them off, and a sidecar
+// naming a file that is not there is bad input naming the sidecar, the field and the path.
+TEST(Springs, AFaceNamesItsSpringsInItsSidecarAndTheFlagsOverrideThem) {
+  const fs::path dir = scratch("per_face");
+  const fs::path shipped = offline::defaultHeadFile().parent_path();
+  fs::copy_file(shipped / "ict_head.obj", dir / "head.obj");
+  fs::copy_file(shipped / "ict_head.springs.yaml", dir / "head.springs.yaml");
+  auto sidecar = nlohmann::json::parse(mien::test::readText(shipped / "ict_head.fdp.json"));
+  ASSERT_FALSE(sidecar.contains("springs"));  // the default head ships without (docs/performance.md)
+  sidecar["springs"] = "head.springs.yaml";
+  write(dir / "head.fdp.json", sidecar.dump(2));
+  const std::string model = (dir / "head.obj").string();
+  const auto pose = [&](const std::string& extra) {
+    const auto run = mien::test::runMien("face pose " + model + " --fap 33=300 --fap 59=200 " + extra);
+    EXPECT_EQ(run.code, 0) << run.out;
+    const std::size_t line = run.out.rfind("\n{");
+    return nlohmann::json::parse(run.out.substr(line == std::string::npos ? 0 : line + 1));
+  };
+  const auto own = pose(""), off = pose("--no-springs");
+  ASSERT_TRUE(own.contains("springs"));
+  EXPECT_EQ(own["springs"]["file"], (dir / "head.springs.yaml").string());
+  EXPECT_GT(own["springs"]["terms"].get<int>(), 100);
+  EXPECT_FALSE(off.contains("springs"));
+  EXPECT_NE(own["max_displacement"], off["max_displacement"]);
+  // One spring instead of the face's: another file, another pose.
+  write(dir / "one.yaml", "springs:\n  - {from: \"4.3\", axis: y, to: \"4.3\", direction: [0, 0, 1], gain: 0.5}\n");
+  const auto other = pose("--springs " + (dir / "one.yaml").string());
+  EXPECT_EQ(other["springs"]["file"], (dir / "one.yaml").string());
+  EXPECT_GT(other["springs"]["terms"].get<int>(), 0);
+  EXPECT_LE(other["springs"]["terms"].get<int>(), 3);  // one spring: at most a term per axis
+  const auto both = mien::test::runMien("face pose " + model + " --fap 33=300 --no-springs --springs " +
+                                        (dir / "one.yaml").string());
+  EXPECT_EQ(both.code, 2);
+  EXPECT_EQ(both.out,
+            "mien: agent::cli(): command line of `mien face pose`, expected the arguments and options of `mien "
+            "face pose --help` but got \"--springs excludes --no-springs\"\n");
+
+  sidecar["springs"] = "gone.springs.yaml";
+  write(dir / "head.fdp.json", sidecar.dump(2));
+  const std::string expected = "mien: " + (dir / "head.fdp.json").string() +
+                               ": face::offline::applyFdpSidecar(): field springs, expected a springs file, "
+                               "relative to the sidecar's folder but got no such file " +
+                               (dir / "gone.springs.yaml").string() + "\n";
+  const auto bad = mien::test::runMien("face pose " + model + " --fap 33=300");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.out, expected);
+  const auto say = mien::test::runMien("say Hi --model " + model + " -o " + (dir / "hi.mp4").string());
+  EXPECT_EQ(say.code, 2);
+  EXPECT_NE(say.out.find(expected), std::string::npos) << say.out;
+  sidecar["springs"] = 3;
+  write(dir / "head.fdp.json", sidecar.dump(2));
+  EXPECT_EQ(mien::test::runMien("face pose " + model + " --fap 33=300").out,
+            "mien: " + (dir / "head.fdp.json").string() +
+                ": face::offline::applyFdpSidecar(): field springs, expected a springs file, relative to the "
+                "sidecar's folder but got 3\n");
 }
 
 // On the ICT FaceKit (shared data): fit-springs over its expressions, then pose with the file.
