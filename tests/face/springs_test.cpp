@@ -3,16 +3,21 @@
 // `mien face fit-springs` / `mien face pose --springs` with their bad-input errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "config/error.h"
+#include "face/deform_plan.h"
 #include "face/deformer.h"
+#include "face/fap_table.h"
+#include "face/offline/ict_head.h"
 #include "face/offline/influence_builder.h"
 #include "face/offline/procedural_head.h"
 #include "face/offline/spring_fit.h"
@@ -101,6 +106,84 @@ TEST(Springs, AnEmptyNetworkGivesTheSameBitsAndApplyAllocatesNothing) {
     }
   }
   EXPECT_EQ(mien::test::allocationCount() - before, 0u);
+}
+
+// The pre-pass and the lost axes' regions, region by region as face/deform_plan.h states them, against
+// the deformer (which displaces vertex by vertex, each group of an FDP's regions in one go): every skin
+// vertex outside the lids within float rounding, over frames of brow and lip FAPs (guard off, no jaw).
+TEST(Springs, TheDeformerMovesTheSkinAsTheSpringsRegionByRegionDo) {
+  const Fapu fapu = modelFapu(head());
+  const glm::mat3 frame = faceFrame(head());
+  SpringNetwork network;
+  for (FdpId fdp : {FdpId{4, 1}, FdpId{4, 3}, FdpId{4, 5}, FdpId{8, 3}, FdpId{8, 4}, FdpId{2, 2}})
+    network.springs.push_back({.from = fdp, .axis = 1, .to = fdp, .gain = {0.05f, 0.1f, 0.4f}});
+  network.springs.push_back({.from = {4, 3}, .axis = 1, .to = {4, 5}, .gain = {0, 0.2f, -0.3f}});
+  network.springs.push_back({.from = {8, 3}, .axis = 0, .to = {8, 3}, .gain = {0, 0.3f, -0.2f}});
+  network.springs.push_back({.from = {8, 3}, .axis = 0, .to = {2, 2}, .gain = {0.1f, 0, 0.25f}});
+  FaceDeformer sprung(head(), table(), network);
+  sprung.setFoldGuard(false);
+  ASSERT_GT(sprung.plan()->springTerms(), 20u);
+  const std::vector<int> moved = {31, 32, 33, 34, 35, 36, 51, 53, 54, 59, 60};
+  const std::uint32_t skin = 0;
+  ASSERT_EQ(head().meshes[skin].role, PartRole::kSkin);
+  for (int k = 0; k < 6; ++k) {
+    FapValues values{};
+    for (int fap : moved) values[static_cast<std::size_t>(fap - 1)] = 60.0f * std::sin(0.9f * k + 0.4f * fap);
+    sprung.apply(values);
+    // u per (FDP, axis), then d = u + G u with G from the FAP-driven u only.
+    std::map<std::pair<FdpId, int>, float> u, d;
+    for (int fap : moved) {
+      const FapInfo& info = fapInfo(fap);
+      u[{info.fdp, info.axis}] += values[static_cast<std::size_t>(fap - 1)] * fapu.of(info.unit) * info.sign;
+    }
+    d = u;
+    const auto has_region = [&](FdpId fdp, int axis) {
+      return std::any_of(table().regions().begin(), table().regions().end(), [&](const InfluenceRegion& r) {
+        return r.fdp == fdp && r.axis == axis && r.mesh == skin;
+      });
+    };
+    const auto has_any = [&](FdpId fdp) {
+      return has_region(fdp, 0) || has_region(fdp, 1) || has_region(fdp, 2);
+    };
+    for (const FdpSpring& spring : network.springs) {
+      const auto from = u.find({spring.from, spring.axis});
+      if (from == u.end() || !has_any(spring.to)) continue;
+      const glm::vec3 gain = frame * spring.gain;
+      for (int b = 0; b < 3; ++b) {
+        if (std::abs(gain[b]) >= DeformPlan::kMinSpringGain) d[{spring.to, b}] += gain[b] * from->second;
+      }
+    }
+    // Each FDP's region per axis: its own, or (a lost axis with a displacement) its largest.
+    std::vector<glm::vec3> expected = head().meshes[skin].positions;
+    for (const auto& [key, amount] : d) {
+      const InfluenceRegion* own = nullptr;
+      const InfluenceRegion* largest = nullptr;
+      for (const InfluenceRegion& r : table().regions()) {
+        if (r.fdp != key.first || r.mesh != skin) continue;
+        if (r.axis == key.second) own = &r;
+        if (!largest || r.end - r.begin > largest->end - largest->begin) largest = &r;
+      }
+      const InfluenceRegion* region = own ? own : largest;
+      if (!region) continue;
+      for (const InfluenceEntry& e : table().entries(*region))
+        expected[e.vertex][key.second] += e.weight * amount;
+    }
+    // The lid regions' vertices are held off the eyeballs (deformer.h), which no region sum knows of.
+    std::vector<char> lid(expected.size(), 0);
+    for (const InfluenceRegion& r : table().regions()) {
+      if (r.mesh == skin && r.fdp.group == 3 && r.fdp.index <= 4)
+        for (const InfluenceEntry& e : table().entries(r)) lid[e.vertex] = 1;
+    }
+    const auto posed = sprung.positions(skin);
+    float worst = 0, largest_motion = 0;
+    for (std::size_t v = 0; v < expected.size(); ++v) {
+      if (lid[v]) continue;
+      worst = std::max(worst, glm::length(posed[v] - expected[v]));
+      largest_motion = std::max(largest_motion, glm::length(expected[v] - head().meshes[skin].positions[v]));
+    }
+    EXPECT_GT(largest_motion, 1.0f) << "frame " << k;
+    EXPECT_LT(worst, 1e-5f * largest_motion) << "frame " << k;
+  }
 }
 
 // Poses made by the rig with a known network (guard off): the fit, barely regularised and each FDP
@@ -307,6 +390,64 @@ TEST(Springs, SayRejectsABadSpringsFileWithExitTwo) {
                    "such as \"2.1\" but got \"4.x\"\n"),
       std::string::npos)
       << run.out;
+}
+
+// A face names its springs in its FDP sidecar (`springs`, relative to the sidecar): `face pose` and `say`
+// apply them with no flag, --springs FILE takes another file, --no-springs turns them off, and a sidecar
+// naming a file that is not there is bad input naming the sidecar, the field and the path.
+TEST(Springs, AFaceNamesItsSpringsInItsSidecarAndTheFlagsOverrideThem) {
+  const fs::path dir = scratch("per_face");
+  const fs::path shipped = offline::defaultHeadFile().parent_path();
+  fs::copy_file(shipped / "ict_head.obj", dir / "head.obj");
+  fs::copy_file(shipped / "ict_head.springs.yaml", dir / "head.springs.yaml");
+  auto sidecar = nlohmann::json::parse(mien::test::readText(shipped / "ict_head.fdp.json"));
+  ASSERT_FALSE(sidecar.contains("springs"));  // the default head ships without (docs/performance.md)
+  sidecar["springs"] = "head.springs.yaml";
+  write(dir / "head.fdp.json", sidecar.dump(2));
+  const std::string model = (dir / "head.obj").string();
+  const auto pose = [&](const std::string& extra) {
+    const auto run = mien::test::runMien("face pose " + model + " --fap 33=300 --fap 59=200 " + extra);
+    EXPECT_EQ(run.code, 0) << run.out;
+    const std::size_t line = run.out.rfind("\n{");
+    return nlohmann::json::parse(run.out.substr(line == std::string::npos ? 0 : line + 1));
+  };
+  const auto own = pose(""), off = pose("--no-springs");
+  ASSERT_TRUE(own.contains("springs"));
+  EXPECT_EQ(own["springs"]["file"], (dir / "head.springs.yaml").string());
+  EXPECT_GT(own["springs"]["terms"].get<int>(), 100);
+  EXPECT_FALSE(off.contains("springs"));
+  EXPECT_NE(own["max_displacement"], off["max_displacement"]);
+  // One spring instead of the face's: another file, another pose.
+  write(dir / "one.yaml", "springs:\n  - {from: \"4.3\", axis: y, to: \"4.3\", direction: [0, 0, 1], gain: 0.5}\n");
+  const auto other = pose("--springs " + (dir / "one.yaml").string());
+  EXPECT_EQ(other["springs"]["file"], (dir / "one.yaml").string());
+  EXPECT_GT(other["springs"]["terms"].get<int>(), 0);
+  EXPECT_LE(other["springs"]["terms"].get<int>(), 3);  // one spring: at most a term per axis
+  const auto both = mien::test::runMien("face pose " + model + " --fap 33=300 --no-springs --springs " +
+                                        (dir / "one.yaml").string());
+  EXPECT_EQ(both.code, 2);
+  EXPECT_EQ(both.out,
+            "mien: agent::cli(): command line of `mien face pose`, expected the arguments and options of `mien "
+            "face pose --help` but got \"--springs excludes --no-springs\"\n");
+
+  sidecar["springs"] = "gone.springs.yaml";
+  write(dir / "head.fdp.json", sidecar.dump(2));
+  const std::string expected = "mien: " + (dir / "head.fdp.json").string() +
+                               ": face::offline::applyFdpSidecar(): field springs, expected a springs file, "
+                               "relative to the sidecar's folder but got no such file " +
+                               (dir / "gone.springs.yaml").string() + "\n";
+  const auto bad = mien::test::runMien("face pose " + model + " --fap 33=300");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.out, expected);
+  const auto say = mien::test::runMien("say Hi --model " + model + " -o " + (dir / "hi.mp4").string());
+  EXPECT_EQ(say.code, 2);
+  EXPECT_NE(say.out.find(expected), std::string::npos) << say.out;
+  sidecar["springs"] = 3;
+  write(dir / "head.fdp.json", sidecar.dump(2));
+  EXPECT_EQ(mien::test::runMien("face pose " + model + " --fap 33=300").out,
+            "mien: " + (dir / "head.fdp.json").string() +
+                ": face::offline::applyFdpSidecar(): field springs, expected a springs file, relative to the "
+                "sidecar's folder but got 3\n");
 }
 
 // On the ICT FaceKit (shared data): fit-springs over its expressions, then pose with the file.
