@@ -320,26 +320,19 @@ std::optional<Utterance> alignByAcousticModel(const Audio& audio, std::string_vi
   for (const SpokenWord& word : words) pronunciations.push_back(word.pronunciations);
   const std::vector<SphinxPhone> phones = sphinxAlign(audio, pronunciations);
   if (phones.empty()) return std::nullopt;
-  Utterance out;
-  out.sample_rate = audio.sample_rate;
-  out.pcm = audio.pcm;
-  out.language = "en";
-  const auto total = static_cast<std::int64_t>(audio.pcm.size());
-  const auto toSample = [&](double seconds) {
-    return std::clamp<std::int64_t>(std::llround(seconds * audio.sample_rate), 0, total);
-  };
-  for (const SphinxPhone& phone : phones) {
-    const std::int64_t start = toSample(phone.start), end = toSample(phone.end);
-    if (end <= start) continue;
-    const bool silence = phone.phone == "SIL";
-    out.phonemes.push_back({silence ? "_:" : std::string(espeakOfArpabet(phone.phone)), start, end - start});
-    if (silence) continue;
+  std::vector<std::size_t> kept;
+  Utterance out = utteranceOfSphinxPhones(audio, phones, &kept);
+  for (std::size_t k = 0; k < out.phonemes.size(); ++k) {
+    const SphinxPhone& phone = phones[kept[k]];
+    if (phone.phone == "SIL") continue;
+    const std::int64_t start = out.phonemes[k].start, end = start + out.phonemes[k].duration;
     if (out.words.size() <= phone.word) {
       out.words.resize(phone.word + 1, {"", start, end});
       out.words.back() = {words[phone.word].text, start, end};
     }
     out.words[phone.word].end = end;
   }
+  const auto total = static_cast<std::int64_t>(audio.pcm.size());
   // The decoder's last frame may end short of the audio's last sample.
   if (!out.phonemes.empty()) out.phonemes.back().duration = total - out.phonemes.back().start;
   if (!out.words.empty())

@@ -30,9 +30,8 @@ std::int16_t toPcm16(float sample) {
 // libsamplerate's streaming converter: mono float blocks in, 16-bit samples appended to `out`.
 class StreamResampler {
  public:
-  StreamResampler(int from_rate, int to_rate)
-      : ratio_(static_cast<double>(to_rate) / from_rate),
-        state_(src_new(SRC_SINC_MEDIUM_QUALITY, 1, &error_)) {
+  StreamResampler(int from_rate, int to_rate, int converter = SRC_SINC_MEDIUM_QUALITY)
+      : ratio_(static_cast<double>(to_rate) / from_rate), state_(src_new(converter, 1, &error_)) {
     if (!state_) fail();
     if (src_is_valid_ratio(ratio_) == 0) {
       throw RuntimeError(errorText("speech::resampleAudio", "resampling ratio", "one in [1/256, 256]",
@@ -77,13 +76,15 @@ class StreamResampler {
 
 }  // namespace
 
-Audio resampleAudio(const Audio& audio, int sample_rate) {
+Audio resampleAudio(const Audio& audio, int sample_rate, ResampleQuality quality) {
   if (sample_rate <= 0 || audio.sample_rate == sample_rate || audio.pcm.empty()) {
     Audio same = audio;
     if (sample_rate > 0) same.sample_rate = sample_rate;
     return same;
   }
-  StreamResampler resampler(audio.sample_rate, sample_rate);
+  StreamResampler resampler(
+      audio.sample_rate, sample_rate,
+      quality == ResampleQuality::kFastest ? SRC_SINC_FASTEST : SRC_SINC_MEDIUM_QUALITY);
   Audio result;
   result.sample_rate = sample_rate;
   result.pcm.reserve(static_cast<std::size_t>(

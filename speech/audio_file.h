@@ -33,9 +33,15 @@ inline constexpr std::size_t kMaxAudioFrames = std::size_t{1} << 28;
 Audio readAudioFile(const std::filesystem::path& file, int sample_rate = 0,
                     std::size_t max_frames = kMaxAudioFrames);
 
+// libsamplerate's converters: kMedium (SRC_SINC_MEDIUM_QUALITY: 90 % of the band, 97 dB SNR) for
+// audio that is kept or compared; kFastest (SRC_SINC_FASTEST: 80 % of the band, 97 dB SNR, about a
+// fifth of the cost) where only features up to 0.8 of the output's Nyquist frequency are wanted
+// (recognition at 16 kHz: PocketSphinx's filters end at 6.8 kHz).
+enum class ResampleQuality { kMedium, kFastest };
+
 // Resamples mono 16-bit `audio` to `sample_rate` Hz (libsamplerate, as above); the same audio when
 // the rates agree. Throws RuntimeError when libsamplerate fails or the ratio of the rates is outside
 // [1/256, 256] (rates within kMinSampleRate..kMaxSampleRate never are, to or from 16 kHz).
-Audio resampleAudio(const Audio& audio, int sample_rate);
+Audio resampleAudio(const Audio& audio, int sample_rate, ResampleQuality quality = ResampleQuality::kMedium);
 
 }  // namespace mien::speech

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -148,14 +149,13 @@ SphinxModelFiles findSphinxModel(const std::filesystem::path& dir) {
     const char* variable = std::getenv("MIEN_POCKETSPHINX_MODEL");
     folder = variable && *variable ? variable : "/usr/share/pocketsphinx/model/en-us";
   }
-  SphinxModelFiles files{folder / "en-us", folder / "cmudict-en-us.dict", folder / "en-us-phone.lm.bin"};
+  SphinxModelFiles files{folder / "en-us", folder / "cmudict-en-us.dict"};
   std::error_code error;
   if (!std::filesystem::is_regular_file(files.acoustic / "mdef", error) ||
-      !std::filesystem::is_regular_file(files.dictionary, error) ||
-      !std::filesystem::is_regular_file(files.phone_lm, error)) {
+      !std::filesystem::is_regular_file(files.dictionary, error)) {
     throw InputError(errorText("speech::findSphinxModel", "PocketSphinx model",
-                               "a folder with en-us/mdef, cmudict-en-us.dict and en-us-phone.lm.bin (Debian "
-                               "package pocketsphinx-en-us)",
+                               "a folder with en-us/mdef and cmudict-en-us.dict (Debian package "
+                               "pocketsphinx-en-us)",
                                folder.string()));
   }
   return files;
@@ -261,19 +261,46 @@ std::vector<SphinxPhone> sphinxRecognizePhones(const Audio& audio) {
   SphinxState& s = state();
   const std::lock_guard lock(s.mutex);
   if (!s.recognizer) {
-    const SphinxModelFiles& model = modelOf(s);
     // Gaussian mixtures evaluated every second frame (-ds 2) with the best 2 Gaussians of each
-    // codebook (-topn 2): twice as fast as every frame with 4, with the same frame agreement on the
-    // recorded demo (tests/speech/recognition_test.cpp); the language weight is the decoder's default.
-    s.recognizer = makeSphinxDecoder(model, {{"-allphone", model.phone_lm.string()},
-                                             {"-allphone_ci", "yes"},
-                                             {"-ds", "2"},
-                                             {"-topn", "2"},
-                                             {"-bestpath", "no"}});
+    // codebook (-topn 2). The phone loop has no phonetic language model (ps_set_allphone with none:
+    // any phone may follow any other at no cost; this PocketSphinx computes the loop's insertion
+    // penalty before it reads -lw, so -pip has no effect): the model's trigram (en-us-phone.lm.bin)
+    // is looked up once per exiting phone and successor, as costly as all the acoustic scores
+    // together, and the viseme path of speech/viseme_recognizer.h, which these phones feed, has a
+    // change cost of its own. docs/performance.md measures both.
+    s.recognizer = makeSphinxDecoder(
+        modelOf(s), {{"-allphone_ci", "yes"}, {"-ds", "2"}, {"-topn", "2"}, {"-bestpath", "no"}});
+    if (ps_set_allphone(s.recognizer.get(), "phones", nullptr) < 0 ||
+        ps_set_search(s.recognizer.get(), "phones") < 0) {
+      s.recognizer.reset();
+      throw RuntimeError(errorText("speech::sphinxRecognizePhones", "phone loop", "one PocketSphinx accepts",
+                                   "a refusal of ps_set_allphone"));
+    }
   }
   std::vector<SphinxPhone> out = decode(s.recognizer.get(), input);
   for (SphinxPhone& p : out) {
     if (p.phone.front() == '+' || p.phone.front() == '[') p.phone = "NOISE";
+  }
+  return out;
+}
+
+Utterance utteranceOfSphinxPhones(const Audio& audio, const std::vector<SphinxPhone>& phones,
+                                  std::vector<std::size_t>* kept) {
+  Utterance out;
+  out.sample_rate = audio.sample_rate;
+  out.pcm = audio.pcm;
+  out.language = "en";
+  const auto total = static_cast<std::int64_t>(audio.pcm.size());
+  const auto toSample = [&](double seconds) {
+    return std::clamp<std::int64_t>(std::llround(seconds * audio.sample_rate), 0, total);
+  };
+  for (std::size_t k = 0; k < phones.size(); ++k) {
+    const std::int64_t start = toSample(phones[k].start), end = toSample(phones[k].end);
+    if (end <= start) continue;
+    const std::string_view mnemonic = espeakOfArpabet(phones[k].phone);
+    out.phonemes.push_back(
+        {mnemonic.empty() || mnemonic == "_" ? "_:" : std::string(mnemonic), start, end - start});
+    if (kept) kept->push_back(k);
   }
   return out;
 }

@@ -9,9 +9,9 @@
 //     text's phone sequence, each word's CMU dictionary pronunciations as alternatives and an
 //     optional silence between words (no other filler); the decoder's best path through it times
 //     every phone;
-//   * audio-only phone recognition: the allphone search with context-independent phones and the
-//     model's phonetic trigram (en-us-phone.lm.bin), as Rhubarb Lip Sync does (Wolf 2016,
-//     github.com/DanielSWolf/rhubarb-lip-sync).
+//   * audio-only phone recognition: the allphone search over context-independent phones, as Rhubarb
+//     Lip Sync does (Wolf 2016, github.com/DanielSWolf/rhubarb-lip-sync), but with no phonetic
+//     language model (sphinxRecognizePhones says why).
 // Both run on one process-wide decoder each, created on first use and guarded by a mutex, so callers
 // on any thread may share them.
 #pragma once
@@ -22,6 +22,7 @@
 #include <string_view>
 #include <vector>
 
+#include "speech/tts.h"
 #include "speech/wav.h"
 
 namespace mien::speech {
@@ -30,13 +31,12 @@ namespace mien::speech {
 struct SphinxModelFiles {
   std::filesystem::path acoustic;    // the acoustic model folder (mdef, means, variances ...)
   std::filesystem::path dictionary;  // cmudict-en-us.dict: words and their ARPAbet pronunciations
-  std::filesystem::path phone_lm;    // en-us-phone.lm.bin: trigram over phones
 };
 
 // The model in `dir`; empty means $MIEN_POCKETSPHINX_MODEL, else Debian's
 // /usr/share/pocketsphinx/model/en-us. Throws InputError
-// `speech::findSphinxModel(): PocketSphinx model, expected a folder with en-us/mdef, cmudict-en-us.dict and
-//  en-us-phone.lm.bin (Debian package pocketsphinx-en-us) but got DIR`.
+// `speech::findSphinxModel(): PocketSphinx model, expected a folder with en-us/mdef and
+//  cmudict-en-us.dict (Debian package pocketsphinx-en-us) but got DIR`.
 SphinxModelFiles findSphinxModel(const std::filesystem::path& dir = {});
 
 // Pronunciations of one word, each a sequence of ARPAbet phones in upper case ("HH", "AH", "L", "OW").
@@ -60,8 +60,16 @@ struct SphinxPhone {
 std::vector<SphinxPhone> sphinxAlign(const Audio& audio, const std::vector<Pronunciations>& words);
 
 // Phones recognised in `audio` (any sample rate) with no text: ARPAbet, "SIL", or "NOISE" for the
-// model's noise fillers; contiguous over the audio.
+// model's noise fillers; contiguous over the audio. A phone loop over the model's context-independent
+// phones with no phonetic language model (any phone may follow any other).
 std::vector<SphinxPhone> sphinxRecognizePhones(const Audio& audio);
+
+// An utterance of `audio` (its pcm and rate, language "en") whose phonemes are `phones` named by their
+// espeak-ng English mnemonics (espeakOfArpabet; silence, noise and unknown phones "_:"), timed in
+// samples and clamped to the audio; phones shorter than a sample are left out. `kept` (when given)
+// receives the index in `phones` of each phoneme. No words or sentences.
+Utterance utteranceOfSphinxPhones(const Audio& audio, const std::vector<SphinxPhone>& phones,
+                                  std::vector<std::size_t>* kept = nullptr);
 
 // The espeak-ng English mnemonic of an ARPAbet phone, as the shipped en phoneme table names the same
 // sound ("AA" -> "A:", "AH" -> "@", "SIL" and "NOISE" -> "_"); empty for anything else.

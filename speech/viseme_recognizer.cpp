@@ -9,6 +9,7 @@
 
 #include "config/error.h"
 #include "config/schema.h"
+#include "speech/audio_file.h"
 #include "speech/json_input.h"
 #include "speech/speak.h"
 #include "speech/sphinx.h"
@@ -36,12 +37,20 @@ int visemeAt(const Utterance& utterance, const PhonemeTable& table, std::int64_t
 
 double logLikelihood(const VisemeModel& model, int v, std::span<const float> x) {
   const auto vi = static_cast<std::size_t>(v);
-  double sum = model.log_prior[vi];
+  double distance = 0;
   for (std::size_t c = 0; c < kMfccWidth; ++c) {
     const double d = x[c] - model.mean[vi][c];
-    sum -= 0.5 * (d * d / model.variance[vi][c] + std::log(2 * 3.141592653589793 * model.variance[vi][c]));
+    distance += d * d / model.variance[vi][c];
   }
-  return sum;
+  return model.log_prior[vi] - 0.5 * (distance + model.log_normaliser[vi]);
+}
+
+void setLogNormalisers(VisemeModel& model) {
+  for (std::size_t v = 0; v < kVisemeCount; ++v) {
+    model.log_normaliser[v] = 0;
+    for (std::size_t c = 0; c < kMfccWidth; ++c)
+      model.log_normaliser[v] += std::log(2 * 3.141592653589793 * model.variance[v][c]);
+  }
 }
 
 }  // namespace
@@ -106,6 +115,7 @@ VisemeModel VisemeModel::fromJson(std::string_view text, std::string_view source
       model.variance[v][c] = std::max(kVarianceFloor, item["variance"][c].get<float>());
     }
   }
+  setLogNormalisers(model);
   return model;
 }
 
@@ -150,18 +160,26 @@ VisemeModel trainVisemeModel(TtsEngine& engine, std::string_view corpus,
           std::max(kVarianceFloor, static_cast<float>(n > 1 ? square[v][c] / n - mean * mean : 1.0));
     }
   }
+  setLogNormalisers(model);
   return model;
 }
 
-void decodeVisemeFrames(const VisemeModel& model, std::span<const float> features,
-                        std::span<const float> energy, double silence_db,
-                        std::span<std::array<std::uint8_t, kVisemeCount>> back, std::span<int> classes) {
+namespace {
+
+// The Viterbi path of decodeVisemeFrames, each class's log-likelihood scaled by `gaussian_weight`
+// and, where `hint` (one class per frame, or empty) names a class other than silence, every other
+// class charged `disagreement`.
+void decodeHinted(const VisemeModel& model, std::span<const float> features, std::span<const float> energy,
+                  double silence_db, std::span<const int> hint, double gaussian_weight, double disagreement,
+                  double switch_penalty, std::span<std::array<std::uint8_t, kVisemeCount>> back,
+                  std::span<int> classes) {
   const std::size_t count = energy.size();
   // Viterbi: score[v] is the best path ending in class v; back[k][v] the class before it.
   std::array<double, kVisemeCount> score{}, next{};
   constexpr double kForbidden = -std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < count; ++k) {
     const bool silent = energy[k] < silence_db;
+    const int hinted = hint.empty() ? 0 : hint[k];
     std::size_t best_previous = 0;
     for (std::size_t v = 1; v < kVisemeCount; ++v) {
       if (score[v] > score[best_previous]) best_previous = v;
@@ -169,11 +187,15 @@ void decodeVisemeFrames(const VisemeModel& model, std::span<const float> feature
     for (std::size_t v = 0; v < kVisemeCount; ++v) {
       double emission = kForbidden;
       if (silent) {
-        emission = v == 0 ? 0.0 : kForbidden;
+        // A hinted class holds through quiet frames (the closure of a stop), silence the rest.
+        if (v == 0) emission = hinted > 0 ? -disagreement : 0.0;
+        if (hinted > 0 && static_cast<int>(v) == hinted) emission = 0.0;
       } else if (model.frames[v] > 0) {
-        emission = logLikelihood(model, static_cast<int>(v), features.subspan(k * kMfccWidth, kMfccWidth));
+        emission = gaussian_weight *
+                   logLikelihood(model, static_cast<int>(v), features.subspan(k * kMfccWidth, kMfccWidth));
+        if (hinted > 0 && static_cast<int>(v) != hinted) emission -= disagreement;
       }
-      const double stay = score[v], change = score[best_previous] - model.switch_penalty;
+      const double stay = score[v], change = score[best_previous] - switch_penalty;
       const bool from_other = k > 0 && change > stay;
       next[v] = (k == 0 ? 0.0 : std::max(stay, change)) + emission;
       back[k][v] = static_cast<std::uint8_t>(from_other ? best_previous : v);
@@ -188,30 +210,34 @@ void decodeVisemeFrames(const VisemeModel& model, std::span<const float> feature
   }
 }
 
-std::vector<int> recognizeVisemeFrames(const VisemeModel& model, const Audio& audio) {
+// The classes of `audio` (at kMfccRate) by decodeHinted.
+std::vector<int> hintedClasses(const VisemeModel& model, const Audio& audio, std::span<const int> hint,
+                               double gaussian_weight, double disagreement, double switch_penalty) {
   if (audio.pcm.empty()) return {};
   const MfccFrames features = computeMfcc(audio.pcm, audio.sample_rate, model.step);
   const std::vector<float> energy = frameLogEnergy(audio.pcm, audio.sample_rate, model.step);
   const float loudest = *std::max_element(energy.begin(), energy.end());
-  const std::size_t count = std::min(features.count(), energy.size());
+  std::size_t count = std::min(features.count(), energy.size());
+  if (!hint.empty()) count = std::min(count, hint.size());
   std::vector<std::array<std::uint8_t, kVisemeCount>> back(count);
   std::vector<int> classes(count);
-  decodeVisemeFrames(model, std::span<const float>(features.rows).first(count * kMfccWidth),
-                     std::span<const float>(energy).first(count),
-                     std::max(loudest - kSilenceRange, kSilenceFloor), back, classes);
+  decodeHinted(model, std::span<const float>(features.rows).first(count * kMfccWidth),
+               std::span<const float>(energy).first(count), std::max(loudest - kSilenceRange, kSilenceFloor),
+               hint.empty() ? hint : hint.first(count), gaussian_weight, disagreement, switch_penalty, back,
+               classes);
   return classes;
 }
 
-Utterance recognizeVisemes(const VisemeModel& model, const Audio& audio) {
+// An utterance of `audio` whose phonemes are the runs of `classes` (frame k covering
+// [k − ½, k + ½) · step), named by kVisemeMnemonics.
+Utterance utteranceOfClasses(const Audio& audio, const std::vector<int>& classes, double step) {
   Utterance out;
   out.sample_rate = audio.sample_rate;
   out.pcm = audio.pcm;
   out.language = "en";
-  const std::vector<int> classes = recognizeVisemeFrames(model, audio);
   const auto total = static_cast<std::int64_t>(audio.pcm.size());
-  // Frame k covers [k − ½, k + ½) · step.
   const auto boundary = [&](std::size_t k) {
-    const double t = (static_cast<double>(k) - 0.5) * model.step;
+    const double t = (static_cast<double>(k) - 0.5) * step;
     return std::clamp<std::int64_t>(std::llround(t * audio.sample_rate), 0, total);
   };
   for (std::size_t k = 0; k < classes.size();) {
@@ -225,44 +251,36 @@ Utterance recognizeVisemes(const VisemeModel& model, const Audio& audio) {
   return out;
 }
 
-Utterance recognizeEnglishPhonemes(const Audio& audio) {
-  Utterance out;
-  out.sample_rate = audio.sample_rate;
-  out.pcm = audio.pcm;
-  out.language = "en";
-  const auto total = static_cast<std::int64_t>(audio.pcm.size());
-  const auto toSample = [&](double seconds) {
-    return std::clamp<std::int64_t>(std::llround(seconds * audio.sample_rate), 0, total);
-  };
-  for (const SphinxPhone& phone : sphinxRecognizePhones(audio)) {
-    const std::int64_t start = toSample(phone.start), end = toSample(phone.end);
-    const std::string_view mnemonic = espeakOfArpabet(phone.phone);
-    if (end <= start) continue;
-    out.phonemes.push_back(
-        {mnemonic.empty() || mnemonic == "_" ? "_:" : std::string(mnemonic), start, end - start});
-  }
-  return out;
+}  // namespace
+
+void decodeVisemeFrames(const VisemeModel& model, std::span<const float> features,
+                        std::span<const float> energy, double silence_db,
+                        std::span<std::array<std::uint8_t, kVisemeCount>> back, std::span<int> classes) {
+  decodeHinted(model, features, energy, silence_db, {}, 1.0, 0.0, model.switch_penalty, back, classes);
 }
 
-Utterance recognizeSpeech(const VisemeModel& model, const Audio& audio, std::string_view language) {
+std::vector<int> recognizeVisemeFrames(const VisemeModel& model, const Audio& audio) {
+  return hintedClasses(model, resampleAudio(audio, kMfccRate, ResampleQuality::kFastest), {}, 1.0, 0.0,
+                       model.switch_penalty);
+}
+
+Utterance recognizeVisemes(const VisemeModel& model, const Audio& audio) {
+  return utteranceOfClasses(audio, recognizeVisemeFrames(model, audio), model.step);
+}
+
+Utterance recognizeEnglishPhonemes(const Audio& audio) {
+  return utteranceOfSphinxPhones(audio, sphinxRecognizePhones(audio));
+}
+
+Utterance recognizeSpeech(const VisemeModel& model, const PhonemeTable& english, const Audio& audio,
+                          std::string_view language) {
   if (language != "en" || audio.pcm.empty()) return recognizeVisemes(model, audio);
-  Utterance phones = recognizeEnglishPhonemes(audio);
-  // Speech frames (the energy rule of decodeVisemeFrames) that the phone recogniser calls silence.
-  const std::vector<float> energy = frameLogEnergy(audio.pcm, audio.sample_rate, model.step);
-  const float loudest = *std::max_element(energy.begin(), energy.end());
-  const double threshold = std::max(loudest - kSilenceRange, kSilenceFloor);
-  std::size_t speech = 0, silent = 0, phone = 0;
-  for (std::size_t k = 0; k < energy.size(); ++k) {
-    const auto at =
-        static_cast<std::int64_t>(std::llround(static_cast<double>(k) * model.step * audio.sample_rate));
-    while (phone + 1 < phones.phonemes.size() &&
-           at >= phones.phonemes[phone].start + phones.phonemes[phone].duration)
-      ++phone;
-    if (energy[k] < threshold || phones.phonemes.empty()) continue;
-    ++speech;
-    silent += phones.phonemes[phone].phoneme[0] == '_';
-  }
-  return silent * 2 > speech ? recognizeVisemes(model, audio) : phones;
+  // One resampling for the phones, the features and the energy alike.
+  const Audio input = resampleAudio(audio, kMfccRate, ResampleQuality::kFastest);
+  const std::vector<int> hint =
+      timedVisemeFrames(utteranceOfSphinxPhones(input, sphinxRecognizePhones(input)), english, model.step);
+  return utteranceOfClasses(
+      audio, hintedClasses(model, input, hint, 1.0, kEnglishDisagreement, kEnglishSwitchPenalty), model.step);
 }
 
 }  // namespace mien::speech

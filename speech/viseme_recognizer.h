@@ -7,8 +7,8 @@
 // 35 dB below the loudest, or below −60 dB re full scale, are silence (viseme 0). Runs of one class become
 // phonemes named by a representative English mnemonic of that viseme (kVisemeMnemonics), so that the ordinary
 // pipeline (speech/lipsync.h: dominance, legibility constraints, expression) animates them.
-// English has a phone recogniser of its own (recognizeEnglishPhonemes below, PocketSphinx as
-// Rhubarb); this model serves every other language. Why it: it is small (15 × 52 numbers,
+// English adds a phone recogniser (recognizeSpeech below: PocketSphinx, as Rhubarb) to this model;
+// every other language has the model alone. Why it: it is small (15 × 52 numbers,
 // config/speech/viseme_model.json), language-independent in what it outputs, fast (a frame costs
 // 15 Gaussian scores and 15 × 15 Viterbi steps) and trained by one command from espeak-ng audio
 // whose timings are known; its limit is that espeak-ng's formant voices are not human voices.
@@ -43,6 +43,8 @@ struct VisemeModel {
   std::array<std::array<float, kMfccWidth>, kVisemeCount> mean{};
   std::array<std::array<float, kMfccWidth>, kVisemeCount> variance{};
   std::array<int, kVisemeCount> frames{};  // training frames per class (0: class unused)
+  // Σ_c log(2π · variance[v][c]) per class: set by fromJson and trainVisemeModel from `variance`.
+  std::array<double, kVisemeCount> log_normaliser{};
 
   // The JSON of config/speech/viseme_model.json; `sources` names the training files.
   std::string toJson(const std::vector<std::string>& sources) const;
@@ -62,7 +64,8 @@ VisemeModel trainVisemeModel(TtsEngine& engine, std::string_view corpus,
 // unknown mnemonics and times outside the phonemes 0). The labels of training and of the tests.
 std::vector<int> timedVisemeFrames(const Utterance& utterance, const PhonemeTable& table, double step);
 
-// The viseme class of each frame of `audio` (frame k centred at k · model.step).
+// The viseme class of each frame of `audio` (frame k centred at k · model.step; the audio resampled
+// to 16 kHz by ResampleQuality::kFastest).
 std::vector<int> recognizeVisemeFrames(const VisemeModel& model, const Audio& audio);
 
 // Frames more than this many dB below the loudest, or below kVisemeSilenceFloor dB re full scale,
@@ -82,18 +85,29 @@ void decodeVisemeFrames(const VisemeModel& model, std::span<const float> feature
 // An utterance of `audio` whose phonemes are the recognised runs (kVisemeMnemonics, language "en").
 Utterance recognizeVisemes(const VisemeModel& model, const Audio& audio);
 
-// English speech: the phones PocketSphinx recognises (speech/sphinx.h: allphone search over
-// context-independent phones weighted by the model's phonetic trigram, as Rhubarb Lip Sync), named
-// by the espeak-ng mnemonics of the same sounds (speech::espeakOfArpabet; silence and noise "_:"),
+// English speech: the phones PocketSphinx recognises (speech/sphinx.h: a loop over context-independent
+// phones), named by the espeak-ng mnemonics of the same sounds (speech::utteranceOfSphinxPhones),
 // language "en". Its frames through timedVisemeFrames are the viseme classes. Throws
 // speech::findSphinxModel's InputError when the model is not installed.
 Utterance recognizeEnglishPhonemes(const Audio& audio);
 
-// Audio-only lip-sync by language: English through recognizeEnglishPhonemes (a model of human
-// speech), any other language through recognizeVisemes with `model`. English falls back to `model`
-// when the phone recogniser calls silence more than half of the frames the energy rule above calls
-// speech: on audio far from human speech (espeak-ng's formant voices) it can take a whole sentence for
-// silence, which would leave the mouth shut.
-Utterance recognizeSpeech(const VisemeModel& model, const Audio& audio, std::string_view language);
+// The English recogniser's viseme path (recognizeSpeech), in the model's log-likelihood units: a frame
+// whose class differs from the one PocketSphinx's phone gives it costs kEnglishDisagreement, a change
+// of class kEnglishSwitchPenalty (in place of the model's switch_penalty). Chosen among 3, 5, 7 and 3,
+// 5, 8 on espeak-ng voices that neither trains nor tests the model (en+f2, en-us+m4): 3 agrees on
+// more of their frames, 5 keeps the phones' lead on recorded speech (docs/speech-and-affect.md §8).
+inline constexpr double kEnglishDisagreement = 5;
+inline constexpr double kEnglishSwitchPenalty = 8;
+
+// Audio-only lip-sync by language. Any language but English: recognizeVisemes with `model`.
+// English: the Viterbi path of decodeVisemeFrames over the model's log-likelihoods plus the phones of
+// recognizeEnglishPhonemes, each frame's phone viseme (through `english`, the en phoneme table) a hint
+// that every other class pays kEnglishDisagreement to overrule. The phones carry recorded speech (an
+// acoustic model of human voices), the Gaussians carry voices far from it (espeak-ng's formants, which
+// PocketSphinx can take for silence). A frame the phones call silence or noise has no hint; a quiet
+// frame (the energy rule above) inside a phone keeps that phone's viseme (a stop's closure) or silence.
+// One resampling to 16 kHz (ResampleQuality::kFastest) serves the phones, the MFCCs and the energy.
+Utterance recognizeSpeech(const VisemeModel& model, const PhonemeTable& english, const Audio& audio,
+                          std::string_view language);
 
 }  // namespace mien::speech

@@ -171,7 +171,8 @@ void addSpeechCommands(CLI::App& app) {
     } else if (!animate->text.empty()) {
       utterance = speech::alignText(espeak, speech::readAudioFile(animate->wav), animate->text, animate->voice);
     } else {
-      utterance = speech::recognizeSpeech(speech::loadShippedVisemeModel(), speech::readAudioFile(animate->wav),
+      utterance = speech::recognizeSpeech(speech::loadShippedVisemeModel(), assets.table("en"),
+                                          speech::readAudioFile(animate->wav),
                                           speech::languageOfVoice(animate->voice));
     }
     const speech::Speech spoken =

@@ -106,8 +106,8 @@ TEST(SpeechCli, MissingPocketSphinxModelExitsWithTwo) {
   ::unsetenv("MIEN_POCKETSPHINX_MODEL");
   EXPECT_EQ(run.code, 2);
   EXPECT_EQ(run.out,
-            "mien: speech::findSphinxModel(): PocketSphinx model, expected a folder with en-us/mdef, "
-            "cmudict-en-us.dict and en-us-phone.lm.bin (Debian package pocketsphinx-en-us) but got "
+            "mien: speech::findSphinxModel(): PocketSphinx model, expected a folder with en-us/mdef and "
+            "cmudict-en-us.dict (Debian package pocketsphinx-en-us) but got "
             "/nonexistent/model\n");
 }
 

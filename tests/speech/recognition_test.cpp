@@ -27,14 +27,14 @@ struct Figures {
 };
 
 // How a voice's audio is recognised: the shipped Gaussian model, PocketSphinx's phones alone, or
-// English as `mien speech animate` runs it (speech::recognizeSpeech: the phones, the Gaussian model
-// where they call speech silence).
+// English as `mien speech animate` runs it (speech::recognizeSpeech: the Gaussian model's path with the
+// phones as hints).
 enum class Recogniser { kGaussian, kPhones, kEnglish };
 
 speech::Utterance recognisedUtterance(Recogniser recogniser, const speech::Audio& audio) {
   if (recogniser == Recogniser::kGaussian) return speech::recognizeVisemes(model(), audio);
   if (recogniser == Recogniser::kPhones) return speech::recognizeEnglishPhonemes(audio);
-  return speech::recognizeSpeech(model(), audio, "en");
+  return speech::recognizeSpeech(model(), test::speechAssets().table("en"), audio, "en");
 }
 
 std::vector<int> recognisedFrames(Recogniser recogniser, const speech::Audio& audio) {
@@ -72,10 +72,10 @@ const char* nameOf(Recogniser recogniser) {
 // Floors: the figures measured less about 0.05 (espeak-ng's run-to-run variation of a few samples
 // moves them by less than 0.01; PocketSphinx's results are the same on every run, sphinx_test.cpp);
 // the commonest class alone would agree on about 20 % of frames. Measured: Gaussian model 53-58 %;
-// PocketSphinx's phones 28 % (en-us+f3) and 15 % (en+m3: whole sentences of this formant voice taken
-// for silence); the English recogniser, which falls back to the Gaussian model there, 30 % and 46 %.
-// PocketSphinx's phones on fr+f2, de+m3 and es+f3 agreed on 16-23 % of frames, so those languages keep
-// the Gaussian model. Jaw-loudness r: the goal, 0.6, everywhere (measured 0.69-0.81).
+// PocketSphinx's phones 39 % (en-us+f3) and 36 % (en+m3); the English recogniser (the phones as hints
+// on the Gaussian model's path) 53 % and 55 %. PocketSphinx's phones on fr+f2, de+m3 and es+f3 agreed
+// on 16-23 % of frames, so those languages keep the Gaussian model. Jaw-loudness r: the goal, 0.6,
+// everywhere (measured 0.69-0.81).
 TEST(VisemeRecognition, EspeakVoicesNotTrainedOn) {
   struct Case {
     std::string language, voice;
@@ -87,10 +87,10 @@ TEST(VisemeRecognition, EspeakVoicesNotTrainedOn) {
                                    {"fr", "fr+f2", Recogniser::kGaussian, 0.48, 0.6},
                                    {"de", "de+m3", Recogniser::kGaussian, 0.48, 0.6},
                                    {"es", "es+f3", Recogniser::kGaussian, 0.48, 0.6},
-                                   {"en", "en-us+f3", Recogniser::kPhones, 0.23, 0.6},
-                                   {"en", "en+m3", Recogniser::kPhones, 0.10, 0.6},
-                                   {"en", "en-us+f3", Recogniser::kEnglish, 0.25, 0.6},
-                                   {"en", "en+m3", Recogniser::kEnglish, 0.40, 0.6}};
+                                   {"en", "en-us+f3", Recogniser::kPhones, 0.33, 0.6},
+                                   {"en", "en+m3", Recogniser::kPhones, 0.31, 0.6},
+                                   {"en", "en-us+f3", Recogniser::kEnglish, 0.48, 0.6},
+                                   {"en", "en+m3", Recogniser::kEnglish, 0.50, 0.6}};
   for (const Case& c : cases) {
     const Figures f = espeakFigures(c.language, c.voice, c.recogniser);
     std::cout << "[ figure ] audio-only visemes, " << c.voice << ", " << nameOf(c.recogniser) << ": "
@@ -104,9 +104,9 @@ TEST(VisemeRecognition, EspeakVoicesNotTrainedOn) {
 // frames between two annotated boundaries whose phones share a viseme) and against demoEnglish.txt
 // as it is and after its best constant shift; the file runs ahead of the audio and its offsets vary
 // inside phrases (align_test.cpp), so the floors hold against the annotation: measured 40 % (Gaussian
-// model) and 67 % (PocketSphinx's phones, and the English recogniser, which keeps them here) of 254
-// frames, less about 0.06 (a phone boundary 20 ms off moves the figure by about 0.01); jaw-loudness r
-// the goal (measured 0.88-0.91).
+// model), 61 % (PocketSphinx's phones) and 62 % (the English recogniser) of 254 frames, less about
+// 0.06 (a phone boundary 20 ms off moves the figure by about 0.01); jaw-loudness r the goal (measured
+// 0.85-0.91).
 TEST(VisemeRecognition, RecordedDemo) {
   MIEN_REQUIRE_SHARED_DATA(demo, "crystal-ttvs/Demo");
   const auto reference = test::readDemoReference(demo / "demoEnglish.txt");
@@ -133,7 +133,7 @@ TEST(VisemeRecognition, RecordedDemo) {
               << raw * 100 << " % (" << best * 100 << " % shifted by " << best_shift * 1000
               << " ms); jaw-loudness r " << r << "\n";
     EXPECT_GT(known, 200u);
-    EXPECT_GE(annotated, recogniser == Recogniser::kGaussian ? 0.34 : 0.60);
+    EXPECT_GE(annotated, recogniser == Recogniser::kGaussian ? 0.34 : 0.55);
     EXPECT_GE(r, 0.6);
   }
 }

@@ -18,14 +18,14 @@ TEST(Sphinx, MissingModelIsNamed) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(),
-                 "speech::findSphinxModel(): PocketSphinx model, expected a folder with en-us/mdef, "
-                 "cmudict-en-us.dict and en-us-phone.lm.bin (Debian package pocketsphinx-en-us) but got "
+                 "speech::findSphinxModel(): PocketSphinx model, expected a folder with en-us/mdef and "
+                 "cmudict-en-us.dict (Debian package pocketsphinx-en-us) but got "
                  "/nonexistent/model");
   }
   // The installed model (Debian's folder, or MIEN_POCKETSPHINX_MODEL's).
   const speech::SphinxModelFiles files = speech::findSphinxModel();
   EXPECT_EQ(files.acoustic.filename(), "en-us");
-  EXPECT_EQ(files.phone_lm.filename(), "en-us-phone.lm.bin");
+  EXPECT_EQ(files.dictionary.filename(), "cmudict-en-us.dict");
 }
 
 TEST(Sphinx, DictionaryPronunciations) {

@@ -7,11 +7,12 @@
 //                        align_test.cpp) and on the Crystal TTVS demo against mien's annotation (fails
 //                        above the goal, 20 / 50 ms, for English's method).
 //   BM_RecognizeVisemes  audio-only visemes (speech/viseme_recognizer.h) of en-us+f3 speech on one thread:
-//                        the Gaussian model and the English recogniser (recognizeSpeech: PocketSphinx's
-//                        phones); x_realtime of each against the thread's CPU time (goal >= 50x real time);
-//                        baseline: the Gaussian model (english_speed_vs_gaussian). Quality: frames agreeing
-//                        with the true visemes (floors of recognition_test.cpp), on the demo against the
-//                        annotation, and the jaw-loudness r of the English track (fails below 0.6).
+//                        the Gaussian model and the English recogniser (recognizeSpeech: the Gaussian
+//                        model's path with PocketSphinx's phones as hints); x_realtime of each against the
+//                        thread's CPU time (goal >= 50x real time); baseline: the Gaussian model
+//                        (english_speed_vs_gaussian). Quality: frames agreeing with the true visemes (floors
+//                        of recognition_test.cpp), on the demo against the annotation, and the jaw-loudness r
+//                        of the English track (fails below 0.6).
 //   BM_JawLoudness       speech::JawLoudness of espeak-ng speech per language, pooled (r_VOICE) and
 //                        per sentence (r_VOICE_sentence, the mean); fails below 0.6 (the goal);
 //                        baseline: r of the same tracks with the jaw of the visemes alone
@@ -145,9 +146,10 @@ void BM_RecognizeVisemes(benchmark::State& state) {
     best = std::min(best, std::chrono::duration<double>(Clock::now() - start).count());
     cpu_start = threadCpuSeconds();
     for (std::size_t i = 0; i < truths.size(); ++i) {
-      english[i] = speech::timedVisemeFrames(
-          speech::recognizeSpeech(model, {truths[i].sample_rate, truths[i].pcm}, "en"),
-          test::speechAssets().table("en"), 0.01);
+      english[i] =
+          speech::timedVisemeFrames(speech::recognizeSpeech(model, test::speechAssets().table("en"),
+                                                            {truths[i].sample_rate, truths[i].pcm}, "en"),
+                                    test::speechAssets().table("en"), 0.01);
       benchmark::DoNotOptimize(english[i].data());
     }
     english_cpu = std::min(english_cpu, threadCpuSeconds() - cpu_start);
@@ -155,15 +157,16 @@ void BM_RecognizeVisemes(benchmark::State& state) {
   speech::JawLoudness jaw;
   for (const auto& truth : truths) {
     const speech::Audio audio{truth.sample_rate, truth.pcm};
-    jaw.add(
-        speech::animateUtterance(speech::recognizeSpeech(model, audio, "en"), test::speechAssets(), {}, 25.0)
-            .faps,
-        truth.pcm, truth.sample_rate);
+    jaw.add(speech::animateUtterance(
+                speech::recognizeSpeech(model, test::speechAssets().table("en"), audio, "en"),
+                test::speechAssets(), {}, 25.0)
+                .faps,
+            truth.pcm, truth.sample_rate);
   }
   const double gaussian_agreement = espeakAgreement(truths, gaussian),
                english_agreement = espeakAgreement(truths, english);
   if (gaussian_agreement < 0.48) state.SkipWithError("Gaussian visemes below their floor");
-  if (english_agreement < 0.25) state.SkipWithError("English recogniser below its floor on en-us+f3");
+  if (english_agreement < 0.48) state.SkipWithError("English recogniser below its floor on en-us+f3");
   if (jaw.r() < 0.6) state.SkipWithError("jaw-loudness r below 0.6");
   state.counters["gaussian_x_realtime"] = audio_seconds / gaussian_cpu;
   state.counters["gaussian_x_realtime_wall"] = audio_seconds / best;
@@ -176,12 +179,13 @@ void BM_RecognizeVisemes(benchmark::State& state) {
   state.counters["english_jaw_loudness_r"] = jaw.r();
   if (const auto dir = demo()) {
     const speech::Audio audio = speech::readAudioFile(*dir / "demoEnglish.wav");
-    const auto frames = speech::timedVisemeFrames(speech::recognizeSpeech(model, audio, "en"),
-                                                  test::speechAssets().table("en"), 0.01);
+    const auto frames = speech::timedVisemeFrames(
+        speech::recognizeSpeech(model, test::speechAssets().table("en"), audio, "en"),
+        test::speechAssets().table("en"), 0.01);
     const double agreement = test::knownAgreement(
         frames, test::annotatedVisemeFrames(test::readDemoAnnotation(), frames.size(), 0.01));
     state.counters["demo_english_frames_agree_pct"] = agreement * 100;
-    if (agreement < 0.60) state.SkipWithError("English recogniser below its floor on the demo");
+    if (agreement < 0.55) state.SkipWithError("English recogniser below its floor on the demo");
   }
 }
 BENCHMARK(BM_RecognizeVisemes)->Unit(benchmark::kMillisecond);
