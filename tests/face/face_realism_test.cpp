@@ -16,7 +16,7 @@
 // (current rig) with the guard, 0.986 without: the paper's and the unguarded may not fall by more
 // than 0.02, the current rig's mean holds the goal, 0.97 (docs/performance.md "Motion kept"). Its
 // worst shape, jawOpen, keeps 0.60 (floor 0.58; the goal, 0.85, is missed there and on mouthClose,
-// 0.67). The jaw's field no longer folds the lower lip's inner side (open_jaw 1391 alone needs no
+// 0.67). The jaw's field does not fold the lower lip's inner side (open_jaw 1391 alone needs no
 // guard: face/offline/influence_builder.h); what folds in jawOpen is that strip again under
 // push_b_lip -934, which fitFaps reads from the lip's swing back with a jaw that turns (the chin goes
 // 2.9 cm back, thrust_jaw is unidirectional), pulling the lower lip's midpoint 2.3 0.8 cm behind the
