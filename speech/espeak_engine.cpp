@@ -23,6 +23,10 @@ struct EspeakOwner {
   std::optional<std::filesystem::path> data_dir;  // set once espeak-ng is initialised
   int sample_rate = 0;
   std::string voice;  // the voice currently selected
+  // The audio of the call in progress, kept between calls: espeak-ng hands it over in short
+  // chunks, and collecting them here keeps the doubling of a growing buffer out of every
+  // utterance; each utterance then gets one buffer of exactly its length.
+  std::vector<std::int16_t> pcm;
 };
 
 EspeakOwner& owner() {
@@ -185,10 +189,11 @@ Utterance EspeakEngine::synthesize(const TtsRequest& request) {
   }
   Utterance utterance;
   utterance.language = languageOfVoice(request.voice);
-  Collector collector{&utterance.pcm, {}, {}};
+  EspeakOwner& state = owner();
+  Collector collector{&state.pcm, {}, {}};
   {
-    EspeakOwner& state = owner();
     const std::lock_guard lock(state.mutex);
+    state.pcm.clear();
     selectVoice(state, request.voice);
     espeak_SetParameter(espeakRATE, request.rate, 0);
     espeak_SetParameter(espeakPITCH, request.pitch, 0);
@@ -201,6 +206,7 @@ Utterance EspeakEngine::synthesize(const TtsRequest& request) {
       throw RuntimeError(
           errorText(where, "espeak_Synth failed", "EE_OK", std::to_string(static_cast<int>(result))));
     }
+    utterance.pcm.assign(state.pcm.begin(), state.pcm.end());
   }
   const auto total = static_cast<std::int64_t>(utterance.pcm.size());
   // Phonemes: each lasts until the next one; the last one until the end of the audio.

@@ -1,5 +1,7 @@
 // `mien serve`: the WebSocket / JSON-lines server for chatbot front-ends (agent/docs/protocol.md);
 // registers the serve config kind.
+#include <malloc.h>
+
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -81,6 +83,12 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
       serveJsonLines(config, std::cin, std::cout, options->frames, &services);
       return;
     }
+    // Every utterance's audio (tens to hundreds of kB) gets a mapping of its own, returned to the
+    // system when the utterance ends. By default glibc raises this threshold past the size of
+    // the first such buffer freed, and the audio of all the utterances playing at once then
+    // lives in the heap, which keeps the pages of its highest point: resident memory grew with
+    // every new peak of concurrent speech (docs/performance.md, the speaking load).
+    mallopt(M_MMAP_THRESHOLD, 64 * 1024);
     AgentServices services(config, false);  // speech (espeak-ng) and emotion for every session
     Server server(config, &services);
     if (!options->web.empty()) server.serveSite(serve::StaticSite(options->web));

@@ -16,12 +16,14 @@
 //   * BM_SpeakingSessions: N sessions that all speak, each a new sentence every 2-5 s (real
 //     espeak-ng), for S seconds: the slowest session's fps, p99 frame lateness, frames missing at
 //     the clients and the server's own count of frames dropped (slow clients, skipped ticks),
-//     utterances without their speech_end, the server's CPU and its memory growth, and where the
-//     time goes (synthesis per utterance, say to speech_start). 100 x 20 s by default; the long
+//     utterances without their speech_end, the server's CPU and its memory (at the end, its
+//     maximum, its growth over the window and from the end of the memory warm-up, min(60 s, a
+//     quarter of the window) in), and where the time goes (synthesis per utterance, say to
+//     speech_start), with the load average. 100 x 20 s by default; the long
 //     run is MIEN_SERVE_BENCH_SPEAKING=500x600 (agent/docs/protocol.md "Performance").
 //     Correctness, which fails the program: every session at 25 fps less one frame at each end of
 //     the window, no frame missing, every utterance ended; these depend on the server alone. The
-//     timing goals (p99 lateness <= 10 ms, growth < 5 %) are reported as ratios to them
+//     goals (p99 lateness <= 10 ms, growth after the warm-up < 5 %) are reported as ratios to them
 //     (x_lateness_goal, x_growth_goal; <= 1 meets them): they depend on what else the machine runs.
 // Compiled as C++17 (websocketpp 0.8.2 is not C++20), like serve_test.cpp.
 #define ASIO_STANDALONE
@@ -759,7 +761,21 @@ void BM_SpeakingSessions(benchmark::State& state) {
       std::lock_guard<std::mutex> lock(crowd.mutex);
       crowd.counting = true;
     }
-    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+    // The server's memory once a second; growth is also measured from the end of the memory
+    // warm-up, min(60 s, a quarter of the window) in: until every session has spoken a few times
+    // the number of utterances playing at once, and the memory they hold, is still rising.
+    const double settle = std::min(60.0, seconds / 4.0);
+    double rss_settled = 0, rss_max = rss_before;
+    for (auto next = wall_before + std::chrono::seconds(1);; next += std::chrono::seconds(1)) {
+      const auto end =
+          wall_before + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+      std::this_thread::sleep_until(std::min(next, end));
+      const double in = std::chrono::duration<double>(Clock::now() - wall_before).count();
+      const double rss = server.rssKb();
+      rss_max = std::max(rss_max, rss);
+      if (rss_settled == 0 && in >= settle) rss_settled = rss;
+      if (Clock::now() >= end) break;
+    }
     {
       std::lock_guard<std::mutex> lock(crowd.mutex);
       crowd.counting = false;
@@ -798,6 +814,7 @@ void BM_SpeakingSessions(benchmark::State& state) {
     }
     const double p99 = percentile(lateness, 0.99);
     const double growth = rss_before > 0 ? (rss_after - rss_before) / rss_before : 0;
+    const double settled_growth = rss_settled > 0 ? (rss_after - rss_settled) / rss_settled : 0;
     state.counters["sessions"] = sessions;
     state.counters["seconds"] = wall;
     state.counters["fps_min"] = fps_min;
@@ -814,6 +831,9 @@ void BM_SpeakingSessions(benchmark::State& state) {
     state.counters["server_ticks_skipped"] = static_cast<double>(drops.ticks);
     state.counters["rss_mb"] = rss_after / 1024.0;
     state.counters["rss_growth_pct"] = 100.0 * growth;
+    state.counters["rss_settled_growth_pct"] = 100.0 * settled_growth;
+    state.counters["rss_settled_at_s"] = settle;
+    state.counters["rss_max_mb"] = rss_max / 1024.0;
     state.counters["synthesis_p50_ms"] = percentile(crowd.synthesis_ms, 0.5);
     state.counters["synthesis_p99_ms"] = percentile(crowd.synthesis_ms, 0.99);
     double synthesis_total = 0;
@@ -823,13 +843,19 @@ void BM_SpeakingSessions(benchmark::State& state) {
     state.counters["say_to_start_p50_ms"] = percentile(crowd.say_to_start_ms, 0.5);
     state.counters["say_to_start_p99_ms"] = percentile(crowd.say_to_start_ms, 0.99);
     state.counters["x_lateness_goal"] = p99 / 10.0;
-    state.counters["x_growth_goal"] = growth / 0.05;
-    std::fprintf(stderr,
-                 "%d sessions x %.0f s: fps_min %.2f, frames missing %llu, server frames dropped %lld (%lld "
-                 "ticks skipped), lateness p99 %.1f ms, server %.2f cores, espeak-ng busy %.2f of the time, "
-                 "clients %.2f cores, RSS %+.1f %%\n",
-                 sessions, wall, fps_min, static_cast<unsigned long long>(missing), drops.frames, drops.ticks,
-                 p99, cpu / wall, 1e-3 * synthesis_total / wall, client_cpu / wall, 100.0 * growth);
+    state.counters["x_growth_goal"] = settled_growth / 0.05;
+    double load[3] = {0, 0, 0};
+    getloadavg(load, 3);
+    state.counters["load_average_1min"] = load[0];
+    std::fprintf(
+        stderr,
+        "%d sessions x %.0f s: fps_min %.2f, frames missing %llu, server frames dropped %lld (%lld "
+        "ticks skipped), lateness p99 %.1f ms, server %.2f cores, espeak-ng busy %.2f of the time, "
+        "clients %.2f cores, RSS %.1f MB (max %.1f), %+.1f %% over the window, %+.1f %% from %.0f s in; "
+        "load average %.1f %.1f %.1f\n",
+        sessions, wall, fps_min, static_cast<unsigned long long>(missing), drops.frames, drops.ticks, p99,
+        cpu / wall, 1e-3 * synthesis_total / wall, client_cpu / wall, rss_after / 1024.0, rss_max / 1024.0,
+        100.0 * growth, 100.0 * settled_growth, settle, load[0], load[1], load[2]);
     if (fps_min < 25.0 - 2.0 / wall) {
       char text[96];
       std::snprintf(text, sizeof text, "the slowest session streamed %.2f fps, expected 25", fps_min);
