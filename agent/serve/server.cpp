@@ -196,8 +196,10 @@ struct Server::Impl {
   }
 
   // Sends what the session queued; frames are skipped for a slow client, which is closed when
-  // even its audio and events back up.
-  void flush(WsTransport::Id id, Client& client) {
+  // even its audio and events back up. With `tick_due` (a tick's frame), a frame sent counts
+  // its lateness against that time in the session's statistics.
+  void flush(WsTransport::Id id, Client& client,
+             std::optional<std::chrono::steady_clock::time_point> tick_due = std::nullopt) {
     std::vector<Outgoing>& outbox = client.session->outbox();
     for (Outgoing& message : outbox) {
       const std::size_t buffered = transport->buffered(id);
@@ -218,6 +220,10 @@ struct Server::Impl {
                               message.data.size());
       } else {
         transport->sendText(id, message.data);
+      }
+      if (message.frame && tick_due) {
+        client.session->frameSentLate(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - *tick_due).count());
       }
     }
     outbox.clear();
@@ -338,7 +344,7 @@ struct Server::Impl {
     client.session->tick();
   }
 
-  void tick() {
+  void tick(std::chrono::steady_clock::time_point due) {
     pollScript();
     for (auto& entry : clients) {  // not a structured binding: the lambda below captures them
       const WsTransport::Id id = entry.first;
@@ -352,7 +358,7 @@ struct Server::Impl {
         --client.ahead;
         continue;
       }
-      if (guarded(id, client, [&] { step(id, client); })) flush(id, client);
+      if (guarded(id, client, [&] { step(id, client); })) flush(id, client, due);
     }
   }
 
@@ -438,7 +444,7 @@ Server::Server(const ServeConfig& config, SessionHooks* hooks) : impl_(std::make
   handlers.message = [impl](WsTransport::Id id, const std::string& payload, bool binary) {
     impl->message(id, payload, binary);
   };
-  handlers.tick = [impl] { impl->tick(); };
+  handlers.tick = [impl](std::chrono::steady_clock::time_point due) { impl->tick(due); };
   handlers.late = [impl](std::uint64_t skipped, std::chrono::nanoseconds behind) {
     impl->late(skipped, behind);
   };
@@ -627,6 +633,7 @@ void serveJsonLines(const ServeConfig& config, std::istream& in, std::ostream& o
     session.tick();
     drain();
     out.flush();
+    session.frameSentLate(std::chrono::duration<double>(std::chrono::steady_clock::now() - next).count());
     next += period;
     std::this_thread::sleep_until(next);
   }

@@ -371,7 +371,9 @@ std::string Session::stats() const {
               {"frames", frames_made_},
               {"frames_sent", frames_made_ - frames_not_sent_},
               {"dropped_frames", frames_not_sent_ + ticks_skipped_},
-              {"ticks_skipped", ticks_skipped_}}
+              {"ticks_skipped", ticks_skipped_},
+              {"lateness_p99_ms", std::round(lateness_.quantile(0.99) * 1e4) / 10.0},
+              {"lateness_max_ms", std::round(lateness_.max() * 1e4) / 10.0}}
       .dump();
 }
 

@@ -38,6 +38,7 @@
 #include "agent/fap_stream.h"
 #include "agent/live_agent.h"
 #include "agent/script.h"
+#include "agent/serve/lateness_histogram.h"
 #include "agent/serve/live_audio.h"
 #include "agent/speech_playback.h"
 #include "agent/timeline.h"
@@ -206,10 +207,12 @@ class Session {
   std::string state() const;  // the `state` message
   // Frame counts of the connection, the `get_stats` reply (protocol.md "Frame statistics"): the
   // frames tick() made, those the owner did not send (frameNotSent(): a slow client's skipped
-  // frames) and the frame ticks the owner skipped while the session was open (ticksSkipped():
-  // its loop fell behind, no frame was made).
+  // frames), the frame ticks the owner skipped while the session was open (ticksSkipped():
+  // its loop fell behind, no frame was made), and the lateness of the frames it sent on their
+  // ticks (frameSentLate(): seconds from the tick's scheduled time to the hand-over), p99 and max.
   std::string stats() const;
   void frameNotSent() { ++frames_not_sent_; }
+  void frameSentLate(double seconds) { lateness_.add(seconds); }
   void ticksSkipped(std::uint64_t ticks) { ticks_skipped_ += ticks; }
   // The session's script runner; nullptr without a script.
   const ScriptRunner* script() const { return runner_.get(); }
@@ -286,6 +289,7 @@ class Session {
   bool script_speaking_ = false;  // the runner waits for an utterance it started
   bool dirty_ = false;
   std::uint64_t frames_made_ = 0, frames_not_sent_ = 0, ticks_skipped_ = 0;
+  LatenessHistogram lateness_;
 };
 
 // Checks what a script asks of the emotion model of `mien serve` sessions: emotion marks of

@@ -51,9 +51,9 @@ struct WsTransport::Impl {
       if (handlers.late) handlers.late(static_cast<std::uint64_t>(behind / period), behind);
     }
     timer->expires_at(next_tick);
-    timer->async_wait([this](const std::error_code& ec) {
+    timer->async_wait([this, due = next_tick](const std::error_code& ec) {
       if (ec) return;
-      if (handlers.tick) handlers.tick();
+      if (handlers.tick) handlers.tick(due);
       schedule();
     });
   }

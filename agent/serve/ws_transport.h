@@ -22,7 +22,8 @@ class WsTransport {
     std::function<void(Id, const std::string& resource)> open;
     std::function<void(Id, const std::string& payload, bool binary)> message;
     std::function<void(Id)> close;
-    std::function<void()> tick;  // every `period`
+    // Every `period`; `scheduled` is when this tick was due (it runs at or after it).
+    std::function<void(std::chrono::steady_clock::time_point scheduled)> tick;
     // The loop fell more than 10 periods behind: `ticks` ticks are skipped (not run late in a
     // burst) and the next tick runs now; `behind` is how late the first skipped one was.
     std::function<void(std::uint64_t ticks, std::chrono::nanoseconds behind)> late;

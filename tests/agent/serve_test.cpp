@@ -1522,4 +1522,47 @@ TEST(Serve, SkippedFrameTicksAreCountedAsDroppedFramesAndReportedByGetStats) {
   EXPECT_LE(stalled_dropped, skipped);  // the session's share of the server's count
 }
 
+// get_stats reports each session's frame lateness (its tick's due time to the hand-over of its
+// frame): small for a session on a server that keeps up; a stall of the server shorter than the
+// 10 periods that make it skip ticks (here 300 ms stopped) sends the frames it owes late, in a
+// burst, and the session's p99 and max show it, while a session opened after it stays small.
+TEST(Serve, GetStatsReportsFrameLatenessThatAStallOfTheServerRaises) {
+  ServeProcess server("");
+  ASSERT_GT(server.port, 0);
+  Recorder first(server.port);
+  ASSERT_TRUE(first.waitFor([&] { return first.binaries.size() >= 26; }, 10.0));  // a second of frames
+  const auto stats = [](Recorder& client, const std::string& id) {
+    client.send(R"({"type":"get_stats","id":")" + id + "\"}");
+    json found;
+    EXPECT_TRUE(client.waitFor([&] {
+      for (const json& reply : client.textsOfType("stats"))
+        if (reply["id"] == id) found = reply;
+      return !found.is_null();
+    }));
+    return found;
+  };
+  const json before = stats(first, "before");
+  // One frame period: what a server that keeps up stays well within, even on a busy machine.
+  EXPECT_LT(before["lateness_p99_ms"].get<double>(), 40.0) << before.dump();
+  EXPECT_LE(before["lateness_p99_ms"].get<double>(), before["lateness_max_ms"].get<double>())
+      << before.dump();
+  kill(server.pid, SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(server.pid, SIGCONT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const json after = stats(first, "after");
+  // The ticks due while it was stopped ran on its return: the first of them about 300 ms late;
+  // they are about 7 of some 40 frames, well over 1 %.
+  EXPECT_GE(after["lateness_max_ms"].get<double>(), 250.0) << after.dump();
+  EXPECT_LT(after["lateness_max_ms"].get<double>(), 2000.0) << after.dump();
+  EXPECT_GE(after["lateness_p99_ms"].get<double>(), 200.0) << after.dump();
+  EXPECT_LE(after["lateness_p99_ms"].get<double>(), after["lateness_max_ms"].get<double>()) << after.dump();
+  Recorder later(server.port);
+  ASSERT_TRUE(later.waitFor([&] { return later.binaries.size() >= 26; }, 10.0));
+  const json fresh = stats(later, "fresh");
+  EXPECT_LT(fresh["lateness_p99_ms"].get<double>(), 40.0) << fresh.dump();
+  EXPECT_LT(fresh["lateness_max_ms"].get<double>(), 250.0) << fresh.dump();
+  EXPECT_GE(fresh["frames_sent"].get<long long>(), 25) << fresh.dump();
+}
+
 }  // namespace

@@ -13,6 +13,7 @@
 
 namespace {
 
+using mien::agent::serve::LatenessHistogram;
 using mien::agent::serve::ServeConfig;
 using mien::agent::serve::Session;
 using nlohmann::json;
@@ -39,22 +40,60 @@ TEST(Session, WelcomeAndState) {
   EXPECT_EQ(state.at("speaking"), false);
 }
 
-// get_stats by hand: 3 frames made, one of them not sent (a slow client), 2 ticks skipped.
+// get_stats by hand: 3 frames made, one of them not sent (a slow client), 2 ticks skipped; the
+// two sent 1.23 ms and 250 ms late (p99: the upper edge of 250 ms's 10 ms bin, capped by the max).
 TEST(Session, StatsCountFramesMadeSentAndDropped) {
   Session session({}, 3);
-  EXPECT_EQ(
-      reply(session, R"({"type":"get_stats"})"),
-      json::parse(
-          R"({"type":"stats","session":3,"frames":0,"frames_sent":0,"dropped_frames":0,"ticks_skipped":0})"));
+  EXPECT_EQ(reply(session, R"({"type":"get_stats"})"),
+            json::parse(R"({"type":"stats","session":3,"frames":0,"frames_sent":0,"dropped_frames":0,)"
+                        R"("ticks_skipped":0,"lateness_p99_ms":0.0,"lateness_max_ms":0.0})"));
   for (int i = 0; i < 3; ++i) session.tick();
   session.frameNotSent();
   session.ticksSkipped(2);
-  EXPECT_EQ(
-      reply(session, R"({"type":"get_stats","id":"x"})"),
-      json::parse(
-          R"({"type":"stats","session":3,"frames":3,"frames_sent":2,"dropped_frames":3,"ticks_skipped":2,"id":"x"})"));
+  session.frameSentLate(0.00123);
+  session.frameSentLate(0.25);
+  EXPECT_EQ(reply(session, R"({"type":"get_stats","id":"x"})"),
+            json::parse(R"({"type":"stats","session":3,"frames":3,"frames_sent":2,"dropped_frames":3,)"
+                        R"("ticks_skipped":2,"lateness_p99_ms":250.0,"lateness_max_ms":250.0,"id":"x"})"));
   EXPECT_EQ(error(session, R"({"type":"get_stats","reset":true})"),
             "agent::Session::handle(): unknown key reset, expected one of: type, id but got \"reset\"");
+}
+
+// The lateness histogram by hand: its bins are 0.1 ms wide below 10 ms, 1 ms below 100 ms, 10 ms
+// below 1 s, 100 ms below 10 s; a quantile is the upper edge of its bin, capped by the maximum.
+TEST(LatenessHistogram, QuantilesAreTheUpperEdgesOfTheirBins) {
+  LatenessHistogram histogram;
+  EXPECT_EQ(histogram.count(), 0u);
+  EXPECT_EQ(histogram.quantile(0.99), 0.0);
+  EXPECT_EQ(histogram.max(), 0.0);
+  // 98 frames at 0.25 ms (bin 0.2-0.3 ms), one at 4.05 ms (4.0-4.1), one at 37.5 ms (37-38).
+  for (int i = 0; i < 98; ++i) histogram.add(0.00025);
+  histogram.add(0.00405);
+  histogram.add(0.0375);
+  EXPECT_EQ(histogram.count(), 100u);
+  EXPECT_NEAR(histogram.quantile(0.5), 0.0003, 1e-12);
+  EXPECT_NEAR(histogram.quantile(0.98), 0.0003, 1e-12);  // rank 98: the last 0.25 ms frame
+  EXPECT_NEAR(histogram.quantile(0.99), 0.0041, 1e-12);  // rank 99: the 4.05 ms frame's bin edge
+  EXPECT_NEAR(histogram.quantile(1.0), 0.0375, 1e-12);   // rank 100: 38 ms edge, capped by the max
+  EXPECT_NEAR(histogram.max(), 0.0375, 1e-12);
+  // Early frames count as on time; 0.1 ms exactly opens the second bin.
+  LatenessHistogram edges;
+  edges.add(-0.002);
+  EXPECT_EQ(edges.quantile(1.0), 0.0);
+  edges.add(0.0001);
+  EXPECT_NEAR(edges.quantile(1.0), 0.0001, 1e-12);  // capped by the max: the bin's edge is 0.2 ms
+  // The coarser ranges: 150.2 ms lies in 150-160 ms, 2.345 s in 2.3-2.4 s, 12 s above them all.
+  LatenessHistogram coarse;
+  coarse.add(0.1502);
+  coarse.add(2.345);
+  coarse.add(0.1502);
+  EXPECT_NEAR(coarse.quantile(0.6), 0.16, 1e-12);
+  EXPECT_NEAR(coarse.quantile(1.0), 2.345, 1e-12);
+  coarse.add(12.0);
+  coarse.add(12.0);
+  EXPECT_NEAR(coarse.quantile(0.6), 2.4, 1e-12);   // rank 3: no longer capped (the max is 12 s)
+  EXPECT_NEAR(coarse.quantile(0.8), 12.0, 1e-12);  // rank 4: above 10 s, the max stands in
+  EXPECT_NEAR(coarse.quantile(1.0), 12.0, 1e-12);
 }
 
 TEST(Session, LivelinessAndEmotionReachBehaviour) {
