@@ -61,6 +61,14 @@ bool AgentServices::say(const SpeechRequest& request, SpeechDone done) {
   }
   {
     const std::lock_guard lock(mutex_);
+    // A session's new utterance replaces the one it was waiting for (Session ends that one,
+    // "replaced", and drops its result): a job of the same session still queued goes, so that
+    // the queue holds at most one utterance per session however far synthesis falls behind.
+    if (!request.transcript_only) {
+      std::erase_if(jobs_, [&](const std::pair<SpeechRequest, SpeechDone>& job) {
+        return job.first.session == request.session && !job.first.transcript_only;
+      });
+    }
     jobs_.emplace_back(request, std::move(done));
   }
   wake_.notify_one();

@@ -3,8 +3,11 @@
 // model and personality from emotion/, and the shipped ARKit map of weight frames
 // (config/faces/arkit_faps.yaml). Synthesis runs on one worker thread (espeak-ng is one mutex-guarded
 // engine per process anyway), so the server's loop never waits for it; results come back through each
-// request's SpeechDone (a live transcript's rendering too: SpeechRequest::transcript_only). The
-// stdin/stdout mode uses it synchronously.
+// request's SpeechDone (a live transcript's rendering too: SpeechRequest::transcript_only). A
+// session's utterance still queued when the same session asks for another is dropped, its
+// SpeechDone never called (the session has replaced it and would ignore its result), so the
+// queue holds at most one utterance (and its live transcripts) per session. The stdin/stdout
+// mode uses it synchronously.
 #pragma once
 
 #include <condition_variable>

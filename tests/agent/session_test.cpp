@@ -2,7 +2,11 @@
 // error replies (a bad message never ends the session).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
 
 #include <nlohmann/json.hpp>
 
@@ -450,6 +454,45 @@ std::uint32_t le32(const std::string& bytes, std::size_t at) {
   for (int b = 3; b >= 0; --b)
     value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
   return value;
+}
+
+// The worker's queue keeps one utterance per session: 20 says of one session queued faster than
+// espeak-ng speaks one leave only the first (already being synthesised) and the last to deliver,
+// while another session's utterance is kept. Without the rule all 21 would be synthesised.
+TEST(SessionSpeech, TheSynthesisQueueKeepsOneUtterancePerSession) {
+  AgentServices worker({}, false);
+  std::mutex mutex;
+  std::condition_variable delivered;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> results;  // (session, utterance), in order
+  const auto done = [&](mien::agent::serve::SpeechResult result) {
+    EXPECT_TRUE(result.speech) << result.error;
+    const std::lock_guard lock(mutex);
+    results.emplace_back(result.session, result.utterance);
+    delivered.notify_all();
+  };
+  mien::agent::serve::SpeechRequest request;
+  request.tts.text = "Let me think about it for a moment.";
+  request.session = 2;
+  request.utterance = 1;
+  ASSERT_TRUE(worker.say(request, done));
+  request.session = 1;
+  for (std::uint32_t u = 1; u <= 20; ++u) {
+    request.utterance = u;
+    ASSERT_TRUE(worker.say(request, done));
+  }
+  std::unique_lock lock(mutex);
+  ASSERT_TRUE(delivered.wait_for(lock, std::chrono::seconds(20), [&] {
+    return std::find(results.begin(), results.end(), std::make_pair(std::uint64_t{1}, std::uint32_t{20})) !=
+           results.end();
+  }));
+  EXPECT_EQ(std::count(results.begin(), results.end(), std::make_pair(std::uint64_t{2}, std::uint32_t{1})),
+            1);
+  std::vector<std::uint32_t> first_session;
+  for (const auto& [session, utterance] : results)
+    if (session == 1) first_session.push_back(utterance);
+  EXPECT_LT(first_session.size(), 20u);  // queued faster than one synthesis: at most a few ran
+  EXPECT_TRUE(std::is_sorted(first_session.begin(), first_session.end()));
+  EXPECT_EQ(first_session.back(), 20u);
 }
 
 TEST(SessionSpeech, SayPlaysAudioVisemesAndWordsOnTheSessionClock) {
