@@ -2,7 +2,11 @@
 // error replies (a bad message never ends the session).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +17,7 @@
 
 namespace {
 
+using mien::agent::serve::LatenessHistogram;
 using mien::agent::serve::ServeConfig;
 using mien::agent::serve::Session;
 using nlohmann::json;
@@ -39,22 +44,60 @@ TEST(Session, WelcomeAndState) {
   EXPECT_EQ(state.at("speaking"), false);
 }
 
-// get_stats by hand: 3 frames made, one of them not sent (a slow client), 2 ticks skipped.
+// get_stats by hand: 3 frames made, one of them not sent (a slow client), 2 ticks skipped; the
+// two sent 1.23 ms and 250 ms late (p99: the upper edge of 250 ms's 10 ms bin, capped by the max).
 TEST(Session, StatsCountFramesMadeSentAndDropped) {
   Session session({}, 3);
-  EXPECT_EQ(
-      reply(session, R"({"type":"get_stats"})"),
-      json::parse(
-          R"({"type":"stats","session":3,"frames":0,"frames_sent":0,"dropped_frames":0,"ticks_skipped":0})"));
+  EXPECT_EQ(reply(session, R"({"type":"get_stats"})"),
+            json::parse(R"({"type":"stats","session":3,"frames":0,"frames_sent":0,"dropped_frames":0,)"
+                        R"("ticks_skipped":0,"lateness_p99_ms":0.0,"lateness_max_ms":0.0})"));
   for (int i = 0; i < 3; ++i) session.tick();
   session.frameNotSent();
   session.ticksSkipped(2);
-  EXPECT_EQ(
-      reply(session, R"({"type":"get_stats","id":"x"})"),
-      json::parse(
-          R"({"type":"stats","session":3,"frames":3,"frames_sent":2,"dropped_frames":3,"ticks_skipped":2,"id":"x"})"));
+  session.frameSentLate(0.00123);
+  session.frameSentLate(0.25);
+  EXPECT_EQ(reply(session, R"({"type":"get_stats","id":"x"})"),
+            json::parse(R"({"type":"stats","session":3,"frames":3,"frames_sent":2,"dropped_frames":3,)"
+                        R"("ticks_skipped":2,"lateness_p99_ms":250.0,"lateness_max_ms":250.0,"id":"x"})"));
   EXPECT_EQ(error(session, R"({"type":"get_stats","reset":true})"),
             "agent::Session::handle(): unknown key reset, expected one of: type, id but got \"reset\"");
+}
+
+// The lateness histogram by hand: its bins are 0.1 ms wide below 10 ms, 1 ms below 100 ms, 10 ms
+// below 1 s, 100 ms below 10 s; a quantile is the upper edge of its bin, capped by the maximum.
+TEST(LatenessHistogram, QuantilesAreTheUpperEdgesOfTheirBins) {
+  LatenessHistogram histogram;
+  EXPECT_EQ(histogram.count(), 0u);
+  EXPECT_EQ(histogram.quantile(0.99), 0.0);
+  EXPECT_EQ(histogram.max(), 0.0);
+  // 98 frames at 0.25 ms (bin 0.2-0.3 ms), one at 4.05 ms (4.0-4.1), one at 37.5 ms (37-38).
+  for (int i = 0; i < 98; ++i) histogram.add(0.00025);
+  histogram.add(0.00405);
+  histogram.add(0.0375);
+  EXPECT_EQ(histogram.count(), 100u);
+  EXPECT_NEAR(histogram.quantile(0.5), 0.0003, 1e-12);
+  EXPECT_NEAR(histogram.quantile(0.98), 0.0003, 1e-12);  // rank 98: the last 0.25 ms frame
+  EXPECT_NEAR(histogram.quantile(0.99), 0.0041, 1e-12);  // rank 99: the 4.05 ms frame's bin edge
+  EXPECT_NEAR(histogram.quantile(1.0), 0.0375, 1e-12);   // rank 100: 38 ms edge, capped by the max
+  EXPECT_NEAR(histogram.max(), 0.0375, 1e-12);
+  // Early frames count as on time; 0.1 ms exactly opens the second bin.
+  LatenessHistogram edges;
+  edges.add(-0.002);
+  EXPECT_EQ(edges.quantile(1.0), 0.0);
+  edges.add(0.0001);
+  EXPECT_NEAR(edges.quantile(1.0), 0.0001, 1e-12);  // capped by the max: the bin's edge is 0.2 ms
+  // The coarser ranges: 150.2 ms lies in 150-160 ms, 2.345 s in 2.3-2.4 s, 12 s above them all.
+  LatenessHistogram coarse;
+  coarse.add(0.1502);
+  coarse.add(2.345);
+  coarse.add(0.1502);
+  EXPECT_NEAR(coarse.quantile(0.6), 0.16, 1e-12);
+  EXPECT_NEAR(coarse.quantile(1.0), 2.345, 1e-12);
+  coarse.add(12.0);
+  coarse.add(12.0);
+  EXPECT_NEAR(coarse.quantile(0.6), 2.4, 1e-12);   // rank 3: no longer capped (the max is 12 s)
+  EXPECT_NEAR(coarse.quantile(0.8), 12.0, 1e-12);  // rank 4: above 10 s, the max stands in
+  EXPECT_NEAR(coarse.quantile(1.0), 12.0, 1e-12);
 }
 
 TEST(Session, LivelinessAndEmotionReachBehaviour) {
@@ -411,6 +454,45 @@ std::uint32_t le32(const std::string& bytes, std::size_t at) {
   for (int b = 3; b >= 0; --b)
     value = (value << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
   return value;
+}
+
+// The worker's queue keeps one utterance per session: 20 says of one session queued faster than
+// espeak-ng speaks one leave only the first (already being synthesised) and the last to deliver,
+// while another session's utterance is kept. Without the rule all 21 would be synthesised.
+TEST(SessionSpeech, TheSynthesisQueueKeepsOneUtterancePerSession) {
+  AgentServices worker({}, false);
+  std::mutex mutex;
+  std::condition_variable delivered;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> results;  // (session, utterance), in order
+  const auto done = [&](mien::agent::serve::SpeechResult result) {
+    EXPECT_TRUE(result.speech) << result.error;
+    const std::lock_guard lock(mutex);
+    results.emplace_back(result.session, result.utterance);
+    delivered.notify_all();
+  };
+  mien::agent::serve::SpeechRequest request;
+  request.tts.text = "Let me think about it for a moment.";
+  request.session = 2;
+  request.utterance = 1;
+  ASSERT_TRUE(worker.say(request, done));
+  request.session = 1;
+  for (std::uint32_t u = 1; u <= 20; ++u) {
+    request.utterance = u;
+    ASSERT_TRUE(worker.say(request, done));
+  }
+  std::unique_lock lock(mutex);
+  ASSERT_TRUE(delivered.wait_for(lock, std::chrono::seconds(20), [&] {
+    return std::find(results.begin(), results.end(), std::make_pair(std::uint64_t{1}, std::uint32_t{20})) !=
+           results.end();
+  }));
+  EXPECT_EQ(std::count(results.begin(), results.end(), std::make_pair(std::uint64_t{2}, std::uint32_t{1})),
+            1);
+  std::vector<std::uint32_t> first_session;
+  for (const auto& [session, utterance] : results)
+    if (session == 1) first_session.push_back(utterance);
+  EXPECT_LT(first_session.size(), 20u);  // queued faster than one synthesis: at most a few ran
+  EXPECT_TRUE(std::is_sorted(first_session.begin(), first_session.end()));
+  EXPECT_EQ(first_session.back(), 20u);
 }
 
 TEST(SessionSpeech, SayPlaysAudioVisemesAndWordsOnTheSessionClock) {
