@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <span>
 #include <sstream>
 #include <type_traits>
 
@@ -15,13 +16,22 @@ namespace {
 constexpr std::string_view kReader = "face::readFap";
 
 struct Line {
-  int number;  // 1-based line in the file
-  std::vector<std::string_view> tokens;
+  int number;                                // 1-based line in the file
+  std::span<const std::string_view> tokens;  // into the tokens of tokenize()'s result
 };
 
-// Splits text into non-empty lines of tokens, dropping `#` comments, CR and tabs.
-std::vector<Line> tokenize(std::string_view text) {
+// The non-empty lines of a text, as tokens: `#` comments, CR and tabs dropped. One token list for
+// the whole text, reserved for the most tokens the text can hold (one per two bytes), that each
+// line views a slice of.
+struct Tokens {
+  std::vector<std::string_view> all;
   std::vector<Line> lines;
+};
+
+Tokens tokenize(std::string_view text) {
+  Tokens out;
+  out.all.reserve(text.size() / 2 + 1);
+  out.lines.reserve(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
   int number = 0;
   std::size_t start = 0;
   while (start < text.size()) {
@@ -31,18 +41,20 @@ std::vector<Line> tokenize(std::string_view text) {
     start = end + 1;
     ++number;
     if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
-    Line tokens{number, {}};
+    const std::size_t first = out.all.size();
     std::size_t i = 0;
     while (i < line.size()) {
       while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
       std::size_t j = i;
       while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
-      if (j > i) tokens.tokens.push_back(line.substr(i, j - i));
+      if (j > i) out.all.push_back(line.substr(i, j - i));
       i = j;
     }
-    if (!tokens.tokens.empty()) lines.push_back(std::move(tokens));
+    // No reallocation (the reserve above), so the slice stays valid.
+    if (out.all.size() > first)
+      out.lines.push_back({number, std::span<const std::string_view>(out.all).subspan(first)});
   }
-  return lines;
+  return out;
 }
 
 class Parser {
@@ -81,7 +93,8 @@ class Parser {
   }
 
   FapSequence parse(std::string_view text) {
-    const std::vector<Line> lines = tokenize(text);
+    const Tokens tokens = tokenize(text);
+    const std::vector<Line>& lines = tokens.lines;
     if (lines.empty()) fail(1, "header", "<version> <name> <fps> <frames>", "an empty file");
     const Line& header = lines.front();
     if (header.tokens.size() < 4) {
