@@ -19,15 +19,29 @@ inline std::string_view text(const std::uint8_t* data, std::size_t size) {
   return {reinterpret_cast<const char*>(data), size};
 }
 
-// The per-process scratch directory, made at the first call.
+// The per-process scratch directory, made at the first call and removed at exit: in /dev/shm
+// (tmpfs) where there is one, since on ext4 a file rewritten after truncation is written back to
+// disk when it is closed (its auto_da_alloc), for every input; else in the temporary directory.
 inline const std::filesystem::path& scratchDir() {
-  static const std::filesystem::path dir = [] {
-    std::filesystem::path made =
-        std::filesystem::temp_directory_path() / ("mien-fuzz-" + std::to_string(getpid()));
-    std::filesystem::create_directories(made);
-    return made;
-  }();
-  return dir;
+  struct Scratch {
+    std::filesystem::path dir;
+    Scratch() {
+      std::error_code error;
+      const std::filesystem::path base = std::filesystem::is_directory("/dev/shm", error)
+                                             ? std::filesystem::path("/dev/shm")
+                                             : std::filesystem::temp_directory_path();
+      dir = base / ("mien-fuzz-" + std::to_string(getpid()));
+      std::filesystem::create_directories(dir);
+    }
+    Scratch(const Scratch&) = delete;
+    Scratch& operator=(const Scratch&) = delete;
+    ~Scratch() {
+      std::error_code error;
+      std::filesystem::remove_all(dir, error);
+    }
+  };
+  static const Scratch scratch;
+  return scratch.dir;
 }
 
 // Writes the input to a scratch file named `name` (in scratchDir()) and returns its path.
