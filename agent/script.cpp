@@ -344,9 +344,12 @@ class Compiler {
 
 }  // namespace
 
-Script loadScriptText(std::string_view text, std::string_view source) {
-  const ScriptSpec spec = config::loadText<ScriptSpec>(text, source);
+Script compileScript(const ScriptSpec& spec, std::string_view source) {
   return Compiler(spec, source).compile();
+}
+
+Script loadScriptText(std::string_view text, std::string_view source) {
+  return compileScript(config::loadText<ScriptSpec>(text, source), source);
 }
 
 Script loadScript(const std::filesystem::path& file) {

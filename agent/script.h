@@ -184,6 +184,9 @@ struct Script {
 // Loads and validates a script. Throws InputError with file:line:column.
 Script loadScript(const std::filesystem::path& file);
 Script loadScriptText(std::string_view text, std::string_view source);
+// The checks after the YAML: a script from a spec read as loadScriptText reads one (`source`
+// names it in messages; its places are the spec's).
+Script compileScript(const ScriptSpec& spec, std::string_view source);
 
 // --- the interpreter ----------------------------------------------------------------------------
 

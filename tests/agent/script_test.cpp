@@ -320,6 +320,36 @@ TEST(Script, CrossReferenceErrorsNameFileLineColumn) {
             "got none");
 }
 
+// compileScript is loadScriptText after the YAML: a spec edited in code meets the same checks, at
+// the places the spec was read from.
+TEST(Script, ASpecCompilesWithTheChecksOfTheText) {
+  ScriptSpec spec = mien::config::loadText<ScriptSpec>(
+      "start: a\nscenes:\n  a:\n    triggers:\n      - input: x\n        do: [{say: hi}]\n", "s.yaml");
+  spec.scenes.front().second.triggers.front().input = "(unclosed";
+  try {
+    compileScript(spec, "s.yaml");
+    FAIL() << "an unclosed group compiled";
+  } catch (const mien::InputError& error) {
+    EXPECT_STREQ(error.what(),
+                 "s.yaml:5:9: agent::loadScript(): scenes.a.triggers[0].input, expected a valid regular "
+                 "expression (RE2 syntax) but got \"(unclosed\"");
+  }
+  spec.scenes.front().second.triggers.front().input = std::string(kMaxPatternLength + 1, 'a');
+  try {
+    compileScript(spec, "s.yaml");
+    FAIL() << "a pattern over the bound compiled";
+  } catch (const mien::InputError& error) {
+    EXPECT_STREQ(error.what(),
+                 "s.yaml:5:9: agent::loadScript(): scenes.a.triggers[0].input, expected a pattern of at most "
+                 "1000 bytes but got 1001 bytes");
+  }
+  spec.scenes.front().second.triggers.front().input = "\\b(4|four)\\b";
+  const Script script = compileScript(spec, "s.yaml");
+  ASSERT_EQ(script.scenes.size(), 1u);
+  ASSERT_EQ(script.scenes[0].triggers.size(), 1u);
+  EXPECT_EQ(script.scenes[0].triggers[0].pattern_text, "\\b(4|four)\\b");
+}
+
 TEST(Script, TruncatedScriptsNeverCrash) {
   const std::string text =
       mien::test::readText(mien::config::shippedConfigDir() / "scripts/receptionist.yaml");
