@@ -224,7 +224,9 @@ void rejectDuplicateKeys(const YAML::Node& root, std::string_view source) {
 }
 
 // Counts yaml-cpp's parse events and stops a parse that emits more than a text of its size can
-// hold: yaml-cpp 0.7 loops forever, emitting nulls, on a ',' outside [ ] and { } (",", "- a\n,").
+// hold: yaml-cpp 0.7 loops forever on a ',' outside [ ] and { } (",", "- a\n,"), emitting one
+// empty document after another from the same place. A document that starts where the one before
+// it started is that loop, stopped there; the count bounds any other.
 class EventBudget : public YAML::EventHandler {
  public:
   struct Exhausted {
@@ -232,7 +234,12 @@ class EventBudget : public YAML::EventHandler {
   };
   explicit EventBudget(std::size_t text_size) : left_(4 * text_size + 16) {}
 
-  void OnDocumentStart(const YAML::Mark& mark) override { spend(mark); }
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (documents_ > 0 && mark.pos == document_start_.pos) throw Exhausted{mark};
+    ++documents_;
+    document_start_ = mark;
+    spend(mark);
+  }
   void OnDocumentEnd() override { spend(last_); }
   void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { spend(mark); }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { spend(mark); }
@@ -256,6 +263,8 @@ class EventBudget : public YAML::EventHandler {
     if (left_-- == 0) throw Exhausted{mark};
   }
   std::size_t left_;
+  std::size_t documents_ = 0;
+  YAML::Mark document_start_ = YAML::Mark::null_mark();
   YAML::Mark last_ = YAML::Mark::null_mark();
 };
 

@@ -149,6 +149,13 @@ TEST(SchemaErrors, RangeChoiceRequiredAndCrossFieldChecks) {
               std::string::npos)
         << endless << ": " << loadError(endless);
   }
+  // The error names the place the loop starts from, however long the text before it.
+  EXPECT_EQ(loadError("- a\n,"),
+            "model.yaml:2:1: config::load(): invalid YAML, expected well-formed YAML but got a parse that "
+            "does not end (a ',' outside [ ] and { }?)");
+  EXPECT_EQ(loadError(std::string(5000, '#') + "\n,"),
+            "model.yaml:2:1: config::load(): invalid YAML, expected well-formed YAML but got a parse that "
+            "does not end (a ',' outside [ ] and { }?)");
   EXPECT_EQ(loadError("title: x\n---\ntitle: y\n"),
             "model.yaml:3:1: config::load(): a second YAML document, expected one document but got another "
             "after ---");
