@@ -20,8 +20,9 @@ constexpr const char* kReader = "face::offline::readObj";
   throw InputError(placeText(file.string(), line, 0, errorText(kReader, what, expected, got)));
 }
 
-std::vector<std::string_view> split(std::string_view text) {
-  std::vector<std::string_view> tokens;
+// The whitespace-separated tokens of one line, into `tokens` (reused from line to line).
+void split(std::string_view text, std::vector<std::string_view>& tokens) {
+  tokens.clear();
   std::size_t i = 0;
   while (i < text.size()) {
     while (i < text.size() && (text[i] == ' ' || text[i] == '\t' || text[i] == '\r')) ++i;
@@ -30,15 +31,15 @@ std::vector<std::string_view> split(std::string_view text) {
     if (j > i) tokens.push_back(text.substr(i, j - i));
     i = j;
   }
-  return tokens;
 }
 
 // Whether any line of the file is an `o` or `g` line. Rewinds the stream.
 bool hasGroupLines(std::ifstream& stream) {
   std::string line;
+  std::vector<std::string_view> tokens;
   bool found = false;
   while (!found && std::getline(stream, line)) {
-    const auto tokens = split(line);
+    split(line, tokens);
     found = !tokens.empty() && (tokens[0] == "o" || tokens[0] == "g");
   }
   stream.clear();
@@ -73,10 +74,12 @@ FaceModel parseObj(const std::filesystem::path& file, std::vector<glm::vec3>& al
     current = model.meshes.size() - 1;
   };
   std::string line;
+  std::vector<std::string_view> tokens;
+  std::vector<std::uint32_t> corner;  // a face's vertices, as local indices
   int number = 0;
   while (std::getline(stream, line)) {
     ++number;
-    const auto tokens = split(line);
+    split(line, tokens);
     if (tokens.empty() || tokens[0][0] == '#') continue;
     const std::string_view kind = tokens[0];
     if (kind == "v") {
@@ -126,7 +129,7 @@ FaceModel parseObj(const std::filesystem::path& file, std::vector<glm::vec3>& al
       if (model.meshes.empty()) startMesh(model.name);
       SubMesh& mesh = model.meshes[current];
       std::unordered_map<std::uint32_t, std::uint32_t>& local = open[current].local;
-      std::vector<std::uint32_t> corner;
+      corner.clear();
       for (std::size_t k = 1; k < tokens.size(); ++k) {
         const std::string_view t = tokens[k].substr(0, tokens[k].find('/'));
         long long index = 0;
