@@ -149,6 +149,10 @@ void applyFdpSidecar(FaceModel& model, const std::filesystem::path& sidecar) {
     throw InputError(sidecar.string() + ": " +
                      errorText(kSidecarReader, "JSON syntax", "valid JSON",
                                error.what()));
+  } catch (const nlohmann::json::out_of_range& error) {  // a number past a double's range: 1e999
+    throw InputError(
+        sidecar.string() + ": " +
+        errorText(kSidecarReader, "JSON number", "a number within the range of a double", error.what()));
   }
   if (!doc.is_object()) sidecarError(sidecar, "(top level)", "an object", doc.type_name());
   for (const auto& [key, value] : doc.items()) {

@@ -663,6 +663,10 @@ Landmarks readLandmarks(const std::filesystem::path& file) {
     doc = nlohmann::json::parse(stream);
   } catch (const nlohmann::json::parse_error& error) {
     throw InputError(file.string() + ": " + errorText(kReader, "JSON syntax", "valid JSON", error.what()));
+  } catch (const nlohmann::json::out_of_range& error) {  // a number past a double's range: 1e999
+    throw InputError(
+        file.string() + ": " +
+        errorText(kReader, "JSON number", "a number within the range of a double", error.what()));
   }
   const nlohmann::json* list = &doc;
   if (doc.is_object()) {

@@ -208,6 +208,13 @@ TEST(Sidecar, ErrorsNameTheField) {
                             ": face::offline::applyFdpSidecar(): JSON syntax, expected valid JSON but got "
                             "[json.exception.parse_error.101] parse error at line 1, column 2: syntax error while "
                             "parsing object key - unexpected end of input; expected string literal");
+  // The fuzzer's finding (tests/fuzz/regressions/fdp_sidecar/): nlohmann throws out_of_range, not
+  // parse_error, for a number past a double's range.
+  EXPECT_EQ(error(R"({"pivots": 1e999})"),
+            sidecar.string() +
+                ": face::offline::applyFdpSidecar(): JSON number, expected a number within the range of a "
+                "double but "
+                "got [json.exception.out_of_range.406] number overflow parsing '1e999'");
   EXPECT_EQ(inputError([&] { applyFdpSidecar(model, "/nonexistent.json"); }),
             "face::offline::applyFdpSidecar(): cannot read FDP sidecar /nonexistent.json, expected a readable JSON file (see "
             "face/offline/face_loader.h) but got no such file");
