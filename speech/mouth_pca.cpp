@@ -4,7 +4,7 @@
 
 #include "config/error.h"
 #include "config/schema.h"
-#include "speech/json_input.h"
+#include "config/json_input.h"
 #include "speech/speech_config.h"
 
 namespace mien::speech {

@@ -6,7 +6,7 @@
 
 #include "config/error.h"
 #include "config/schema.h"
-#include "speech/json_input.h"
+#include "config/json_input.h"
 #include "speech/espeak_engine.h"
 #include "speech/audio_file.h"
 

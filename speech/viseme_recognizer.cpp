@@ -10,7 +10,7 @@
 #include "config/error.h"
 #include "config/schema.h"
 #include "speech/audio_file.h"
-#include "speech/json_input.h"
+#include "config/json_input.h"
 #include "speech/speak.h"
 #include "speech/sphinx.h"
 

@@ -4,14 +4,16 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <map>
 
 #include <nlohmann/json.hpp>
 
 #include "config/error.h"
+#include "config/json_input.h"
 #include "face/offline/ict_head.h"
-#include "face/offline/procedural_head.h"
 #include "face/offline/mesh_check.h"
+#include "face/offline/procedural_head.h"
 
 namespace mien::face::offline {
 namespace {
@@ -25,11 +27,12 @@ std::string lower(std::string_view text) {
 }
 
 bool contains(const std::string& text, std::initializer_list<const char*> words) {
-  return std::any_of(words.begin(), words.end(), [&](const char* w) { return text.find(w) != std::string::npos; });
+  return std::any_of(words.begin(), words.end(),
+                     [&](const char* w) { return text.find(w) != std::string::npos; });
 }
 
-[[noreturn]] void sidecarError(const std::filesystem::path& sidecar, const std::string& field, std::string_view expected,
-                               std::string_view got) {
+[[noreturn]] void sidecarError(const std::filesystem::path& sidecar, const std::string& field,
+                               std::string_view expected, std::string_view got) {
   throw InputError(sidecar.string() + ": " + errorText(kSidecarReader, "field " + field, expected, got));
 }
 
@@ -49,9 +52,9 @@ void assignRoles(FaceModel& model, const std::vector<bool>& fixed, std::vector<s
       const std::string name = lower(mesh.name);
       const bool named = contains(name, {"left", "right"});
       if (named && by_side != mesh.role) {
-        warnings.push_back(source + ": mesh " + mesh.name + " is named " +
-                           std::string(roleName(mesh.role)) + " but lies at x " + (centre.x >= 0 ? ">= 0" : "< 0") +
-                           ", the face's " + (centre.x >= 0 ? "left" : "right") + ": taken as " +
+        warnings.push_back(source + ": mesh " + mesh.name + " is named " + std::string(roleName(mesh.role)) +
+                           " but lies at x " + (centre.x >= 0 ? ">= 0" : "< 0") + ", the face's " +
+                           (centre.x >= 0 ? "left" : "right") + ": taken as " +
                            std::string(roleName(by_side)));
       }
       mesh.role = by_side;
@@ -77,15 +80,17 @@ void placeSubnasale(FaceModel& model, const std::string& source, std::vector<std
   float best_depth = 0;
   for (std::uint32_t v = 0; v < mesh.positions.size(); ++v) {
     const glm::vec3 p = mesh.positions[v];
-    if (std::abs(p.x - 0.5f * (a.x + b.x)) > 0.02f * span || p.y >= a.y || p.y <= b.y || p.z < b.z - span) continue;
+    if (std::abs(p.x - 0.5f * (a.x + b.x)) > 0.02f * span || p.y >= a.y || p.y <= b.y || p.z < b.z - span)
+      continue;
     const glm::vec2 d(p.y - a.y, p.z - a.z);
     const float depth = chord.x * d.y - chord.y * d.x;  // distance below the chord (toward -z)
     if (depth > best_depth) best_depth = depth, best = v;
   }
   if (!best) return;
   model.feature_points.push_back({{9, 15}, tip->mesh, *best});
-  warnings.push_back(source + ": no feature point 9.15 (needed for FAPU): placed at vertex " + std::to_string(*best) +
-                     " of " + mesh.name + ", the base of the nose on the midline between 9.3 and the upper lip");
+  warnings.push_back(source + ": no feature point 9.15 (needed for FAPU): placed at vertex " +
+                     std::to_string(*best) + " of " + mesh.name +
+                     ", the base of the nose on the midline between 9.3 and the upper lip");
 }
 
 void finish(FaceModel& model, const std::vector<bool>& fixed_roles, const std::string& source,
@@ -120,7 +125,8 @@ std::filesystem::path defaultSidecar(const std::filesystem::path& model_file) {
 
 std::optional<PartRole> guessRole(std::string_view mesh_name) {
   const std::string name = lower(mesh_name);
-  if (contains(name, {"hair", "brow", "blow", "lash", "lid", "throat", "cavity", "beard"})) return PartRole::kOther;
+  if (contains(name, {"hair", "brow", "blow", "lash", "lid", "throat", "cavity", "beard"}))
+    return PartRole::kOther;
   if (contains(name, {"tongue"})) return PartRole::kTongue;
   if (contains(name, {"teeth", "tooth"})) {
     if (contains(name, {"up", "top"})) return PartRole::kUpperTeeth;
@@ -128,8 +134,10 @@ std::optional<PartRole> guessRole(std::string_view mesh_name) {
     return std::nullopt;
   }
   if (contains(name, {"eye", "pupil", "iris", "sclera"})) {
-    const bool ends_l = name.size() > 1 && name.back() == 'l' && !std::isalpha(static_cast<unsigned char>(name[name.size() - 2]));
-    const bool ends_r = name.size() > 1 && name.back() == 'r' && !std::isalpha(static_cast<unsigned char>(name[name.size() - 2]));
+    const bool ends_l = name.size() > 1 && name.back() == 'l' &&
+                        !std::isalpha(static_cast<unsigned char>(name[name.size() - 2]));
+    const bool ends_r = name.size() > 1 && name.back() == 'r' &&
+                        !std::isalpha(static_cast<unsigned char>(name[name.size() - 2]));
     if (contains(name, {"right"}) || ends_r) return PartRole::kRightEye;
     return contains(name, {"left"}) || ends_l ? PartRole::kLeftEye : PartRole::kLeftEye;
   }
@@ -142,18 +150,9 @@ void applyFdpSidecar(FaceModel& model, const std::filesystem::path& sidecar) {
     throw InputError(errorText(kSidecarReader, "cannot read FDP sidecar " + sidecar.string(),
                                "a readable JSON file (see face/offline/face_loader.h)", "no such file"));
   }
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(stream);
-  } catch (const nlohmann::json::parse_error& error) {
-    throw InputError(sidecar.string() + ": " +
-                     errorText(kSidecarReader, "JSON syntax", "valid JSON",
-                               error.what()));
-  } catch (const nlohmann::json::out_of_range& error) {  // a number past a double's range: 1e999
-    throw InputError(
-        sidecar.string() + ": " +
-        errorText(kSidecarReader, "JSON number", "a number within the range of a double", error.what()));
-  }
+  const std::string text((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
+  const std::string source = sidecar.string();
+  const nlohmann::json doc = JsonInput{source, kSidecarReader}.parse(text);
   if (!doc.is_object()) sidecarError(sidecar, "(top level)", "an object", doc.type_name());
   for (const auto& [key, value] : doc.items()) {
     if (key != "feature_points" && key != "roles" && key != "pivots" && key != "springs")
@@ -174,7 +173,8 @@ void applyFdpSidecar(FaceModel& model, const std::filesystem::path& sidecar) {
     if (ref.is_number_unsigned()) {
       const auto index = ref.get<std::uint64_t>();
       if (index >= model.meshes.size()) {
-        sidecarError(sidecar, field, "a mesh index below " + std::to_string(model.meshes.size()), std::to_string(index));
+        sidecarError(sidecar, field, "a mesh index below " + std::to_string(model.meshes.size()),
+                     std::to_string(index));
       }
       return static_cast<std::uint32_t>(index);
     }
@@ -206,7 +206,8 @@ void applyFdpSidecar(FaceModel& model, const std::filesystem::path& sidecar) {
   }
   if (doc.contains("pivots")) {
     const nlohmann::json& pivots = doc["pivots"];
-    if (!pivots.is_object()) sidecarError(sidecar, "pivots", "an object of mesh name: [x, y, z]", pivots.type_name());
+    if (!pivots.is_object())
+      sidecarError(sidecar, "pivots", "an object of mesh name: [x, y, z]", pivots.type_name());
     for (const auto& [name, value] : pivots.items()) {
       const std::string field = "pivots." + name;
       const std::uint32_t m = meshIndex(nlohmann::json(name), field);
@@ -214,29 +215,35 @@ void applyFdpSidecar(FaceModel& model, const std::filesystem::path& sidecar) {
                            std::all_of(value.begin(), value.end(), [](const nlohmann::json& v) {
                              return v.is_number() && std::isfinite(v.get<double>());
                            });
-      if (!numbers) sidecarError(sidecar, field, "[x, y, z], three finite numbers (model units)", value.dump());
+      if (!numbers)
+        sidecarError(sidecar, field, "[x, y, z], three finite numbers (model units)", value.dump());
       model.meshes[m].pivot = glm::vec3(value[0].get<float>(), value[1].get<float>(), value[2].get<float>());
     }
   }
   if (!doc.contains("feature_points")) return;
   const nlohmann::json& points = doc["feature_points"];
-  if (!points.is_object()) sidecarError(sidecar, "feature_points", "an object of FDP id: vertex", points.type_name());
+  if (!points.is_object())
+    sidecarError(sidecar, "feature_points", "an object of FDP id: vertex", points.type_name());
   for (const auto& [id_text, ref] : points.items()) {
     const std::string field = "feature_points." + id_text;
     const auto id = parseFdpId(id_text);
-    if (!id) sidecarError(sidecar, field, "an MPEG-4 feature point id such as 2.1 (one of the 84 in fdp.csv)", quote(id_text));
+    if (!id)
+      sidecarError(sidecar, field, "an MPEG-4 feature point id such as 2.1 (one of the 84 in fdp.csv)",
+                   quote(id_text));
     FeaturePoint point{*id, 0, 0};
     nlohmann::json vertex;
     if (ref.is_number_unsigned()) {
       if (model.meshes.size() != 1) {
-        sidecarError(sidecar, field, "{\"mesh\": name or index, \"vertex\": index} for a model of " +
-                                         std::to_string(model.meshes.size()) + " meshes",
+        sidecarError(sidecar, field,
+                     "{\"mesh\": name or index, \"vertex\": index} for a model of " +
+                         std::to_string(model.meshes.size()) + " meshes",
                      "a plain vertex index");
       }
       vertex = ref;
     } else if (ref.is_object()) {
       for (const auto& [key, unused] : ref.items()) {
-        if (key != "mesh" && key != "vertex") sidecarError(sidecar, field + "." + key, "one of: mesh, vertex", quote(key));
+        if (key != "mesh" && key != "vertex")
+          sidecarError(sidecar, field + "." + key, "one of: mesh, vertex", quote(key));
       }
       if (!ref.contains("vertex")) sidecarError(sidecar, field + ".vertex", "a vertex index", "nothing");
       if (!ref.contains("mesh") && model.meshes.size() != 1) {
@@ -253,8 +260,9 @@ void applyFdpSidecar(FaceModel& model, const std::filesystem::path& sidecar) {
     const auto index = vertex.get<std::uint64_t>();
     const std::size_t count = model.meshes[point.mesh].positions.size();
     if (index >= count) {
-      sidecarError(sidecar, field, "a vertex index below " + std::to_string(count) + " (vertices of " +
-                                       model.meshes[point.mesh].name + ")",
+      sidecarError(sidecar, field,
+                   "a vertex index below " + std::to_string(count) + " (vertices of " +
+                       model.meshes[point.mesh].name + ")",
                    std::to_string(index));
     }
     point.vertex = static_cast<std::uint32_t>(index);
@@ -266,7 +274,8 @@ FaceModel loadFaceModel(const std::string& spec, std::vector<std::string>* warni
   return loadFaceModel(spec, FaceLoadOptions{}, warnings);
 }
 
-FaceModel loadFaceModel(const std::string& spec, const FaceLoadOptions& options, std::vector<std::string>* warnings) {
+FaceModel loadFaceModel(const std::string& spec, const FaceLoadOptions& options,
+                        std::vector<std::string>* warnings) {
   std::vector<std::string> local;
   std::vector<std::string>& out = warnings ? *warnings : local;
   if (spec == "procedural") return makeProceduralHead();
@@ -278,9 +287,10 @@ FaceModel loadFaceModel(const std::string& spec, const FaceLoadOptions& options,
   const std::filesystem::path file(spec);
   std::error_code error;
   if (!std::filesystem::is_regular_file(file, error)) {
-    throw InputError(errorText("face::offline::loadFaceModel", "cannot read model " + spec,
-                               "\"default\", \"procedural\" or a readable .gltf, .glb, .obj, .fdp, .wrl or .wfm file",
-                               std::filesystem::exists(file, error) ? "not a regular file" : "no such file"));
+    throw InputError(
+        errorText("face::offline::loadFaceModel", "cannot read model " + spec,
+                  "\"default\", \"procedural\" or a readable .gltf, .glb, .obj, .fdp, .wrl or .wfm file",
+                  std::filesystem::exists(file, error) ? "not a regular file" : "no such file"));
   }
   const std::string extension = lower(file.extension().string());
   FaceModel model;
@@ -293,7 +303,8 @@ FaceModel loadFaceModel(const std::string& spec, const FaceLoadOptions& options,
       before.push_back(mesh.role);
       mesh.role = static_cast<PartRole>(255);  // "unset" marker, replaced below
     }
-    const std::filesystem::path sidecar = options.fdp_sidecar.empty() ? defaultSidecar(file) : options.fdp_sidecar;
+    const std::filesystem::path sidecar =
+        options.fdp_sidecar.empty() ? defaultSidecar(file) : options.fdp_sidecar;
     if (options.fdp_sidecar.empty() && !std::filesystem::exists(sidecar, error)) {
       out.push_back(spec + ": no FDP sidecar " + sidecar.string() + ": the model has no feature points");
     } else {
@@ -317,13 +328,15 @@ FaceModel loadFaceModel(const std::string& spec, const FaceLoadOptions& options,
     fixed.assign(model.meshes.size(), false);
     for (std::size_t m = 0; m < model.meshes.size(); ++m) fixed[m] = model.meshes[m].role != PartRole::kSkin;
   } else if (extension == ".wfm") {
-    const std::filesystem::path table =
-        options.fdp_sidecar.empty() ? file.parent_path() / "mpeg4_fdp_to_candide3_vertex.csv" : options.fdp_sidecar;
+    const std::filesystem::path table = options.fdp_sidecar.empty()
+                                            ? file.parent_path() / "mpeg4_fdp_to_candide3_vertex.csv"
+                                            : options.fdp_sidecar;
     model = readCandide(file, table, out);
     fixed.assign(model.meshes.size(), true);
   } else {
     throw InputError(errorText("face::offline::loadFaceModel", "model format of " + spec,
-                               "\"default\", \"procedural\" or one of .gltf, .glb, .obj, .fdp, .wrl, .wfm", quote(file.extension().string())));
+                               "\"default\", \"procedural\" or one of .gltf, .glb, .obj, .fdp, .wrl, .wfm",
+                               quote(file.extension().string())));
   }
   if (model.name.empty()) model.name = file.stem().string();
   finish(model, fixed, spec, out);
@@ -333,7 +346,8 @@ FaceModel loadFaceModel(const std::string& spec, const FaceLoadOptions& options,
 void writeObj(const FaceModel& model, const std::filesystem::path& file) {
   std::ofstream out(file, std::ios::binary);
   if (!out) {
-    throw RuntimeError(errorText("face::offline::writeObj", "cannot write " + file.string(), "a writable path", "an error"));
+    throw RuntimeError(
+        errorText("face::offline::writeObj", "cannot write " + file.string(), "a writable path", "an error"));
   }
   out << "# mien face model " << model.name << ": one object per sub-mesh, MPEG-4 axes, model units\n";
   std::size_t base = 1;
@@ -345,7 +359,9 @@ void writeObj(const FaceModel& model, const std::filesystem::path& file) {
     }
     base += mesh.positions.size();
   }
-  if (!out) throw RuntimeError(errorText("face::offline::writeObj", "cannot write " + file.string(), "a writable path", "a write error"));
+  if (!out)
+    throw RuntimeError(errorText("face::offline::writeObj", "cannot write " + file.string(),
+                                 "a writable path", "a write error"));
 }
 
 }  // namespace mien::face::offline

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <optional>
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "config/error.h"
+#include "config/json_input.h"
 
 namespace mien::face::offline {
 namespace {
@@ -658,16 +660,9 @@ Landmarks readLandmarks(const std::filesystem::path& file) {
     throw InputError(
         errorText(kReader, "cannot read landmarks " + file.string(), "a readable JSON file", "no such file"));
   }
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(stream);
-  } catch (const nlohmann::json::parse_error& error) {
-    throw InputError(file.string() + ": " + errorText(kReader, "JSON syntax", "valid JSON", error.what()));
-  } catch (const nlohmann::json::out_of_range& error) {  // a number past a double's range: 1e999
-    throw InputError(
-        file.string() + ": " +
-        errorText(kReader, "JSON number", "a number within the range of a double", error.what()));
-  }
+  const std::string text((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
+  const std::string source = file.string();
+  const nlohmann::json doc = JsonInput{source, kReader}.parse(text);
   const nlohmann::json* list = &doc;
   if (doc.is_object()) {
     if (!doc.contains("idx_to_landmark_verts")) {

@@ -103,7 +103,7 @@ TEST(FaceCli, PlaceFdpAndFitFapsOnTheIctHead) {
 
   const auto bad = runMien("face place-fdp " + neutral.string() + " --landmarks " + neutral.string() + " -o " + sidecar);
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.out.find("face::offline::readLandmarks(): JSON syntax, expected valid JSON"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("face::offline::readLandmarks(): the document, expected JSON but got a syntax error"), std::string::npos) << bad.out;
 }
 
 }  // namespace

@@ -2,8 +2,8 @@
 // FaceKit head on real data.
 #include "face/offline/face_loader.h"
 
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <tiny_gltf.h>
 
 #include <algorithm>
@@ -29,7 +29,9 @@ fs::path scratch(const std::string& name) {
   return dir / name;
 }
 
-void writeText(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+void writeText(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
 
 // The InputError text of `load()`, or "" when nothing was thrown.
 template <typename F>
@@ -60,26 +62,31 @@ TEST(ObjLoader, TinyModelWithSidecar) {
   EXPECT_EQ(model.fdpPosition({3, 5}), glm::vec3(2, 1, 0));
   EXPECT_EQ(model.meshes[0].normals[0], glm::vec3(0, 0, 1));
   ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_EQ(warnings[0], testData("face/tiny.obj").string() +
-                             ": no right_eye, upper_teeth, lower_teeth, tongue mesh: the FAPs that move them do nothing");
+  EXPECT_EQ(warnings[0],
+            testData("face/tiny.obj").string() +
+                ": no right_eye, upper_teeth, lower_teeth, tongue mesh: the FAPs that move them do nothing");
 }
 
 TEST(ObjLoader, ErrorsNameFileAndLine) {
   const fs::path bad = scratch("bad.obj");
   writeText(bad, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
   EXPECT_EQ(inputError([&] { readObj(bad); }),
-            bad.string() + ":4: face::offline::readObj(): face vertex index, expected 1..3 (vertices so far) but got 9");
+            bad.string() +
+                ":4: face::offline::readObj(): face vertex index, expected 1..3 (vertices so far) but got 9");
   writeText(bad, "v 0 0 zero\n");
-  EXPECT_EQ(inputError([&] { readObj(bad); }),
-            bad.string() + ":1: face::offline::readObj(): vertex coordinate, expected a number but got \"zero\"");
+  EXPECT_EQ(
+      inputError([&] { readObj(bad); }),
+      bad.string() + ":1: face::offline::readObj(): vertex coordinate, expected a number but got \"zero\"");
   EXPECT_EQ(inputError([] { loadFaceModel("/nonexistent/head.obj"); }),
-            "face::offline::loadFaceModel(): cannot read model /nonexistent/head.obj, expected \"default\", \"procedural\" or a readable .gltf, "
+            "face::offline::loadFaceModel(): cannot read model /nonexistent/head.obj, expected \"default\", "
+            "\"procedural\" or a readable .gltf, "
             ".glb, .obj, .fdp, .wrl or .wfm file but got no such file");
   const fs::path odd = scratch("head.stl");
   writeText(odd, "solid\n");
   EXPECT_EQ(inputError([&] { loadFaceModel(odd.string()); }),
             "face::offline::loadFaceModel(): model format of " + odd.string() +
-                ", expected \"default\", \"procedural\" or one of .gltf, .glb, .obj, .fdp, .wrl, .wfm but got \".stl\"");
+                ", expected \"default\", \"procedural\" or one of .gltf, .glb, .obj, .fdp, .wrl, .wfm but "
+                "got \".stl\"");
 }
 
 TEST(ObjLoader, MaterialsSplitAFileWithoutGroups) {
@@ -164,8 +171,9 @@ TEST(ObjLoader, NonFiniteVerticesAreRejected) {
 TEST(ObjLoader, DegenerateAndNonManifoldGeometryIsSurvived) {
   const fs::path file = scratch("fan.obj");
   // Three triangles on one edge (1-2), one repeating a vertex, one of zero area.
-  writeText(file, "o skin\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 2 0 0\n"
-                  "f 1 2 3\nf 2 1 4\nf 1 2 5\nf 1 1 3\nf 1 2 6\n");
+  writeText(file,
+            "o skin\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 2 0 0\n"
+            "f 1 2 3\nf 2 1 4\nf 1 2 5\nf 1 1 3\nf 1 2 6\n");
   std::vector<std::string> warnings;
   const FaceModel model = loadFaceModel(file.string(), &warnings);
   EXPECT_EQ(model.meshes[0].triangles.size(), 4u);
@@ -176,7 +184,8 @@ TEST(ObjLoader, DegenerateAndNonManifoldGeometryIsSurvived) {
   EXPECT_EQ(warnings[1], where + "1 degenerate triangles (a repeated vertex) dropped");
   EXPECT_EQ(warnings[2], where + "1 zero-area triangles kept (first: triangle 3)");
   EXPECT_EQ(warnings[3], where + "1 non-manifold edges (shared by more than two triangles)");
-  EXPECT_EQ(warnings[4], where + "2 edges with inconsistent winding (two triangles use them in the same direction)");
+  EXPECT_EQ(warnings[4],
+            where + "2 edges with inconsistent winding (two triangles use them in the same direction)");
 }
 
 TEST(Sidecar, ErrorsNameTheField) {
@@ -189,34 +198,42 @@ TEST(Sidecar, ErrorsNameTheField) {
   };
   const std::string where = sidecar.string() + ": face::offline::applyFdpSidecar(): field ";
   EXPECT_EQ(error(R"({"feature_points": {"12.3": 0}})"),
-            where + "feature_points.12.3, expected an MPEG-4 feature point id such as 2.1 (one of the 84 in fdp.csv) but "
-                    "got \"12.3\"");
+            where +
+                "feature_points.12.3, expected an MPEG-4 feature point id such as 2.1 (one of the 84 in "
+                "fdp.csv) but "
+                "got \"12.3\"");
   EXPECT_EQ(error(R"({"feature_points": {"2.1": {"mesh": "skin", "vertex": 4}}})"),
             where + "feature_points.2.1, expected a vertex index below 4 (vertices of skin) but got 4");
-  EXPECT_EQ(error(R"({"feature_points": {"2.1": 0}})"),
-            where + "feature_points.2.1, expected {\"mesh\": name or index, \"vertex\": index} for a model of 2 meshes "
-                    "but got a plain vertex index");
-  EXPECT_EQ(error(R"({"feature_points": {"2.1": {"mesh": "nose", "vertex": 0}}})"),
-            where + "feature_points.2.1.mesh, expected a mesh of the model (skin, eye_left) but got \"nose\"");
+  EXPECT_EQ(
+      error(R"({"feature_points": {"2.1": 0}})"),
+      where +
+          "feature_points.2.1, expected {\"mesh\": name or index, \"vertex\": index} for a model of 2 meshes "
+          "but got a plain vertex index");
+  EXPECT_EQ(
+      error(R"({"feature_points": {"2.1": {"mesh": "nose", "vertex": 0}}})"),
+      where + "feature_points.2.1.mesh, expected a mesh of the model (skin, eye_left) but got \"nose\"");
   EXPECT_EQ(error(R"({"feature_points": {"2.1": {"mesh": 2, "vertex": 0}}})"),
             where + "feature_points.2.1.mesh, expected a mesh index below 2 but got 2");
-  EXPECT_EQ(error(R"({"points": {}})"), where + "points, expected one of: feature_points, roles, pivots, springs but got \"points\"");
+  EXPECT_EQ(error(R"({"points": {}})"),
+            where + "points, expected one of: feature_points, roles, pivots, springs but got \"points\"");
   EXPECT_EQ(error(R"({"roles": {"skin": "face"}})"),
-            where + "roles.skin, expected one of: skin, left_eye, right_eye, upper_teeth, lower_teeth, tongue, other but "
-                    "got \"face\"");
-  EXPECT_EQ(error("{"), sidecar.string() +
-                            ": face::offline::applyFdpSidecar(): JSON syntax, expected valid JSON but got "
-                            "[json.exception.parse_error.101] parse error at line 1, column 2: syntax error while "
-                            "parsing object key - unexpected end of input; expected string literal");
-  // The fuzzer's finding (tests/fuzz/regressions/fdp_sidecar/): nlohmann throws out_of_range, not
-  // parse_error, for a number past a double's range.
-  EXPECT_EQ(error(R"({"pivots": 1e999})"),
+            where +
+                "roles.skin, expected one of: skin, left_eye, right_eye, upper_teeth, lower_teeth, tongue, "
+                "other but "
+                "got \"face\"");
+  EXPECT_EQ(error("{"),
             sidecar.string() +
-                ": face::offline::applyFdpSidecar(): JSON number, expected a number within the range of a "
-                "double but "
-                "got [json.exception.out_of_range.406] number overflow parsing '1e999'");
+                ": face::offline::applyFdpSidecar(): the document, expected JSON but got a syntax "
+                "error at byte 2");
+  // The fuzzer's finding (tests/fuzz/regressions/fdp_sidecar/): a number past a double's range.
+  EXPECT_EQ(
+      error(R"({"pivots": 1e999})"),
+      sidecar.string() +
+          ": face::offline::applyFdpSidecar(): pivots, expected a number within the range of a double but "
+          "got \"1e999\"");
   EXPECT_EQ(inputError([&] { applyFdpSidecar(model, "/nonexistent.json"); }),
-            "face::offline::applyFdpSidecar(): cannot read FDP sidecar /nonexistent.json, expected a readable JSON file (see "
+            "face::offline::applyFdpSidecar(): cannot read FDP sidecar /nonexistent.json, expected a "
+            "readable JSON file (see "
             "face/offline/face_loader.h) but got no such file");
 }
 
@@ -241,18 +258,26 @@ TEST(Vrml, ErrorsCarryLineNumbers) {
   const auto error = [&](const std::string& text) {
     return inputError([&] { parseVrml(text, "t.wrl", warnings); });
   };
-  EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet {\n coord Coordinate { point [0 0 0, 1 0 0, 0 1 0] }\n"
-                  " coordIndex [0 1 3 -1] } }\n"),
-            "t.wrl:4: face::offline::readVrml(): coordIndex of t.wrl_0, expected indices 0..2 or -1 but got 3");
+  EXPECT_EQ(
+      error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet {\n coord Coordinate { point [0 0 0, 1 0 0, 0 "
+            "1 0] }\n"
+            " coordIndex [0 1 3 -1] } }\n"),
+      "t.wrl:4: face::offline::readVrml(): coordIndex of t.wrl_0, expected indices 0..2 or -1 but got 3");
   EXPECT_EQ(error("#VRML V2.0 utf8\nShape {\n geometry IndexedFaceSet {\n"),
-            "t.wrl:4: face::offline::readVrml(): field of IndexedFaceSet, expected a field name or } but got the end of the file");
-  EXPECT_EQ(error("#VRML V1.0 ascii\n"), "t.wrl:1: face::offline::readVrml(): header, expected #VRML V2.0 utf8 but got \"#VRML V1.0 ascii\"");
-  EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0 1] }\n coordIndex [] } }"),
-            "t.wrl:2: face::offline::readVrml(): point list of t.wrl_0, expected x y z triples but got 4 numbers");
+            "t.wrl:4: face::offline::readVrml(): field of IndexedFaceSet, expected a field name or } but got "
+            "the end of the file");
+  EXPECT_EQ(
+      error("#VRML V1.0 ascii\n"),
+      "t.wrl:1: face::offline::readVrml(): header, expected #VRML V2.0 utf8 but got \"#VRML V1.0 ascii\"");
+  EXPECT_EQ(
+      error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0 1] }\n "
+            "coordIndex [] } }"),
+      "t.wrl:2: face::offline::readVrml(): point list of t.wrl_0, expected x y z triples but got 4 numbers");
   // Polygons of two vertices are skipped with a warning.
-  parseVrml("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0, 1 0 0, 0 1 0] }\n"
-            " coordIndex [0 1 2 -1 0 1 -1] } }",
-            "t.wrl", warnings);
+  parseVrml(
+      "#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0, 1 0 0, 0 1 0] }\n"
+      " coordIndex [0 1 2 -1 0 1 -1] } }",
+      "t.wrl", warnings);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_EQ(warnings[0], "t.wrl:3: mesh t.wrl_0: 1 polygons of fewer than 3 vertices skipped");
 }
@@ -262,13 +287,17 @@ TEST(Vrml, HostileFilesAreRejectedWithTheirLine) {
   const auto error = [&](const std::string& text) {
     return inputError([&] { parseVrml(text, "t.wrl", warnings); });
   };
-  const std::string face_set = "Shape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0, 1 0 0, 0 1 0] }"
-                               " coordIndex [0 1 2 -1] } }";
+  const std::string face_set =
+      "Shape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0, 1 0 0, 0 1 0] }"
+      " coordIndex [0 1 2 -1] } }";
   std::string nested = "#VRML V2.0 utf8\n";
   for (int i = 0; i < 100000; ++i) nested += "Transform { children [\n";
-  EXPECT_EQ(error(nested), "t.wrl:258: face::offline::readVrml(): nesting, expected nodes at most 256 deep but got a deeper node \"Transform\"");
+  EXPECT_EQ(error(nested),
+            "t.wrl:258: face::offline::readVrml(): nesting, expected nodes at most 256 deep but got a deeper "
+            "node \"Transform\"");
   EXPECT_EQ(error("#VRML V2.0 utf8\nDEF A Transform { children [\n USE A ] }\n"),
-            "t.wrl:3: face::offline::readVrml(): USE A, expected a node DEF'd outside the one being defined but got a USE "
+            "t.wrl:3: face::offline::readVrml(): USE A, expected a node DEF'd outside the one being defined "
+            "but got a USE "
             "inside its own DEF (a cycle)");
   // Each DEF uses the last one twice: 2^40 visits when walked.
   std::string doubling = "#VRML V2.0 utf8\nDEF N0 Group { }\n";
@@ -276,19 +305,27 @@ TEST(Vrml, HostileFilesAreRejectedWithTheirLine) {
     doubling += "DEF N" + std::to_string(i) + " Group { children [USE N" + std::to_string(i - 1) + " USE N" +
                 std::to_string(i - 1) + "] }\n";
   }
-  EXPECT_THAT(error(doubling), testing::HasSubstr("readVrml(): scene size, expected at most 1000000 nodes visited"));
-  EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [0 nan 0, 1 0 0, 0 1 0] }"
+  EXPECT_THAT(error(doubling),
+              testing::HasSubstr("readVrml(): scene size, expected at most 1000000 nodes visited"));
+  EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [0 nan 0, 1 0 "
+                  "0, 0 1 0] }"
                   " coordIndex [0 1 2 -1] } }"),
             "t.wrl:2: face::offline::readVrml(): number, expected a finite number but got \"nan\"");
-  EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [0 -inf 0] } coordIndex [] } }"),
+  EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [0 -inf 0] } "
+                  "coordIndex [] } }"),
             "t.wrl:2: face::offline::readVrml(): number, expected a finite number but got \"-inf\"");
-  EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [1e999 0 0] } coordIndex [] } }"),
+  EXPECT_EQ(error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [1e999 0 0] } "
+                  "coordIndex [] } }"),
             "t.wrl:2: face::offline::readVrml(): number, expected a finite number but got \"1e999\"");
   EXPECT_EQ(error("#VRML V2.0 utf8\nTransform { scale 1e39 1e39 1e39 children [\n" + face_set + " ] }"),
-            "t.wrl:3: face::offline::readVrml(): point 0 of t.wrl_0, expected finite coordinates after the transforms but got "
+            "t.wrl:3: face::offline::readVrml(): point 0 of t.wrl_0, expected finite coordinates after the "
+            "transforms but got "
             "an overflow to infinity or NaN");
   // A DEF used after it closes is fine, and so is the same name redefined inside itself.
-  EXPECT_EQ(parseVrml("#VRML V2.0 utf8\nDEF S " + face_set + "\nTransform { children [USE S] }", "t.wrl", warnings).size(), 2u);
+  EXPECT_EQ(
+      parseVrml("#VRML V2.0 utf8\nDEF S " + face_set + "\nTransform { children [USE S] }", "t.wrl", warnings)
+          .size(),
+      2u);
 }
 
 TEST(XfaceLoader, TinyPackageByHand) {
@@ -307,11 +344,17 @@ TEST(XfaceLoader, TinyPackageByHand) {
   EXPECT_FLOAT_EQ(modelFapu(model).mw, 0.004f);
   const std::string file = testData("face/tiny.fdp").string();
   ASSERT_EQ(warnings.size(), 3u);
-  EXPECT_EQ(warnings[0], file + ": 1 morph-target entities (visemes, expressions) not loaded: mien drives the face with "
-                                "its own deformer");
-  EXPECT_EQ(warnings[1], file + ": feature points listed on several meshes, kept once (on the skin): dropped 2.1 on "
-                                "tiny_eye-FACES");
-  EXPECT_EQ(warnings[2], file + ": no right_eye, upper_teeth, lower_teeth, tongue mesh: the FAPs that move them do nothing");
+  EXPECT_EQ(warnings[0],
+            file +
+                ": 1 morph-target entities (visemes, expressions) not loaded: mien drives the face with "
+                "its own deformer");
+  EXPECT_EQ(warnings[1],
+            file +
+                ": feature points listed on several meshes, kept once (on the skin): dropped 2.1 on "
+                "tiny_eye-FACES");
+  EXPECT_EQ(
+      warnings[2],
+      file + ": no right_eye, upper_teeth, lower_teeth, tongue mesh: the FAPs that move them do nothing");
 }
 
 TEST(XfaceLoader, ErrorsNameFileAndLine) {
@@ -327,21 +370,31 @@ TEST(XfaceLoader, ErrorsNameFileAndLine) {
   };
   const std::string where = (dir / "tiny.fdp").string();
   EXPECT_EQ(error("name=\"3.5\"", "name=\"3.15\""),
-            where + ":21: face::offline::readXfacePackage(): <fdp> name, expected an MPEG-4 feature point id such as 2.1 (one of "
-                    "the 84 in fdp.csv) but got \"3.15\"");
+            where +
+                ":21: face::offline::readXfacePackage(): <fdp> name, expected an MPEG-4 feature point id "
+                "such as 2.1 (one of "
+                "the 84 in fdp.csv) but got \"3.15\"");
   EXPECT_EQ(error("index=\"2\"", "index=\"3\""),
-            where + ":21: face::offline::readXfacePackage(): <fdp name=\"3.5\"> index, expected a vertex index below 3 (vertices "
-                    "of tiny_eye-FACES) but got 3");
-  EXPECT_EQ(error("fap=\"2\"", "fap=\"68\""),
-            where + ":19: face::offline::readXfacePackage(): <influence> fap, expected 0..67 (Xface counts FAPs from 0) but got 68");
-  EXPECT_EQ(error("affects=\"tiny_eye-FACES\">\n        <indices>0 </indices>\n    </fdp>\n    <fdp",
-                  "affects=\"nose\">\n        <indices>0 </indices>\n    </fdp>\n    <fdp"),
-            where + ":21: face::offline::readXfacePackage(): <fdp name=\"3.5\"> affects, expected a mesh of the model "
-                    "(tiny_head-FACES, tiny_eye-FACES) but got \"nose\"");
-  EXPECT_EQ(error("</xfdp>", "</xfd>"),
-            where + ":3: face::offline::readXfacePackage(): XML, expected well-formed XML but got XML_ERROR_MISMATCHED_ELEMENT");
-  EXPECT_EQ(error("MNS0=\"2.048\"", "MNS0=\"two\""),
-            where + ":6: face::offline::readXfacePackage(): <fapu> attribute MNS0, expected a number but got \"two\"");
+            where +
+                ":21: face::offline::readXfacePackage(): <fdp name=\"3.5\"> index, expected a vertex index "
+                "below 3 (vertices "
+                "of tiny_eye-FACES) but got 3");
+  EXPECT_EQ(error("fap=\"2\"", "fap=\"68\""), where +
+                                                  ":19: face::offline::readXfacePackage(): <influence> fap, "
+                                                  "expected 0..67 (Xface counts FAPs from 0) but got 68");
+  EXPECT_EQ(
+      error("affects=\"tiny_eye-FACES\">\n        <indices>0 </indices>\n    </fdp>\n    <fdp",
+            "affects=\"nose\">\n        <indices>0 </indices>\n    </fdp>\n    <fdp"),
+      where +
+          ":21: face::offline::readXfacePackage(): <fdp name=\"3.5\"> affects, expected a mesh of the model "
+          "(tiny_head-FACES, tiny_eye-FACES) but got \"nose\"");
+  EXPECT_EQ(error("</xfdp>", "</xfd>"), where +
+                                            ":3: face::offline::readXfacePackage(): XML, expected "
+                                            "well-formed XML but got XML_ERROR_MISMATCHED_ELEMENT");
+  EXPECT_EQ(
+      error("MNS0=\"2.048\"", "MNS0=\"two\""),
+      where +
+          ":6: face::offline::readXfacePackage(): <fapu> attribute MNS0, expected a number but got \"two\"");
   EXPECT_EQ(error("MNS0=\"2.048\"", "MNS0=\"inf\""),
             where +
                 ":6: face::offline::readXfacePackage(): <fapu> attribute MNS0, expected a finite number but "
@@ -351,7 +404,8 @@ TEST(XfaceLoader, ErrorsNameFileAndLine) {
                 ":6: face::offline::readXfacePackage(): <fapu> attribute MNS0, expected a finite number but "
                 "got \"1e39\"");
   EXPECT_EQ(inputError([] { loadFaceModel("/nonexistent/face.fdp"); }),
-            "face::offline::loadFaceModel(): cannot read model /nonexistent/face.fdp, expected \"default\", \"procedural\" or a readable .gltf, "
+            "face::offline::loadFaceModel(): cannot read model /nonexistent/face.fdp, expected \"default\", "
+            "\"procedural\" or a readable .gltf, "
             ".glb, .obj, .fdp, .wrl or .wfm file but got no such file");
 }
 
@@ -412,8 +466,9 @@ TEST(GltfLoader, NodeTransformAndPlainIndexSidecar) {
   EXPECT_EQ(model.fdpPosition({9, 3}), glm::vec3(0, 3, 0));
   writeText(scratch("broken.glb"), "glTF but not really");
   const std::string broken = inputError([] { readGltf(scratch("broken.glb")); });
-  EXPECT_TRUE(broken.starts_with(scratch("broken.glb").string() +
-                                 ": face::offline::readGltf(): glTF, expected a valid glTF 2.0 file but got "))
+  EXPECT_TRUE(
+      broken.starts_with(scratch("broken.glb").string() +
+                         ": face::offline::readGltf(): glTF, expected a valid glTF 2.0 file but got "))
       << broken;
 }
 
@@ -543,14 +598,17 @@ TEST(Song, LoadsWithItsCountsFrameAndFapu) {
   EXPECT_NEAR(declared.mns * 1024, 13.9485, 1e-3);
   EXPECT_NEAR(declared.mw * 1024, 24.9496, 1e-3);
   const Fapu measured = computeFapu(song);
-  for (auto [ours, theirs] : {std::pair{measured.es, declared.es}, {measured.irisd, declared.irisd},
-                              {measured.ens, declared.ens}, {measured.mw, declared.mw}}) {
+  for (auto [ours, theirs] : {std::pair{measured.es, declared.es},
+                              {measured.irisd, declared.irisd},
+                              {measured.ens, declared.ens},
+                              {measured.mw, declared.mw}}) {
     EXPECT_NEAR(ours / theirs, 1.0, 0.10);
   }
   EXPECT_NEAR(measured.mns * 1024, 8.86, 0.01);
   ASSERT_EQ(warnings.size(), 3u);
-  EXPECT_NE(warnings[1].find("no feature point 9.15 (needed for FAPU): placed at vertex 2528 of song_head-FACES"),
-            std::string::npos);
+  EXPECT_NE(
+      warnings[1].find("no feature point 9.15 (needed for FAPU): placed at vertex 2528 of song_head-FACES"),
+      std::string::npos);
 }
 
 }  // namespace
@@ -576,9 +634,10 @@ TEST(CandideLoader, LoadsTheWfmWithItsFdpTable) {
   EXPECT_GT(computeFapu(candide).es, 0);
   // Candide-3's own face list is not consistently wound in places: reported, and survived.
   const std::string where = wfm.string() + ": mesh candide: ";
-  EXPECT_NE(std::find(warnings.begin(), warnings.end(),
-                      where + "29 edges with inconsistent winding (two triangles use them in the same direction)"),
-            warnings.end());
+  EXPECT_NE(
+      std::find(warnings.begin(), warnings.end(),
+                where + "29 edges with inconsistent winding (two triangles use them in the same direction)"),
+      warnings.end());
 }
 
 TEST(CandideLoader, ErrorsNameFileAndLine) {
@@ -590,7 +649,9 @@ TEST(CandideLoader, ErrorsNameFileAndLine) {
   writeText(wfm, "# VERTEX LIST:\n3\n0 0 0\n1 0 0\n0 1 0\n\n# FACE LIST:\n1\n0 1 2\n");
   writeText(table, "fdp,candide_vertices,note\n2.1,0,\n2.2,7,\n");
   EXPECT_EQ(inputError([&] { loadFaceModel(wfm.string(), {.fdp_sidecar = table}, nullptr); }),
-            table.string() + ":3: face::offline::readCandide(): candide_vertices of 2.2, expected vertex numbers below 3 but got \"7\"");
+            table.string() +
+                ":3: face::offline::readCandide(): candide_vertices of 2.2, expected vertex numbers below 3 "
+                "but got \"7\"");
   writeText(table, "fdp,candide_vertices,note\n2.1,0,\n");
   const FaceModel tiny = loadFaceModel(wfm.string(), {.fdp_sidecar = table}, nullptr);
   EXPECT_EQ(tiny.meshes[0].triangles[0], glm::uvec3(0, 2, 1));  // reversed to counter-clockwise

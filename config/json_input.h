@@ -1,5 +1,5 @@
-// Reading the JSON documents speech/ takes in (timings, the mouth PCA model) with one wording of
-// errors: `SOURCE: where(): path, expected X but got Y`.
+// Reading the JSON documents mien takes in (timings, the mouth PCA and viseme models, FDP sidecars,
+// landmark lists) with one wording of errors: `SOURCE: where(): path, expected X but got Y`.
 //
 // Hostile documents: nesting is bounded (kMaxJsonNesting) while parsing, so that nothing later
 // recurses through a deep document; a number out of double range is named with its path; error
@@ -14,7 +14,7 @@
 
 #include "config/error.h"
 
-namespace mien::speech {
+namespace mien {
 
 inline constexpr int kMaxJsonNesting = 64;
 
@@ -132,4 +132,4 @@ struct JsonInput {
   };
 };
 
-}  // namespace mien::speech
+}  // namespace mien
