@@ -317,15 +317,7 @@ const Diagnosis& diagnose() {
     const Landmarks landmarks = readLandmarks(*root / "vertex_indices.json");
     const FaceModel neutral =
         rigged(loadFaceModel((*root / "generic_neutral_mesh.obj").string(), {}, nullptr), landmarks);
-    std::vector<std::pair<std::string, FaceModel>> shapes;
-    std::vector<fs::path> files;
-    for (const auto& entry : fs::directory_iterator(*root / "expressions")) files.push_back(entry.path());
-    std::sort(files.begin(), files.end());
-    for (const fs::path& file : files) {
-      const std::string name = file.stem().string();
-      if (name.rfind("PupilDilate", 0) == 0 || name.rfind("cheekRaiser", 0) == 0) continue;
-      shapes.push_back({name, readObjPose(neutral, file)});
-    }
+    const std::vector<std::pair<std::string, FaceModel>> shapes = ictShapes(*root, neutral);
     const InfluenceTable table = buildInfluence(neutral, InfluenceOptions{});
     FaceDeformer rig(neutral, table);
     rig.setFoldGuard(false);
@@ -376,6 +368,16 @@ const Diagnosis& diagnose() {
     // and the rig's residual there (shape - rig posed with the FAPs).
     const std::size_t n = shapes.size();
     const Eigen::Index points = static_cast<Eigen::Index>(fdp_points.size());
+    // `motion` with each point's lost axes (no FAP input moves its FDP along them) from the prediction p.
+    const auto withLostAxes = [&](std::map<FdpId, glm::vec3> motion, const Eigen::RowVectorXd& p) {
+      for (Eigen::Index i = 0; i < points; ++i) {
+        const FdpId fdp = point_fdps[static_cast<std::size_t>(i)];
+        for (int a = 0; a < 3; ++a) {
+          if (!fapAxis(fdp, a)) motion[fdp][a] = static_cast<float>(p(3 * i + a));
+        }
+      }
+      return motion;
+    };
     const std::vector<FaceModel> goals = targets(neutral, neutral, shapes);
     Eigen::MatrixXd u(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(inputs.size()));
     Eigen::MatrixXd truth(static_cast<Eigen::Index>(n), 3 * points),
@@ -487,15 +489,7 @@ const Diagnosis& diagnose() {
           std::map<FdpId, glm::vec3> motion;
           for (FdpId fdp : region_fdps) motion[fdp] = *goals[k].fdpPosition(fdp) - *neutral.fdpPosition(fdp);
           const auto predict = [&](const Eigen::MatrixXd& fit) {
-            const Eigen::RowVectorXd p = u.row(static_cast<Eigen::Index>(k)) * fit;
-            std::map<FdpId, glm::vec3> predicted = motion;
-            for (Eigen::Index i = 0; i < points; ++i) {
-              const FdpId fdp = point_fdps[static_cast<std::size_t>(i)];
-              for (int a = 0; a < 3; ++a) {
-                if (!fapAxis(fdp, a)) predicted[fdp][a] = static_cast<float>(p(3 * i + a));
-              }
-            }
-            return predicted;
+            return withLostAxes(motion, u.row(static_cast<Eigen::Index>(k)) * fit);
           };
           double still = 0;
           out.sweep[r][c][0] +=
@@ -550,15 +544,7 @@ const Diagnosis& diagnose() {
       judge(kRbf68, rbfFrom(rest, landmark_points, landmark_motion));
       // Predicted lost axes through the regions (what springs can do), held out and in-sample.
       const auto predictedMotion = [&](const Eigen::MatrixXd& fit) {
-        const Eigen::RowVectorXd p = u.row(row_k) * fit;
-        std::map<FdpId, glm::vec3> predicted = motion;
-        for (Eigen::Index i = 0; i < points; ++i) {
-          const FdpId fdp = point_fdps[static_cast<std::size_t>(i)];
-          for (int a = 0; a < 3; ++a) {
-            if (!fapAxis(fdp, a)) predicted[fdp][a] = static_cast<float>(p(3 * i + a));
-          }
-        }
-        return predicted;
+        return withLostAxes(motion, u.row(row_k) * fit);
       };
       judge(kLin3d, regionPose(neutral, table, predictedMotion(truth_fit[other]), true));
       judge(kLinIn, regionPose(neutral, table, predictedMotion(truth_fit[0]), true));

@@ -106,6 +106,22 @@ inline SpringNetwork halfFit(const FaceModel& head, const InfluenceTable& table,
 }
 
 // The model with FDPs and roles placed from the landmarks.
+// The kit's expression shapes as poses of `neutral`, by name, sorted; the pupil dilations and
+// cheekRaiser (no ARKit name) left out.
+inline std::vector<std::pair<std::string, FaceModel>> ictShapes(const fs::path& root,
+                                                                const FaceModel& neutral) {
+  std::vector<std::pair<std::string, FaceModel>> shapes;
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(root / "expressions")) files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  for (const fs::path& file : files) {
+    const std::string name = file.stem().string();
+    if (name.rfind("PupilDilate", 0) == 0 || name.rfind("cheekRaiser", 0) == 0) continue;
+    shapes.push_back({name, readObjPose(neutral, file)});
+  }
+  return shapes;
+}
+
 inline FaceModel rigged(FaceModel model, const Landmarks& landmarks) {
   const FdpPlacement placement = placeFdps(model, landmarks);
   model.feature_points = placement.placed;
@@ -236,15 +252,7 @@ inline Study& study(bool with_identities) {
     const Landmarks landmarks = readLandmarks(*root / "vertex_indices.json");
     const FaceModel base = loadFaceModel((*root / "generic_neutral_mesh.obj").string(), {}, nullptr);
     const FaceModel neutral = rigged(base, landmarks);
-    std::vector<std::pair<std::string, FaceModel>> shapes;
-    std::vector<fs::path> files;
-    for (const auto& entry : fs::directory_iterator(*root / "expressions")) files.push_back(entry.path());
-    std::sort(files.begin(), files.end());
-    for (const fs::path& file : files) {
-      const std::string name = file.stem().string();
-      if (name.rfind("PupilDilate", 0) == 0 || name.rfind("cheekRaiser", 0) == 0) continue;
-      shapes.push_back({name, readObjPose(neutral, file)});
-    }
+    const std::vector<std::pair<std::string, FaceModel>> shapes = ictShapes(*root, neutral);
     out.ok = true;
     if (!with_identities) {
       out.neutral = measureHead("neutral", neutral, neutral, shapes, nullptr);
