@@ -249,7 +249,8 @@ void Schema::read(const YAML::Node& node, const std::string& path, T& value,
     if (!node.IsMap()) fail(node, path, "a mapping", describeNode(node));
     T result;
     for (const auto& entry : node) {
-      const std::string key = entry.first.as<std::string>();
+      if (!entry.first.IsScalar()) fail(entry.first, path, "keys that are names", describeNode(entry.first));
+      const std::string key = entry.first.Scalar();
       for (const auto& [existing, unused] : result) {
         if (existing == key) fail(entry.first, path, "unique keys", "a second " + quote(key));
       }

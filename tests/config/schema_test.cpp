@@ -126,6 +126,13 @@ TEST(SchemaErrors, RangeChoiceRequiredAndCrossFieldChecks) {
             "model.yaml:2:5: config::load(): missing key dimensions[0].name, expected a value for it but got nothing");
   EXPECT_EQ(loadError("dimensions:\n  - {name: a, low: 2, high: 1}\n"),
             "model.yaml:2:5: config::load(): dimensions[0]: range, expected low < high but got 2.000000 >= 1.000000");
+  // A key that is a sequence, a mapping or null is no name (the fuzzer's finding, in a script's scenes).
+  EXPECT_EQ(loadError("gains: {[a]: 1}\n"),
+            "model.yaml:1:9: config::load(): gains, expected keys that are names but got a sequence");
+  EXPECT_EQ(loadError("gains:\n  ? {a: 1}\n  : 2\n"),
+            "model.yaml:2:5: config::load(): gains, expected keys that are names but got a mapping");
+  EXPECT_EQ(loadError("gains: {~: 1}\n"),
+            "model.yaml:1:9: config::load(): gains, expected keys that are names but got nothing");
   EXPECT_EQ(loadError("gains: {a: 1, a: 2}\n"),
             "model.yaml:1:15: config::load(): gains, expected unique keys but got a second \"a\" (the first "
             "at line 1)");
