@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "speech/lipsync.h"
+
 namespace mien::speech {
 
 void JawLoudness::add(const face::FapSequence& track, std::span<const std::int16_t> pcm, int sample_rate) {
@@ -46,6 +48,39 @@ double jawLoudnessCorrelation(const face::FapSequence& track, std::span<const st
   JawLoudness measure;
   measure.add(track, pcm, sample_rate);
   return measure.r();
+}
+
+bool lipsClosedWithin(const face::FapSequence& track, double start, double end,
+                      const LegibilityConfig& rules) {
+  for (std::size_t i = 0; i < track.frames.size(); ++i) {
+    const double t = static_cast<double>(i) / track.fps;
+    if (t < start || t > end) continue;
+    const auto& f = track.frames[i].values;
+    if (std::abs(innerLipGap(f, rules.neutral_lip_gap, rules.jaw_lip_coupling)) < kLipsTogether &&
+        f[2] <= rules.closure_jaw_max + 1e-3)
+      return true;
+  }
+  return false;
+}
+
+void LipClosureCount::add(const face::FapSequence& track, std::span<const ReferencePhoneme> reference,
+                          const LegibilityConfig& rules) {
+  for (const ReferencePhoneme& p : reference) {
+    if (p.bilabial) {
+      ++bilabials;
+      closed += lipsClosedWithin(track, p.start - kClosureSlack, p.end + kClosureSlack, rules);
+    } else if (!p.pause && p.end - p.start >= kOtherMinSeconds) {
+      ++others;
+      others_closed += lipsClosedWithin(track, p.start + kClosureSlack / 2, p.end - kClosureSlack / 2, rules);
+    }
+  }
+}
+
+void LipClosureCount::add(const LipClosureCount& more) {
+  bilabials += more.bilabials;
+  closed += more.closed;
+  others += more.others;
+  others_closed += more.others_closed;
 }
 
 }  // namespace mien::speech

@@ -7,6 +7,7 @@
 #include "config/error.h"
 #include "speech/lip_metrics.h"
 #include "speech/streaming_lipsync.h"
+#include "tests/speech/live_closure_eval.h"
 #include "tests/speech/speech_fixtures.h"
 
 namespace {
@@ -14,50 +15,20 @@ namespace {
 using namespace mien;
 
 const speech::VisemeModel& model() {
-  static const speech::VisemeModel value = speech::loadShippedVisemeModel();
-  return value;
+  return test::shippedVisemeModel();
 }
 
-// Streams `utterance` in `chunk`-second pieces; frame i (at i / 25 s) is made as soon as the
-// stream is ready for it, as a live session makes it.
-// With `transcript`: espeak-ng's rendering of the utterance's text, aligned to as the audio comes.
+// `utterance` streamed in `chunk`-second pieces (test::streamLive) in its language.
 face::FapSequence streamed(const speech::Utterance& utterance, double chunk,
                            const speech::ExpressionInput& expression = {},
                            const speech::Utterance* transcript = nullptr) {
-  speech::StreamingLipSync stream(model(), test::speechAssets().lipsync,
-                                  test::speechAssets().table(utterance.language), utterance.sample_rate, {},
-                                  transcript);
-  face::FapSequence track;
-  track.fps = 25;
-  const auto step = static_cast<std::size_t>(chunk * utterance.sample_rate);
-  const auto frames = static_cast<std::size_t>(std::ceil(utterance.duration() * 25 - 1e-9));
-  for (std::size_t at = 0; at < utterance.pcm.size(); at += step) {
-    const std::size_t count = std::min(step, utterance.pcm.size() - at);
-    EXPECT_TRUE(stream.push(std::span(utterance.pcm).subspan(at, count)));
-    if (at + count == utterance.pcm.size()) stream.finish();
-    while (track.frames.size() < frames && static_cast<double>(track.frames.size()) / 25 <= stream.ready()) {
-      face::FapFrame frame;
-      EXPECT_TRUE(stream.frame(static_cast<double>(track.frames.size()) / 25, expression, frame));
-      track.frames.push_back(frame);
-    }
-  }
-  EXPECT_EQ(track.frames.size(), frames);
-  return track;
+  return test::streamLive({utterance.sample_rate, utterance.pcm}, utterance.language, chunk, {}, expression,
+                          transcript);
 }
 
-// The lips close on the bilabials of the truth within the phoneme (±20 ms, as below) and the jaw is
-// within the closure limit.
+// The lips close within [start, end] seconds (speech::lipsClosedWithin under the shipped rules).
 bool shutWithin(const face::FapSequence& track, double start, double end) {
-  const auto& rules = test::speechAssets().lipsync.visemes().legibility;
-  bool shut = false;
-  for (std::size_t i = 0; i < track.frames.size(); ++i) {
-    const double t = static_cast<double>(i) / 25;
-    if (t < start || t > end) continue;
-    const auto& f = track.frames[i].values;
-    shut = shut || (std::abs(speech::innerLipGap(f, rules.neutral_lip_gap, rules.jaw_lip_coupling)) < 2.0 &&
-                    f[2] <= rules.closure_jaw_max + 1e-3);
-  }
-  return shut;
+  return speech::lipsClosedWithin(track, start, end, test::speechAssets().lipsync.visemes().legibility);
 }
 
 // A transcript whose rendering has nothing to align to, or a phoneme the table lacks, is refused.
@@ -135,34 +106,24 @@ TEST(StreamingLipSync, WithATranscriptTheLipsCloseOnTheBilabials) {
 // stops, 17-40 ms in espeak-ng, for their neighbours), and of other phonemes (40 ms or longer,
 // their middle: 10 ms in from each end) whose lips close all the same. Floors: 40 % and at most 10 %.
 TEST(StreamingLipSync, WithoutATranscriptOnHeldOutVoices) {
-  int bilabials = 0, closed = 0, others = 0, others_closed = 0;
+  speech::LipClosureCount all;
   for (const auto& [language, voice] : std::vector<std::pair<std::string, std::string>>{
            {"en", "en+m3"}, {"en", "en+f3"}, {"fr", "fr+m3"}, {"de", "de+f3"}, {"es", "es+m3"}}) {
-    int voice_bilabials = 0, voice_closed = 0;
+    speech::LipClosureCount count;
     for (const auto& sentence : test::sentences(language)) {
       const speech::Utterance truth = test::espeak().synthesize({.text = sentence, .voice = voice});
-      const face::FapSequence track = streamed(truth, 0.1);
-      for (const auto& p : truth.phonemes) {
-        const double start = truth.seconds(p.start), end = truth.seconds(p.start + p.duration);
-        if (test::isBilabial(p.phoneme)) {
-          ++voice_bilabials;
-          voice_closed += shutWithin(track, start - 0.02, end + 0.02);
-        } else if (p.phoneme[0] != '_' && end - start >= 0.04) {
-          ++others;
-          others_closed += shutWithin(track, start + 0.01, end - 0.01);
-        }
-      }
+      count.add(streamed(truth, 0.1), test::referenceOf(truth),
+                test::speechAssets().lipsync.visemes().legibility);
     }
     std::cout << "[ figure ] streamed audio without a transcript, " << voice << ": lips closed on "
-              << voice_closed << " of " << voice_bilabials << " bilabials\n";
-    bilabials += voice_bilabials;
-    closed += voice_closed;
+              << count.closed << " of " << count.bilabials << " bilabials\n";
+    all.add(count);
   }
-  std::cout << "[ figure ] streamed audio without a transcript, held-out voices: lips closed on " << closed
-            << " of " << bilabials << " bilabials, on " << others_closed << " of " << others
-            << " other phonemes\n";
-  EXPECT_GE(closed * 10, bilabials * 4);
-  EXPECT_LE(others_closed * 10, others);
+  std::cout << "[ figure ] streamed audio without a transcript, held-out voices: lips closed on "
+            << all.closed << " of " << all.bilabials << " bilabials, on " << all.others_closed << " of "
+            << all.others << " other phonemes\n";
+  EXPECT_GE(all.closedShare(), 0.4);
+  EXPECT_LE(all.falseShare(), 0.1);
 }
 
 TEST(StreamingLipSync, BadRateIsRefused) {
@@ -246,6 +207,35 @@ TEST(StreamingLipSync, LipsCloseOnBilabialsAndTheJawFollowsLoudness) {
   EXPECT_GE(share, 0.4);
   EXPECT_GE(closed_surprised, closed - 2);
   EXPECT_GE(streamed_r.r(), 0.6);
+}
+
+// English live audio without a transcript, on voices neither trains nor tunes the recogniser
+// (test::kHeldOutEnglishVoices) and on the recorded demo against mien's annotation: the share of the
+// true bilabials the lips close on and of the other phonemes they close on all the same
+// (speech::LipClosureCount). Floors: test::kLiveClosureFloor and kLiveFalseClosureCeiling. The
+// demo has two bilabials (the m of "married" and of "something"): printed, not enforced.
+TEST(StreamingLipSync, LiveEnglishClosesTheLipsOnHeldOutVoices) {
+  speech::LipClosureCount all;
+  for (const std::string& voice : test::kHeldOutEnglishVoices) {
+    const speech::LipClosureCount count = test::liveClosures(test::englishSpeech(voice));
+    std::cout << "[ figure ] live English without a transcript, " << voice << ": lips closed on "
+              << count.closed << " of " << count.bilabials << " bilabials; on " << count.others_closed
+              << " of " << count.others << " other phonemes\n";
+    all.add(count);
+  }
+  std::cout << "[ figure ] live English without a transcript, held-out voices: " << all.closed << " of "
+            << all.bilabials << " bilabials (" << all.closedShare() * 100 << " %), false closures "
+            << all.others_closed << " of " << all.others << " (" << all.falseShare() * 100 << " %)\n";
+  if (const auto demo = test::sharedData("crystal-ttvs/Demo")) {
+    const speech::LipClosureCount count = test::demoLiveClosures(*demo);
+    std::cout << "[ figure ] live English without a transcript, demoEnglish.wav: lips closed on "
+              << count.closed << " of " << count.bilabials << " bilabials; on " << count.others_closed
+              << " of " << count.others << " other annotated phones\n";
+    EXPECT_EQ(count.bilabials, 2);
+  }
+  EXPECT_GE(all.bilabials, 80);
+  EXPECT_GE(all.closedShare(), test::kLiveClosureFloor);
+  EXPECT_LE(all.falseShare(), test::kLiveFalseClosureCeiling);
 }
 
 }  // namespace
