@@ -3,9 +3,8 @@
 // espeak-ng's own phoneme times or the Crystal TTVS demo's annotation.
 #pragma once
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -23,8 +22,10 @@ inline const speech::VisemeModel& shippedVisemeModel() {
 }
 
 // Streams `audio` in `chunk`-second pieces; frame i (at i / 25 s) is made as soon as the stream is
-// ready for it, as a live session makes it. `table`: the language's phoneme table ("en" without a
+// ready for it, as a live session makes it. `language`: its phoneme table ("en" without a
 // transcript). With `transcript`: espeak-ng's rendering of the audio's text, aligned to as it comes.
+// Throws std::logic_error when the stream refuses a chunk or a frame, or makes fewer frames than the
+// audio lasts (a failure in a test and a benchmark alike).
 inline face::FapSequence streamLive(const speech::Audio& audio, const std::string& language, double chunk,
                                     speech::StreamingOptions options = {},
                                     const speech::ExpressionInput& expression = {},
@@ -38,15 +39,17 @@ inline face::FapSequence streamLive(const speech::Audio& audio, const std::strin
   const auto frames = static_cast<std::size_t>(std::ceil(duration * 25 - 1e-9));
   for (std::size_t at = 0; at < audio.pcm.size(); at += step) {
     const std::size_t count = std::min(step, audio.pcm.size() - at);
-    EXPECT_TRUE(stream.push(std::span(audio.pcm).subspan(at, count)));
+    if (!stream.push(std::span(audio.pcm).subspan(at, count)))
+      throw std::logic_error("streamLive: chunk refused");
     if (at + count == audio.pcm.size()) stream.finish();
     while (track.frames.size() < frames && static_cast<double>(track.frames.size()) / 25 <= stream.ready()) {
       face::FapFrame frame;
-      EXPECT_TRUE(stream.frame(static_cast<double>(track.frames.size()) / 25, expression, frame));
+      if (!stream.frame(static_cast<double>(track.frames.size()) / 25, expression, frame))
+        throw std::logic_error("streamLive: frame refused");
       track.frames.push_back(frame);
     }
   }
-  EXPECT_EQ(track.frames.size(), frames);
+  if (track.frames.size() != frames) throw std::logic_error("streamLive: frames missing");
   return track;
 }
 
@@ -98,11 +101,13 @@ inline speech::LipClosureCount liveClosures(const std::vector<speech::Utterance>
 }
 
 // Floors of the live English figure on kHeldOutEnglishVoices without a transcript
-// (streaming_lipsync_test.cpp and voice_bench.cpp): the share measured (37 of 84 bilabials, 44 %;
-// false closures 36 of 632 phonemes, 5.7 %) less 6 points (espeak-ng's run-to-run rendering moves a
-// bilabial or two; 6 points is 5 of the 84), and 2.3 points over it.
-inline constexpr double kLiveClosureFloor = 0.38;
-inline constexpr double kLiveFalseClosureCeiling = 0.08;
+// (streaming_lipsync_test.cpp and voice_bench.cpp): measured 49-51 of 84 bilabials (58-61 %) and
+// false closures 50-53 of 634-635 phonemes (7.9-8.3 %) over four runs (espeak-ng's run-to-run rendering
+// moves a bilabial or two); the floor is that less 6 points (5 of the 84 bilabials), the ceiling
+// about 2 points over it. The model alone, before the bilabial bursts of
+// speech/streaming_lipsync.h: 35-37 of 84 and 35-36 of 634.
+inline constexpr double kLiveClosureFloor = 0.52;
+inline constexpr double kLiveFalseClosureCeiling = 0.10;
 
 // The recorded demo (demoEnglish.wav) streamed in 100 ms chunks against the annotation.
 inline speech::LipClosureCount demoLiveClosures(const std::filesystem::path& demo,

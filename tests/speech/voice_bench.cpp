@@ -13,6 +13,14 @@
 //                        (english_speed_vs_gaussian). Quality: frames agreeing with the true visemes (floors
 //                        of recognition_test.cpp), on the demo against the annotation, and the jaw-loudness r
 //                        of the English track (fails below 0.6).
+//   BM_LiveLipClosure    live lip-sync without a transcript (speech/streaming_lipsync.h) of the English test
+//                        sentences in held-out voices (test::kHeldOutEnglishVoices), streamed in 100 ms
+//                        chunks: the share of true bilabials the lips close on and of other phonemes
+//                        closed all the same (speech::LipClosureCount; fails below test::kLiveClosureFloor or
+//                        above kLiveFalseClosureCeiling), the demo's two; baseline: the offline Gaussian
+//                        recogniser (recognizeVisemes, animated) on the same audio (closure_vs_offline).
+//                        Cost: the stream's thread CPU per second of audio (the share of a core one live
+//                        session's lip-sync takes).
 //   BM_JawLoudness       speech::JawLoudness of espeak-ng speech per language, pooled (r_VOICE) and
 //                        per sentence (r_VOICE_sentence, the mean); fails below 0.6 (the goal);
 //                        baseline: r of the same tracks with the jaw of the visemes alone
@@ -27,6 +35,7 @@
 #include "speech/lip_metrics.h"
 #include "speech/viseme_recognizer.h"
 #include "tests/speech/alignment_eval.h"
+#include "tests/speech/live_closure_eval.h"
 #include "tests/speech/speech_fixtures.h"
 
 namespace {
@@ -190,6 +199,51 @@ void BM_RecognizeVisemes(benchmark::State& state) {
 }
 BENCHMARK(BM_RecognizeVisemes)->Unit(benchmark::kMillisecond);
 
+void BM_LiveLipClosure(benchmark::State& state) {
+  std::vector<speech::Utterance> truths;
+  double audio_seconds = 0;
+  for (const std::string& voice : test::kHeldOutEnglishVoices) {
+    for (speech::Utterance& truth : test::englishSpeech(voice)) {
+      audio_seconds += truth.duration();
+      truths.push_back(std::move(truth));
+    }
+  }
+  speech::LipClosureCount live;
+  double cpu = 1e9;
+  for (auto _ : state) {
+    const double cpu_start = threadCpuSeconds();
+    live = test::liveClosures(truths);
+    cpu = std::min(cpu, threadCpuSeconds() - cpu_start);
+  }
+  speech::LipClosureCount offline;
+  for (const speech::Utterance& truth : truths) {
+    const speech::Audio audio{truth.sample_rate, truth.pcm};
+    offline.add(speech::animateUtterance(speech::recognizeVisemes(test::shippedVisemeModel(), audio),
+                                         test::speechAssets(), {}, 25.0)
+                    .faps,
+                test::referenceOf(truth), test::speechAssets().lipsync.visemes().legibility);
+  }
+  if (live.closedShare() < test::kLiveClosureFloor)
+    state.SkipWithError("live bilabial closures below their floor");
+  if (live.falseShare() > test::kLiveFalseClosureCeiling)
+    state.SkipWithError("live false closures above their ceiling");
+  state.counters["bilabials"] = live.bilabials;
+  state.counters["closed_pct"] = live.closedShare() * 100;
+  state.counters["false_closed_pct"] = live.falseShare() * 100;
+  state.counters["offline_closed_pct"] = offline.closedShare() * 100;
+  state.counters["offline_false_closed_pct"] = offline.falseShare() * 100;
+  // Baseline: the offline Gaussian recogniser on the same audio in the same process.
+  state.counters["closure_vs_offline"] =
+      offline.closed > 0 ? static_cast<double>(live.closed) / offline.closed : 0;
+  state.counters["core_share_per_session"] = cpu / audio_seconds;
+  if (const auto dir = demo()) {
+    const speech::LipClosureCount count = test::demoLiveClosures(*dir);
+    state.counters["demo_bilabials_closed"] = count.closed;
+    state.counters["demo_false_closed"] = count.others_closed;
+  }
+}
+BENCHMARK(BM_LiveLipClosure)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 void BM_JawLoudness(benchmark::State& state) {
   const std::vector<std::string> voices = {"en-us", "en", "fr", "de", "es"};
   speech::SpeechAssets visemes_only = test::speechAssets();
@@ -226,4 +280,3 @@ void BM_JawLoudness(benchmark::State& state) {
 BENCHMARK(BM_JawLoudness)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
-
