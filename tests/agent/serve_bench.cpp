@@ -8,7 +8,8 @@
 //     sample against the chunk's sending (p50, p99, max). Fails when the p99 mouth lag passes 200 ms;
 //     baseline: the get_state round trip. /transcript:0 streams the first second of the 20 words
 //     alone, /transcript:1 a short sentence whole with its transcript (the forced alignment path);
-//     say_audio_reply_p50_ms: say_audio to its reply (with a transcript, espeak-ng renders it first).
+//     say_audio_reply_p50_ms: say_audio to its reply (with a transcript, espeak-ng renders it first);
+//     server_cores_live: the server's CPU (cores) from the first chunk to speech_end, one session.
 //   * BM_ConcurrentSessions: 500 sessions streaming at 25 fps from one server, held by one client
 //     thread; frames per second per session (min and mean), the server's CPU (cores) and its
 //     memory per session (RSS delta / sessions), the live stream's bytes per frame; baseline: the
@@ -375,6 +376,7 @@ void BM_SayAudioToFirstFrame(benchmark::State& state) {
   const std::size_t streamed = transcribed ? wav.pcm.size() : 10 * chunk;  // 1 s, or all of it
   const int fps = 25;
   std::vector<double> first_frame, lag, round_trip, open_reply;
+  double live_cpu = 0, live_wall = 0;
   for (auto _ : state) {
     std::size_t replied = probe.replies.size();
     auto sent = Clock::now();
@@ -398,6 +400,7 @@ void BM_SayAudioToFirstFrame(benchmark::State& state) {
     if (ok.value("to", "") != "say_audio") return fail(state, "say_audio refused: " + ok.dump());
     const std::uint32_t utterance = ok["utterance"];
     std::vector<Clock::time_point> chunk_sent;
+    const double cpu_before = server.cpuSeconds();
     auto next = Clock::now();
     for (std::size_t at = 0; at < streamed; at += chunk) {
       chunk_sent.push_back(Clock::now());
@@ -408,6 +411,8 @@ void BM_SayAudioToFirstFrame(benchmark::State& state) {
     }
     probe.socket.send(R"({"type":"say_audio_end","utterance":)" + std::to_string(utterance) + "}");
     if (!probe.wait([&] { return probe.ended; })) return fail(state, "no speech_end");
+    live_cpu += server.cpuSeconds() - cpu_before;
+    live_wall += ms(chunk_sent[0], Clock::now()) / 1000;
     std::lock_guard<std::mutex> lock(probe.mutex);
     if (probe.start_frame < 0) return fail(state, "no speech_start");
     const auto first = probe.frame_at.find(probe.start_frame);
@@ -431,6 +436,7 @@ void BM_SayAudioToFirstFrame(benchmark::State& state) {
   state.counters["mouth_lag_max_ms"] = percentile(lag, 1.0);
   state.counters["get_state_p50_ms"] = percentile(round_trip, 0.5);
   state.counters["say_audio_reply_p50_ms"] = percentile(open_reply, 0.5);  // with a transcript: its rendering
+  state.counters["server_cores_live"] = live_wall > 0 ? live_cpu / live_wall : 0;
   state.counters["x_get_state"] = percentile(first_frame, 0.5) / std::max(percentile(round_trip, 0.5), 1e-3);
   if (lag_p99 > 200.0) fail(state, "mouth lag p99 above 200 ms");
 }
