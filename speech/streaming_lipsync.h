@@ -13,12 +13,6 @@
 //     frames, normalised with the mean and variance of every frame so far (the offline recogniser
 //     normalises over the whole utterance, which a stream does not have yet), silence below the
 //     loudest frame so far less 35 dB (or −60 dB re full scale);
-//   * its runs of one class become segments (LipSync::segment, through `table` and
-//     kVisemeMnemonics as recognizeVisemes does; a segment's `phoneme` is its run's first frame),
-//     the last one open at the newest frame; the
-//     envelope over the window (reference: the loudest rms so far) is smoothed;
-//   * LipSync::frame of that plan at t, with the expression of the moment: bilabials close and
-//     the other legibility constraints hold whatever the expression.
 //   * without a transcript, voiceless bilabial bursts: the recogniser's Gaussians take the short
 //     burst of a /p/ (10-30 ms, after a silent closure) for a /t/ or /k/ and its closure for
 //     silence, so the lips stay open. A frame k of the window is such a burst when it comes out
@@ -29,9 +23,16 @@
 //     kBilabialBurstC3 (Stevens and Blumstein 1978, "Invariant cues for place of articulation in
 //     stop consonants", JASA 64(5): a labial burst's spectrum is diffuse and falling, an alveolar
 //     one's rising, a velar one's compact; c1 of speech/mfcc.h weighs the low filters against the
-//     high ones). The burst and the silent frames of its closure become viseme 1, a bilabial
-//     segment whose legibility constraint closes the lips through the closure. Thresholds chosen on
-//     the recogniser's development voices (en, en-us); figures on others in docs/performance.md.
+//     high ones). The burst and the silent frames of its closure just before it (kClosureHeld at
+//     most) become viseme 1, a bilabial segment whose legibility constraint closes the lips.
+//     Thresholds chosen on the recogniser's development voices (en, en-us); figures on others in
+//     docs/performance.md;
+//   * its runs of one class become segments (LipSync::segment, through `table` and
+//     kVisemeMnemonics as recognizeVisemes does; a segment's `phoneme` is its run's first frame),
+//     the last one open at the newest frame; the
+//     envelope over the window (reference: the loudest rms so far) is smoothed;
+//   * LipSync::frame of that plan at t, with the expression of the moment: bilabials close and
+//     the other legibility constraints hold whatever the expression.
 // The lookahead is bounded: frame t sees the audio up to t + lag (ready() is the latest t that
 // has it), so the mouth trails the audio by `lag`; co-articulation anticipates only what that
 // lookahead holds. Past the newest decoded frame the last class holds and the jaw's loudness share
