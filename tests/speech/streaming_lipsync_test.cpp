@@ -7,6 +7,7 @@
 #include "config/error.h"
 #include "speech/lip_metrics.h"
 #include "speech/streaming_lipsync.h"
+#include "tests/speech/live_closure_eval.h"
 #include "tests/speech/speech_fixtures.h"
 
 namespace {
@@ -14,50 +15,20 @@ namespace {
 using namespace mien;
 
 const speech::VisemeModel& model() {
-  static const speech::VisemeModel value = speech::loadShippedVisemeModel();
-  return value;
+  return test::shippedVisemeModel();
 }
 
-// Streams `utterance` in `chunk`-second pieces; frame i (at i / 25 s) is made as soon as the
-// stream is ready for it, as a live session makes it.
-// With `transcript`: espeak-ng's rendering of the utterance's text, aligned to as the audio comes.
+// `utterance` streamed in `chunk`-second pieces (test::streamLive) in its language.
 face::FapSequence streamed(const speech::Utterance& utterance, double chunk,
                            const speech::ExpressionInput& expression = {},
                            const speech::Utterance* transcript = nullptr) {
-  speech::StreamingLipSync stream(model(), test::speechAssets().lipsync,
-                                  test::speechAssets().table(utterance.language), utterance.sample_rate, {},
-                                  transcript);
-  face::FapSequence track;
-  track.fps = 25;
-  const auto step = static_cast<std::size_t>(chunk * utterance.sample_rate);
-  const auto frames = static_cast<std::size_t>(std::ceil(utterance.duration() * 25 - 1e-9));
-  for (std::size_t at = 0; at < utterance.pcm.size(); at += step) {
-    const std::size_t count = std::min(step, utterance.pcm.size() - at);
-    EXPECT_TRUE(stream.push(std::span(utterance.pcm).subspan(at, count)));
-    if (at + count == utterance.pcm.size()) stream.finish();
-    while (track.frames.size() < frames && static_cast<double>(track.frames.size()) / 25 <= stream.ready()) {
-      face::FapFrame frame;
-      EXPECT_TRUE(stream.frame(static_cast<double>(track.frames.size()) / 25, expression, frame));
-      track.frames.push_back(frame);
-    }
-  }
-  EXPECT_EQ(track.frames.size(), frames);
-  return track;
+  return test::streamLive({utterance.sample_rate, utterance.pcm}, utterance.language, chunk, {}, expression,
+                          transcript);
 }
 
-// The lips close on the bilabials of the truth within the phoneme (±20 ms, as below) and the jaw is
-// within the closure limit.
+// The lips close within [start, end] seconds (speech::lipsClosedWithin under the shipped rules).
 bool shutWithin(const face::FapSequence& track, double start, double end) {
-  const auto& rules = test::speechAssets().lipsync.visemes().legibility;
-  bool shut = false;
-  for (std::size_t i = 0; i < track.frames.size(); ++i) {
-    const double t = static_cast<double>(i) / 25;
-    if (t < start || t > end) continue;
-    const auto& f = track.frames[i].values;
-    shut = shut || (std::abs(speech::innerLipGap(f, rules.neutral_lip_gap, rules.jaw_lip_coupling)) < 2.0 &&
-                    f[2] <= rules.closure_jaw_max + 1e-3);
-  }
-  return shut;
+  return speech::lipsClosedWithin(track, start, end, test::speechAssets().lipsync.visemes().legibility);
 }
 
 // A transcript whose rendering has nothing to align to, or a phoneme the table lacks, is refused.
@@ -131,38 +102,66 @@ TEST(StreamingLipSync, WithATranscriptTheLipsCloseOnTheBilabials) {
 }
 
 // Without a transcript, on voices the recogniser was not trained on (config/speech/viseme_corpus.txt):
-// the share of true bilabials whose lips close (about half: the recogniser takes most short
-// stops, 17-40 ms in espeak-ng, for their neighbours), and of other phonemes (40 ms or longer,
-// their middle: 10 ms in from each end) whose lips close all the same. Floors: 40 % and at most 10 %.
+// the share of true bilabials whose lips close, and of other phonemes (speech::LipClosureCount)
+// whose lips close all the same. Measured 92-98 of 150 (61-65 %) and 86-91 of 1,233 (7.0-7.4 %) over
+// four runs; the model alone, without the bilabial bursts of speech/streaming_lipsync.h, 75-77 of 150
+// and 65 of 1,233 (its misses: the short /p/ and /b/ whose burst it takes for a /t/ or /k/). Floors:
+// 55 % and at most 10 %.
 TEST(StreamingLipSync, WithoutATranscriptOnHeldOutVoices) {
-  int bilabials = 0, closed = 0, others = 0, others_closed = 0;
+  speech::LipClosureCount all;
   for (const auto& [language, voice] : std::vector<std::pair<std::string, std::string>>{
            {"en", "en+m3"}, {"en", "en+f3"}, {"fr", "fr+m3"}, {"de", "de+f3"}, {"es", "es+m3"}}) {
-    int voice_bilabials = 0, voice_closed = 0;
+    speech::LipClosureCount count;
     for (const auto& sentence : test::sentences(language)) {
       const speech::Utterance truth = test::espeak().synthesize({.text = sentence, .voice = voice});
-      const face::FapSequence track = streamed(truth, 0.1);
-      for (const auto& p : truth.phonemes) {
-        const double start = truth.seconds(p.start), end = truth.seconds(p.start + p.duration);
-        if (test::isBilabial(p.phoneme)) {
-          ++voice_bilabials;
-          voice_closed += shutWithin(track, start - 0.02, end + 0.02);
-        } else if (p.phoneme[0] != '_' && end - start >= 0.04) {
-          ++others;
-          others_closed += shutWithin(track, start + 0.01, end - 0.01);
-        }
-      }
+      count.add(streamed(truth, 0.1), test::referenceOf(truth),
+                test::speechAssets().lipsync.visemes().legibility);
     }
     std::cout << "[ figure ] streamed audio without a transcript, " << voice << ": lips closed on "
-              << voice_closed << " of " << voice_bilabials << " bilabials\n";
-    bilabials += voice_bilabials;
-    closed += voice_closed;
+              << count.closed << " of " << count.bilabials << " bilabials\n";
+    all.add(count);
   }
-  std::cout << "[ figure ] streamed audio without a transcript, held-out voices: lips closed on " << closed
-            << " of " << bilabials << " bilabials, on " << others_closed << " of " << others
-            << " other phonemes\n";
-  EXPECT_GE(closed * 10, bilabials * 4);
-  EXPECT_LE(others_closed * 10, others);
+  std::cout << "[ figure ] streamed audio without a transcript, held-out voices: lips closed on "
+            << all.closed << " of " << all.bilabials << " bilabials, on " << all.others_closed << " of "
+            << all.others << " other phonemes\n";
+  EXPECT_GE(all.closedShare(), 0.55);
+  EXPECT_LE(all.falseShare(), 0.1);
+}
+
+// The bilabial burst by hand: a vowel (harmonics of 150 Hz), 60 ms of silence, a 15 ms burst of
+// noise 25 dB down, the vowel again. A burst whose spectrum falls (noise through a one-pole
+// low-pass: a labial burst) closes the lips through the closure; one whose spectrum rises (the
+// noise's first difference: an alveolar burst) does not.
+face::FapSequence vowelClosureBurst(bool falling) {
+  constexpr int kRate = 16000;
+  std::vector<std::int16_t> pcm;
+  const auto vowel = [&](double seconds) {
+    for (int n = 0; n < static_cast<int>(seconds * kRate); ++n) {
+      double x = 0;
+      for (int h = 1; h <= 12; ++h) x += std::sin(2 * 3.141592653589793 * 150 * h * n / kRate) / h;
+      pcm.push_back(static_cast<std::int16_t>(6000 * x));
+    }
+  };
+  vowel(0.3);
+  pcm.insert(pcm.end(), kRate * 6 / 100, 0);
+  std::uint32_t state = 7;
+  double low = 0, previous = 0;
+  for (int n = 0; n < kRate * 15 / 1000; ++n) {
+    state = state * 1664525u + 1013904223u;
+    const double white = static_cast<double>(state >> 8) / (1u << 24) - 0.5;
+    low = 0.9 * low + 0.1 * white;
+    const double x = falling ? 10 * low : white - previous;
+    previous = white;
+    pcm.push_back(static_cast<std::int16_t>(1500 * x));
+  }
+  vowel(0.3);
+  return test::streamLive({kRate, pcm}, "en", 0.1);
+}
+
+TEST(StreamingLipSync, AFallingBurstAfterAClosureClosesTheLips) {
+  const auto closed = [](const face::FapSequence& track) { return shutWithin(track, 0.30, 0.38); };
+  EXPECT_TRUE(closed(vowelClosureBurst(true)));
+  EXPECT_FALSE(closed(vowelClosureBurst(false)));
 }
 
 TEST(StreamingLipSync, BadRateIsRefused) {
@@ -201,12 +200,13 @@ TEST(StreamingLipSync, SilenceGivesARestingMouth) {
 }
 
 // The lips close on the bilabials of the truth (espeak-ng's p, b, m): within the phoneme (±20 ms)
-// some frame has its inner lips together and the jaw within the closure limit. The recogniser
-// finds about half of them (the offline one, recognizeVisemes over the whole utterance, as many:
-// its frame agreement is 53-58 %, recognition_test.cpp); the floors are that the stream closes the
-// lips on all but 4 of the bilabials the offline recogniser closes them on, on at least 40 % of
-// them, and on as many under surprise (jaw wide open) as with no expression, less 2 (legibility:
-// bilabials close whatever the emotion). The jaw follows the loudness: r >= 0.6, the goal.
+// some frame has its inner lips together and the jaw within the closure limit. The offline
+// recogniser (recognizeVisemes over the whole utterance) closes them on about half (39-41 of 84; its
+// frame agreement is 53-58 %, recognition_test.cpp), the stream on more (55-56 of 84: its bilabial
+// bursts, speech/streaming_lipsync.h); the floors are that the stream closes the lips on all but 4
+// of the bilabials the offline recogniser closes them on, on at least 55 % of them, and on as many
+// under surprise (jaw wide open) as with no expression, less 2 (legibility: bilabials close
+// whatever the emotion). The jaw follows the loudness: r >= 0.6, the goal.
 TEST(StreamingLipSync, LipsCloseOnBilabialsAndTheJawFollowsLoudness) {
   int bilabials = 0, closed = 0, closed_offline = 0, closed_surprised = 0;
   const speech::ExpressionInput surprise = test::ekmanExpression("surprise");
@@ -243,9 +243,38 @@ TEST(StreamingLipSync, LipsCloseOnBilabialsAndTheJawFollowsLoudness) {
             << "); jaw-loudness r " << streamed_r.r() << " (offline recogniser " << offline_r.r()
             << "); mean |jaw - offline jaw| " << difference / static_cast<double>(compared) << " MNS\n";
   EXPECT_GE(closed, closed_offline - 4);
-  EXPECT_GE(share, 0.4);
+  EXPECT_GE(share, 0.55);
   EXPECT_GE(closed_surprised, closed - 2);
   EXPECT_GE(streamed_r.r(), 0.6);
+}
+
+// English live audio without a transcript, on voices neither trains nor tunes the recogniser
+// (test::kHeldOutEnglishVoices) and on the recorded demo against mien's annotation: the share of the
+// true bilabials the lips close on and of the other phonemes they close on all the same
+// (speech::LipClosureCount). Floors: test::kLiveClosureFloor and kLiveFalseClosureCeiling. The
+// demo has two bilabials (the m of "married" and of "something"): printed, not enforced.
+TEST(StreamingLipSync, LiveEnglishClosesTheLipsOnHeldOutVoices) {
+  speech::LipClosureCount all;
+  for (const std::string& voice : test::kHeldOutEnglishVoices) {
+    const speech::LipClosureCount count = test::liveClosures(test::englishSpeech(voice));
+    std::cout << "[ figure ] live English without a transcript, " << voice << ": lips closed on "
+              << count.closed << " of " << count.bilabials << " bilabials; on " << count.others_closed
+              << " of " << count.others << " other phonemes\n";
+    all.add(count);
+  }
+  std::cout << "[ figure ] live English without a transcript, held-out voices: " << all.closed << " of "
+            << all.bilabials << " bilabials (" << all.closedShare() * 100 << " %), false closures "
+            << all.others_closed << " of " << all.others << " (" << all.falseShare() * 100 << " %)\n";
+  if (const auto demo = test::sharedData("crystal-ttvs/Demo")) {
+    const speech::LipClosureCount count = test::demoLiveClosures(*demo);
+    std::cout << "[ figure ] live English without a transcript, demoEnglish.wav: lips closed on "
+              << count.closed << " of " << count.bilabials << " bilabials; on " << count.others_closed
+              << " of " << count.others << " other annotated phones\n";
+    EXPECT_EQ(count.bilabials, 2);
+  }
+  EXPECT_GE(all.bilabials, 80);
+  EXPECT_GE(all.closedShare(), test::kLiveClosureFloor);
+  EXPECT_LE(all.falseShare(), test::kLiveFalseClosureCeiling);
 }
 
 }  // namespace
