@@ -5,10 +5,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <system_error>
 
 #include "config/error.h"
@@ -99,19 +104,59 @@ Audio resampleAudio(const Audio& audio, int sample_rate, ResampleQuality quality
   return result;
 }
 
-Audio readAudioFile(const std::filesystem::path& file, int sample_rate, std::size_t max_frames) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(file, error)) {
-    throw InputError(errorText(kWhere, "cannot read file " + file.string(), "a readable audio file",
-                               std::filesystem::exists(file, error) ? "not a regular file" : "no such file"));
-  }
+namespace {
+
+// An audio file's bytes as libsndfile's virtual I/O reads them: read-only, and a seek may go past
+// the end (reads there give nothing), as on a file.
+struct MemoryFile {
+  std::string_view bytes;
+  sf_count_t at = 0;
+};
+
+sf_count_t memoryLength(void* user) {
+  return static_cast<sf_count_t>(static_cast<const MemoryFile*>(user)->bytes.size());
+}
+
+sf_count_t memorySeek(sf_count_t offset, int whence, void* user) {
+  MemoryFile& file = *static_cast<MemoryFile*>(user);
+  const sf_count_t base = whence == SEEK_SET   ? 0
+                          : whence == SEEK_CUR ? file.at
+                                               : static_cast<sf_count_t>(file.bytes.size());
+  // A position before the start, or past what sf_count_t holds, is refused as lseek refuses it.
+  if (offset < -base || offset > std::numeric_limits<sf_count_t>::max() - base) return -1;
+  file.at = base + offset;
+  return file.at;
+}
+
+sf_count_t memoryRead(void* out, sf_count_t count, void* user) {
+  MemoryFile& file = *static_cast<MemoryFile*>(user);
+  const auto size = static_cast<sf_count_t>(file.bytes.size());
+  const sf_count_t n = std::clamp<sf_count_t>(std::min(count, size - file.at), 0, size);
+  if (n > 0) std::memcpy(out, file.bytes.data() + file.at, static_cast<std::size_t>(n));
+  file.at += n;
+  return n;
+}
+
+sf_count_t memoryWrite(const void*, sf_count_t, void*) {
+  return 0;
+}
+
+sf_count_t memoryTell(void* user) {
+  return static_cast<const MemoryFile*>(user)->at;
+}
+
+// The decoder behind readAudioFile and decodeAudio; errors are `SOURCE: WHERE(): ...`.
+Audio decode(std::string_view bytes, std::string_view source, std::string_view where, int sample_rate,
+             std::size_t max_frames) {
   const auto fail = [&](std::string_view what, std::string_view expected, std::string_view got) {
-    return InputError(file.string() + ": " + errorText(kWhere, what, expected, got));
+    return InputError(std::string(source) + ": " + errorText(where, what, expected, got));
   };
+  SF_VIRTUAL_IO io{memoryLength, memorySeek, memoryRead, memoryWrite, memoryTell};
+  MemoryFile memory{bytes};
   SF_INFO info{};
-  const std::unique_ptr<SNDFILE, SndfileCloser> handle(sf_open(file.c_str(), SFM_READ, &info));
+  const std::unique_ptr<SNDFILE, SndfileCloser> handle(sf_open_virtual(&io, SFM_READ, &info, &memory));
   if (!handle) {
-    // libsndfile's own message depends on the decoder it last tried (the file name hints MP3): not given.
+    // libsndfile's own message depends on the decoder it last tried: not given.
     throw fail("audio", "a WAV, FLAC, Ogg Vorbis/Opus or MP3 file", "contents of no known audio format");
   }
   if (info.channels < 1 || info.samplerate < kMinSampleRate || info.samplerate > kMaxSampleRate) {
@@ -120,12 +165,14 @@ Audio readAudioFile(const std::filesystem::path& file, int sample_rate, std::siz
                    std::to_string(kMaxSampleRate) + " Hz",
                std::to_string(info.channels) + " channels at " + std::to_string(info.samplerate) + " Hz");
   }
-  // Frames are read in blocks, and the count in the header is only a hint (MP3 and Ogg files do not
-  // always know their length; a damaged header may claim any length): nothing is allocated from it.
-  constexpr std::size_t kBlock = 4096;
+  // Frames are read in blocks of at most kBlockSamples samples, and the count in the header is only
+  // a hint (MP3 and Ogg files do not always know their length; a damaged header may claim any
+  // length): nothing is allocated from it.
+  constexpr std::size_t kBlockSamples = 16384;
   const auto channels = static_cast<std::size_t>(info.channels);
-  std::vector<float> block(kBlock * channels);
-  std::vector<float> mono(kBlock);
+  const std::size_t block_frames = std::max<std::size_t>(1, kBlockSamples / channels);
+  std::vector<float> block(block_frames * channels);
+  std::vector<float> mono(block_frames);
   const bool resample = sample_rate > 0 && sample_rate != info.samplerate;
   std::optional<StreamResampler> resampler;
   if (resample) resampler.emplace(info.samplerate, sample_rate);
@@ -133,7 +180,7 @@ Audio readAudioFile(const std::filesystem::path& file, int sample_rate, std::siz
   audio.sample_rate = resample ? sample_rate : info.samplerate;
   std::size_t frames = 0;
   for (;;) {
-    const sf_count_t got = sf_readf_float(handle.get(), block.data(), kBlock);
+    const sf_count_t got = sf_readf_float(handle.get(), block.data(), static_cast<sf_count_t>(block_frames));
     const auto n = static_cast<std::size_t>(std::max<sf_count_t>(got, 0));
     frames += n;
     if (frames > max_frames) {
@@ -163,6 +210,29 @@ Audio readAudioFile(const std::filesystem::path& file, int sample_rate, std::siz
   }
   if (frames == 0) throw fail("samples", "at least one", "0");
   return audio;
+}
+
+}  // namespace
+
+Audio readAudioFile(const std::filesystem::path& file, int sample_rate, std::size_t max_frames) {
+  std::error_code error;
+  const auto cannot = [&](std::string_view got) {
+    return InputError(errorText(kWhere, "cannot read file " + file.string(), "a readable audio file", got));
+  };
+  if (!std::filesystem::is_regular_file(file, error))
+    throw cannot(std::filesystem::exists(file, error) ? "not a regular file" : "no such file");
+  // Read whole, as readWav reads a WAV, then decoded from memory.
+  const std::uintmax_t size = std::filesystem::file_size(file, error);
+  std::ifstream stream(file, std::ios::binary);
+  if (error || !stream) throw cannot("a file that cannot be opened");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  stream.read(bytes.data(), static_cast<std::streamsize>(size));
+  bytes.resize(static_cast<std::size_t>(stream.gcount()));
+  return decode(bytes, file.string(), kWhere, sample_rate, max_frames);
+}
+
+Audio decodeAudio(std::string_view bytes, std::string_view source, int sample_rate, std::size_t max_frames) {
+  return decode(bytes, source, "speech::decodeAudio", sample_rate, max_frames);
 }
 
 }  // namespace mien::speech

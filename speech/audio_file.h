@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <string_view>
 
 #include "speech/wav.h"
 
@@ -30,8 +31,17 @@ inline constexpr std::size_t kMaxAudioFrames = std::size_t{1} << 28;
 //   `FILE: speech::readAudioFile(): length, expected at most MAX frames but got more`
 //   `FILE: speech::readAudioFile(): samples, expected at least one but got 0`
 //   `speech::readAudioFile(): cannot read file FILE, expected a readable audio file but got no such file`
+// The file is read whole (as readWav reads a WAV) and decoded from memory, as decodeAudio does.
 Audio readAudioFile(const std::filesystem::path& file, int sample_rate = 0,
                     std::size_t max_frames = kMaxAudioFrames);
+
+// An audio file's contents already in memory, decoded as readAudioFile decodes the file it reads
+// (libsndfile's virtual I/O over `bytes`). `source` names the bytes in errors, which are
+// readAudioFile's with speech::decodeAudio() as the function:
+//   `SOURCE: speech::decodeAudio(): audio, expected a WAV, FLAC, Ogg Vorbis/Opus or MP3 file but got
+//    contents of no known audio format`
+Audio decodeAudio(std::string_view bytes, std::string_view source, int sample_rate = 0,
+                  std::size_t max_frames = kMaxAudioFrames);
 
 // libsamplerate's converters: kMedium (SRC_SINC_MEDIUM_QUALITY: 90 % of the band, 97 dB SNR) for
 // audio that is kept or compared; kFastest (SRC_SINC_FASTEST: 80 % of the band, 97 dB SNR, about a

@@ -6,8 +6,10 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "config/error.h"
@@ -119,6 +121,55 @@ TEST(AudioFile, SixteenBitAtTheSameRateIsExact) {
   const speech::Audio plain = speech::readWav(file);
   EXPECT_EQ(decoded.pcm, plain.pcm);
   EXPECT_EQ(speech::readAudioFile(file).sample_rate, 22050);
+}
+
+std::string fileBytes(const std::filesystem::path& file) {
+  std::ifstream stream(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>()};
+}
+
+TEST(AudioFile, BytesInMemoryDecodeAsTheFile) {
+  // The decoders that seek back and forth (FLAC, Ogg, MP3), from a buffer holding the file.
+  for (const Case& c :
+       std::vector<Case>{{"memory.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16, 44100, 2},
+                         {"memory.ogg", SF_FORMAT_OGG | SF_FORMAT_VORBIS, 44100, 1},
+                         {"memory.mp3", SF_FORMAT_MPEG | SF_FORMAT_MPEG_LAYER_III, 44100, 1}}) {
+    const auto file = writeTone(c.name, c.format, c.rate, c.channels);
+    const speech::Audio from_memory = speech::decodeAudio(fileBytes(file), c.name, 22050);
+    EXPECT_EQ(from_memory.sample_rate, 22050) << c.name;
+    EXPECT_NEAR(frequency(from_memory), kTone, 0.01 * kTone) << c.name;
+    EXPECT_EQ(from_memory.pcm, speech::readAudioFile(file, 22050).pcm) << c.name;
+  }
+  // Errors name the source, with decodeAudio as the function.
+  const auto error = [](std::string_view bytes) {
+    try {
+      speech::decodeAudio(bytes, "upload", 22050);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error(""),
+            "upload: speech::decodeAudio(): audio, expected a WAV, FLAC, Ogg Vorbis/Opus or MP3 file but got "
+            "contents of no known audio format");
+  const std::string flac = fileBytes(writeTone("cut.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16, 16000, 1));
+  EXPECT_EQ(error(flac.substr(0, 4)),
+            "upload: speech::decodeAudio(): audio, expected a WAV, FLAC, Ogg Vorbis/Opus or MP3 file but got "
+            "contents of no known audio format");
+  // A file cut in half decodes what is there.
+  const speech::Audio half = speech::decodeAudio(flac.substr(0, flac.size() / 2), "half", 16000);
+  EXPECT_GT(half.pcm.size(), 0u);
+  EXPECT_LT(half.pcm.size(), static_cast<std::size_t>(kSeconds * 16000));
+}
+
+TEST(AudioFile, ManyChannelsAreReadInBlocksOfSamples) {
+  // 1000 channels at 8 kHz, the tone in channel 0: 3,200 frames read 16 at a time, mixed to a
+  // thousandth of the tone's level.
+  const auto file = writeTone("thousand.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 8000, 1000);
+  const speech::Audio audio = speech::readAudioFile(file);
+  EXPECT_EQ(audio.pcm.size(), static_cast<std::size_t>(kSeconds * 8000));
+  const double expected_rms = kAmplitude / std::numbers::sqrt2 / 1000;
+  EXPECT_NEAR(rms(audio), expected_rms, 0.1 * expected_rms);
 }
 
 std::string message(const std::filesystem::path& file, std::size_t max_frames = speech::kMaxAudioFrames) {
