@@ -6,16 +6,6 @@
 #include "agent/live_agent.h"
 
 namespace mien::agent {
-namespace {
-
-// The audio as floats in [-1, 1), what FapSequenceSpeech measures its loudness on.
-std::vector<float> floatAudio(const speech::Utterance& utterance) {
-  std::vector<float> audio(utterance.pcm.size());
-  for (std::size_t i = 0; i < audio.size(); ++i) audio[i] = static_cast<float>(utterance.pcm[i]) / 32768.0f;
-  return audio;
-}
-
-}  // namespace
 
 std::int64_t SpeechPlayback::cueFrame(const speech::Utterance& utterance, std::string_view text,
                                       std::size_t offset, int fps) {
@@ -35,8 +25,7 @@ std::int64_t SpeechPlayback::cueFrame(const speech::Utterance& utterance, std::s
 
 SpeechPlayback::SpeechPlayback(const speech::Speech& speech, std::string_view text,
                                std::span<const EmotionCue> cues, int fps, std::int64_t start_frame)
-    : port_(speech.faps, floatAudio(speech.utterance), speech.utterance.sample_rate),
-      start_frame_(start_frame) {
+    : port_(speech.faps, speech.utterance.pcm, speech.utterance.sample_rate), start_frame_(start_frame) {
   cues_.reserve(cues.size());
   for (const EmotionCue& cue : cues)
     cues_.push_back(

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <type_traits>
 
 #include "config/error.h"
 
@@ -11,6 +12,24 @@ namespace mien::agent {
 FapSequenceSpeech::FapSequenceSpeech(face::FapSequence sequence, std::span<const float> audio,
                                      int sample_rate, double min_pause)
     : sequence_(std::move(sequence)) {
+  measure(audio, sample_rate, min_pause);
+}
+
+FapSequenceSpeech::FapSequenceSpeech(face::FapSequence sequence, std::span<const std::int16_t> pcm,
+                                     int sample_rate, double min_pause)
+    : sequence_(std::move(sequence)) {
+  measure(pcm, sample_rate, min_pause);
+}
+
+template <class Sample>
+void FapSequenceSpeech::measure(std::span<const Sample> audio, int sample_rate, double min_pause) {
+  const auto level = [](Sample sample) {
+    if constexpr (std::is_same_v<Sample, float>) {
+      return static_cast<double>(sample);
+    } else {
+      return static_cast<double>(static_cast<float>(sample) / 32768.0f);
+    }
+  };
   const std::size_t frames = sequence_.frames.size();
   const double fps = sequence_.fps > 0 ? sequence_.fps : 25.0;
   duration_ = static_cast<double>(frames) / fps;
@@ -22,7 +41,7 @@ FapSequenceSpeech::FapSequenceSpeech(face::FapSequence sequence, std::span<const
     const auto end =
         std::min(audio.size(), static_cast<std::size_t>(static_cast<double>(f + 1) / fps * sample_rate));
     double sum = 0.0;
-    for (std::size_t i = begin; i < end; ++i) sum += static_cast<double>(audio[i]) * audio[i];
+    for (std::size_t i = begin; i < end; ++i) sum += level(audio[i]) * level(audio[i]);
     envelope_[f] = end > begin ? static_cast<float>(std::sqrt(sum / static_cast<double>(end - begin))) : 0.0f;
   }
   std::vector<float> sorted = envelope_;

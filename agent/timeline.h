@@ -72,12 +72,20 @@ class FapSequenceSpeech final : public SpeechPort {
  public:
   FapSequenceSpeech(face::FapSequence sequence, std::span<const float> audio, int sample_rate,
                     double min_pause = 0.15);
+  // The same from 16-bit PCM (a synthesiser's samples), each sample s read as the float s / 32768:
+  // the envelope equals the float constructor's over that conversion, without a copy of the audio.
+  FapSequenceSpeech(face::FapSequence sequence, std::span<const std::int16_t> pcm, int sample_rate,
+                    double min_pause = 0.15);
   double duration() const override { return duration_; }
   SpeechSample sample(double t, double dt, LayerFrame& mouth) override;
   // Loudness of the envelope at time t (0..1).
   float loudnessAt(double t) const;
 
  private:
+  // The loudness envelope and pauses of `audio` (floats, or int16 read as s / 32768).
+  template <class Sample>
+  void measure(std::span<const Sample> audio, int sample_rate, double min_pause);
+
   face::FapSequence sequence_;
   std::vector<float> envelope_;  // one value per FAP frame
   std::vector<bool> pause_start_;

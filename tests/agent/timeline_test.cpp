@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -179,6 +180,36 @@ mien::agent::FapSequenceSpeech oneSecondOfSpeech(std::vector<float>& audio) {
   audio.resize(22050);
   for (std::size_t i = 0; i < audio.size(); ++i) audio[i] = (i / 25) % 2 ? 0.5f : -0.5f;
   return mien::agent::FapSequenceSpeech(sequence, audio, 22050);
+}
+
+TEST(TimelineContract, SixteenBitAudioGivesTheEnvelopeOfItsFloats) {
+  // Two seconds at 25 fps over 16-bit PCM: a tone, a 0.4 s silence (a pause), the tone again.
+  mien::face::FapSequence sequence;
+  sequence.fps = 25.0;
+  sequence.frames.resize(50);
+  std::vector<std::int16_t> pcm(2 * 22050);
+  for (std::size_t i = 0; i < pcm.size(); ++i) {
+    const bool silent = i >= 22050 && i < 22050 + 8820;
+    pcm[i] = silent ? std::int16_t{0}
+                    : static_cast<std::int16_t>(12000.0 * std::sin(0.07 * static_cast<double>(i)));
+  }
+  std::vector<float> floats(pcm.size());
+  for (std::size_t i = 0; i < pcm.size(); ++i) floats[i] = static_cast<float>(pcm[i]) / 32768.0f;
+  mien::agent::FapSequenceSpeech from_pcm(sequence, pcm, 22050);
+  mien::agent::FapSequenceSpeech from_floats(sequence, floats, 22050);
+  mien::agent::LayerFrame mouth;
+  int pauses = 0;
+  for (int f = 0; f < 50; ++f) {
+    const double t = f / 25.0;
+    EXPECT_EQ(from_pcm.loudnessAt(t), from_floats.loudnessAt(t)) << "frame " << f;
+    mien::agent::LayerFrame other;
+    const bool pause = from_pcm.sample(t, 0.04, mouth).pause;
+    EXPECT_EQ(pause, from_floats.sample(t, 0.04, other).pause) << "frame " << f;
+    pauses += pause ? 1 : 0;
+  }
+  EXPECT_EQ(pauses, 1);                       // the silence, where it starts
+  EXPECT_EQ(from_pcm.loudnessAt(1.1), 0.0f);  // inside it
+  EXPECT_GT(from_pcm.loudnessAt(0.5), 0.9f);  // the tone, at its 95th percentile level
 }
 
 TEST(TimelineContract, ABadFrameRateIsRejectedAtConstruction) {
