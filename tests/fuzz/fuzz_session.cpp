@@ -1,14 +1,16 @@
 // Client messages of `mien serve` (agent/serve/session.h): the input is JSON lines, each handed to
 // Session::handle of one new session that runs the shipped quiz script with the real agent services
 // (espeak-ng speech, synchronous, and the default OCC emotion model), two frames ticked after each;
-// the start scene's greeting, the same in every input, is synthesised once (RememberingHooks).
+// a synthesis is made once for the same request and remembered (RememberingHooks): the start
+// scene's greeting, the same in every input, and the `say`s of inputs that differ elsewhere.
 // Bounded per input: the first 16 lines. A finding besides the sanitizers' is a handle() that throws
 // or a reply other than one JSON object of type ok, state, stats or error, whose error text is in mien's
 // wording (agent/docs/protocol.md) rather than a library's.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <memory>
-#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -49,24 +51,29 @@ void checkReply(const std::string& reply) {
   }
 }
 
-// The agent services, with a memo of the last synthesis: a request equal to it (text, SSML, voice,
-// rate, pitch, the expression it starts under, frame rate) gets the same speech again, as espeak-ng
-// would make it. Every input's new session enters the quiz's start scene, whose greeting is then
-// synthesised once rather than per input; every other `say` is synthesised.
+// The agent services, with a memo of the last kRemembered syntheses: a request equal to one of
+// them (text, SSML, voice, rate, pitch, the expression it starts under, frame rate, transcript or
+// not) gets the same speech again, as espeak-ng would make it (its synthesis of a request is the
+// same every time). Every input's new session enters the quiz's start scene, whose greeting is then
+// synthesised once rather than per input, and so is a `say` that libFuzzer's mutations of the other
+// lines of an input leave as it was; every other `say` is synthesised.
 class RememberingHooks final : public mien::agent::serve::SessionHooks {
  public:
   explicit RememberingHooks(AgentServices& services) : services_(services) {}
   bool say(const mien::agent::serve::SpeechRequest& request, mien::agent::serve::SpeechDone done) override {
-    if (remembered_ && same(request, last_)) {
-      mien::agent::serve::SpeechResult result = *remembered_;
+    const auto memo =
+        std::find_if(memos_.begin(), memos_.end(), [&](const Memo& m) { return same(request, m.request); });
+    if (memo != memos_.end()) {
+      std::rotate(memos_.begin(), memo, memo + 1);  // most recent first
+      mien::agent::serve::SpeechResult result = memos_.front().result;
       result.session = request.session;
       result.utterance = request.utterance;
       done(std::move(result));
       return true;
     }
     return services_.say(request, [this, request, done](mien::agent::serve::SpeechResult result) {
-      last_ = request;
-      remembered_ = result;
+      if (memos_.size() == kRemembered) memos_.pop_back();
+      memos_.push_front({request, result});
       done(std::move(result));
     });
   }
@@ -80,15 +87,20 @@ class RememberingHooks final : public mien::agent::serve::SessionHooks {
   const mien::agent::serve::WeightMaps* weightMaps() const override { return services_.weightMaps(); }
 
  private:
+  static constexpr std::size_t kRemembered = 32;
+  struct Memo {
+    mien::agent::serve::SpeechRequest request;
+    mien::agent::serve::SpeechResult result;
+  };
   static bool same(const mien::agent::serve::SpeechRequest& a, const mien::agent::serve::SpeechRequest& b) {
     return a.tts.text == b.tts.text && a.tts.ssml == b.tts.ssml && a.tts.voice == b.tts.voice &&
            a.tts.rate == b.tts.rate && a.tts.pitch == b.tts.pitch && a.fps == b.fps &&
-           a.expression.faps == b.expression.faps && a.expression.jaw_scale == b.expression.jaw_scale &&
+           a.transcript_only == b.transcript_only && a.expression.faps == b.expression.faps &&
+           a.expression.jaw_scale == b.expression.jaw_scale &&
            a.expression.lip_tension == b.expression.lip_tension;
   }
   AgentServices& services_;
-  mien::agent::serve::SpeechRequest last_;
-  std::optional<mien::agent::serve::SpeechResult> remembered_;
+  std::deque<Memo> memos_;  // the most recent first
 };
 
 // Built once, before the first input: the server's configuration, its agent services (the
