@@ -156,10 +156,11 @@ TEST(AudioFile, BytesInMemoryDecodeAsTheFile) {
   EXPECT_EQ(error(flac.substr(0, 4)),
             "upload: speech::decodeAudio(): audio, expected a WAV, FLAC, Ogg Vorbis/Opus or MP3 file but got "
             "contents of no known audio format");
-  // A file cut in half decodes what is there.
-  const speech::Audio half = speech::decodeAudio(flac.substr(0, flac.size() / 2), "half", 16000);
-  EXPECT_GT(half.pcm.size(), 0u);
-  EXPECT_LT(half.pcm.size(), static_cast<std::size_t>(kSeconds * 16000));
+  // A FLAC file cut in half: its decoder's own complaint, as from the file.
+  EXPECT_EQ(
+      error(flac.substr(0, flac.size() / 2)),
+      "upload: speech::decodeAudio(): audio data, expected samples that decode but got Error : flac decoder "
+      "lost sync.");
 }
 
 TEST(AudioFile, ManyChannelsAreReadInBlocksOfSamples) {
