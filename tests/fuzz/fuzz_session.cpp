@@ -33,7 +33,8 @@ constexpr int kMaxMessages = 16;
   std::abort();
 }
 
-void checkReply(const std::string& reply) {
+// `reply` answers `line`.
+void checkReply(const std::string& reply, std::string_view line) {
   const nlohmann::json parsed = nlohmann::json::parse(reply, nullptr, false);
   if (!parsed.is_object() || !parsed.contains("type") || !parsed["type"].is_string())
     finding("a reply that is not a JSON object with a type", reply);
@@ -41,10 +42,20 @@ void checkReply(const std::string& reply) {
   if (type == "error") {
     const auto* error = parsed.contains("error") ? parsed["error"].get_ptr<const std::string*>() : nullptr;
     // "agent::Session::handle(): FIELD, expected ... but got ..." (or the marks' and appraisal's
-    // own module::function()), never a library's text nor the internal-error fallback.
+    // own module::function()), never a library's text nor the internal-error fallback. An error
+    // names the client's keys and values, so a text the message itself holds is an echo of it
+    // (libFuzzer learns the strings searched for here, and puts them into keys), as written or as
+    // JSON escapes.
     const auto has = [&](std::string_view part) { return error->find(part) != std::string::npos; };
+    const nlohmann::json message = nlohmann::json::parse(line, nullptr, false);
+    const std::string decoded = message.is_discarded() ? std::string() : message.dump();  // \u0069 as i
+    const auto leaks = [&](std::string_view part) {
+      return has(part) && line.find(part) == std::string_view::npos &&
+             decoded.find(part) == std::string::npos;
+    };
     if (!error || !error->starts_with("agent::") || !has("(): ") || !has(", expected ") ||
-        !has(" but got ") || has("internal error") || has("json.exception"))
+        !has(" but got ") || leaks("an internal error (please report the message)") ||
+        leaks("json.exception"))
       finding("an error reply outside mien's wording", reply);
   } else if (type != "ok" && type != "state" && type != "stats") {
     finding("a reply of an unknown type", reply);
@@ -132,7 +143,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (...) {
       finding("handle() threw", line);
     }
-    checkReply(reply);
+    checkReply(reply, line);
     for (int frame = 0; frame < 2; ++frame) session.tick();
     session.outbox().clear();
   }
