@@ -31,6 +31,21 @@ constexpr float kJawRiseMns = 1500.0f;
 constexpr float kJawRiseLimit = 0.9f;
 constexpr float kJawRiseSlack = 1.001f;  // a sweep leaves triangles within 0.1 % of the limit alone
 constexpr int kJawRiseSweeps = 200;
+// xRampShare's rounded ends, of the ramp's length: sin^2 shares turned the skin between two x FDPs
+// over once one moved 2 / pi of the way towards the other, a ramp of slope 1 / (1 - kXRamp) lets it
+// go 0.95 of the way. A wider rounding (0.1, 0.2) left anger's squeezed brows folding on `default`;
+// none (a straight line) folded the mouth corners' crease under the corners' squeeze.
+constexpr float kXRamp = 0.05f;
+
+// The x pass's share profile (kNearestFellow): h = 1 - d_k / reach_k in, a ramp out that rises with
+// slope 1 / (1 - kXRamp) between rounded ends of width kXRamp (zero slope at h = 0 and 1, C1), and
+// R(h) + R(1 - h) = 1. sin^2 (the other passes') rises with slope up to pi / 2.
+float xRampShare(float h) {
+  constexpr float d = kXRamp;
+  if (h <= d) return h * h / (2 * d * (1 - d));
+  if (h >= 1 - d) return 1 - (1 - h) * (1 - h) / (2 * d * (1 - d));
+  return (h - d / 2) / (1 - d);
+}
 
 struct ResolvedOverride {
   FdpId fdp;
@@ -280,10 +295,11 @@ class MeshBuilder {
   void pass(int axis) {
     const std::size_t n = mesh_.positions.size();
     const std::uint8_t bit = static_cast<std::uint8_t>(1 << axis);
+    const bool ramped = !paper_ && axis == 0;  // the x pass splits by xRampShare
     std::vector<Candidate> cands;
     std::vector<char> alive;
     std::vector<std::uint32_t> chosen;
-    std::vector<float> weight;
+    std::vector<float> weight, ramp;
     std::vector<glm::vec3> seen;
     for (std::uint32_t v = 0; v < n; ++v) {
       cands.clear();
@@ -327,7 +343,8 @@ class MeshBuilder {
       // d_k = Σ d_ki cos θ_ki / Σ cos θ_ki over the fellows on P's side of F_k (cos > 0), where
       // d_ki is the path length F_k -> F_i and θ_ki the angle at F_k between P and F_i.
       weight.assign(chosen.size(), 0.0f);
-      float sum = 0;
+      ramp.assign(chosen.size(), 0.0f);
+      float sum = 0, ramps = 0;
       for (std::size_t k = 0; k < chosen.size(); ++k) {
         const Candidate& c = cands[chosen[k]];
         const glm::vec3 to_p = -seen[chosen[k]];  // from F_k to P
@@ -356,17 +373,22 @@ class MeshBuilder {
         const float reach =
             paper_ ? (den >= 1 ? num / den : num + outward * (1 - den)) : std::min(outward, nearest);
         const float scale = scale_[c.fdp * 3 + axis];
-        weight[k] = std::clamp(std::sin(kHalfPi * (1.0f - c.distance / (scale * reach))), 0.0f, 1.0f);
+        const float fraction = 1.0f - c.distance / (scale * reach);
+        weight[k] = std::clamp(std::sin(kHalfPi * fraction), 0.0f, 1.0f);
+        ramp[k] = xRampShare(std::clamp(fraction, 0.0f, 1.0f));
         sum += weight[k];
+        ramps += ramp[k];
       }
       // Shares. kPaper: divided by their sum when it passes 1. kNearestFellow: the same total,
-      // min(1, Σ W), split in proportion to W² so the nearest FDP keeps its plateau (see the header).
+      // min(1, Σ W), split in proportion to W² so the nearest FDP keeps its plateau (see the header),
+      // in the x pass in proportion to xRampShare(1 - d/reach), nearly linear between two FDPs.
       float squares = 0;
       for (std::size_t k = 0; k < chosen.size(); ++k) squares += weight[k] * weight[k];
       const float total = std::min(sum, 1.0f);
       for (std::size_t k = 0; k < chosen.size(); ++k) {
-        const float w = paper_ ? weight[k] * (sum > 1.0f ? 1.0f / sum : 1.0f)
-                               : (squares > 0 ? weight[k] * weight[k] / squares * total : 0.0f);
+        const float w = paper_   ? weight[k] * (sum > 1.0f ? 1.0f / sum : 1.0f)
+                        : ramped ? (ramps > 0 ? ramp[k] / ramps * total : 0.0f)
+                                 : (squares > 0 ? weight[k] * weight[k] / squares * total : 0.0f);
         if (!(axisMask(fdps_[cands[chosen[k]].fdp].id) & bit)) continue;  // an anchor: its share stays still
         if (w >= InfluenceOptions::kMinWeight) rows_[cands[chosen[k]].fdp * 3 + axis].push_back({v, w});
       }
