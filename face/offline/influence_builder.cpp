@@ -31,15 +31,15 @@ constexpr float kJawRiseMns = 1500.0f;
 constexpr float kJawRiseLimit = 0.9f;
 constexpr float kJawRiseSlack = 1.001f;  // a sweep leaves triangles within 0.1 % of the limit alone
 constexpr int kJawRiseSweeps = 200;
-// xRampShare's rounded ends, of the ramp's length: sin^2 shares turned the skin between two x FDPs
-// over once one moved 2 / pi of the way towards the other, a ramp of slope 1 / (1 - kXRamp) lets it
-// go 0.95 of the way. A wider rounding (0.1, 0.2) left anger's squeezed brows folding on `default`;
-// none (a straight line) folded the mouth corners' crease under the corners' squeeze.
+// xRampShare's rounded ends, as a share of the ramp's length: with sin^2 shares the skin between the
+// inner brows turned over once they had closed 2 / pi of their gap; a ramp of slope 1 / (1 - kXRamp)
+// lets them close 0.95 of it. A wider rounding (0.1, 0.2) left anger's squeezed brows (120 ES each)
+// folding on `default`.
 constexpr float kXRamp = 0.05f;
 
-// The x pass's share profile (kNearestFellow): h = 1 - d_k / reach_k in, a ramp out that rises with
-// slope 1 / (1 - kXRamp) between rounded ends of width kXRamp (zero slope at h = 0 and 1, C1), and
-// R(h) + R(1 - h) = 1. sin^2 (the other passes') rises with slope up to pi / 2.
+// The brows' share profile in the x pass (kNearestFellow): h = 1 - d_k / reach_k in, out a ramp that
+// rises with slope 1 / (1 - kXRamp) between rounded ends of width kXRamp (zero slope at h = 0 and 1,
+// C1), with R(h) + R(1 - h) = 1. sin^2 (every other share) rises with slope up to pi / 2.
 float xRampShare(float h) {
   constexpr float d = kXRamp;
   if (h <= d) return h * h / (2 * d * (1 - d));
@@ -295,7 +295,7 @@ class MeshBuilder {
   void pass(int axis) {
     const std::size_t n = mesh_.positions.size();
     const std::uint8_t bit = static_cast<std::uint8_t>(1 << axis);
-    const bool ramped = !paper_ && axis == 0;  // the x pass splits by xRampShare
+    const bool x_pass = !paper_ && axis == 0;  // the brows' shares follow xRampShare there
     std::vector<Candidate> cands;
     std::vector<char> alive;
     std::vector<std::uint32_t> chosen;
@@ -380,10 +380,15 @@ class MeshBuilder {
         ramps += ramp[k];
       }
       // Shares. kPaper: divided by their sum when it passes 1. kNearestFellow: the same total,
-      // min(1, Σ W), split in proportion to W² so the nearest FDP keeps its plateau (see the header),
-      // in the x pass in proportion to xRampShare(1 - d/reach), nearly linear between two FDPs.
+      // min(1, Σ W), split in proportion to W² so the nearest FDP keeps its plateau (see the header);
+      // in the x pass where every influencing FDP is a brow, in proportion to xRampShare(1 - d/reach),
+      // nearly linear between two of them.
       float squares = 0;
-      for (std::size_t k = 0; k < chosen.size(); ++k) squares += weight[k] * weight[k];
+      bool ramped = x_pass;
+      for (std::size_t k = 0; k < chosen.size(); ++k) {
+        squares += weight[k] * weight[k];
+        ramped = ramped && fdps_[cands[chosen[k]].fdp].id.group == 4;
+      }
       const float total = std::min(sum, 1.0f);
       for (std::size_t k = 0; k < chosen.size(); ++k) {
         const float w = paper_   ? weight[k] * (sum > 1.0f ? 1.0f / sum : 1.0f)

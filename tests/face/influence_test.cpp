@@ -9,9 +9,9 @@
 #include <numbers>
 
 #include "config/error.h"
-#include "face/deformer.h"
 #include "face/offline/geodesic.h"
 #include "face/offline/procedural_face.h"
+#include "face/deformer.h"
 #include "tests/face/face_fixtures.h"
 
 namespace mien::face::offline {
@@ -39,8 +39,8 @@ FaceModel lineModel() {
 
 TEST(Influence, PaperWeightsLineByHand) {
   const FaceModel model = lineModel();
-  const InfluenceTable table = buildInfluence(
-      model, {.weights = InfluenceOptions::Weights::kPaper, .radius_es = 10, .smoothing_es = 0});
+  const InfluenceTable table =
+      buildInfluence(model, {.weights = InfluenceOptions::Weights::kPaper, .radius_es = 10, .smoothing_es = 0});
   const float pi = std::numbers::pi_v<float>;
   // x pass (FAP 6 moves 2.4 along x, FAP 7 2.5). Vertex x = 1: both FDPs influence it; 2.4's
   // fellow 2.5 lies 4 away in P's direction: d = 4, W = sin(pi/2 * 3/4); 2.5's: W = sin(pi/2 * 1/4).
@@ -69,30 +69,49 @@ TEST(Influence, PaperWeightsLineByHand) {
 }
 
 // The default weights on the same line: between two FDPs the reach is the other FDP, as in the
-// paper. In the y pass the shares are W² / ΣW², i.e. sin² and cos² of one angle, which sum to
-// exactly 1; in the x pass they follow the rounded ramp (influence_builder.h), by hand at h = 3/4
-// and 1/4 (both on its straight part, rounded over 0.05 at each end): (h - 0.025) / 0.95.
+// paper, and the shares are W² / ΣW², i.e. sin² and cos² of one angle, which sum to exactly 1.
 TEST(Influence, NearestFellowWeightsLineByHand) {
   const FaceModel model = lineModel();
   const InfluenceTable table = buildInfluence(model, {.radius_es = 10, .smoothing_es = 0});
   const float pi = std::numbers::pi_v<float>;
   const float w1 = std::sin(pi / 2 * 0.75f), w2 = std::sin(pi / 2 * 0.25f);
-  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 1, 0, 2), w1 * w1);
-  EXPECT_FLOAT_EQ(weightOf(table, {2, 5}, 1, 0, 2), w2 * w2);
-  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 1, 0, 2) + weightOf(table, {2, 5}, 1, 0, 2), 1.0f);
-  const float r1 = (0.75f - 0.025f) / 0.95f, r2 = (0.25f - 0.025f) / 0.95f;
-  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 2), r1);
-  EXPECT_FLOAT_EQ(weightOf(table, {2, 5}, 0, 0, 2), r2);
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 2), w1 * w1);
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 5}, 0, 0, 2), w2 * w2);
   EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 2) + weightOf(table, {2, 5}, 0, 0, 2), 1.0f);
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 3), 0.5f);
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 1), 1);
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 5), 0);
+  // Outside, a single candidate keeps its own weight (its share of a total of W).
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, 0, 0, 0), std::sin(pi / 2 * (1 - 1.0f / 20)));
+  EXPECT_FLOAT_EQ(weightOf(table, {2, 5}, 0, 0, 4), w1 * w1);
+}
+
+// The inner brows on the same line (4.1 at x = 0, 4.2 at x = 4): in the x pass, where every
+// influencing FDP is a brow, the shares follow the rounded ramp (influence_builder.h), by hand at
+// h = 3/4 and 1/4 (both on its straight part, rounded over 0.05 at each end): (h - 0.025) / 0.95; in
+// the y pass sin² and cos² as any other FDPs'. Outside, a single candidate keeps its own weight.
+TEST(Influence, TheBrowsShareTheXPassAlongARamp) {
+  FaceModel model;
+  model.name = "brow line";
+  model.meshes.push_back(test::strip(7, -1, 50));
+  model.feature_points.push_back({{4, 1}, 0, 1});
+  model.feature_points.push_back({{4, 2}, 0, 5});
+  test::addFapuPoints(model);
+  const InfluenceTable table = buildInfluence(model, {.radius_es = 10, .smoothing_es = 0});
+  const float pi = std::numbers::pi_v<float>;
+  const float r1 = (0.75f - 0.025f) / 0.95f, r2 = (0.25f - 0.025f) / 0.95f;
+  EXPECT_FLOAT_EQ(weightOf(table, {4, 1}, 0, 0, 2), r1);
+  EXPECT_FLOAT_EQ(weightOf(table, {4, 2}, 0, 0, 2), r2);
+  EXPECT_FLOAT_EQ(weightOf(table, {4, 1}, 0, 0, 2) + weightOf(table, {4, 2}, 0, 0, 2), 1.0f);
+  EXPECT_FLOAT_EQ(weightOf(table, {4, 2}, 0, 0, 4), r1);
+  const float w1 = std::sin(pi / 2 * 0.75f);
+  EXPECT_FLOAT_EQ(weightOf(table, {4, 1}, 1, 0, 2), w1 * w1);
   for (int axis = 0; axis < 2; ++axis) {
-    EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, axis, 0, 3), 0.5f);
-    EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, axis, 0, 1), 1);
-    EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, axis, 0, 5), 0);
-    // Outside, a single candidate keeps its own weight (its share of a total of W).
-    EXPECT_FLOAT_EQ(weightOf(table, {2, 4}, axis, 0, 0), std::sin(pi / 2 * (1 - 1.0f / 20)));
+    EXPECT_FLOAT_EQ(weightOf(table, {4, 1}, axis, 0, 3), 0.5f);
+    EXPECT_FLOAT_EQ(weightOf(table, {4, 1}, axis, 0, 1), 1);
+    EXPECT_FLOAT_EQ(weightOf(table, {4, 1}, axis, 0, 5), 0);
+    EXPECT_FLOAT_EQ(weightOf(table, {4, 1}, axis, 0, 0), std::sin(pi / 2 * (1 - 1.0f / 20)));
   }
-  EXPECT_FLOAT_EQ(weightOf(table, {2, 5}, 1, 0, 4), w1 * w1);
-  EXPECT_FLOAT_EQ(weightOf(table, {2, 5}, 0, 0, 4), r1);
 }
 
 // Two FDPs on one vertex (as Song's 2.4 and 8.3) are one point: one set of regions, under the
@@ -116,11 +135,9 @@ TEST(Influence, FdpsSharingAVertexAreOnePoint) {
   // 2.4's region is the one it has on the line without 8.3: sharing its vertex, 8.3 takes nothing.
   const InfluenceTable alone = buildInfluence(lineModel(), {.radius_es = 10, .smoothing_es = 0});
   ASSERT_NE(alone.find({2, 4}, 0, 0), nullptr);
-  EXPECT_TRUE(
-      std::ranges::equal(table.entries(*table.find({2, 4}, 0, 0)), alone.entries(*alone.find({2, 4}, 0, 0))));
+  EXPECT_TRUE(std::ranges::equal(table.entries(*table.find({2, 4}, 0, 0)), alone.entries(*alone.find({2, 4}, 0, 0))));
   // Apart, 8.3 has regions of its own.
-  EXPECT_NE(buildInfluence(lineWith(false), {.radius_es = 10, .smoothing_es = 0}).find({8, 3}, 0, 0),
-            nullptr);
+  EXPECT_NE(buildInfluence(lineWith(false), {.radius_es = 10, .smoothing_es = 0}).find({8, 3}, 0, 0), nullptr);
 
   FaceDeformer deformer(model, table);
   const float x = model.fdpPosition({2, 4})->x, mw = deformer.fapu().mw;
@@ -151,8 +168,8 @@ FaceModel fanModel() {
 
 TEST(Influence, PaperBalancedDistanceWithThreeFdps) {
   const FaceModel model = fanModel();
-  const InfluenceTable table = buildInfluence(
-      model, {.weights = InfluenceOptions::Weights::kPaper, .radius_es = 10, .smoothing_es = 0});
+  const InfluenceTable table =
+      buildInfluence(model, {.weights = InfluenceOptions::Weights::kPaper, .radius_es = 10, .smoothing_es = 0});
   // y pass: all three. Closest 2.4 (sqrt 2); neither other is beyond its plane ((0,3).(-1,-1) < 0,
   // (4,0).(-1,-1) < 0); then 2.2 keeps 2.5 ((4,-3).(-1,2) < 0). Balanced distances, by hand:
   //   2.4: fellows 2.2 (3 away) and 2.5 (4), both at cos 1/sqrt 2 from P's direction: d = 3.5
@@ -325,9 +342,9 @@ TEST(Influence, MirrorSymmetricMeshGetsMirroredWeights) {
   };
   for (std::uint32_t v = 0; v < skin.positions.size(); ++v) at[key(skin.positions[v])] = v;
   const std::map<std::string, std::string> pairs = {
-      {"2.4", "2.5"}, {"2.6", "2.7"}, {"2.8", "2.9"}, {"8.3", "8.4"}, {"8.5", "8.6"},
-      {"8.7", "8.8"}, {"3.1", "3.2"}, {"3.3", "3.4"}, {"4.1", "4.2"}, {"4.3", "4.4"},
-      {"4.5", "4.6"}, {"5.1", "5.2"}, {"5.3", "5.4"}, {"9.1", "9.2"}};
+      {"2.4", "2.5"}, {"2.6", "2.7"}, {"2.8", "2.9"}, {"8.3", "8.4"}, {"8.5", "8.6"}, {"8.7", "8.8"},
+      {"3.1", "3.2"}, {"3.3", "3.4"}, {"4.1", "4.2"}, {"4.3", "4.4"}, {"4.5", "4.6"}, {"5.1", "5.2"},
+      {"5.3", "5.4"}, {"9.1", "9.2"}};
   const auto mirrorId = [&](FdpId id) {
     for (const auto& [a, b] : pairs) {
       if (id.text() == a) return *parseFdpId(b);
@@ -361,8 +378,7 @@ TEST(Influence, RigidPartsAndWarnings) {
   EXPECT_FALSE(table.rigid().neck_from_fdp);
   // Tongue FDPs get regions on the tongue only; skin FDPs on the skin only.
   EXPECT_NE(table.find({6, 1}, 1, 5), nullptr);
-  for (const InfluenceRegion& region : table.regions())
-    EXPECT_EQ(region.mesh, region.fdp.group == 6 ? 5u : 0u);
+  for (const InfluenceRegion& region : table.regions()) EXPECT_EQ(region.mesh, region.fdp.group == 6 ? 5u : 0u);
 
   const FaceModel bare = proceduralFace({.columns = 21, .eyes = false, .teeth = false, .tongue = false});
   const InfluenceTable bare_table = buildInfluence(bare);
@@ -381,10 +397,9 @@ TEST(Influence, MissingFapuPointsAreRejected) {
     buildInfluence(model);
     FAIL();
   } catch (const InputError& error) {
-    EXPECT_STREQ(
-        error.what(),
-        "face::computeFapu(): feature points for FAPU of bare, expected 3.1/3.3 or 3.2/3.4, 3.5, 3.6, 9.15, "
-        "2.2, 8.3 and 8.4 but got none for 3.1 and 3.3 (or 3.2 and 3.4), 3.5, 3.6, 9.15, 2.2, 8.3, 8.4");
+    EXPECT_STREQ(error.what(),
+                 "face::computeFapu(): feature points for FAPU of bare, expected 3.1/3.3 or 3.2/3.4, 3.5, 3.6, 9.15, "
+                 "2.2, 8.3 and 8.4 but got none for 3.1 and 3.3 (or 3.2 and 3.4), 3.5, 3.6, 9.15, 2.2, 8.3, 8.4");
   }
 }
 

@@ -220,6 +220,17 @@ FapFilesMotion motionKept(const FaceModel& model, const std::filesystem::path& r
         f.motion.worst_fdp_share, f.guard.rounds, f.guard.limited_regions, f.guard.smallest_scale,
         f.crosses ? f.crosses : "asks no crossing");
   }
+  std::printf("%s: the worst frames that ask no crossing:\n", model.name.c_str());
+  std::size_t listed = 0;
+  for (const Frame& f : frames) {
+    if (listed == kWorstFrames) break;
+    if (f.crosses) continue;
+    ++listed;
+    std::printf(
+        "  %-28s kept %.3f; least kept: FDP %s, %.3f; guard: %d rounds, %u regions, smallest scale %.3f\n",
+        f.where.c_str(), f.share, f.motion.worst_fdp.valid() ? f.motion.worst_fdp.text().c_str() : "-",
+        f.motion.worst_fdp_share, f.guard.rounds, f.guard.limited_regions, f.guard.smallest_scale);
+  }
   return kept;
 }
 
