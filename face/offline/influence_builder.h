@@ -54,6 +54,18 @@
 //   * Shares (kNearestFellow): a vertex's total share is min(1, Σ W_k), split in proportion to W_k²
 //     (kPaper: each W_k divided by Σ W_k when that passes 1). The nearest FDP, whose W is near 1,
 //     keeps its vertex; the total, and so the motion when all move together, is unchanged.
+//   * The brows in the x pass (kNearestFellow): where every influencing FDP of a vertex is a brow
+//     (4.1, 4.2 moved by FAPs 37, 38; 4.3-4.6 anchors), the same total is split in proportion to
+//     R(1 - d_k / reach_k) instead, R a ramp of slope 1 / 0.95 with ends rounded over 0.05 (C1, R(h) +
+//     R(1 - h) = 1): between the inner brows the shares are then nearly linear along the segment, so
+//     a squeeze (FAPs 37, 38 move them towards each other) compresses the skin between them evenly and
+//     turns nothing over before they close 0.95 of their gap. sin² shares rise up to pi / 2 times as
+//     steeply and turned the skin over at 2 / pi of it: on `default` mien's anger (120 ES each, a third
+//     of the gap) folded the skin between the brows in every frame. The rest keeps sin²: the ramp's
+//     longer tails, applied to every x FDP, let the far mouth corner's share reach into the near
+//     corner's crease (the corners' squeeze in anger, the ICT kit's jawLeft and mouthLeft then needed
+//     the guard) and tipped the ICT kit's mouthClose, which asks the lips to cross, into a frame the
+//     guard stops (motion kept 0.67 to 0.36); docs/performance.md ("Motion kept") has the figures.
 //   * FDPs on one vertex that play the same part in every pass (Song's 2.4 and 8.3, 2.5 and 8.4)
 //     are one point: the lowest id gets the regions, and an override of another edits them too.
 //     The deformer moves that point by the mean of the non-zero FAPs on it (face/deformer.h). Two

@@ -246,10 +246,10 @@ std::optional<FaceModel> ictHead() {
 }
 
 // What the rig keeps today, as a floor: a change that throws more motion away fails here. Measured
-// (FaceDeformer::lastMotionKept, mean / worst frame): proceduralFace({}) 0.962 / 0.586, ICT neutral
-// 0.958 / 0.537, the shipped procedural head 0.947 / 0.589, default 0.947 / 0.536, Song 0.909 / 0.477;
+// (FaceDeformer::lastMotionKept, mean / worst frame): proceduralFace({}) 0.963 / 0.589, ICT neutral
+// 0.961 / 0.543, the shipped procedural head 0.951 / 0.610, default 0.949 / 0.544, Song 0.910 / 0.477;
 // over the frames whose request crosses nothing (crossing(): 985, 965, 1024, 965 and 970 of the 1,145)
-// 0.995 / 0.869, 0.995 / 0.727, 0.973 / 0.626, 0.981 / 0.712, 0.942 / 0.672. Each floor lies about
+// 0.995 / 0.869, 0.996 / 0.756, 0.974 / 0.626, 0.982 / 0.712, 0.943 / 0.676. Each floor lies about
 // 0.01 below. The worst frames ask for the impossible (TheWorstSharedFramesAskTheImpossible):
 // interpolation_emot.fap squeezes the inner brows past each other, and xface fear.fap drops the lower
 // lip with the jaw and again by its own FAPs (open_jaw 688 and raise_b_midlip -862, authored for a jaw
@@ -264,11 +264,11 @@ TEST(RealFaces, MotionKeptOverTheSharedFapFiles) {
     float worst;
     double possible_mean;
     float possible_worst;
-  } heads[] = {{proceduralFace({}), 0.955, 0.575f, 0.985, 0.86f},
-               {*ictHead(), 0.948, 0.525f, 0.985, 0.717f},
-               {loadFaceModel("procedural"), 0.937, 0.58f, 0.963, 0.615f},
-               {loadFaceModel("default"), 0.937, 0.526f, 0.971, 0.70f},
-               {loadFaceModel(song.string()), 0.899, 0.465f, 0.932, 0.66f}};
+  } heads[] = {{proceduralFace({}), 0.953, 0.579f, 0.985, 0.859f},
+               {*ictHead(), 0.951, 0.533f, 0.986, 0.746f},
+               {loadFaceModel("procedural"), 0.941, 0.60f, 0.964, 0.616f},
+               {loadFaceModel("default"), 0.939, 0.534f, 0.972, 0.702f},
+               {loadFaceModel(song.string()), 0.900, 0.467f, 0.933, 0.666f}};
   for (const auto& head : heads) {
     const FapFilesMotion kept = motionKept(head.model, root);
     EXPECT_EQ(kept.flipped, 0) << head.model.name;
@@ -314,6 +314,44 @@ TEST(RealFaces, LipsPushedForwardFoldNothingRoundTheCorners) {
   deformer.setFoldGuard(false);
   deformer.apply(rounded);
   EXPECT_EQ(test::flippedTriangles(head, deformer, rounded), 0);
+}
+
+// Anger's brows as mien's speech sets them at full intensity (emotion/): lowered (FAPs 31-36),
+// squeezed towards each other by 120 ES each (37, 38, a third of the inner brows' gap on `default`
+// and the ICT head) and the lids opened (19-22). The inner brows share the x pass along a ramp
+// (influence_builder.h), so the skin between them compresses evenly: nothing turns over with the
+// guard off and the guard has nothing to do. (With sin² shares the skin between them turned over
+// at 2 / pi of the gap: the guard held every frame of anger's speech to 0.90 of the squeeze.)
+TEST(RealFaces, AngersSqueezedBrowsFoldNothing) {
+  MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
+  MIEN_REQUIRE_SHARED_DATA(ict, "ict-facekit/generic_neutral_mesh.obj");
+  const FapValues brows = faps({{19, -150},
+                                {20, -150},
+                                {21, 150},
+                                {22, 150},
+                                {31, -200},
+                                {32, -200},
+                                {33, -150},
+                                {34, -150},
+                                {35, -60},
+                                {36, -60},
+                                {37, 120},
+                                {38, 120}});
+  for (const FaceModel& head :
+       {loadFaceModel("default"), loadFaceModel("procedural"), *ictHead(), loadFaceModel(song.string())}) {
+    FaceDeformer deformer(head, offline::buildInfluence(head));
+    deformer.apply(brows);
+    EXPECT_EQ(deformer.lastFoldGuard().rounds, 0) << head.name;
+    // The inner brows get all of their squeeze.
+    const float squeeze = 120 * deformer.fapu().es;
+    EXPECT_NEAR(deformer.featurePoint({4, 1}).x, head.fdpPosition({4, 1})->x - squeeze, 1e-3f * squeeze)
+        << head.name;
+    EXPECT_NEAR(deformer.featurePoint({4, 2}).x, head.fdpPosition({4, 2})->x + squeeze, 1e-3f * squeeze)
+        << head.name;
+    deformer.setFoldGuard(false);
+    deformer.apply(brows);
+    EXPECT_EQ(test::flippedTriangles(head, deformer, brows), 0) << head.name;
+  }
 }
 
 TEST(RealFaces, DefaultHeadMouth) {
