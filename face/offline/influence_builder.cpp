@@ -32,9 +32,9 @@ constexpr float kJawRiseLimit = 0.9f;
 constexpr float kJawRiseSlack = 1.001f;  // a sweep leaves triangles within 0.1 % of the limit alone
 constexpr int kJawRiseSweeps = 200;
 // xRampShare's rounded ends, as a share of the ramp's length: with sin^2 shares the skin between the
-// inner brows turned over once they had closed 2 / pi of their gap; a ramp of slope 1 / (1 - kXRamp)
-// lets them close 0.95 of it. A wider rounding (0.1, 0.2) left anger's squeezed brows (120 ES each)
-// folding on `default`.
+// inner brows turns over once they have closed 2 / pi of their gap, with a ramp of slope
+// 1 / (1 - kXRamp) once they have closed 1 - kXRamp of it. A wider rounding (0.1, 0.2) left anger's
+// squeezed brows (120 ES each) folding on `default`.
 constexpr float kXRamp = 0.05f;
 
 // The brows' share profile in the x pass (kNearestFellow): h = 1 - d_k / reach_k in, out a ramp that

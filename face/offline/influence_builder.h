@@ -58,10 +58,11 @@
 //     (4.1, 4.2 moved by FAPs 37, 38; 4.3-4.6 anchors), the same total is split in proportion to
 //     R(1 - d_k / reach_k) instead, R a ramp of slope 1 / 0.95 with ends rounded over 0.05 (C1, R(h) +
 //     R(1 - h) = 1): between the inner brows the shares are then nearly linear along the segment, so
-//     a squeeze (FAPs 37, 38 move them towards each other) compresses the skin between them evenly and
-//     turns nothing over before they close 0.95 of their gap. sin² shares rise up to pi / 2 times as
-//     steeply and turned the skin over at 2 / pi of it: on `default` mien's anger (120 ES each, a third
-//     of the gap) folded the skin between the brows in every frame. The rest keeps sin²: the ramp's
+//     a squeeze (FAPs 37, 38 move them towards each other) compresses the skin between them evenly,
+//     to 1 - c / 0.95 of its width when they close c of their gap: over the fold guard's limit (0.05)
+//     up to c = 0.9. sin² shares rise up to pi / 2 times as steeply (the limit at c = 0.6): on
+//     `default` mien's anger (120 ES each, a third of the gap) folded the skin between the brows in
+//     every frame. The rest keeps sin²: the ramp's
 //     longer tails, applied to every x FDP, let the far mouth corner's share reach into the near
 //     corner's crease (the corners' squeeze in anger, the ICT kit's jawLeft and mouthLeft then needed
 //     the guard) and tipped the ICT kit's mouthClose, which asks the lips to cross, into a frame the
@@ -130,10 +131,11 @@
 // docs/performance.md ("Influence weights"), with how to reproduce them.
 //
 // Rigid parts (RigidParts in face/influence_table.h): eye centres are their meshes' pivots
-// (SubMesh::pivot) where the source gives them, else their bounding-box centres; the jaw pivot is the midpoint of 10.9 and 10.10 (where the ears meet the face, near the
-// jaw joint) when both exist, else 2.1 + (0, 1, -1.2) * ES0; the neck pivot is 7.1, else the bottom
-// centre of the skin's bounding box. A missing eye, lower teeth or tongue mesh (or FDP 2.1) adds one
-// warning to InfluenceTable::warnings() and its FAPs do nothing.
+// (SubMesh::pivot) where the source gives them, else their bounding-box centres; the jaw pivot is the
+// midpoint of 10.9 and 10.10 (where the ears meet the face, near the jaw joint) when both exist, else 2.1 +
+// (0, 1, -1.2) * ES0; the neck pivot is 7.1, else the bottom centre of the skin's bounding box. A missing
+// eye, lower teeth or tongue mesh (or FDP 2.1) adds one warning to InfluenceTable::warnings() and its FAPs do
+// nothing.
 //
 // Overrides (influence_overrides.h) are applied last: reach scales Rᵢ and the dᵢ/d ratio of their
 // FDP, then excluded vertices are removed and set weights replace the automatic ones.
