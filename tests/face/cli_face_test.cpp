@@ -34,8 +34,9 @@ TEST(CliFace, InfluenceThenPose) {
   EXPECT_GE(stats["build_ms"].get<double>(), 0.0);
   EXPECT_EQ(test::readText(table).find("mien-influence 1\n") != std::string::npos, true);
 
-  const auto posed = runMien("face pose default --table " + table.string() + " --fap 3=300 --fap 49=0 --obj " +
-                             obj.string() + " --fdp-json " + fdps.string());
+  const auto posed =
+      runMien("face pose default --table " + table.string() + " --fap 3=300 --fap 49=0 --obj " +
+              obj.string() + " --fdp-json " + fdps.string());
   ASSERT_EQ(posed.code, 0) << posed.out;
   const FaceModel model = loadFaceModel("default");
   const Fapu fapu = computeFapu(model);
@@ -76,8 +77,30 @@ TEST(CliFace, PoseFromAFapFile) {
   EXPECT_TRUE(frames["guarded_frames"].is_array());
   const auto late = runMien("face pose default --fap-file " + joy.string() + " --frame 5000");
   EXPECT_EQ(late.code, 2);
-  EXPECT_EQ(lastLine(late.out), "mien: agent::face pose(): --frame of " + joy.string() +
-                                    ", expected 0..107 but got 5000");
+  EXPECT_EQ(lastLine(late.out),
+            "mien: agent::face pose(): --frame of " + joy.string() + ", expected 0..107 but got 5000");
+}
+
+// mien's own speech under anger at full intensity, posed on the default head frame by frame: the
+// inner brows squeezed by 120 ES in every frame fold nothing (their x shares follow a ramp,
+// face/offline/influence_builder.h); the guard acts only where the corners are squeezed too (5 of the
+// 96 frames: 7, 39, 88, 89, 90). Measured mean 0.9953, worst frame 0.908 (89); the floors lie below.
+// With sin² shares between the brows the guard acted in all 96 (mean 0.970).
+TEST(CliFace, AngrySpeechKeepsItsBrows) {
+  const auto fap = scratch("anger.fap"), wav = scratch("anger.wav");
+  const auto said =
+      runMien("speech say \"The quick brown fox jumps over the lazy dog, and then it runs away.\" --fap " +
+              fap.string() + " --wav " + wav.string() + " --emotion anger=1");
+  ASSERT_EQ(said.code, 0) << said.out;
+  const auto posed = runMien("face pose default --fap-file " + fap.string());
+  ASSERT_EQ(posed.code, 0) << posed.out;
+  const auto frames = nlohmann::json::parse(lastLine(posed.out))["motion_kept_frames"];
+  EXPECT_GT(frames["frames"].get<int>(), 80);  // 96 with Debian 12's espeak-ng
+  EXPECT_LE(frames["guarded_frames"].size(), 6u);
+  EXPECT_GE(frames["mean"].get<double>(), 0.99);
+  EXPECT_GE(frames["worst"].get<double>(), 0.89);
+  std::filesystem::remove(fap);
+  std::filesystem::remove(wav);
 }
 
 // --weights picks the rig the table is built with; --no-fold-guard poses it as built, and the
@@ -85,12 +108,15 @@ TEST(CliFace, PoseFromAFapFile) {
 // weights and folds the default head's corners with the paper's.
 TEST(CliFace, WeightsAndFoldGuard) {
   const std::string smile = " --fap 12=330 --fap 13=330 --fap 59=330 --fap 60=330";
-  const auto ours = runMien("face pose default" + smile), paper = runMien("face pose default --weights paper" + smile);
+  const auto ours = runMien("face pose default" + smile),
+             paper = runMien("face pose default --weights paper" + smile);
   const auto raw = runMien("face pose default --no-fold-guard" + smile);
   ASSERT_EQ(ours.code, 0) << ours.out;
   ASSERT_EQ(paper.code, 0) << paper.out;
   ASSERT_EQ(raw.code, 0) << raw.out;
-  const auto guard = [](const test::CommandResult& run) { return nlohmann::json::parse(lastLine(run.out))["fold_guard"]; };
+  const auto guard = [](const test::CommandResult& run) {
+    return nlohmann::json::parse(lastLine(run.out))["fold_guard"];
+  };
   EXPECT_TRUE(guard(ours)["on"].get<bool>());
   EXPECT_GT(guard(ours)["smallest_scale"].get<double>(), guard(paper)["smallest_scale"].get<double>());
   EXPECT_FALSE(guard(raw)["on"].get<bool>());
@@ -101,8 +127,8 @@ TEST(CliFace, WeightsAndFoldGuard) {
   EXPECT_EQ(nlohmann::json::parse(lastLine(raw.out))["max_displacement"].get<double>(),
             nlohmann::json::parse(lastLine(ours.out))["max_displacement"].get<double>());
 
-  // Motion kept (FaceDeformer::lastMotionKept, face/deformer.h): all of it unguarded, less where the guard acts,
-  // and all of a small frame the guard leaves alone.
+  // Motion kept (FaceDeformer::lastMotionKept, face/deformer.h): all of it unguarded, less where the guard
+  // acts, and all of a small frame the guard leaves alone.
   const auto kept = [](const test::CommandResult& run) {
     return nlohmann::json::parse(lastLine(run.out))["motion_kept"].get<double>();
   };
@@ -132,16 +158,15 @@ TEST(CliFace, ErrorTexts) {
             "\"2=5\"");
   const auto neither = runMien("face pose default");
   EXPECT_EQ(neither.code, 2);
-  EXPECT_EQ(lastLine(neither.out),
-            "mien: agent::face pose(): FAP values, expected --fap N=VALUE ... or --fap-file F.fap but got neither");
+  EXPECT_EQ(
+      lastLine(neither.out),
+      "mien: agent::face pose(): FAP values, expected --fap N=VALUE ... or --fap-file F.fap but got neither");
   const auto missing = runMien("face pose default --table /nonexistent/t.influence --fap 3=1");
   EXPECT_EQ(missing.code, 2);
   EXPECT_EQ(lastLine(missing.out),
             "mien: face::readInfluenceTable(): cannot read file \"/nonexistent/t.influence\"");
   const auto edits = scratch("edits.yaml");
-  {
-    std::ofstream(edits) << "regions:\n  - fdp: \"2.3\"\n    exclude: [999999999]\n";
-  }
+  { std::ofstream(edits) << "regions:\n  - fdp: \"2.3\"\n    exclude: [999999999]\n"; }
   const auto overridden = runMien("face influence default --overrides " + edits.string());
   EXPECT_EQ(overridden.code, 2);
   EXPECT_NE(lastLine(overridden.out).find("regions[0].exclude[0], expected a vertex index less than"),
