@@ -54,6 +54,19 @@
 //   * Shares (kNearestFellow): a vertex's total share is min(1, Σ W_k), split in proportion to W_k²
 //     (kPaper: each W_k divided by Σ W_k when that passes 1). The nearest FDP, whose W is near 1,
 //     keeps its vertex; the total, and so the motion when all move together, is unchanged.
+//   * The brows in the x pass (kNearestFellow): where every influencing FDP of a vertex is a brow
+//     (4.1, 4.2 moved by FAPs 37, 38; 4.3-4.6 anchors), the same total is split in proportion to
+//     R(1 - d_k / reach_k) instead, R a ramp of slope 1 / 0.95 with ends rounded over 0.05 (C1, R(h) +
+//     R(1 - h) = 1): between the inner brows the shares are then nearly linear along the segment, so
+//     a squeeze (FAPs 37, 38 move them towards each other) compresses the skin between them evenly,
+//     to 1 - c / 0.95 of its width when they close c of their gap: over the fold guard's limit (0.05)
+//     up to c = 0.9. sin² shares rise up to pi / 2 times as steeply (the limit at c = 0.6): on
+//     `default` mien's anger (120 ES each, a third of the gap) folded the skin between the brows in
+//     every frame. The rest keeps sin²: the ramp's
+//     longer tails, applied to every x FDP, let the far mouth corner's share reach into the near
+//     corner's crease (the corners' squeeze in anger, the ICT kit's jawLeft and mouthLeft then needed
+//     the guard) and tipped the ICT kit's mouthClose, which asks the lips to cross, into a frame the
+//     guard stops (motion kept 0.67 to 0.36); docs/performance.md ("Motion kept") has the figures.
 //   * FDPs on one vertex that play the same part in every pass (Song's 2.4 and 8.3, 2.5 and 8.4)
 //     are one point: the lowest id gets the regions, and an override of another edits them too.
 //     The deformer moves that point by the mean of the non-zero FAPs on it (face/deformer.h). Two
@@ -118,10 +131,11 @@
 // docs/performance.md ("Influence weights"), with how to reproduce them.
 //
 // Rigid parts (RigidParts in face/influence_table.h): eye centres are their meshes' pivots
-// (SubMesh::pivot) where the source gives them, else their bounding-box centres; the jaw pivot is the midpoint of 10.9 and 10.10 (where the ears meet the face, near the
-// jaw joint) when both exist, else 2.1 + (0, 1, -1.2) * ES0; the neck pivot is 7.1, else the bottom
-// centre of the skin's bounding box. A missing eye, lower teeth or tongue mesh (or FDP 2.1) adds one
-// warning to InfluenceTable::warnings() and its FAPs do nothing.
+// (SubMesh::pivot) where the source gives them, else their bounding-box centres; the jaw pivot is the
+// midpoint of 10.9 and 10.10 (where the ears meet the face, near the jaw joint) when both exist, else 2.1 +
+// (0, 1, -1.2) * ES0; the neck pivot is 7.1, else the bottom centre of the skin's bounding box. A missing
+// eye, lower teeth or tongue mesh (or FDP 2.1) adds one warning to InfluenceTable::warnings() and its FAPs do
+// nothing.
 //
 // Overrides (influence_overrides.h) are applied last: reach scales Rᵢ and the dᵢ/d ratio of their
 // FDP, then excluded vertices are removed and set weights replace the automatic ones.

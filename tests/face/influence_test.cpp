@@ -86,6 +86,34 @@ TEST(Influence, NearestFellowWeightsLineByHand) {
   EXPECT_FLOAT_EQ(weightOf(table, {2, 5}, 0, 0, 4), w1 * w1);
 }
 
+// The inner brows on the same line (4.1 at x = 0, 4.2 at x = 4): in the x pass, where every
+// influencing FDP is a brow, the shares follow the rounded ramp (influence_builder.h), by hand at
+// h = 3/4 and 1/4 (both on its straight part, rounded over 0.05 at each end): (h - 0.025) / 0.95; in
+// the y pass sin² and cos² as any other FDPs'. Outside, a single candidate keeps its own weight.
+TEST(Influence, TheBrowsShareTheXPassAlongARamp) {
+  FaceModel model;
+  model.name = "brow line";
+  model.meshes.push_back(test::strip(7, -1, 50));
+  model.feature_points.push_back({{4, 1}, 0, 1});
+  model.feature_points.push_back({{4, 2}, 0, 5});
+  test::addFapuPoints(model);
+  const InfluenceTable table = buildInfluence(model, {.radius_es = 10, .smoothing_es = 0});
+  const float pi = std::numbers::pi_v<float>;
+  const float r1 = (0.75f - 0.025f) / 0.95f, r2 = (0.25f - 0.025f) / 0.95f;
+  EXPECT_FLOAT_EQ(weightOf(table, {4, 1}, 0, 0, 2), r1);
+  EXPECT_FLOAT_EQ(weightOf(table, {4, 2}, 0, 0, 2), r2);
+  EXPECT_FLOAT_EQ(weightOf(table, {4, 1}, 0, 0, 2) + weightOf(table, {4, 2}, 0, 0, 2), 1.0f);
+  EXPECT_FLOAT_EQ(weightOf(table, {4, 2}, 0, 0, 4), r1);
+  const float w1 = std::sin(pi / 2 * 0.75f);
+  EXPECT_FLOAT_EQ(weightOf(table, {4, 1}, 1, 0, 2), w1 * w1);
+  for (int axis = 0; axis < 2; ++axis) {
+    EXPECT_FLOAT_EQ(weightOf(table, {4, 1}, axis, 0, 3), 0.5f);
+    EXPECT_FLOAT_EQ(weightOf(table, {4, 1}, axis, 0, 1), 1);
+    EXPECT_FLOAT_EQ(weightOf(table, {4, 1}, axis, 0, 5), 0);
+    EXPECT_FLOAT_EQ(weightOf(table, {4, 1}, axis, 0, 0), std::sin(pi / 2 * (1 - 1.0f / 20)));
+  }
+}
+
 // Two FDPs on one vertex (as Song's 2.4 and 8.3) are one point: one set of regions, under the
 // lower id, and the point moves by the mean of the non-zero FAPs on it.
 TEST(Influence, FdpsSharingAVertexAreOnePoint) {
