@@ -1,6 +1,7 @@
 #include "speech/speak.h"
 
 #include <algorithm>
+#include <charconv>
 #include <sstream>
 
 #include "config/error.h"
@@ -85,21 +86,41 @@ Speech speak(TtsEngine& engine, const TtsRequest& request, const SpeechAssets& a
 void forEachCorpusUtterance(TtsEngine& engine, std::string_view corpus,
                             const std::vector<PhonemeTable>& tables, std::string_view where,
                             const std::function<void(const Utterance&, const PhonemeTable&)>& use) {
-  std::string voice = "en";
+  TtsRequest request;
   std::istringstream lines{std::string(corpus)};
+  int number = 0;
   for (std::string line; std::getline(lines, line);) {
+    ++number;
     if (line.empty() || line[0] == '#') continue;
+    const auto value = [&](std::size_t skip) {
+      std::string out = line.substr(skip);
+      out.erase(0, out.find_first_not_of(' '));
+      return out;
+    };
     if (line.rfind("voice:", 0) == 0) {
-      voice = line.substr(6);
-      voice.erase(0, voice.find_first_not_of(' '));
+      request.voice = value(6);
       continue;
     }
-    const Utterance utterance = engine.synthesize({.text = line, .voice = voice});
+    const bool rate = line.rfind("rate:", 0) == 0;
+    if (rate || line.rfind("pitch:", 0) == 0) {
+      const std::string text = value(rate ? 5 : 6);
+      int parsed = 0;
+      const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), parsed);
+      if (error != std::errc() || end != text.data() + text.size() || text.empty()) {
+        throw InputError(errorText(where, "line " + std::to_string(number) + (rate ? " rate" : " pitch"),
+                                   "a whole number", quote(text)));
+      }
+      (rate ? request.rate : request.pitch) = parsed;
+      continue;
+    }
+    request.text = line;
+    const Utterance utterance = engine.synthesize(request);
     const PhonemeTable* table = nullptr;
     for (const auto& t : tables) {
       if (t.language == utterance.language) table = &t;
     }
-    if (!table) throw InputError(errorText(where, "voice", "a language with a phoneme table", quote(voice)));
+    if (!table)
+      throw InputError(errorText(where, "voice", "a language with a phoneme table", quote(request.voice)));
     use(utterance, *table);
   }
 }

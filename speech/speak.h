@@ -63,10 +63,13 @@ Speech animateUtterance(Utterance utterance, const SpeechAssets& assets, const E
                         double fps);
 
 // Walks a training corpus: each non-empty line not starting with '#' is synthesised in the voice of
-// the last "voice: NAME" line before it (en before any) and handed to `use` with the phoneme table
-// of its language. Throws InputError naming `where` when a voice's language has no table.
-void forEachCorpusUtterance(TtsEngine& engine, std::string_view corpus, const std::vector<PhonemeTable>& tables,
-                            std::string_view where,
+// the last "voice: NAME" line before it (en before any), at the rate and pitch of the last "rate: N"
+// (words per minute, 175 before any) and "pitch: N" (0..100, 50 before any) lines, and handed to
+// `use` with the phoneme table of its language. Throws InputError naming `where` when a voice's
+// language has no table, `where(): line 7 rate, expected a whole number but got "fast"` for a rate or
+// pitch that is not one, and the engine's errors for a value out of its range.
+void forEachCorpusUtterance(TtsEngine& engine, std::string_view corpus,
+                            const std::vector<PhonemeTable>& tables, std::string_view where,
                             const std::function<void(const Utterance&, const PhonemeTable&)>& use);
 
 // Training frames for the PCA from text: each non-empty line of `corpus` (lines starting with
