@@ -25,16 +25,6 @@ bool isStop(std::string_view mnemonic) {
          mnemonic == "g";
 }
 
-// The log-likelihood of normalised frame `x` under class v's diagonal Gaussian, without its prior.
-double classScore(const VisemeModel& model, std::size_t v, std::span<const float> x) {
-  double sum = 0;
-  for (std::size_t c = 0; c < kMfccWidth; ++c) {
-    const double d = x[c] - model.mean[v][c];
-    sum -= 0.5 * (d * d / model.variance[v][c] + std::log(2 * 3.141592653589793 * model.variance[v][c]));
-  }
-  return sum;
-}
-
 }  // namespace
 
 StreamingLipSync::StreamingLipSync(const VisemeModel& model, const LipSync& lipsync,
@@ -130,16 +120,26 @@ void StreamingLipSync::align(const std::array<double, kMfccWidth>& mean,
                              const std::array<double, kMfccWidth>& deviation, double silence) {
   const std::size_t count = states_.size();
   const std::size_t ring = back_.size();
-  std::array<float, kMfccWidth> x{};
+  // The normalised frames around the one scored (the model splices `context` either side; past the
+  // newest measured frame, that frame repeats).
+  std::array<float, (2 * kVisemeMaxContext + 1) * kMfccWidth> rows{};
+  const auto context = static_cast<std::size_t>(model_.context);
   std::array<double, kVisemeCount> scores{};
   for (; aligned_ < energy_.size(); ++aligned_) {
     const std::size_t k = aligned_;
     const bool silent = energy_[k] < silence;
     if (!silent) {
-      for (std::size_t c = 0; c < kMfccWidth; ++c)
-        x[c] = static_cast<float>((raw_[k * kMfccWidth + c] - mean[c]) / deviation[c]);
+      const std::size_t low = k >= context ? k - context : 0,
+                        high = std::min(energy_.size(), k + context + 1);
+      for (std::size_t j = low; j < high; ++j)
+        for (std::size_t c = 0; c < kMfccWidth; ++c)
+          rows[(j - low) * kMfccWidth + c] =
+              static_cast<float>((raw_[j * kMfccWidth + c] - mean[c]) / deviation[c]);
+      visemeFrameScores(model_, std::span<const float>(rows).first((high - low) * kMfccWidth), k - low,
+                        scores);
+      // Without the prior: the transcript says which class comes next.
       for (std::size_t v = 0; v < kVisemeCount; ++v)
-        scores[v] = model_.frames[v] > 0 ? classScore(model_, v, x) : kImpossible;
+        if (model_.frames[v] > 0) scores[v] -= model_.log_prior[v];
     }
     std::uint8_t* steps = steps_.data() + (k % ring) * count;
     double best_score = kImpossible;

@@ -33,8 +33,10 @@
 //     its end viseme. A pause of the rendering (a mnemonic starting with '_', consecutive ones
 //     merged) is one repeating state that may be skipped, and so are the silences before and after
 //     the phonemes, since another voice pauses where it likes;
-//   * a frame's score in a state is the recogniser's Gaussian of the state's viseme class (without
-//     its prior: the transcript says which class comes next); a silent frame (the silence rule of
+//   * a frame's score in a state is the recogniser's score of the state's viseme class
+//     (visemeFrameScores over the frames measured by then, so a frame within the model's context of
+//     the newest one sees that one repeated; without the class's prior: the transcript says which
+//     class comes next); a silent frame (the silence rule of
 //     the recogniser) scores 0 in a pause, −kClosurePenalty in a stop (p b t d k g: their closure
 //     is silent) and −kSilentSpeechPenalty in any other phoneme;
 //   * each decode advances the Viterbi scores of every state over the frames measured since the

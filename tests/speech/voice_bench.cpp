@@ -7,12 +7,13 @@
 //                        align_test.cpp) and on the Crystal TTVS demo against mien's annotation (fails
 //                        above the goal, 20 / 50 ms, for English's method).
 //   BM_RecognizeVisemes  audio-only visemes (speech/viseme_recognizer.h) of en-us+f3 speech on one thread:
-//                        the Gaussian model and the English recogniser (recognizeSpeech: the Gaussian
-//                        model's path with PocketSphinx's phones as hints); x_realtime of each against the
-//                        thread's CPU time (goal >= 50x real time); baseline: the Gaussian model
-//                        (english_speed_vs_gaussian). Quality: frames agreeing with the true visemes (floors
-//                        of recognition_test.cpp), on the demo against the annotation, and the jaw-loudness r
-//                        of the English track (fails below 0.6).
+//                        the LDA + GMM model alone and the English recogniser (recognizeSpeech: the model's
+//                        path with PocketSphinx's phones as hints); x_realtime of each against the thread's
+//                        CPU time (goal >= 50x real time; also the English recogniser on the demo, where it
+//                        runs the phones alone: demo_english_x_realtime); baseline: the model
+//                        alone (english_speed_vs_gaussian). Quality: frames agreeing with the true visemes
+//                        (floors of recognition_test.cpp), on the demo against the annotation, and the
+//                        jaw-loudness r of the English track (fails below 0.6).
 //   BM_JawLoudness       speech::JawLoudness of espeak-ng speech per language, pooled (r_VOICE) and
 //                        per sentence (r_VOICE_sentence, the mean); fails below 0.6 (the goal);
 //                        baseline: r of the same tracks with the jaw of the visemes alone
@@ -165,8 +166,8 @@ void BM_RecognizeVisemes(benchmark::State& state) {
   }
   const double gaussian_agreement = espeakAgreement(truths, gaussian),
                english_agreement = espeakAgreement(truths, english);
-  if (gaussian_agreement < 0.48) state.SkipWithError("Gaussian visemes below their floor");
-  if (english_agreement < 0.48) state.SkipWithError("English recogniser below its floor on en-us+f3");
+  if (gaussian_agreement < 0.72) state.SkipWithError("the model's visemes below their floor on en-us+f3");
+  if (english_agreement < 0.72) state.SkipWithError("English recogniser below its floor on en-us+f3");
   if (jaw.r() < 0.6) state.SkipWithError("jaw-loudness r below 0.6");
   state.counters["gaussian_x_realtime"] = audio_seconds / gaussian_cpu;
   state.counters["gaussian_x_realtime_wall"] = audio_seconds / best;
@@ -179,9 +180,17 @@ void BM_RecognizeVisemes(benchmark::State& state) {
   state.counters["english_jaw_loudness_r"] = jaw.r();
   if (const auto dir = demo()) {
     const speech::Audio audio = speech::readAudioFile(*dir / "demoEnglish.wav");
-    const auto frames = speech::timedVisemeFrames(
-        speech::recognizeSpeech(model, test::speechAssets().table("en"), audio, "en"),
-        test::speechAssets().table("en"), 0.01);
+    double demo_cpu = 1e9;
+    std::vector<int> frames;
+    for (int run = 0; run < 3; ++run) {
+      const double cpu_start = threadCpuSeconds();
+      frames = speech::timedVisemeFrames(
+          speech::recognizeSpeech(model, test::speechAssets().table("en"), audio, "en"),
+          test::speechAssets().table("en"), 0.01);
+      demo_cpu = std::min(demo_cpu, threadCpuSeconds() - cpu_start);
+    }
+    const double demo_x_realtime = static_cast<double>(audio.pcm.size()) / audio.sample_rate / demo_cpu;
+    state.counters["demo_english_x_realtime"] = demo_x_realtime;
     const double agreement = test::knownAgreement(
         frames, test::annotatedVisemeFrames(test::readDemoAnnotation(), frames.size(), 0.01));
     state.counters["demo_english_frames_agree_pct"] = agreement * 100;
@@ -226,4 +235,3 @@ void BM_JawLoudness(benchmark::State& state) {
 BENCHMARK(BM_JawLoudness)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
-
