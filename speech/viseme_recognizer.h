@@ -24,9 +24,9 @@
 // every other language has the model alone. Why this classifier: the spliced frames see a phoneme's
 // transitions (formant motion, a stop's burst after its closure) that one frame and its deltas do
 // not, the projection keeps what separates phonemes and drops what separates voices, and it stays
-// small (config/speech/viseme_model.json) and fast: a frame costs one dims × 117 projection and
-// 15 · components diagonal Gaussians of `dims` numbers, then 15 × 15 Viterbi steps. Its limit is the
-// training audio: espeak-ng's formant voices are not human voices.
+// small (config/speech/viseme_model.json) and fast: a frame costs one dims × 13 · (2 · context + 1)
+// projection and 15 · components diagonal Gaussians of `dims` numbers, then 15 × 15 Viterbi steps.
+// Its limit is the training audio: espeak-ng's formant voices are not human voices.
 //
 // Training (`mien speech train-visemes CORPUS.txt -o MODEL.json`): each line of the corpus (the
 // train-pca format: "voice: xx" lines switch the voice, "rate:" and "pitch:" lines set espeak-ng's)
