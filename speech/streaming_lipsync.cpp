@@ -272,7 +272,6 @@ void StreamingLipSync::decode() {
                        std::span<const float>(energy_).subspan(first, count), silence,
                        std::span(back_).first(count), classes_);
   }
-  if (!transcribed()) markBilabialBursts(first, count, silence);
   // Runs of one class (and, with a transcript, one phoneme): frame k covers [k − ½, k + ½) · step,
   // the last run open at the newest frame.
   for (std::size_t k = 0; transcribed() && k < count;) {
@@ -320,25 +319,6 @@ void StreamingLipSync::decode() {
     plan_.loudness.resize(count);
     smoothLoudness(std::span<const float>(levels_).first(count), jaw.smoothing, plan_.loudness);
     plan_.loudness_start = static_cast<double>(first) * step;
-  }
-}
-
-void StreamingLipSync::markBilabialBursts(std::size_t first, std::size_t count, double silence) {
-  const auto closure = static_cast<std::size_t>(kClosureFrames);
-  for (std::size_t j = 1; j < count; ++j) {
-    const std::size_t k = first + j;
-    const float* row = raw_.data() + k * kMfccWidth;
-    const bool burst = energy_[k] - energy_[k - 1] >= kBurstRise &&
-                       energy_[k] <= loudest_ - kBurstBelowLoudest && row[1] >= kBilabialBurstC1 &&
-                       row[3] < kBilabialBurstC3;
-    if (!burst) continue;
-    bool closed = false;
-    for (std::size_t i = k >= closure ? k - closure : 0; i < k; ++i) closed = closed || energy_[i] < silence;
-    if (!closed) continue;
-    classes_[j] = 1;
-    const auto held = static_cast<std::size_t>(kClosureHeld);
-    for (std::size_t i = j; i-- > (j >= held ? j - held : 0) && energy_[first + i] < silence;)
-      classes_[i] = 1;
   }
 }
 

@@ -13,20 +13,6 @@
 //     frames, normalised with the mean and variance of every frame so far (the offline recogniser
 //     normalises over the whole utterance, which a stream does not have yet), silence below the
 //     loudest frame so far less 35 dB (or −60 dB re full scale);
-//   * without a transcript, voiceless bilabial bursts: the recogniser's Gaussians take the short
-//     burst of a /p/ (10-30 ms, after a silent closure) for a /t/ or /k/ and its closure for
-//     silence, so the lips stay open. A frame k of the window is such a burst when it comes out
-//     of a closure (a silent frame, by the recogniser's silence rule, among the kClosureFrames
-//     before it), its energy rises by kBurstRise dB or more from frame k − 1 yet stays
-//     kBurstBelowLoudest dB or more below the loudest frame so far (a burst, not a vowel's onset),
-//     and its spectrum is flat or falling: unnormalised c1 >= kBilabialBurstC1 and c3 <
-//     kBilabialBurstC3 (Stevens and Blumstein 1978, "Invariant cues for place of articulation in
-//     stop consonants", JASA 64(5): a labial burst's spectrum is diffuse and falling, an alveolar
-//     one's rising, a velar one's compact; c1 of speech/mfcc.h weighs the low filters against the
-//     high ones). The burst and the silent frames of its closure just before it (kClosureHeld at
-//     most) become viseme 1, a bilabial segment whose legibility constraint closes the lips.
-//     Thresholds chosen on the recogniser's development voices (en, en-us); figures on others in
-//     docs/performance.md;
 //   * its runs of one class become segments (LipSync::segment, through `table` and
 //     kVisemeMnemonics as recognizeVisemes does; a segment's `phoneme` is its run's first frame),
 //     the last one open at the newest frame; the
@@ -85,13 +71,6 @@ inline constexpr double kTranscriptMinShare = 0.5;  // of a phoneme's rendered d
 inline constexpr int kTranscriptMinFrames = 5;      // frames: the longest minimum
 inline constexpr double kClosurePenalty = 1;        // log-likelihood units per silent frame of a stop
 inline constexpr double kSilentSpeechPenalty = 8;   // per silent frame of another phoneme
-// The bilabial burst (above).
-inline constexpr int kClosureFrames = 4;          // frames before a burst that may hold its closure
-inline constexpr int kClosureHeld = 2;            // silent frames before a burst shown closed, at most
-inline constexpr double kBurstRise = 12;          // dB from the frame before
-inline constexpr double kBurstBelowLoudest = 15;  // dB below the loudest frame so far, at least
-inline constexpr double kBilabialBurstC1 = -17;   // unnormalised c1, at least
-inline constexpr double kBilabialBurstC3 = 5;     // unnormalised c3, below
 
 class StreamingLipSync {
  public:
@@ -144,7 +123,6 @@ class StreamingLipSync {
  private:
   void measure(bool all);  // features of the frames the audio now completes
   void decode();           // Viterbi over the window, then the plan
-  void markBilabialBursts(std::size_t first, std::size_t count, double silence);
   // The transcript's alignment: one state of the chain, and the Viterbi step of each new frame.
   struct AlignState {
     int phoneme = -1;  // index into the transcript's phonemes; -1: the silence before or after them

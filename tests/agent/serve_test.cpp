@@ -1271,7 +1271,7 @@ constexpr const char* kBilabialSentence = "Bob met my mum by the big pub, maybe,
 
 // espeak-ng audio of a sentence full of p, b and m, streamed in real time in 100 ms chunks with no
 // transcript: frames reflecting it arrive while it streams, and the lips close on the bilabials
-// about as often as the live recogniser and its bilabial bursts find them (about three in five,
+// about as often as the live recogniser finds them (about nine in ten on held-out voices,
 // speech/streaming_lipsync_test.cpp); the open vowels open the jaw wider than the bilabials. The
 // events are the recogniser's runs, and there are no words.
 TEST(Serve, SayAudioLipSyncsStreamedAudioAndClosesTheLipsOnBilabials) {
@@ -1297,10 +1297,9 @@ TEST(Serve, SayAudioLipSyncsStreamedAudioAndClosesTheLipsOnBilabials) {
             << " bilabials; mean jaw " << run.bilabial_jaw << " on them, " << run.vowel_jaw
             << " on open vowels (MNS); mouth lag p99 " << percentileOf(run.lag_ms, 0.99) << " ms\n";
   EXPECT_GE(run.bilabials, 10);
-  // 50 %: measured 9 of 14 (7 without the bilabial bursts); the floors over 84 and 150 bilabials in
-  // streaming_lipsync_test.cpp are 52 % and 55 %, and one sentence of 14, decoded as the chunks happen
-  // to arrive, varies more.
-  EXPECT_GE(run.closed * 2, run.bilabials);
+  // 70 %: measured 12 of 14; the floors over 84 and 150 bilabials in streaming_lipsync_test.cpp are
+  // 82 % and 78 %, and one sentence of 14, decoded as the chunks happen to arrive, varies more.
+  EXPECT_GE(run.closed * 10, run.bilabials * 7);
   EXPECT_LT(run.bilabial_jaw, 0.75 * run.vowel_jaw);
   // Viseme events: the recogniser's runs, in order, contiguous, within the utterance, named by
   // their class's mnemonic; bilabial runs among them.

@@ -354,6 +354,88 @@ TEST(RealFaces, AngersSqueezedBrowsFoldNothing) {
   }
 }
 
+// The worst frames of MotionKeptOverTheSharedFapFiles ask for motion no surface can give: the FDPs
+// they move cross. interpolation_emot.fap frame 31 (the worst on every head but Song) squeezes the
+// inner brows 4.1 and 4.2 toward each other by 408 ES each (FAPs 37, 38), so far that they swap sides;
+// xface fear.fap frame 31 (Song's worst) drops the lower lip with the jaw (open_jaw 688) and again by
+// its own FAPs (raise_b_midlip_o -862), below Song's chin (2.1): the skin between must turn over or
+// stay behind.
+FapValues sharedFrame(const std::filesystem::path& file, std::size_t index) {
+  return expandHighLevel(readFapFile(file).frames.at(index), HighLevelTables{});
+}
+
+TEST(RealFaces, TheWorstSharedFramesAskTheImpossible) {
+  MIEN_REQUIRE_SHARED_DATA(emot, "crystal-ttvs/Expression/interpolation_emot.fap");
+  MIEN_REQUIRE_SHARED_DATA(fear, "xface/Faps/fear.fap");
+  MIEN_REQUIRE_SHARED_DATA(song_path, "crystal-ttvs/Song/song.fdp");
+  for (const FaceModel& model : {loadFaceModel("default"), loadFaceModel("procedural")}) {
+    ASSERT_GT(model.fdpPosition({4, 1})->x, model.fdpPosition({4, 2})->x) << model.name;  // left is +x
+    FaceDeformer asked(model, offline::buildInfluence(model));
+    asked.setFoldGuard(false);
+    poseRequest(asked, sharedFrame(emot, 31));
+    EXPECT_LT(asked.featurePoint({4, 1}).x, asked.featurePoint({4, 2}).x) << model.name;
+    EXPECT_STREQ(crossing(model, asked), "inner brows swap sides") << model.name;
+  }
+  const FaceModel song = loadFaceModel(song_path.string());
+  ASSERT_GT(song.fdpPosition({8, 2})->y, song.fdpPosition({2, 1})->y);
+  FaceDeformer asked(song, offline::buildInfluence(song));
+  asked.setFoldGuard(false);
+  poseRequest(asked, sharedFrame(fear, 31));
+  EXPECT_LT(asked.featurePoint({8, 2}).y, asked.featurePoint({2, 1}).y);
+  EXPECT_NE(crossing(song, asked), nullptr);
+}
+
+// The jaw's field does not rise upward along the skin faster than 0.9 / (1500 MNS) per model unit
+// (face/offline/influence_builder.h): on every skin triangle the in-plane gradient of the jaw's y
+// weights, dotted with +y, is at most that. So open_jaw up to 1500 MNS alone folds nothing and needs no
+// guard. (Without the limit the field rises towards the lips' line on the lower lip's inner side
+// beside each inner corner: the default head keeps 0.35 of open_jaw 1500, the ICT head 0.67 of its
+// jawOpen's 1391.)
+void checkJawRise(const FaceModel& model) {
+  const InfluenceTable table = offline::buildInfluence(model);
+  const float limit = 0.9f / (1500 * modelFapu(model).mns);
+  float steepest = 0;
+  for (const InfluenceRegion& region : table.regions()) {
+    if (region.fdp != FdpId{2, 1} || region.axis != 1) continue;
+    const SubMesh& mesh = model.meshes[region.mesh];
+    std::vector<float> w(mesh.positions.size(), 0.0f);
+    for (const InfluenceEntry& e : table.entries(region)) w[e.vertex] = e.weight;
+    for (const glm::uvec3& t : mesh.triangles) {
+      const glm::vec3 a = mesh.positions[t.x], b = mesh.positions[t.y], c = mesh.positions[t.z];
+      const glm::vec3 n = glm::cross(b - a, c - a);
+      if (!(glm::dot(n, n) > 0)) continue;
+      // grad w = n x (w_a (c - b) + w_b (a - c) + w_c (b - a)) / |n|^2
+      const glm::vec3 gradient =
+          glm::cross(n, w[t.x] * (c - b) + w[t.y] * (a - c) + w[t.z] * (b - a)) / glm::dot(n, n);
+      steepest = std::max(steepest, gradient.y);
+    }
+  }
+  std::printf("%s: the jaw's field rises upward at most %.4g per model unit (limit %.4g)\n",
+              model.name.c_str(), steepest, limit);
+  EXPECT_GT(steepest, 0) << model.name;  // it does rise somewhere (towards the chin from the neck)
+  EXPECT_LE(steepest, limit * 1.002f) << model.name;
+  FaceDeformer deformer(model, table);
+  for (const float open : {700.0f, 1500.0f}) {
+    const FapValues values = faps({{3, open}});
+    deformer.setFoldGuard(true);
+    deformer.apply(values);
+    EXPECT_EQ(deformer.lastFoldGuard().rounds, 0) << model.name << " " << open;
+    EXPECT_NEAR(deformer.lastMotionKept().share, 1.0f, 1e-5f) << model.name << " " << open;
+    deformer.setFoldGuard(false);
+    deformer.apply(values);
+    EXPECT_EQ(test::flippedTriangles(model, deformer, values), 0) << model.name << " " << open;
+  }
+}
+
+TEST(RealFaces, TheJawsFieldRisesNoFasterThanAWideOpenJawCanTake) {
+  checkJawRise(loadFaceModel("default"));
+  checkJawRise(loadFaceModel("procedural"));
+  MIEN_REQUIRE_SHARED_DATA(song, "crystal-ttvs/Song/song.fdp");
+  MIEN_REQUIRE_SHARED_DATA(ict, "ict-facekit/generic_neutral_mesh.obj");
+  checkJawRise(loadFaceModel(song.string()));
+  checkJawRise(*ictHead());
+}
+
 TEST(RealFaces, DefaultHeadMouth) {
   checkMouth(loadFaceModel("default"));
 }

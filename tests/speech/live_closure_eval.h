@@ -101,13 +101,11 @@ inline speech::LipClosureCount liveClosures(const std::vector<speech::Utterance>
 }
 
 // Floors of the live English figure on kHeldOutEnglishVoices without a transcript
-// (streaming_lipsync_test.cpp and voice_bench.cpp): measured 49-51 of 84 bilabials (58-61 %) and
-// false closures 50-53 of 634-635 phonemes (7.9-8.3 %) over four runs (espeak-ng's run-to-run rendering
-// moves a bilabial or two); the floor is that less 6 points (5 of the 84 bilabials), the ceiling
-// about 2 points over it. The model alone, before the bilabial bursts of
-// speech/streaming_lipsync.h: 35-37 of 84 and 35-36 of 634.
-inline constexpr double kLiveClosureFloor = 0.52;
-inline constexpr double kLiveFalseClosureCeiling = 0.10;
+// (streaming_lipsync_test.cpp and voice_bench.cpp): measured 74-75 of 84 bilabials (88-89 %) and
+// false closures 8 of 634 phonemes (1.3 %) (espeak-ng's run-to-run rendering moves a bilabial or
+// two); the floor is that less 6 points (5 of the 84 bilabials), the ceiling about 3 points over it.
+inline constexpr double kLiveClosureFloor = 0.82;
+inline constexpr double kLiveFalseClosureCeiling = 0.04;
 
 // The recorded demo (demoEnglish.wav) streamed in 100 ms chunks against the annotation.
 inline speech::LipClosureCount demoLiveClosures(const std::filesystem::path& demo,

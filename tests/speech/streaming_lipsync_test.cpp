@@ -103,10 +103,8 @@ TEST(StreamingLipSync, WithATranscriptTheLipsCloseOnTheBilabials) {
 
 // Without a transcript, on voices the recogniser was not trained on (config/speech/viseme_corpus.txt):
 // the share of true bilabials whose lips close, and of other phonemes (speech::LipClosureCount)
-// whose lips close all the same. Measured 92-98 of 150 (61-65 %) and 86-91 of 1,233 (7.0-7.4 %) over
-// four runs; the model alone, without the bilabial bursts of speech/streaming_lipsync.h, 75-77 of 150
-// and 65 of 1,233 (its misses: the short /p/ and /b/ whose burst it takes for a /t/ or /k/). Floors:
-// 55 % and at most 10 %.
+// whose lips close all the same. Measured 124 of 150 (83 %) and 19 of 1,233 (1.5 %). Floors: 78 %
+// and at most 4 %.
 TEST(StreamingLipSync, WithoutATranscriptOnHeldOutVoices) {
   speech::LipClosureCount all;
   for (const auto& [language, voice] : std::vector<std::pair<std::string, std::string>>{
@@ -124,44 +122,8 @@ TEST(StreamingLipSync, WithoutATranscriptOnHeldOutVoices) {
   std::cout << "[ figure ] streamed audio without a transcript, held-out voices: lips closed on "
             << all.closed << " of " << all.bilabials << " bilabials, on " << all.others_closed << " of "
             << all.others << " other phonemes\n";
-  EXPECT_GE(all.closedShare(), 0.55);
-  EXPECT_LE(all.falseShare(), 0.1);
-}
-
-// The bilabial burst by hand: a vowel (harmonics of 150 Hz), 60 ms of silence, a 15 ms burst of
-// noise 25 dB down, the vowel again. A burst whose spectrum falls (noise through a one-pole
-// low-pass: a labial burst) closes the lips through the closure; one whose spectrum rises (the
-// noise's first difference: an alveolar burst) does not.
-face::FapSequence vowelClosureBurst(bool falling) {
-  constexpr int kRate = 16000;
-  std::vector<std::int16_t> pcm;
-  const auto vowel = [&](double seconds) {
-    for (int n = 0; n < static_cast<int>(seconds * kRate); ++n) {
-      double x = 0;
-      for (int h = 1; h <= 12; ++h) x += std::sin(2 * 3.141592653589793 * 150 * h * n / kRate) / h;
-      pcm.push_back(static_cast<std::int16_t>(6000 * x));
-    }
-  };
-  vowel(0.3);
-  pcm.insert(pcm.end(), kRate * 6 / 100, 0);
-  std::uint32_t state = 7;
-  double low = 0, previous = 0;
-  for (int n = 0; n < kRate * 15 / 1000; ++n) {
-    state = state * 1664525u + 1013904223u;
-    const double white = static_cast<double>(state >> 8) / (1u << 24) - 0.5;
-    low = 0.9 * low + 0.1 * white;
-    const double x = falling ? 10 * low : white - previous;
-    previous = white;
-    pcm.push_back(static_cast<std::int16_t>(1500 * x));
-  }
-  vowel(0.3);
-  return test::streamLive({kRate, pcm}, "en", 0.1);
-}
-
-TEST(StreamingLipSync, AFallingBurstAfterAClosureClosesTheLips) {
-  const auto closed = [](const face::FapSequence& track) { return shutWithin(track, 0.30, 0.38); };
-  EXPECT_TRUE(closed(vowelClosureBurst(true)));
-  EXPECT_FALSE(closed(vowelClosureBurst(false)));
+  EXPECT_GE(all.closedShare(), 0.78);
+  EXPECT_LE(all.falseShare(), 0.04);
 }
 
 TEST(StreamingLipSync, BadRateIsRefused) {
@@ -201,10 +163,9 @@ TEST(StreamingLipSync, SilenceGivesARestingMouth) {
 
 // The lips close on the bilabials of the truth (espeak-ng's p, b, m): within the phoneme (±20 ms)
 // some frame has its inner lips together and the jaw within the closure limit. The offline
-// recogniser (recognizeVisemes over the whole utterance) closes them on about half (39-41 of 84; its
-// frame agreement is 53-58 %, recognition_test.cpp), the stream on more (55-56 of 84: its bilabial
-// bursts, speech/streaming_lipsync.h); the floors are that the stream closes the lips on all but 4
-// of the bilabials the offline recogniser closes them on, on at least 55 % of them, and on as many
+// recogniser (recognizeVisemes over the whole utterance) closes them on 83 of 84, the stream on 82
+// (the development voices en-us and en+m3); the floors are that the stream closes the lips on all but
+// 4 of the bilabials the offline recogniser closes them on, on at least 90 % of them, and on as many
 // under surprise (jaw wide open) as with no expression, less 2 (legibility: bilabials close
 // whatever the emotion). The jaw follows the loudness: r >= 0.6, the goal.
 TEST(StreamingLipSync, LipsCloseOnBilabialsAndTheJawFollowsLoudness) {
@@ -243,7 +204,7 @@ TEST(StreamingLipSync, LipsCloseOnBilabialsAndTheJawFollowsLoudness) {
             << "); jaw-loudness r " << streamed_r.r() << " (offline recogniser " << offline_r.r()
             << "); mean |jaw - offline jaw| " << difference / static_cast<double>(compared) << " MNS\n";
   EXPECT_GE(closed, closed_offline - 4);
-  EXPECT_GE(share, 0.55);
+  EXPECT_GE(share, 0.9);
   EXPECT_GE(closed_surprised, closed - 2);
   EXPECT_GE(streamed_r.r(), 0.6);
 }
