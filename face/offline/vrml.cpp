@@ -388,7 +388,7 @@ struct Walker {
         throw InputError(placeText(source, index->line, 0,
                                    errorText(kReader, "coordIndex of " + mesh.name,
                                              "indices 0.." + std::to_string(mesh.positions.size() - 1) + " or -1",
-                                             std::to_string(static_cast<long long>(value)))));
+                                             numberText(value))));
       }
       polygon.push_back(static_cast<std::uint32_t>(value));
     }

@@ -263,6 +263,17 @@ TEST(Vrml, ErrorsCarryLineNumbers) {
             "1 0] }\n"
             " coordIndex [0 1 3 -1] } }\n"),
       "t.wrl:4: face::offline::readVrml(): coordIndex of t.wrl_0, expected indices 0..2 or -1 but got 3");
+  // An index past any integer type, or not whole, is printed as written (the fuzzer's finding).
+  EXPECT_EQ(
+      error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet {\n coord Coordinate { point [0 0 0, 1 0 0, 0 "
+            "1 0] }\n"
+            " coordIndex [0 1 20000000000000000000000 -1] } }\n"),
+      "t.wrl:4: face::offline::readVrml(): coordIndex of t.wrl_0, expected indices 0..2 or -1 but got 2e+22");
+  EXPECT_EQ(
+      error("#VRML V2.0 utf8\nShape { geometry IndexedFaceSet {\n coord Coordinate { point [0 0 0, 1 0 0, 0 "
+            "1 0] }\n"
+            " coordIndex [0 1 1.5 -1] } }\n"),
+      "t.wrl:4: face::offline::readVrml(): coordIndex of t.wrl_0, expected indices 0..2 or -1 but got 1.5");
   EXPECT_EQ(error("#VRML V2.0 utf8\nShape {\n geometry IndexedFaceSet {\n"),
             "t.wrl:4: face::offline::readVrml(): field of IndexedFaceSet, expected a field name or } but got "
             "the end of the file");
