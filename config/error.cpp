@@ -47,9 +47,55 @@ std::string quote(std::string_view token) {
   if (length < token.size()) {
     while (length > 0 && (static_cast<unsigned char>(token[length]) & 0xC0) == 0x80) --length;
   }
-  text.append(token.substr(0, length));
+  // Control characters escaped (\n, \t, \r, \xNN): an error is one line.
+  for (const char c : token.substr(0, length)) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      text.append("\\n");
+    } else if (c == '\t') {
+      text.append("\\t");
+    } else if (c == '\r') {
+      text.append("\\r");
+    } else if (byte < 0x20 || byte == 0x7F) {
+      constexpr char kHex[] = "0123456789abcdef";
+      text.append("\\x").push_back(kHex[byte >> 4]);
+      text.push_back(kHex[byte & 15]);
+    } else {
+      text.push_back(c);
+    }
+  }
   if (token.size() > kMax) text.append("...");
   return text.append("\"");
+}
+
+bool validUtf8(std::string_view text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+    const unsigned char lead = byte(i);
+    std::size_t length = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // the range of the second byte
+    if (lead < 0x80) {
+      ++i;
+      continue;
+    } else if (lead >= 0xC2 && lead <= 0xDF) {
+      length = 2;
+    } else if (lead >= 0xE0 && lead <= 0xEF) {
+      length = 3;
+      if (lead == 0xE0) lo = 0xA0;  // overlong
+      if (lead == 0xED) hi = 0x9F;  // surrogates
+    } else if (lead >= 0xF0 && lead <= 0xF4) {
+      length = 4;
+      if (lead == 0xF0) lo = 0x90;  // overlong
+      if (lead == 0xF4) hi = 0x8F;  // past U+10FFFF
+    } else {
+      return false;
+    }
+    if (i + length > text.size() || byte(i + 1) < lo || byte(i + 1) > hi) return false;
+    for (std::size_t k = 2; k < length; ++k)
+      if ((byte(i + k) & 0xC0) != 0x80) return false;
+    i += length;
+  }
+  return true;
 }
 
 }  // namespace mien

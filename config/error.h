@@ -47,6 +47,10 @@ std::string placeText(std::string_view file, int line, int column, std::string_v
 // Quotes a user-supplied token for an error message: "abc" (past 40 bytes cut at a UTF-8 boundary, "...").
 std::string quote(std::string_view token);
 
+// True when `text` is well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, nothing past
+// U+10FFFF). Names read from files (sub-meshes, nodes) must be, since mien prints them as JSON.
+bool validUtf8(std::string_view text);
+
 // A number as errors and config dumps print it: printf's "%g" (6 significant digits) when that
 // reads back as the same double, else the fewest more significant digits that do (at most 17),
 // so every text reads back exactly: 0 -> "0", -1.5 -> "-1.5", 1e-7 -> "1e-07", 1e21 -> "1e+21",

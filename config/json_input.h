@@ -3,11 +3,14 @@
 //
 // Hostile documents: nesting is bounded (kMaxJsonNesting) while parsing, so that nothing later
 // recurses through a deep document; a number out of double range is named with its path; error
-// messages show a value with shown(), never a whole dumped subtree.
+// messages show a value with shown(), never a whole dumped subtree. A key repeated in an object is
+// an error naming its path (RFC 8259 §4: names should be unique; nlohmann::json would keep the
+// last without a word).
 #pragma once
 
 #include <string>
 #include <string_view>
+#include <unordered_set>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -34,6 +37,14 @@ struct JsonInput {
   InputError error(const std::string& path, std::string_view expected, std::string_view got) const {
     return InputError(std::string(source) + ": " + errorText(where, path, expected, got));
   }
+  // `value` as a finite number in [lo, hi]; anything else (a string, null, out of range) is an error
+  // naming `path`: `SOURCE: where(): path, expected a number in [lo, hi] but got "1"`.
+  double number(const nlohmann::json& value, const std::string& path, double lo, double hi) const {
+    const double number = value.is_number() ? value.get<double>() : 0.0;
+    if (!value.is_number() || !(number >= lo && number <= hi))
+      throw error(path, "a number in [" + numberText(lo) + ", " + numberText(hi) + "]", shown(value));
+    return number;
+  }
   // Parses `text`; a syntax error or ill-formed UTF-8 names its byte offset, nesting deeper than
   // kMaxJsonNesting and a number out of range name their path.
   nlohmann::json parse(std::string_view text) const {
@@ -46,6 +57,8 @@ struct JsonInput {
     }
     if (sax.overflow)
       throw error(sax.path(), "a number within the range of a double", quote(sax.failed_token));
+    if (sax.duplicate)
+      throw error(sax.path(), "unique keys in an object", "a second " + quote(sax.levels.back().key));
     if (sax.failed) {
       const bool utf8 = sax.message.find("UTF-8") != std::string::npos;
       throw error(
@@ -66,10 +79,11 @@ struct JsonInput {
       bool array;
       std::size_t index;
       std::string key;
+      std::unordered_set<std::string> keys;  // of an object, so far
     };
     nlohmann::detail::json_sax_dom_parser<json> dom;
     std::vector<Level> levels;
-    bool too_deep = false, overflow = false, failed = false;
+    bool too_deep = false, overflow = false, failed = false, duplicate = false;
     std::size_t byte = 0;
     std::string message, failed_token;
 
@@ -93,7 +107,7 @@ struct JsonInput {
         too_deep = true;
         return false;
       }
-      levels.push_back({array, 0, {}});
+      levels.push_back({array, 0, {}, {}});
       return true;
     }
 
@@ -109,6 +123,10 @@ struct JsonInput {
     bool start_object(std::size_t n) { return open(false) && dom.start_object(n); }
     bool key(json::string_t& k) {
       levels.back().key = k;
+      if (!levels.back().keys.insert(k).second) {
+        duplicate = true;
+        return false;
+      }
       return dom.key(k);
     }
     bool end_object() {

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/eventhandler.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -227,10 +228,21 @@ void rejectDuplicateKeys(const YAML::Node& root, std::string_view source) {
 // hold: yaml-cpp 0.7 loops forever on a ',' outside [ ] and { } (",", "- a\n,"), emitting one
 // empty document after another from the same place. A document that starts where the one before
 // it started is that loop, stopped there; the count bounds any other.
+//
+// Aliases: every reader after the parse walks the node tree, in which an alias is the whole node
+// its anchor names. So an alias counts the events of its anchor's node (nine anchors of nine
+// aliases each are 9^9 nodes from a few hundred bytes), and the aliases of a document may expand
+// to at most kMaxAliasNodes nodes; an alias inside the node of its own anchor (`a: &x [*x]`) makes
+// a tree without end and is rejected.
 class EventBudget : public YAML::EventHandler {
  public:
+  static constexpr std::size_t kMaxAliasNodes = 100000;
   struct Exhausted {
     YAML::Mark mark;
+  };
+  struct AliasError {
+    YAML::Mark mark;
+    bool recursive;  // inside its own anchor's node; else past kMaxAliasNodes
   };
   explicit EventBudget(std::size_t text_size) : left_(4 * text_size + 16) {}
 
@@ -241,29 +253,67 @@ class EventBudget : public YAML::EventHandler {
     spend(mark);
   }
   void OnDocumentEnd() override { spend(last_); }
-  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { spend(mark); }
-  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { spend(mark); }
-  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override {
-    spend(mark);
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor, 1); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    for (const Open& open : open_)
+      if (open.anchor == anchor) throw AliasError{mark, true};
+    const std::size_t size = anchor < sizes_.size() ? sizes_[anchor] : 1;
+    expanded_ += size;
+    if (expanded_ > kMaxAliasNodes) throw AliasError{mark, false};
+    leaf(mark, YAML::NullAnchor, size);
   }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                const std::string&) override {
+    leaf(mark, anchor, 1);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
                        YAML::EmitterStyle::value) override {
-    spend(mark);
+    start(mark, anchor);
   }
-  void OnSequenceEnd() override { spend(last_); }
-  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+  void OnSequenceEnd() override { end(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
                   YAML::EmitterStyle::value) override {
-    spend(mark);
+    start(mark, anchor);
   }
-  void OnMapEnd() override { spend(last_); }
+  void OnMapEnd() override { end(); }
 
  private:
+  struct Open {
+    YAML::anchor_t anchor;
+    std::size_t nodes_before;  // nodes_ when it opened
+  };
   void spend(const YAML::Mark& mark) {
     last_ = mark;
     if (left_-- == 0) throw Exhausted{mark};
   }
+  // A node of `size` nodes (an alias: its anchor's), with an anchor of its own or NullAnchor.
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor, std::size_t size) {
+    spend(mark);
+    nodes_ += size;
+    record(anchor, size);
+  }
+  void start(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    spend(mark);
+    open_.push_back({anchor, nodes_});
+    ++nodes_;
+  }
+  void end() {
+    spend(last_);
+    const Open open = open_.back();
+    open_.pop_back();
+    record(open.anchor, nodes_ - open.nodes_before);
+  }
+  void record(YAML::anchor_t anchor, std::size_t size) {
+    if (anchor == YAML::NullAnchor) return;
+    if (sizes_.size() <= anchor) sizes_.resize(anchor + 1, 1);
+    sizes_[anchor] = size;
+  }
   std::size_t left_;
   std::size_t documents_ = 0;
+  std::size_t nodes_ = 0;     // nodes of the tree so far, aliases expanded
+  std::size_t expanded_ = 0;  // nodes that aliases stand for
+  std::vector<Open> open_;
+  std::vector<std::size_t> sizes_;  // nodes of each anchor's node, by anchor id
   YAML::Mark document_start_ = YAML::Mark::null_mark();
   YAML::Mark last_ = YAML::Mark::null_mark();
 };
@@ -271,6 +321,16 @@ class EventBudget : public YAML::EventHandler {
 }  // namespace
 
 YAML::Node parseYaml(std::string_view text, std::string_view source) {
+  // yaml-cpp ends the stream at a NUL byte and drops what follows it without a word.
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos) {
+    const std::string_view before = text.substr(0, nul);
+    const std::size_t line_start = before.rfind('\n');
+    const int line = 1 + static_cast<int>(std::count(before.begin(), before.end(), '\n'));
+    const int column =
+        static_cast<int>(nul - (line_start == std::string_view::npos ? 0 : line_start + 1)) + 1;
+    throw InputError(
+        placeText(source, line, column, errorText(kWhere, "invalid YAML", "text", "a NUL byte")));
+  }
   std::vector<YAML::Node> documents;
   try {
     {
@@ -286,6 +346,15 @@ YAML::Node parseYaml(std::string_view text, std::string_view source) {
                                           "a parse that does not end (a ',' outside [ ] and { }?)");
     if (exhausted.mark.is_null()) throw InputError(std::string(source) + ": " + message);
     throw InputError(placeText(source, exhausted.mark.line + 1, exhausted.mark.column + 1, message));
+  } catch (const EventBudget::AliasError& alias) {
+    const std::string message =
+        alias.recursive ? errorText(kWhere, "alias", "an alias of a node outside it",
+                                    "an alias inside its own anchor's node")
+                        : errorText(kWhere, "aliases",
+                                    "aliases that stand for at most " +
+                                        std::to_string(EventBudget::kMaxAliasNodes) + " nodes in all",
+                                    "more");
+    throw InputError(placeText(source, alias.mark.line + 1, alias.mark.column + 1, message));
   } catch (const YAML::Exception& error) {
     const std::string message = errorText(kWhere, "invalid YAML", "well-formed YAML", error.msg);
     if (error.mark.is_null()) throw InputError(std::string(source) + ": " + message);
@@ -304,6 +373,10 @@ YAML::Node parseYaml(std::string_view text, std::string_view source) {
 }
 
 std::string readFile(const std::filesystem::path& file, std::string_view where) {
+  std::error_code error;
+  if (std::filesystem::is_directory(file, error)) {
+    throw InputError(errorText(where, "cannot read file " + file.string(), "a readable file", "a folder"));
+  }
   std::ifstream stream(file, std::ios::binary);
   if (!stream) {
     throw InputError(errorText(where, "cannot read file " + file.string(), "a readable file",

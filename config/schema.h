@@ -184,9 +184,13 @@ void loadNode(const YAML::Node& node, std::string_view file, std::string path, T
 template <Record T>
 std::string dump(const T& value, std::string_view header);
 
-// Parses YAML text, turning syntax errors into InputError with `source:line:column`.
+// Parses YAML text, turning syntax errors into InputError with `source:line:column`. Also rejects,
+// with their place: a NUL byte (yaml-cpp would end the text there), a second document, a repeated
+// key, an alias inside its own anchor's node, and aliases that stand for more than 100,000 nodes
+// in all (an "alias bomb": every reader walks the tree they make).
 YAML::Node parseYaml(std::string_view text, std::string_view source);
-// Reads a whole file; throws InputError "config::load(): cannot read file ..." when it cannot.
+// Reads a whole file; throws InputError "config::load(): cannot read file ..." when it cannot (no
+// such file, a folder, no permission).
 std::string readFile(const std::filesystem::path& file, std::string_view where);
 
 // ------------------------------------------------------------------------------------------------

@@ -343,7 +343,7 @@ Model findModel(const std::string& name_or_path) {
     return loadModel(shipped);
   if (std::filesystem::exists(name_or_path)) return loadModel(name_or_path);
   throw InputError(errorText(
-      "emotion::findModel", "model " + quote(name_or_path),
+      "emotion::findModel", "model \"" + name_or_path + "\"",  // the whole path, never cut
       "a shipped model (" + joinNames(shippedModels(), &ModelEntry::name) + ") or a YAML file", "neither"));
 }
 

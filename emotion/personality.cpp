@@ -68,7 +68,7 @@ std::vector<double> findPersonality(const std::string& name_or_path, const Model
   for (const auto& item : std::filesystem::directory_iterator(dir, error))
     stems.push_back(item.path().stem().string());
   std::sort(stems.begin(), stems.end());
-  throw InputError(errorText("emotion::findPersonality", "personality " + quote(name_or_path),
+  throw InputError(errorText("emotion::findPersonality", "personality \"" + name_or_path + "\"",  // the whole path
                              "a shipped personality (" + joinNames(stems) + ") or a YAML file", "neither"));
 }
 

@@ -3,12 +3,21 @@
 #include <nlohmann/json.hpp>
 
 #include "config/error.h"
+#include "config/json_input.h"
 
 namespace mien::emotion {
 namespace {
 
 using Json = nlohmann::ordered_json;
 constexpr std::string_view kWhere = "emotion::loadState";
+
+// A value for an error message, as config/json_input.h's shown() (no dumped subtrees).
+std::string shown(const Json& value) {
+  if (value.is_string()) return quote(value.get_ref<const std::string&>());
+  if (value.is_array()) return "an array";
+  if (value.is_object()) return "an object";
+  return value.dump();
+}
 
 [[noreturn]] void fail(std::string_view source, std::string_view what, std::string_view expected,
                        std::string_view got) {
@@ -22,7 +31,7 @@ const Json& member(const Json& object, const char* key, std::string_view path, s
 }
 
 double numberAt(const Json& value, std::string_view path, std::string_view source) {
-  if (!value.is_number()) fail(source, path, "a number", value.dump());
+  if (!value.is_number()) fail(source, path, "a number", shown(value));
   return value.get<double>();
 }
 
@@ -34,7 +43,7 @@ Json namedValues(const std::vector<std::string>& names, std::span<const double> 
 
 std::vector<double> readNamed(const Json& object, const std::vector<std::string>& names,
                               const std::string& path, std::string_view source) {
-  if (!object.is_object()) fail(source, path, "an object", object.dump());
+  if (!object.is_object()) fail(source, path, "an object", shown(object));
   for (const auto& [key, value] : object.items()) {
     bool known = false;
     for (const std::string& name : names) known = known || name == key;
@@ -77,16 +86,12 @@ std::string saveState(const Engine& engine) {
 
 void loadState(Engine& engine, std::string_view text, std::string_view source) {
   const Model& model = engine.model();
-  Json in;
-  try {
-    in = Json::parse(text);
-  } catch (const Json::parse_error& error) {
-    fail(source, "invalid JSON", "a state written by saveState()", error.what());
-  }
-  if (!in.is_object()) fail(source, "the document", "an object", in.dump());
+  // The one JSON reader: bounded nesting, numbers past a double's range and repeated keys named.
+  const Json in = Json(JsonInput{source, kWhere}.parse(text));
+  if (!in.is_object()) fail(source, "the document", "an object", shown(in));
   const Json& name = member(in, "model", "", source);
   if (!name.is_string() || name.get<std::string>() != model.name)
-    fail(source, "model", quote(model.name), name.dump());
+    fail(source, "model", quote(model.name), shown(name));
   const std::vector<double> personality =
       readNamed(member(in, "personality", "", source), model.trait_names, "personality", source);
   const auto current = engine.personality();
@@ -98,7 +103,7 @@ void loadState(Engine& engine, std::string_view text, std::string_view source) {
   state.emotion = readNamed(member(in, "emotion", "", source), model.emotion_names, "emotion", source);
   state.mood = readNamed(member(in, "mood", "", source), model.mood_names, "mood", source);
   const Json& prospects = member(in, "prospects", "", source);
-  if (!prospects.is_array()) fail(source, "prospects", "an array", prospects.dump());
+  if (!prospects.is_array()) fail(source, "prospects", "an array", shown(prospects));
   for (std::size_t i = 0; i < prospects.size(); ++i) {
     const std::string path = "prospects[" + std::to_string(i) + "].";
     const Json& item = prospects[i];
@@ -116,7 +121,7 @@ void loadState(Engine& engine, std::string_view text, std::string_view source) {
     state.prospects.push_back(record);
   }
   const Json& contributions = member(in, "contributions", "", source);
-  if (!contributions.is_array()) fail(source, "contributions", "an array", contributions.dump());
+  if (!contributions.is_array()) fail(source, "contributions", "an array", shown(contributions));
   for (std::size_t i = 0; i < contributions.size(); ++i) {
     const std::string path = "contributions[" + std::to_string(i) + "].";
     const Json& item = contributions[i];
@@ -125,7 +130,7 @@ void loadState(Engine& engine, std::string_view text, std::string_view source) {
         static_cast<std::int32_t>(numberAt(member(item, "goal", path, source), path + "goal", source));
     const Json& emotion = member(item, "emotion", path, source);
     const int index = emotion.is_string() ? model.emotionIndex(emotion.get<std::string>()) : -1;
-    if (index < 0) fail(source, path + "emotion", "an emotion of the model", emotion.dump());
+    if (index < 0) fail(source, path + "emotion", "an emotion of the model", shown(emotion));
     contribution.emotion = static_cast<std::uint32_t>(index);
     contribution.amount = numberAt(member(item, "amount", path, source), path + "amount", source);
     contribution.time = numberAt(member(item, "time", path, source), path + "time", source);

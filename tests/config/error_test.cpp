@@ -30,6 +30,9 @@ TEST(ErrorText, PlacesAndQuotes) {
     const std::string kept = lead + 4 <= 40 ? "\xF0\x9F\x98\x80" : "";
     EXPECT_EQ(shortened, "\"" + std::string(lead, 'x') + kept + "...\"") << lead;
   }
+  // Control characters escaped: a quoted token never breaks the message's line.
+  EXPECT_EQ(quote(" \n\t\r "), "\" \\n\\t\\r \"");
+  EXPECT_EQ(quote(std::string("a\0b\x1f\x7f", 5)), "\"a\\x00b\\x1f\\x7f\"");
 }
 
 TEST(NumberText, TinyCasesByHand) {
@@ -72,6 +75,24 @@ TEST(ExitCodes, AreTheDocumentedNumbers) {
   EXPECT_EQ(static_cast<int>(ExitCode::kOk), 0);
   EXPECT_EQ(static_cast<int>(ExitCode::kRuntimeFailure), 1);
   EXPECT_EQ(static_cast<int>(ExitCode::kBadInput), 2);
+}
+
+// RFC 3629's table 3, by hand: ASCII, 2-4 byte forms, and what is not UTF-8.
+TEST(ValidUtf8, TinyCasesByHand) {
+  EXPECT_TRUE(validUtf8(""));
+  EXPECT_TRUE(validUtf8("plain"));
+  EXPECT_TRUE(validUtf8("caf\xC3\xA9"));        // é, U+00E9
+  EXPECT_TRUE(validUtf8("\xE2\x82\xAC"));       // €, U+20AC
+  EXPECT_TRUE(validUtf8("\xF0\x9F\x98\x80"));   // U+1F600
+  EXPECT_TRUE(validUtf8("\xF4\x8F\xBF\xBF"));   // U+10FFFF, the last
+  EXPECT_FALSE(validUtf8("caf\xE9"));           // Latin-1 é
+  EXPECT_FALSE(validUtf8("\xC3"));              // cut
+  EXPECT_FALSE(validUtf8("\xC0\xAF"));          // overlong "/"
+  EXPECT_FALSE(validUtf8("\xE0\x80\xAF"));      // overlong, 3 bytes
+  EXPECT_FALSE(validUtf8("\xED\xA0\x80"));      // a surrogate, U+D800
+  EXPECT_FALSE(validUtf8("\xF4\x90\x80\x80"));  // past U+10FFFF
+  EXPECT_FALSE(validUtf8("\xE2\x82x"));         // a continuation missing
+  EXPECT_FALSE(validUtf8("\xFF"));
 }
 
 }  // namespace

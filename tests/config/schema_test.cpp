@@ -218,3 +218,46 @@ TEST(SchemaLoad, TruncatedDocumentsNeverCrash) {
 
 }  // namespace
 }  // namespace mien::config
+
+namespace mien::config {
+namespace {
+
+// Every reader walks the node tree, in which an alias is its anchor's whole node: nine anchors of
+// nine aliases each are 9^9 nodes from 300 bytes, and an alias inside its own anchor a tree without
+// end. Both are rejected while parsing, at the alias; aliases of reasonable size still load.
+TEST(SchemaErrors, AliasBombsAndSelfAliasesAreRejectedAtTheAlias) {
+  std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level < 9; ++level) {
+    bomb += "a" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int k = 0; k < 9; ++k) bomb += (k ? ", *a" : "*a") + std::to_string(level - 1);
+    bomb += "]\n";
+  }
+  // a4 stands for 66,430 nodes: the first alias of a5 takes the total past 100,000.
+  EXPECT_EQ(
+      loadError(bomb + "weights: *a8\n"),
+      "model.yaml:6:10: config::load(): aliases, expected aliases that stand for at most 100000 nodes in "
+      "all but got more");
+  EXPECT_EQ(loadError("weights: &s [*s]\n"),
+            "model.yaml:1:14: config::load(): alias, expected an alias of a node outside it but got an alias "
+            "inside its own anchor's node");
+  const Model shared = loadText<Model>("weights: [&one 1.5, *one]\n", "model.yaml");
+  EXPECT_EQ(shared.weights, (std::vector<double>{1.5, 1.5}));
+}
+
+// yaml-cpp ends the text at a NUL byte and would drop what follows it without a word.
+TEST(SchemaErrors, NulBytesAndFoldersAreRejected) {
+  EXPECT_EQ(loadError(std::string("title: a\0b\nbogus: 1\n", 20)),
+            "model.yaml:1:9: config::load(): invalid YAML, expected text but got a NUL byte");
+  const std::filesystem::path folder = std::filesystem::path(testing::TempDir()) / "a-folder.yaml";
+  std::filesystem::create_directories(folder);
+  try {
+    load<Model>(folder);
+    FAIL() << "expected an error";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()), "config::load(): cannot read file " + folder.string() +
+                                             ", expected a readable file but got a folder");
+  }
+}
+
+}  // namespace
+}  // namespace mien::config

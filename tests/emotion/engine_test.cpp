@@ -250,10 +250,25 @@ std::string stateError(std::string_view text) {
 TEST(EngineJson, BadStatesAreRejectedWithTheField) {
   Engine engine(test::occModel(), test::zeros(test::occModel()));
   std::string good = saveState(engine);
+  // Read by config/json_input.h: no library text, nesting bounded (a deep document crashed the
+  // reader), a repeated key named.
   EXPECT_EQ(stateError("{"),
-            "state.json: emotion::loadState(): invalid JSON, expected a state written by saveState() "
-            "but got [json.exception.parse_error.101] parse error at line 1, column 2: syntax error "
-            "while parsing object key - unexpected end of input; expected string literal");
+            "state.json: emotion::loadState(): the document, expected JSON but got a syntax error at byte 2");
+  EXPECT_EQ(
+      stateError(std::string(100000, '[') + std::string(100000, ']')),
+      "state.json: emotion::loadState(): " +
+          [] {
+            std::string path;
+            for (int level = 0; level < 64; ++level) path += "[0]";
+            return path;
+          }() +
+          ", expected arrays and objects at most 64 deep but got deeper");
+  EXPECT_EQ(
+      stateError(R"({"time": 1, "time": 2})"),
+      "state.json: emotion::loadState(): time, expected unique keys in an object but got a second \"time\"");
+  EXPECT_EQ(stateError(R"({"time": 1e999})"),
+            "state.json: emotion::loadState(): time, expected a number within the range of a double but got "
+            "\"1e999\"");
   std::string other = good;
   other.replace(other.find("\"occ\""), 5, "\"tiny\"");
   EXPECT_EQ(stateError(other), "state.json: emotion::loadState(): model, expected \"occ\" but got \"tiny\"");
