@@ -287,7 +287,7 @@ void writeInfluenceTable(const std::filesystem::path& file, const InfluenceTable
 
 InfluenceTable readInfluenceTable(const std::filesystem::path& file) {
   std::ifstream stream(file, std::ios::binary);
-  if (!stream) throw InputError(errorText("face::readInfluenceTable", "cannot read file " + quote(file.string())));
+  if (!stream) throw InputError(errorText("face::readInfluenceTable", "cannot read file \"" + file.string() + "\""));
   std::ostringstream buffer;
   buffer << stream.rdbuf();
   return parseInfluenceTable(buffer.str(), file.string());

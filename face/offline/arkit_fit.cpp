@@ -78,7 +78,7 @@ ArkitFit fitArkitFaps(const fs::path& ict_dir) {
   const fs::path neutral_file = ict_dir / "generic_neutral_mesh.obj";
   const fs::path expressions = ict_dir / "expressions";
   if (!fs::exists(neutral_file) || !fs::is_directory(expressions)) {
-    throw InputError(errorText(kWhere, "ICT FaceKit folder " + quote(ict_dir.string()),
+    throw InputError(errorText(kWhere, "ICT FaceKit folder \"" + ict_dir.string() + "\"",
                                "generic_neutral_mesh.obj and expressions/ in it", "a folder without them"));
   }
   const Landmarks landmarks = readLandmarks(ict_dir / "vertex_indices.json");

@@ -145,10 +145,13 @@ std::optional<PartRole> guessRole(std::string_view mesh_name) {
 }
 
 void applyFdpSidecar(FaceModel& model, const std::filesystem::path& sidecar) {
+  std::error_code folder_error;
+  const bool folder = std::filesystem::is_directory(sidecar, folder_error);
   std::ifstream stream(sidecar, std::ios::binary);
-  if (!stream) {
+  if (!stream || folder) {
     throw InputError(errorText(kSidecarReader, "cannot read FDP sidecar " + sidecar.string(),
-                               "a readable JSON file (see face/offline/face_loader.h)", "no such file"));
+                               "a readable JSON file (see face/offline/face_loader.h)",
+                               folder ? "a folder" : "no such file"));
   }
   const std::string text((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
   const std::string source = sidecar.string();

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -14,6 +15,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "config/error.h"
+#include "config/json_input.h"
 #include "face/offline/face_loader.h"
 #include "face/offline/morph_loader.h"
 
@@ -25,28 +27,35 @@ constexpr const char* kReader = "face::offline::readGltf";
 // that the file does not pay for, so it is bounded.
 constexpr std::size_t kMaxSparseOnlyElements = 1u << 22;
 
-// The deepest nesting of JSON arrays and objects in `json` (strings skipped), or kMaxGltfJsonNesting + 1
-// as soon as it is deeper: tinygltf converts `extras` and `extensions` recursively.
-int jsonNesting(std::string_view json) {
-  int depth = 0, deepest = 0;
-  bool in_string = false;
-  for (std::size_t i = 0; i < json.size(); ++i) {
-    const char c = json[i];
-    if (in_string) {
-      if (c == '\\')
-        ++i;
-      else if (c == '"')
-        in_string = false;
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      deepest = std::max(deepest, ++depth);
-      if (deepest > kMaxGltfJsonNesting) break;
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
+static_assert(kMaxGltfJsonNesting == kMaxJsonNesting, "the glTF's JSON is read by config/json_input.h");
+
+// The largest file a glTF's buffer `uri` may name.
+constexpr std::uintmax_t kMaxGltfBufferFileBytes = std::uintmax_t{1} << 31;
+
+// tinygltf's file access for the buffers a glTF names: only regular files (a folder, /dev/zero or
+// a FIFO would be read without end), at most kMaxGltfBufferFileBytes.
+bool gltfFileExists(const std::string& path, void*) {
+  std::error_code error;
+  return std::filesystem::is_regular_file(path, error);
+}
+bool readGltfBufferFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    if (err) *err += "buffer file " + path + ", expected a regular file but got none";
+    return false;
   }
-  return deepest;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error || size > kMaxGltfBufferFileBytes) {
+    if (err) *err += "buffer file " + path + ", expected at most 2 GiB but got more";
+    return false;
+  }
+  std::ifstream stream(path, std::ios::binary);
+  out->resize(static_cast<std::size_t>(size));
+  if (!stream.read(reinterpret_cast<char*>(out->data()), static_cast<std::streamsize>(size))) {
+    if (err) *err += "buffer file " + path + ", expected a readable file but got a failed read";
+    return false;
+  }
+  return true;
 }
 
 std::uint32_t littleEndian32(const std::string& bytes, std::size_t at) {
@@ -405,6 +414,9 @@ tinygltf::Model loadGltf(const std::filesystem::path& file) {
   const auto fail = [&](std::string_view what, std::string_view expected, std::string_view got) {
     throw InputError(source + ": " + errorText(kReader, what, expected, got));
   };
+  std::error_code folder_error;
+  if (std::filesystem::is_directory(file, folder_error))
+    fail("cannot read file", "a readable glTF file", "a folder");
   std::ifstream stream(file, std::ios::binary);
   if (!stream) fail("cannot read file", "a readable glTF file", "no such file");
   const std::string bytes((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
@@ -426,11 +438,14 @@ tinygltf::Model loadGltf(const std::filesystem::path& file) {
     }
     json = std::string_view(bytes).substr(20, json_length);
   }
-  if (jsonNesting(json) > kMaxGltfJsonNesting) {
-    fail("JSON nesting", "arrays and objects at most " + std::to_string(kMaxGltfJsonNesting) + " deep",
-         "deeper");
-  }
+  // mien's JSON reader first, so that what tinygltf's parser would say in its own words (a syntax
+  // error, ill-formed UTF-8, a number past a double's range) is said in mien's, with a repeated key
+  // and nesting deeper than kMaxGltfJsonNesting (tinygltf converts `extras` recursively).
+  // (A .glb without a GLB header is left to tinygltf, which says so.)
+  if (!binary || json.data() != bytes.data()) JsonInput{source, kReader}.parse(json);
   tinygltf::TinyGLTF io;
+  io.SetFsCallbacks(
+      {&gltfFileExists, &tinygltf::ExpandFilePath, &readGltfBufferFile, &tinygltf::WriteWholeFile, nullptr});
   // Images are not needed for the rig; never fail a load on one (KTX2, WebP ...).
   io.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
                        void*) { return true; },

@@ -17,6 +17,8 @@ namespace mien::face::offline {
 namespace {
 
 constexpr std::string_view kWhere = "face::offline::readLiveLinkCsv";
+// The largest head or eye angle read, radians: a whole turn.
+constexpr double kMaxAngle = 6.283185307179586;
 
 // Angle columns: name, where the value goes.
 enum class Slot : std::uint8_t {
@@ -144,6 +146,11 @@ LiveLinkTake parseLiveLinkCsv(std::string_view text, std::string_view source) {
         fail(number, "column " + std::to_string(c + 1) + " (" + columns[c].name + ")", "a weight in [0, 1]",
              quote(cell));
       }
+      // A head or eye angle beyond a turn is no pose (and past 3.4e33 rad no float of AU).
+      if (columns[c].slot != Slot::kWeight && !(std::abs(value) <= kMaxAngle)) {
+        fail(number, "column " + std::to_string(c + 1) + " (" + columns[c].name + ")",
+             "an angle in radians within [-6.28319, 6.28319]", quote(cell));
+      }
       const float angle = static_cast<float>(value / Fapu::kAngle);
       switch (columns[c].slot) {
         case Slot::kWeight:
@@ -179,6 +186,10 @@ LiveLinkTake parseLiveLinkCsv(std::string_view text, std::string_view source) {
   if (!header) {
     throw InputError(std::string(source) + ": " +
                      errorText(kWhere, "the file", "a header row naming the columns", "no rows"));
+  }
+  if (take.frames.empty()) {
+    throw InputError(std::string(source) + ": " +
+                     errorText(kWhere, "the file", "a row per frame after the header", "none"));
   }
   return take;
 }

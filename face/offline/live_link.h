@@ -6,13 +6,15 @@
 //   Timecode, BlendShapeCount   read past (the frame rate is the caller's: Live Link Face records
 //                               at 60 fps unless set otherwise);
 //   the 52 ARKit names          required, each a weight in [0, 1] (anything else is an error);
-//   HeadYaw, HeadPitch, HeadRoll        optional, radians: FAPs 49, 48, 50 (head_yaw, head_pitch,
+//   HeadYaw, HeadPitch, HeadRoll        optional, radians within a turn (|a| <= 2 pi): FAPs 49, 48, 50
+//   (head_yaw, head_pitch,
 //                               head_roll) = angle / 1e-5 (AU), signs taken as the standard's (yaw
 //                               to the face's left, pitch down, roll to its right positive): no
 //                               recording is at hand to check Live Link Face's own;
 //   LeftEyeYaw, LeftEyePitch, RightEyeYaw, RightEyePitch   optional, radians: FAPs 23, 25, 24, 26;
 //   LeftEyeRoll, RightEyeRoll   read past (MPEG-4 has no eyeball roll).
-// Any other column is an error (nothing is dropped unseen). Blank lines are skipped.
+// Any other column is an error (nothing is dropped unseen). Blank lines are skipped; a file without
+// a row of frames after its header is an error.
 #pragma once
 
 #include <filesystem>

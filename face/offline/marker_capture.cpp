@@ -54,13 +54,18 @@ bool blank(std::string_view line) {
   return line.find_first_not_of(" \t\r") == std::string_view::npos;
 }
 
+// The largest coordinate read, in the file's units (metres become millimetres, still a float).
+constexpr double kMostCoordinate = 1e30;
+
 // A coordinate cell: a number, or a gap (empty, NaN). `ok` false for anything else.
 float coordinate(std::string_view cell, bool& ok) {
   ok = true;
   if (cell.empty() || cell == "NaN" || cell == "nan" || cell == "NAN") return kGap;
   double value = 0;
   const auto [end, error] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
-  ok = error == std::errc() && end == cell.data() + cell.size() && std::isfinite(value);
+  // A float in millimetres after any unit's scale: 1e39 is a double but no float, and an infinite
+  // sample would read as a gap.
+  ok = error == std::errc() && end == cell.data() + cell.size() && std::abs(value) <= kMostCoordinate;
   return static_cast<float>(value);
 }
 

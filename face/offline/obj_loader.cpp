@@ -104,7 +104,9 @@ FaceModel parseObj(const std::filesystem::path& file, std::vector<glm::vec3>& al
       colors.push_back(c);
       colored.push_back(tokens.size() == 7);
     } else if (kind == "o" || kind == "g") {
-      std::string name = tokens.size() > 1 ? std::string(tokens[1]) : "mesh" + std::to_string(model.meshes.size());
+      std::string name =
+          tokens.size() > 1 ? std::string(tokens[1]) : "mesh" + std::to_string(model.meshes.size());
+      if (!validUtf8(name)) fail(file, number, std::string(kind) + " name", "UTF-8 text", "ill-formed UTF-8");
       // A `g` right after an `o` (or a repeated name) continues the same sub-mesh.
       if (!model.meshes.empty() && (model.meshes.back().triangles.empty() || model.meshes.back().name == name)) {
         if (model.meshes.back().triangles.empty()) model.meshes.back().name = name;
@@ -115,6 +117,7 @@ FaceModel parseObj(const std::filesystem::path& file, std::vector<glm::vec3>& al
       // One sub-mesh per material, named after it; a material used again continues its sub-mesh.
       std::string name =
           tokens.size() > 1 ? std::string(tokens[1]) : "mesh" + std::to_string(model.meshes.size());
+      if (!validUtf8(name)) fail(file, number, "usemtl name", "UTF-8 text", "ill-formed UTF-8");
       const auto same = std::find_if(model.meshes.begin(), model.meshes.end(),
                                      [&](const SubMesh& mesh) { return mesh.name == name; });
       if (same != model.meshes.end()) {

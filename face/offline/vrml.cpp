@@ -167,6 +167,7 @@ class Parser {
     if (token_.text == "DEF") {
       advance();
       if (token_.kind != Token::kWord) lexer_.fail(token_.line, "DEF", "a name", quote(token_.text));
+      if (!validUtf8(token_.text)) lexer_.fail(token_.line, "DEF name", "UTF-8 text", "ill-formed UTF-8");
       def = std::string(token_.text);
       advance();
     }

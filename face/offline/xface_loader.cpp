@@ -11,14 +11,16 @@
 //   whose IndexedFaceSet DEF (or "<file>_<k>" alias) is `affects`. Xface may list one id on several
 //   meshes (Song: 3.1 on the head and on the eyelashes); we keep the first on a skin mesh, and say so.
 // - <influence fap=...> counts FAPs from 0 (fap="2" is FAP 3, open_jaw). Influences are Xface's own
-//   deformation recipe; we compute ours, so they are only checked (0..67).
+//   deformation recipe; we compute ours, so they are only checked (fap 0..67, a finite weight), as
+//   is <indices> (each a vertex of the `affects` mesh).
 // - Song (Crystal TTVS) is already in MPEG-4 axes: +y up, +z out of the face, its left eye at +x.
 #include <tinyxml2.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
-
 #include <cstdlib>
+#include <string_view>
 
 #include "config/error.h"
 #include "face/offline/face_loader.h"
@@ -77,8 +79,10 @@ FaceModel readXfacePackage(const std::filesystem::path& fdp_file, std::vector<st
   };
   const auto whole = [&](const tinyxml2::XMLElement* e, const char* name) {
     const double value = number(e, name);
-    if (value < 0 || value != static_cast<double>(static_cast<long long>(value))) {
-      fail(e->GetLineNum(), std::string("<") + e->Name() + "> attribute " + name, "a whole number >= 0", attribute(e, name));
+    // Compared before the cast: a double past the range of long long does not convert.
+    if (!(value >= 0 && value <= 4294967295.0) || value != std::floor(value)) {
+      fail(e->GetLineNum(), std::string("<") + e->Name() + "> attribute " + name,
+           "a whole number in [0, 4294967295]", attribute(e, name));
     }
     return static_cast<long long>(value);
   };
@@ -183,10 +187,36 @@ FaceModel readXfacePackage(const std::filesystem::path& fdp_file, std::vector<st
       fail(line, "<fdp name=\"" + name + "\"> index",
            "a vertex index below " + std::to_string(count) + " (vertices of " + affects + ")", std::to_string(index));
     }
+    // <indices> (the vertices Xface's own recipe moves) and each influence's weight are not used,
+    // but checked: a file that names vertices its mesh lacks is a broken file.
+    for (const auto* list = fdp->FirstChildElement("indices"); list;
+         list = list->NextSiblingElement("indices")) {
+      const char* text = list->GetText();
+      for (const char* at = text ? text : ""; *at;) {
+        if (std::isspace(static_cast<unsigned char>(*at))) {
+          ++at;
+          continue;
+        }
+        char* end = nullptr;
+        const unsigned long long vertex = std::strtoull(at, &end, 10);
+        const bool digits = std::isdigit(static_cast<unsigned char>(*at)) && end != at;
+        if (!digits || vertex >= count || (*end && !std::isspace(static_cast<unsigned char>(*end)))) {
+          const char* stop = at;
+          while (*stop && !std::isspace(static_cast<unsigned char>(*stop))) ++stop;
+          fail(list->GetLineNum(), "<fdp name=\"" + name + "\"> indices",
+               "vertex indices below " + std::to_string(count) + " (vertices of " + affects + ")",
+               quote(std::string_view(at, static_cast<std::size_t>(stop - at))));
+        }
+        at = end;
+      }
+    }
     for (const auto* influence = fdp->FirstChildElement("influence"); influence;
          influence = influence->NextSiblingElement("influence")) {
       const long long fap = whole(influence, "fap");
-      if (fap > 67) fail(influence->GetLineNum(), "<influence> fap", "0..67 (Xface counts FAPs from 0)", std::to_string(fap));
+      if (fap > 67)
+        fail(influence->GetLineNum(), "<influence> fap", "0..67 (Xface counts FAPs from 0)",
+             std::to_string(fap));
+      if (influence->Attribute("weight")) number(influence, "weight");
     }
     const FeaturePoint point{*id, *m, static_cast<std::uint32_t>(index)};
     auto existing = std::find_if(model.feature_points.begin(), model.feature_points.end(),

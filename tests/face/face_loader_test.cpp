@@ -168,6 +168,18 @@ TEST(ObjLoader, NonFiniteVerticesAreRejected) {
   }
 }
 
+// Names are printed as JSON (mien face info): a name that is not UTF-8 escaped as a library
+// exception.
+TEST(ObjLoader, NamesThatAreNotUtf8AreRejected) {
+  const fs::path bad = scratch("latin1.obj");
+  writeText(bad, "o caf\xe9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_EQ(
+      inputError([&] { readObj(bad); }),
+      bad.string() + ":1: face::offline::readObj(): o name, expected UTF-8 text but got ill-formed UTF-8");
+  writeText(bad, "o caf\xc3\xa9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_EQ(readObj(bad).meshes.at(0).name, "caf\xc3\xa9");
+}
+
 TEST(ObjLoader, DegenerateAndNonManifoldGeometryIsSurvived) {
   const fs::path file = scratch("fan.obj");
   // Three triangles on one edge (1-2), one repeating a vertex, one of zero area.
@@ -295,6 +307,8 @@ TEST(Vrml, HostileFilesAreRejectedWithTheirLine) {
   EXPECT_EQ(error(nested),
             "t.wrl:258: face::offline::readVrml(): nesting, expected nodes at most 256 deep but got a deeper "
             "node \"Transform\"");
+  EXPECT_EQ(error("#VRML V2.0 utf8\nDEF caf\xe9 Transform { }\n"),
+            "t.wrl:2: face::offline::readVrml(): DEF name, expected UTF-8 text but got ill-formed UTF-8");
   EXPECT_EQ(error("#VRML V2.0 utf8\nDEF A Transform { children [\n USE A ] }\n"),
             "t.wrl:3: face::offline::readVrml(): USE A, expected a node DEF'd outside the one being defined "
             "but got a USE "
@@ -403,6 +417,26 @@ TEST(XfaceLoader, ErrorsNameFileAndLine) {
             where +
                 ":6: face::offline::readXfacePackage(): <fapu> attribute MNS0, expected a finite number but "
                 "got \"1e39\"");
+  // <indices> and influence weights are not used, but a file that names vertices its mesh lacks,
+  // or a weight that is no number, is broken; an index past long long's range is not cast.
+  EXPECT_EQ(error("<indices>0 1 </indices>", "<indices>0 9 </indices>"),
+            where +
+                ":18: face::offline::readXfacePackage(): <fdp name=\"2.1\"> indices, expected vertex indices "
+                "below 4 (vertices of tiny_head-FACES) but got \"9\"");
+  EXPECT_EQ(error("<indices>0 1 </indices>", "<indices>0 -1 </indices>"),
+            where +
+                ":18: face::offline::readXfacePackage(): <fdp name=\"2.1\"> indices, expected vertex indices "
+                "below 4 (vertices of tiny_head-FACES) but got \"-1\"");
+  EXPECT_EQ(
+      error("weight=\"0.2\"", "weight=\"nan\""),
+      where +
+          ":19: face::offline::readXfacePackage(): <influence> attribute weight, expected a finite number "
+          "but got \"nan\"");
+  EXPECT_EQ(
+      error("index=\"1\"", "index=\"18446744073709551617\""),
+      where +
+          ":17: face::offline::readXfacePackage(): <fdp> attribute index, expected a whole number in [0, "
+          "4294967295] but got 18446744073709551617");
   EXPECT_EQ(inputError([] { loadFaceModel("/nonexistent/face.fdp"); }),
             "face::offline::loadFaceModel(): cannot read model /nonexistent/face.fdp, expected \"default\", "
             "\"procedural\" or a readable .gltf, "
@@ -491,6 +525,19 @@ std::string hostileGltfError(std::string_view from, std::string_view to,
 TEST(GltfLoader, HostileFilesAreRejected) {
   const std::string where = scratch("h.gltf").string() + ": face::offline::readGltf(): ";
   EXPECT_EQ(hostileGltfError("", ""), "");
+  // The JSON is read by mien's reader first: its errors in mien's words, a repeated key named.
+  EXPECT_EQ(hostileGltfError(R"("scene": 0)", R"("scene": 0, "scene": 0)"),
+            where + "scene, expected unique keys in an object but got a second \"scene\"");
+  EXPECT_EQ(hostileGltfError(R"("scene": 0)", R"("scene": 1e999)"),
+            where + "scene, expected a number within the range of a double but got \"1e999\"");
+  EXPECT_EQ(hostileGltfError(R"("scene": 0,)", R"("scene": 0)"),
+            where + "the document, expected JSON but got a syntax error at byte 49");
+  // A buffer's uri names only regular files: a folder or /dev/zero was read without end.
+  for (const char* uri : {".", "/dev/zero"}) {
+    EXPECT_EQ(hostileGltfError(R"("uri": "h.bin")", std::string(R"("uri": ")") + uri + "\""),
+              where + "glTF, expected a valid glTF 2.0 file but got File not found : " + uri + "\n")
+        << uri;
+  }
   EXPECT_EQ(
       hostileGltfError(R"("count": 3)", R"("count": 6148914691236517206)"),
       where +
@@ -533,8 +580,11 @@ TEST(GltfLoader, HostileFilesAreRejected) {
   std::string deep = R"("extras": )";
   for (int i = 0; i < 100000; ++i) deep += '[';
   for (int i = 0; i < 100000; ++i) deep += ']';
-  EXPECT_EQ(hostileGltfError(R"("mesh": 0)", R"("mesh": 0, )" + deep),
-            where + "JSON nesting, expected arrays and objects at most 64 deep but got deeper");
+  EXPECT_EQ(hostileGltfError(R"("mesh": 0)", R"("mesh": 0, )" + deep), [&] {
+    std::string path = where + "nodes[0].extras";
+    for (int level = 3; level < 64; ++level) path += "[0]";
+    return path + ", expected arrays and objects at most 64 deep but got deeper";
+  }());
   // Brackets inside strings do not count.
   EXPECT_EQ(
       hostileGltfError(

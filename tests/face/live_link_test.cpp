@@ -120,6 +120,16 @@ TEST(LiveLinkCsv, BadFilesNameTheLineAndColumn) {
       parseError(text.substr(0, cell) + ",nan," + text.substr(cell + 5)),
       "take.csv:2: face::offline::readLiveLinkCsv(): column 20 (JawOpen), expected a finite number but got "
       "\"nan\"");
+  // An angle is a double, but 1e39 rad is no float of AU: it would have become an infinite FAP.
+  const std::size_t yaw = text.find(",0.1,-0.02,");
+  EXPECT_EQ(parseError(text.substr(0, yaw) + ",1e39," + text.substr(yaw + 5)),
+            "take.csv:2: face::offline::readLiveLinkCsv(): column 55 (HeadYaw), expected an angle in radians "
+            "within [-6.28319, 6.28319] but got \"1e39\"");
+  // A header and no frame is no take.
+  EXPECT_EQ(
+      parseError(text.substr(0, text.find('\n') + 1)),
+      "take.csv: face::offline::readLiveLinkCsv(): the file, expected a row per frame after the header but "
+      "got none");
 }
 
 }  // namespace

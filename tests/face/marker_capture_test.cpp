@@ -77,6 +77,13 @@ TEST(MarkerFiles, BadFilesNameTheLine) {
       error([&] { parseTrc(bad, "t.trc"); }),
       "t.trc:8: face::offline::parseTrc(): marker \"chin\" X, expected a number or an empty cell but got "
       "\"0.0x3\"");
+  // 1e39 is a double but no float: it became an infinite sample, read as a gap.
+  std::string huge = kTrc;
+  huge.replace(huge.find("0.003\t0.002\t0.001"), 5, "1e39");
+  EXPECT_EQ(
+      error([&] { parseTrc(huge, "t.trc"); }),
+      "t.trc:8: face::offline::parseTrc(): marker \"chin\" X, expected a number or an empty cell but got "
+      "\"1e39\"");
   EXPECT_EQ(error([] { parseMarkerCsv("frame,time,chin_x,chin_y,chin_q\n", "t.csv"); }),
             "t.csv:1: face::offline::parseMarkerCsv(): column 5, expected chin_z but got \"chin_q\"");
   EXPECT_EQ(
