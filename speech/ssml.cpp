@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,78 @@ constexpr std::string_view kElementList = "<speak>, <break>, <prosody>, <emphasi
 
 bool isSpace(char c) {
   return c == ' ' || c == '\t' || c == '\n' || c == '\r';
+}
+
+// The values SSML 1.1 gives each attribute (§3.2.3 break, §3.2.4 prosody, §3.2.2 emphasis), as
+// `checkValue` reads them: "" when `value` is one, else what is expected.
+struct ValueRule {
+  std::string_view element, attribute;
+  std::array<std::string_view, 7> keywords;  // "" ends the list
+  std::array<std::string_view, 3> units;     // of a number: "%" "Hz" "st" "dB" "s" "ms"; "" ends the list
+  bool signed_number;                        // a number may carry + or -
+  double most;                               // the largest number (in the unit's own terms)
+};
+constexpr std::array<ValueRule, 6> kValueRules{{
+    {"break", "time", {}, {"s", "ms", ""}, false, 10.0},  // as a [pause] mark: at most 10 s
+    {"break", "strength", {"none", "x-weak", "weak", "medium", "strong", "x-strong", ""}, {}, false, 0},
+    {"prosody",
+     "rate",
+     {"x-slow", "slow", "medium", "fast", "x-fast", "default", ""},
+     {"%", "", ""},
+     false,
+     1000},
+    {"prosody",
+     "pitch",
+     {"x-low", "low", "medium", "high", "x-high", "default", ""},
+     {"%", "Hz", "st"},
+     true,
+     1000},
+    {"prosody",
+     "volume",
+     {"silent", "x-soft", "soft", "medium", "loud", "x-loud", "default"},
+     {"dB", "%", ""},
+     true,
+     1000},
+    {"emphasis", "level", {"strong", "moderate", "none", "reduced", "", "", ""}, {}, false, 0},
+}};
+// The longest <mark name>.
+constexpr std::size_t kMaxMarkName = 256;
+
+std::string checkValue(std::string_view element, std::string_view attribute, std::string_view value) {
+  if (element == "mark" && attribute == "name") {
+    return value.size() <= kMaxMarkName ? "" : "a name of at most " + std::to_string(kMaxMarkName) + " bytes";
+  }
+  const auto rule = std::find_if(kValueRules.begin(), kValueRules.end(), [&](const ValueRule& r) {
+    return r.element == element && r.attribute == attribute;
+  });
+  if (rule == kValueRules.end()) return "";
+  std::string expected;
+  for (std::string_view keyword : rule->keywords) {
+    if (keyword.empty()) break;
+    if (keyword == value) return "";
+    expected += (expected.empty() ? "" : ", ") + std::string(keyword);
+  }
+  for (std::string_view unit : rule->units) {
+    if (unit.empty()) break;
+    if (!value.ends_with(unit)) continue;
+    std::string_view number = value.substr(0, value.size() - unit.size());
+    // "ms" ends with "s": the longer unit is listed first where both are.
+    if (unit == "s" && number.ends_with('m')) continue;
+    if (rule->signed_number && (number.starts_with('+') || number.starts_with('-'))) number.remove_prefix(1);
+    double amount = 0;
+    const auto [end, error] = std::from_chars(number.data(), number.data() + number.size(), amount);
+    const double most = unit == "ms" ? rule->most * 1000 : rule->most;
+    if (!number.empty() && error == std::errc() && end == number.data() + number.size() && amount >= 0 &&
+        amount <= most)
+      return "";
+  }
+  for (std::string_view unit : rule->units) {
+    if (unit.empty()) break;
+    expected += (expected.empty() ? "" : " or ") + std::string(rule->signed_number ? "[+-]" : "") + "N" +
+                std::string(unit) + " (N at most " +
+                numberText(unit == "ms" ? rule->most * 1000 : rule->most) + ")";
+  }
+  return expected;
 }
 
 bool isNameChar(char c) {
@@ -101,6 +174,9 @@ void checkSsml(std::string_view ssml, std::string_view where) {
       const std::size_t end =
           quote_char == '"' || quote_char == '\'' ? tag.find(quote_char, at + 1) : std::string_view::npos;
       if (end == std::string_view::npos) fail(what, "a quoted value", quote(tag.substr(name_start)));
+      const std::string_view value = tag.substr(at + 1, end - at - 1);
+      if (const std::string expected = checkValue(name, attribute, value); !expected.empty())
+        fail(what, expected, quote(value));
       at = end + 1;
     }
     // Elements nest: each closing tag closes the innermost open element.

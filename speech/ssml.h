@@ -8,6 +8,10 @@
 //   <emphasis [level]>                     stress
 //   <mark name="..."/>                     a named point
 //
+// Attribute values are SSML 1.1's: break time "N s" or "N ms" up to 10 s (as a [pause] mark),
+// strength none ... x-strong; prosody rate x-slow ... x-fast, default or N% (N <= 1000), pitch
+// x-low ... x-high, default or [+-]N% / Hz / st, volume silent ... x-loud, default or [+-]N dB / %;
+// emphasis level strong, moderate, none or reduced; a mark name of at most 256 bytes.
 // Text may hold the entities &amp; &lt; &gt; &quot; &apos; and numeric references (&#233;).
 // Comments, processing instructions, DOCTYPEs and CDATA are rejected, as is any other element or
 // attribute.

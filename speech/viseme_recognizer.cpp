@@ -98,8 +98,9 @@ VisemeModel VisemeModel::fromJson(std::string_view text, std::string_view source
     throw input.error("classes", "15 classes", std::to_string(classes.size()));
   }
   VisemeModel model;
-  if (json.contains("step")) model.step = json["step"].get<double>();
-  if (json.contains("switch_penalty")) model.switch_penalty = json["switch_penalty"].get<double>();
+  if (json.contains("step")) model.step = input.number(json["step"], "step", 1e-4, 1);
+  if (json.contains("switch_penalty"))
+    model.switch_penalty = input.number(json["switch_penalty"], "switch_penalty", 0, 1e9);
   for (std::size_t v = 0; v < kVisemeCount; ++v) {
     const auto& item = classes[v];
     for (const char* key : {"mean", "variance"}) {
@@ -108,11 +109,23 @@ VisemeModel VisemeModel::fromJson(std::string_view text, std::string_view source
                           item.contains(key) ? std::to_string(item[key].size()) : "nothing");
       }
     }
-    model.frames[v] = item.value("frames", 0);
-    model.log_prior[v] = item.value("log_prior", -1e9);
+    const std::string at = "classes[" + std::to_string(v) + "].";
+    if (item.contains("frames")) {
+      const double frames = input.number(item["frames"], at + "frames", 0, 2147483647);
+      if (frames != std::floor(frames))
+        throw input.error(at + "frames", "a whole number", shown(item["frames"]));
+      model.frames[v] = static_cast<int>(frames);
+    }
+    model.log_prior[v] =
+        item.contains("log_prior") ? input.number(item["log_prior"], at + "log_prior", -1e12, 0) : -1e9;
+    constexpr double kMostFloat = 1e30;  // features and variances are floats: no overflow to infinity
     for (std::size_t c = 0; c < kMfccWidth; ++c) {
-      model.mean[v][c] = item["mean"][c].get<float>();
-      model.variance[v][c] = std::max(kVarianceFloor, item["variance"][c].get<float>());
+      const std::string index = "[" + std::to_string(c) + "]";
+      model.mean[v][c] =
+          static_cast<float>(input.number(item["mean"][c], at + "mean" + index, -kMostFloat, kMostFloat));
+      model.variance[v][c] = std::max(
+          kVarianceFloor,
+          static_cast<float>(input.number(item["variance"][c], at + "variance" + index, 0, kMostFloat)));
     }
   }
   setLogNormalisers(model);

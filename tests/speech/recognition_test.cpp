@@ -151,6 +151,28 @@ TEST(VisemeRecognition, ModelErrorsNameTheFile) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "m.json: speech::VisemeModel::fromJson(): classes, expected 15 classes but got 0");
   }
+  // A value of the wrong type or out of range names its field (a string step escaped as a
+  // library exception).
+  const std::string shipped = model().toJson({"test"});
+  const auto error = [](const std::string& json) {
+    try {
+      speech::VisemeModel::fromJson(json, "m.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::string step = shipped;
+  step.replace(step.find("\"step\": "), 8, "\"step\": \"x\", \"was\": ");
+  EXPECT_EQ(error(step),
+            "m.json: speech::VisemeModel::fromJson(): step, expected a number in [0.0001, 1] but got \"x\"");
+  std::string mean = shipped;
+  const std::size_t first = mean.find("\"mean\": [") + 9;
+  mean.replace(first, mean.find(',', first) - first, "1e39");  // a double, but no float
+  EXPECT_EQ(
+      error(mean),
+      "m.json: speech::VisemeModel::fromJson(): classes[0].mean[0], expected a number in [-1e+30, 1e+30] "
+      "but got 1e+39");
 }
 
 }  // namespace

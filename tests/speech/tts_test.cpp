@@ -110,6 +110,28 @@ TEST(Espeak, OnlyTheDocumentedSsmlIsAccepted) {
                     "<emphasis>there</emphasis>"
                     "<mark name=\"m1\"/> &lt;3 &#233;</speak>"),
             "no error");
+  // Attribute values are SSML's, and bounded as marks are: a break of 1e9 s or a NaN rate was passed on.
+  EXPECT_EQ(message("<speak>a <break time=\"1000000000s\"/> b</speak>"),
+            where +
+                "SSML attribute time of <break>, expected Ns (N at most 10) or Nms (N at most 10000) but got "
+                "\"1000000000s\"");
+  EXPECT_EQ(message("<speak>a <break time=\"-1s\"/> b</speak>"),
+            where +
+                "SSML attribute time of <break>, expected Ns (N at most 10) or Nms (N at most 10000) but got "
+                "\"-1s\"");
+  EXPECT_EQ(
+      message("<speak><prosody rate=\"nan%\">a</prosody></speak>"),
+      where +
+          "SSML attribute rate of <prosody>, expected x-slow, slow, medium, fast, x-fast, default or N% "
+          "(N at most 1000) but got \"nan%\"");
+  EXPECT_EQ(
+      message("<speak><break strength=\"huge\"/>a</speak>"),
+      where +
+          "SSML attribute strength of <break>, expected none, x-weak, weak, medium, strong, x-strong but "
+          "got \"huge\"");
+  EXPECT_EQ(message("<speak>a <break time=\"1.5s\" strength=\"weak\"/> <prosody rate=\"80%\" volume=\"-6dB\" "
+                    "pitch=\"-2st\">b</prosody> <break time=\"250ms\"/></speak>"),
+            "no error");
 }
 
 TEST(Espeak, PhonemizeGivesMnemonicsWithoutStress) {
