@@ -20,7 +20,15 @@ constexpr std::string_view kGestureChoices[] = {"nod", "shake", "blink", "look_a
 
 void EventSpec::describe(config::Schema& s) {
   s.field("name", name, "Appraisal event name, as the emotion model knows it.", {.required = true});
-  s.field("values", values, "Appraisal variables of the event, e.g. {desirability: 0.7}.");
+  // The ranges of an event log's and the `event` message's values: appraisal variables and
+  // emotion impulses in [-1, 1], likelihood and importance in [0, 1].
+  s.field("values", values, "Appraisal variables of the event, e.g. {desirability: 0.7}.",
+          {.min = -1.0, .max = 1.0});
+  if (!s.loading()) return;
+  for (const auto& [key, value] : values) {
+    if (key == "likelihood" || key == "importance")
+      s.check(value >= 0.0, "values." + key, "a number in [0, 1]", numberText(value));
+  }
 }
 
 void ExpressionSpec::describe(config::Schema& s) {

@@ -210,7 +210,14 @@ VideoStats renderVideo(const face::FaceModel& model, const VideoJob& job, const 
   if (!job.output.empty())
     encoder.emplace(job.output, options.width, options.height, job.fps, stats.duration, job.wav,
                     options.encoder);
-  if (!options.png_dir.empty()) std::filesystem::create_directories(options.png_dir);
+  if (!options.png_dir.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(options.png_dir, error);
+    if (error) {
+      throw InputError(errorText("render::renderVideo", "PNG folder \"" + options.png_dir.string() + "\"",
+                                 "a folder that can be made", error.message()));
+    }
+  }
 
   // The render loop and the encoder overlap: frames go through a ring of kSlots buffers
   // (allocated here, once) to a writer thread that feeds ffmpeg's pipe and writes the PNGs, so

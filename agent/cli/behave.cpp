@@ -1,6 +1,8 @@
 // `mien behave`: non-verbal behaviour (blinks, gaze, head motion) to a .fap file; registers the
 // behaviour config kind.
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -27,13 +29,14 @@ void addBehaveCommand(CLI::App& app, ConfigKinds& kinds) {
   auto options = std::make_shared<Options>();
   auto* behave =
       app.add_subcommand("behave", "Run non-verbal behaviour (blinks, gaze, head) and write the FAP frames");
-  behave->add_option("-o,--output", options->out, ".fap file to write")->required();
+  behave->add_option("-o,--output", options->out, ".fap file to write")->required()->check(outputFile());
   behave->add_option("--seconds", options->seconds, "Seconds to simulate")->check(finiteNumber(0.0, 86400.0));
   behave->add_option("--fps", options->fps, "Frame rate: 25, 30 or 60");
   behave->add_option("--config", options->config, "Behaviour config (`mien config dump behaviour`)");
   behave->add_option("--liveliness", options->liveliness, "Overrides liveliness.overall, 0..1")
       ->check(finiteNumber(0.0, 1.0));
-  behave->add_option("--seed", options->seed, "Overrides the config's seed");
+  behave->add_option("--seed", options->seed, "Overrides the config's seed")
+      ->check(wholeNumber(0, std::numeric_limits<std::int64_t>::max()));
   behave->add_option("--speech", options->speech, ".fap file whose mouth FAPs play as speech from t = 0");
   behave->callback([options] {
     TimelineConfig config{.fps = options->fps};

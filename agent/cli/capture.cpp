@@ -4,7 +4,9 @@
 // mapped to a model's feature points (face/offline/marker_capture.h).
 #include <bitset>
 #include <cmath>
+#include <cstdint>
 #include <iostream>
+#include <limits>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -153,14 +155,16 @@ void addCaptureCommands(CLI::App& app) {
                    "weights animation, "
                    "or with --markers a .trc or .csv of markers")
       ->required();
-  import_command->add_option("-o,--output", options->output, "The .fap file to write")->required();
+  import_command->add_option("-o,--output", options->output, "The .fap file to write")
+      ->required()
+      ->check(outputFile());
   import_command->add_option("--arkit-map", options->map,
                              "The ARKit -> FAP map (default: config/faces/arkit_faps.yaml)");
   import_command
       ->add_option(
           "--fps", options->fps,
           "Frame rate of the take (Live Link Face records at 60); a glTF animation is resampled at it")
-      ->check(CLI::Range(1.0, 1000.0))
+      ->check(finiteNumber(1.0, 1000.0))
       ->capture_default_str();
   import_command->add_option(
       "--markers", options->markers,
@@ -170,6 +174,7 @@ void addCaptureCommands(CLI::App& app) {
   import_command->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of the model");
   import_command
       ->add_option("--neutral-frame", options->neutral_frame, "With --markers: the frame of the neutral face")
+      ->check(wholeNumber(0, std::numeric_limits<std::int32_t>::max()))
       ->capture_default_str();
   import_command->footer(
       "Weights become FAPs through the map measured on the ICT FaceKit (face/arkit.h); HeadYaw/Pitch/Roll\n"

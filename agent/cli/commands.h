@@ -49,6 +49,20 @@ void addSpeechConfigKinds(ConfigKinds& kinds);
 CLI::Validator finiteNumber(double lo, double hi, bool above_lo = false);
 CLI::Validator wholeNumber(long long lo, long long hi);
 
+// The text a command speaks: anything but nothing (empty, or only spaces and line breaks).
+CLI::Validator wordsToSay();
+
+// Options that name what a command writes, checked before it runs so that a path it cannot write
+// is a usage error (exit 2) naming the option, not a failure after the work: outputFile rejects an
+// empty path, a folder, and a file in a folder that does not exist (with `makes_folders`, the
+// command makes the missing ones, so the nearest that exists must be a folder) or that the user
+// may not write to; outputFolder rejects a path that is a file, or under one.
+CLI::Validator outputFile(bool makes_folders = false);
+CLI::Validator outputFolder();
+// std::filesystem::create_directories for the folders an output path needs; a failure (a file
+// in the way, a file system that refuses) is an InputError naming `option` and the folder.
+void makeFolders(const std::filesystem::path& folder, std::string_view option);
+
 // face::readFapFile, with the reader's warnings (a frame count other than the header's, a cut
 // last frame) printed on stderr, one line each: "mien: warning: FILE:LINE: ...".
 face::FapSequence readFapFileWarning(const std::filesystem::path& file);

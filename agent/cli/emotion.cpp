@@ -109,10 +109,12 @@ void addEmotionCommands(CLI::App& app) {
   simulate->add_option("--duration", options->duration, "Seconds to simulate (default: last event + 10 s)")
       ->check(finiteNumber(0.0, 86400.0 * 365, true));
   simulate->add_option("--csv", options->csv, "CSV output: time, emotions, mood, expression weights")
-      ->required();
-  simulate->add_option("--plot", options->plot, "Plot output, .svg or .png");
+      ->required()
+      ->check(outputFile());
+  simulate->add_option("--plot", options->plot, "Plot output, .svg or .png")->check(outputFile());
   simulate->add_option("--state-in", options->state_in, "Start from a state saved with --state-out (JSON)");
-  simulate->add_option("--state-out", options->state_out, "Save the final state as JSON");
+  simulate->add_option("--state-out", options->state_out, "Save the final state as JSON")
+      ->check(outputFile());
   simulate->callback([options] {
     const emotion::Model model = emotion::findModel(options->model);
     const std::vector<double> personality = emotion::findPersonality(options->personality, model);

@@ -133,10 +133,17 @@ void addFaceInfluence(CLI::App& face) {
   };
   auto options = std::make_shared<Options>();
   auto* influence = face.add_subcommand(
-      "influence", "Build a model's influence table (Garchery et al. 2005 §2.2) and print its statistics as JSON");
-  influence->add_option("MODEL", options->model, "\"default\", \"procedural\" or a .gltf, .glb, .obj, .fdp or .wrl file")->required();
-  influence->add_option("-o,--output", options->output, "Write the table (versioned text, face/influence_table.h)");
-  influence->add_option("--overrides", options->overrides, "Designer edits (YAML, face/offline/influence_overrides.h)");
+      "influence",
+      "Build a model's influence table (Garchery et al. 2005 §2.2) and print its statistics as JSON");
+  influence
+      ->add_option("MODEL", options->model,
+                   "\"default\", \"procedural\" or a .gltf, .glb, .obj, .fdp or .wrl file")
+      ->required();
+  influence
+      ->add_option("-o,--output", options->output, "Write the table (versioned text, face/influence_table.h)")
+      ->check(outputFile());
+  influence->add_option("--overrides", options->overrides,
+                        "Designer edits (YAML, face/offline/influence_overrides.h)");
   influence->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of a glTF/OBJ model");
   influence->add_option("--weights", options->weights, kWeightsHelp)
       ->check(CLI::IsMember({"nearest-fellow", "paper"}));
@@ -216,8 +223,12 @@ void addFacePose(CLI::App& face) {
                                         "motion_kept_frames gives every frame's motion kept)");
   frame_option->needs(file)->check(wholeNumber(0, face::kMaxFapFrames - 1));
   fap->excludes(file);
-  pose->add_option("--obj", options->obj, "Write the posed geometry as OBJ (one object per sub-mesh, original order)");
-  pose->add_option("--fdp-json", options->fdp_json, "Write the posed feature points as JSON {\"2.1\": [x, y, z], ...}");
+  pose->add_option("--obj", options->obj,
+                   "Write the posed geometry as OBJ (one object per sub-mesh, original order)")
+      ->check(outputFile());
+  pose->add_option("--fdp-json", options->fdp_json,
+                   "Write the posed feature points as JSON {\"2.1\": [x, y, z], ...}")
+      ->check(outputFile());
   pose->callback([options, frame_option] {
     if (options->faps.empty() && options->fap_file.empty()) {
       throw InputError(errorText("agent::face pose", "FAP values", "--fap N=VALUE ... or --fap-file F.fap", "neither"));
@@ -355,7 +366,9 @@ void addFacePlaceFdp(CLI::App& face) {
       ->add_option("--landmarks", options->landmarks,
                    "JSON: 68 Multi-PIE landmark vertex indices, or an object with idx_to_landmark_verts")
       ->required();
-  place->add_option("-o,--output", options->output, "The FDP sidecar to write (MODEL.fdp.json)")->required();
+  place->add_option("-o,--output", options->output, "The FDP sidecar to write (MODEL.fdp.json)")
+      ->required()
+      ->check(outputFile());
   place->footer(
       "The rules (which FDPs come from landmarks, which from geometry) are in face/offline/fdp_placement.h.\n"
       "Prints the FDPs placed, each with its rule, and those missing with the reason, as JSON.");
@@ -364,7 +377,14 @@ void addFacePlaceFdp(CLI::App& face) {
     std::vector<std::string> warnings;
     // The model's own sidecar, if any, is not wanted: place from scratch.
     face::FaceModel model = face::offline::loadFaceModel(options->model, {}, &warnings);
-    const face::offline::FdpPlacement placement = face::offline::placeFdps(model, landmarks);
+    // A landmark the model lacks is the landmark file's error: it names the file.
+    const face::offline::FdpPlacement placement = [&] {
+      try {
+        return face::offline::placeFdps(model, landmarks);
+      } catch (const InputError& error) {
+        throw InputError(options->landmarks + ": " + error.what());
+      }
+    }();
     face::offline::writeFdpSidecar(model, placement, options->output);
     for (const std::string& warning : placement.warnings) std::cerr << "mien: warning: " << warning << "\n";
     nlohmann::ordered_json out;
@@ -396,7 +416,8 @@ void addFaceMakeDefault(CLI::App& face) {
                    "$MIEN_SHARED_DATA/ict-facekit")
       ->required();
   make->add_option("-o,--output", options->output, "The OBJ to write; its sidecar goes beside it (.fdp.json)")
-      ->required();
+      ->required()
+      ->check(outputFile());
   make->footer(
       "What is kept, how the FDPs are placed and how the colours are made: face/offline/ict_head.h.\n"
       "The shipped head is config/faces/ict_head.obj; this command rewrites it byte for byte.");
@@ -438,7 +459,9 @@ void addFaceFitFaps(CLI::App& face) {
   fit->add_option("--fdp-sidecar", options->sidecar, "FDP sidecar JSON of the model");
   fit->add_option("--pose", options->pose, "The posed face: an OBJ of the model's vertices in the same order")
       ->required();
-  fit->add_option("-o,--output", options->output, "The .fap file to write (one frame)")->required();
+  fit->add_option("-o,--output", options->output, "The .fap file to write (one frame)")
+      ->required()
+      ->check(outputFile());
   fit->callback([options] {
     const face::FaceModel model = loadModel(options->model, options->sidecar);
     const face::FaceModel posed = face::offline::readObjPose(model, options->pose);
@@ -484,13 +507,17 @@ void addFaceFitSprings(CLI::App& face) {
   fit->add_option("--poses", options->poses,
                   "A folder of position-only OBJs of MODEL's vertices (e.g. the ICT FaceKit's expressions/)")
       ->required();
-  fit->add_option("-o,--output", options->output, "The springs file to write (YAML)")->required();
+  fit->add_option("-o,--output", options->output, "The springs file to write (YAML)")
+      ->required()
+      ->check(outputFile());
   fit->add_option("--weights", options->weights, std::string(kWeightsHelp) + ", of the rig the fit poses")
       ->check(CLI::IsMember({"nearest-fellow", "paper"}));
   fit->add_option("--overrides", options->overrides, "Designer edits of the rig's influence table (YAML)");
-  fit->add_option("--neighbours", options->neighbours, "Other FDPs each moved FDP connects to (default 4)");
+  fit->add_option("--neighbours", options->neighbours, "Other FDPs each moved FDP connects to (default 4)")
+      ->check(wholeNumber(0, 83));
   fit->add_option("--ridge", options->ridge,
-                  "Ridge regularisation, relative to the normal matrix's mean diagonal (default 1)");
+                  "Ridge regularisation, relative to the normal matrix's mean diagonal (default 1)")
+      ->check(finiteNumber(0.0, 1e12, true));
   fit->callback([options] {
     constexpr const char* kWhere = "agent::face fit-springs";
     const std::filesystem::path folder(options->poses);
@@ -552,7 +579,8 @@ void addFaceFitArkit(CLI::App& face) {
       ->required();
   fit->add_option("-o,--output", options->output,
                   "The map to write (the shipped one: config/faces/arkit_faps.yaml)")
-      ->required();
+      ->required()
+      ->check(outputFile());
   fit->callback([options] {
     const face::offline::ArkitFit fit_result = face::offline::fitArkitFaps(options->ict);
     std::ofstream stream(options->output, std::ios::binary);

@@ -40,7 +40,8 @@ void addFapStreamCommands(CLI::App* fap) {
       fap->add_subcommand("encode", "Encode a .fap file as a compact FAP stream (agent/docs/fap-stream.md)");
   encode->add_option("FILE", options->in, ".fap file")->required();
   encode->add_option("-o,--output", options->out, "Stream file to write (length-prefixed packets)")
-      ->required();
+      ->required()
+      ->check(outputFile());
   encode->add_option("--quant", options->fap_quant, "fap_quant, 1..31: multiplies each FAP's quant_step");
   encode->add_option("--intra", options->intra_period, "Frames between I frames");
   encode->footer("Prints {\"frames\", \"bytes\", \"bytes_per_frame\", \"kbps\", \"fap_bytes\"} as JSON.");
@@ -64,7 +65,9 @@ void addFapStreamCommands(CLI::App* fap) {
   auto decode_options = std::make_shared<Options>();
   auto* decode = fap->add_subcommand("decode", "Decode a compact FAP stream into a .fap file");
   decode->add_option("FILE", decode_options->in, "Stream file")->required();
-  decode->add_option("-o,--output", decode_options->out, ".fap file to write (version 2.1)")->required();
+  decode->add_option("-o,--output", decode_options->out, ".fap file to write (version 2.1)")
+      ->required()
+      ->check(outputFile());
   decode->callback([decode_options] {
     const auto bytes = readBytes(decode_options->in, "agent::fapDecode");
     const face::FapSequence sequence = decodeFapStream(bytes, decode_options->in);
@@ -81,7 +84,7 @@ void addFapExportGltf(CLI::App* fap) {
       "export-gltf",
       "Bake a .fap file into a GLB: the face with ARKit-named morph targets and their weights animation");
   command->add_option("FILE", options->in, ".fap file")->required();
-  command->add_option("-o,--output", options->out, "GLB to write")->required();
+  command->add_option("-o,--output", options->out, "GLB to write")->required()->check(outputFile(true));
   command
       ->add_option(
           "--model", options->model,

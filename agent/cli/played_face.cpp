@@ -5,6 +5,7 @@
 #include <iostream>
 #include <limits>
 
+#include "agent/cli/commands.h"
 #include "config/error.h"
 #include "face/high_level.h"
 
@@ -134,7 +135,7 @@ GltfExportStats exportMorphGltf(const std::string& model_spec, const face::FapSe
                     std::span(animation.weights).subspan(k * morph->targetCount(), morph->targetCount()));
   }
   for (float w : animation.weights) stats.max_weight = std::max<double>(stats.max_weight, w);
-  if (output.has_parent_path()) std::filesystem::create_directories(output.parent_path());
+  if (output.has_parent_path()) makeFolders(output.parent_path(), "the GLB to write");
   face::offline::writeMorphGltf(output, *morph, &animation);
   stats.targets = morph->targetCount();
   stats.frames = animation.weights.size() / std::max<std::size_t>(morph->targetCount(), 1);

@@ -56,8 +56,9 @@ void addRender(CLI::App& app) {
           "MPEG-4 .fap file that animates the face, or a .glb/.gltf whose weights animation (ARKit-named "
           "morph targets) does")
       ->required();
-  render->add_option("--wav", options->wav, "Sound to mux as AAC, aligned with frame 0 (the video covers all of it)");
-  render->add_option("-o,--output", options->output, "MP4 to write (H.264 + AAC)");
+  render->add_option("--wav", options->wav,
+                     "Sound to mux as AAC, aligned with frame 0 (the video covers all of it)");
+  render->add_option("-o,--output", options->output, "MP4 to write (H.264 + AAC)")->check(outputFile());
   render
       ->add_option(
           "--model", options->model,
@@ -74,9 +75,14 @@ void addRender(CLI::App& app) {
   render->add_option("--msaa", options->msaa, "Multisampling: 0 (off) or up to 4 (about 3x slower on llvmpipe)")
       ->capture_default_str()
       ->check(CLI::Range(0, 4));
-  render->add_option("--crf", options->crf, "x264 quality, 0..51, lower is better")->capture_default_str()->check(CLI::Range(0, 51));
-  render->add_option("--png-dir", options->png_dir, "Also write every frame as DIR/frame_00000.png ...");
-  render->add_option("--progress", options->progress, "Progress bar on stderr: auto (when it is a terminal), always, never")
+  render->add_option("--crf", options->crf, "x264 quality, 0..51, lower is better")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 51));
+  render->add_option("--png-dir", options->png_dir, "Also write every frame as DIR/frame_00000.png ...")
+      ->check(outputFolder());
+  render
+      ->add_option("--progress", options->progress,
+                   "Progress bar on stderr: auto (when it is a terminal), always, never")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "always", "never"}));
   render->footer("Prints a JSON summary on stdout. Needs ffmpeg on PATH for MP4 output.");

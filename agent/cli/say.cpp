@@ -58,13 +58,21 @@ void addSayCommand(CLI::App& app) {
     bool progress = false;
   };
   auto options = std::make_shared<Options>();
-  auto* say = app.add_subcommand("say", "Speak TEXT with a talking, emoting head; writes OUT.mp4, OUT.fap and OUT.wav");
-  say->add_option("TEXT", options->text, "What the agent says (UTF-8)")->required();
-  say->add_option("-o,--output", options->output, "MP4 to write; the .fap and .wav go beside it")->required();
-  say->add_option("--emotion", options->emotions, "Emotion impulses at the start, e.g. joy=0.7 (repeat or join with commas)");
-  say->add_option("--model", options->model, "\"default\" (the shipped scanned head), \"procedural\" or a face model file")->capture_default_str();
-  say->add_option("--emotion-model", options->emotion_model, "Emotion model: shipped name or YAML file")->capture_default_str();
-  say->add_option("--personality", options->personality, "Personality: shipped name or YAML file")->capture_default_str();
+  auto* say = app.add_subcommand(
+      "say", "Speak TEXT with a talking, emoting head; writes OUT.mp4, OUT.fap and OUT.wav");
+  say->add_option("TEXT", options->text, "What the agent says (UTF-8)")->required()->check(wordsToSay());
+  say->add_option("-o,--output", options->output, "MP4 to write; the .fap and .wav go beside it")
+      ->required()
+      ->check(outputFile(true));
+  say->add_option("--emotion", options->emotions,
+                  "Emotion impulses at the start, e.g. joy=0.7 (repeat or join with commas)");
+  say->add_option("--model", options->model,
+                  "\"default\" (the shipped scanned head), \"procedural\" or a face model file")
+      ->capture_default_str();
+  say->add_option("--emotion-model", options->emotion_model, "Emotion model: shipped name or YAML file")
+      ->capture_default_str();
+  say->add_option("--personality", options->personality, "Personality: shipped name or YAML file")
+      ->capture_default_str();
   say->add_option("--voice", options->voice, "espeak-ng voice or language")->capture_default_str();
   say->add_option("--fps", options->fps, "Frames per second: 25, 30 or 60")->capture_default_str()->check(CLI::IsMember({25, 30, 60}));
   say->add_option("--size", options->size, "Frame width and height in pixels (even)")->capture_default_str()->check(CLI::Range(64, 2048));
@@ -74,8 +82,9 @@ void addSayCommand(CLI::App& app) {
                                   "fit-springs) instead of the face's own (its sidecar's `springs`); an FDP face only");
   say->add_flag("--no-springs", options->no_springs, "Play the face without its spring correction")->excludes(springs);
   say->add_option(
-      "--gltf", options->gltf,
-      "Also write the face as a GLB with ARKit-named morph targets and the animation as their weights");
+         "--gltf", options->gltf,
+         "Also write the face as a GLB with ARKit-named morph targets and the animation as their weights")
+      ->check(outputFile(true));
   say->footer("Prints a JSON summary on stdout.");
   say->callback([options] {
     // Emotion: the impulse at t = 0, then the engine decays it frame by frame on the timeline.
@@ -99,7 +108,7 @@ void addSayCommand(CLI::App& app) {
     for (std::int64_t i = 0; i < frames; ++i) sequence.frames.push_back(agent.step());
 
     const std::filesystem::path video = options->output;
-    if (video.has_parent_path()) std::filesystem::create_directories(video.parent_path());
+    if (video.has_parent_path()) makeFolders(video.parent_path(), "option -o");
     const std::filesystem::path fap_file = besideVideo(video, ".fap"), wav_file = besideVideo(video, ".wav");
     face::writeFapFile(fap_file, sequence);
     speech::writeWav(wav_file, {utterance.sample_rate, utterance.pcm});

@@ -12,6 +12,7 @@
 #include "agent/cli/video_output.h"
 #include "agent/live_agent.h"
 #include "agent/script.h"
+#include "agent/serve/session.h"
 #include "config/error.h"
 #include "config/schema.h"
 #include "speech/wav.h"
@@ -136,9 +137,12 @@ void addScriptCommands(CLI::App& app, ConfigKinds& kinds) {
       ->check(finiteNumber(0.0, 3600.0));
   run->add_option("--gap", options->gap, "Seconds of quiet before each input")
       ->check(finiteNumber(0.0, 60.0));
-  run->add_option("-o,--output", options->out,
-                  "OUT.fap (FAP track, OUT.wav beside it) or OUT.mp4 (video, with OUT.fap and OUT.wav beside it)");
-  run->add_option("--model", options->model, "Face model for the video: \"default\", \"procedural\" or a model file")
+  run->add_option(
+         "-o,--output", options->out,
+         "OUT.fap (FAP track, OUT.wav beside it) or OUT.mp4 (video, with OUT.fap and OUT.wav beside it)")
+      ->check(outputFile(true));
+  run->add_option("--model", options->model,
+                  "Face model for the video: \"default\", \"procedural\" or a model file")
       ->capture_default_str();
   run->add_option("--emotion-model", options->emotion_model, "Emotion model: shipped name or YAML file")
       ->capture_default_str();
@@ -163,6 +167,7 @@ void addScriptCommands(CLI::App& app, ConfigKinds& kinds) {
                      .emotion_model = options->emotion_model,
                      .personality = options->personality,
                      .voice = options->voice});
+    serve::checkScriptForModel(*loaded, &agent.model());  // marks, expressions and events of the model in use
     LiveHost host(agent);
     ScriptRunner runner(loaded, host);
     runner.start();
@@ -201,7 +206,7 @@ void addScriptCommands(CLI::App& app, ConfigKinds& kinds) {
       std::cout << end.dump() << "\n";
       return;
     }
-    if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+    if (out.has_parent_path()) makeFolders(out.parent_path(), "option -o");
     const std::filesystem::path fap_file = besideVideo(out, ".fap"), wav_file = besideVideo(out, ".wav");
     face::writeFapFile(fap_file, sequence);
     speech::writeWav(wav_file, host.audio(static_cast<std::int64_t>(sequence.frames.size())));

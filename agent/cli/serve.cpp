@@ -3,6 +3,7 @@
 #include <malloc.h>
 
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -59,8 +60,10 @@ void addServeCommand(CLI::App& app, ConfigKinds& kinds) {
   command->add_option("--web", options->web,
                       "Also answer plain HTTP GET on the port with this folder's files (`/` = index.html): "
                       "the page, the client library, the wasm module, faces (web/stage-site)");
-  command->add_option("--frames", options->frames,
-                      "Stop after this many frames (stdio mode; 0 = until end of input)");
+  command
+      ->add_option("--frames", options->frames,
+                   "Stop after this many frames (stdio mode; 0 = until end of input)")
+      ->check(wholeNumber(0, std::numeric_limits<std::int64_t>::max()));
   command->footer(
       "Prints {\"listening\": \"HOST:PORT\"} once bound. Stop with SIGINT or SIGTERM; on stderr, a line per "
       "stall "

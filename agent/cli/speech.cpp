@@ -36,9 +36,11 @@ struct SpeechOutputs {
 };
 
 void addOutputOptions(CLI::App* command, SpeechOutputs& out, bool wav) {
-  command->add_option("--fap", out.fap, "Output MPEG-4 FAP 2.1 file")->required();
-  if (wav) command->add_option("--wav", out.wav, "Output WAV file (mono 16-bit)")->required();
-  command->add_option("--timings", out.timings, "Output timings JSON (phonemes, visemes, words; seconds)");
+  command->add_option("--fap", out.fap, "Output MPEG-4 FAP 2.1 file")->required()->check(outputFile());
+  if (wav)
+    command->add_option("--wav", out.wav, "Output WAV file (mono 16-bit)")->required()->check(outputFile());
+  command->add_option("--timings", out.timings, "Output timings JSON (phonemes, visemes, words; seconds)")
+      ->check(outputFile());
   command->add_option("--emotion", out.emotion,
                       "Expression while speaking: expressions of the emotion model, NAME=INTENSITY[,...]");
   command->add_option("--emotion-model", out.emotion_model, "Emotion model whose expressions --emotion names")
@@ -99,12 +101,15 @@ void addSpeechCommands(CLI::App& app) {
   auto say = std::make_shared<SayOptions>();
   auto* say_command =
       command->add_subcommand("say", "Synthesise TEXT with espeak-ng: WAV, FAP track and timings");
-  say_command->add_option("TEXT", say->text, "UTF-8 text (or SSML with --ssml)")->required();
+  say_command->add_option("TEXT", say->text, "UTF-8 text (or SSML with --ssml)")
+      ->required()
+      ->check(wordsToSay());
   say_command->add_option("--voice", say->request.voice,
                           "espeak-ng voice or language (en, en-us, fr, de, es ...)");
   say_command->add_flag("--ssml", say->request.ssml, "TEXT is SSML");
-  say_command->add_option("--rate", say->request.rate, "Words per minute, 80-450");
-  say_command->add_option("--pitch", say->request.pitch, "Pitch 0-100 (50: the voice's own)");
+  say_command->add_option("--rate", say->request.rate, "Words per minute, 80-450")->check(wholeNumber(80, 450));
+  say_command->add_option("--pitch", say->request.pitch, "Pitch 0-100 (50: the voice's own)")
+      ->check(wholeNumber(0, 100));
   addOutputOptions(say_command, say->out, true);
   say_command->callback([say] {
     const speech::SpeechAssets assets = speech::loadShippedSpeechAssets();
@@ -143,11 +148,15 @@ void addSpeechCommands(CLI::App& app) {
                    "The words spoken in the audio (UTF-8): espeak-ng phonemises them and they are aligned to "
                    "the audio")
       ->excludes(timings_option);
-  animate_command->add_option("--timings-out", animate->timings_out,
-                              "Output timings JSON of the phonemes and words as timed (with --text, or alone)");
+  animate_command
+      ->add_option("--timings-out", animate->timings_out,
+                   "Output timings JSON of the phonemes and words as timed (with --text, or alone)")
+      ->check(outputFile());
   animate_command->add_option("--voice", animate->voice,
                               "Language of the speech (phoneme table; phonemises words and --text)");
-  animate_command->add_option("--fap", animate->out.fap, "Output MPEG-4 FAP 2.1 file")->required();
+  animate_command->add_option("--fap", animate->out.fap, "Output MPEG-4 FAP 2.1 file")
+      ->required()
+      ->check(outputFile());
   animate_command->add_option(
       "--emotion", animate->out.emotion,
       "Expression while speaking: expressions of the emotion model, NAME=INTENSITY[,...]");
@@ -199,7 +208,9 @@ void addSpeechCommands(CLI::App& app) {
       ->add_option("CORPUS", train_visemes->corpus,
                    "Text corpus (.txt, one sentence a line, `voice: xx` lines switch the voice)")
       ->required();
-  train_visemes_command->add_option("-o,--output", train_visemes->output, "Output model JSON")->required();
+  train_visemes_command->add_option("-o,--output", train_visemes->output, "Output model JSON")
+      ->required()
+      ->check(outputFile());
   train_visemes_command->callback([train_visemes] {
     speech::EspeakEngine espeak;
     std::vector<speech::PhonemeTable> tables;
@@ -229,7 +240,9 @@ void addSpeechCommands(CLI::App& app) {
                    "`voice: xx` lines switch the voice; synthesised with espeak-ng and co-articulated "
                    "from the viseme targets)")
       ->required();
-  train_command->add_option("-o,--output", train->output, "Output model JSON")->required();
+  train_command->add_option("-o,--output", train->output, "Output model JSON")
+      ->required()
+      ->check(outputFile());
   train_command->add_option("--variance", train->variance, "Keep the fewest components explaining this share")
       ->check(finiteNumber(0.5, 1.0));
   train_command->add_option("--max-components", train->max_components, "At most this many components")

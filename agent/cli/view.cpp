@@ -393,7 +393,8 @@ void addViewCommand(CLI::App& app) {
                    "Quit after this many seconds on the playback clock (0: never)")
       ->check(finiteNumber(0.0, 86400.0));
   view->add_option("--screenshot", options->screenshot,
-                   "Write the last frame drawn to this PNG when quitting");
+                   "Write the last frame drawn to this PNG when quitting")
+      ->check(outputFile());
   view->footer(
       "Keys: 1-9 trigger the emotion model's emotions in order (ekman: 1 joy, 2 sadness, 3 anger, 4 fear, 5 "
       "disgust, "

@@ -570,6 +570,12 @@ StopOnSignals::~StopOnSignals() {
 
 // --- stdin/stdout -------------------------------------------------------------------------------
 
+namespace {
+// Marks a reader's entry that is the error reply for a line over max_message_bytes (a NUL byte:
+// never in a line that is JSON text, whose control characters are escaped).
+constexpr std::string_view kTooLongPrefix{"\0too long:", 10};
+}  // namespace
+
 void serveJsonLines(const ServeConfig& config, std::istream& in, std::ostream& out, std::int64_t frames,
                     SessionHooks* hooks) {
   std::unique_ptr<ScriptWatcher> script;
@@ -591,12 +597,37 @@ void serveJsonLines(const ServeConfig& config, std::istream& in, std::ostream& o
     bool ended = false;
   };
   auto inbox = std::make_shared<Inbox>();
-  std::thread reader([inbox, &in] {
+  // A line longer than max_message_bytes is not kept (a line without end would fill memory): its
+  // first max_message_bytes are dropped with the rest, and it is answered with an error.
+  const std::size_t limit = config.max_message_bytes;
+  std::thread reader([inbox, &in, limit] {
     std::string line;
-    while (std::getline(in, line)) {
+    std::size_t length = 0;
+    const auto push = [&] {
+      std::string entry =
+          length > limit
+              ? nlohmann::ordered_json{{"type", "error"},
+                                       {"error",
+                                        errorText("agent::Server", "message",
+                                                  "at most " + std::to_string(limit) + " bytes",
+                                                  std::to_string(length) + " bytes; message dropped")}}
+                    .dump()
+              : std::move(line);
       const std::lock_guard lock(inbox->mutex);
-      inbox->lines.push_back(line);
+      inbox->lines.push_back(length > limit ? std::string(kTooLongPrefix) + entry : std::move(entry));
+      line.clear();
+      length = 0;
+    };
+    for (int c = in.get(); c != std::char_traits<char>::eof(); c = in.get()) {
+      if (c == '\n') {
+        push();
+      } else if (++length <= limit) {
+        line.push_back(static_cast<char>(c));
+      } else {
+        line.clear();
+      }
     }
+    if (length > 0) push();
     const std::lock_guard lock(inbox->mutex);
     inbox->ended = true;
   });
@@ -613,6 +644,10 @@ void serveJsonLines(const ServeConfig& config, std::istream& in, std::ostream& o
     }
     for (const std::string& line : batch) {
       if (line.empty()) continue;
+      if (line.starts_with(kTooLongPrefix)) {
+        out << std::string_view(line).substr(kTooLongPrefix.size()) << "\n";
+        continue;
+      }
       out << session.handle(line) << "\n";
       drain();
     }

@@ -3,6 +3,9 @@
 // fields in the order their errors are reported; every error text is the protocol's.
 #include <algorithm>
 #include <array>
+#include <string>
+#include <unordered_set>
+#include <vector>
 
 #include "agent/serve/json_fields.h"
 #include "agent/serve/session.h"
@@ -266,8 +269,25 @@ std::string Session::handle(std::string_view message) {
     return replyWith(Json{{"type", "error"}, {"error", std::move(text)}});
   };
   try {
-    const nlohmann::json parsed = nlohmann::json::parse(message, nullptr, false);
+    // nlohmann::json keeps the last of a repeated key without a word: the parse callback sees
+    // every key, and the keys of each open object.
+    std::vector<std::unordered_set<std::string>> open_objects;
+    std::string repeated;
+    const auto keys = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& value) {
+      using Event = nlohmann::json::parse_event_t;
+      if (event == Event::object_start) {
+        open_objects.emplace_back();
+      } else if (event == Event::object_end) {
+        open_objects.pop_back();
+      } else if (event == Event::key && !open_objects.back().insert(value.get<std::string>()).second &&
+                 repeated.empty()) {
+        repeated = value.get<std::string>();
+      }
+      return true;
+    };
+    const nlohmann::json parsed = nlohmann::json::parse(message, keys, false);
     if (parsed.is_discarded()) bad("message", "a JSON object", "text that is not JSON");
+    if (!repeated.empty()) bad("message", "an object with unique keys", "a second " + quote(repeated));
     if (!parsed.is_object()) bad("message", "a JSON object", describeJson(parsed));
     if (parsed.contains("id")) id = parsed.at("id");
     const std::string type = JsonReader(parsed, kEnvelope, kMessageStyle).text("type");

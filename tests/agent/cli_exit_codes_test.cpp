@@ -49,6 +49,15 @@ const std::string& dir() {
     write("bad_overrides.yaml", "regions: 5\n");
     write("bad_serve.yaml", "port: 70000\n");
     write("text.txt", "hello");
+    std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x]\n";
+    for (int level = 1; level < 9; ++level) {
+      bomb += "a" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+      for (int k = 0; k < 9; ++k) bomb += (k ? ", *a" : "*a") + std::to_string(level - 1);
+      bomb += "]\n";
+    }
+    write("alias_bomb.yaml", bomb + "seed: *a8\n");
+    write("nul.yaml", std::string("seed: \0\nbogus: 1\n", 18));
+    write("repeated_key.json", R"({"duration": 0.1, "duration": 0.2, "phonemes": []})");
     // A valid WAV for the commands that need one beside bad timings: 0.1 s of silence, 16 kHz mono.
     std::string wav = "RIFF" + std::string("\xA4\x0C\x00\x00", 4) + "WAVEfmt " +
                       std::string("\x10\x00\x00\x00", 4) +
@@ -183,6 +192,28 @@ std::vector<BadInput> badInputs() {
       {"serve --state-store redis://", "redis://"},
       {"view --fps 7 --max-seconds 0.1", "--fps"},
       {"view " + in("bad.obj") + " --max-seconds 0.1", in("bad.obj")},
+      // Outputs that cannot be written: usage errors naming the option, before any work.
+      {"fap encode " + fap + " -o /nonexistent-folder/x.stream", "option --output of `mien fap encode`"},
+      {"behave -o " + dir() + " --seconds 0.1", "option --output of `mien behave`"},
+      {"say hi -o /proc/version/x.mp4", "option --output of `mien say`"},
+      {"render " + fap + " -o " + out + ".mp4 --png-dir /proc/version/frames",
+       "option --png-dir of `mien render`"},
+      {"speech say hi --fap " + out + ".fap --wav ''", "option --wav of `mien speech say`"},
+      // Flags: a count past its type, an empty text.
+      {"serve --stdio --frames 99999999999999999999", "--frames"},
+      {"speech say '' --fap " + out + ".fap --wav " + out + ".wav", "TEXT"},
+      {"say ' ' -o " + out + ".mp4", "TEXT"},
+      // Configs: an alias bomb, a NUL byte, a folder.
+      {"config check behaviour " + in("alias_bomb.yaml"), in("alias_bomb.yaml") + ":6:10"},
+      {"config check behaviour " + in("nul.yaml"), in("nul.yaml") + ":1:7"},
+      {"config check behaviour " + dir(), dir()},
+      // JSON: a repeated key, a deep emotion state.
+      {"speech animate --wav " + in("quiet.wav") + " --timings " + in("repeated_key.json") + " --fap " + out +
+           ".fap",
+       "a second \"duration\""},
+      {"emotion simulate --events " + data("emotion/scene.yaml") + " --csv " + out + ".csv --state-in " +
+           in("deep_timings.json"),
+       in("deep_timings.json")},
   };
 }
 
@@ -205,7 +236,7 @@ TEST(CliExitCodes, EveryBadInputExitsTwoAndSaysWhereAndWhat) {
       EXPECT_EQ(run.out.find(leak), std::string::npos) << "leaks \"" << leak << "\":\n" << run.out;
     ++checked;
   }
-  EXPECT_GE(checked, 70);
+  EXPECT_GE(checked, 85);
 }
 
 }  // namespace

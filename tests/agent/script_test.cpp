@@ -272,6 +272,20 @@ TEST(Script, StructuralErrorsNameFileLineColumn) {
             "s.yaml:2:9: config::load(): scenes, expected a mapping but got a sequence");
 }
 
+// An event's values are in the ranges an event log's and the `event` message's are.
+TEST(Script, EventValuesOutOfRangeAreRejected) {
+  EXPECT_EQ(
+      loadError(
+          "start: a\nscenes:\n  a:\n    on_enter:\n      - event: {name: e, values: {desirability: 1e23}}\n"),
+      "s.yaml:5:49: config::load(): scenes.a.on_enter[0].event.values.desirability, expected a value in "
+      "[-1, 1] but got 1e+23");
+  EXPECT_EQ(
+      loadError(
+          "start: a\nscenes:\n  a:\n    on_enter:\n      - event: {name: e, values: {likelihood: -0.5}}\n"),
+      "s.yaml:5:16: config::load(): scenes.a.on_enter[0].event.values.likelihood, expected a number in [0, "
+      "1] but got -0.5");
+}
+
 TEST(Script, CrossReferenceErrorsNameFileLineColumn) {
   EXPECT_EQ(loadError("start: nowhere\nscenes: {a: {}, b: {}}\n"),
             "s.yaml: agent::loadScript(): start, expected one of the scenes: a, b but got \"nowhere\"");

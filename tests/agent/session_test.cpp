@@ -7,11 +7,13 @@
 #include <cmath>
 #include <condition_variable>
 #include <mutex>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "agent/live_agent.h"
 #include "agent/serve/agent_services.h"
+#include "agent/serve/server.h"
 #include "agent/serve/session.h"
 #include "emotion/state_json.h"
 
@@ -19,6 +21,7 @@ namespace {
 
 using mien::agent::serve::LatenessHistogram;
 using mien::agent::serve::ServeConfig;
+using mien::agent::serve::serveJsonLines;
 using mien::agent::serve::Session;
 using nlohmann::json;
 
@@ -289,6 +292,33 @@ TEST(Session, AnyTextGetsAReplyInTheProtocolsWording) {
             prefix + "name, expected a gesture (nod, shake, blink, look_away, look_at) but got \"" +
                 std::string(40, 'n') + "...\"");
   EXPECT_EQ(reply(session, R"({"type":"get_state"})").at("type"), "state");
+  // A repeated key: nlohmann::json would keep the last (here, say "b") without a word.
+  EXPECT_EQ(error(session, R"({"type":"say","text":"a","text":"b"})"),
+            prefix + "message, expected an object with unique keys but got a second \"text\"");
+  EXPECT_EQ(error(session, R"({"type":"event","name":"x","values":{"liking":0.1,"liking":0.2}})"),
+            prefix + "message, expected an object with unique keys but got a second \"liking\"");
+}
+
+// Over --stdio a line longer than max_message_bytes is answered with an error and dropped (its
+// bytes not kept: a line without end filled memory), and the lines after it are read.
+TEST(Session, StdioLinesOverTheLimitAreDropped) {
+  ServeConfig config;
+  config.max_message_bytes = 64;
+  std::istringstream in("{\"type\":\"say\",\"text\":\"" + std::string(200, 'x') +
+                        "\"}\n{\"type\":\"get_state\",\"id\":7}\n");
+  std::ostringstream out;
+  serveJsonLines(config, in, out, 3, nullptr);
+  std::istringstream lines(out.str());
+  std::string line;
+  std::vector<json> replies;
+  while (std::getline(lines, line)) {
+    const json message = json::parse(line);
+    if (message.at("type") == "error" || message.contains("id")) replies.push_back(message);
+  }
+  ASSERT_GE(replies.size(), 2u) << out.str();
+  EXPECT_EQ(replies[0].at("error"),
+            "agent::Server(): message, expected at most 64 bytes but got 224 bytes; message dropped");
+  EXPECT_EQ(replies[1].at("id"), 7);
 }
 
 TEST(Session, BadMessagesGetExactErrorsAndTheSessionGoesOn) {
