@@ -22,12 +22,12 @@ void EventSpec::describe(config::Schema& s) {
   s.field("name", name, "Appraisal event name, as the emotion model knows it.", {.required = true});
   // The ranges of an event log's and the `event` message's values: appraisal variables and
   // emotion impulses in [-1, 1], likelihood and importance in [0, 1].
-  s.field("values", values, "Appraisal variables of the event, e.g. {desirability: 0.7}.",
-          {.min = -1.0, .max = 1.0});
+  s.field("values", values, "Appraisal variables of the event, e.g. {desirability: 0.7}.");
   if (!s.loading()) return;
   for (const auto& [key, value] : values) {
-    if (key == "likelihood" || key == "importance")
-      s.check(value >= 0.0, "values." + key, "a number in [0, 1]", numberText(value));
+    const double lo = key == "likelihood" || key == "importance" ? 0.0 : -1.0;
+    s.check(value >= lo && value <= 1.0, "values." + key, "a number in [" + numberText(lo) + ", 1]",
+            numberText(value));
   }
 }
 

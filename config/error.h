@@ -44,7 +44,8 @@ std::string errorText(std::string_view where, std::string_view what);
 // "file:line:column: message", or "file:line: message" when column is 0. Lines and columns are 1-based.
 std::string placeText(std::string_view file, int line, int column, std::string_view message);
 
-// Quotes a user-supplied token for an error message: "abc" (past 40 bytes cut at a UTF-8 boundary, "...").
+// Quotes a user-supplied token for an error message: "abc" (past 40 bytes cut at a UTF-8 boundary,
+// "..."), control characters escaped so that the message stays one line: "a\nb", "\x00".
 std::string quote(std::string_view token);
 
 // True when `text` is well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, nothing past

@@ -69,7 +69,7 @@ if(MIEN_BUILD_BENCHMARKS)
 endif()
 
 # Each module's tests and benchmarks are declared in tests/<module>/CMakeLists.txt.
-foreach(module config face emotion speech render agent)
+foreach(module config face emotion speech render agent hostile)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -254,10 +254,9 @@ TEST(Script, StructuralErrorsNameFileLineColumn) {
   EXPECT_EQ(loadError("start: a\nscenes:\n  a:\n    on_enter:\n      - sya: hi\n"),
             "s.yaml:5:9: config::load(): unknown key scenes.a.on_enter[0].sya, expected one of: say, event, "
             "expression, gesture, wait, set, add, goto but got \"sya\"");
-  EXPECT_EQ(
-      loadError("start: a\nscenes:\n  a:\n    on_enter:\n      - gesture: wave\n"),
-      "s.yaml:5:18: config::load(): scenes.a.on_enter[0].gesture, expected one of nod, shake, blink, "
-      "look_away, look_at but got \"wave\"");
+  EXPECT_EQ(loadError("start: a\nscenes:\n  a:\n    on_enter:\n      - gesture: wave\n"),
+            "s.yaml:5:18: config::load(): scenes.a.on_enter[0].gesture, expected one of nod, shake, blink, "
+            "look_away, look_at but got \"wave\"");
   EXPECT_EQ(
       loadError("start: a\nscenes:\n  a:\n    on_enter:\n      - wait: -1\n"),
       "s.yaml:5:15: config::load(): scenes.a.on_enter[0].wait, expected a value in [0, 3600] but got -1");
@@ -277,12 +276,12 @@ TEST(Script, EventValuesOutOfRangeAreRejected) {
   EXPECT_EQ(
       loadError(
           "start: a\nscenes:\n  a:\n    on_enter:\n      - event: {name: e, values: {desirability: 1e23}}\n"),
-      "s.yaml:5:49: config::load(): scenes.a.on_enter[0].event.values.desirability, expected a value in "
+      "s.yaml:5:16: config::load(): scenes.a.on_enter[0].event: values.desirability, expected a number in "
       "[-1, 1] but got 1e+23");
   EXPECT_EQ(
       loadError(
           "start: a\nscenes:\n  a:\n    on_enter:\n      - event: {name: e, values: {likelihood: -0.5}}\n"),
-      "s.yaml:5:16: config::load(): scenes.a.on_enter[0].event.values.likelihood, expected a number in [0, "
+      "s.yaml:5:16: config::load(): scenes.a.on_enter[0].event: values.likelihood, expected a number in [0, "
       "1] but got -0.5");
 }
 
@@ -478,12 +477,14 @@ TEST(ScriptState, RestoreRejectsWhatTheScriptLacksWithExactErrors) {
   EXPECT_EQ(error({"attic", {}}),
             "agent::ScriptRunner::restore(): dir/session-4.json: script.scene, expected one of the scenes of "
             "s.yaml: hall, den but got \"attic\"");
-  EXPECT_EQ(error({"den", {{"mood", "x"}}}),
-            "agent::ScriptRunner::restore(): dir/session-4.json: script.variables.mood, expected a variable of "
-            "s.yaml (visits, name) but got \"mood\"");
-  EXPECT_EQ(error({"den", {{"visits", "many"}}}),
-            "agent::ScriptRunner::restore(): dir/session-4.json: script.variables.visits, expected a number (a "
-            "numeric variable) but got \"many\"");
+  EXPECT_EQ(
+      error({"den", {{"mood", "x"}}}),
+      "agent::ScriptRunner::restore(): dir/session-4.json: script.variables.mood, expected a variable of "
+      "s.yaml (visits, name) but got \"mood\"");
+  EXPECT_EQ(
+      error({"den", {{"visits", "many"}}}),
+      "agent::ScriptRunner::restore(): dir/session-4.json: script.variables.visits, expected a number (a "
+      "numeric variable) but got \"many\"");
   // Nothing changed.
   EXPECT_EQ(runner.scene(), "hall");
   EXPECT_EQ(runner.variable("visits"), "0");

@@ -931,7 +931,8 @@ TEST(SessionScript, ScriptsAreCheckedAgainstTheEmotionModelAtLoad) {
                 emotions + ") but got \"smug\"");
   EXPECT_EQ(
       error("start: a\nscenes:\n  a:\n    on_enter:\n      - event: {name: x, values: {likelihood: 2}}\n"),
-      "m.yaml:5:9: agent::checkScriptForModel(): values.likelihood, expected a number in [0, 1] but got 2");
+      "m.yaml:5:16: config::load(): scenes.a.on_enter[0].event: values.likelihood, expected a number in [0, 1] "
+      "but got 2");
 }
 
 TEST(Session, ConfigLoadsStrictly) {

@@ -192,7 +192,11 @@ def ws_abuses(client_factory):
         def abuse(server):
             c = Ws(server.port)
             c.frame()
-            c.send(payload, opcode)
+            try:
+                c.send(payload, opcode)
+            except OSError:  # closed (reset) while the message was still being sent
+                c.close()
+                return ""
             deadline = time.monotonic() + 10
             while time.monotonic() < deadline:
                 got = c.frame(deadline - time.monotonic())
@@ -260,7 +264,7 @@ def ws_abuses(client_factory):
             s = socket.create_connection(("127.0.0.1", server.port), timeout=5)
             try:
                 s.sendall(payload)
-                s.settimeout(10)
+                s.settimeout(2)  # the server may keep it open: the check is that others are served
                 while s.recv(65536):
                     pass
             except OSError:

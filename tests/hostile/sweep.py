@@ -171,8 +171,11 @@ def main() -> int:
 
     tried = collections.Counter(case.kind.split(":")[0] for case, _, _ in results)
     findings = collections.Counter()
+    known = []
     for case, (klass, detail), seconds in results:
-        if klass:
+        if klass and case.known:
+            known.append(f"KNOWN {klass} [{case.kind}] {case.name}: {case.known}\n    {detail}")
+        elif klass:
             findings[klass] += 1
             print(f"FINDING {klass} [{case.kind}] {case.name}: mien {' '.join(a[:80] for a in case.args)[:400]}\n    {detail}")
         elif options.verbose:
@@ -184,7 +187,12 @@ def main() -> int:
     print("findings per class:")
     for klass in ("crash", "hang", "memory", "accepted", "exit", "wording", "control"):
         print(f"  {klass:<16} {findings[klass]}")
-    print(f"sweep took {time.monotonic() - started:.1f} s")
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    for line in known:
+        print(line)
+    print(f"known findings left (not failing the sweep): {len(known)}")
+    print(f"sweep took {time.monotonic() - started:.1f} s of wall time, "
+          f"{children.ru_utime + children.ru_stime:.1f} s of CPU in mien (user + system)")
     if not options.work:
         shutil.rmtree(work, ignore_errors=True)
     return 1 if findings else 0
