@@ -44,8 +44,13 @@ std::string errorText(std::string_view where, std::string_view what);
 // "file:line:column: message", or "file:line: message" when column is 0. Lines and columns are 1-based.
 std::string placeText(std::string_view file, int line, int column, std::string_view message);
 
-// Quotes a user-supplied token for an error message: "abc" (past 40 bytes cut at a UTF-8 boundary, "...").
+// Quotes a user-supplied token for an error message: "abc" (past 40 bytes cut at a UTF-8 boundary,
+// "..."), control characters escaped so that the message stays one line: "a\nb", "\x00".
 std::string quote(std::string_view token);
+
+// True when `text` is well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, nothing past
+// U+10FFFF). Names read from files (sub-meshes, nodes) must be, since mien prints them as JSON.
+bool validUtf8(std::string_view text);
 
 // A number as errors and config dumps print it: printf's "%g" (6 significant digits) when that
 // reads back as the same double, else the fewest more significant digits that do (at most 17),
