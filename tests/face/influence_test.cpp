@@ -26,13 +26,14 @@ float weightOf(const InfluenceTable& table, FdpId fdp, int axis, std::uint32_t m
   return 0;
 }
 
-// 2.4 at x = 0 and 2.5 at x = 4 on a strip from x = -1 to 5 (vertex i at x = i - 1).
-FaceModel lineModel() {
+// Two FDPs (2.4 and 2.5 unless named) at x = 0 and x = 4 on a strip from x = -1 to 5 (vertex i at
+// x = i - 1).
+FaceModel lineModel(FdpId first = {2, 4}, FdpId second = {2, 5}) {
   FaceModel model;
   model.name = "line";
   model.meshes.push_back(test::strip(7, -1, 50));
-  model.feature_points.push_back({{2, 4}, 0, 1});
-  model.feature_points.push_back({{2, 5}, 0, 5});
+  model.feature_points.push_back({first, 0, 1});
+  model.feature_points.push_back({second, 0, 5});
   test::addFapuPoints(model);
   return model;
 }
@@ -91,12 +92,7 @@ TEST(Influence, NearestFellowWeightsLineByHand) {
 // h = 3/4 and 1/4 (both on its straight part, rounded over 0.05 at each end): (h - 0.025) / 0.95; in
 // the y pass sin² and cos² as any other FDPs'. Outside, a single candidate keeps its own weight.
 TEST(Influence, TheBrowsShareTheXPassAlongARamp) {
-  FaceModel model;
-  model.name = "brow line";
-  model.meshes.push_back(test::strip(7, -1, 50));
-  model.feature_points.push_back({{4, 1}, 0, 1});
-  model.feature_points.push_back({{4, 2}, 0, 5});
-  test::addFapuPoints(model);
+  const FaceModel model = lineModel({4, 1}, {4, 2});
   const InfluenceTable table = buildInfluence(model, {.radius_es = 10, .smoothing_es = 0});
   const float pi = std::numbers::pi_v<float>;
   const float r1 = (0.75f - 0.025f) / 0.95f, r2 = (0.25f - 0.025f) / 0.95f;
