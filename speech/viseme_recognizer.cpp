@@ -196,16 +196,18 @@ double numberField(const JsonInput& input, const nlohmann::json& json, const std
   return value.get<double>();
 }
 
-// `count` numbers of the array at `value` into `out`, each at least `floor`.
+// `count` numbers of the array at `value` into `out`, each within +-1e30 (they are floats: no
+// overflow to infinity, and none past a float's range) and raised to at least `floor`.
 void readNumbers(const JsonInput& input, const nlohmann::json* value, const std::string& path,
                  std::size_t count, std::span<float> out, float floor = -std::numeric_limits<float>::max()) {
+  constexpr double kMostFloat = 1e30;
   const std::string expected = std::to_string(count) + " numbers";
   if (!value || !value->is_array()) throw input.error(path, expected, value ? shown(*value) : "nothing");
   if (value->size() != count) throw input.error(path, expected, std::to_string(value->size()));
   for (std::size_t i = 0; i < count; ++i) {
-    const auto& item = (*value)[i];
-    if (!item.is_number()) throw input.error(path + "[" + std::to_string(i) + "]", "a number", shown(item));
-    out[i] = std::max(floor, item.get<float>());
+    const double number =
+        input.number((*value)[i], path + "[" + std::to_string(i) + "]", -kMostFloat, kMostFloat);
+    out[i] = std::max(floor, static_cast<float>(number));
   }
 }
 

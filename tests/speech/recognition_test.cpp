@@ -192,7 +192,8 @@ TEST(VisemeRecognition, ModelErrorsNameTheFile) {
   EXPECT_EQ(modelError(json), prefix + "projection.mean, expected 117 numbers but got 116");
   json = shipped;
   json["projection"]["rows"][2][5] = "x";
-  EXPECT_EQ(modelError(json), prefix + "projection.rows[2][5], expected a number but got \"x\"");
+  EXPECT_EQ(modelError(json),
+            prefix + "projection.rows[2][5], expected a number in [-1e+30, 1e+30] but got \"x\"");
   json = shipped;
   json["projection"]["rows"].erase(0);
   EXPECT_EQ(modelError(json), prefix + "projection.rows, expected 40 rows but got 39");
@@ -310,13 +311,13 @@ TEST(VisemeRecognition, TrainingRejectsBadSizesAndCorpusLines) {
   std::string step = shipped;
   step.replace(step.find("\"step\": "), 8, "\"step\": \"x\", \"was\": ");
   EXPECT_EQ(error(step),
-            "m.json: speech::VisemeModel::fromJson(): step, expected a number in [0.0001, 1] but got \"x\"");
+            "m.json: speech::VisemeModel::fromJson(): step, expected 0.001 to 0.1 seconds but got \"x\"");
   std::string mean = shipped;
   const std::size_t first = mean.find("\"mean\": [") + 9;
   mean.replace(first, mean.find(',', first) - first, "1e39");  // a double, but no float
   EXPECT_EQ(
       error(mean),
-      "m.json: speech::VisemeModel::fromJson(): classes[0].mean[0], expected a number in [-1e+30, 1e+30] "
+      "m.json: speech::VisemeModel::fromJson(): projection.mean[0], expected a number in [-1e+30, 1e+30] "
       "but got 1e+39");
 }
 
